@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(hcpp VERSION 0.1.0 DESCRIPTION "Hierarchical coverage path planning for spray UAVs"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HCPP_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(HCPP_BUILD_BENCHMARKS "Build the Google Benchmark programs" OFF)
+
+find_package(GDAL CONFIG REQUIRED)
+find_package(PROJ CONFIG REQUIRED)
+find_package(Eigen3 CONFIG REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Torch REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+if(HCPP_BUILD_TESTS)
+  find_package(GTest CONFIG REQUIRED)
+endif()
+
+# Warnings apply to our own targets only, not to third-party headers pulled in as SYSTEM.
+add_library(hcpp_warnings INTERFACE)
+target_compile_options(hcpp_warnings INTERFACE -Wall -Wextra)
+
+# Modules, in dependency order: grid <- geo, grid <- planner, all <- cli.
+add_subdirectory(grid)
+#add_subdirectory(geo)
+#add_subdirectory(planner)
+add_subdirectory(cli)
+
+if(HCPP_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+  add_subdirectory(tests)
+endif()
+if(HCPP_BUILD_BENCHMARKS)
+  find_package(benchmark CONFIG REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,15 @@
+# cli/: the `hcpp` command. The commands live in hcpp_cli so tests can call them in-process;
+# main.cpp only wires them to the real terminal.
+configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/cli/version.h @ONLY)
+
+add_library(hcpp_cli STATIC
+  app.cpp
+  cmd_info.cpp
+  task_map_loader.cpp
+)
+target_include_directories(hcpp_cli PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/include)
+target_link_libraries(hcpp_cli PUBLIC hcpp_grid PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json
+                      hcpp_warnings)
+
+add_executable(hcpp main.cpp)
+target_link_libraries(hcpp PRIVATE hcpp_cli hcpp_warnings)

@@ -1,0 +1,31 @@
+#pragma once
+// The `hcpp` command: a thin layer that parses the command line, calls the library, prints, and
+// maps exceptions to exit codes. Each subcommand lives in its own cmd_*.cpp.
+#include <functional>
+#include <iosfwd>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace hcpp::cli {
+
+// Where a command prints. Tests pass string streams; main passes std::cout / std::cerr.
+struct Terminal {
+  std::ostream& out;
+  std::ostream& err;
+};
+
+// Each subcommand registers its options on `app` and returns the function that runs it after
+// parsing. The function returns an exit code or throws (InputError -> 2, PlanningError -> 3,
+// CLI::ValidationError -> 1).
+using CommandRunner = std::function<int(Terminal&)>;
+using CommandRegistrar = CommandRunner (*)(CLI::App& app);
+
+CommandRunner registerInfoCommand(CLI::App& app);
+
+// Parses argv and runs the chosen subcommand; returns the process exit code.
+int runHcpp(int argc, const char* const* argv, Terminal& terminal);
+
+}  // namespace hcpp::cli

@@ -1,0 +1,13 @@
+#pragma once
+
+namespace hcpp::cli {
+
+// The `hcpp` exit codes, documented in `hcpp --help` and docs/usage.md.
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitUsage = 1,     // bad command line: unknown option, missing argument, value out of range
+  kExitIo = 2,        // an input file is missing or unusable, or an output cannot be written
+  kExitPlanning = 3,  // inputs fine, but planning or training failed
+};
+
+}  // namespace hcpp::cli

@@ -1,0 +1,10 @@
+add_library(hcpp_grid STATIC
+  atomic_file.cpp
+  geo_ref.cpp
+  map_format.cpp
+  move.cpp
+  route.cpp
+  task_map.cpp
+)
+target_include_directories(hcpp_grid PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hcpp_grid PUBLIC GDAL::GDAL nlohmann_json::nlohmann_json PRIVATE hcpp_warnings)

@@ -1,0 +1,23 @@
+#pragma once
+// Output files appear whole or not at all: everything hcpp writes goes through a temporary file in
+// the destination folder that is renamed over the target only once it is complete.
+#include <functional>
+#include <string>
+
+namespace hcpp::grid {
+
+// Calls `write(temp_path)` to produce the file, then renames it to `path`. On any exception the
+// temporary file is removed and the exception propagates; `path` is untouched. Throws InputError
+// when the destination folder is missing or not writable.
+void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write);
+
+// Convenience for text content.
+void writeTextAtomically(const std::string& path, const std::string& content);
+
+// Reads a whole text file; throws InputError naming the file when it cannot be read.
+std::string readTextFile(const std::string& path);
+
+// True when two paths name the same existing file (so an output would overwrite an input).
+bool sameFile(const std::string& a, const std::string& b);
+
+}  // namespace hcpp::grid

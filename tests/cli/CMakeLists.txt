@@ -1,0 +1,11 @@
+add_executable(hcpp_cli_tests
+  cli_basics_test.cpp
+)
+target_link_libraries(hcpp_cli_tests PRIVATE hcpp_cli GTest::gtest_main
+                      nlohmann_json::nlohmann_json hcpp_warnings)
+target_compile_definitions(hcpp_cli_tests PRIVATE
+  HCPP_EXE="$<TARGET_FILE:hcpp>"
+  HCPP_VERSION="${PROJECT_VERSION}"
+  HCPP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(hcpp_cli_tests hcpp)
+gtest_discover_tests(hcpp_cli_tests DISCOVERY_TIMEOUT 60)

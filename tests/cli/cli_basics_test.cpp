@@ -1,0 +1,81 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_test_util.h"
+
+namespace hcpp::testing {
+namespace {
+
+class CliBasics : public TempDirTest {};
+
+TEST_F(CliBasics, VersionAndHelpExitZero) {
+  CommandResult version = runHcppBinary("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.out, std::string("hcpp ") + HCPP_VERSION + "\n");
+  CommandResult help = runHcppBinary("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("info"), std::string::npos);
+  EXPECT_NE(help.out.find("Exit codes"), std::string::npos);
+}
+
+TEST_F(CliBasics, UsageErrorsExitOne) {
+  for (const std::string args : {"", "frobnicate", "info", "info a.map --no-such-flag"}) {
+    CommandResult r = runHcppBinary(args);
+    EXPECT_EQ(r.exit_code, 1) << args;
+    EXPECT_TRUE(r.out.empty()) << args;
+    // One line on stderr.
+    ASSERT_FALSE(r.err.empty()) << args;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << args << ": " << r.err;
+  }
+}
+
+TEST_F(CliBasics, InfoPrintsCountsOfAMap) {
+  const std::string map = write("field.map",
+                                "cell_size 20\n"
+                                "..11#\n"
+                                "S.22C\n"
+                                "3..2#\n");
+  CommandResult r = runHcppBinary("info " + map);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 rows x 5 cols, cell 20 m, 0.60 ha"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("priority I       2 cells  0.08 ha"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("priority II      3 cells  0.12 ha"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("priority III     1 cells  0.04 ha"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("task total       6 cells"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("non-task         7 cells"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("obstacle         2 cells"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("stations    1 (row 1, col 4)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("start       (row 1, col 0)\n"), std::string::npos) << r.out;
+}
+
+TEST_F(CliBasics, InfoJsonIsMachineReadable) {
+  const std::string map = write("field.map", "B1\n.2\n");
+  CommandResult r = runHcppBinary("info --json " + map);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json info = nlohmann::json::parse(r.out);
+  EXPECT_EQ(info["task_cells"], 2);
+  EXPECT_EQ(info["levels"][1]["cells"], 1);
+  EXPECT_EQ(info["start_on_station"], true);
+}
+
+TEST_F(CliBasics, BadFilesExitTwoWithOneLineNamingTheFile) {
+  const std::string bad = write("bad.map", "S1\n1x\n");
+  const std::string missing = path("missing.map");
+  const std::string wrong_type = write("notes.txt", "hello");
+  struct Case {
+    std::string file;
+    std::string expected;
+  };
+  for (const Case& c : {Case{bad, bad + ":2:2: unknown character 'x'"},
+                        Case{missing, missing + ": file not found"},
+                        Case{wrong_type, wrong_type + ": not a task map"}}) {
+    CommandResult r = runHcppBinary("info " + c.file);
+    EXPECT_EQ(r.exit_code, 2) << c.file;
+    EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace hcpp::testing

@@ -1,0 +1,71 @@
+#include "grid/route.h"
+
+#include <gtest/gtest.h>
+
+#include "grid/errors.h"
+#include "grid/map_format.h"
+
+namespace hcpp::grid {
+namespace {
+
+Route sampleRoute() {
+  Route route;
+  route.planner = "astar";
+  route.planners = {"astar", "tsp"};
+  route.seed = 7;
+  route.map_path = "m.map";
+  route.map_checksum = "0123456789abcdef";
+  route.start = {1, 0};
+  route.initial_battery = 100;
+  route.initial_payload = 10;
+  route.steps.push_back({Move::E, {1, 1}, StepEvent::Cover, 1, 1.5, 98.5, 9.5, 0, false, 0});
+  route.steps.push_back({Move::NE, {0, 2}, StepEvent::Recharge, 0, 2.25, 100, 10, 1, true, 1});
+  route.metrics.path_length = 2;
+  route.metrics.covered = 1;
+  route.metrics.coverage_efficiency = 0.5;
+  route.status = RouteStatus::Incomplete;
+  route.status_message = "stopped";
+  route.unreachable = {{3, 3}};
+  route.settings = {{"env", {{"t_max", 10}}}};
+  return route;
+}
+
+TEST(Route, JsonRoundTripKeepsEveryField) {
+  const Route route = sampleRoute();
+  const Route back = routeFromJson(routeToJson(route), "r.json");
+  EXPECT_EQ(routeToJson(back), routeToJson(route));
+  ASSERT_EQ(back.steps.size(), 2u);
+  EXPECT_EQ(back.steps[1].move, Move::NE);
+  EXPECT_EQ(back.steps[1].event, StepEvent::Recharge);
+  EXPECT_TRUE(back.steps[1].to_station);
+  EXPECT_EQ(back.steps[1].planner, 1);
+  EXPECT_EQ(back.unreachable[0], (Cell{3, 3}));
+}
+
+TEST(Route, RejectsOtherJsonAndNewerSchemas) {
+  EXPECT_THROW(routeFromJson(nlohmann::json::object(), "r.json"), InputError);
+  nlohmann::json j = routeToJson(sampleRoute());
+  j["schema_version"] = 99;
+  EXPECT_THROW(routeFromJson(j, "r.json"), InputError);
+  j = routeToJson(sampleRoute());
+  j["steps"][0]["move"] = "UP";
+  EXPECT_THROW(routeFromJson(j, "r.json"), InputError);
+  j = routeToJson(sampleRoute());
+  j["steps"][0]["planner"] = 5;
+  EXPECT_THROW(routeFromJson(j, "r.json"), InputError);
+  j = routeToJson(sampleRoute());
+  j.erase("metrics");
+  EXPECT_THROW(routeFromJson(j, "r.json"), InputError);
+}
+
+TEST(Route, ChecksumChangesWithTheMapNotTheFormat) {
+  const TaskMap a = parseMap("S11\n.2.\n", "a.map");
+  TaskMap b = parseMap("S11\n.2.\n", "b.map");
+  EXPECT_EQ(taskMapChecksum(a), taskMapChecksum(b));
+  EXPECT_EQ(taskMapChecksum(a).size(), 16u);
+  b.set({1, 0}, CellClass::obstacle());
+  EXPECT_NE(taskMapChecksum(a), taskMapChecksum(b));
+}
+
+}  // namespace
+}  // namespace hcpp::grid
