@@ -2,10 +2,12 @@
 # main.cpp only wires them to the real terminal.
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/cli/version.h @ONLY)
 
+# Each subcommand is one cmd_*.cpp, registered in app.cpp's kCommands.
+file(GLOB HCPP_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_library(hcpp_cli STATIC
   app.cpp
-  cmd_info.cpp
   task_map_loader.cpp
+  ${HCPP_CLI_COMMANDS}
 )
 target_include_directories(hcpp_cli PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(hcpp_cli PUBLIC hcpp_grid PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json

@@ -1,3 +1,10 @@
 # One test executable per module, each registered with gtest_discover_tests so `ctest -R` works.
-add_subdirectory(grid)
-add_subdirectory(cli)
+if(HCPP_BUILD_TESTS)
+  add_subdirectory(grid)
+  add_subdirectory(cli)
+endif()
+# Benchmarks (Google Benchmark) are programs, not tests: -DHCPP_BUILD_BENCHMARKS=ON builds them;
+# docs/benchmarks.md lists the commands.
+if(HCPP_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

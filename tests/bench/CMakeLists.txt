@@ -1,0 +1,1 @@
+# Google Benchmark programs; each module's benchmarks are one executable.
