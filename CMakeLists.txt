@@ -33,8 +33,8 @@ target_compile_options(hcpp_warnings INTERFACE -Wall -Wextra)
 
 # Modules, in dependency order: grid <- geo, grid <- planner, all <- cli.
 add_subdirectory(grid)
-#add_subdirectory(geo)
-#add_subdirectory(planner)
+add_subdirectory(geo)
+add_subdirectory(planner)
 add_subdirectory(cli)
 
 if(HCPP_BUILD_TESTS OR HCPP_BUILD_BENCHMARKS)

@@ -6,12 +6,14 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/cli/version.h @O
 file(GLOB HCPP_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_library(hcpp_cli STATIC
   app.cpp
+  interrupt.cpp
+  settings_tree.cpp
   task_map_loader.cpp
   ${HCPP_CLI_COMMANDS}
 )
 target_include_directories(hcpp_cli PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/include)
-target_link_libraries(hcpp_cli PUBLIC hcpp_grid PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json
-                      hcpp_warnings)
+target_link_libraries(hcpp_cli PUBLIC hcpp_grid hcpp_geo hcpp_planner PRIVATE CLI11::CLI11
+                      nlohmann_json::nlohmann_json hcpp_warnings)
 
 add_executable(hcpp main.cpp)
 target_link_libraries(hcpp PRIVATE hcpp_cli hcpp_warnings)

@@ -18,6 +18,8 @@ namespace {
 // themselves here as they are built.
 const CommandRegistrar kCommands[] = {
     &registerInfoCommand,
+    &registerPlanCommand,
+    &registerRenderCommand,
 };
 
 std::string oneLine(std::string message) {

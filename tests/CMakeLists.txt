@@ -1,6 +1,7 @@
 # One test executable per module, each registered with gtest_discover_tests so `ctest -R` works.
 if(HCPP_BUILD_TESTS)
   add_subdirectory(grid)
+  add_subdirectory(geo)
   add_subdirectory(cli)
 endif()
 # Benchmarks (Google Benchmark) are programs, not tests: -DHCPP_BUILD_BENCHMARKS=ON builds them;
