@@ -4,6 +4,7 @@ add_library(hcpp_grid STATIC
   map_format.cpp
   move.cpp
   route.cpp
+  settings_registry.cpp
   task_map.cpp
 )
 target_include_directories(hcpp_grid PUBLIC ${PROJECT_SOURCE_DIR})

@@ -68,7 +68,7 @@ void TaskMap::set(Cell c, CellClass cls) {
       code = static_cast<std::uint8_t>(cls.level);
       break;
   }
-  if (code != 0 && (isStation(c) || start_ == c)) {
+  if (code != 0 && (isStation(c) || (start_set_ && start_ == c))) {
     throw std::invalid_argument("the start and the charging stations must stay non-task cells");
   }
   codes_[index(c)] = code;
@@ -89,6 +89,7 @@ void TaskMap::setStart(Cell c) {
   if (!inBounds(c)) throw std::invalid_argument("start outside the task map");
   if (codes_[index(c)] != 0) throw std::invalid_argument("start on a task or obstacle cell");
   start_ = c;
+  start_set_ = true;
 }
 
 ClassCounts TaskMap::counts() const {

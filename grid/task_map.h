@@ -99,6 +99,7 @@ class TaskMap {
   std::vector<std::uint8_t> codes_;
   std::vector<Cell> stations_;
   Cell start_;
+  bool start_set_ = false;  // until setStart, (0, 0) is only a placeholder
   GeoRef geo_;
   std::map<std::string, std::string> metadata_;
 };

@@ -1,7 +1,13 @@
-# planner/: the H-CPP environment and the planners. Depends on grid only. Torch is linked here but
-# its headers may only be included from planner/rl/*.cpp.
+# planner/: the H-CPP environment and the planners. Depends on grid only. Torch headers may only
+# be included from planner/rl/*.cpp.
 add_library(hcpp_planner STATIC
-  planner.cpp
+  classical_planners.cpp
+  environment.cpp
+  grid_paths.cpp
+  metrics.cpp
+  route_executor.cpp
+  settings.cpp
+  validator.cpp
+  visit_order.cpp
 )
-target_link_libraries(hcpp_planner PUBLIC hcpp_grid nlohmann_json::nlohmann_json
-                      PRIVATE Eigen3::Eigen hcpp_warnings)
+target_link_libraries(hcpp_planner PUBLIC hcpp_grid PRIVATE hcpp_warnings)

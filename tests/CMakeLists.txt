@@ -2,6 +2,7 @@
 if(HCPP_BUILD_TESTS)
   add_subdirectory(grid)
   add_subdirectory(geo)
+  add_subdirectory(planner)
   add_subdirectory(cli)
 endif()
 # Benchmarks (Google Benchmark) are programs, not tests: -DHCPP_BUILD_BENCHMARKS=ON builds them;

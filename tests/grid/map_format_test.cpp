@@ -43,6 +43,12 @@ TEST(MapFormat, ParsesClassesStationsAndStart) {
   EXPECT_EQ(counts.non_task, 12 - 5);
 }
 
+TEST(MapFormat, TaskCellInTheTopLeftCorner) {
+  const TaskMap map = parseMap("1S\n", "t.map");
+  EXPECT_EQ(map.level({0, 0}), 1);
+  EXPECT_EQ(map.start(), (Cell{0, 1}));
+}
+
 TEST(MapFormat, StartOnStation) {
   const TaskMap map = parseMap("B1\n", "t.map");
   EXPECT_EQ(map.start(), (Cell{0, 0}));

@@ -1,0 +1,23 @@
+#include "cli/settings_tree.h"
+
+#include <CLI/CLI.hpp>
+
+namespace hcpp::cli {
+
+void addSettingsOptions(CLI::App& command, SettingsOptions& options) {
+  command.add_option("--config", options.config_file,
+                     "JSON settings file (see `hcpp config dump`)");
+  command.add_option("--set", options.overrides,
+                     "Override one setting, KEY=VALUE (e.g. reward.cover=12); repeatable");
+}
+
+void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings) {
+  planner::registerPlannerSettings(registry, settings.planner);
+}
+
+void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& registry) {
+  if (!options.config_file.empty()) registry.applyFile(options.config_file);
+  for (const std::string& assignment : options.overrides) registry.applyOverride(assignment, "--set");
+}
+
+}  // namespace hcpp::cli

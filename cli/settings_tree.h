@@ -1,0 +1,35 @@
+#pragma once
+// The program-wide settings tree: every module's settings structs bound to one registry, filled
+// from --config FILE and --set KEY=VALUE in that order. Later modules (RL, export) add their
+// sections here.
+#include <string>
+#include <vector>
+
+#include "grid/settings_registry.h"
+#include "planner/settings.h"
+
+namespace CLI {
+class App;
+}
+
+namespace hcpp::cli {
+
+struct AllSettings {
+  planner::PlannerSettings planner;
+};
+
+struct SettingsOptions {
+  std::string config_file;
+  std::vector<std::string> overrides;
+};
+
+// Adds --config and --set to a subcommand.
+void addSettingsOptions(CLI::App& command, SettingsOptions& options);
+
+// Binds every section of `settings` to `registry`.
+void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings);
+
+// Defaults, then the config file, then each --set; throws InputError naming the file or option.
+void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& registry);
+
+}  // namespace hcpp::cli

@@ -1,0 +1,181 @@
+#include "grid/settings_registry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "grid/atomic_file.h"
+#include "grid/errors.h"
+
+namespace hcpp::grid {
+
+namespace {
+
+std::string rangeText(double min, double max) {
+  std::ostringstream out;
+  out << "[" << min << ", " << max << "]";
+  return out.str();
+}
+
+// Flattens {"a": {"b": 1}} into ("a.b", 1) pairs; "_doc" objects are documentation only.
+void flatten(const nlohmann::json& json, const std::string& prefix,
+             std::vector<std::pair<std::string, nlohmann::json>>& out) {
+  for (auto it = json.begin(); it != json.end(); ++it) {
+    if (it.key() == "_doc") continue;
+    const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
+    if (it->is_object()) {
+      flatten(*it, key, out);
+    } else {
+      out.emplace_back(key, *it);
+    }
+  }
+}
+
+void insertAt(nlohmann::json& root, const std::string& key, nlohmann::json value) {
+  nlohmann::json* node = &root;
+  std::size_t begin = 0;
+  for (std::size_t dot; (dot = key.find('.', begin)) != std::string::npos; begin = dot + 1) {
+    node = &(*node)[key.substr(begin, dot - begin)];
+  }
+  (*node)[key.substr(begin)] = std::move(value);
+}
+
+}  // namespace
+
+void SettingsRegistry::add(Entry entry) {
+  if (find(entry.key)) throw std::logic_error("setting registered twice: " + entry.key);
+  entries_.push_back(std::move(entry));
+}
+
+const SettingsRegistry::Entry* SettingsRegistry::find(const std::string& key) const {
+  for (const Entry& e : entries_) {
+    if (e.key == key) return &e;
+  }
+  return nullptr;
+}
+
+void SettingsRegistry::addDouble(const std::string& key, double* value, double min, double max,
+                                 const std::string& description) {
+  add({key, description, *value, [value] { return nlohmann::json(*value); },
+       [value, min, max](const nlohmann::json& j, bool commit) -> std::string {
+         if (!j.is_number()) return "must be a number in " + rangeText(min, max);
+         const double v = j.get<double>();
+         if (!std::isfinite(v) || v < min || v > max) {
+           return "is " + j.dump() + ", must be in " + rangeText(min, max);
+         }
+         if (commit) *value = v;
+         return "";
+       }});
+}
+
+void SettingsRegistry::addInt(const std::string& key, int* value, int min, int max,
+                              const std::string& description) {
+  add({key, description, *value, [value] { return nlohmann::json(*value); },
+       [value, min, max](const nlohmann::json& j, bool commit) -> std::string {
+         if (!j.is_number() || (j.is_number_float() && j.get<double>() != std::floor(j.get<double>()))) {
+           return "must be a whole number in " + rangeText(min, max);
+         }
+         const double v = j.get<double>();
+         if (v < min || v > max) return "is " + j.dump() + ", must be in " + rangeText(min, max);
+         if (commit) *value = static_cast<int>(v);
+         return "";
+       }});
+}
+
+void SettingsRegistry::addBool(const std::string& key, bool* value,
+                               const std::string& description) {
+  add({key, description, *value, [value] { return nlohmann::json(*value); },
+       [value](const nlohmann::json& j, bool commit) -> std::string {
+         if (!j.is_boolean()) return "must be true or false";
+         if (commit) *value = j.get<bool>();
+         return "";
+       }});
+}
+
+void SettingsRegistry::addChoice(const std::string& key, std::string* value,
+                                 std::vector<std::string> choices,
+                                 const std::string& description) {
+  std::string joined;
+  for (const std::string& c : choices) joined += (joined.empty() ? "" : "|") + c;
+  add({key, description + " (" + joined + ")", *value, [value] { return nlohmann::json(*value); },
+       [value, choices, joined](const nlohmann::json& j, bool commit) -> std::string {
+         if (!j.is_string() ||
+             std::find(choices.begin(), choices.end(), j.get<std::string>()) == choices.end()) {
+           return "is " + j.dump() + ", must be one of " + joined;
+         }
+         if (commit) *value = j.get<std::string>();
+         return "";
+       }});
+}
+
+void SettingsRegistry::applyJson(const nlohmann::json& json, const std::string& source) {
+  if (!json.is_object()) throw InputError(source + ": settings must be a JSON object");
+  std::vector<std::pair<std::string, nlohmann::json>> pairs;
+  flatten(json, "", pairs);
+  // Check everything first so a bad file changes nothing.
+  for (const auto& [key, value] : pairs) {
+    const Entry* entry = find(key);
+    if (!entry) {
+      throw InputError(source + ": unknown setting '" + key +
+                       "'; `hcpp config dump` lists the known ones");
+    }
+    const std::string error = entry->set(value, false);
+    if (!error.empty()) throw InputError(source + ": setting '" + key + "' " + error);
+  }
+  for (const auto& [key, value] : pairs) find(key)->set(value, true);
+}
+
+void SettingsRegistry::applyFile(const std::string& path) {
+  const std::string text = readTextFile(path);
+  nlohmann::json json;
+  try {
+    json = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+  applyJson(json, path);
+}
+
+void SettingsRegistry::applyOverride(const std::string& assignment, const std::string& option) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw InputError(option + " '" + assignment + "': expected KEY=VALUE, e.g. reward.cover=12");
+  }
+  const std::string key = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  nlohmann::json value;
+  try {
+    value = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error&) {
+    value = text;  // a bare word such as `geodesic` is a string
+  }
+  nlohmann::json tree = nlohmann::json::object();
+  insertAt(tree, key, value);
+  applyJson(tree, option);
+}
+
+nlohmann::json SettingsRegistry::toJson() const {
+  nlohmann::json root = nlohmann::json::object();
+  for (const Entry& e : entries_) insertAt(root, e.key, e.get());
+  return root;
+}
+
+nlohmann::json SettingsRegistry::dump() const {
+  nlohmann::json root = toJson();
+  for (const Entry& e : entries_) {
+    const auto dot = e.key.rfind('.');
+    const std::string section = dot == std::string::npos ? "" : e.key.substr(0, dot);
+    const std::string leaf = dot == std::string::npos ? e.key : e.key.substr(dot + 1);
+    insertAt(root, section.empty() ? "_doc." + leaf : section + "._doc." + leaf,
+             e.description + " [default " + e.default_value.dump() + "]");
+  }
+  return root;
+}
+
+std::vector<std::string> SettingsRegistry::keys() const {
+  std::vector<std::string> keys;
+  for (const Entry& e : entries_) keys.push_back(e.key);
+  return keys;
+}
+
+}  // namespace hcpp::grid

@@ -1,0 +1,53 @@
+#pragma once
+// One settings tree for the whole program. Each module binds its own settings structs' fields to
+// dotted keys ("reward.cover", "export.altitude_m") with a default, a range and a one-line
+// description; the registry then reads JSON config files, applies `key=value` overrides from the
+// command line, rejects unknown keys and out-of-range values by name, and dumps the tree.
+// It knows nothing about what the settings mean, so grid/ stays free of planner or export detail.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace hcpp::grid {
+
+class SettingsRegistry {
+ public:
+  void addDouble(const std::string& key, double* value, double min, double max,
+                 const std::string& description);
+  void addInt(const std::string& key, int* value, int min, int max,
+              const std::string& description);
+  void addBool(const std::string& key, bool* value, const std::string& description);
+  void addChoice(const std::string& key, std::string* value, std::vector<std::string> choices,
+                 const std::string& description);
+
+  // Applies a nested JSON object ({"reward": {"cover": 12}}). Throws InputError prefixed with
+  // `source` naming the first unknown key or bad value; on error nothing is changed.
+  void applyJson(const nlohmann::json& json, const std::string& source);
+  void applyFile(const std::string& path);
+  // "reward.cover=12"; throws InputError naming `option` (e.g. "--set").
+  void applyOverride(const std::string& assignment, const std::string& option);
+
+  // The current values as a nested JSON object.
+  nlohmann::json toJson() const;
+  // A config file with every setting's current value; each section also gets a "_doc" object with
+  // one line per setting (description and default), which applyJson skips.
+  nlohmann::json dump() const;
+  std::vector<std::string> keys() const;
+
+ private:
+  struct Entry {
+    std::string key;
+    std::string description;
+    nlohmann::json default_value;
+    std::function<nlohmann::json()> get;
+    // Validates and converts; returns an error text or "" and leaves the value untouched on error.
+    std::function<std::string(const nlohmann::json&, bool commit)> set;
+  };
+  const Entry* find(const std::string& key) const;
+  void add(Entry entry);
+  std::vector<Entry> entries_;
+};
+
+}  // namespace hcpp::grid

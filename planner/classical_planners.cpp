@@ -1,0 +1,220 @@
+// The classical planners: the paper's A* and GA baselines and our TSP planner. Each only decides
+// the order of target cells; RouteExecutor flies that order in the environment.
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include "grid/errors.h"
+#include "planner/planner.h"
+#include "planner/route_executor.h"
+#include "planner/visit_order.h"
+
+namespace hcpp::planner {
+
+namespace {
+
+using grid::Cell;
+
+std::vector<Cell> reachableCellsOfLevel(const Environment& env, int level) {
+  std::vector<Cell> cells;
+  const grid::TaskMap& map = env.map();
+  for (int i = 0; i < map.cellCount(); ++i) {
+    const Cell c = map.cellOf(i);
+    if (map.level(c) == level && env.isReachable(c)) cells.push_back(c);
+  }
+  return cells;
+}
+
+// The paper's A* baseline: fly the A* path to the nearest (Euclidean) uncovered cell of the
+// current level, again and again.
+class AStarPlanner : public Planner {
+ public:
+  PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) override {
+    RouteExecutor executor(problem, stop);
+    Environment& env = executor.env();
+    executor.run([&]() -> std::optional<Cell> {
+      const int level = env.currentLevel();
+      if (level == 0) return std::nullopt;
+      const Cell here = env.position();
+      std::optional<Cell> best;
+      long best_d2 = 0;
+      for (Cell c : reachableCellsOfLevel(env, level)) {
+        if (env.isCovered(c)) continue;
+        const long dr = c.row - here.row, dc = c.col - here.col;
+        const long d2 = dr * dr + dc * dc;
+        if (!best || d2 < best_d2) {
+          best = c;
+          best_d2 = d2;
+        }
+      }
+      return best;
+    });
+    return executor.result("astar");
+  }
+};
+
+// Flies per-level visiting orders; skips cells covered on the way.
+void flyOrders(RouteExecutor& executor, const std::vector<std::vector<Cell>>& orders) {
+  for (const std::vector<Cell>& order : orders) {
+    for (Cell c : order) {
+      if (executor.finished()) return;
+      if (executor.env().isCovered(c)) continue;
+      executor.flyTo(c);
+    }
+  }
+}
+
+// Our strongest classical planner: per level in priority order, an open tour from where the UAV
+// is over that level's cells (nearest neighbour, then 2-opt and Or-opt on geodesic distances).
+class TspPlanner : public Planner {
+ public:
+  PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) override {
+    RouteExecutor executor(problem, stop);
+    Environment& env = executor.env();
+    const TspSettings& tsp = problem.settings.tsp;
+    while (!executor.finished() && env.currentLevel() > 0) {
+      const int level = env.currentLevel();
+      std::vector<Cell> cells{env.position()};
+      for (Cell c : reachableCellsOfLevel(env, level)) {
+        if (!env.isCovered(c)) cells.push_back(c);
+      }
+      const bool exact = static_cast<int>(cells.size()) <= tsp.exact_distance_limit;
+      const CellDistances distances(env.map(), cells, exact);
+      std::vector<int> order = nearestNeighbourPath(distances, 0);
+      improveOpenPath(order, distances, tsp.neighbours, tsp.improvement_rounds,
+                      [&] { return stop.shouldStop(); });
+      std::vector<Cell> tour;
+      for (std::size_t i = 1; i < order.size(); ++i) tour.push_back(cells[order[i]]);
+      flyOrders(executor, {tour});
+      if (env.currentLevel() == level && !executor.finished()) break;  // no progress possible
+    }
+    return executor.result("tsp");
+  }
+};
+
+// The paper's GA baseline. A chromosome is one visiting order per level (so the priority order
+// holds by construction); fitness is the geodesic length of the whole open path from the start.
+class GaPlanner : public Planner {
+ public:
+  PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) override {
+    RouteExecutor executor(problem, stop);
+    Environment& env = executor.env();
+    const GaSettings& ga = problem.settings.ga;
+    const grid::TaskMap& map = *problem.map;
+
+    // Node 0 is the start; then the reachable task cells level by level.
+    std::vector<Cell> cells{map.start()};
+    std::vector<std::pair<int, int>> level_ranges;  // [begin, end) into a chromosome
+    for (int level = 1; level <= map.levels(); ++level) {
+      const std::vector<Cell> level_cells = reachableCellsOfLevel(env, level);
+      const int begin = static_cast<int>(cells.size()) - 1;
+      cells.insert(cells.end(), level_cells.begin(), level_cells.end());
+      level_ranges.emplace_back(begin, static_cast<int>(cells.size()) - 1);
+    }
+    const CellDistances distances(map, cells,
+                                  static_cast<int>(cells.size()) <= problem.settings.tsp.exact_distance_limit);
+    const int genes = static_cast<int>(cells.size()) - 1;
+    using Chromosome = std::vector<int>;  // genes are node indices 1..genes
+    auto fitness = [&](const Chromosome& c) {
+      double length = genes > 0 ? distances(0, c[0]) : 0.0;
+      for (int i = 1; i < genes; ++i) length += distances(c[i - 1], c[i]);
+      return length;
+    };
+
+    std::mt19937_64 rng(problem.seed);
+    auto uniform = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+    auto chance = [&](double p) { return std::uniform_real_distribution<double>(0, 1)(rng) < p; };
+
+    std::vector<Chromosome> population;
+    Chromosome identity(genes);
+    std::iota(identity.begin(), identity.end(), 1);
+    for (int p = 0; p < ga.population; ++p) {
+      Chromosome c = identity;
+      for (auto [b, e] : level_ranges) std::shuffle(c.begin() + b, c.begin() + e, rng);
+      population.push_back(std::move(c));
+    }
+    std::vector<double> scores(population.size());
+    auto evaluate = [&] {
+      for (std::size_t i = 0; i < population.size(); ++i) scores[i] = fitness(population[i]);
+    };
+    auto tournament = [&]() -> const Chromosome& {
+      int best = uniform(0, ga.population - 1);
+      for (int t = 1; t < ga.tournament; ++t) {
+        const int other = uniform(0, ga.population - 1);
+        if (scores[other] < scores[best]) best = other;
+      }
+      return population[best];
+    };
+    // Order crossover (OX) applied to each level's segment independently.
+    auto crossover = [&](const Chromosome& a, const Chromosome& b) {
+      Chromosome child = a;
+      for (auto [begin, end] : level_ranges) {
+        const int n = end - begin;
+        if (n < 2) continue;
+        int lo = uniform(0, n - 1), hi = uniform(0, n - 1);
+        if (lo > hi) std::swap(lo, hi);
+        std::vector<char> taken(genes + 1, 0);
+        for (int i = lo; i <= hi; ++i) taken[a[begin + i]] = 1;
+        int write = (hi + 1) % n;
+        for (int k = 0; k < n; ++k) {
+          const int gene = b[begin + (hi + 1 + k) % n];
+          if (taken[gene]) continue;
+          child[begin + write] = gene;
+          write = (write + 1) % n;
+        }
+      }
+      return child;
+    };
+    auto mutate = [&](Chromosome& c) {
+      const auto [begin, end] = level_ranges[uniform(0, static_cast<int>(level_ranges.size()) - 1)];
+      if (end - begin < 2) return;
+      int i = uniform(begin, end - 1), j = uniform(begin, end - 1);
+      if (i > j) std::swap(i, j);
+      if (chance(0.5)) {
+        std::swap(c[i], c[j]);
+      } else {
+        std::reverse(c.begin() + i, c.begin() + j + 1);
+      }
+    };
+
+    evaluate();
+    for (int generation = 0; generation < ga.generations && !stop.shouldStop(); ++generation) {
+      std::vector<int> ranking(population.size());
+      std::iota(ranking.begin(), ranking.end(), 0);
+      std::stable_sort(ranking.begin(), ranking.end(),
+                       [&](int x, int y) { return scores[x] < scores[y]; });
+      std::vector<Chromosome> next;
+      for (int e = 0; e < std::min(ga.elites, ga.population); ++e) next.push_back(population[ranking[e]]);
+      while (static_cast<int>(next.size()) < ga.population) {
+        Chromosome child = chance(ga.crossover_rate) ? crossover(tournament(), tournament())
+                                                     : tournament();
+        if (chance(ga.mutation_rate)) mutate(child);
+        next.push_back(std::move(child));
+      }
+      population = std::move(next);
+      evaluate();
+    }
+    const int best = static_cast<int>(std::min_element(scores.begin(), scores.end()) - scores.begin());
+    std::vector<std::vector<Cell>> orders;
+    for (auto [begin, end] : level_ranges) {
+      std::vector<Cell> order;
+      for (int i = begin; i < end; ++i) order.push_back(cells[population[best][i]]);
+      orders.push_back(std::move(order));
+    }
+    flyOrders(executor, orders);
+    return executor.result("ga");
+  }
+};
+
+}  // namespace
+
+std::vector<std::string> plannerNames() { return {"astar", "ga", "tsp"}; }
+
+std::unique_ptr<Planner> makePlanner(const std::string& name) {
+  if (name == "astar") return std::make_unique<AStarPlanner>();
+  if (name == "ga") return std::make_unique<GaPlanner>();
+  if (name == "tsp") return std::make_unique<TspPlanner>();
+  throw InputError("--algo '" + name + "' is not a planner; choose one of astar, ga, tsp");
+}
+
+}  // namespace hcpp::planner

@@ -1,0 +1,476 @@
+#include "planner/environment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+
+#include "grid/errors.h"
+#include "planner/metrics.h"
+
+namespace hcpp::planner {
+
+using grid::Cell;
+using grid::Move;
+using grid::StepEvent;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kEps = 1e-9;
+
+}  // namespace
+
+const char* terminationName(Termination t) {
+  static const char* kNames[] = {"none",      "complete",  "step_limit", "no_progress",
+                                 "collision", "depleted",  "stranded"};
+  return kNames[static_cast<int>(t)];
+}
+
+Environment::Environment(const grid::TaskMap& map, const PlannerSettings& settings,
+                         std::uint64_t seed)
+    : map_(map), settings_(settings), codes_(map.codes()) {
+  map.validate("task map");
+  const EnergySettings& e = settings_.energy;
+  if (e.dose_per_cell > e.payload_capacity) {
+    throw InputError("energy.dose_per_cell (" + std::to_string(e.dose_per_cell) +
+                     ") exceeds energy.payload_capacity; a full tank could not spray one cell");
+  }
+  auto_recharge_ = settings_.env.recharge == "auto";
+  geodesic_ = settings_.env.distance == "geodesic";
+  const double from = e.wind_from_deg * kPi / 180.0;
+  wind_east_ = e.wind_speed * std::sin(from);
+  wind_north_ = e.wind_speed * std::cos(from);
+
+  reachable_ = reachableFrom(map, map.start());
+  computeReturnPaths();
+  if (auto_recharge_ && !map.stations().empty()) excludeCellsBeyondRange();
+  level_total_.assign(map.levels() + 1, 0);
+  for (int i = 0; i < map.cellCount(); ++i) {
+    const int level = codes_[i] <= grid::kMaxLevels ? codes_[i] : 0;
+    if (level == 0) continue;
+    if (reachable_[i]) {
+      ++level_total_[level];
+    } else {
+      unreachable_.push_back(map.cellOf(i));
+    }
+  }
+  t_max_ = settings_.env.t_max > 0 ? settings_.env.t_max : 4 * map.cellCount() + 100;
+  n_max_ = settings_.env.n_max > 0 ? settings_.env.n_max : 2 * (map.rows() + map.cols()) + 20;
+  reset(seed);
+}
+
+void Environment::reset(std::uint64_t seed) {
+  rng_.seed(seed);
+  noise_.reset();
+  position_ = map_.start();
+  battery_ = settings_.energy.battery_capacity;
+  payload_ = settings_.energy.payload_capacity;
+  covered_.assign(map_.cellCount(), 0);
+  remaining_ = level_total_;
+  steps_ = 0;
+  steps_since_cover_ = 0;
+  segment_ = 0;
+  recharges_ = 0;
+  obstacle_entries_ = 0;
+  energy_used_ = 0.0;
+  nearest_hint_ = -1;
+  termination_ = Termination::None;
+  trajectory_.clear();
+  updateCurrentLevel();
+  nearest_distance_ = nearestDistance(position_, current_level_);
+  if (current_level_ == 0) termination_ = Termination::Complete;
+}
+
+double Environment::headwind(Move m) const {
+  const double length = grid::moveLength(m);
+  // Unit vector of the move in (east, north); row 0 is north.
+  const double east = grid::colDelta(m) / length;
+  const double north = -grid::rowDelta(m) / length;
+  return std::max(0.0, wind_east_ * east + wind_north_ * north);
+}
+
+double Environment::moveEnergy(Move m, double payload) const {
+  const EnergySettings& e = settings_.energy;
+  const double length = grid::moveLength(m);
+  return (e.e_base + e.k_load * payload) * length + e.k_wind * headwind(m) * length;
+}
+
+double Environment::returnEnergyBound(Cell c, double payload) const {
+  const EnergySettings& e = settings_.energy;
+  const int i = map_.index(c);
+  if (return_length_[i] == kUnreachable) return kUnreachable;
+  return (e.e_base + e.k_load * payload) * return_length_[i] + e.k_wind * return_headwind_[i];
+}
+
+void Environment::computeReturnPaths() {
+  // Dijkstra outwards from the stations over reversed moves, costing each move with a full
+  // tank; a hand-written search because the cost depends on the move's direction (wind).
+  const int n = map_.cellCount();
+  std::vector<double> energy(n, kUnreachable);
+  return_move_.assign(n, -1);
+  return_length_.assign(n, kUnreachable);
+  return_headwind_.assign(n, 0.0);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (Cell s : map_.stations()) {
+    energy[map_.index(s)] = 0.0;
+    return_length_[map_.index(s)] = 0.0;
+    queue.push({0.0, map_.index(s)});
+  }
+  const double full = settings_.energy.payload_capacity;
+  while (!queue.empty()) {
+    const auto [cost, i] = queue.top();
+    queue.pop();
+    if (cost > energy[i]) continue;
+    const Cell here = map_.cellOf(i);
+    for (Move m : grid::kAllMoves) {
+      // A UAV at `from` would fly m to reach `here`.
+      const Cell from{here.row - grid::rowDelta(m), here.col - grid::colDelta(m)};
+      if (!map_.isFlyable(from)) continue;
+      const int fi = map_.index(from);
+      const double c = cost + moveEnergy(m, full);
+      if (c < energy[fi] - kEps) {
+        energy[fi] = c;
+        return_move_[fi] = grid::moveIndex(m);
+        return_length_[fi] = return_length_[i] + grid::moveLength(m);
+        return_headwind_[fi] = return_headwind_[i] + headwind(m) * grid::moveLength(m);
+        queue.push({c, fi});
+      }
+    }
+  }
+}
+
+void Environment::excludeCellsBeyondRange() {
+  // Cheapest energy from a station out to each cell with a full tank (forward Dijkstra).
+  const int n = map_.cellCount();
+  std::vector<double> outbound(n, kUnreachable);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  for (Cell s : map_.stations()) {
+    outbound[map_.index(s)] = 0.0;
+    queue.push({0.0, map_.index(s)});
+  }
+  const double full = settings_.energy.payload_capacity;
+  while (!queue.empty()) {
+    const auto [cost, i] = queue.top();
+    queue.pop();
+    if (cost > outbound[i]) continue;
+    for (Move m : grid::kAllMoves) {
+      const Cell to = grid::step(map_.cellOf(i), m);
+      if (!map_.isFlyable(to)) continue;
+      const double c = cost + moveEnergy(m, full);
+      if (c < outbound[map_.index(to)] - kEps) {
+        outbound[map_.index(to)] = c;
+        queue.push({c, map_.index(to)});
+      }
+    }
+  }
+  const EnergySettings& e = settings_.energy;
+  const double usable = e.battery_capacity * (1.0 - e.safety_margin);
+  for (int i = 0; i < n; ++i) {
+    if (!reachable_[i] || codes_[i] == 0 || codes_[i] > grid::kMaxLevels) continue;
+    if (outbound[i] + returnEnergyBound(map_.cellOf(i), full) > usable) reachable_[i] = 0;
+  }
+}
+
+bool Environment::needsStationFirst(Move m) const {
+  if (!auto_recharge_ || map_.stations().empty()) return false;
+  const Cell next = grid::step(position_, m);
+  if (map_.isStation(next)) return false;
+  const int index = map_.index(next);
+  const EnergySettings& e = settings_.energy;
+  // Out of spray: go and refill before the next cell that would be sprayed.
+  if (current_level_ > 0 && isTarget(index, current_level_) && payload_ + kEps < e.dose_per_cell) {
+    return true;
+  }
+  const double after_move = battery_ - moveEnergy(m, payload_);
+  return after_move - returnEnergyBound(next, payload_) < e.safety_margin * e.battery_capacity;
+}
+
+StepResult Environment::step(Move m) {
+  StepResult result;
+  if (done()) {
+    result.done = true;
+    result.termination = termination_;
+    return result;
+  }
+  const Cell next = grid::step(position_, m);
+  if (!map_.isFlyable(next)) {
+    // Eq. 18: entering an obstacle or leaving the map ends the episode; the UAV stays put.
+    ++obstacle_entries_;
+    ++steps_;
+    termination_ = Termination::Collision;
+    result.reward = settings_.reward.collision;
+    result.done = true;
+    result.termination = termination_;
+    return result;
+  }
+  if (needsStationFirst(m)) return returnToStation();
+  result.reward = enter(m, false);
+  result.moves = 1;
+  checkEndOfEpisode(result);
+  return result;
+}
+
+StepResult Environment::returnToStation() {
+  StepResult result;
+  if (done() || map_.stations().empty()) {
+    result.done = done();
+    result.termination = termination_;
+    return result;
+  }
+  if (map_.isStation(position_)) {
+    // Already here with a fresh battery and still not enough for the next move: nothing more
+    // can be flown safely.
+    termination_ = Termination::Stranded;
+    result.done = true;
+    result.termination = termination_;
+    return result;
+  }
+  while (!map_.isStation(position_) && !done()) {
+    const int move = return_move_[map_.index(position_)];
+    if (move < 0) {
+      termination_ = Termination::Stranded;
+      break;
+    }
+    result.reward += enter(static_cast<Move>(move), true);
+    ++result.moves;
+    if (battery_ < 0.0) break;
+  }
+  checkEndOfEpisode(result);
+  return result;
+}
+
+double Environment::enter(Move m, bool to_station) {
+  const RewardSettings& r = settings_.reward;
+  const EnergySettings& e = settings_.energy;
+  const int level_before = current_level_;
+  const double distance_before = nearest_distance_;
+
+  double energy = moveEnergy(m, payload_);
+  if (e.noise_sigma > 0.0) energy = std::max(0.0, energy + e.noise_sigma * noise_(rng_));
+  battery_ -= energy;
+  energy_used_ += energy;
+  position_ = grid::step(position_, m);
+  ++steps_;
+  if (!to_station) ++steps_since_cover_;
+
+  const int index = map_.index(position_);
+  const int level = codes_[index] <= grid::kMaxLevels ? codes_[index] : 0;
+  StepEvent event = StepEvent::Transit;
+  double reward = 0.0;
+  if (level > 0 && reachable_[index]) {
+    if (covered_[index]) {
+      event = StepEvent::Repeat;
+      reward += r.repeat;
+    } else if (level == current_level_ && payload_ + kEps >= e.dose_per_cell) {
+      event = StepEvent::Cover;
+      covered_[index] = 1;
+      --remaining_[level];
+      payload_ = std::max(0.0, payload_ - e.dose_per_cell);
+      steps_since_cover_ = 0;
+      reward += r.cover;
+    } else if (level > current_level_) {
+      event = StepEvent::Early;
+      reward += r.early;
+    } else {
+      // A cell of the current level flown over with an empty tank.
+      reward += r.non_task;
+    }
+  } else {
+    reward += r.non_task;
+  }
+  if (battery_ >= 0.0 && map_.isStation(position_) &&
+      (battery_ < e.battery_capacity - kEps || payload_ < e.payload_capacity - kEps)) {
+    event = StepEvent::Recharge;
+    battery_ = e.battery_capacity;
+    payload_ = e.payload_capacity;
+    ++segment_;
+    ++recharges_;
+    steps_since_cover_ = 0;
+  }
+  reward += r.energy * energy;
+
+  if (event == StepEvent::Cover) updateCurrentLevel();
+  // Distance guidance compares distances to the same level; a finished level has no term.
+  if (level_before > 0 && level_before == current_level_) {
+    nearest_distance_ = nearestDistance(position_, current_level_);
+    reward += r.distance * (distance_before - nearest_distance_);
+  } else {
+    nearest_distance_ = nearestDistance(position_, current_level_);
+  }
+
+  if (record_) {
+    grid::RouteStep s;
+    s.move = m;
+    s.cell = position_;
+    s.event = event;
+    s.level = level;
+    s.energy = energy;
+    s.battery = battery_;
+    s.payload = payload_;
+    s.segment = segment_;
+    s.to_station = to_station;
+    trajectory_.push_back(s);
+  }
+  return reward;
+}
+
+void Environment::checkEndOfEpisode(StepResult& result) {
+  if (termination_ == Termination::None) {
+    if (battery_ < 0.0) {
+      termination_ = Termination::Depleted;
+      result.reward += settings_.reward.depletion;
+    } else if (current_level_ == 0) {
+      termination_ = Termination::Complete;
+      result.reward += settings_.reward.completion;
+    } else if (steps_ > t_max_) {
+      termination_ = Termination::StepLimit;
+    } else if (steps_since_cover_ > n_max_) {
+      termination_ = Termination::NoProgress;
+    }
+  }
+  result.done = done();
+  result.termination = termination_;
+}
+
+void Environment::updateCurrentLevel() {
+  current_level_ = 0;
+  for (int k = 1; k <= map_.levels(); ++k) {
+    if (remaining_[k] > 0) {
+      current_level_ = k;
+      break;
+    }
+  }
+  nearest_hint_ = -1;
+}
+
+double Environment::nearestDistance(Cell from, int level) {
+  if (level == 0) return 0.0;
+  return geodesic_ ? nearestGeodesic(from, level) : nearestEuclidean(from, level);
+}
+
+double Environment::nearestEuclidean(Cell from, int level) {
+  // Search square rings outwards: every cell on ring r is at least r away, so the search stops
+  // once r exceeds the best distance found. The last nearest cell, if still a target, gives an
+  // upper bound that usually ends the search after a ring or two.
+  double best2 = std::numeric_limits<double>::infinity();
+  int best_index = -1;
+  if (nearest_hint_ >= 0 && isTarget(nearest_hint_, level)) {
+    const Cell h = map_.cellOf(nearest_hint_);
+    const double dr = h.row - from.row;
+    const double dc = h.col - from.col;
+    best2 = dr * dr + dc * dc;
+    best_index = nearest_hint_;
+  }
+  const int max_radius = std::max(map_.rows(), map_.cols());
+  for (int r = 0; r <= max_radius; ++r) {
+    if (double(r) * r > best2) break;
+    const int r0 = from.row - r, r1 = from.row + r, c0 = from.col - r, c1 = from.col + r;
+    auto visit = [&](int row, int col) {
+      if (row < 0 || row >= map_.rows() || col < 0 || col >= map_.cols()) return;
+      const int i = row * map_.cols() + col;
+      if (!isTarget(i, level)) return;
+      const double dr = row - from.row;
+      const double dc = col - from.col;
+      const double d2 = dr * dr + dc * dc;
+      if (d2 < best2 || (d2 == best2 && i < best_index)) {
+        best2 = d2;
+        best_index = i;
+      }
+    };
+    if (r == 0) {
+      visit(from.row, from.col);
+      continue;
+    }
+    for (int col = c0; col <= c1; ++col) {
+      visit(r0, col);
+      visit(r1, col);
+    }
+    for (int row = r0 + 1; row < r1; ++row) {
+      visit(row, c0);
+      visit(row, c1);
+    }
+  }
+  nearest_hint_ = best_index;
+  return best_index >= 0 ? std::sqrt(best2) : 0.0;
+}
+
+double Environment::nearestGeodesic(Cell from, int level) {
+  // Dijkstra from the UAV that stops at the first target popped: the work is proportional to
+  // the area closer than the nearest target, not to the map size.
+  if (scratch_dist_.empty()) {
+    scratch_dist_.assign(map_.cellCount(), 0.0);
+    scratch_stamp_.assign(map_.cellCount(), 0);
+  }
+  if (++scratch_generation_ == 0) {
+    std::fill(scratch_stamp_.begin(), scratch_stamp_.end(), 0);
+    scratch_generation_ = 1;
+  }
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  const int start = map_.index(from);
+  scratch_dist_[start] = 0.0;
+  scratch_stamp_[start] = scratch_generation_;
+  queue.push({0.0, start});
+  while (!queue.empty()) {
+    const auto [d, i] = queue.top();
+    queue.pop();
+    if (d > scratch_dist_[i]) continue;
+    if (isTarget(i, level)) return d;
+    const Cell c = map_.cellOf(i);
+    for (Move m : grid::kAllMoves) {
+      const Cell n = grid::step(c, m);
+      if (!map_.isFlyable(n)) continue;
+      const int ni = map_.index(n);
+      const double nd = d + grid::moveLength(m);
+      if (scratch_stamp_[ni] != scratch_generation_ || nd < scratch_dist_[ni]) {
+        scratch_stamp_[ni] = scratch_generation_;
+        scratch_dist_[ni] = nd;
+        queue.push({nd, ni});
+      }
+    }
+  }
+  return 0.0;
+}
+
+grid::Route Environment::toRoute(const std::string& planner) const {
+  grid::Route route;
+  route.planner = planner;
+  route.planners = {planner};
+  route.start = map_.start();
+  route.initial_battery = settings_.energy.battery_capacity;
+  route.initial_payload = settings_.energy.payload_capacity;
+  route.steps = trajectory_;
+  route.metrics = computeMetrics(map_, trajectory_, unreachable_);
+  route.metrics.obstacle_entries += obstacle_entries_;
+  route.unreachable = unreachable_;
+  route.map_checksum = grid::taskMapChecksum(map_);
+  switch (termination_) {
+    case Termination::Collision:
+    case Termination::Depleted:
+      route.status = grid::RouteStatus::Crashed;
+      route.metrics.complete = false;
+      route.status_message = termination_ == Termination::Collision
+                                 ? "entered an obstacle or left the map"
+                                 : "battery depleted before reaching a station";
+      break;
+    case Termination::Complete:
+      route.status = unreachable_.empty() ? grid::RouteStatus::Complete
+                                          : grid::RouteStatus::Incomplete;
+      if (!unreachable_.empty()) {
+        route.status_message = std::to_string(unreachable_.size()) +
+                               " task cells are walled off by obstacles or beyond battery range and were not covered";
+      }
+      break;
+    default:
+      route.status = grid::RouteStatus::Incomplete;
+      route.status_message = std::string("stopped (") + terminationName(termination_) + ") with " +
+                             std::to_string(route.metrics.task_cells - route.metrics.covered) +
+                             " task cells uncovered";
+      break;
+  }
+  return route;
+}
+
+}  // namespace hcpp::planner

@@ -1,0 +1,155 @@
+#pragma once
+// The H-CPP environment (paper sections 2.2-2.4, 2.5.3): one UAV on a task map, eight moves, the
+// strict priority rule, the payload- and wind-dependent energy model, charging stations, the
+// composite reward and the termination rule. Every planner, classical or learned, flies in it.
+// No torch here: observations are built by planner/observation.h from the public state.
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "grid/route.h"
+#include "grid/task_map.h"
+#include "planner/grid_paths.h"
+#include "planner/settings.h"
+
+namespace hcpp::planner {
+
+enum class Termination : std::uint8_t {
+  None,        // still running
+  Complete,    // every reachable task cell covered
+  StepLimit,   // steps > T_max
+  NoProgress,  // steps without covering a cell > N_max
+  Collision,   // obstacle or out-of-map entry
+  Depleted,    // battery below zero
+  Stranded,    // a full battery at a station cannot reach any more work and return
+};
+const char* terminationName(Termination t);
+
+struct StepResult {
+  double reward = 0.0;
+  bool done = false;
+  Termination termination = Termination::None;
+  int moves = 0;  // cells flown this step: 1, more when auto recharge flew to a station, 0 on a
+                  // collision
+};
+
+class Environment {
+ public:
+  // Throws InputError when the map or settings cannot be flown (no start, dose > capacity...).
+  Environment(const grid::TaskMap& map, const PlannerSettings& settings, std::uint64_t seed);
+
+  // Back to the start with full battery and payload; the noise RNG restarts from `seed`.
+  void reset(std::uint64_t seed);
+
+  // Flies move m. In auto recharge mode, if m would leave too little energy to reach a station
+  // (or m would spray with an empty tank), the UAV first flies to the nearest station instead and
+  // m is not executed; the result then reports the trip's moves and reward.
+  StepResult step(grid::Move m);
+
+  // Flies straight to the nearest station and recharges (used by planners and the agent mode).
+  StepResult returnToStation();
+
+  // --- state ---
+  const grid::TaskMap& map() const { return map_; }
+  const PlannerSettings& settings() const { return settings_; }
+  grid::Cell position() const { return position_; }
+  double battery() const { return battery_; }
+  double payload() const { return payload_; }
+  bool isCovered(grid::Cell c) const { return covered_[map_.index(c)] != 0; }
+  bool isReachable(grid::Cell c) const { return reachable_[map_.index(c)] != 0; }
+  // k*: the highest-priority level with uncovered reachable cells; 0 when all are covered.
+  int currentLevel() const { return current_level_; }
+  int remaining(int level) const { return remaining_[level]; }
+  int reachableTaskCells(int level) const { return level_total_[level]; }
+  int steps() const { return steps_; }
+  int stepsSinceCover() const { return steps_since_cover_; }
+  int tMax() const { return t_max_; }
+  int nMax() const { return n_max_; }
+  bool done() const { return termination_ != Termination::None; }
+  Termination termination() const { return termination_; }
+  int recharges() const { return recharges_; }
+  // d_t of Eq. 6 from the current cell to level k* (0 when all covered).
+  double nearestTaskDistance() const { return nearest_distance_; }
+  // Moves that stay on the map and off obstacles.
+  bool isValidMove(grid::Move m) const { return map_.canMove(position_, m); }
+  const std::vector<grid::Cell>& unreachableTaskCells() const { return unreachable_; }
+  // Length of the return path to the nearest station (kUnreachable without stations).
+  double stationDistance(grid::Cell c) const { return return_length_[map_.index(c)]; }
+
+  // The deterministic part of Eq. 7 for a move flown with `payload` on board.
+  double moveEnergy(grid::Move m, double payload) const;
+  // The energy (without noise) of the return path from `c` to a station carrying `payload`: the
+  // path that costs least with a full tank, which returnToStation flies. An upper bound for
+  // any lighter payload.
+  double returnEnergyBound(grid::Cell c, double payload) const;
+
+  // Every cell entered so far, as route steps (recording can be switched off for training).
+  const std::vector<grid::RouteStep>& trajectory() const { return trajectory_; }
+  void setRecording(bool record) { record_ = record; }
+  // The flight so far as a route with metrics; `planner` names who flew it.
+  grid::Route toRoute(const std::string& planner) const;
+
+ private:
+  // Enters the neighbour cell through move m (which must be valid) and applies every rule.
+  double enter(grid::Move m, bool to_station);
+  void updateCurrentLevel();
+  double headwind(grid::Move m) const;
+  double nearestDistance(grid::Cell from, int level);
+  double nearestEuclidean(grid::Cell from, int level);
+  double nearestGeodesic(grid::Cell from, int level);
+  bool isTarget(int index, int level) const {
+    return codes_[index] == level && !covered_[index] && reachable_[index];
+  }
+  bool needsStationFirst(grid::Move m) const;
+  void checkEndOfEpisode(StepResult& result);
+
+  const grid::TaskMap& map_;
+  PlannerSettings settings_;
+  const std::vector<std::uint8_t>& codes_;
+  std::vector<std::uint8_t> reachable_;
+  std::vector<grid::Cell> unreachable_;
+  // Per cell: the first move of the cheapest (full-tank) way back to a station, its length in
+  // cells and its summed positive headwind times length.
+  std::vector<int> return_move_;
+  std::vector<double> return_length_;
+  std::vector<double> return_headwind_;
+  void computeReturnPaths();
+  // Cells a full battery cannot reach from a station and come back from: left out like
+  // walled-off cells, since no route could cover them safely.
+  void excludeCellsBeyondRange();
+  std::vector<int> level_total_;  // reachable task cells per level, index 1..K
+  int t_max_ = 0;
+  int n_max_ = 0;
+  bool auto_recharge_ = true;
+  bool geodesic_ = false;
+  double wind_east_ = 0.0;  // unit vector the wind comes FROM, times its speed
+  double wind_north_ = 0.0;
+
+  // Episode state.
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> noise_{0.0, 1.0};
+  grid::Cell position_;
+  double battery_ = 0.0;
+  double payload_ = 0.0;
+  std::vector<std::uint8_t> covered_;
+  std::vector<int> remaining_;
+  int current_level_ = 0;
+  int steps_ = 0;
+  int steps_since_cover_ = 0;
+  int segment_ = 0;
+  int recharges_ = 0;
+  int obstacle_entries_ = 0;
+  double energy_used_ = 0.0;
+  double nearest_distance_ = 0.0;
+  int nearest_hint_ = -1;  // last nearest target, an upper bound for the next search
+  Termination termination_ = Termination::None;
+  bool record_ = true;
+  std::vector<grid::RouteStep> trajectory_;
+  // Scratch for the geodesic nearest-distance search.
+  std::vector<double> scratch_dist_;
+  std::vector<unsigned> scratch_stamp_;
+  unsigned scratch_generation_ = 0;
+};
+
+}  // namespace hcpp::planner

@@ -1,0 +1,57 @@
+#include "planner/metrics.h"
+
+
+namespace hcpp::planner {
+
+grid::RouteMetrics computeMetrics(const grid::TaskMap& map,
+                                  const std::vector<grid::RouteStep>& steps,
+                                  const std::vector<grid::Cell>& excluded) {
+  grid::RouteMetrics m;
+  m.path_length = static_cast<int>(steps.size());
+  m.task_cells = map.taskCellCount();
+  // Uncovered cells per level, to detect a cover that skips a higher-priority cell.
+  std::vector<int> uncovered(map.levels() + 1, 0);
+  for (int i = 0; i < map.cellCount(); ++i) {
+    if (map.isTask(map.cellOf(i))) ++uncovered[map.level(map.cellOf(i))];
+  }
+  for (grid::Cell c : excluded) {
+    if (map.inBounds(c) && map.isTask(c)) --uncovered[map.level(c)];
+  }
+  double cells_flown = 0.0;
+  for (const grid::RouteStep& s : steps) {
+    cells_flown += grid::moveLength(s.move);
+    m.energy_used += s.energy;
+    if (!map.isFlyable(s.cell)) ++m.obstacle_entries;
+    switch (s.event) {
+      case grid::StepEvent::Cover: {
+        ++m.covered;
+        const int level = map.inBounds(s.cell) ? map.level(s.cell) : 0;
+        for (int k = 1; k < level; ++k) {
+          if (uncovered[k] > 0) {
+            ++m.priority_violations;
+            break;
+          }
+        }
+        if (level > 0) --uncovered[level];
+        break;
+      }
+      case grid::StepEvent::Repeat:
+        ++m.repeats;
+        break;
+      case grid::StepEvent::Recharge:
+        ++m.recharges;
+        break;
+      default:
+        break;
+    }
+  }
+  m.coverage_efficiency = m.path_length > 0 ? double(m.covered) / m.path_length : 0.0;
+  m.redundancy_rate = m.covered > 0 ? double(m.repeats) / m.covered : 0.0;
+  m.coverage_rate = m.task_cells > 0 ? double(m.covered) / m.task_cells : 0.0;
+  m.complete = m.task_cells > 0 && m.covered == m.task_cells && m.obstacle_entries == 0;
+  m.distance_m = cells_flown * map.geo().cell_size;
+  m.lower_bound_gap = m.path_length - m.task_cells;
+  return m;
+}
+
+}  // namespace hcpp::planner

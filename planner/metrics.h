@@ -1,0 +1,16 @@
+#pragma once
+// Route metrics exactly as the paper's Table 5 and section 5 use them (docs/algorithms.md).
+#include <vector>
+
+#include "grid/route.h"
+#include "grid/task_map.h"
+
+namespace hcpp::planner {
+
+// Recomputes every metric from the steps alone (events as recorded, priority order replayed on
+// the map). `excluded` are task cells no route can cover (walled off, beyond battery range): they
+// do not hold back lower levels. obstacle_entries counts steps onto obstacles or off the map.
+grid::RouteMetrics computeMetrics(const grid::TaskMap& map, const std::vector<grid::RouteStep>& steps,
+                                  const std::vector<grid::Cell>& excluded);
+
+}  // namespace hcpp::planner

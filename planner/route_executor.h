@@ -1,0 +1,42 @@
+#pragma once
+// Shared by the classical planners: fly an environment to a sequence of target cells along A*
+// paths, letting the environment's auto recharge insert station trips, and turn the flight into
+// a PlanResult. Planners differ only in the order they choose.
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "planner/environment.h"
+#include "planner/grid_paths.h"
+#include "planner/planner.h"
+
+namespace hcpp::planner {
+
+class RouteExecutor {
+ public:
+  RouteExecutor(const PlanningProblem& problem, const StopCondition& stop);
+
+  Environment& env() { return env_; }
+  PathFinder& paths() { return paths_; }
+
+  // Flies to `target` (stopping early once it is covered on the way), re-planning after any
+  // station trip. Returns false when the episode ended or planning must stop.
+  bool flyTo(grid::Cell target);
+  bool finished() const { return env_.done() || stopped_; }
+
+  // Keeps choosing `next()` (the next target, or nullopt when the planner has none) and flying
+  // there until the environment completes or stops.
+  void run(const std::function<std::optional<grid::Cell>()>& next);
+
+  PlanResult result(const std::string& planner_name);
+
+ private:
+  const PlanningProblem& problem_;
+  const StopCondition& stop_;
+  Environment env_;
+  PathFinder paths_;
+  bool stopped_ = false;
+  std::chrono::steady_clock::time_point started_;
+};
+
+}  // namespace hcpp::planner

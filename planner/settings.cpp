@@ -1,0 +1,65 @@
+#include "planner/settings.h"
+
+namespace hcpp::planner {
+
+void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
+  constexpr double kBig = 1e9;
+  r.addChoice("env.distance", &s.env.distance, {"euclidean", "geodesic"},
+              "metric of the nearest-distance guidance d_t");
+  r.addChoice("env.recharge", &s.env.recharge, {"auto", "agent"},
+              "auto: fly to the nearest station when the battery or payload requires it; agent: "
+              "the policy must return itself");
+  r.addInt("env.t_max", &s.env.t_max, 0, 100000000, "episode step limit T_max; 0 = 4*cells+100");
+  r.addInt("env.n_max", &s.env.n_max, 0, 100000000,
+           "steps without covering a cell before the episode ends; 0 = 2*(rows+cols)+20");
+
+  r.addDouble("energy.battery_capacity", &s.energy.battery_capacity, 1e-6, kBig,
+              "battery energy when full");
+  r.addDouble("energy.e_base", &s.energy.e_base, 0, kBig, "energy per cell flown with no payload");
+  r.addDouble("energy.k_load", &s.energy.k_load, 0, kBig,
+              "extra energy per cell per unit payload mass");
+  r.addDouble("energy.k_wind", &s.energy.k_wind, 0, kBig,
+              "extra energy per cell per m/s of headwind");
+  r.addDouble("energy.wind_speed", &s.energy.wind_speed, 0, 100, "wind speed, m/s");
+  r.addDouble("energy.wind_from_deg", &s.energy.wind_from_deg, 0, 360,
+              "direction the wind blows from, degrees clockwise from north");
+  r.addDouble("energy.noise_sigma", &s.energy.noise_sigma, 0, kBig,
+              "standard deviation of the per-move energy noise (seeded)");
+  r.addDouble("energy.payload_capacity", &s.energy.payload_capacity, 0, kBig,
+              "payload mass when full");
+  r.addDouble("energy.dose_per_cell", &s.energy.dose_per_cell, 0, kBig,
+              "payload used to spray one task cell");
+  r.addDouble("energy.safety_margin", &s.energy.safety_margin, 0, 0.9,
+              "share of battery capacity kept in reserve for the way back");
+
+  r.addDouble("reward.cover", &s.reward.cover, -kBig, kBig, "cover a cell of the current level");
+  r.addDouble("reward.early", &s.reward.early, -kBig, kBig,
+              "enter an uncovered lower-priority cell before the current level is done");
+  r.addDouble("reward.repeat", &s.reward.repeat, -kBig, kBig, "revisit a covered task cell");
+  r.addDouble("reward.non_task", &s.reward.non_task, -kBig, kBig,
+              "move onto non-task ground (the base cost)");
+  r.addDouble("reward.distance", &s.reward.distance, -kBig, kBig,
+              "weight of the distance guidance d_{t-1} - d_t");
+  r.addDouble("reward.energy", &s.reward.energy, -kBig, kBig, "reward per unit of energy used");
+  r.addDouble("reward.completion", &s.reward.completion, -kBig, kBig, "all levels covered");
+  r.addDouble("reward.collision", &s.reward.collision, -kBig, kBig,
+              "enter an obstacle or leave the map (ends the episode)");
+  r.addDouble("reward.depletion", &s.reward.depletion, -kBig, kBig,
+              "battery depleted (ends the episode)");
+
+  r.addInt("ga.population", &s.ga.population, 4, 100000, "GA population size");
+  r.addInt("ga.generations", &s.ga.generations, 1, 10000000, "GA generations");
+  r.addDouble("ga.crossover_rate", &s.ga.crossover_rate, 0, 1, "probability of order crossover");
+  r.addDouble("ga.mutation_rate", &s.ga.mutation_rate, 0, 1,
+              "probability of a swap or inversion mutation per child");
+  r.addInt("ga.tournament", &s.ga.tournament, 1, 1000, "tournament size for selection");
+  r.addInt("ga.elites", &s.ga.elites, 0, 1000, "best individuals copied unchanged");
+
+  r.addInt("tsp.exact_distance_limit", &s.tsp.exact_distance_limit, 0, 100000,
+           "levels with at most this many cells use exact geodesic distances");
+  r.addInt("tsp.neighbours", &s.tsp.neighbours, 2, 100, "candidate neighbours per cell");
+  r.addInt("tsp.improvement_rounds", &s.tsp.improvement_rounds, 0, 100000,
+           "passes of 2-opt and Or-opt per level");
+}
+
+}  // namespace hcpp::planner

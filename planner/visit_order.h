@@ -1,0 +1,38 @@
+#pragma once
+// Distances between task cells and visiting-order tools shared by the GA and TSP planners.
+#include <functional>
+#include <random>
+#include <vector>
+
+#include "grid/task_map.h"
+
+namespace hcpp::planner {
+
+// Distances between a fixed list of cells: exact geodesic (obstacle-aware) for small lists, the
+// octile distance for large ones, where an n x n table would not fit.
+class CellDistances {
+ public:
+  CellDistances(const grid::TaskMap& map, std::vector<grid::Cell> cells, bool exact);
+  double operator()(int a, int b) const;
+  int size() const { return static_cast<int>(cells_.size()); }
+  const std::vector<grid::Cell>& cells() const { return cells_; }
+
+ private:
+  std::vector<grid::Cell> cells_;
+  std::vector<double> table_;  // row-major n x n when exact
+  bool exact_;
+};
+
+// Length of the open path order[0] -> order[1] -> ... under `d`.
+double openPathLength(const std::vector<int>& order, const CellDistances& d);
+
+// Nearest-neighbour open path over all cells of `d`, starting at index `first`.
+std::vector<int> nearestNeighbourPath(const CellDistances& d, int first);
+
+// Improves an open path whose first node is fixed with 2-opt and Or-opt (segments of 1-3 nodes)
+// over candidate lists of the `neighbours` nearest nodes, for at most `rounds` passes or until
+// no move improves it, or until `stop` returns true.
+void improveOpenPath(std::vector<int>& order, const CellDistances& d, int neighbours, int rounds,
+                     const std::function<bool()>& stop);
+
+}  // namespace hcpp::planner

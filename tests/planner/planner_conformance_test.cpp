@@ -1,0 +1,141 @@
+// The conformance suite: every registered planner must give complete, validator-clean routes on
+// the scenario maps and behave on awkward maps. Learned planners join this list when they exist.
+#include <gtest/gtest.h>
+
+#include "grid/errors.h"
+#include "grid/map_format.h"
+#include "planner/metrics.h"
+#include "planner/planner.h"
+#include "planner/validator.h"
+
+namespace hcpp::planner {
+namespace {
+
+std::string scenario(const std::string& name) {
+  return std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/" + name;
+}
+
+PlanResult planOn(const std::string& planner, const grid::TaskMap& map, PlannerSettings settings,
+                  std::uint64_t seed = 0) {
+  PlanningProblem problem;
+  problem.map = &map;
+  problem.settings = settings;
+  problem.seed = seed;
+  return makePlanner(planner)->plan(problem, StopCondition());
+}
+
+class Conformance : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Conformance, ScenarioMapsCompleteAndValid) {
+  for (const char* name : {"two_level.map", "three_level.map"}) {
+    const grid::TaskMap map = grid::readMapFile(scenario(name));
+    const PlannerSettings settings;
+    const PlanResult result = planOn(GetParam(), map, settings);
+    EXPECT_EQ(result.status, PlanStatus::Complete) << name << ": " << result.message;
+    const ValidationReport report = validateRoute(map, result.route, settings);
+    EXPECT_TRUE(report.ok()) << name << ": " << (report.ok() ? "" : report.problems.front());
+    EXPECT_EQ(result.route.metrics.covered, map.taskCellCount()) << name;
+    EXPECT_EQ(result.route.metrics.priority_violations, 0) << name;
+    // The scenario maps are built so that covering them needs a recharge.
+    EXPECT_GE(result.route.metrics.recharges, 1) << name;
+    EXPECT_GE(result.route.metrics.path_length, map.taskCellCount()) << name;
+  }
+}
+
+TEST_P(Conformance, SameSeedSameRoute) {
+  const grid::TaskMap map = grid::readMapFile(scenario("three_level.map"));
+  PlannerSettings settings;
+  settings.energy.noise_sigma = 0.05;
+  const PlanResult a = planOn(GetParam(), map, settings, 5);
+  const PlanResult b = planOn(GetParam(), map, settings, 5);
+  EXPECT_EQ(grid::routeToJson(a.route)["steps"], grid::routeToJson(b.route)["steps"]);
+}
+
+TEST_P(Conformance, WalledOffCellsAreReportedNotHung) {
+  const grid::TaskMap map = grid::parseMap(
+      "B.1..###\n"
+      "..1..#2#\n"
+      ".22..###\n",
+      "walled.map");
+  const PlannerSettings settings;
+  const PlanResult result = planOn(GetParam(), map, settings);
+  EXPECT_EQ(result.status, PlanStatus::Incomplete);
+  ASSERT_EQ(result.route.unreachable.size(), 1u);
+  EXPECT_EQ(result.route.unreachable[0], (grid::Cell{1, 6}));
+  EXPECT_EQ(result.route.metrics.covered, 4);
+  EXPECT_TRUE(validateRoute(map, result.route, settings).ok());
+}
+
+TEST_P(Conformance, WindAndNoiseStillGiveValidRoutes) {
+  const grid::TaskMap map = grid::readMapFile(scenario("two_level.map"));
+  PlannerSettings settings;
+  settings.energy.battery_capacity = 80;  // so the headwind leaves every cell in range
+  settings.energy.wind_speed = 2;
+  settings.energy.wind_from_deg = 225;
+  settings.energy.noise_sigma = 0.1;
+  const PlanResult result = planOn(GetParam(), map, settings, 3);
+  EXPECT_EQ(result.status, PlanStatus::Complete) << result.message;
+  const ValidationReport report = validateRoute(map, result.route, settings);
+  EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPlanners, Conformance, ::testing::ValuesIn(plannerNames()),
+                         [](const auto& info) { return info.param; });
+
+TEST(Validator, CatchesTamperedRoutes) {
+  const grid::TaskMap map = grid::readMapFile(scenario("two_level.map"));
+  const PlannerSettings settings;
+  const grid::Route good = planOn("astar", map, settings).route;
+  ASSERT_TRUE(validateRoute(map, good, settings).ok());
+
+  grid::Route jump = good;
+  jump.steps[3].cell.col += 2;
+  EXPECT_FALSE(validateRoute(map, jump, settings).ok());
+
+  grid::Route metrics = good;
+  metrics.metrics.covered += 1;
+  EXPECT_FALSE(validateRoute(map, metrics, settings).ok());
+
+  grid::Route energy = good;
+  energy.steps[0].energy *= 0.5;
+  EXPECT_FALSE(validateRoute(map, energy, settings).ok());
+
+  grid::Route recharge = good;
+  recharge.steps[0].event = grid::StepEvent::Recharge;
+  EXPECT_FALSE(validateRoute(map, recharge, settings).ok());
+}
+
+TEST(Validator, FlagsPriorityViolations) {
+  const grid::TaskMap map = grid::parseMap("S21\n", "p.map");
+  grid::Route route;
+  route.start = map.start();
+  PlannerSettings settings;
+  route.initial_battery = settings.energy.battery_capacity;
+  route.initial_payload = settings.energy.payload_capacity;
+  grid::RouteStep step;
+  step.move = grid::Move::E;
+  step.cell = {0, 1};
+  step.event = grid::StepEvent::Cover;  // level 2 sprayed while level 1 is open
+  step.level = 2;
+  route.steps.push_back(step);
+  route.metrics = computeMetrics(map, route.steps, {});
+  EXPECT_EQ(route.metrics.priority_violations, 1);
+  EXPECT_FALSE(validateRoute(map, route, settings).ok());
+}
+
+TEST(Planners, UnknownNameIsAnInputError) {
+  EXPECT_THROW(makePlanner("dijkstra"), InputError);
+}
+
+TEST(Planners, TspIsNoWorseThanAstarOnTheScenarios) {
+  for (const char* name : {"two_level.map", "three_level.map"}) {
+    const grid::TaskMap map = grid::readMapFile(scenario(name));
+    const PlannerSettings settings;
+    EXPECT_LE(planOn("tsp", map, settings).route.metrics.path_length,
+              planOn("astar", map, settings).route.metrics.path_length)
+        << name;
+  }
+}
+
+}  // namespace
+}  // namespace hcpp::planner

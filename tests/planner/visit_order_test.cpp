@@ -1,0 +1,73 @@
+#include "planner/visit_order.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "grid/map_format.h"
+#include "planner/grid_paths.h"
+
+namespace hcpp::planner {
+namespace {
+
+TEST(GridPaths, AStarMatchesTheDistanceField) {
+  const grid::TaskMap map = grid::parseMap(
+      "S...#....\n"
+      ".##.#.##.\n"
+      ".#..#..#.\n"
+      ".#.###.#1\n"
+      "...#.....\n",
+      "maze.map");
+  PathFinder paths(map);
+  const std::vector<double> field = distanceField(map, {map.start()});
+  for (int i = 0; i < map.cellCount(); ++i) {
+    const grid::Cell c = map.cellOf(i);
+    if (!map.isFlyable(c)) continue;
+    if (field[i] == kUnreachable) {
+      EXPECT_THROW(paths.shortestPath(map.start(), c), std::runtime_error);
+      continue;
+    }
+    grid::Cell at = map.start();
+    double length = 0;
+    for (grid::Move m : paths.shortestPath(map.start(), c)) {
+      at = grid::step(at, m);
+      ASSERT_TRUE(map.isFlyable(at));
+      length += grid::moveLength(m);
+    }
+    EXPECT_EQ(at, c);
+    EXPECT_NEAR(length, field[i], 1e-9);
+  }
+  EXPECT_DOUBLE_EQ(octileDistance({0, 0}, {3, 1}), 2 + std::sqrt(2.0));
+}
+
+TEST(VisitOrder, ImprovementNeverLengthensAndKeepsEveryNode) {
+  const grid::TaskMap map(40, 40);
+  std::mt19937 rng(3);
+  std::vector<grid::Cell> cells;
+  for (int i = 0; i < 120; ++i) cells.push_back({int(rng() % 40), int(rng() % 40)});
+  const CellDistances d(map, cells, false);
+  std::vector<int> order(cells.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::shuffle(order.begin() + 1, order.end(), rng);
+  const double before = openPathLength(order, d);
+  improveOpenPath(order, d, 10, 50, {});
+  EXPECT_LT(openPathLength(order, d), 0.5 * before);
+  EXPECT_EQ(order[0], 0);
+  std::vector<int> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (std::size_t i = 0; i < sorted.size(); ++i) EXPECT_EQ(sorted[i], static_cast<int>(i));
+}
+
+TEST(VisitOrder, SolvesALineOptimally) {
+  const grid::TaskMap map(1, 10);
+  std::vector<grid::Cell> cells{{0, 0}};
+  for (int c : {7, 2, 9, 4, 1, 8, 3, 6, 5}) cells.push_back({0, c});
+  const CellDistances d(map, cells, true);
+  std::vector<int> order = nearestNeighbourPath(d, 0);
+  improveOpenPath(order, d, 9, 10, {});
+  EXPECT_DOUBLE_EQ(openPathLength(order, d), 9);
+}
+
+}  // namespace
+}  // namespace hcpp::planner
