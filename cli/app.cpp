@@ -20,6 +20,7 @@ const CommandRegistrar kCommands[] = {
     &registerInfoCommand,
     &registerPlanCommand,
     &registerRenderCommand,
+    &registerExportCommand,
 };
 
 std::string oneLine(std::string message) {

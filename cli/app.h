@@ -26,6 +26,7 @@ using CommandRegistrar = CommandRunner (*)(CLI::App& app);
 CommandRunner registerInfoCommand(CLI::App& app);
 CommandRunner registerPlanCommand(CLI::App& app);
 CommandRunner registerRenderCommand(CLI::App& app);
+CommandRunner registerExportCommand(CLI::App& app);
 
 // Parses argv and runs the chosen subcommand; returns the process exit code.
 int runHcpp(int argc, const char* const* argv, Terminal& terminal);

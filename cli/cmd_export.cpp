@@ -1,0 +1,128 @@
+// `hcpp export ROUTE.json -o OUT [--format ...]`: a planned route as GeoJSON, KML or GeoPackage
+// for QGIS and Google Earth, or as a QGroundControl .plan / .waypoints mission for the UAV.
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <memory>
+#include <ostream>
+
+#include "cli/app.h"
+#include "cli/exit_codes.h"
+#include "cli/task_map_loader.h"
+#include "geo/export.h"
+#include "geo/export_legs.h"
+#include "grid/atomic_file.h"
+#include "grid/errors.h"
+#include "grid/route.h"
+
+namespace hcpp::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ExportCommandOptions {
+  std::string route_path;
+  std::string output;
+  std::string format;
+  std::string map_path;
+  bool simplify = false;
+  bool footprints = false;
+  geo::ExportSettings settings;
+};
+
+// The route names its map as the planner was given it: a relative path is looked up next to the
+// route file first (routes travel with their maps), then in the current folder.
+std::string resolveMapPath(const ExportCommandOptions& options, const grid::Route& route) {
+  if (!options.map_path.empty()) return options.map_path;
+  const fs::path named(route.map_path);
+  std::error_code ec;
+  if (named.is_absolute()) {
+    if (fs::exists(named, ec)) return named.string();
+  } else {
+    const fs::path beside = fs::path(options.route_path).parent_path() / named;
+    if (fs::exists(beside, ec)) return beside.string();
+    if (fs::exists(named, ec)) return named.string();
+  }
+  throw InputError(options.route_path + ": its task map '" + route.map_path +
+                   "' was not found (next to the route or in the current folder); "
+                   "give it with --map");
+}
+
+void refuseToOverwrite(const std::string& output, const std::string& input) {
+  if (grid::sameFile(output, input)) {
+    throw InputError("-o " + output + ": would overwrite the input " + input +
+                     "; choose another output path");
+  }
+}
+
+}  // namespace
+
+CommandRunner registerExportCommand(CLI::App& app) {
+  auto options = std::make_shared<ExportCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "export", "Export a route as GeoJSON, KML, GeoPackage or an autopilot mission file");
+  cmd->add_option("ROUTE", options->route_path, "route.json written by hcpp plan")->required();
+  cmd->add_option("-o,--output", options->output, "File to write")->required();
+  cmd->add_option("--format", options->format,
+                  "geojson, kml, gpkg, plan or waypoints (default: from the extension)");
+  cmd->add_option("--map", options->map_path,
+                  "Task map the route was planned on (default: the one the route names)");
+  cmd->add_option("--altitude", options->settings.altitude_m,
+                  "Flight altitude above home in metres (mission files)")
+      ->capture_default_str();
+  cmd->add_option("--speed", options->settings.speed_m_s,
+                  "Cruise speed in m/s (mission files, leg times)")
+      ->capture_default_str();
+  cmd->add_option("--spray-command", options->settings.spray_command,
+                  "servo (MAV_CMD_DO_SET_SERVO) or sprayer (MAV_CMD_DO_SPRAYER)")
+      ->capture_default_str();
+  cmd->add_option("--servo-channel", options->settings.servo_channel,
+                  "Servo output that switches the pump (--spray-command servo)")
+      ->capture_default_str();
+  cmd->add_option("--max-items", options->settings.max_mission_items,
+                  "Warn when a mission has more items than this")
+      ->capture_default_str();
+  cmd->add_flag("--simplify", options->simplify,
+                "Merge collinear moves into one leg (mission files always do)");
+  cmd->add_flag("--footprints", options->footprints,
+                "Add a polygon for every sprayed cell (vector formats)");
+  return [options](Terminal& terminal) {
+    geo::ExportOptions export_options;
+    export_options.format = options->format.empty()
+                                ? geo::exportFormatFromPath(options->output)
+                                : geo::parseExportFormat(options->format, "--format");
+    export_options.settings = options->settings;
+    export_options.simplify = options->simplify;
+    export_options.footprints = options->footprints;
+    geo::validateExportSettings(export_options.settings, "export");
+
+    const grid::Route route = grid::readRouteFile(options->route_path);
+    const std::string map_path = resolveMapPath(*options, route);
+    refuseToOverwrite(options->output, options->route_path);
+    refuseToOverwrite(options->output, map_path);
+    refuseToOverwrite(geo::qgisStylePath(options->output), options->route_path);
+    refuseToOverwrite(geo::qgisStylePath(options->output), map_path);
+    const grid::TaskMap map = loadTaskMap(map_path);
+    geo::checkRouteMatchesMap(map, route, options->route_path, map_path);
+
+    const geo::ExportResult result =
+        geo::exportRoute(map, route, options->output, export_options);
+    for (const std::string& warning : result.warnings) {
+      terminal.err << "hcpp export: warning: " << warning << "\n";
+    }
+    terminal.out << options->output << ": " << geo::exportFormatName(export_options.format);
+    if (result.mission_items > 0) {
+      terminal.out << ", " << result.mission_items << " mission items";
+    } else {
+      terminal.out << ", " << result.features << " features";
+    }
+    terminal.out << "\n";
+    for (std::size_t i = 1; i < result.files.size(); ++i) {
+      terminal.out << result.files[i] << ": QGIS style\n";
+    }
+    return kExitOk;
+  };
+}
+
+}  // namespace hcpp::cli

@@ -1,0 +1,72 @@
+#pragma once
+// Exports of planned routes: georeferenced vector files for QGIS and Google Earth (GeoJSON, KML,
+// GeoPackage, written with GDAL/OGR drivers) and mission files for MAVLink autopilots
+// (QGroundControl .plan and the QGC WPL 110 .waypoints text format). See docs/qgis.md.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "grid/route.h"
+#include "grid/task_map.h"
+
+namespace hcpp::geo {
+
+// Everything an export needs beyond the route. One struct so the project-wide settings tree can
+// hold it under "export"; to_json/from_json below give its JSON form.
+struct ExportSettings {
+  double altitude_m = 3.0;     // flight altitude above home; spray UAVs work 2-4 m over the crop
+  double speed_m_s = 4.0;      // cruise speed, for the mission and the legs' estimated times
+  // How mission files switch the sprayer at spray on/off boundaries:
+  //   "servo":   MAV_CMD_DO_SET_SERVO (183) on servo_channel with the on/off PWM (any autopilot
+  //              that drives a pump or valve from a servo output);
+  //   "sprayer": MAV_CMD_DO_SPRAYER (216), ArduCopter's sprayer library (SPRAY_ENABLE=1).
+  std::string spray_command = "servo";
+  int servo_channel = 9;
+  int servo_pwm_on = 1900;
+  int servo_pwm_off = 1100;
+  // Warn when a mission has more items than this (a common autopilot limit).
+  int max_mission_items = 700;
+};
+
+void to_json(nlohmann::json& json, const ExportSettings& settings);
+// Throws InputError naming an unknown key or a bad value ("export.altitude_m: ..."); on error
+// `settings` is unchanged.
+void from_json(const nlohmann::json& json, ExportSettings& settings);
+// Throws InputError (prefixed with `source`) when a value is out of range.
+void validateExportSettings(const ExportSettings& settings, const std::string& source);
+
+enum class ExportFormat { GeoJson, Kml, Gpkg, Plan, Waypoints };
+
+const char* exportFormatName(ExportFormat format);
+// "geojson", "kml", "gpkg", "plan", "waypoints"; throws InputError naming `option`.
+ExportFormat parseExportFormat(const std::string& name, const std::string& option);
+// From the file extension (.geojson/.json, .kml, .gpkg, .plan, .waypoints); throws InputError
+// asking for --format when the extension is not one of these.
+ExportFormat exportFormatFromPath(const std::string& path);
+
+struct ExportOptions {
+  ExportFormat format = ExportFormat::GeoJson;
+  ExportSettings settings;
+  bool simplify = false;    // vector formats: drop collinear vertices (mission files always do)
+  bool footprints = false;  // vector formats: add a polygon per sprayed cell
+};
+
+struct ExportResult {
+  std::vector<std::string> files;     // every file written, the main output first
+  std::vector<std::string> warnings;  // one line each, for the caller to show
+  int features = 0;                   // vector formats: features written, all layers
+  int mission_items = 0;              // mission files: items, not counting home
+};
+
+// Writes `route` (planned on `map`) to `output`, and for vector formats a QGIS style
+// `<stem>.qml` beside it. Every file appears whole or not at all. Throws InputError when the
+// route does not fit the map, the map has no CRS (needed for every format but GeoPackage), the
+// output cannot be written, or GDAL fails.
+ExportResult exportRoute(const grid::TaskMap& map, const grid::Route& route,
+                         const std::string& output, const ExportOptions& options);
+
+// The QGIS style file written beside vector outputs: `route.geojson` -> `route.qml`.
+std::string qgisStylePath(const std::string& output);
+
+}  // namespace hcpp::geo

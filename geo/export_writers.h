@@ -1,0 +1,20 @@
+#pragma once
+// Internal to hcpp_geo: the writers behind geo::exportRoute, one per family of formats.
+#include <string>
+
+#include "geo/export.h"
+
+namespace hcpp::geo::detail {
+
+// GeoJSON, KML or GeoPackage through the GDAL/OGR drivers, plus the .qml style beside it.
+ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& route,
+                               const std::string& output, const ExportOptions& options);
+
+// QGroundControl .plan or QGC WPL 110 .waypoints.
+ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& route,
+                                const std::string& output, const ExportOptions& options);
+
+// The QGIS style for the route line layer: a categorized renderer on the `style` field.
+std::string qgisRouteStyle();
+
+}  // namespace hcpp::geo::detail
