@@ -18,6 +18,7 @@ namespace {
 // themselves here as they are built.
 const CommandRegistrar kCommands[] = {
     &registerInfoCommand,
+    &registerTaskmapCommand,
     &registerPlanCommand,
     &registerRenderCommand,
     &registerExportCommand,

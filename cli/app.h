@@ -24,6 +24,7 @@ using CommandRunner = std::function<int(Terminal&)>;
 using CommandRegistrar = CommandRunner (*)(CLI::App& app);
 
 CommandRunner registerInfoCommand(CLI::App& app);
+CommandRunner registerTaskmapCommand(CLI::App& app);
 CommandRunner registerPlanCommand(CLI::App& app);
 CommandRunner registerRenderCommand(CLI::App& app);
 CommandRunner registerExportCommand(CLI::App& app);

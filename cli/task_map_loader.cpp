@@ -4,6 +4,7 @@
 
 #include "grid/errors.h"
 #include "grid/map_format.h"
+#include "grid/taskmap_geotiff.h"
 
 namespace hcpp::cli {
 
@@ -18,7 +19,9 @@ std::string taskMapFormatName(const std::string& path) {
 grid::TaskMap loadTaskMap(const std::string& path) {
   const std::string format = taskMapFormatName(path);
   if (format == "map") return grid::readMapFile(path);
-  throw InputError(path + ": not a task map this build reads; give a .map file");
+  if (format == "geotiff") return grid::readTaskMapGeoTiff(path);
+  throw InputError(path + ": not a task map this build reads; give a .map file or a task-map "
+                          "GeoTIFF (.tif)");
 }
 
 }  // namespace hcpp::cli

@@ -1,0 +1,1040 @@
+#include "geo/taskmap_builder.h"
+
+#include <gdal_alg.h>
+#include <gdal_utils.h>
+#include <ogrsf_frmts.h>
+#include <sys/stat.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "geo/gdal_support.h"
+#include "grid/errors.h"
+#include "grid/geo_ref.h"
+
+namespace hcpp::geo {
+
+using detail::DatasetPtr;
+using detail::lastGdalMessage;
+using detail::makeTransform;
+using detail::QuietGdalErrors;
+using detail::TransformPtr;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+// The validity band holds 100 for a valid source pixel and 0 otherwise, so the warper's average
+// is the valid share in percent; 255 is its (never used) nodata so every pixel counts.
+constexpr std::uint8_t kValidPercent = 100;
+
+std::string number(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream out;
+  out.precision(10);
+  out << v;
+  return out.str();
+}
+
+std::string joinNumbers(const std::vector<double>& values) {
+  std::string out;
+  for (std::size_t i = 0; i < values.size(); ++i) out += (i ? "," : "") + number(values[i]);
+  return out;
+}
+
+bool fileExists(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rasters
+
+struct RasterSource {
+  std::string what;  // how the user named it, for messages: "ccc.tif" or "--b5 B05.jp2"
+  std::string path;
+  int band = 1;
+  DatasetPtr ds;
+  OGRSpatialReference srs;
+  double transform[6] = {0, 1, 0, 0, 0, -1};
+  int width = 0;
+  int height = 0;
+};
+
+RasterSource openRaster(const std::string& path, int band, const std::string& what,
+                        const std::string& band_option) {
+  RasterSource source;
+  source.what = what;
+  source.path = path;
+  source.band = band;
+  if (!fileExists(path)) throw InputError(what + ": file not found; check the path");
+  QuietGdalErrors quiet;
+  source.ds.reset(GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  if (!source.ds || source.ds->GetRasterCount() == 0) {
+    throw InputError(what + ": not a raster GDAL can read; give a GeoTIFF, COG, JPEG2000 or VRT");
+  }
+  const OGRSpatialReference* srs = source.ds->GetSpatialRef();
+  if (source.ds->GetGeoTransform(source.transform) != CE_None || srs == nullptr ||
+      srs->IsEmpty()) {
+    throw InputError(what + ": the raster has no CRS or georeference; assign them first "
+                            "(gdal_edit.py -a_srs EPSG:N -a_ullr ...)");
+  }
+  source.srs = *srs;
+  source.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  const int count = source.ds->GetRasterCount();
+  if (band < 1 || band > count) {
+    throw InputError(what + ": band " + std::to_string(band) + " is out of range (the raster has " +
+                     std::to_string(count) + " band" + (count == 1 ? "" : "s") + "); choose " +
+                     band_option + " 1.." + std::to_string(count));
+  }
+  source.width = source.ds->GetRasterXSize();
+  source.height = source.ds->GetRasterYSize();
+  return source;
+}
+
+// The raster's outline (its pixel edges, densified so a reprojection bends it correctly).
+std::unique_ptr<OGRPolygon> footprint(const RasterSource& source) {
+  auto ring = std::make_unique<OGRLinearRing>();
+  const int steps = 32;
+  auto add = [&](double px, double py) {
+    const double* t = source.transform;
+    ring->addPoint(t[0] + px * t[1] + py * t[2], t[3] + px * t[4] + py * t[5]);
+  };
+  const double w = source.width, h = source.height;
+  for (int i = 0; i < steps; ++i) add(w * i / steps, 0);
+  for (int i = 0; i < steps; ++i) add(w, h * i / steps);
+  for (int i = 0; i < steps; ++i) add(w - w * i / steps, h);
+  for (int i = 0; i < steps; ++i) add(0, h - h * i / steps);
+  ring->closeRings();
+  auto polygon = std::make_unique<OGRPolygon>();
+  polygon->addRingDirectly(ring.release());
+  return polygon;
+}
+
+std::unique_ptr<OGRGeometry> transformed(const OGRGeometry& geometry,
+                                         OGRCoordinateTransformation* transform,
+                                         const std::string& what) {
+  std::unique_ptr<OGRGeometry> copy(geometry.clone());
+  if (copy->transform(transform) != OGRERR_NONE) {
+    throw InputError(what + ": coordinates cannot be transformed to the task-map CRS; check the "
+                            "file's CRS");
+  }
+  return copy;
+}
+
+// How stored values become physical ones. Sentinel-2 products store reflectance as integers
+// x10000 (often without a scale tag); a scale/offset tag, when present, wins.
+struct ValueScaling {
+  double scale = 1.0;
+  double offset = 0.0;
+  bool zero_is_nodata = false;  // Sentinel-2 integer reflectance: 0 means "no data"
+};
+
+ValueScaling reflectanceScaling(GDALRasterBand* band) {
+  ValueScaling scaling;
+  int has_scale = 0;
+  int has_offset = 0;
+  const double scale = band->GetScale(&has_scale);
+  const double offset = band->GetOffset(&has_offset);
+  const bool integer = GDALDataTypeIsInteger(band->GetRasterDataType());
+  if ((has_scale && scale != 1.0) || (has_offset && offset != 0.0)) {
+    scaling.scale = scale;
+    scaling.offset = offset;
+  } else if (integer) {
+    scaling.scale = 1.0 / 10000.0;
+  }
+  scaling.zero_is_nodata = integer;
+  return scaling;
+}
+
+// The metric grid of the task map.
+struct TargetGrid {
+  OGRSpatialReference srs;
+  std::string definition;  // e.g. "EPSG:32651"
+  std::string wkt;
+  double min_x = 0, max_y = 0, cell = 20;
+  int rows = 0, cols = 0;
+
+  void geoTransform(double out[6]) const {
+    out[0] = min_x;
+    out[1] = cell;
+    out[2] = 0;
+    out[3] = max_y;
+    out[4] = 0;
+    out[5] = -cell;
+  }
+};
+
+// A MEM dataset over caller-owned buffers (no copy), one band per buffer.
+DatasetPtr memDataset(int width, int height, const double transform[6], const std::string& wkt,
+                      std::vector<std::pair<void*, GDALDataType>> bands) {
+  GDALDriver* mem = GetGDALDriverManager()->GetDriverByName("MEM");
+  DatasetPtr ds(mem->Create("", width, height, 0, GDT_Byte, nullptr));
+  if (!ds) throw InputError("cannot create an in-memory raster: " + lastGdalMessage());
+  for (auto& [data, type] : bands) {
+    char pointer[64];
+    std::snprintf(pointer, sizeof pointer, "DATAPOINTER=%p", data);
+    const char* options[] = {pointer, nullptr};
+    ds->AddBand(type, const_cast<char**>(options));
+  }
+  ds->SetGeoTransform(const_cast<double*>(transform));
+  ds->SetProjection(wkt.c_str());
+  return ds;
+}
+
+// One band resampled onto the target grid: the mean of the valid source pixels (NaN where there
+// are none) and the valid share in percent.
+struct WarpedBand {
+  std::vector<float> value;
+  std::vector<std::uint8_t> valid_percent;
+};
+
+// Reads the band once into a padded Float32 copy where every invalid pixel (nodata, NaN, +-inf,
+// 0 for integer reflectance) is NaN, with a validity band beside it; both are warped in one pass
+// by GDAL's warper. The padding is invalid border, so a cell hanging over the raster's edge gets
+// a valid share below 1 instead of the share of only the part that is covered.
+WarpedBand warpBand(const RasterSource& source, const ValueScaling& scaling,
+                    std::optional<double> nodata, const TargetGrid& grid, Resampling resampling,
+                    const ProgressFn& progress, double progress_from, double progress_to) {
+  GDALRasterBand* band = source.ds->GetRasterBand(source.band);
+  int has_nodata = 0;
+  const double file_nodata = band->GetNoDataValue(&has_nodata);
+  const bool use_nodata = nodata.has_value() || has_nodata;
+  const double nodata_value = nodata.has_value() ? nodata.value() : file_nodata;
+
+  // Pixel size in metres, roughly, to know how many border pixels one cell can reach.
+  double pixel = std::min(std::hypot(source.transform[1], source.transform[4]),
+                          std::hypot(source.transform[2], source.transform[5]));
+  if (source.srs.IsGeographic()) pixel *= 111320.0 * 0.5;  // cos(60 deg): safe at any latitude
+  const int pad = std::min(256, static_cast<int>(std::ceil(grid.cell / std::max(pixel, 1e-9))) + 1);
+
+  const int width = source.width + 2 * pad;
+  const int height = source.height + 2 * pad;
+  const std::size_t count = static_cast<std::size_t>(width) * height;
+  std::vector<float> values(count, kNaN);
+  std::vector<std::uint8_t> valid(count, 0);
+  {
+    QuietGdalErrors quiet;
+    if (band->RasterIO(GF_Read, 0, 0, source.width, source.height,
+                       values.data() + static_cast<std::size_t>(pad) * width + pad, source.width,
+                       source.height, GDT_Float32, sizeof(float),
+                       static_cast<GSpacing>(width) * sizeof(float), nullptr) != CE_None) {
+      throw InputError(source.what + ": cannot read band " + std::to_string(source.band) + ": " +
+                       lastGdalMessage());
+    }
+  }
+  const float nodata_as_float = static_cast<float>(nodata_value);
+  for (int row = pad; row < pad + source.height; ++row) {
+    float* line = values.data() + static_cast<std::size_t>(row) * width;
+    std::uint8_t* valid_line = valid.data() + static_cast<std::size_t>(row) * width;
+    for (int col = pad; col < pad + source.width; ++col) {
+      const float v = line[col];
+      if (!std::isfinite(v) || (use_nodata && v == nodata_as_float) ||
+          (scaling.zero_is_nodata && v == 0.0f)) {
+        line[col] = kNaN;
+      } else {
+        line[col] = static_cast<float>(v * scaling.scale + scaling.offset);
+        valid_line[col] = kValidPercent;
+      }
+    }
+  }
+  double transform[6];
+  std::copy(source.transform, source.transform + 6, transform);
+  transform[0] -= pad * (source.transform[1] + source.transform[2]);
+  transform[3] -= pad * (source.transform[4] + source.transform[5]);
+  char* source_wkt = nullptr;
+  source.srs.exportToWkt(&source_wkt);
+  const std::string source_wkt_text = source_wkt ? source_wkt : "";
+  CPLFree(source_wkt);
+  DatasetPtr src = memDataset(width, height, transform, source_wkt_text,
+                              {{values.data(), GDT_Float32}, {valid.data(), GDT_Byte}});
+
+  WarpedBand out;
+  const std::size_t cells = static_cast<std::size_t>(grid.rows) * grid.cols;
+  out.value.assign(cells, kNaN);
+  out.valid_percent.assign(cells, 0);
+  double grid_transform[6];
+  grid.geoTransform(grid_transform);
+  DatasetPtr dst = memDataset(grid.cols, grid.rows, grid_transform, grid.wkt,
+                              {{out.value.data(), GDT_Float32}, {out.valid_percent.data(), GDT_Byte}});
+
+  const char* method = resampling == Resampling::Average    ? "average"
+                       : resampling == Resampling::Bilinear ? "bilinear"
+                                                            : "near";
+  const char* args[] = {"-r", method, "-srcnodata", "nan 255", "-dstnodata", "nan 0",
+                        // Each band has its own nodata: the validity band must not inherit the
+                        // value band's, or invalid pixels would vanish from its average.
+                        "-wo", "UNIFIED_SRC_NODATA=NO", "-wo", "INIT_DEST=NO_DATA",
+                        "-wo", "NUM_THREADS=ALL_CPUS", "-multi", "-wm", "512", nullptr};
+  QuietGdalErrors quiet;
+  GDALWarpAppOptions* warp_options = GDALWarpAppOptionsNew(const_cast<char**>(args), nullptr);
+  struct ProgressRange {
+    const ProgressFn* fn;
+    double from, to;
+  } range{&progress, progress_from, progress_to};
+  if (progress) {
+    GDALWarpAppOptionsSetProgress(
+        warp_options,
+        [](double done, const char*, void* data) -> int {
+          auto* r = static_cast<ProgressRange*>(data);
+          return (*r->fn)(r->from + done * (r->to - r->from), "warp") ? TRUE : FALSE;
+        },
+        &range);
+  }
+  GDALDatasetH sources[] = {GDALDataset::ToHandle(src.get())};
+  int usage_error = FALSE;
+  GDALDatasetH result =
+      GDALWarp(nullptr, GDALDataset::ToHandle(dst.get()), 1, sources, warp_options, &usage_error);
+  GDALWarpAppOptionsFree(warp_options);
+  if (result == nullptr) {
+    throw InputError(source.what + ": reprojection failed: " + lastGdalMessage());
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Vectors
+
+using Geometries = std::vector<std::unique_ptr<OGRGeometry>>;
+
+// Every feature geometry of every layer, transformed into `to`. A layer without a CRS is taken
+// as WGS84 longitude/latitude, which is what GeoJSON means.
+Geometries readGeometries(const std::string& path, const std::string& what,
+                          const OGRSpatialReference& to) {
+  if (!fileExists(path)) throw InputError(what + ": file not found; check the path");
+  QuietGdalErrors quiet;
+  DatasetPtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  if (!ds) {
+    throw InputError(what + ": not a vector file OGR can read; give GeoJSON, shapefile, "
+                            "GeoPackage or KML");
+  }
+  Geometries out;
+  const OGRSpatialReference wgs84 = detail::wgs84LonLat();
+  for (OGRLayer* layer : ds->GetLayers()) {
+    const OGRSpatialReference* layer_srs = layer->GetSpatialRef();
+    TransformPtr transform = makeTransform(layer_srs ? *layer_srs : wgs84, to);
+    if (!transform) {
+      throw InputError(what + ": its CRS cannot be transformed to the task-map CRS; reproject it");
+    }
+    layer->ResetReading();
+    for (auto& feature : *layer) {
+      const OGRGeometry* geometry = feature->GetGeometryRef();
+      if (!geometry || geometry->IsEmpty()) continue;
+      out.push_back(transformed(*geometry, transform.get(), what));
+    }
+  }
+  return out;
+}
+
+// The union of the polygons (linearised), or nullptr when there are none.
+std::unique_ptr<OGRGeometry> polygonUnion(const Geometries& geometries) {
+  auto collection = std::make_unique<OGRMultiPolygon>();
+  for (const auto& g : geometries) {
+    std::unique_ptr<OGRGeometry> linear(g->getLinearGeometry());
+    if (!linear) continue;
+    const OGRwkbGeometryType type = wkbFlatten(linear->getGeometryType());
+    if (type == wkbPolygon) {
+      collection->addGeometry(linear.get());
+    } else if (type == wkbMultiPolygon || type == wkbGeometryCollection) {
+      for (const OGRGeometry* part : *linear->toGeometryCollection()) {
+        if (wkbFlatten(part->getGeometryType()) == wkbPolygon) collection->addGeometry(part);
+      }
+    }
+  }
+  if (collection->IsEmpty()) return nullptr;
+  std::unique_ptr<OGRGeometry> merged(collection->UnionCascaded());
+  if (!merged) return std::unique_ptr<OGRGeometry>(collection.release());
+  return merged;
+}
+
+std::vector<std::uint8_t> rasterize(const std::vector<OGRGeometry*>& geometries,
+                                    const TargetGrid& grid, bool all_touched,
+                                    const std::string& what) {
+  std::vector<std::uint8_t> mask(static_cast<std::size_t>(grid.rows) * grid.cols, 0);
+  if (geometries.empty()) return mask;
+  double transform[6];
+  grid.geoTransform(transform);
+  DatasetPtr ds = memDataset(grid.cols, grid.rows, transform, grid.wkt, {{mask.data(), GDT_Byte}});
+  int band = 1;
+  std::vector<double> burn(geometries.size(), 1.0);
+  std::vector<OGRGeometryH> handles;
+  for (OGRGeometry* g : geometries) handles.push_back(OGRGeometry::ToHandle(g));
+  const char* options[] = {all_touched ? "ALL_TOUCHED=TRUE" : "ALL_TOUCHED=FALSE", nullptr};
+  QuietGdalErrors quiet;
+  if (GDALRasterizeGeometries(GDALDataset::ToHandle(ds.get()), 1, &band,
+                              static_cast<int>(handles.size()), handles.data(), nullptr, nullptr,
+                              burn.data(), const_cast<char**>(options), nullptr,
+                              nullptr) != CE_None) {
+    throw InputError(what + ": cannot be rasterised: " + lastGdalMessage());
+  }
+  return mask;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Classification
+
+struct Thresholds {
+  std::vector<double> values;  // K+1
+  std::string method;
+};
+
+void checkThresholds(const std::vector<double>& t, int levels, const std::string& option) {
+  if (static_cast<int>(t.size()) != levels + 1) {
+    throw InputError(option + ": " + std::to_string(t.size()) + " values given for " +
+                     std::to_string(levels) + " levels; give " + std::to_string(levels + 1) +
+                     " strictly increasing values (the non-task floor, the level boundaries, "
+                     "the upper cap or inf)");
+  }
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (std::isnan(t[i]) || (i > 0 && !(t[i] > t[i - 1]))) {
+      throw InputError(option + ": values " + joinNumbers(t) +
+                       " are not strictly increasing; give them from the non-task floor up");
+    }
+  }
+}
+
+// Level of a value under thresholds t (K+1 values); 0 for non-task. Bins are [t_i, t_i+1): a
+// value on a boundary belongs to the higher bin, and the paper's 410000 is priority I.
+int classify(double v, const std::vector<double>& t, bool invert) {
+  const int levels = static_cast<int>(t.size()) - 1;
+  if (!(v >= t.front()) || v > t.back()) return 0;
+  const int bin = static_cast<int>(std::upper_bound(t.begin(), t.end() - 1, v) - t.begin()) - 1;
+  return invert ? bin + 1 : levels - bin;
+}
+
+// Merges priority patches smaller than min_cells (8-connected) into the level most common on
+// their border, or drops them to non-task when no priority cell touches them. Repeated because a
+// merge can make a patch big enough or leave another one isolated.
+int mergeSmallPatches(std::vector<std::uint8_t>& levels_of, int rows, int cols, int levels,
+                      int min_cells) {
+  int merged = 0;
+  for (int pass = 0; pass < 8; ++pass) {
+    bool changed = false;
+    for (int level = 1; level <= levels; ++level) {
+      cv::Mat mask(rows, cols, CV_8U);
+      for (int i = 0; i < rows * cols; ++i) mask.data[i] = levels_of[i] == level ? 1 : 0;
+      cv::Mat labels, stats, centroids;
+      const int count = cv::connectedComponentsWithStats(mask, labels, stats, centroids, 8, CV_32S);
+      for (int id = 1; id < count; ++id) {
+        if (stats.at<int>(id, cv::CC_STAT_AREA) >= min_cells) continue;
+        const int left = stats.at<int>(id, cv::CC_STAT_LEFT);
+        const int top = stats.at<int>(id, cv::CC_STAT_TOP);
+        const int width = stats.at<int>(id, cv::CC_STAT_WIDTH);
+        const int height = stats.at<int>(id, cv::CC_STAT_HEIGHT);
+        std::vector<int> votes(levels + 1, 0);
+        for (int r = std::max(0, top - 1); r < std::min(rows, top + height + 1); ++r) {
+          for (int c = std::max(0, left - 1); c < std::min(cols, left + width + 1); ++c) {
+            const int neighbour = levels_of[r * cols + c];
+            if (neighbour == 0 || neighbour == level || labels.at<int>(r, c) == id) continue;
+            // Only cells that touch the patch vote.
+            bool touches = false;
+            for (int dr = -1; dr <= 1 && !touches; ++dr) {
+              for (int dc = -1; dc <= 1 && !touches; ++dc) {
+                const int rr = r + dr, cc = c + dc;
+                touches = rr >= 0 && rr < rows && cc >= 0 && cc < cols &&
+                          labels.at<int>(rr, cc) == id;
+              }
+            }
+            if (touches) ++votes[neighbour];
+          }
+        }
+        int best = 0;
+        for (int k = 1; k <= levels; ++k) {
+          // Ties go to the level closer to the patch's own, then to the higher priority.
+          if (votes[k] > votes[best] ||
+              (best != 0 && votes[k] == votes[best] && votes[k] > 0 &&
+               std::abs(k - level) < std::abs(best - level))) {
+            best = k;
+          }
+        }
+        for (int r = top; r < top + height; ++r) {
+          for (int c = left; c < left + width; ++c) {
+            if (labels.at<int>(r, c) == id) levels_of[r * cols + c] = static_cast<std::uint8_t>(best);
+          }
+        }
+        ++merged;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+  return merged;
+}
+
+std::string isoTime(std::time_t t) {
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return text;
+}
+
+void recordFile(std::map<std::string, std::string>& meta, const std::string& key,
+                const std::string& path) {
+  std::error_code ec;
+  meta[key] = std::filesystem::absolute(path, ec).lexically_normal().string();
+  struct stat info {};
+  if (::stat(path.c_str(), &info) == 0) {
+    meta[key + "_size_bytes"] = std::to_string(info.st_size);
+    meta[key + "_modified"] = isoTime(info.st_mtime);
+  }
+}
+
+std::string lonLatText(LonLat p) { return number(p.lon) + "," + number(p.lat); }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+
+std::vector<double> paperThresholds() { return {100000.0, 230000.0, 410000.0, kInf}; }
+
+const char* indexName(ChlorophyllIndex index) {
+  switch (index) {
+    case ChlorophyllIndex::None: return "none";
+    case ChlorophyllIndex::CIRedEdge: return "cire";
+    case ChlorophyllIndex::NDRE: return "ndre";
+    case ChlorophyllIndex::NDVI: return "ndvi";
+    case ChlorophyllIndex::MTCI: return "mtci";
+  }
+  return "none";
+}
+
+ChlorophyllIndex parseIndex(const std::string& name) {
+  for (ChlorophyllIndex i : {ChlorophyllIndex::None, ChlorophyllIndex::CIRedEdge,
+                             ChlorophyllIndex::NDRE, ChlorophyllIndex::NDVI,
+                             ChlorophyllIndex::MTCI}) {
+    if (name == indexName(i)) return i;
+  }
+  throw InputError("--index '" + name + "' is not known; use cire, ndre, ndvi or mtci");
+}
+
+Resampling parseResampling(const std::string& name) {
+  if (name == "average") return Resampling::Average;
+  if (name == "bilinear") return Resampling::Bilinear;
+  if (name == "nearest") return Resampling::Nearest;
+  throw InputError("--resampling '" + name + "' is not known; use average, bilinear or nearest");
+}
+
+BandSource parseBandSource(const std::string& text, const std::string& option) {
+  BandSource source{text, 1};
+  const std::size_t colon = text.rfind(':');
+  if (colon != std::string::npos && colon + 1 < text.size() &&
+      text.find_first_not_of("0123456789", colon + 1) == std::string::npos) {
+    source.path = text.substr(0, colon);
+    source.band = std::stoi(text.substr(colon + 1));
+  }
+  if (source.path.empty()) {
+    throw InputError(option + " '" + text + "': give a raster file or FILE:BAND");
+  }
+  return source;
+}
+
+LonLat parseLonLat(const std::string& text, const std::string& option) {
+  LonLat p;
+  char comma = 0;
+  std::istringstream in(text);
+  if (!(in >> p.lon >> comma >> p.lat) || comma != ',' || !(in >> std::ws).eof() ||
+      std::abs(p.lon) > 180 || std::abs(p.lat) > 90) {
+    throw InputError(option + " '" + text +
+                     "': give WGS84 longitude,latitude in degrees, e.g. 125.35,43.88");
+  }
+  return p;
+}
+
+std::vector<double> parseThresholds(const std::string& text, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream items(text);
+  std::string item;
+  while (std::getline(items, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end == item.c_str() || *end != '\0' || std::isnan(v)) {
+      throw InputError(option + " '" + text + "': '" + item +
+                       "' is not a number; give comma-separated values such as "
+                       "100000,230000,410000,inf");
+    }
+    values.push_back(v);
+  }
+  return values;
+}
+
+int utmEpsgFor(double lon, double lat) {
+  const int zone = std::clamp(static_cast<int>(std::floor((lon + 180.0) / 6.0)) + 1, 1, 60);
+  return (lat >= 0 ? 32600 : 32700) + zone;
+}
+
+grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& progress) {
+  GDALAllRegister();
+  auto report = [&](double fraction, const std::string& stage) {
+    if (progress && !progress(fraction, stage)) throw InputError("cancelled by the user");
+  };
+
+  // -- Plain option checks first: they are cheap and need no file.
+  if (!(options.cell_size > 0) || !std::isfinite(options.cell_size)) {
+    throw InputError("--cell-size " + number(options.cell_size) +
+                     ": the cell size must be a positive number of metres, e.g. 20");
+  }
+  if (options.levels < 1 || options.levels > grid::kMaxLevels) {
+    throw InputError("--levels " + std::to_string(options.levels) + ": give 1.." +
+                     std::to_string(grid::kMaxLevels) + " priority levels");
+  }
+  if (!(options.min_valid >= 0 && options.min_valid <= 1)) {
+    throw InputError("--min-valid " + number(options.min_valid) + ": give a share in 0..1");
+  }
+  if (options.min_patch_cells < 0) {
+    throw InputError("--min-patch-cells: give 0 (off) or a positive number of cells");
+  }
+  if (!(options.obstacle_buffer >= 0) || !std::isfinite(options.obstacle_buffer)) {
+    throw InputError("--obstacle-buffer: give a safety margin of 0 or more metres");
+  }
+  if (!options.thresholds.empty()) {
+    checkThresholds(options.thresholds, options.levels, "--thresholds");
+  } else if (!options.quantiles) {
+    if (options.index != ChlorophyllIndex::None) {
+      throw InputError(std::string("--index ") + indexName(options.index) +
+                       ": the paper's CCC thresholds do not fit an index; add --quantiles or "
+                       "--thresholds");
+    }
+    if (options.levels != 3) {
+      throw InputError("--levels " + std::to_string(options.levels) +
+                       ": the paper's thresholds define 3 levels; add --quantiles or --thresholds "
+                       "with " + std::to_string(options.levels + 1) + " values");
+    }
+  }
+
+  // -- Open the rasters.
+  std::vector<std::pair<std::string, BandSource>> wanted;  // option name, source
+  if (options.index == ChlorophyllIndex::None) {
+    if (options.input.empty()) throw InputError("INPUT: give the CCC raster to classify");
+    wanted.push_back({"INPUT", {options.input, options.band}});
+  } else {
+    std::vector<std::pair<std::string, const BandSource*>> needed;
+    switch (options.index) {
+      case ChlorophyllIndex::CIRedEdge:
+      case ChlorophyllIndex::NDRE:
+        needed = {{"--b5", &options.b5}, {"--b8a", &options.b8a}};
+        break;
+      case ChlorophyllIndex::NDVI:
+        needed = {{"--b4", &options.b4}, {"--b8", &options.b8}};
+        break;
+      case ChlorophyllIndex::MTCI:
+        needed = {{"--b4", &options.b4}, {"--b5", &options.b5}, {"--b6", &options.b6}};
+        break;
+      case ChlorophyllIndex::None:
+        break;
+    }
+    for (const auto& [name, source] : needed) {
+      if (source->empty()) {
+        std::string list;
+        for (const auto& n : needed) list += (list.empty() ? "" : " ") + n.first;
+        throw InputError(std::string("--index ") + indexName(options.index) + " needs " + list +
+                         "; " + name + " is missing (a file, or FILE:BAND of a stack)");
+      }
+      wanted.push_back({name, *source});
+    }
+  }
+  std::vector<RasterSource> rasters;
+  for (const auto& [name, source] : wanted) {
+    const bool is_input = name == "INPUT";
+    rasters.push_back(openRaster(source.path, source.band,
+                                 is_input ? source.path : name + " " + source.path,
+                                 is_input ? "--band" : name + " FILE:"));
+  }
+  report(0.02, "open");
+
+  // -- The area: the AOI or the raster footprint(s), in WGS84 to choose the CRS.
+  const OGRSpatialReference wgs84 = detail::wgs84LonLat();
+  std::unique_ptr<OGRGeometry> aoi_wgs84;
+  if (!options.aoi.empty()) {
+    Geometries geometries = readGeometries(options.aoi, options.aoi, wgs84);
+    aoi_wgs84 = polygonUnion(geometries);
+    if (!aoi_wgs84) {
+      throw InputError(options.aoi + ": the field boundary has no polygons; give a polygon "
+                                     "layer (points and lines cannot bound a field)");
+    }
+  }
+  std::unique_ptr<OGRGeometry> footprint_wgs84;
+  for (const RasterSource& r : rasters) {
+    TransformPtr to_wgs84 = makeTransform(r.srs, wgs84);
+    if (!to_wgs84) throw InputError(r.what + ": its CRS cannot be transformed to WGS84");
+    auto outline = transformed(*footprint(r), to_wgs84.get(), r.what);
+    footprint_wgs84 = footprint_wgs84 ? std::unique_ptr<OGRGeometry>(
+                                            footprint_wgs84->Intersection(outline.get()))
+                                      : std::move(outline);
+  }
+  const OGRGeometry& area_wgs84 = aoi_wgs84 ? *aoi_wgs84 : *footprint_wgs84;
+  OGREnvelope area_envelope;
+  area_wgs84.getEnvelope(&area_envelope);
+
+  // -- The target CRS.
+  TargetGrid grid;
+  grid.cell = options.cell_size;
+  if (options.crs == "auto") {
+    const double lon = (area_envelope.MinX + area_envelope.MaxX) / 2;
+    const double lat = (area_envelope.MinY + area_envelope.MaxY) / 2;
+    grid.definition = "EPSG:" + std::to_string(utmEpsgFor(lon, lat));
+  } else {
+    grid.definition = options.crs;
+  }
+  grid.wkt = grid::crsToWkt(grid.definition, "--crs");
+  grid.srs.importFromWkt(grid.wkt.c_str());
+  grid.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  if (!grid.srs.IsProjected() || std::abs(grid.srs.GetLinearUnits() - 1.0) > 1e-9) {
+    throw InputError("--crs " + grid.definition +
+                     ": the task map needs a projected CRS in metres (a UTM zone); use auto");
+  }
+
+  // -- The grid's extent, snapped to the cell size.
+  TransformPtr wgs84_to_grid = makeTransform(wgs84, grid.srs);
+  std::unique_ptr<OGRGeometry> aoi;
+  if (aoi_wgs84) aoi = transformed(*aoi_wgs84, wgs84_to_grid.get(), options.aoi);
+  std::unique_ptr<OGRGeometry> raster_area;
+  for (const RasterSource& r : rasters) {
+    TransformPtr to_grid = makeTransform(r.srs, grid.srs);
+    auto outline = transformed(*footprint(r), to_grid.get(), r.what);
+    raster_area = raster_area ? std::unique_ptr<OGRGeometry>(raster_area->Intersection(outline.get()))
+                              : std::move(outline);
+  }
+  if (aoi && !aoi->Intersects(raster_area.get())) {
+    throw InputError(options.aoi + ": the field boundary does not overlap the raster " +
+                     rasters.front().what + "; check that they cover the same place");
+  }
+  OGREnvelope extent;
+  (aoi ? aoi.get() : raster_area.get())->getEnvelope(&extent);
+  const double width_m = extent.MaxX - extent.MinX;
+  const double height_m = extent.MaxY - extent.MinY;
+  if (grid.cell > width_m || grid.cell > height_m) {
+    throw InputError("--cell-size " + number(grid.cell) + ": larger than the area (" +
+                     number(std::round(width_m)) + " m x " + number(std::round(height_m)) +
+                     " m); choose a smaller cell size");
+  }
+  grid.min_x = std::floor(extent.MinX / grid.cell) * grid.cell;
+  grid.max_y = std::ceil(extent.MaxY / grid.cell) * grid.cell;
+  grid.cols = static_cast<int>(std::llround((std::ceil(extent.MaxX / grid.cell) * grid.cell -
+                                             grid.min_x) / grid.cell));
+  grid.rows = static_cast<int>(std::llround((grid.max_y - std::floor(extent.MinY / grid.cell) *
+                                             grid.cell) / grid.cell));
+  if (static_cast<double>(grid.rows) * grid.cols > 4.0e8) {
+    throw InputError("--cell-size " + number(grid.cell) + ": the grid would have " +
+                     std::to_string(grid.rows) + " x " + std::to_string(grid.cols) +
+                     " cells; choose a larger cell size or a smaller --aoi");
+  }
+
+  // -- Warp every band onto the grid and compute the value to classify.
+  const std::size_t cells = static_cast<std::size_t>(grid.rows) * grid.cols;
+  std::vector<WarpedBand> warped;
+  for (std::size_t i = 0; i < rasters.size(); ++i) {
+    const RasterSource& r = rasters[i];
+    const ValueScaling scaling = options.index == ChlorophyllIndex::None
+                                     ? ValueScaling{}
+                                     : reflectanceScaling(r.ds->GetRasterBand(r.band));
+    const double from = 0.05 + 0.8 * i / rasters.size();
+    const double to = 0.05 + 0.8 * (i + 1) / rasters.size();
+    warped.push_back(warpBand(r, scaling, options.nodata, grid, options.resampling, progress,
+                              from, to));
+  }
+  std::vector<float> value;
+  std::vector<std::uint8_t> valid_percent;
+  if (options.index == ChlorophyllIndex::None) {
+    value = std::move(warped[0].value);
+    valid_percent = std::move(warped[0].valid_percent);
+  } else {
+    value.assign(cells, kNaN);
+    valid_percent.assign(cells, 0);
+    for (std::size_t c = 0; c < cells; ++c) {
+      std::uint8_t share = 255;
+      for (const WarpedBand& w : warped) share = std::min(share, w.valid_percent[c]);
+      valid_percent[c] = share;
+      auto band = [&](std::size_t k) { return static_cast<double>(warped[k].value[c]); };
+      double v = NAN;
+      // Band order is that of `needed` above.
+      switch (options.index) {
+        case ChlorophyllIndex::CIRedEdge: v = band(1) / band(0) - 1.0; break;
+        case ChlorophyllIndex::NDRE: v = (band(1) - band(0)) / (band(1) + band(0)); break;
+        case ChlorophyllIndex::NDVI: v = (band(1) - band(0)) / (band(1) + band(0)); break;
+        case ChlorophyllIndex::MTCI: v = (band(2) - band(1)) / (band(1) - band(0)); break;
+        case ChlorophyllIndex::None: break;
+      }
+      value[c] = std::isfinite(v) ? static_cast<float>(v) : kNaN;
+    }
+  }
+  warped.clear();
+  report(0.86, "classify");
+
+  // -- Which cells may be classified: enough valid pixels, and inside the AOI.
+  std::vector<std::uint8_t> inside;
+  if (aoi) {
+    // Cell centres decide, not all-touched: a cell mostly outside the boundary is not sprayed.
+    inside = rasterize({aoi.get()}, grid, false, options.aoi);
+  }
+  const double min_percent = options.min_valid * 100.0 - 1e-9;
+  auto usable = [&](std::size_t c) {
+    return std::isfinite(value[c]) && valid_percent[c] >= min_percent && (!aoi || inside[c]);
+  };
+
+  // Without an AOI the extent is that of the valid data: trim empty rows and columns.
+  int top = grid.rows, bottom = -1, left = grid.cols, right = -1;
+  for (int r = 0; r < grid.rows; ++r) {
+    for (int c = 0; c < grid.cols; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * grid.cols + c;
+      if (!std::isfinite(value[i]) || (aoi && !inside[i])) continue;
+      top = std::min(top, r), bottom = std::max(bottom, r);
+      left = std::min(left, c), right = std::max(right, c);
+    }
+  }
+  if (bottom < 0) {
+    throw InputError(rasters.front().what + ": every pixel in the area is nodata (nodata value, "
+                                            "NaN or inf); check --band, --nodata and --aoi");
+  }
+  if (!aoi && (top > 0 || left > 0 || bottom < grid.rows - 1 || right < grid.cols - 1)) {
+    const int rows = bottom - top + 1, cols = right - left + 1;
+    auto crop = [&](auto& data) {
+      using T = typename std::decay_t<decltype(data)>::value_type;
+      std::vector<T> out(static_cast<std::size_t>(rows) * cols);
+      for (int r = 0; r < rows; ++r) {
+        std::copy_n(data.begin() + static_cast<std::size_t>(r + top) * grid.cols + left, cols,
+                    out.begin() + static_cast<std::size_t>(r) * cols);
+      }
+      data.swap(out);
+    };
+    crop(value);
+    crop(valid_percent);
+    grid.min_x += left * grid.cell;
+    grid.max_y -= top * grid.cell;
+    grid.rows = rows;
+    grid.cols = cols;
+  }
+  const std::size_t grid_cells = static_cast<std::size_t>(grid.rows) * grid.cols;
+
+  // -- Thresholds.
+  Thresholds thresholds;
+  if (options.quantiles) {
+    const double floor = options.floor ? *options.floor
+                         : !options.thresholds.empty()            ? options.thresholds.front()
+                         : options.index == ChlorophyllIndex::None ? paperThresholds().front()
+                                                                   : -kInf;
+    const double cap = options.thresholds.empty() ? kInf : options.thresholds.back();
+    std::vector<float> above;
+    for (std::size_t c = 0; c < grid_cells; ++c) {
+      if (usable(c) && value[c] >= floor && value[c] <= cap) above.push_back(value[c]);
+    }
+    if (above.empty()) {
+      throw InputError("--floor " + number(floor) + ": no cell reaches the non-task floor; lower "
+                                                    "--floor or check the input");
+    }
+    thresholds.values.push_back(floor);
+    for (int k = 1; k < options.levels; ++k) {
+      const std::size_t at = above.size() * k / options.levels;
+      std::nth_element(above.begin(), above.begin() + at, above.end());
+      thresholds.values.push_back(above[at]);
+    }
+    thresholds.values.push_back(cap);
+    // Heavily tied data can repeat a quantile; nudge it up so the bins stay well-formed.
+    for (std::size_t i = 1; i + 1 < thresholds.values.size(); ++i) {
+      if (!(thresholds.values[i] > thresholds.values[i - 1])) {
+        thresholds.values[i] = std::nextafter(static_cast<float>(thresholds.values[i - 1]), kInf);
+      }
+    }
+    thresholds.method = "equal-count quantiles of " + std::to_string(above.size()) +
+                        " cells at or above the floor";
+  } else if (!options.thresholds.empty()) {
+    thresholds.values = options.thresholds;
+    thresholds.method = "given (--thresholds)";
+  } else {
+    thresholds.values = paperThresholds();
+    thresholds.method = "paper CCC thresholds (Fu et al. 2025, section 2.1)";
+  }
+
+  // -- Classify.
+  std::vector<std::uint8_t> level_of(grid_cells, 0);
+  for (std::size_t c = 0; c < grid_cells; ++c) {
+    if (usable(c)) {
+      level_of[c] = static_cast<std::uint8_t>(classify(value[c], thresholds.values, options.invert));
+    }
+  }
+  value = {};
+  int merged_patches = 0;
+  if (options.min_patch_cells > 1) {
+    merged_patches =
+        mergeSmallPatches(level_of, grid.rows, grid.cols, options.levels, options.min_patch_cells);
+  }
+  report(0.9, "obstacles");
+
+  // -- Obstacles.
+  std::vector<std::uint8_t> obstacle(grid_cells, 0);
+  for (const std::string& path : options.obstacles) {
+    Geometries geometries = readGeometries(path, path, grid.srs);
+    std::vector<std::unique_ptr<OGRGeometry>> buffered;
+    std::vector<OGRGeometry*> burn;
+    for (auto& g : geometries) {
+      if (options.obstacle_buffer > 0) {
+        buffered.emplace_back(g->Buffer(options.obstacle_buffer, 8));
+        if (buffered.back()) burn.push_back(buffered.back().get());
+      } else {
+        burn.push_back(g.get());
+      }
+    }
+    const std::vector<std::uint8_t> mask = rasterize(burn, grid, true, path);
+    for (std::size_t c = 0; c < grid_cells; ++c) obstacle[c] |= mask[c];
+  }
+
+  grid::TaskMap map(grid.rows, grid.cols, options.levels);
+  map.geo().crs_wkt = grid.wkt;
+  map.geo().crs_definition = grid.definition;
+  map.geo().origin_x = grid.min_x;
+  map.geo().origin_y = grid.max_y;
+  map.geo().cell_size = grid.cell;
+  // Final codes are settled here first, and copied into the map only once the start and the
+  // stations are known (the map refuses a task cell under its start).
+  std::vector<std::uint8_t> code(grid_cells, 0);
+  for (std::size_t c = 0; c < grid_cells; ++c) {
+    code[c] = obstacle[c] ? grid::TaskMap::kObstacleCode : level_of[c];
+  }
+
+  // -- Stations and start. They take their cell out of the task area.
+  auto placeLonLat = [&](LonLat p) {
+    double x = p.lon, y = p.lat;
+    wgs84_to_grid->Transform(1, &x, &y);
+    return map.geo().cellAt({x, y});
+  };
+  auto checkPlace = [&](grid::Cell cell, const std::string& what) {
+    if (!map.inBounds(cell)) {
+      throw InputError(what + ": outside the task-map grid (" + std::to_string(map.rows()) + " x " +
+                       std::to_string(map.cols()) + " cells); place it inside the area");
+    }
+    if (code[map.index(cell)] == grid::TaskMap::kObstacleCode) {
+      throw InputError(what + ": on an obstacle cell (row " + std::to_string(cell.row) + ", col " +
+                       std::to_string(cell.col) + "); move it off the obstacle");
+    }
+    code[map.index(cell)] = 0;
+  };
+  std::vector<std::pair<grid::Cell, std::string>> stations;
+  for (const std::string& path : options.station_files) {
+    Geometries geometries = readGeometries(path, path, grid.srs);
+    int points = 0;
+    for (const auto& g : geometries) {
+      std::vector<const OGRPoint*> found;
+      if (wkbFlatten(g->getGeometryType()) == wkbPoint) {
+        found.push_back(g->toPoint());
+      } else if (wkbFlatten(g->getGeometryType()) == wkbMultiPoint) {
+        for (const OGRGeometry* part : *g->toMultiPoint()) found.push_back(part->toPoint());
+      }
+      for (const OGRPoint* point : found) {
+        ++points;
+        const grid::Cell cell = map.geo().cellAt({point->getX(), point->getY()});
+        stations.push_back({cell, path + ": station " + std::to_string(points)});
+      }
+    }
+    if (points == 0) {
+      throw InputError(path + ": no points in the charging-station file; give a point layer");
+    }
+  }
+  for (LonLat p : options.stations) {
+    stations.push_back({placeLonLat(p), "--station " + lonLatText(p)});
+  }
+  std::vector<grid::Cell> station_cells;
+  for (const auto& [cell, what] : stations) {
+    checkPlace(cell, what);
+    // Two stations in one cell count once.
+    if (std::find(station_cells.begin(), station_cells.end(), cell) == station_cells.end()) {
+      station_cells.push_back(cell);
+    }
+  }
+  std::string start_source;
+  std::optional<grid::Cell> start;
+  if (options.start) {
+    const std::string what = "--start " + lonLatText(*options.start);
+    start = placeLonLat(*options.start);
+    checkPlace(*start, what);
+    start_source = what;
+  } else if (!station_cells.empty()) {
+    start = station_cells.front();
+    start_source = "first charging station";
+  } else {
+    // No station and no start: the first non-task cell in row order, or when every cell is a
+    // task cell the first non-obstacle one (taken out of the task area, as --start would).
+    for (std::size_t c = 0; c < grid_cells && !start; ++c) {
+      if (code[c] == 0) start = map.cellOf(static_cast<int>(c));
+    }
+    for (std::size_t c = 0; c < grid_cells && !start; ++c) {
+      if (code[c] != grid::TaskMap::kObstacleCode) start = map.cellOf(static_cast<int>(c));
+    }
+    if (!start) {
+      throw InputError("--obstacles: every cell is an obstacle; there is nothing to plan");
+    }
+    code[map.index(*start)] = 0;
+    start_source = "first free cell in row order (no --start or station given)";
+  }
+  map.setStart(*start);
+  for (grid::Cell s : station_cells) map.addStation(s);
+  for (std::size_t c = 0; c < grid_cells; ++c) {
+    if (code[c] == grid::TaskMap::kObstacleCode) {
+      map.set(map.cellOf(static_cast<int>(c)), grid::CellClass::obstacle());
+    } else if (code[c] > 0) {
+      map.set(map.cellOf(static_cast<int>(c)), grid::CellClass::priority(code[c]));
+    }
+  }
+  if (map.taskCellCount() == 0) {
+    throw InputError(rasters.front().what + ": no cell is a task cell under thresholds " +
+                     joinNumbers(thresholds.values) + "; lower the thresholds or --floor");
+  }
+
+  // -- Provenance: everything a later reader needs to trust or redo the map.
+  auto& meta = map.metadata();
+  if (options.index == ChlorophyllIndex::None) {
+    recordFile(meta, "source", options.input);
+    meta["source_band"] = std::to_string(options.band);
+    meta["value"] = "CCC (band values as stored)";
+  } else {
+    for (std::size_t i = 0; i < wanted.size(); ++i) {
+      const std::string key = "source_" + wanted[i].first.substr(2);
+      recordFile(meta, key, wanted[i].second.path);
+      meta[key + "_band"] = std::to_string(wanted[i].second.band);
+    }
+    meta["value"] = std::string(indexName(options.index)) +
+                    " from reflectance (integers divided by 10000 unless a scale tag is set)";
+  }
+  meta["source_size_px"] = std::to_string(rasters.front().width) + "x" +
+                           std::to_string(rasters.front().height);
+  if (options.nodata) meta["nodata_override"] = number(*options.nodata);
+  meta["crs"] = grid.definition + (options.crs == "auto" ? " (auto: UTM zone of the area)" : "");
+  meta["cell_size_m"] = number(grid.cell);
+  meta["resampling"] = options.resampling == Resampling::Average    ? "average"
+                       : options.resampling == Resampling::Bilinear ? "bilinear"
+                                                                    : "nearest";
+  meta["levels"] = std::to_string(options.levels);
+  meta["thresholds"] = joinNumbers(thresholds.values);
+  meta["threshold_method"] = thresholds.method;
+  meta["level_order"] = options.invert ? "lowest values are level 1 (--invert)"
+                                       : "highest values are level 1";
+  meta["min_valid"] = number(options.min_valid);
+  meta["min_patch_cells"] = std::to_string(options.min_patch_cells);
+  meta["patches_merged"] = std::to_string(merged_patches);
+  if (!options.aoi.empty()) recordFile(meta, "aoi", options.aoi);
+  std::string obstacle_files;
+  for (const std::string& path : options.obstacles) {
+    obstacle_files += (obstacle_files.empty() ? "" : ";") + path;
+  }
+  if (!obstacle_files.empty()) meta["obstacles"] = obstacle_files;
+  meta["obstacle_buffer_m"] = number(options.obstacle_buffer);
+  meta["start_source"] = start_source;
+  const grid::ClassCounts counts = map.counts();
+  for (int k = 1; k <= options.levels; ++k) {
+    meta["cells_level_" + std::to_string(k)] = std::to_string(counts.per_level[k - 1]);
+    meta["hectares_level_" + std::to_string(k)] = number(map.hectares(counts.per_level[k - 1]));
+  }
+  meta["cells_non_task"] = std::to_string(counts.non_task);
+  meta["cells_obstacle"] = std::to_string(counts.obstacle);
+  meta["hectares_task"] = number(map.hectares(counts.task()));
+  report(1.0, "done");
+  return map;
+}
+
+}  // namespace hcpp::geo

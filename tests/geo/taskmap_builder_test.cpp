@@ -1,0 +1,450 @@
+// geo::buildTaskMap on synthetic rasters whose every pixel the test chooses.
+#include <gdal_utils.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "geo/taskmap_builder.h"
+#include "geo_test_util.h"
+#include "grid/errors.h"
+#include "grid/geo_ref.h"
+
+namespace hcpp::testing {
+namespace {
+
+using geo::TaskMapOptions;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+class TaskMapBuilder : public GeoTempDir {
+ protected:
+  // A UTM 51N raster of 20 m pixels aligned to the 20 m grid, so each pixel is one cell.
+  std::string utmRaster(const std::vector<double>& values, int cols, int rows,
+                        const std::string& name = "ccc.tif") {
+    RasterSpec spec;
+    spec.cols = cols;
+    spec.rows = rows;
+    writeRaster(path(name), spec, values);
+    return path(name);
+  }
+  TaskMapOptions options(const std::string& input) {
+    TaskMapOptions o;
+    o.input = input;
+    o.crs = "EPSG:32651";
+    return o;
+  }
+};
+
+int levelAt(const grid::TaskMap& map, int row, int col) { return map.level({row, col}); }
+
+TEST_F(TaskMapBuilder, KnownValuesGiveExactClassCounts) {
+  std::vector<double> values;
+  for (int r = 0; r < 10; ++r) {
+    const double v = r < 2 ? 50000 : r < 5 ? 150000 : r < 8 ? 300000 : 500000;
+    for (int c = 0; c < 10; ++c) values.push_back(v);
+  }
+  const grid::TaskMap map = geo::buildTaskMap(options(utmRaster(values, 10, 10)));
+  ASSERT_EQ(map.rows(), 10);
+  ASSERT_EQ(map.cols(), 10);
+  EXPECT_EQ(map.geo().origin_x, 500000);
+  EXPECT_EQ(map.geo().origin_y, 4800000);
+  const grid::ClassCounts counts = map.counts();
+  EXPECT_EQ(counts.non_task, 20);
+  EXPECT_EQ(counts.per_level, (std::vector<int>{20, 30, 30}));
+  EXPECT_EQ(counts.obstacle, 0);
+  EXPECT_EQ(map.metadata().at("thresholds"), "100000,230000,410000,inf");
+}
+
+TEST_F(TaskMapBuilder, PaperThresholdsHitTheRightLevelsAtTheirBoundaries) {
+  // A value on a boundary belongs to the level above it; below 100000 is non-task.
+  const std::vector<double> values = {99999, 100000, 229999, 230000, 409999, 410000, 410001, 9e6};
+  const std::vector<int> expected = {0, 3, 3, 2, 2, 1, 1, 1};
+  std::vector<double> raster;
+  for (int r = 0; r < 2; ++r) raster.insert(raster.end(), values.begin(), values.end());
+  const grid::TaskMap map = geo::buildTaskMap(options(utmRaster(raster, 8, 2)));
+  ASSERT_EQ(map.cols(), 8);
+  for (int c = 0; c < 8; ++c) EXPECT_EQ(levelAt(map, 1, c), expected[c]) << values[c];
+}
+
+TEST_F(TaskMapBuilder, ExplicitThresholdsCapAndInvert) {
+  const std::vector<double> raster = {5, 15, 25, 35, 45, 5, 15, 25, 35, 45};
+  TaskMapOptions o = options(utmRaster(raster, 5, 2));
+  o.thresholds = {10, 20, 30, 40};  // 3 levels, cap 40: 45 is implausible and left non-task
+  grid::TaskMap map = geo::buildTaskMap(o);
+  EXPECT_EQ(levelAt(map, 1, 0), 0);
+  EXPECT_EQ(levelAt(map, 1, 1), 3);
+  EXPECT_EQ(levelAt(map, 1, 2), 2);
+  EXPECT_EQ(levelAt(map, 1, 3), 1);
+  EXPECT_EQ(levelAt(map, 1, 4), 0);
+  o.invert = true;
+  map = geo::buildTaskMap(o);
+  EXPECT_EQ(levelAt(map, 1, 1), 1);
+  EXPECT_EQ(levelAt(map, 1, 3), 3);
+}
+
+TEST_F(TaskMapBuilder, QuantilesGiveEqualCountsAboveTheFloor) {
+  std::vector<double> raster;
+  for (int i = 0; i < 120; ++i) raster.push_back(i < 20 ? 1.0 : 10.0 + i);  // 20 below the floor
+  TaskMapOptions o = options(utmRaster(raster, 12, 10));
+  o.quantiles = true;
+  o.floor = 5.0;
+  o.levels = 4;
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  EXPECT_EQ(map.counts().per_level, (std::vector<int>{25, 25, 25, 25}));
+  EXPECT_EQ(map.counts().non_task, 20);
+  // The highest values are level 1.
+  EXPECT_EQ(levelAt(map, 9, 11), 1);
+  EXPECT_EQ(levelAt(map, 2, 0), 4);
+  EXPECT_NE(map.metadata().at("threshold_method").find("quantiles of 100 cells"),
+            std::string::npos);
+}
+
+TEST_F(TaskMapBuilder, NanInfinityAndNodataAreNeverTaskCells) {
+  RasterSpec spec;
+  spec.cols = 6;
+  spec.rows = 2;
+  spec.has_nodata = true;
+  spec.nodata = -9999;
+  writeRaster(path("ccc.tif"), spec,
+              {kNaN, kInf, -kInf, -9999, 300000, 7, 300000, 300000, 300000, 300000, 300000, 7});
+  TaskMapOptions o = options(path("ccc.tif"));
+  grid::TaskMap map = geo::buildTaskMap(o);
+  ASSERT_EQ(map.cols(), 6);
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(levelAt(map, 0, c), 0) << c;
+  EXPECT_EQ(levelAt(map, 0, 4), 2);
+  // --nodata overrides the file's: 7 becomes nodata, -9999 becomes a (low) value.
+  o.nodata = 7;
+  map = geo::buildTaskMap(o);
+  EXPECT_EQ(map.cols(), 5);  // the valid-data extent lost the last column
+}
+
+TEST_F(TaskMapBuilder, ValidShareAndMeanOfValidPixelsPerCell) {
+  // 10 m pixels, 20 m cells: each cell averages a 2x2 block.
+  RasterSpec spec;
+  spec.cols = 4;
+  spec.rows = 2;
+  spec.transform[1] = 10;
+  spec.transform[5] = -10;
+  // Cell 0: one of four pixels invalid, the rest 300000 -> mean 300000 (II), share 0.75.
+  // Cell 1: three of four invalid -> share 0.25.
+  writeRaster(path("ccc.tif"), spec, {300000, kNaN, kNaN, kNaN, 300000, 300000, kNaN, 500000});
+  TaskMapOptions o = options(path("ccc.tif"));
+  grid::TaskMap map = geo::buildTaskMap(o);
+  ASSERT_EQ(map.rows(), 1);
+  ASSERT_EQ(map.cols(), 2);
+  EXPECT_EQ(levelAt(map, 0, 0), 2);
+  EXPECT_EQ(levelAt(map, 0, 1), 0);
+  o.min_valid = 0.25;
+  map = geo::buildTaskMap(o);
+  EXPECT_EQ(levelAt(map, 0, 1), 1);  // the one valid pixel, 500000
+  // At 0.8 the 0.75 cell drops out too, which leaves nothing to spray: an error, not a map.
+  o.min_valid = 0.8;
+  EXPECT_THROW(geo::buildTaskMap(o), InputError);
+}
+
+TEST_F(TaskMapBuilder, UtmZoneOfUtmEpsgFor) {
+  EXPECT_EQ(geo::utmEpsgFor(125.4, 43.8), 32651);
+  EXPECT_EQ(geo::utmEpsgFor(-47.9, -15.8), 32723);
+  EXPECT_EQ(geo::utmEpsgFor(-180.0, 10.0), 32601);
+  EXPECT_EQ(geo::utmEpsgFor(179.99, -1.0), 32760);
+}
+
+// A small EPSG:4326 raster of ~20 m pixels centred on (lon, lat), all priority II.
+std::string geographicRaster(const std::string& file, double lon, double lat) {
+  RasterSpec spec;
+  spec.cols = 20;
+  spec.rows = 20;
+  spec.crs = "EPSG:4326";
+  const double transform[6] = {lon - 0.0025, 0.00025, 0, lat + 0.0018, 0, -0.00018};
+  std::copy(transform, transform + 6, spec.transform);
+  writeRaster(file, spec, std::vector<double>(400, 300000));
+  return file;
+}
+
+TEST_F(TaskMapBuilder, CrsAutoPicksTheUtmZoneOnBothHemispheres) {
+  TaskMapOptions o;
+  o.input = geographicRaster(path("north.tif"), 125.4, 43.8);
+  grid::TaskMap map = geo::buildTaskMap(o);
+  EXPECT_EQ(grid::crsShortName(map.geo().crs_wkt), "EPSG:32651");
+  o.input = geographicRaster(path("south.tif"), -47.9, -15.8);
+  map = geo::buildTaskMap(o);
+  EXPECT_EQ(grid::crsShortName(map.geo().crs_wkt), "EPSG:32723");
+  EXPECT_GT(map.taskCellCount(), 50);
+}
+
+TEST_F(TaskMapBuilder, CrsAutoIgnoresAWrongZoneInTheInput) {
+  // Stored in zone 50 but lying east of 120 E (zone 51): auto uses the area's own zone.
+  RasterSpec spec;
+  spec.crs = "EPSG:32650";
+  spec.transform[0] = 900000;
+  spec.transform[3] = 4860000;
+  writeRaster(path("zone50.tif"), spec, std::vector<double>(100, 300000));
+  TaskMapOptions o;
+  o.input = path("zone50.tif");
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  EXPECT_EQ(grid::crsShortName(map.geo().crs_wkt), "EPSG:32651");
+}
+
+TEST_F(TaskMapBuilder, GeographicAndPreProjectedInputGiveTheSameMap) {
+  // Fields of 100 m blocks at random levels, 5 m pixels, in UTM 51N ...
+  std::mt19937 rng(7);
+  const int n = 240;  // 1.2 km
+  const double levels[] = {50000, 150000, 300000, 500000};
+  std::vector<int> block(12 * 12);
+  for (int& b : block) b = static_cast<int>(rng() % 4);
+  std::vector<double> values;
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) values.push_back(levels[block[(r / 20) * 12 + c / 20]]);
+  }
+  RasterSpec spec;
+  spec.cols = n;
+  spec.rows = n;
+  spec.transform[1] = 5;
+  spec.transform[5] = -5;
+  writeRaster(path("utm.tif"), spec, values);
+  // ... and the same data warped to EPSG:4326 at about the same resolution.
+  {
+    GDALDatasetH src = GDALOpen(path("utm.tif").c_str(), GA_ReadOnly);
+    const char* args[] = {"-t_srs", "EPSG:4326", "-r", "near", "-tr", "0.00006", "0.000045",
+                          "-dstnodata", "nan", nullptr};
+    GDALWarpAppOptions* warp = GDALWarpAppOptionsNew(const_cast<char**>(args), nullptr);
+    GDALDatasetH out = GDALWarp(path("geo.tif").c_str(), nullptr, 1, &src, warp, nullptr);
+    ASSERT_NE(out, nullptr);
+    GDALClose(out);
+    GDALWarpAppOptionsFree(warp);
+    GDALClose(src);
+  }
+  // An AOI well inside both gives both maps the same extent.
+  writeFile(path("aoi.geojson"),
+            geoJson({polygonJson(500100, 4798900, 501100, 4799900)}, 32651));
+  TaskMapOptions o;
+  o.crs = "EPSG:32651";
+  o.aoi = path("aoi.geojson");
+  o.input = path("utm.tif");
+  const grid::TaskMap reference = geo::buildTaskMap(o);
+  o.input = path("geo.tif");
+  const grid::TaskMap other = geo::buildTaskMap(o);
+  ASSERT_EQ(reference.rows(), other.rows());
+  ASSERT_EQ(reference.cols(), other.cols());
+  EXPECT_EQ(reference.geo().origin_x, other.geo().origin_x);
+  int differing = 0;
+  for (int r = 0; r < reference.rows(); ++r) {
+    for (int c = 0; c < reference.cols(); ++c) {
+      if (reference.level({r, c}) == other.level({r, c})) continue;
+      ++differing;
+      // Only on an edge between classes: some 8-neighbour in the reference has another level.
+      bool on_edge = false;
+      for (grid::Move m : grid::kAllMoves) {
+        const grid::Cell nb = grid::step({r, c}, m);
+        on_edge |= reference.inBounds(nb) && reference.level(nb) != reference.level({r, c});
+      }
+      EXPECT_TRUE(on_edge) << "cell " << r << "," << c << " differs away from any edge";
+    }
+  }
+  EXPECT_LT(differing, reference.cellCount() / 10);
+}
+
+TEST_F(TaskMapBuilder, AoiSetsTheExtentAndMasksOutsideCells) {
+  std::vector<double> values(20 * 20, 300000);
+  utmRaster(values, 20, 20);
+  // An L-shaped field: a 200 x 100 m bar plus a 100 x 100 m square below its west end.
+  const std::string l_shape =
+      "{\"type\":\"Polygon\",\"coordinates\":[[[500005,4799995],[500205,4799995],"
+      "[500205,4799895],[500105,4799895],[500105,4799795],[500005,4799795],[500005,4799995]]]}";
+  writeFile(path("aoi.geojson"), geoJson({l_shape}, 32651));
+  TaskMapOptions o = options(path("ccc.tif"));
+  o.aoi = path("aoi.geojson");
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  // Cell centres decide. Extent snapped outwards to 20 m: x 500000..500220, y 4799780..4800000.
+  EXPECT_EQ(map.geo().origin_x, 500000);
+  EXPECT_EQ(map.geo().origin_y, 4800000);
+  EXPECT_EQ(map.cols(), 11);
+  EXPECT_EQ(map.rows(), 11);
+  EXPECT_EQ(map.level({1, 9}), 2);   // in the bar
+  EXPECT_EQ(map.level({8, 2}), 2);   // in the square
+  EXPECT_EQ(map.level({8, 8}), 0);   // in the notch of the L
+  EXPECT_EQ(map.level({0, 10}), 0);  // touched by the boundary, but its centre is outside
+  EXPECT_EQ(map.taskCellCount(), 10 * 5 + 5 * 5);
+}
+
+TEST_F(TaskMapBuilder, ObstaclesAreBurntInAllTouchedWithBuffer) {
+  utmRaster(std::vector<double>(20 * 20, 300000), 20, 20);
+  writeFile(path("obstacles.geojson"),
+            geoJson({polygonJson(500045, 4799955, 500075, 4799925),  // touches 2x2 cells
+                     "{\"type\":\"LineString\",\"coordinates\":[[500210,4799810],"
+                     "[500390,4799810]]}",                           // a tree line in row 9
+                     pointJson(500310, 4799690)},                    // a pole: one cell
+                    32651));
+  TaskMapOptions o = options(path("ccc.tif"));
+  o.obstacles = {path("obstacles.geojson")};
+  grid::TaskMap map = geo::buildTaskMap(o);
+  EXPECT_TRUE(map.isObstacle({2, 2}));
+  EXPECT_TRUE(map.isObstacle({3, 3}));
+  EXPECT_FALSE(map.isObstacle({4, 4}));
+  for (int c = 10; c < 19; ++c) EXPECT_TRUE(map.isObstacle({9, c})) << c;
+  EXPECT_TRUE(map.isObstacle({15, 15}));
+  EXPECT_FALSE(map.isObstacle({15, 16}));
+  const int without_buffer = map.counts().obstacle;
+  o.obstacle_buffer = 15;
+  map = geo::buildTaskMap(o);
+  EXPECT_TRUE(map.isObstacle({15, 16}));  // the pole's 15 m margin reaches the next cells
+  EXPECT_TRUE(map.isObstacle({14, 15}));
+  EXPECT_GT(map.counts().obstacle, without_buffer + 10);
+}
+
+TEST_F(TaskMapBuilder, StationsAndStartArePlacedFromLonLatAndFiles) {
+  utmRaster(std::vector<double>(10 * 10, 300000), 10, 10);
+  const auto [lon, lat] = utm51ToLonLat(500030, 4799950);  // cell (2, 1)
+  writeFile(path("stations.geojson"), geoJson({pointJson(500170, 4799830)}, 32651));  // (8, 8)
+  TaskMapOptions o = options(path("ccc.tif"));
+  o.stations = {{lon, lat}};
+  o.station_files = {path("stations.geojson")};
+  grid::TaskMap map = geo::buildTaskMap(o);
+  // Files first, then --station; the first station is the start.
+  ASSERT_EQ(map.stations().size(), 2u);
+  EXPECT_EQ(map.stations()[0], (grid::Cell{8, 8}));
+  EXPECT_EQ(map.stations()[1], (grid::Cell{2, 1}));
+  EXPECT_EQ(map.start(), (grid::Cell{8, 8}));
+  EXPECT_EQ(map.level({2, 1}), 0);  // a station takes its cell out of the task area
+  const auto [start_lon, start_lat] = utm51ToLonLat(500190, 4799990);  // (0, 9)
+  o.start = geo::LonLat{start_lon, start_lat};
+  map = geo::buildTaskMap(o);
+  EXPECT_EQ(map.start(), (grid::Cell{0, 9}));
+}
+
+TEST_F(TaskMapBuilder, SmallPatchesMergeIntoTheirNeighbourOrDrop) {
+  std::vector<double> values(10 * 10, 300000);  // level II
+  values[2 * 10 + 2] = 500000;                  // a one-cell level-I speck inside it
+  for (int c = 6; c < 10; ++c) {
+    for (int r = 6; r < 10; ++r) values[r * 10 + c] = 50000;  // non-task corner ...
+  }
+  values[8 * 10 + 8] = 150000;  // ... with an isolated level-III speck in it
+  TaskMapOptions o = options(utmRaster(values, 10, 10));
+  grid::TaskMap map = geo::buildTaskMap(o);
+  EXPECT_EQ(map.level({2, 2}), 1);
+  EXPECT_EQ(map.level({8, 8}), 3);
+  o.min_patch_cells = 3;
+  map = geo::buildTaskMap(o);
+  EXPECT_EQ(map.level({2, 2}), 2);  // merged into the surrounding level
+  EXPECT_EQ(map.level({8, 8}), 0);  // no priority neighbour: dropped
+  EXPECT_EQ(map.metadata().at("patches_merged"), "2");
+  EXPECT_EQ(map.counts().per_level[1], 100 - 16 - 0);
+}
+
+// Reflectance bands at 20 m: B4, B5, B6, B8A, as 0..1 floats or UInt16 x10000.
+struct BandSet {
+  std::string b4, b5, b6, b8a;
+};
+
+TEST_F(TaskMapBuilder, IntegerReflectanceGivesTheSameIndexAsFractions) {
+  std::mt19937 rng(11);
+  const int n = 12;
+  std::vector<int> b4(n * n), b5(n * n), b6(n * n), b8a(n * n);
+  for (int i = 0; i < n * n; ++i) {
+    b4[i] = 300 + static_cast<int>(rng() % 400);
+    b5[i] = b4[i] + 200 + static_cast<int>(rng() % 800);
+    b6[i] = b5[i] + 300 + static_cast<int>(rng() % 1500);
+    b8a[i] = b6[i] + 500 + static_cast<int>(rng() % 3000);
+  }
+  auto write = [&](const std::string& name, const std::vector<int>& dn, bool integer) {
+    RasterSpec spec;
+    spec.cols = n;
+    spec.rows = n;
+    spec.type = integer ? GDT_UInt16 : GDT_Float32;
+    std::vector<double> values;
+    for (int v : dn) values.push_back(integer ? v : v / 10000.0);
+    writeRaster(path(name), spec, values);
+    return path(name);
+  };
+  for (auto index : {geo::ChlorophyllIndex::CIRedEdge, geo::ChlorophyllIndex::NDRE,
+                     geo::ChlorophyllIndex::NDVI, geo::ChlorophyllIndex::MTCI}) {
+    std::vector<grid::TaskMap> maps;
+    for (bool integer : {false, true}) {
+      const std::string tag = integer ? "_u16.tif" : "_f32.tif";
+      TaskMapOptions o;
+      o.crs = "EPSG:32651";
+      o.index = index;
+      o.b4 = {write("b4" + tag, b4, integer), 1};
+      o.b5 = {write("b5" + tag, b5, integer), 1};
+      o.b6 = {write("b6" + tag, b6, integer), 1};
+      o.b8 = {write("b8" + tag, b8a, integer), 1};
+      o.b8a = o.b8;
+      o.quantiles = true;
+      maps.push_back(geo::buildTaskMap(o));
+    }
+    EXPECT_EQ(maps[0], maps[1]) << geo::indexName(index);
+    EXPECT_EQ(maps[0].metadata().at("thresholds"), maps[1].metadata().at("thresholds"))
+        << geo::indexName(index);
+    // Every cell is a task cell except the start, which takes the first cell without a station.
+    EXPECT_EQ(maps[0].start(), (grid::Cell{0, 0}));
+    EXPECT_EQ(maps[0].taskCellCount(), n * n - 1);
+  }
+}
+
+TEST_F(TaskMapBuilder, CiRedEdgeValuesAndMixedResolutionBands) {
+  // B5 at 20 m = 0.1 everywhere; B8A at 10 m so that each 20 m cell's mean gives CIred-edge
+  // 0.5 (west half) or 2.5 (east half). Thresholds 0,1,2,inf: levels II (west) and I (east).
+  RasterSpec b5;
+  b5.cols = 4;
+  b5.rows = 2;
+  writeRaster(path("b5.tif"), b5, std::vector<double>(8, 0.1));
+  RasterSpec b8a;
+  b8a.cols = 8;
+  b8a.rows = 4;
+  b8a.transform[1] = 10;
+  b8a.transform[5] = -10;
+  std::vector<double> nir;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 8; ++c) nir.push_back(c < 4 ? (c % 2 ? 0.14 : 0.16) : 0.35);
+  }
+  writeRaster(path("b8a.tif"), b8a, nir);
+  TaskMapOptions o;
+  o.crs = "EPSG:32651";
+  o.index = geo::ChlorophyllIndex::CIRedEdge;
+  o.b5 = {path("b5.tif"), 1};
+  o.b8a = {path("b8a.tif"), 1};
+  o.levels = 2;
+  o.thresholds = {0, 1, kInf};
+  const auto [lon, lat] = utm51ToLonLat(500070, 4799970);  // a station in cell (1, 3)
+  o.stations = {{lon, lat}};
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  EXPECT_EQ(map.start(), (grid::Cell{1, 3}));
+  ASSERT_EQ(map.rows(), 2);
+  ASSERT_EQ(map.cols(), 4);
+  for (int r = 0; r < 2; ++r) {
+    EXPECT_EQ(map.level({r, 0}), 2);
+    EXPECT_EQ(map.level({r, 1}), 2);
+    EXPECT_EQ(map.level({r, 2}), 1);
+  }
+  EXPECT_EQ(map.level({0, 3}), 1);
+}
+
+TEST_F(TaskMapBuilder, ErrorsAreInputErrorsOnOneLine) {
+  utmRaster(std::vector<double>(100, 300000), 10, 10);
+  TaskMapOptions o = options(path("ccc.tif"));
+  o.thresholds = {1, 2};
+  try {
+    geo::buildTaskMap(o);
+    FAIL() << "wrong threshold count accepted";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(message.find('\n'), std::string::npos);
+    EXPECT_NE(message.find("--thresholds"), std::string::npos) << message;
+  }
+  o.thresholds = {};
+  o.index = geo::ChlorophyllIndex::MTCI;
+  o.b4 = {path("ccc.tif"), 1};
+  EXPECT_THROW(geo::buildTaskMap(o), InputError);  // missing --b5/--b6
+  EXPECT_THROW(geo::parseBandSource(":3", "--b5"), InputError);
+  EXPECT_EQ(geo::parseBandSource("stack.tif:4", "--b5").band, 4);
+  EXPECT_EQ(geo::parseBandSource("C:/x.tif", "--b5").path, "C:/x.tif");
+  EXPECT_THROW(geo::parseLonLat("125.3", "--station"), InputError);
+  EXPECT_THROW(geo::parseLonLat("200,10", "--station"), InputError);
+  EXPECT_THROW(geo::parseThresholds("1,x,3", "--thresholds"), InputError);
+  EXPECT_TRUE(std::isinf(geo::parseThresholds("1,2,inf", "--thresholds").back()));
+}
+
+}  // namespace
+}  // namespace hcpp::testing
