@@ -103,7 +103,7 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     printRouteMetrics(terminal.out, result.route);
     if (!result.route.unreachable.empty()) {
       terminal.err << "hcpp plan: " << result.route.unreachable.size()
-                   << " task cells are unreachable (walled off by obstacles), e.g. (row "
+                   << " task cells are unreachable (walled off by obstacles or beyond battery range), e.g. (row "
                    << result.route.unreachable.front().row << ", col "
                    << result.route.unreachable.front().col << ")\n";
     }
