@@ -1,7 +1,7 @@
 // `hcpp taskmap INPUT -o TASKMAP.tif`: a CCC raster (or Sentinel-2 bands) -> task-map GeoTIFF,
 // with a QGIS style beside it and an optional preview picture. docs/geo.md explains the options.
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -169,15 +169,16 @@ CommandRunner registerTaskmapCommand(CLI::App& app) {
     options.obstacles = o->obstacles;
     options.obstacle_buffer = o->obstacle_buffer;
     options.station_files = o->station_files;
-    for (const std::string& s : o->stations) options.stations.push_back(geo::parseLonLat(s, "--station"));
+    for (const std::string& s : o->stations)
+      options.stations.push_back(geo::parseLonLat(s, "--station"));
     if (!o->start.empty()) options.start = geo::parseLonLat(o->start, "--start");
 
     if (!grid::isGeoTiffPath(o->output)) {
       throw InputError("--output " + o->output + ": the task map is a GeoTIFF; give a .tif path");
     }
     std::vector<std::string> inputs = {o->input, o->aoi};
-    for (const geo::BandSource* b : {&options.b4, &options.b5, &options.b6, &options.b8,
-                                     &options.b8a}) {
+    for (const geo::BandSource* b :
+         {&options.b4, &options.b5, &options.b6, &options.b8, &options.b8a}) {
       inputs.push_back(b->path);
     }
     inputs.insert(inputs.end(), o->obstacles.begin(), o->obstacles.end());
@@ -224,8 +225,8 @@ CommandRunner registerTaskmapCommand(CLI::App& app) {
 
     const grid::ClassCounts counts = map.counts();
     terminal.out << o->output << ": " << map.rows() << " x " << map.cols() << " cells of "
-                 << map.geo().cell_size << " m in " << grid::crsShortName(map.geo().crs_wkt)
-                 << ", " << counts.task() << " task cells (";
+                 << map.geo().cell_size << " m in " << grid::crsShortName(map.geo().crs_wkt) << ", "
+                 << counts.task() << " task cells (";
     for (int k = 1; k <= map.levels(); ++k) {
       terminal.out << (k > 1 ? ", " : "") << "level " << k << ": " << counts.per_level[k - 1];
     }

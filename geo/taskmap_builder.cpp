@@ -83,10 +83,10 @@ RasterSource openRaster(const std::string& path, int band, const std::string& wh
     throw InputError(what + ": not a raster GDAL can read; give a GeoTIFF, COG, JPEG2000 or VRT");
   }
   const OGRSpatialReference* srs = source.ds->GetSpatialRef();
-  if (source.ds->GetGeoTransform(source.transform) != CE_None || srs == nullptr ||
-      srs->IsEmpty()) {
-    throw InputError(what + ": the raster has no CRS or georeference; assign them first "
-                            "(gdal_edit.py -a_srs EPSG:N -a_ullr ...)");
+  if (source.ds->GetGeoTransform(source.transform) != CE_None || srs == nullptr || srs->IsEmpty()) {
+    throw InputError(what +
+                     ": the raster has no CRS or georeference; assign them first "
+                     "(gdal_edit.py -a_srs EPSG:N -a_ullr ...)");
   }
   source.srs = *srs;
   source.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
@@ -125,8 +125,9 @@ std::unique_ptr<OGRGeometry> transformed(const OGRGeometry& geometry,
                                          const std::string& what) {
   std::unique_ptr<OGRGeometry> copy(geometry.clone());
   if (copy->transform(transform) != OGRERR_NONE) {
-    throw InputError(what + ": coordinates cannot be transformed to the task-map CRS; check the "
-                            "file's CRS");
+    throw InputError(what +
+                     ": coordinates cannot be transformed to the task-map CRS; check the "
+                     "file's CRS");
   }
   return copy;
 }
@@ -264,8 +265,9 @@ WarpedBand warpBand(const RasterSource& source, const ValueScaling& scaling,
   out.valid_percent.assign(cells, 0);
   double grid_transform[6];
   grid.geoTransform(grid_transform);
-  DatasetPtr dst = memDataset(grid.cols, grid.rows, grid_transform, grid.wkt,
-                              {{out.value.data(), GDT_Float32}, {out.valid_percent.data(), GDT_Byte}});
+  DatasetPtr dst =
+      memDataset(grid.cols, grid.rows, grid_transform, grid.wkt,
+                 {{out.value.data(), GDT_Float32}, {out.valid_percent.data(), GDT_Byte}});
 
   const char* method = resampling == Resampling::Average    ? "average"
                        : resampling == Resampling::Bilinear ? "bilinear"
@@ -273,8 +275,8 @@ WarpedBand warpBand(const RasterSource& source, const ValueScaling& scaling,
   const char* args[] = {"-r", method, "-srcnodata", "nan 255", "-dstnodata", "nan 0",
                         // Each band has its own nodata: the validity band must not inherit the
                         // value band's, or invalid pixels would vanish from its average.
-                        "-wo", "UNIFIED_SRC_NODATA=NO", "-wo", "INIT_DEST=NO_DATA",
-                        "-wo", "NUM_THREADS=ALL_CPUS", "-multi", "-wm", "512", nullptr};
+                        "-wo", "UNIFIED_SRC_NODATA=NO", "-wo", "INIT_DEST=NO_DATA", "-wo",
+                        "NUM_THREADS=ALL_CPUS", "-multi", "-wm", "512", nullptr};
   QuietGdalErrors quiet;
   GDALWarpAppOptions* warp_options = GDALWarpAppOptionsNew(const_cast<char**>(args), nullptr);
   struct ProgressRange {
@@ -314,8 +316,9 @@ Geometries readGeometries(const std::string& path, const std::string& what,
   QuietGdalErrors quiet;
   DatasetPtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
   if (!ds) {
-    throw InputError(what + ": not a vector file OGR can read; give GeoJSON, shapefile, "
-                            "GeoPackage or KML");
+    throw InputError(what +
+                     ": not a vector file OGR can read; give GeoJSON, shapefile, "
+                     "GeoPackage or KML");
   }
   Geometries out;
   const OGRSpatialReference wgs84 = detail::wgs84LonLat();
@@ -440,8 +443,8 @@ int mergeSmallPatches(std::vector<std::uint8_t>& levels_of, int rows, int cols, 
             for (int dr = -1; dr <= 1 && !touches; ++dr) {
               for (int dc = -1; dc <= 1 && !touches; ++dc) {
                 const int rr = r + dr, cc = c + dc;
-                touches = rr >= 0 && rr < rows && cc >= 0 && cc < cols &&
-                          labels.at<int>(rr, cc) == id;
+                touches =
+                    rr >= 0 && rr < rows && cc >= 0 && cc < cols && labels.at<int>(rr, cc) == id;
               }
             }
             if (touches) ++votes[neighbour];
@@ -450,15 +453,15 @@ int mergeSmallPatches(std::vector<std::uint8_t>& levels_of, int rows, int cols, 
         int best = 0;
         for (int k = 1; k <= levels; ++k) {
           // Ties go to the level closer to the patch's own, then to the higher priority.
-          if (votes[k] > votes[best] ||
-              (best != 0 && votes[k] == votes[best] && votes[k] > 0 &&
-               std::abs(k - level) < std::abs(best - level))) {
+          if (votes[k] > votes[best] || (best != 0 && votes[k] == votes[best] && votes[k] > 0 &&
+                                         std::abs(k - level) < std::abs(best - level))) {
             best = k;
           }
         }
         for (int r = top; r < top + height; ++r) {
           for (int c = left; c < left + width; ++c) {
-            if (labels.at<int>(r, c) == id) levels_of[r * cols + c] = static_cast<std::uint8_t>(best);
+            if (labels.at<int>(r, c) == id)
+              levels_of[r * cols + c] = static_cast<std::uint8_t>(best);
           }
         }
         ++merged;
@@ -487,29 +490,38 @@ void recordFile(std::map<std::string, std::string>& meta, const std::string& key
   }
 }
 
-std::string lonLatText(LonLat p) { return number(p.lon) + "," + number(p.lat); }
+std::string lonLatText(LonLat p) {
+  return number(p.lon) + "," + number(p.lat);
+}
 
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
 
-std::vector<double> paperThresholds() { return {100000.0, 230000.0, 410000.0, kInf}; }
+std::vector<double> paperThresholds() {
+  return {100000.0, 230000.0, 410000.0, kInf};
+}
 
 const char* indexName(ChlorophyllIndex index) {
   switch (index) {
-    case ChlorophyllIndex::None: return "none";
-    case ChlorophyllIndex::CIRedEdge: return "cire";
-    case ChlorophyllIndex::NDRE: return "ndre";
-    case ChlorophyllIndex::NDVI: return "ndvi";
-    case ChlorophyllIndex::MTCI: return "mtci";
+    case ChlorophyllIndex::None:
+      return "none";
+    case ChlorophyllIndex::CIRedEdge:
+      return "cire";
+    case ChlorophyllIndex::NDRE:
+      return "ndre";
+    case ChlorophyllIndex::NDVI:
+      return "ndvi";
+    case ChlorophyllIndex::MTCI:
+      return "mtci";
   }
   return "none";
 }
 
 ChlorophyllIndex parseIndex(const std::string& name) {
-  for (ChlorophyllIndex i : {ChlorophyllIndex::None, ChlorophyllIndex::CIRedEdge,
-                             ChlorophyllIndex::NDRE, ChlorophyllIndex::NDVI,
-                             ChlorophyllIndex::MTCI}) {
+  for (ChlorophyllIndex i :
+       {ChlorophyllIndex::None, ChlorophyllIndex::CIRedEdge, ChlorophyllIndex::NDRE,
+        ChlorophyllIndex::NDVI, ChlorophyllIndex::MTCI}) {
     if (name == indexName(i)) return i;
   }
   throw InputError("--index '" + name + "' is not known; use cire, ndre, ndvi or mtci");
@@ -605,7 +617,8 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
     if (options.levels != 3) {
       throw InputError("--levels " + std::to_string(options.levels) +
                        ": the paper's thresholds define 3 levels; add --quantiles or --thresholds "
-                       "with " + std::to_string(options.levels + 1) + " values");
+                       "with " +
+                       std::to_string(options.levels + 1) + " values");
     }
   }
 
@@ -656,8 +669,9 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
     Geometries geometries = readGeometries(options.aoi, options.aoi, wgs84);
     aoi_wgs84 = polygonUnion(geometries);
     if (!aoi_wgs84) {
-      throw InputError(options.aoi + ": the field boundary has no polygons; give a polygon "
-                                     "layer (points and lines cannot bound a field)");
+      throw InputError(options.aoi +
+                       ": the field boundary has no polygons; give a polygon "
+                       "layer (points and lines cannot bound a field)");
     }
   }
   std::unique_ptr<OGRGeometry> footprint_wgs84;
@@ -665,9 +679,9 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
     TransformPtr to_wgs84 = makeTransform(r.srs, wgs84);
     if (!to_wgs84) throw InputError(r.what + ": its CRS cannot be transformed to WGS84");
     auto outline = transformed(*footprint(r), to_wgs84.get(), r.what);
-    footprint_wgs84 = footprint_wgs84 ? std::unique_ptr<OGRGeometry>(
-                                            footprint_wgs84->Intersection(outline.get()))
-                                      : std::move(outline);
+    footprint_wgs84 =
+        footprint_wgs84 ? std::unique_ptr<OGRGeometry>(footprint_wgs84->Intersection(outline.get()))
+                        : std::move(outline);
   }
   const OGRGeometry& area_wgs84 = aoi_wgs84 ? *aoi_wgs84 : *footprint_wgs84;
   OGREnvelope area_envelope;
@@ -699,8 +713,9 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   for (const RasterSource& r : rasters) {
     TransformPtr to_grid = makeTransform(r.srs, grid.srs);
     auto outline = transformed(*footprint(r), to_grid.get(), r.what);
-    raster_area = raster_area ? std::unique_ptr<OGRGeometry>(raster_area->Intersection(outline.get()))
-                              : std::move(outline);
+    raster_area = raster_area
+                      ? std::unique_ptr<OGRGeometry>(raster_area->Intersection(outline.get()))
+                      : std::move(outline);
   }
   if (aoi && !aoi->Intersects(raster_area.get())) {
     throw InputError(options.aoi + ": the field boundary does not overlap the raster " +
@@ -717,10 +732,10 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   }
   grid.min_x = std::floor(extent.MinX / grid.cell) * grid.cell;
   grid.max_y = std::ceil(extent.MaxY / grid.cell) * grid.cell;
-  grid.cols = static_cast<int>(std::llround((std::ceil(extent.MaxX / grid.cell) * grid.cell -
-                                             grid.min_x) / grid.cell));
-  grid.rows = static_cast<int>(std::llround((grid.max_y - std::floor(extent.MinY / grid.cell) *
-                                             grid.cell) / grid.cell));
+  grid.cols = static_cast<int>(
+      std::llround((std::ceil(extent.MaxX / grid.cell) * grid.cell - grid.min_x) / grid.cell));
+  grid.rows = static_cast<int>(
+      std::llround((grid.max_y - std::floor(extent.MinY / grid.cell) * grid.cell) / grid.cell));
   if (static_cast<double>(grid.rows) * grid.cols > 4.0e8) {
     throw InputError("--cell-size " + number(grid.cell) + ": the grid would have " +
                      std::to_string(grid.rows) + " x " + std::to_string(grid.cols) +
@@ -737,8 +752,8 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
                                      : reflectanceScaling(r.ds->GetRasterBand(r.band));
     const double from = 0.05 + 0.8 * i / rasters.size();
     const double to = 0.05 + 0.8 * (i + 1) / rasters.size();
-    warped.push_back(warpBand(r, scaling, options.nodata, grid, options.resampling, progress,
-                              from, to));
+    warped.push_back(
+        warpBand(r, scaling, options.nodata, grid, options.resampling, progress, from, to));
   }
   std::vector<float> value;
   std::vector<std::uint8_t> valid_percent;
@@ -756,11 +771,20 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
       double v = NAN;
       // Band order is that of `needed` above.
       switch (options.index) {
-        case ChlorophyllIndex::CIRedEdge: v = band(1) / band(0) - 1.0; break;
-        case ChlorophyllIndex::NDRE: v = (band(1) - band(0)) / (band(1) + band(0)); break;
-        case ChlorophyllIndex::NDVI: v = (band(1) - band(0)) / (band(1) + band(0)); break;
-        case ChlorophyllIndex::MTCI: v = (band(2) - band(1)) / (band(1) - band(0)); break;
-        case ChlorophyllIndex::None: break;
+        case ChlorophyllIndex::CIRedEdge:
+          v = band(1) / band(0) - 1.0;
+          break;
+        case ChlorophyllIndex::NDRE:
+          v = (band(1) - band(0)) / (band(1) + band(0));
+          break;
+        case ChlorophyllIndex::NDVI:
+          v = (band(1) - band(0)) / (band(1) + band(0));
+          break;
+        case ChlorophyllIndex::MTCI:
+          v = (band(2) - band(1)) / (band(1) - band(0));
+          break;
+        case ChlorophyllIndex::None:
+          break;
       }
       value[c] = std::isfinite(v) ? static_cast<float>(v) : kNaN;
     }
@@ -790,8 +814,9 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
     }
   }
   if (bottom < 0) {
-    throw InputError(rasters.front().what + ": every pixel in the area is nodata (nodata value, "
-                                            "NaN or inf); check --band, --nodata and --aoi");
+    throw InputError(rasters.front().what +
+                     ": every pixel in the area is nodata (nodata value, "
+                     "NaN or inf); check --band, --nodata and --aoi");
   }
   if (!aoi && (top > 0 || left > 0 || bottom < grid.rows - 1 || right < grid.cols - 1)) {
     const int rows = bottom - top + 1, cols = right - left + 1;
@@ -816,8 +841,8 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   // -- Thresholds.
   Thresholds thresholds;
   if (options.quantiles) {
-    const double floor = options.floor ? *options.floor
-                         : !options.thresholds.empty()            ? options.thresholds.front()
+    const double floor = options.floor                             ? *options.floor
+                         : !options.thresholds.empty()             ? options.thresholds.front()
                          : options.index == ChlorophyllIndex::None ? paperThresholds().front()
                                                                    : -kInf;
     const double cap = options.thresholds.empty() ? kInf : options.thresholds.back();
@@ -826,8 +851,9 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
       if (usable(c) && value[c] >= floor && value[c] <= cap) above.push_back(value[c]);
     }
     if (above.empty()) {
-      throw InputError("--floor " + number(floor) + ": no cell reaches the non-task floor; lower "
-                                                    "--floor or check the input");
+      throw InputError("--floor " + number(floor) +
+                       ": no cell reaches the non-task floor; lower "
+                       "--floor or check the input");
     }
     thresholds.values.push_back(floor);
     for (int k = 1; k < options.levels; ++k) {
@@ -842,8 +868,8 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
         thresholds.values[i] = std::nextafter(static_cast<float>(thresholds.values[i - 1]), kInf);
       }
     }
-    thresholds.method = "equal-count quantiles of " + std::to_string(above.size()) +
-                        " cells at or above the floor";
+    thresholds.method =
+        "equal-count quantiles of " + std::to_string(above.size()) + " cells at or above the floor";
   } else if (!options.thresholds.empty()) {
     thresholds.values = options.thresholds;
     thresholds.method = "given (--thresholds)";
@@ -856,7 +882,8 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   std::vector<std::uint8_t> level_of(grid_cells, 0);
   for (std::size_t c = 0; c < grid_cells; ++c) {
     if (usable(c)) {
-      level_of[c] = static_cast<std::uint8_t>(classify(value[c], thresholds.values, options.invert));
+      level_of[c] =
+          static_cast<std::uint8_t>(classify(value[c], thresholds.values, options.invert));
     }
   }
   value = {};
@@ -1001,8 +1028,8 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
     meta["value"] = std::string(indexName(options.index)) +
                     " from reflectance (integers divided by 10000 unless a scale tag is set)";
   }
-  meta["source_size_px"] = std::to_string(rasters.front().width) + "x" +
-                           std::to_string(rasters.front().height);
+  meta["source_size_px"] =
+      std::to_string(rasters.front().width) + "x" + std::to_string(rasters.front().height);
   if (options.nodata) meta["nodata_override"] = number(*options.nodata);
   meta["crs"] = grid.definition + (options.crs == "auto" ? " (auto: UTM zone of the area)" : "");
   meta["cell_size_m"] = number(grid.cell);
@@ -1012,8 +1039,8 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   meta["levels"] = std::to_string(options.levels);
   meta["thresholds"] = joinNumbers(thresholds.values);
   meta["threshold_method"] = thresholds.method;
-  meta["level_order"] = options.invert ? "lowest values are level 1 (--invert)"
-                                       : "highest values are level 1";
+  meta["level_order"] =
+      options.invert ? "lowest values are level 1 (--invert)" : "highest values are level 1";
   meta["min_valid"] = number(options.min_valid);
   meta["min_patch_cells"] = std::to_string(options.min_patch_cells);
   meta["patches_merged"] = std::to_string(merged_patches);

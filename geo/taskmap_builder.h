@@ -69,8 +69,8 @@ struct TaskMapOptions {
   double min_valid = 0.5;       // a cell needs this share of valid pixels
   int min_patch_cells = 0;      // priority patches smaller than this merge into a neighbour
 
-  std::vector<std::string> obstacles;  // OGR vectors of any geometry type
-  double obstacle_buffer = 0.0;        // metres added around every obstacle
+  std::vector<std::string> obstacles;      // OGR vectors of any geometry type
+  double obstacle_buffer = 0.0;            // metres added around every obstacle
   std::vector<std::string> station_files;  // OGR point layers
   std::vector<LonLat> stations;            // WGS84
   std::optional<LonLat> start;             // default: the first station

@@ -127,8 +127,9 @@ std::string taskMapClassName(std::uint8_t code) {
 
 void writeTaskMapGeoTiff(const std::string& path, const TaskMap& map) {
   if (!map.geo().hasCrs()) {
-    throw InputError(path + ": the task map has no CRS; a GeoTIFF needs a georeferenced map "
-                            "(write a .map file instead)");
+    throw InputError(path +
+                     ": the task map has no CRS; a GeoTIFF needs a georeferenced map "
+                     "(write a .map file instead)");
   }
   std::vector<std::uint8_t> codes = map.codes();
   for (Cell s : map.stations()) codes[map.index(s)] = kTiffStation;
@@ -169,7 +170,8 @@ void writeTaskMapGeoTiff(const std::string& path, const TaskMap& map) {
     for (int code = 0; code < 256; ++code) {
       const auto byte = static_cast<std::uint8_t>(code);
       const std::uint32_t rgb = isKnownCode(byte) ? taskMapColour(byte, map.levels()) : 0;
-      const GDALColorEntry entry{static_cast<short>(rgb >> 16), static_cast<short>((rgb >> 8) & 0xff),
+      const GDALColorEntry entry{static_cast<short>(rgb >> 16),
+                                 static_cast<short>((rgb >> 8) & 0xff),
                                  static_cast<short>(rgb & 0xff), 255};
       table.SetColorEntry(code, &entry);
     }
@@ -180,8 +182,8 @@ void writeTaskMapGeoTiff(const std::string& path, const TaskMap& map) {
       band->SetMetadataItem(("CLASS_" + std::to_string(code)).c_str(),
                             taskMapClassName(byte).c_str());
     }
-    if (band->RasterIO(GF_Write, 0, 0, map.cols(), map.rows(), codes.data(), map.cols(),
-                       map.rows(), GDT_Byte, 0, 0) != CE_None) {
+    if (band->RasterIO(GF_Write, 0, 0, map.cols(), map.rows(), codes.data(), map.cols(), map.rows(),
+                       GDT_Byte, 0, 0) != CE_None) {
       throw InputError(path + ": could not write the GeoTIFF: " + lastGdalMessage());
     }
     CPLErrorReset();
@@ -194,7 +196,8 @@ void writeTaskMapGeoTiff(const std::string& path, const TaskMap& map) {
 
 TaskMap readTaskMapGeoTiff(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": file not found; check the path");
+  if (!std::filesystem::exists(path, ec))
+    throw InputError(path + ": file not found; check the path");
   GDALAllRegister();
   QuietGdalErrors quiet;
   const char* drivers[] = {"GTiff", nullptr};
@@ -204,24 +207,27 @@ TaskMap readTaskMapGeoTiff(const std::string& path) {
                      "); give a task map made by hcpp taskmap");
   }
   if (ds->GetRasterCount() != 1 || ds->GetRasterBand(1)->GetRasterDataType() != GDT_Byte) {
-    throw InputError(path + ": not a task-map GeoTIFF (expected one Byte band of class codes); "
-                            "make one with hcpp taskmap");
+    throw InputError(path +
+                     ": not a task-map GeoTIFF (expected one Byte band of class codes); "
+                     "make one with hcpp taskmap");
   }
   double transform[6];
   if (ds->GetGeoTransform(transform) != CE_None || ds->GetSpatialRef() == nullptr) {
-    throw InputError(path + ": the task-map GeoTIFF has no georeference; make it with hcpp "
-                            "taskmap");
+    throw InputError(path +
+                     ": the task-map GeoTIFF has no georeference; make it with hcpp "
+                     "taskmap");
   }
   if (transform[2] != 0.0 || transform[4] != 0.0 || transform[1] <= 0.0 ||
       transform[5] != -transform[1]) {
-    throw InputError(path + ": the task-map GeoTIFF must be a north-up grid of square cells; "
-                            "make it with hcpp taskmap");
+    throw InputError(path +
+                     ": the task-map GeoTIFF must be a north-up grid of square cells; "
+                     "make it with hcpp taskmap");
   }
   const int rows = ds->GetRasterYSize();
   const int cols = ds->GetRasterXSize();
   std::vector<std::uint8_t> codes(static_cast<std::size_t>(rows) * cols);
-  if (ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, cols, rows, codes.data(), cols, rows,
-                                     GDT_Byte, 0, 0) != CE_None) {
+  if (ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, cols, rows, codes.data(), cols, rows, GDT_Byte,
+                                     0, 0) != CE_None) {
     throw InputError(path + ": cannot read the GeoTIFF: " + lastGdalMessage());
   }
 
@@ -233,8 +239,9 @@ TaskMap readTaskMapGeoTiff(const std::string& path) {
   if (!schema.empty() && (schema != kTaskMapSchema ||
                           item("HCPP_SCHEMA_VERSION") != std::to_string(kTaskMapSchemaVersion))) {
     throw InputError(path + ": task-map schema '" + schema + "' version " +
-                     item("HCPP_SCHEMA_VERSION") + " is not supported by this hcpp; remake it "
-                                                   "with hcpp taskmap");
+                     item("HCPP_SCHEMA_VERSION") +
+                     " is not supported by this hcpp; remake it "
+                     "with hcpp taskmap");
   }
 
   int highest_level = 0;
@@ -282,8 +289,9 @@ TaskMap readTaskMapGeoTiff(const std::string& path) {
   const std::vector<Cell> stations = item("HCPP_STATIONS").empty() && schema.empty()
                                          ? coded_stations
                                          : parseCells(item("HCPP_STATIONS"), path, "HCPP_STATIONS");
-  std::vector<Cell> starts =
-      item("HCPP_START").empty() ? coded_starts : parseCells(item("HCPP_START"), path, "HCPP_START");
+  std::vector<Cell> starts = item("HCPP_START").empty()
+                                 ? coded_starts
+                                 : parseCells(item("HCPP_START"), path, "HCPP_START");
   try {
     for (Cell s : stations) map.addStation(s);
   } catch (const std::invalid_argument& e) {

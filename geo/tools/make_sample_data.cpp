@@ -9,8 +9,8 @@
 #include <gdal_priv.h>
 
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <random>
 #include <string>
@@ -28,7 +28,9 @@ constexpr int kRows = 120;  // 2.4 km
 constexpr float kNoData = -9999.0f;
 
 // Uniform in [0, 1) from the generator's raw 32-bit output (distributions are not portable).
-double uniform(std::mt19937& rng) { return rng() / 4294967296.0; }
+double uniform(std::mt19937& rng) {
+  return rng() / 4294967296.0;
+}
 
 struct Field {
   double col0, row0, col1, row1;  // pixel rectangle
@@ -52,8 +54,12 @@ struct Waves {
   }
 };
 
-double lonOf(double col) { return kWest + col * kPixelLon; }
-double latOf(double row) { return kNorth - row * kPixelLat; }
+double lonOf(double col) {
+  return kWest + col * kPixelLon;
+}
+double latOf(double row) {
+  return kNorth - row * kPixelLat;
+}
 
 std::string point(double col, double row) {
   char text[64];
@@ -62,15 +68,15 @@ std::string point(double col, double row) {
 }
 
 std::string ring(double c0, double r0, double c1, double r1) {
-  return "[[" + point(c0, r0) + ", " + point(c1, r0) + ", " + point(c1, r1) + ", " +
-         point(c0, r1) + ", " + point(c0, r0) + "]]";
+  return "[[" + point(c0, r0) + ", " + point(c1, r0) + ", " + point(c1, r1) + ", " + point(c0, r1) +
+         ", " + point(c0, r0) + "]]";
 }
 
 std::string feature(const std::string& name, const std::string& kind, const std::string& type,
                     const std::string& coordinates) {
   return "    {\"type\": \"Feature\", \"properties\": {\"name\": \"" + name + "\", \"kind\": \"" +
-         kind + "\"}, \"geometry\": {\"type\": \"" + type + "\", \"coordinates\": " +
-         coordinates + "}}";
+         kind + "\"}, \"geometry\": {\"type\": \"" + type + "\", \"coordinates\": " + coordinates +
+         "}}";
 }
 
 void writeCollection(const std::string& path, const std::vector<std::string>& features) {
@@ -96,8 +102,8 @@ int main(int argc, char** argv) {
   // Five fields on the paper's CCC scale (section 2.1: 100000-230000 III, 230000-410000 II,
   // above 410000 I), with roads between them.
   const std::vector<Field> fields = {
-      {6, 8, 70, 52, 330000},      {76, 8, 154, 52, 250000},  {6, 60, 50, 112, 440000},
-      {56, 60, 110, 112, 300000},  {116, 60, 154, 112, 180000},
+      {6, 8, 70, 52, 330000},     {76, 8, 154, 52, 250000},    {6, 60, 50, 112, 440000},
+      {56, 60, 110, 112, 300000}, {116, 60, 154, 112, 180000},
   };
   std::vector<Waves> waves;
   for (std::size_t i = 0; i < fields.size(); ++i) waves.emplace_back(rng);
@@ -135,8 +141,8 @@ int main(int argc, char** argv) {
   GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
   const std::string tif = dir + "/changchun_ccc.tif";
   const char* options[] = {"COMPRESS=DEFLATE", "PREDICTOR=3", nullptr};
-  GDALDataset* ds = gtiff->Create(tif.c_str(), kCols, kRows, 1, GDT_Float32,
-                                  const_cast<char**>(options));
+  GDALDataset* ds =
+      gtiff->Create(tif.c_str(), kCols, kRows, 1, GDT_Float32, const_cast<char**>(options));
   if (!ds) {
     std::fprintf(stderr, "hcpp_make_sample_data: cannot create %s\n", tif.c_str());
     return 2;
@@ -149,7 +155,8 @@ int main(int argc, char** argv) {
   GDALRasterBand* band = ds->GetRasterBand(1);
   band->SetNoDataValue(kNoData);
   band->SetDescription("CCC (synthetic, hcpp_make_sample_data)");
-  ds->SetMetadataItem("HCPP_GENERATOR", ("hcpp_make_sample_data seed " + std::to_string(seed)).c_str());
+  ds->SetMetadataItem("HCPP_GENERATOR",
+                      ("hcpp_make_sample_data seed " + std::to_string(seed)).c_str());
   if (band->RasterIO(GF_Write, 0, 0, kCols, kRows, ccc.data(), kCols, kRows, GDT_Float32, 0, 0) !=
       CE_None) {
     return 2;
@@ -160,15 +167,14 @@ int main(int argc, char** argv) {
   writeCollection(dir + "/field_boundary.geojson",
                   {feature("farm 1", "field boundary", "Polygon", ring(8, 10, 68, 50)),
                    feature("farm 2", "field boundary", "Polygon", ring(8, 62, 108, 110))});
-  writeCollection(
-      dir + "/obstacles.geojson",
-      {feature("farm building", "building", "Polygon", ring(40, 40, 45, 44)),
-       feature("grain store", "building", "Polygon", ring(70, 96, 74, 101)),
-       feature("shelter belt", "tree line", "LineString",
-               "[" + point(52, 64) + ", " + point(52, 108) + "]"),
-       feature("pole 1", "power pole", "Point", point(20, 80)),
-       feature("pole 2", "power pole", "Point", point(30, 80)),
-       feature("pole 3", "power pole", "Point", point(40, 80))});
+  writeCollection(dir + "/obstacles.geojson",
+                  {feature("farm building", "building", "Polygon", ring(40, 40, 45, 44)),
+                   feature("grain store", "building", "Polygon", ring(70, 96, 74, 101)),
+                   feature("shelter belt", "tree line", "LineString",
+                           "[" + point(52, 64) + ", " + point(52, 108) + "]"),
+                   feature("pole 1", "power pole", "Point", point(20, 80)),
+                   feature("pole 2", "power pole", "Point", point(30, 80)),
+                   feature("pole 3", "power pole", "Point", point(40, 80))});
   writeCollection(dir + "/stations.geojson",
                   {feature("station A", "charging station", "Point", point(8.5, 56)),
                    feature("station B", "charging station", "Point", point(108.5, 56))});

@@ -2,6 +2,7 @@ add_executable(hcpp_cli_tests
   cli_basics_test.cpp
   render_cli_test.cpp
   export_cli_test.cpp
+  taskmap_cli_test.cpp
 )
 target_link_libraries(hcpp_cli_tests PRIVATE hcpp_cli GTest::gtest_main
                       nlohmann_json::nlohmann_json hcpp_warnings)

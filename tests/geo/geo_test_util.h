@@ -29,8 +29,8 @@ inline void writeRaster(const std::string& path, const RasterSpec& spec,
                         const std::vector<double>& values) {
   GDALAllRegister();
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GTiff");
-  GDALDataset* ds = driver->Create(path.c_str(), spec.cols, spec.rows, spec.bands, spec.type,
-                                   nullptr);
+  GDALDataset* ds =
+      driver->Create(path.c_str(), spec.cols, spec.rows, spec.bands, spec.type, nullptr);
   ASSERT_NE(ds, nullptr) << path;
   if (!spec.crs.empty()) {
     ds->SetGeoTransform(const_cast<double*>(spec.transform));
@@ -65,8 +65,8 @@ inline std::string geoJson(const std::vector<std::string>& geometries, int epsg 
   }
   out += "\"features\":[";
   for (std::size_t i = 0; i < geometries.size(); ++i) {
-    out += std::string(i ? "," : "") + "{\"type\":\"Feature\",\"properties\":{},\"geometry\":" +
-           geometries[i] + "}";
+    out += std::string(i ? "," : "") +
+           "{\"type\":\"Feature\",\"properties\":{},\"geometry\":" + geometries[i] + "}";
   }
   return out + "]}";
 }
@@ -80,8 +80,8 @@ inline std::string num(double v) {
 
 inline std::string polygonJson(double x0, double y0, double x1, double y1) {
   return "{\"type\":\"Polygon\",\"coordinates\":[[[" + num(x0) + "," + num(y0) + "],[" + num(x1) +
-         "," + num(y0) + "],[" + num(x1) + "," + num(y1) + "],[" + num(x0) + "," + num(y1) +
-         "],[" + num(x0) + "," + num(y0) + "]]]}";
+         "," + num(y0) + "],[" + num(x1) + "," + num(y1) + "],[" + num(x0) + "," + num(y1) + "],[" +
+         num(x0) + "," + num(y0) + "]]]}";
 }
 
 inline std::string pointJson(double x, double y) {

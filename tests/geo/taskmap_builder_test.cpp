@@ -37,7 +37,9 @@ class TaskMapBuilder : public GeoTempDir {
   }
 };
 
-int levelAt(const grid::TaskMap& map, int row, int col) { return map.level({row, col}); }
+int levelAt(const grid::TaskMap& map, int row, int col) {
+  return map.level({row, col});
+}
 
 TEST_F(TaskMapBuilder, KnownValuesGiveExactClassCounts) {
   std::vector<double> values;
@@ -207,8 +209,8 @@ TEST_F(TaskMapBuilder, GeographicAndPreProjectedInputGiveTheSameMap) {
   // ... and the same data warped to EPSG:4326 at about the same resolution.
   {
     GDALDatasetH src = GDALOpen(path("utm.tif").c_str(), GA_ReadOnly);
-    const char* args[] = {"-t_srs", "EPSG:4326", "-r", "near", "-tr", "0.00006", "0.000045",
-                          "-dstnodata", "nan", nullptr};
+    const char* args[] = {"-t_srs",  "EPSG:4326", "-r",         "near", "-tr",
+                          "0.00006", "0.000045",  "-dstnodata", "nan",  nullptr};
     GDALWarpAppOptions* warp = GDALWarpAppOptionsNew(const_cast<char**>(args), nullptr);
     GDALDatasetH out = GDALWarp(path("geo.tif").c_str(), nullptr, 1, &src, warp, nullptr);
     ASSERT_NE(out, nullptr);
@@ -217,8 +219,7 @@ TEST_F(TaskMapBuilder, GeographicAndPreProjectedInputGiveTheSameMap) {
     GDALClose(src);
   }
   // An AOI well inside both gives both maps the same extent.
-  writeFile(path("aoi.geojson"),
-            geoJson({polygonJson(500100, 4798900, 501100, 4799900)}, 32651));
+  writeFile(path("aoi.geojson"), geoJson({polygonJson(500100, 4798900, 501100, 4799900)}, 32651));
   TaskMapOptions o;
   o.crs = "EPSG:32651";
   o.aoi = path("aoi.geojson");
@@ -274,8 +275,8 @@ TEST_F(TaskMapBuilder, ObstaclesAreBurntInAllTouchedWithBuffer) {
   writeFile(path("obstacles.geojson"),
             geoJson({polygonJson(500045, 4799955, 500075, 4799925),  // touches 2x2 cells
                      "{\"type\":\"LineString\",\"coordinates\":[[500210,4799810],"
-                     "[500390,4799810]]}",                           // a tree line in row 9
-                     pointJson(500310, 4799690)},                    // a pole: one cell
+                     "[500390,4799810]]}",         // a tree line in row 9
+                     pointJson(500310, 4799690)},  // a pole: one cell
                     32651));
   TaskMapOptions o = options(path("ccc.tif"));
   o.obstacles = {path("obstacles.geojson")};
@@ -296,7 +297,7 @@ TEST_F(TaskMapBuilder, ObstaclesAreBurntInAllTouchedWithBuffer) {
 
 TEST_F(TaskMapBuilder, StationsAndStartArePlacedFromLonLatAndFiles) {
   utmRaster(std::vector<double>(10 * 10, 300000), 10, 10);
-  const auto [lon, lat] = utm51ToLonLat(500030, 4799950);  // cell (2, 1)
+  const auto [lon, lat] = utm51ToLonLat(500030, 4799950);                             // cell (2, 1)
   writeFile(path("stations.geojson"), geoJson({pointJson(500170, 4799830)}, 32651));  // (8, 8)
   TaskMapOptions o = options(path("ccc.tif"));
   o.stations = {{lon, lat}};

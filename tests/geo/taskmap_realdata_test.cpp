@@ -19,10 +19,10 @@ std::string requireRealData() {
   return dir;
 }
 
-#define SKIP_WITHOUT_REAL_DATA(dir)                                                          \
-  if ((dir).empty()) {                                                                       \
-    GTEST_SKIP() << "real Sentinel-2 data not found at ../shared/realdata/ next to the "     \
-                    "project; see the realdata README to get it";                            \
+#define SKIP_WITHOUT_REAL_DATA(dir)                                                      \
+  if ((dir).empty()) {                                                                   \
+    GTEST_SKIP() << "real Sentinel-2 data not found at ../shared/realdata/ next to the " \
+                    "project; see the realdata README to get it";                        \
   }
 
 std::vector<fs::path> bigEarthNetPatches(const std::string& root) {
@@ -44,8 +44,8 @@ void expectBalancedLevels(const grid::TaskMap& map, const std::string& what) {
   const int task = counts.task();
   EXPECT_GT(task, map.cellCount() * 9 / 10) << what;
   for (int k = 0; k < map.levels(); ++k) {
-    EXPECT_NEAR(counts.per_level[k], task / map.levels(), task / 20 + 2) << what << " level "
-                                                                         << k + 1;
+    EXPECT_NEAR(counts.per_level[k], task / map.levels(), task / 20 + 2)
+        << what << " level " << k + 1;
   }
 }
 
