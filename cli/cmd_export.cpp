@@ -106,8 +106,7 @@ CommandRunner registerExportCommand(CLI::App& app) {
     const grid::TaskMap map = loadTaskMap(map_path);
     geo::checkRouteMatchesMap(map, route, options->route_path, map_path);
 
-    const geo::ExportResult result =
-        geo::exportRoute(map, route, options->output, export_options);
+    const geo::ExportResult result = geo::exportRoute(map, route, options->output, export_options);
     for (const std::string& warning : result.warnings) {
       terminal.err << "hcpp export: warning: " << warning << "\n";
     }

@@ -64,12 +64,11 @@ CommandRunner registerRenderCommand(CLI::App& app) {
     const auto file_name = [](const std::string& path) {
       return std::filesystem::path(path).filename().string();
     };
-    render_options.title = options->title.empty()
-                               ? file_name(options->map_path) +
-                                     (options->route_path.empty()
-                                          ? ""
-                                          : " + " + file_name(options->route_path))
-                               : options->title;
+    render_options.title =
+        options->title.empty()
+            ? file_name(options->map_path) +
+                  (options->route_path.empty() ? "" : " + " + file_name(options->route_path))
+            : options->title;
     geo::Picture picture;
     if (options->route_path.empty()) {
       picture = geo::renderTaskMap(map, render_options);

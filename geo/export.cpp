@@ -17,8 +17,10 @@ ExportResult exportRoute(const grid::TaskMap& map, const grid::Route& route,
   validateExportSettings(options.settings, "export");
   switch (options.format) {
     case ExportFormat::Plan:
-    case ExportFormat::Waypoints: return detail::writeMissionExport(map, route, output, options);
-    default: return detail::writeVectorExport(map, route, output, options);
+    case ExportFormat::Waypoints:
+      return detail::writeMissionExport(map, route, output, options);
+    default:
+      return detail::writeVectorExport(map, route, output, options);
   }
 }
 

@@ -15,8 +15,8 @@ namespace hcpp::geo {
 // Everything an export needs beyond the route. One struct so the project-wide settings tree can
 // hold it under "export"; to_json/from_json below give its JSON form.
 struct ExportSettings {
-  double altitude_m = 3.0;     // flight altitude above home; spray UAVs work 2-4 m over the crop
-  double speed_m_s = 4.0;      // cruise speed, for the mission and the legs' estimated times
+  double altitude_m = 3.0;  // flight altitude above home; spray UAVs work 2-4 m over the crop
+  double speed_m_s = 4.0;   // cruise speed, for the mission and the legs' estimated times
   // How mission files switch the sprayer at spray on/off boundaries:
   //   "servo":   MAV_CMD_DO_SET_SERVO (183) on servo_channel with the on/off PWM (any autopilot
   //              that drives a pump or valve from a servo output);

@@ -1,5 +1,7 @@
 #include "geo/export_legs.h"
 
+#include <algorithm>
+
 #include "grid/errors.h"
 
 namespace hcpp::geo {
@@ -10,10 +12,10 @@ std::string cellText(grid::Cell c) {
   return "[" + std::to_string(c.row) + ", " + std::to_string(c.col) + "]";
 }
 
-LegKind kindOfStep(const grid::RouteStep& step, bool covered_in_segment) {
+LegKind kindOfStep(const grid::RouteStep& step, int segment, bool covered_in_segment) {
   if (step.event == grid::StepEvent::Repeat) return LegKind::Repeat;
   if (step.to_station || step.event == grid::StepEvent::Recharge) return LegKind::ToStation;
-  if (step.segment == 0) return LegKind::Outbound;
+  if (segment == 0) return LegKind::Outbound;
   // After a recharge the UAV flies back over ground it will not spray until it reaches work.
   if (!covered_in_segment && step.event != grid::StepEvent::Cover) return LegKind::FromStation;
   return LegKind::AfterRecharge;
@@ -65,19 +67,32 @@ void checkRouteMatchesMap(const grid::TaskMap& map, const grid::Route& route,
   const std::string checksum = grid::taskMapChecksum(map);
   if (checksum != route.map_checksum) {
     throw InputError(route_source + ": task map " + map_source + " has changed since the route " +
-                     "was planned (checksum " + checksum + ", route expects " +
-                     route.map_checksum + "); re-plan the route on the current map");
+                     "was planned (checksum " + checksum + ", route expects " + route.map_checksum +
+                     "); re-plan the route on the current map");
   }
   checkRouteFitsMap(map, route, route_source);
 }
 
+int flownSegment(const grid::Route& route, std::size_t step_index) {
+  const grid::RouteStep& step = route.steps[step_index];
+  if (step.event == grid::StepEvent::Recharge && step_index > 0) {
+    return std::min(step.segment, route.steps[step_index - 1].segment);
+  }
+  return step.segment;
+}
+
 const char* legKindName(LegKind kind) {
   switch (kind) {
-    case LegKind::Outbound: return "outbound";
-    case LegKind::AfterRecharge: return "after_recharge";
-    case LegKind::Repeat: return "repeat";
-    case LegKind::ToStation: return "to_station";
-    case LegKind::FromStation: return "from_station";
+    case LegKind::Outbound:
+      return "outbound";
+    case LegKind::AfterRecharge:
+      return "after_recharge";
+    case LegKind::Repeat:
+      return "repeat";
+    case LegKind::ToStation:
+      return "to_station";
+    case LegKind::FromStation:
+      return "from_station";
   }
   return "outbound";
 }
@@ -97,16 +112,17 @@ std::vector<RouteLeg> splitRouteIntoLegs(const grid::TaskMap& map, const grid::R
   bool break_after_previous = false;
   for (std::size_t i = 0; i < route.steps.size(); ++i) {
     const grid::RouteStep& step = route.steps[i];
-    const LegKind kind = kindOfStep(step, covered_segment == step.segment);
+    const int segment = flownSegment(route, i);
+    const LegKind kind = kindOfStep(step, segment, covered_segment == segment);
     const bool spray = step.event == grid::StepEvent::Cover;
     const int level = spray ? step.level : 0;
-    if (spray) covered_segment = step.segment;
+    if (spray) covered_segment = segment;
     const bool same_leg = !legs.empty() && !break_after_previous &&
-                          legs.back().segment == step.segment && legs.back().kind == kind &&
+                          legs.back().segment == segment && legs.back().kind == kind &&
                           legs.back().spray == spray && legs.back().level == level;
     if (!same_leg) {
       RouteLeg leg;
-      leg.segment = step.segment;
+      leg.segment = segment;
       leg.kind = kind;
       leg.spray = spray;
       leg.level = level;

@@ -20,6 +20,11 @@ void checkRouteFitsMap(const grid::TaskMap& map, const grid::Route& route,
 void checkRouteMatchesMap(const grid::TaskMap& map, const grid::Route& route,
                           const std::string& route_source, const std::string& map_source);
 
+// The segment a move is flown in. Planners number the recharging move itself with the segment it
+// starts (n after the n-th recharge), but it is the last move of the flight to the station, so
+// it belongs to the segment before.
+int flownSegment(const grid::Route& route, std::size_t step_index);
+
 enum class LegKind {
   Outbound,       // segment 0, before any recharge
   AfterRecharge,  // segment n >= 1
@@ -37,16 +42,16 @@ const char* legColourClass(LegKind kind, int segment);
 struct RouteLeg {
   int segment = 0;
   LegKind kind = LegKind::Outbound;
-  bool spray = false;     // true when every move of the leg sprays the cell it enters
-  int level = 0;          // the priority level sprayed (0 when not spraying)
-  int first_step = 0;     // index into route.steps of the leg's first move
-  int step_count = 0;     // moves in the leg
-  int covered = 0;        // cells sprayed on the leg
-  int repeats = 0;        // moves into already-covered cells
-  int recharges = 0;      // 1 when the leg ends on a recharge
-  double length_m = 0;    // flown distance
-  double energy = 0;      // energy used by the leg's moves
-  double start_s = 0;     // seconds after take-off at the cruise speed (recharge time excluded)
+  bool spray = false;   // true when every move of the leg sprays the cell it enters
+  int level = 0;        // the priority level sprayed (0 when not spraying)
+  int first_step = 0;   // index into route.steps of the leg's first move
+  int step_count = 0;   // moves in the leg
+  int covered = 0;      // cells sprayed on the leg
+  int repeats = 0;      // moves into already-covered cells
+  int recharges = 0;    // 1 when the leg ends on a recharge
+  double length_m = 0;  // flown distance
+  double energy = 0;    // energy used by the leg's moves
+  double start_s = 0;   // seconds after take-off at the cruise speed (recharge time excluded)
   double end_s = 0;
   // Vertices in grid cells: the cell before the first move, then the cells entered. With
   // `simplify`, only the cells where the direction changes (and the two ends) are kept.

@@ -70,7 +70,12 @@ MissionItem sprayItem(const ExportSettings& s, bool on) {
   } else {
     item.command = kDoSetServo;
     item.params = {static_cast<double>(s.servo_channel),
-                   static_cast<double>(on ? s.servo_pwm_on : s.servo_pwm_off), 0, 0, 0, 0, 0};
+                   static_cast<double>(on ? s.servo_pwm_on : s.servo_pwm_off),
+                   0,
+                   0,
+                   0,
+                   0,
+                   0};
   }
   return item;
 }
@@ -97,8 +102,8 @@ Mission buildMission(const grid::TaskMap& map, const grid::Route& route,
       spraying = leg.spray;
     }
     for (std::size_t v = 1; v < leg.vertices.size(); ++v) {
-      items.push_back(navItem(kNavWaypoint, wgs84.cellCentre(leg.vertices[v]),
-                              settings.altitude_m));
+      items.push_back(
+          navItem(kNavWaypoint, wgs84.cellCentre(leg.vertices[v]), settings.altitude_m));
     }
     if (leg.recharges > 0) {
       const LonLat station = wgs84.cellCentre(leg.vertices.back());
@@ -125,9 +130,9 @@ std::string planText(const grid::TaskMap& map, const Mission& mission,
     const MissionItem& m = mission.items[i];
     nlohmann::json params = nlohmann::json::array();
     for (double p : m.params) params.push_back(paramJson(p));
-    nlohmann::json item = {{"type", "SimpleItem"},   {"command", m.command},
-                           {"frame", m.frame},       {"params", params},
-                           {"autoContinue", true},   {"doJumpId", static_cast<int>(i) + 1}};
+    nlohmann::json item = {{"type", "SimpleItem"}, {"command", m.command},
+                           {"frame", m.frame},     {"params", params},
+                           {"autoContinue", true}, {"doJumpId", static_cast<int>(i) + 1}};
     if (m.has_position) {
       item["Altitude"] = m.params[6];
       item["AltitudeMode"] = 1;  // relative to home
@@ -144,9 +149,10 @@ std::string planText(const grid::TaskMap& map, const Mission& mission,
       {"fileType", "Plan"},
       {"version", 1},
       {"groundStation", "hcpp"},
-      {"geoFence", {{"circles", nlohmann::json::array()},
-                    {"polygons", nlohmann::json::array()},
-                    {"version", 2}}},
+      {"geoFence",
+       {{"circles", nlohmann::json::array()},
+        {"polygons", nlohmann::json::array()},
+        {"version", 2}}},
       {"rallyPoints", {{"points", rally}, {"version", 2}}},
       {"mission",
        {{"version", 2},
@@ -165,9 +171,9 @@ std::string waypointLine(int index, bool current, const MissionItem& m) {
   const auto value = [](double v) { return std::isnan(v) ? 0.0 : v; };
   char line[320];
   std::snprintf(line, sizeof line, "%d\t%d\t%d\t%d\t%.8g\t%.8g\t%.8g\t%.8g\t%.9f\t%.9f\t%.3f\t1\n",
-                index, current ? 1 : 0, m.frame, m.command, value(m.params[0]),
-                value(m.params[1]), value(m.params[2]), value(m.params[3]), value(m.params[4]),
-                value(m.params[5]), value(m.params[6]));
+                index, current ? 1 : 0, m.frame, m.command, value(m.params[0]), value(m.params[1]),
+                value(m.params[2]), value(m.params[3]), value(m.params[4]), value(m.params[5]),
+                value(m.params[6]));
   return line;
 }
 
@@ -192,9 +198,8 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
   ExportResult result;
   result.mission_items = static_cast<int>(mission.items.size());
   if (result.mission_items > settings.max_mission_items) {
-    result.warnings.push_back(output + ": the mission has " +
-                              std::to_string(result.mission_items) + " items, more than " +
-                              "export.max_mission_items = " +
+    result.warnings.push_back(output + ": the mission has " + std::to_string(result.mission_items) +
+                              " items, more than " + "export.max_mission_items = " +
                               std::to_string(settings.max_mission_items) +
                               "; many autopilots refuse it, so split the route or raise the limit");
   }

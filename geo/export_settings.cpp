@@ -10,7 +10,9 @@ namespace {
 
 constexpr const char* kSection = "export";
 
-std::string keyName(const std::string& key) { return std::string(kSection) + "." + key; }
+std::string keyName(const std::string& key) {
+  return std::string(kSection) + "." + key;
+}
 
 template <typename T>
 void readValue(const nlohmann::json& json, const std::string& key, T& value) {
@@ -28,9 +30,12 @@ void readValue(const nlohmann::json& json, const std::string& key, T& value) {
 }  // namespace
 
 void to_json(nlohmann::json& json, const ExportSettings& s) {
-  json = {{"altitude_m", s.altitude_m},         {"speed_m_s", s.speed_m_s},
-          {"spray_command", s.spray_command},   {"servo_channel", s.servo_channel},
-          {"servo_pwm_on", s.servo_pwm_on},     {"servo_pwm_off", s.servo_pwm_off},
+  json = {{"altitude_m", s.altitude_m},
+          {"speed_m_s", s.speed_m_s},
+          {"spray_command", s.spray_command},
+          {"servo_channel", s.servo_channel},
+          {"servo_pwm_on", s.servo_pwm_on},
+          {"servo_pwm_off", s.servo_pwm_off},
           {"max_mission_items", s.max_mission_items}};
 }
 
@@ -77,8 +82,10 @@ void validateExportSettings(const ExportSettings& s, const std::string& source) 
     fail("speed_m_s", "must be above 0 and at most 50 m/s");
   }
   if (s.spray_command != "servo" && s.spray_command != "sprayer") {
-    fail("spray_command", "must be \"servo\" (MAV_CMD_DO_SET_SERVO) or \"sprayer\" "
-                          "(MAV_CMD_DO_SPRAYER), got \"" + s.spray_command + "\"");
+    fail("spray_command",
+         "must be \"servo\" (MAV_CMD_DO_SET_SERVO) or \"sprayer\" "
+         "(MAV_CMD_DO_SPRAYER), got \"" +
+             s.spray_command + "\"");
   }
   if (s.servo_channel < 1 || s.servo_channel > 32) fail("servo_channel", "must be 1..32");
   if (s.servo_pwm_on < 800 || s.servo_pwm_on > 2200) fail("servo_pwm_on", "must be 800..2200");
@@ -90,11 +97,16 @@ void validateExportSettings(const ExportSettings& s, const std::string& source) 
 
 const char* exportFormatName(ExportFormat format) {
   switch (format) {
-    case ExportFormat::GeoJson: return "geojson";
-    case ExportFormat::Kml: return "kml";
-    case ExportFormat::Gpkg: return "gpkg";
-    case ExportFormat::Plan: return "plan";
-    case ExportFormat::Waypoints: return "waypoints";
+    case ExportFormat::GeoJson:
+      return "geojson";
+    case ExportFormat::Kml:
+      return "kml";
+    case ExportFormat::Gpkg:
+      return "gpkg";
+    case ExportFormat::Plan:
+      return "plan";
+    case ExportFormat::Waypoints:
+      return "waypoints";
   }
   return "geojson";
 }

@@ -54,17 +54,27 @@ struct FieldSpec {
 };
 
 const FieldSpec kLegFields[] = {
-    {"name", OFTString},      {"role", OFTString},       {"leg", OFTInteger},
-    {"segment", OFTInteger},  {"kind", OFTString},       {"style", OFTString},
-    {"spray", OFTInteger, OFSTBoolean},                  {"level", OFTInteger},
-    {"steps", OFTInteger},    {"covered", OFTInteger},   {"repeats", OFTInteger},
-    {"recharges", OFTInteger}, {"length_m", OFTReal},    {"energy", OFTReal},
-    {"start_s", OFTReal},     {"end_s", OFTReal},
+    {"name", OFTString},
+    {"role", OFTString},
+    {"leg", OFTInteger},
+    {"segment", OFTInteger},
+    {"kind", OFTString},
+    {"style", OFTString},
+    {"spray", OFTInteger, OFSTBoolean},
+    {"level", OFTInteger},
+    {"steps", OFTInteger},
+    {"covered", OFTInteger},
+    {"repeats", OFTInteger},
+    {"recharges", OFTInteger},
+    {"length_m", OFTReal},
+    {"energy", OFTReal},
+    {"start_s", OFTReal},
+    {"end_s", OFTReal},
 };
 const FieldSpec kPointFields[] = {
     {"name", OFTString}, {"role", OFTString}, {"row", OFTInteger}, {"col", OFTInteger}};
 const FieldSpec kFootprintFields[] = {
-    {"name", OFTString},  {"role", OFTString},     {"row", OFTInteger}, {"col", OFTInteger},
+    {"name", OFTString},   {"role", OFTString},     {"row", OFTInteger}, {"col", OFTInteger},
     {"level", OFTInteger}, {"segment", OFTInteger}, {"leg", OFTInteger}};
 
 // Where map coordinates go: WGS84 through PROJ for GeoJSON and KML, the map's own CRS for
@@ -176,6 +186,42 @@ void addKmlStyles(GDALDataset* ds) {
   ds->SetStyleTable(&table);
 }
 
+// QGIS loads a GeoPackage layer's default style from the `layer_styles` table (its own
+// convention), not from a .qml beside the file, so the same style goes in there too.
+void addGpkgDefaultStyle(GDALDataset* ds, const std::string& output) {
+  CPLStringList table_options;
+  table_options.SetNameValue("FID", "id");
+  table_options.SetNameValue("DESCRIPTION", "QGIS layer styles");
+  const std::vector<FieldSpec> fields = {{"f_table_catalog", OFTString},
+                                         {"f_table_schema", OFTString},
+                                         {"f_table_name", OFTString},
+                                         {"f_geometry_column", OFTString},
+                                         {"styleName", OFTString},
+                                         {"styleQML", OFTString},
+                                         {"styleSLD", OFTString},
+                                         {"useAsDefault", OFTInteger, OFSTBoolean},
+                                         {"description", OFTString},
+                                         {"owner", OFTString},
+                                         {"ui", OFTString},
+                                         {"update_time", OFTDateTime}};
+  LayerWriter styles(ds, output, "layer_styles", nullptr, wkbNone, fields, table_options.List());
+  OGRFeature feature = styles.make();
+  styles.set(feature, "f_table_catalog", "");
+  styles.set(feature, "f_table_schema", "");
+  styles.set(feature, "f_table_name", "route");
+  styles.set(feature, "f_geometry_column", "geom");
+  styles.set(feature, "styleName", "hcpp route");
+  styles.set(feature, "styleQML", qgisRouteStyle().c_str());
+  styles.set(feature, "styleSLD", "");
+  styles.set(feature, "useAsDefault", 1);
+  styles.set(feature, "description", "hcpp: the paper's route colours");
+  styles.set(feature, "owner", "");
+  styles.set(feature, "ui", "");
+  // A fixed time keeps the file deterministic.
+  feature.SetField(feature.GetFieldIndex("update_time"), 2000, 1, 1, 0, 0, 0.0f, 100);
+  styles.add(feature, nullptr, "");
+}
+
 struct Target {
   const char* driver;
   const char* extension;  // drivers such as LIBKML choose what to write from the extension
@@ -185,9 +231,12 @@ struct Target {
 
 Target targetFor(ExportFormat format) {
   switch (format) {
-    case ExportFormat::Kml: return {"LIBKML", ".kml", true, false};
-    case ExportFormat::Gpkg: return {"GPKG", ".gpkg", false, false};
-    default: return {"GeoJSON", ".geojson", true, true};
+    case ExportFormat::Kml:
+      return {"LIBKML", ".kml", true, false};
+    case ExportFormat::Gpkg:
+      return {"GPKG", ".gpkg", false, false};
+    default:
+      return {"GeoJSON", ".geojson", true, true};
   }
 }
 
@@ -211,6 +260,8 @@ void writeDataset(const std::string& output, const std::string& temp, const Targ
       throw InputError(output + ": this GDAL has no " + target.driver +
                        " driver; install GDAL with it or choose another --format");
     }
+    // GeoPackage stamps tables with the current time; a fixed date keeps exports deterministic.
+    CPLConfigOptionSetter fixed_date("OGR_CURRENT_DATE", "2000-01-01T00:00:00.000Z", true);
     GDALDataset* ds = driver->Create(named.c_str(), 0, 0, 0, GDT_Unknown, nullptr);
     if (!ds) throw InputError(output + ": GDAL could not create the file (" + gdalMessage() + ")");
     try {
@@ -269,8 +320,8 @@ ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& rout
     CPLStringList geojson_options;
     geojson_options.SetNameValue("RFC7946", "YES");
     geojson_options.SetNameValue("COORDINATE_PRECISION", "8");
-    char** layer_options = options.format == ExportFormat::GeoJson ? geojson_options.List()
-                                                                   : nullptr;
+    char** layer_options =
+        options.format == ExportFormat::GeoJson ? geojson_options.List() : nullptr;
 
     std::unique_ptr<LayerWriter> route_layer, point_layer, footprint_layer;
     if (target.single_layer) {
@@ -283,9 +334,8 @@ ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& rout
       point_layer = std::make_unique<LayerWriter>(ds, output, "points", layer_srs, wkbPoint,
                                                   point_fields, layer_options);
       if (options.footprints) {
-        footprint_layer = std::make_unique<LayerWriter>(ds, output, "footprints", layer_srs,
-                                                        wkbPolygon, footprint_fields,
-                                                        layer_options);
+        footprint_layer = std::make_unique<LayerWriter>(
+            ds, output, "footprints", layer_srs, wkbPolygon, footprint_fields, layer_options);
       }
     }
     LayerWriter& points = point_layer ? *point_layer : *route_layer;
@@ -339,9 +389,10 @@ ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& rout
           const grid::RouteStep& step = route.steps[s];
           if (step.event != grid::StepEvent::Cover) continue;
           OGRFeature feature = footprints.make();
-          footprints.set(feature, "name", ("sprayed cell " + std::to_string(step.cell.row) + "," +
-                                           std::to_string(step.cell.col))
-                                              .c_str());
+          footprints.set(feature, "name",
+                         ("sprayed cell " + std::to_string(step.cell.row) + "," +
+                          std::to_string(step.cell.col))
+                             .c_str());
           footprints.set(feature, "role", "footprint");
           footprints.set(feature, "row", step.cell.row);
           footprints.set(feature, "col", step.cell.col);
@@ -352,8 +403,8 @@ ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& rout
           const int r = step.cell.row;
           const int c = step.cell.col;
           // Counter-clockwise exterior ring, as RFC 7946 asks.
-          for (const auto& [cr, cc] : {std::pair{r, c}, {r + 1, c}, {r + 1, c + 1}, {r, c + 1},
-                                       {r, c}}) {
+          for (const auto& [cr, cc] :
+               {std::pair{r, c}, {r + 1, c}, {r + 1, c + 1}, {r, c + 1}, {r, c}}) {
             const OGRPoint p = placer.corner(cr, cc);
             ring.addPoint(p.getX(), p.getY());
           }
@@ -363,6 +414,7 @@ ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& rout
         }
       }
     }
+    if (options.format == ExportFormat::Gpkg) addGpkgDefaultStyle(ds, output);
     result.features = route_layer->count() + (point_layer ? point_layer->count() : 0) +
                       (footprint_layer ? footprint_layer->count() : 0);
   };

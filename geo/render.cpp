@@ -18,17 +18,17 @@ namespace hcpp::geo {
 namespace {
 
 // Colours in OpenCV's B, G, R order, chosen after the paper's Figures 5-6.
-const cv::Scalar kObstacle(107, 48, 8);         // dark navy
-const cv::Scalar kFirstLevel(189, 130, 49);     // priority I: medium blue
-const cv::Scalar kLastLevel(239, 219, 198);     // the lowest priority: pale blue
+const cv::Scalar kObstacle(107, 48, 8);      // dark navy
+const cv::Scalar kFirstLevel(189, 130, 49);  // priority I: medium blue
+const cv::Scalar kLastLevel(239, 219, 198);  // the lowest priority: pale blue
 const cv::Scalar kNonTask(255, 255, 255);
 const cv::Scalar kGridLine(175, 175, 175);
-const cv::Scalar kStation(30, 30, 220);         // red star
-const cv::Scalar kStart(40, 170, 0);            // green circle
-const cv::Scalar kEnd(180, 105, 255);           // pink circle
-const cv::Scalar kOutbound(0, 215, 255);        // yellow
-const cv::Scalar kAfterRecharge(40, 170, 0);    // green
-const cv::Scalar kRepeat(0, 0, 230);            // red
+const cv::Scalar kStation(30, 30, 220);       // red star
+const cv::Scalar kStart(40, 170, 0);          // green circle
+const cv::Scalar kEnd(180, 105, 255);         // pink circle
+const cv::Scalar kOutbound(0, 215, 255);      // yellow
+const cv::Scalar kAfterRecharge(40, 170, 0);  // green
+const cv::Scalar kRepeat(0, 0, 230);          // red
 const cv::Scalar kOutline(40, 40, 40);
 const cv::Scalar kText(20, 20, 20);
 const cv::Scalar kBackground(255, 255, 255);
@@ -58,9 +58,9 @@ cv::Scalar cellColour(const grid::TaskMap& map, grid::Cell c) {
   return kNonTask;
 }
 
-cv::Scalar stepColour(const grid::RouteStep& step) {
-  if (step.event == grid::StepEvent::Repeat) return kRepeat;
-  return step.segment == 0 ? kOutbound : kAfterRecharge;
+cv::Scalar stepColour(const grid::Route& route, std::size_t i) {
+  if (route.steps[i].event == grid::StepEvent::Repeat) return kRepeat;
+  return flownSegment(route, i) == 0 ? kOutbound : kAfterRecharge;
 }
 
 // OpenCV draws with fixed-point coordinates; 4 fractional bits keep cell centres exact for
@@ -123,8 +123,8 @@ Canvas makeCanvas(const grid::TaskMap& map, const RenderOptions& options) {
   cv::Mat scaled;
   cv::resize(cells, scaled, cv::Size(layout.map_width, layout.map_height), 0, 0,
              layout.cell_px >= 1 ? cv::INTER_NEAREST : cv::INTER_AREA);
-  scaled.copyTo(canvas.image(cv::Rect(layout.map_x, layout.map_y, layout.map_width,
-                                      layout.map_height)));
+  scaled.copyTo(
+      canvas.image(cv::Rect(layout.map_x, layout.map_y, layout.map_width, layout.map_height)));
 
   if (layout.cell_px >= options.min_cell_px_for_grid) {
     for (int r = 0; r <= map.rows(); ++r) {
@@ -136,9 +136,10 @@ Canvas makeCanvas(const grid::TaskMap& map, const RenderOptions& options) {
       cv::line(canvas.image, {x, layout.map_y}, {x, layout.map_y + layout.map_height}, kGridLine);
     }
   }
-  cv::rectangle(canvas.image, cv::Rect(layout.map_x - 1, layout.map_y - 1, layout.map_width + 2,
-                                       layout.map_height + 2),
-                kOutline);
+  cv::rectangle(
+      canvas.image,
+      cv::Rect(layout.map_x - 1, layout.map_y - 1, layout.map_width + 2, layout.map_height + 2),
+      kOutline);
   return canvas;
 }
 
@@ -158,10 +159,10 @@ void drawRoute(Canvas& canvas, const grid::Route& route) {
     at = step.cell;
   }
   at = route.start;
-  for (const grid::RouteStep& step : route.steps) {
-    drawSegment(canvas.image, canvas.centre(at), canvas.centre(step.cell), stepColour(step),
-                canvas.line_thickness);
-    at = step.cell;
+  for (std::size_t i = 0; i < route.steps.size(); ++i) {
+    drawSegment(canvas.image, canvas.centre(at), canvas.centre(route.steps[i].cell),
+                stepColour(route, i), canvas.line_thickness);
+    at = route.steps[i].cell;
   }
 }
 
@@ -180,8 +181,8 @@ std::vector<LegendEntry> legendEntries(const grid::TaskMap& map, bool with_route
   std::vector<LegendEntry> entries;
   entries.push_back({Shape::Swatch, kObstacle, "Obstacle"});
   for (int k = 1; k <= map.levels(); ++k) {
-    entries.push_back({Shape::Swatch, levelColour(k, map.levels()),
-                       std::string("Priority ") + kRoman[k - 1]});
+    entries.push_back(
+        {Shape::Swatch, levelColour(k, map.levels()), std::string("Priority ") + kRoman[k - 1]});
   }
   entries.push_back({Shape::Swatch, kNonTask, "Non-task"});
   entries.push_back({Shape::Star, kStation, "Charging station"});
@@ -211,8 +212,12 @@ void drawLegend(Canvas& canvas, const grid::TaskMap& map, bool with_route) {
         cv::rectangle(canvas.image, cv::Rect(x + 4, y + 2, 20, 16), entry.colour, cv::FILLED);
         cv::rectangle(canvas.image, cv::Rect(x + 4, y + 2, 20, 16), kOutline);
         break;
-      case LegendEntry::Shape::Star: drawStar(canvas.image, mid, 9, entry.colour); break;
-      case LegendEntry::Shape::Disc: drawDisc(canvas.image, mid, 6, entry.colour); break;
+      case LegendEntry::Shape::Star:
+        drawStar(canvas.image, mid, 9, entry.colour);
+        break;
+      case LegendEntry::Shape::Disc:
+        drawDisc(canvas.image, mid, 6, entry.colour);
+        break;
       case LegendEntry::Shape::Line:
         drawSegment(canvas.image, {mid.x - 11, mid.y}, {mid.x + 11, mid.y}, kOutline, 6);
         drawSegment(canvas.image, {mid.x - 11, mid.y}, {mid.x + 11, mid.y}, entry.colour, 4);
@@ -230,7 +235,8 @@ std::vector<std::string> wrapCaption(const std::vector<std::string>& parts, int 
   for (const std::string& part : parts) {
     const std::string candidate = line.empty() ? part : line + "  |  " + part;
     int baseline = 0;
-    if (!line.empty() && cv::getTextSize(candidate, kFont, kFontScale, 1, &baseline).width > width) {
+    if (!line.empty() &&
+        cv::getTextSize(candidate, kFont, kFontScale, 1, &baseline).width > width) {
       lines.push_back(line);
       line = part;
     } else {
@@ -321,7 +327,9 @@ Picture render(const grid::TaskMap& map, const grid::Route* route, const RenderO
   drawStationsAndStart(canvas, map, route ? route->start : map.start());
   if (route) {
     const grid::Cell end = route->steps.empty() ? route->start : route->steps.back().cell;
-    drawDisc(canvas.image, canvas.centre(end), canvas.marker_radius, kEnd);
+    // A route that ends where it began (back on its station) keeps a green ring visible.
+    const double radius = end == route->start ? canvas.marker_radius * 0.6 : canvas.marker_radius;
+    drawDisc(canvas.image, canvas.centre(end), radius, kEnd);
   }
   if (options.legend) drawLegend(canvas, map, route != nullptr);
   int y = body_bottom + kMargin + 14;
@@ -337,8 +345,8 @@ Picture render(const grid::TaskMap& map, const grid::Route* route, const RenderO
 RenderLayout renderLayout(const grid::TaskMap& map, const RenderOptions& options) {
   RenderLayout layout;
   const int longest = std::max(map.rows(), map.cols());
-  double cell_px = std::min<double>(options.max_cell_px,
-                                    static_cast<double>(options.max_map_px) / longest);
+  double cell_px =
+      std::min<double>(options.max_cell_px, static_cast<double>(options.max_map_px) / longest);
   // Whole pixels per cell keep grid lines and cell blocks even; only maps too large for one
   // pixel per cell keep a fractional (area-averaged) scale.
   if (cell_px >= 1) cell_px = std::floor(cell_px);

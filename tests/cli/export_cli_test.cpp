@@ -49,10 +49,9 @@ class ExportCli : public TempDirTest {
 };
 
 TEST_F(ExportCli, WritesEveryFormatFromTheExtension) {
-  for (const std::string name :
-       {"r.geojson", "r.kml", "r.gpkg", "r.plan", "r.waypoints"}) {
-    const CommandResult result = runHcppBinary("export " + path("route.json") + " -o " +
-                                               path(name));
+  for (const std::string name : {"r.geojson", "r.kml", "r.gpkg", "r.plan", "r.waypoints"}) {
+    const CommandResult result =
+        runHcppBinary("export " + path("route.json") + " -o " + path(name));
     ASSERT_EQ(result.exit_code, 0) << name << ": " << result.err;
     EXPECT_TRUE(fs::exists(path(name))) << name;
     EXPECT_TRUE(result.err.empty()) << result.err;
@@ -90,9 +89,9 @@ TEST_F(ExportCli, MissingOrChangedMapIsRefused) {
   write("field.map", std::string(kFieldMapText) + "..........\n");  // one more row
   expectFailure("export " + path("route.json") + " -o " + path("r.geojson"), "has changed");
   write("other.map", "S.1\n...\n");
-  expectFailure("export " + path("route.json") + " --map " + path("other.map") + " -o " +
-                    path("r.geojson"),
-                "has changed");
+  expectFailure(
+      "export " + path("route.json") + " --map " + path("other.map") + " -o " + path("r.geojson"),
+      "has changed");
 }
 
 TEST_F(ExportCli, RouteThatDoesNotFitItsMapIsRefused) {
@@ -109,8 +108,7 @@ TEST_F(ExportCli, UnknownFormatAndUnwritableOutputAreRefused) {
   expectFailure("export " + path("route.json") + " -o " + path("no/such/dir/r.geojson"),
                 "does not exist");
   const std::string route_text = readAll(path("route.json"));
-  expectFailure("export " + path("route.json") + " -o " + path("route.json") +
-                    " --format geojson",
+  expectFailure("export " + path("route.json") + " -o " + path("route.json") + " --format geojson",
                 "overwrite");
   EXPECT_EQ(readAll(path("route.json")), route_text);
   expectFailure("export " + path("route.json") + " -o " + path("r.plan") + " --altitude -3",

@@ -4,12 +4,14 @@
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -86,8 +88,7 @@ std::map<std::string, double> pathSums(OGRLayer* layer, int* path_features = nul
   for (auto& feature : *layer) {
     if (std::string(feature->GetFieldAsString("role")) != "path") continue;
     ++count;
-    for (const char* field :
-         {"steps", "covered", "repeats", "recharges", "length_m", "energy"}) {
+    for (const char* field : {"steps", "covered", "repeats", "recharges", "length_m", "energy"}) {
       sums[field] += feature->GetFieldAsDouble(field);
     }
   }
@@ -121,7 +122,11 @@ TEST_F(ExportTest, LegsSplitAtKindChangesAndAddUpToTheMetrics) {
       length += leg.length_m;
       energy += leg.energy;
       if (leg.recharges) {
+        // The recharging move closes the flight to the station, in the segment before it.
         EXPECT_TRUE(map_.isStation(leg.vertices.back()));
+        EXPECT_EQ(leg.kind, LegKind::ToStation);
+        EXPECT_EQ(leg.segment, 0);
+        EXPECT_GT(leg.step_count, 1);
       }
       if (i > 0) {
         EXPECT_EQ(leg.vertices.front(), legs[i - 1].vertices.back());
@@ -151,9 +156,8 @@ TEST_F(ExportTest, LegsSplitAtKindChangesAndAddUpToTheMetrics) {
   // The kinds the paper colours differently all occur on this route.
   std::set<LegKind> kinds;
   for (const RouteLeg& leg : full) kinds.insert(leg.kind);
-  EXPECT_EQ(kinds, (std::set<LegKind>{LegKind::Outbound, LegKind::ToStation,
-                                      LegKind::FromStation, LegKind::AfterRecharge,
-                                      LegKind::Repeat}));
+  EXPECT_EQ(kinds, (std::set<LegKind>{LegKind::Outbound, LegKind::ToStation, LegKind::FromStation,
+                                      LegKind::AfterRecharge, LegKind::Repeat}));
 }
 
 TEST_F(ExportTest, CellCentresRoundTripThroughWgs84WithinOneCentimetre) {
@@ -287,7 +291,16 @@ TEST_F(ExportTest, GeoPackageKeepsTheMetricCrsAndLeavesNoSidecars) {
   EXPECT_EQ(filesInDir(), (std::vector<std::string>{"route.gpkg", "route.qml"}));
   Dataset ds = openVector(path("route.gpkg"));
   ASSERT_TRUE(ds);
-  EXPECT_EQ(ds->GetLayerCount(), 3);
+  EXPECT_EQ(ds->GetLayerCount(), 4);
+  // QGIS's default-style table, so the route opens in the paper's colours.
+  OGRLayer* styles = ds->GetLayerByName("layer_styles");
+  ASSERT_TRUE(styles);
+  ASSERT_EQ(styles->GetFeatureCount(), 1);
+  std::unique_ptr<OGRFeature> style(styles->GetNextFeature());
+  EXPECT_STREQ(style->GetFieldAsString("f_table_name"), "route");
+  EXPECT_EQ(style->GetFieldAsInteger("useAsDefault"), 1);
+  EXPECT_NE(std::string(style->GetFieldAsString("styleQML")).find("categorizedSymbol"),
+            std::string::npos);
   OGRLayer* route_layer = ds->GetLayerByName("route");
   OGRLayer* footprints = ds->GetLayerByName("footprints");
   ASSERT_TRUE(route_layer && footprints && ds->GetLayerByName("points"));
@@ -309,6 +322,26 @@ TEST_F(ExportTest, GeoPackageKeepsTheMetricCrsAndLeavesNoSidecars) {
   const auto* point = start->GetGeometryRef()->toPoint();
   EXPECT_DOUBLE_EQ(point->getX(), map_.geo().cellCenter(map_.start()).x);
   EXPECT_DOUBLE_EQ(point->getY(), map_.geo().cellCenter(map_.start()).y);
+}
+
+TEST_F(ExportTest, EveryFormatIsByteForByteDeterministic) {
+  const std::vector<std::pair<std::string, ExportFormat>> outputs = {
+      {"r.gpkg", ExportFormat::Gpkg},
+      {"r.geojson", ExportFormat::GeoJson},
+      {"r.kml", ExportFormat::Kml},
+      {"r.plan", ExportFormat::Plan},
+      {"r.waypoints", ExportFormat::Waypoints}};
+  std::vector<std::string> first;
+  for (const auto& [name, format] : outputs) {
+    run(name, format, /*footprints=*/true);
+    first.push_back(readText(path(name)));
+  }
+  // GeoPackage stamps tables with the time in seconds: let the clock move on.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    run(outputs[i].first, outputs[i].second, /*footprints=*/true);
+    EXPECT_EQ(readText(path(outputs[i].first)), first[i]) << outputs[i].first;
+  }
 }
 
 TEST_F(ExportTest, QgisStyleCategorisesEveryLegStyle) {
@@ -371,8 +404,7 @@ TEST_F(ExportTest, PlanHasTheFieldsQGroundControlRequires) {
   EXPECT_GE(spray_on, 2);  // level I, then level II after the recharge
   EXPECT_EQ(spray_on, spray_off);
   for (const auto& [command, count] : commands) {
-    EXPECT_TRUE(command == 16 || command == 21 || command == 22 || command == 178 ||
-                command == 183)
+    EXPECT_TRUE(command == 16 || command == 21 || command == 22 || command == 178 || command == 183)
         << command;
   }
 }
@@ -432,8 +464,8 @@ TEST_F(ExportTest, BadInputsThrowAndWriteNothing) {
   grid::TaskMap no_crs = map_;
   no_crs.geo().crs_wkt.clear();
   no_crs.geo().crs_definition.clear();
-  for (ExportFormat format : {ExportFormat::GeoJson, ExportFormat::Kml, ExportFormat::Plan,
-                              ExportFormat::Waypoints}) {
+  for (ExportFormat format :
+       {ExportFormat::GeoJson, ExportFormat::Kml, ExportFormat::Plan, ExportFormat::Waypoints}) {
     ExportOptions options;
     options.format = format;
     EXPECT_THROW(exportRoute(no_crs, route_, path("out"), options), InputError);

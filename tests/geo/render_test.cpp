@@ -14,7 +14,9 @@ namespace {
 
 using grid::Cell;
 
-grid::TaskMap fieldMap() { return grid::parseMap(testing::kFieldMapText, "field.map"); }
+grid::TaskMap fieldMap() {
+  return grid::parseMap(testing::kFieldMapText, "field.map");
+}
 
 cv::Vec3b pixel(const Picture& picture, double x, double y) {
   const int xi = static_cast<int>(x);
@@ -42,7 +44,9 @@ bool near(cv::Vec3b actual, cv::Vec3b expected, int tolerance = 12) {
   return true;
 }
 
-int brightness(cv::Vec3b v) { return v[0] + v[1] + v[2]; }
+int brightness(cv::Vec3b v) {
+  return v[0] + v[1] + v[2];
+}
 
 TEST(Render, SmallMapIsScaledUpWithPaperColours) {
   const grid::TaskMap map = fieldMap();
@@ -82,10 +86,12 @@ TEST(Render, RoutePathColoursFollowSegmentsAndRepeats) {
   EXPECT_TRUE(near(midPixel(picture, layout, {1, 1}, {1, 2}), yellow));  // outbound
   EXPECT_TRUE(near(midPixel(picture, layout, {4, 4}, {4, 3}), green));   // after the recharge
   EXPECT_TRUE(near(midPixel(picture, layout, {3, 3}, {2, 2}), red));     // into a covered cell
+  // The recharging move itself still belongs to the outbound flight.
+  EXPECT_TRUE(near(pixel(picture, layout.map_x + 8.75 * 40, layout.map_y + 5.5 * 40), yellow));
   const Cell end = route.steps.back().cell;
-  EXPECT_TRUE(near(pixel(picture, layout.map_x + (end.col + 0.5) * 40,
-                         layout.map_y + (end.row + 0.5) * 40),
-                   pink));
+  EXPECT_TRUE(
+      near(pixel(picture, layout.map_x + (end.col + 0.5) * 40, layout.map_y + (end.row + 0.5) * 40),
+           pink));
 }
 
 TEST(Render, LargeMapsAreCappedAndStillShowEveryClass) {

@@ -55,6 +55,7 @@ inline grid::Route walkRoute(const grid::TaskMap& map, const std::vector<grid::C
       charge -= step.energy;
       if (map.isStation(next)) {
         step.event = grid::StepEvent::Recharge;
+        step.segment = segment + 1;  // as planner/ records it: the segment the recharge starts
         charge = battery;
         payload = route.initial_payload;
       } else if (map.isTask(next) && covered.count(next)) {
