@@ -379,7 +379,8 @@ void writePng(const std::string& path, const Picture& picture) {
   const cv::Mat image(picture.height, picture.width, CV_8UC3,
                       const_cast<unsigned char*>(picture.bgr.data()));
   std::vector<unsigned char> png;
-  if (!cv::imencode(".png", image, png)) {
+  // Maximum zlib compression: the pictures are flat colours and go into docs and reports.
+  if (!cv::imencode(".png", image, png, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
     throw InputError(path + ": OpenCV could not encode the PNG");
   }
   grid::writeTextAtomically(path, std::string(png.begin(), png.end()));

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <filesystem>
 
+#include <gdal_priv.h>
+#include <ogrsf_frmts.h>
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -113,6 +116,55 @@ TEST_F(ExportCli, UnknownFormatAndUnwritableOutputAreRefused) {
   EXPECT_EQ(readAll(path("route.json")), route_text);
   expectFailure("export " + path("route.json") + " -o " + path("r.plan") + " --altitude -3",
                 "altitude_m");
+}
+
+}  // namespace
+}  // namespace hcpp::testing
+
+namespace hcpp::testing {
+namespace {
+
+// The sample raster is in EPSG:4326; `hcpp taskmap` warps it into a UTM grid. Exported back to
+// WGS84, every sprayed cell must sit on the sample field, inside its boundary polygons.
+TEST_F(ExportCli, RouteFromTheGeographicSampleRasterLandsOnTheField) {
+  const std::string samples = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
+  const CommandResult taskmap = runHcppBinary(
+      "taskmap " + samples + "changchun_ccc.tif -o " + path("field.tif") + " --aoi " + samples +
+      "field_boundary.geojson --stations " + samples + "stations.geojson --cell-size 40");
+  ASSERT_EQ(taskmap.exit_code, 0) << taskmap.err;
+  const CommandResult plan =
+      runHcppBinary("plan " + path("field.tif") + " --algo tsp -o " + path("field_route.json"));
+  ASSERT_NE(plan.exit_code, 1) << plan.err;  // incomplete routes (battery) are fine here
+  ASSERT_TRUE(fs::exists(path("field_route.json"))) << plan.err;
+  const CommandResult exported = runHcppBinary("export " + path("field_route.json") + " -o " +
+                                               path("field.geojson") + " --footprints");
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+
+  GDALAllRegister();
+  auto open = [](const std::string& file) {
+    return GDALDataset::FromHandle(
+        GDALOpenEx(file.c_str(), GDAL_OF_VECTOR, nullptr, nullptr, nullptr));
+  };
+  GDALDataset* boundary = open(samples + "field_boundary.geojson");
+  GDALDataset* route = open(path("field.geojson"));
+  ASSERT_TRUE(boundary && route);
+  std::vector<std::unique_ptr<OGRGeometry>> fields;
+  for (auto& feature : *boundary->GetLayer(0)) {
+    fields.emplace_back(feature->GetGeometryRef()->clone());
+  }
+  int inside = 0, outside = 0;
+  for (auto& feature : *route->GetLayer(0)) {
+    if (std::string(feature->GetFieldAsString("role")) != "footprint") continue;
+    OGRPoint centre;
+    ASSERT_EQ(feature->GetGeometryRef()->Centroid(&centre), OGRERR_NONE);
+    bool on_field = false;
+    for (const auto& field : fields) on_field = on_field || field->Contains(&centre);
+    (on_field ? inside : outside) += 1;
+  }
+  GDALClose(boundary);
+  GDALClose(route);
+  EXPECT_GT(inside, 50);
+  EXPECT_EQ(outside, 0);
 }
 
 }  // namespace
