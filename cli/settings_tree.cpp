@@ -13,6 +13,7 @@ void addSettingsOptions(CLI::App& command, SettingsOptions& options) {
 
 void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings) {
   planner::registerPlannerSettings(registry, settings.planner);
+  planner::registerObservationSettings(registry, settings.observation);
 }
 
 void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& registry) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "grid/settings_registry.h"
+#include "planner/observation.h"
 #include "planner/settings.h"
 
 namespace CLI {
@@ -16,6 +17,7 @@ namespace hcpp::cli {
 
 struct AllSettings {
   planner::PlannerSettings planner;
+  planner::ObservationSettings observation;
 };
 
 struct SettingsOptions {

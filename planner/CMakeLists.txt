@@ -5,6 +5,7 @@ add_library(hcpp_planner STATIC
   environment.cpp
   grid_paths.cpp
   metrics.cpp
+  observation.cpp
   route_executor.cpp
   settings.cpp
   validator.cpp

@@ -1,0 +1,72 @@
+#pragma once
+// Turns the environment's state into what a network sees (kept apart from stepping, and free of
+// torch: plain float buffers that planner/rl/ copies into tensors at learning time).
+//
+// Channels, each H x W, in this order (K = the map's number of levels):
+//   0..K-1   uncovered cells of level k+1 (coverable ones)
+//   K        covered task cells
+//   K+1      non-task ground (stations included)
+//   K+2      obstacles, and everything outside the map
+//   K+3      charging stations
+//   K+4      the UAV
+//   K+5      uncovered cells of the current level k*
+// Small maps are seen whole (H x W = rows x cols). Large maps get an egocentric local crop of
+// local_size x local_size around the UAV plus a global view of global_size x global_size cells,
+// each the mean over a block of the map (the global-local scheme of Theile et al.'s UAV coverage
+// work), so one network size fits any map.
+// Scalars: battery share, payload share, step share of T_max, share of N_max since the last
+// cover, then per level the share still uncovered, then per level a one-hot of k*.
+#include <string>
+#include <vector>
+
+#include "grid/settings_registry.h"
+#include "planner/environment.h"
+
+namespace hcpp::planner {
+
+struct ObservationSettings {
+  std::string mode = "auto";  // auto | full | local_global
+  int full_map_max = 32;      // auto: maps up to this many cells a side are seen whole
+  int local_size = 17;        // odd: the UAV sits in the centre cell
+  int global_size = 16;
+};
+
+void registerObservationSettings(grid::SettingsRegistry& registry, ObservationSettings& settings);
+
+struct ObservationShape {
+  int channels = 0;
+  int height = 0;  // of the full map or the local crop
+  int width = 0;
+  int global_size = 0;  // 0 in full-map mode
+  int scalars = 0;
+  bool operator==(const ObservationShape& o) const {
+    return channels == o.channels && height == o.height && width == o.width &&
+           global_size == o.global_size && scalars == o.scalars;
+  }
+  std::string describe() const;
+};
+
+struct Observation {
+  std::vector<float> grid;     // channels x height x width, row-major
+  std::vector<float> global;   // channels x global_size x global_size, empty in full-map mode
+  std::vector<float> scalars;
+};
+
+class ObservationBuilder {
+ public:
+  // Throws InputError when the settings do not fit (even local_size, sizes < 1).
+  ObservationBuilder(const grid::TaskMap& map, const ObservationSettings& settings);
+  const ObservationShape& shape() const { return shape_; }
+  bool fullMap() const { return shape_.global_size == 0; }
+  // Fills `out` (buffers are resized once and then reused).
+  void build(const Environment& env, Observation& out) const;
+
+ private:
+  void fillMapChannels(const Environment& env, std::vector<float>& planes) const;
+  ObservationShape shape_;
+  int levels_ = 0;
+  int rows_ = 0;
+  int cols_ = 0;
+};
+
+}  // namespace hcpp::planner

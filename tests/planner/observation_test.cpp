@@ -1,0 +1,86 @@
+#include "planner/observation.h"
+
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+#include "grid/errors.h"
+#include "grid/map_format.h"
+
+namespace hcpp::planner {
+namespace {
+
+float at(const Observation& o, const ObservationShape& s, int channel, int r, int c) {
+  return o.grid[(channel * s.height + r) * s.width + c];
+}
+
+TEST(Observation, FullMapChannelsAndScalars) {
+  const grid::TaskMap map = grid::parseMap("B12\n.#1\n", "o.map");
+  Environment env(map, PlannerSettings{}, 1);
+  ObservationBuilder builder(map, ObservationSettings{});
+  ASSERT_TRUE(builder.fullMap());
+  const ObservationShape s = builder.shape();
+  EXPECT_EQ(s.channels, 2 + 6);
+  EXPECT_EQ(s.height, 2);
+  EXPECT_EQ(s.width, 3);
+  EXPECT_EQ(s.scalars, 4 + 4);
+  env.step(grid::Move::E);  // covers (0, 1), level 1
+  Observation o;
+  builder.build(env, o);
+  ASSERT_EQ(o.grid.size(), std::size_t(8 * 6));
+  EXPECT_EQ(at(o, s, 0, 0, 1), 0.0f);  // covered: no longer in the level-1 plane
+  EXPECT_EQ(at(o, s, 2, 0, 1), 1.0f);  // covered plane
+  EXPECT_EQ(at(o, s, 0, 1, 2), 1.0f);  // level 1 still open
+  EXPECT_EQ(at(o, s, 1, 0, 2), 1.0f);  // level 2
+  EXPECT_EQ(at(o, s, 7, 1, 2), 1.0f);  // current-level plane
+  EXPECT_EQ(at(o, s, 7, 0, 2), 0.0f);
+  EXPECT_EQ(at(o, s, 4, 1, 1), 1.0f);  // obstacle
+  EXPECT_EQ(at(o, s, 5, 0, 0), 1.0f);  // station
+  EXPECT_EQ(at(o, s, 6, 0, 1), 1.0f);  // UAV
+  EXPECT_FLOAT_EQ(std::accumulate(o.grid.begin() + 6 * 6, o.grid.begin() + 7 * 6, 0.0f), 1.0f);
+  EXPECT_LT(o.scalars[0], 1.0f);           // battery used
+  EXPECT_FLOAT_EQ(o.scalars[4], 0.5f);     // half of level 1 left
+  EXPECT_FLOAT_EQ(o.scalars[5], 1.0f);     // all of level 2 left
+  EXPECT_FLOAT_EQ(o.scalars[6], 1.0f);     // k* = 1
+  EXPECT_FLOAT_EQ(o.scalars[7], 0.0f);
+}
+
+TEST(Observation, LocalCropAndGlobalViewHaveFixedSizes) {
+  ObservationSettings settings;
+  settings.mode = "local_global";
+  settings.local_size = 5;
+  settings.global_size = 4;
+  const grid::TaskMap small = grid::parseMap("S1.\n...\n", "s.map");
+  grid::TaskMap big(40, 40, 1);
+  big.set({10, 10}, grid::CellClass::priority(1));
+  big.setStart({0, 0});
+  for (const grid::TaskMap* map : {&small, static_cast<const grid::TaskMap*>(&big)}) {
+    Environment env(*map, PlannerSettings{}, 1);
+    ObservationBuilder builder(*map, settings);
+    EXPECT_EQ(builder.shape().height, 5);
+    EXPECT_EQ(builder.shape().global_size, 4);
+    Observation o;
+    builder.build(env, o);
+    EXPECT_EQ(o.grid.size(), std::size_t(7 * 5 * 5));
+    EXPECT_EQ(o.global.size(), std::size_t(7 * 4 * 4));
+    // The UAV is in the centre; at the map corner, the cells beyond read as obstacles.
+    EXPECT_EQ(o.grid[(5 * 5 + 2) * 5 + 2], 1.0f);
+    EXPECT_EQ(o.grid[(3 * 5 + 0) * 5 + 0], 1.0f);
+  }
+  // In the 40x40 map's global view, the one task cell is 1/100 of its block.
+  Environment env(big, PlannerSettings{}, 1);
+  ObservationBuilder builder(big, settings);
+  Observation o;
+  builder.build(env, o);
+  EXPECT_FLOAT_EQ(o.global[(0 * 4 + 1) * 4 + 1], 0.01f);
+}
+
+TEST(Observation, EvenLocalSizeIsRefused) {
+  ObservationSettings settings;
+  settings.local_size = 6;
+  const grid::TaskMap map = grid::parseMap("S1\n", "s.map");
+  EXPECT_THROW(ObservationBuilder(map, settings), InputError);
+}
+
+}  // namespace
+}  // namespace hcpp::planner
