@@ -208,13 +208,42 @@ class GaPlanner : public Planner {
 
 }  // namespace
 
-std::vector<std::string> plannerNames() { return {"astar", "ga", "tsp"}; }
+namespace {
+
+std::vector<std::pair<std::string, PlannerFactory>>& registry() {
+  static std::vector<std::pair<std::string, PlannerFactory>> planners = {
+      {"astar", [] { return std::make_unique<AStarPlanner>(); }},
+      {"ga", [] { return std::make_unique<GaPlanner>(); }},
+      {"tsp", [] { return std::make_unique<TspPlanner>(); }},
+  };
+  return planners;
+}
+
+}  // namespace
+
+void registerPlanner(const std::string& name, PlannerFactory factory) {
+  for (auto& [existing, f] : registry()) {
+    if (existing == name) {
+      f = std::move(factory);
+      return;
+    }
+  }
+  registry().emplace_back(name, std::move(factory));
+}
+
+std::vector<std::string> plannerNames() {
+  std::vector<std::string> names;
+  for (const auto& entry : registry()) names.push_back(entry.first);
+  return names;
+}
 
 std::unique_ptr<Planner> makePlanner(const std::string& name) {
-  if (name == "astar") return std::make_unique<AStarPlanner>();
-  if (name == "ga") return std::make_unique<GaPlanner>();
-  if (name == "tsp") return std::make_unique<TspPlanner>();
-  throw InputError("--algo '" + name + "' is not a planner; choose one of astar, ga, tsp");
+  for (const auto& [existing, factory] : registry()) {
+    if (existing == name) return factory();
+  }
+  std::string known;
+  for (const std::string& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("--algo '" + name + "' is not a planner; choose one of " + known);
 }
 
 }  // namespace hcpp::planner

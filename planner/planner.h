@@ -60,7 +60,11 @@ class Planner {
   virtual PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) = 0;
 };
 
-// Names of the registered classical planners: "astar", "ga", "tsp".
+// The planner registry. The classical planners ("astar", "ga", "tsp") are always there; other
+// libraries (planner/rl/) add theirs with registerPlanner, so this module needs no link to them.
+using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
+void registerPlanner(const std::string& name, PlannerFactory factory);  // replaces a same name
+// Registered names in registration order, the classical planners first.
 std::vector<std::string> plannerNames();
 // Throws InputError naming the algorithm when it is unknown.
 std::unique_ptr<Planner> makePlanner(const std::string& name);
