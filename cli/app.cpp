@@ -20,6 +20,7 @@ const CommandRegistrar kCommands[] = {
     &registerInfoCommand,
     &registerTaskmapCommand,
     &registerPlanCommand,
+    &registerConfigCommand,
     &registerRenderCommand,
     &registerExportCommand,
 };

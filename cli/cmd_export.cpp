@@ -31,31 +31,6 @@ struct ExportCommandOptions {
   geo::ExportSettings settings;
 };
 
-// The route names its map as the planner was given it: a relative path is looked up next to the
-// route file first (routes travel with their maps), then in the current folder.
-std::string resolveMapPath(const ExportCommandOptions& options, const grid::Route& route) {
-  if (!options.map_path.empty()) return options.map_path;
-  const fs::path named(route.map_path);
-  std::error_code ec;
-  if (named.is_absolute()) {
-    if (fs::exists(named, ec)) return named.string();
-  } else {
-    const fs::path beside = fs::path(options.route_path).parent_path() / named;
-    if (fs::exists(beside, ec)) return beside.string();
-    if (fs::exists(named, ec)) return named.string();
-  }
-  throw InputError(options.route_path + ": its task map '" + route.map_path +
-                   "' was not found (next to the route or in the current folder); "
-                   "give it with --map");
-}
-
-void refuseToOverwrite(const std::string& output, const std::string& input) {
-  if (grid::sameFile(output, input)) {
-    throw InputError("-o " + output + ": would overwrite the input " + input +
-                     "; choose another output path");
-  }
-}
-
 }  // namespace
 
 CommandRunner registerExportCommand(CLI::App& app) {
@@ -98,7 +73,7 @@ CommandRunner registerExportCommand(CLI::App& app) {
     geo::validateExportSettings(export_options.settings, "export");
 
     const grid::Route route = grid::readRouteFile(options->route_path);
-    const std::string map_path = resolveMapPath(*options, route);
+    const std::string map_path = resolveRouteMapPath(options->route_path, route, options->map_path);
     refuseToOverwrite(options->output, options->route_path);
     refuseToOverwrite(options->output, map_path);
     refuseToOverwrite(geo::qgisStylePath(options->output), options->route_path);

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <iomanip>
 #include <memory>
 #include <ostream>
@@ -9,7 +10,12 @@
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
+#include "cli/route_summary.h"
 #include "cli/task_map_loader.h"
+#include "grid/route.h"
+#include "grid/settings_registry.h"
+#include "planner/settings.h"
+#include "planner/validator.h"
 #include "grid/task_map.h"
 
 namespace hcpp::cli {
@@ -18,8 +24,56 @@ namespace {
 
 struct InfoOptions {
   std::string path;
+  std::string map_path;
   bool json = false;
 };
+
+bool isRouteFile(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".json";
+}
+
+// A route's summary, and whether it is still valid on its map (re-checked from scratch).
+int describeRoute(Terminal& terminal, const InfoOptions& options) {
+  const grid::Route route = grid::readRouteFile(options.path);
+  const std::string map_path = resolveRouteMapPath(options.path, route, options.map_path);
+  const grid::TaskMap map = loadTaskMap(map_path);
+  const bool same_map = grid::taskMapChecksum(map) == route.map_checksum;
+  planner::PlannerSettings settings;
+  grid::SettingsRegistry registry;
+  planner::registerPlannerSettings(registry, settings);
+  nlohmann::json planner_settings = nlohmann::json::object();
+  for (const char* section : {"env", "energy", "reward", "ga", "tsp"}) {
+    if (route.settings.contains(section)) planner_settings[section] = route.settings[section];
+  }
+  registry.applyJson(planner_settings, options.path + " (settings)");
+  const planner::ValidationReport report =
+      same_map ? planner::validateRoute(map, route, settings) : planner::ValidationReport{};
+  if (options.json) {
+    nlohmann::json j = grid::routeToJson(route);
+    j.erase("steps");
+    j["map"]["resolved_path"] = map_path;
+    j["map"]["matches"] = same_map;
+    j["valid"] = same_map && report.ok();
+    j["problems"] = report.problems;
+    terminal.out << j.dump(2) << "\n";
+  } else {
+    terminal.out << options.path << ": route by " << route.planner << " (seed " << route.seed
+                 << ") on " << map_path << "\n";
+    printRouteMetrics(terminal.out, route);
+    if (!same_map) {
+      terminal.out << "  map                  CHANGED since planning (checksum "
+                   << grid::taskMapChecksum(map) << ", route has " << route.map_checksum << ")\n";
+    } else if (report.ok()) {
+      terminal.out << "  validation           ok (replayed from scratch)\n";
+    } else {
+      terminal.out << "  validation           " << report.problems.size() << " problems, first: "
+                   << report.problems.front() << "\n";
+    }
+  }
+  return same_map && report.ok() ? kExitOk : kExitIo;
+}
 
 const char* romanLevel(int level) {
   static const char* kRoman[] = {"I", "II", "III", "IV", "V"};
@@ -97,10 +151,13 @@ void printTaskMap(std::ostream& out, const grid::TaskMap& map, const std::string
 
 CommandRunner registerInfoCommand(CLI::App& app) {
   auto options = std::make_shared<InfoOptions>();
-  CLI::App* cmd = app.add_subcommand("info", "Summarise a task map (.map or task-map GeoTIFF)");
-  cmd->add_option("FILE", options->path, "Task map to describe")->required();
+  CLI::App* cmd = app.add_subcommand(
+      "info", "Summarise a task map (.map or task-map GeoTIFF) or a route (route.json)");
+  cmd->add_option("FILE", options->path, "Task map or route to describe")->required();
+  cmd->add_option("--map", options->map_path, "For a route: its task map, if it has moved");
   cmd->add_flag("--json", options->json, "Print the summary as JSON");
-  return [options](Terminal& terminal) {
+  return [options](Terminal& terminal) -> int {
+    if (isRouteFile(options->path)) return describeRoute(terminal, *options);
     const grid::TaskMap map = loadTaskMap(options->path);
     if (options->json) {
       terminal.out << taskMapJson(map, options->path).dump(2) << "\n";

@@ -71,8 +71,9 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
     loadSettings(options->settings, registry);
-    if (grid::sameFile(options->output, options->map_path)) {
-      throw InputError("-o " + options->output + ": is the input map; choose another output");
+    refuseToOverwrite(options->output, options->map_path);
+    if (!options->settings.config_file.empty()) {
+      refuseToOverwrite(options->output, options->settings.config_file);
     }
     const grid::TaskMap map = loadTaskMap(options->map_path);
     map.validate(options->map_path);

@@ -29,13 +29,6 @@ struct RenderCommandOptions {
   bool no_legend = false;
 };
 
-void refuseToOverwrite(const std::string& output, const std::string& input) {
-  if (!input.empty() && grid::sameFile(output, input)) {
-    throw InputError("-o " + output + ": is an input file (" + input +
-                     "); choose another output path");
-  }
-}
-
 }  // namespace
 
 CommandRunner registerRenderCommand(CLI::App& app) {

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "grid/map_format.h"
 #include "grid/taskmap_geotiff.h"
@@ -22,6 +23,31 @@ grid::TaskMap loadTaskMap(const std::string& path) {
   if (format == "geotiff") return grid::readTaskMapGeoTiff(path);
   throw InputError(path + ": not a task map this build reads; give a .map file or a task-map "
                           "GeoTIFF (.tif)");
+}
+
+std::string resolveRouteMapPath(const std::string& route_path, const grid::Route& route,
+                                const std::string& override_path) {
+  namespace fs = std::filesystem;
+  if (!override_path.empty()) return override_path;
+  const fs::path named(route.map_path);
+  std::error_code ec;
+  if (named.is_absolute()) {
+    if (fs::exists(named, ec)) return named.string();
+  } else {
+    const fs::path beside = fs::path(route_path).parent_path() / named;
+    if (fs::exists(beside, ec)) return beside.string();
+    if (fs::exists(named, ec)) return named.string();
+  }
+  throw InputError(route_path + ": its task map '" + route.map_path +
+                   "' was not found (next to the route or in the current folder); "
+                   "give it with --map");
+}
+
+void refuseToOverwrite(const std::string& output, const std::string& input) {
+  if (grid::sameFile(output, input)) {
+    throw InputError("-o " + output + ": would overwrite the input " + input +
+                     "; choose another output path");
+  }
 }
 
 }  // namespace hcpp::cli

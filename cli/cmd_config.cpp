@@ -1,0 +1,45 @@
+// `hcpp config dump`: every setting with its default and a one-line description, in the JSON
+// format `--config` reads. `hcpp config check FILE` reads a config file and names bad keys.
+#include <CLI/CLI.hpp>
+
+#include <memory>
+#include <ostream>
+
+#include "cli/app.h"
+#include "cli/exit_codes.h"
+#include "cli/settings_tree.h"
+
+namespace hcpp::cli {
+
+namespace {
+
+struct ConfigOptions {
+  std::string check_file;
+};
+
+}  // namespace
+
+CommandRunner registerConfigCommand(CLI::App& app) {
+  auto options = std::make_shared<ConfigOptions>();
+  CLI::App* cmd = app.add_subcommand("config", "Show or check settings files");
+  cmd->require_subcommand(1);
+  CLI::App* dump = cmd->add_subcommand(
+      "dump", "Print every setting with its default, as a config file for --config");
+  CLI::App* check = cmd->add_subcommand("check", "Read a config file and report what is wrong");
+  check->add_option("FILE", options->check_file, "Config file (JSON)")->required();
+  return [options, dump, check](Terminal& terminal) {
+    AllSettings settings;
+    grid::SettingsRegistry registry;
+    registerAllSettings(registry, settings);
+    if (dump->parsed()) {
+      terminal.out << registry.dump().dump(2) << "\n";
+    } else if (check->parsed()) {
+      registry.applyFile(options->check_file);
+      terminal.out << options->check_file << ": ok, " << registry.keys().size()
+                   << " settings known\n";
+    }
+    return kExitOk;
+  };
+}
+
+}  // namespace hcpp::cli

@@ -1,0 +1,98 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli_test_util.h"
+
+namespace hcpp::testing {
+namespace {
+
+class PlanCli : public TempDirTest {
+ protected:
+  std::string scenario(const std::string& name) const {
+    return std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/" + name;
+  }
+};
+
+TEST_F(PlanCli, PlansAScenarioAndWritesAValidRoute) {
+  const std::string route = path("route.json");
+  CommandResult r = runHcppBinary("plan " + scenario("two_level.map") + " --algo tsp -o " + route);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("status               complete"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("covered              31 / 31 task cells"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(readAll(route));
+  EXPECT_EQ(j["planner"], "tsp");
+  EXPECT_EQ(j["metrics"]["covered"], 31);
+  EXPECT_EQ(j["settings"]["energy"]["battery_capacity"], 90.0);
+
+  CommandResult info = runHcppBinary("info " + route);
+  EXPECT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("validation           ok"), std::string::npos) << info.out;
+}
+
+TEST_F(PlanCli, SettingsFromConfigAndSetReachTheRoute) {
+  const std::string config = write("c.json", R"({"energy": {"battery_capacity": 200}})");
+  const std::string route = path("route.json");
+  CommandResult r = runHcppBinary("plan " + scenario("two_level.map") + " --config " + config +
+                                  " --set reward.cover=11 -o " + route);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(readAll(route));
+  EXPECT_EQ(j["settings"]["energy"]["battery_capacity"], 200.0);
+  EXPECT_EQ(j["settings"]["reward"]["cover"], 11.0);
+  EXPECT_EQ(j["metrics"]["recharges"], 0);  // a big battery needs no station
+}
+
+TEST_F(PlanCli, BadInputsExitWithOneLineAndWriteNothing) {
+  const std::string route = path("route.json");
+  const std::string bad_config = write("bad.json", R"({"reward": {"cuver": 1}})");
+  struct Case {
+    std::string args;
+    int code;
+    std::string message;
+  };
+  for (const Case& c : {
+           Case{"plan " + scenario("two_level.map") + " --algo dijkstra -o " + route, 1, "--algo"},
+           Case{"plan " + path("none.map") + " -o " + route, 2, "none.map: file not found"},
+           Case{"plan " + scenario("two_level.map") + " --config " + bad_config + " -o " + route, 2,
+                "unknown setting 'reward.cuver'"},
+           Case{"plan " + scenario("two_level.map") + " --set ga.population=1 -o " + route, 2,
+                "setting 'ga.population' is 1"},
+           Case{"plan " + scenario("two_level.map") + " -o " + path("no/such/dir/r.json"), 2,
+                "does not exist"},
+           Case{"plan " + scenario("two_level.map") + " -o " + scenario("two_level.map"), 2,
+                "would overwrite the input"},
+       }) {
+    CommandResult r = runHcppBinary(c.args);
+    EXPECT_EQ(r.exit_code, c.code) << c.args << ": " << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(route)) << c.args;
+  }
+}
+
+TEST_F(PlanCli, InfoNoticesAChangedMap) {
+  const std::string map = write("m.map", "B.1\n..2\n");
+  const std::string route = path("route.json");
+  ASSERT_EQ(runHcppBinary("plan " + map + " -o " + route).exit_code, 0);
+  write("m.map", "B.1\n.22\n");
+  CommandResult r = runHcppBinary("info " + route);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.out.find("CHANGED since planning"), std::string::npos) << r.out;
+}
+
+TEST_F(PlanCli, ConfigDumpReadsBackAndCheckNamesBadKeys) {
+  CommandResult dump = runHcppBinary("config dump");
+  ASSERT_EQ(dump.exit_code, 0) << dump.err;
+  const nlohmann::json j = nlohmann::json::parse(dump.out);
+  EXPECT_TRUE(j["reward"]["_doc"].contains("cover"));
+  const std::string file = write("dump.json", dump.out);
+  EXPECT_EQ(runHcppBinary("config check " + file).exit_code, 0);
+  const std::string bad = write("bad.json", R"({"env": {"t_max": -1}})");
+  CommandResult r = runHcppBinary("config check " + bad);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("setting 'env.t_max' is -1"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace hcpp::testing
