@@ -2,7 +2,6 @@
 // for QGIS and Google Earth, or as a QGroundControl .plan / .waypoints mission for the UAV.
 #include <CLI/CLI.hpp>
 
-#include <filesystem>
 #include <memory>
 #include <ostream>
 
@@ -18,8 +17,6 @@
 namespace hcpp::cli {
 
 namespace {
-
-namespace fs = std::filesystem;
 
 struct ExportCommandOptions {
   std::string route_path;

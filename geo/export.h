@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "grid/route.h"
+#include "grid/settings_registry.h"
 #include "grid/task_map.h"
 
 namespace hcpp::geo {
@@ -35,6 +36,9 @@ void to_json(nlohmann::json& json, const ExportSettings& settings);
 void from_json(const nlohmann::json& json, ExportSettings& settings);
 // Throws InputError (prefixed with `source`) when a value is out of range.
 void validateExportSettings(const ExportSettings& settings, const std::string& source);
+// Binds the fields to the project-wide settings tree as "export.<key>", with the same ranges
+// validateExportSettings enforces, so `--config` and `--set export.altitude_m=4` reach them.
+void registerExportSettings(grid::SettingsRegistry& registry, ExportSettings& settings);
 
 enum class ExportFormat { GeoJson, Kml, Gpkg, Plan, Waypoints };
 

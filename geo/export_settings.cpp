@@ -9,6 +9,8 @@ namespace hcpp::geo {
 namespace {
 
 constexpr const char* kSection = "export";
+constexpr double kMinAltitude = 0.1, kMaxAltitude = 500;
+constexpr double kMinSpeed = 0.1, kMaxSpeed = 50;
 
 std::string keyName(const std::string& key) {
   return std::string(kSection) + "." + key;
@@ -75,11 +77,11 @@ void validateExportSettings(const ExportSettings& s, const std::string& source) 
   const auto fail = [&](const std::string& key, const std::string& rule) {
     throw InputError(source + "." + key + ": " + rule);
   };
-  if (!std::isfinite(s.altitude_m) || s.altitude_m <= 0 || s.altitude_m > 500) {
-    fail("altitude_m", "must be above 0 and at most 500 m");
+  if (!std::isfinite(s.altitude_m) || s.altitude_m < kMinAltitude || s.altitude_m > kMaxAltitude) {
+    fail("altitude_m", "must be 0.1 to 500 m");
   }
-  if (!std::isfinite(s.speed_m_s) || s.speed_m_s <= 0 || s.speed_m_s > 50) {
-    fail("speed_m_s", "must be above 0 and at most 50 m/s");
+  if (!std::isfinite(s.speed_m_s) || s.speed_m_s < kMinSpeed || s.speed_m_s > kMaxSpeed) {
+    fail("speed_m_s", "must be 0.1 to 50 m/s");
   }
   if (s.spray_command != "servo" && s.spray_command != "sprayer") {
     fail("spray_command",
@@ -93,6 +95,21 @@ void validateExportSettings(const ExportSettings& s, const std::string& source) 
     fail("servo_pwm_off", "must be 800..2200");
   }
   if (s.max_mission_items < 1) fail("max_mission_items", "must be at least 1");
+}
+
+void registerExportSettings(grid::SettingsRegistry& r, ExportSettings& s) {
+  r.addDouble("export.altitude_m", &s.altitude_m, kMinAltitude, kMaxAltitude,
+              "mission flight altitude above home, m");
+  r.addDouble("export.speed_m_s", &s.speed_m_s, kMinSpeed, kMaxSpeed,
+              "cruise ground speed for missions and leg times, m/s");
+  r.addChoice("export.spray_command", &s.spray_command, {"servo", "sprayer"},
+              "spray switch in missions: servo (MAV_CMD_DO_SET_SERVO) or sprayer "
+              "(MAV_CMD_DO_SPRAYER)");
+  r.addInt("export.servo_channel", &s.servo_channel, 1, 32, "servo output driving the pump");
+  r.addInt("export.servo_pwm_on", &s.servo_pwm_on, 800, 2200, "PWM for spraying on, us");
+  r.addInt("export.servo_pwm_off", &s.servo_pwm_off, 800, 2200, "PWM for spraying off, us");
+  r.addInt("export.max_mission_items", &s.max_mission_items, 1, 1000000,
+           "warn when a mission has more items than this");
 }
 
 const char* exportFormatName(ExportFormat format) {

@@ -507,6 +507,18 @@ TEST_F(ExportTest, SettingsRoundTripAndRejectUnknownKeysByName) {
   EXPECT_THROW(nlohmann::json({{"speed_m_s", "fast"}}).get<ExportSettings>(), InputError);
 }
 
+TEST_F(ExportTest, SettingsJoinTheProjectSettingsTree) {
+  ExportSettings settings;
+  grid::SettingsRegistry registry;
+  registerExportSettings(registry, settings);
+  registry.applyOverride("export.altitude_m=5", "--set");
+  registry.applyJson({{"export", {{"spray_command", "sprayer"}}}}, "config.json");
+  EXPECT_EQ(settings.altitude_m, 5.0);
+  EXPECT_EQ(settings.spray_command, "sprayer");
+  EXPECT_THROW(registry.applyOverride("export.altitude_m=0", "--set"), InputError);
+  EXPECT_EQ(registry.toJson().at("export"), nlohmann::json(settings));
+}
+
 TEST_F(ExportTest, FormatComesFromTheExtensionOrTheOption) {
   EXPECT_EQ(exportFormatFromPath("a/route.GeoJSON"), ExportFormat::GeoJson);
   EXPECT_EQ(exportFormatFromPath("route.kml"), ExportFormat::Kml);
