@@ -1,9 +1,12 @@
 // `hcpp taskmap INPUT -o TASKMAP.tif`: a CCC raster (or Sentinel-2 bands) -> task-map GeoTIFF,
 // with a QGIS style beside it and an optional preview picture. docs/geo.md explains the options.
+#include <gdal.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -208,6 +211,9 @@ CommandRunner registerTaskmapCommand(CLI::App& app) {
         return true;
       };
     }
+    // GDAL's block cache defaults to 5% of RAM; the warper streams the source through it once,
+    // so a small cache costs no time and keeps the peak memory down. GDAL_CACHEMAX still wins.
+    if (!std::getenv("GDAL_CACHEMAX")) GDALSetCacheMax64(std::int64_t{192} << 20);
     grid::TaskMap map = [&] {
       try {
         return geo::buildTaskMap(options, progress);

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -199,10 +200,189 @@ struct WarpedBand {
   std::vector<std::uint8_t> valid_percent;
 };
 
-// Reads the band once into a padded Float32 copy where every invalid pixel (nodata, NaN, +-inf,
-// 0 for integer reflectance) is NaN, with a validity band beside it; both are warped in one pass
-// by GDAL's warper. The padding is invalid border, so a cell hanging over the raster's edge gets
-// a valid share below 1 instead of the share of only the part that is covered.
+// What the warper reads: one source band seen through a cleaning step, padded with an invalid
+// border. It shows either the value (NaN where the pixel is nodata, NaN, +-inf, or 0 for integer
+// reflectance; scaled otherwise) or the validity (100 valid, 0 not). Blocks are made on demand
+// when the warper asks for them, so a large source is never copied whole. The border makes a cell
+// hanging over the raster's edge get a valid share below 1, instead of the share of only the part
+// that is covered.
+class CleanedSource : public GDALDataset {
+ public:
+  static constexpr int kBlockRows = 64;
+  enum class Shows { Value, Validity };
+
+  CleanedSource(const RasterSource& source, const ValueScaling& scaling, bool use_nodata,
+                double nodata, int pad, Shows shows)
+      : source_(source),
+        scaling_(scaling),
+        use_nodata_(use_nodata),
+        nodata_(static_cast<float>(nodata)),
+        pad_(pad) {
+    nRasterXSize = source.width + 2 * pad;
+    nRasterYSize = source.height + 2 * pad;
+    std::copy(source.transform, source.transform + 6, transform_);
+    transform_[0] -= pad * (source.transform[1] + source.transform[2]);
+    transform_[3] -= pad * (source.transform[4] + source.transform[5]);
+    srs_ = source.srs;
+    SetBand(1, new Band(this, shows == Shows::Value ? GDT_Float32 : GDT_Byte));
+  }
+  CPLErr GetGeoTransform(double* transform) override {
+    std::copy(transform_, transform_ + 6, transform);
+    return CE_None;
+  }
+  const OGRSpatialReference* GetSpatialRef() const override { return &srs_; }
+  // Invalid pixels of the source (not counting the border) among the blocks read so far.
+  long long invalidPixelsRead() const { return invalid_read_; }
+
+ private:
+  class Band : public GDALRasterBand {
+   public:
+    Band(CleanedSource* ds, GDALDataType type) {
+      poDS = ds;
+      nBand = 1;
+      eDataType = type;
+      nRasterXSize = ds->GetRasterXSize();
+      nRasterYSize = ds->GetRasterYSize();
+      nBlockXSize = nRasterXSize;
+      nBlockYSize = kBlockRows;
+    }
+    CPLErr IReadBlock(int, int block_y, void* data) override {
+      auto* ds = static_cast<CleanedSource*>(poDS);
+      return eDataType == GDT_Float32
+                 ? ds->makeBlock(block_y, static_cast<float*>(data), nullptr)
+                 : ds->makeBlock(block_y, nullptr, static_cast<std::uint8_t*>(data));
+    }
+  };
+
+  // Fills one block of the value or the validity.
+  CPLErr makeBlock(int block_y, float* values, std::uint8_t* valid) {
+    const int width = nRasterXSize;
+    const int rows = std::min(kBlockRows, nRasterYSize - block_y * kBlockRows);
+    const std::size_t block = static_cast<std::size_t>(width) * kBlockRows;
+    if (values) std::fill_n(values, block, kNaN);
+    if (valid) std::fill_n(valid, block, std::uint8_t{0});
+    // Source rows covered by this block.
+    const int first = std::max(0, block_y * kBlockRows - pad_);
+    const int last = std::min(source_.height, block_y * kBlockRows + rows - pad_);
+    if (last <= first) return CE_None;
+    line_.resize(static_cast<std::size_t>(source_.width) * (last - first));
+    GDALRasterBand* band = source_.ds->GetRasterBand(source_.band);
+    if (band->RasterIO(GF_Read, 0, first, source_.width, last - first, line_.data(), source_.width,
+                       last - first, GDT_Float32, 0, 0, nullptr) != CE_None) {
+      return CE_Failure;
+    }
+    long long invalid = 0;
+    for (int r = first; r < last; ++r) {
+      const std::size_t out_row =
+          static_cast<std::size_t>(r + pad_ - block_y * kBlockRows) * width + pad_;
+      const float* in = line_.data() + static_cast<std::size_t>(r - first) * source_.width;
+      for (int c = 0; c < source_.width; ++c) {
+        const float v = in[c];
+        if (!std::isfinite(v) || (use_nodata_ && v == nodata_) ||
+            (scaling_.zero_is_nodata && v == 0.0f)) {
+          ++invalid;
+          continue;
+        }
+        if (values) values[out_row + c] = static_cast<float>(v * scaling_.scale + scaling_.offset);
+        if (valid) valid[out_row + c] = kValidPercent;
+      }
+    }
+    invalid_read_ += invalid;
+    return CE_None;
+  }
+
+  const RasterSource& source_;
+  ValueScaling scaling_;
+  bool use_nodata_;
+  float nodata_;
+  int pad_;
+  double transform_[6];
+  OGRSpatialReference srs_;
+  std::vector<float> line_;
+  std::atomic<long long> invalid_read_{0};
+};
+
+std::vector<std::uint8_t> rasterize(const std::vector<OGRGeometry*>& geometries,
+                                    const TargetGrid& grid, bool all_touched,
+                                    const std::string& what);
+
+// The valid share of each cell when every source pixel is valid: the share of the cell the
+// raster covers. Cells the outline crosses get their exact overlap area; the rest are 0 or 100.
+std::vector<std::uint8_t> coverageShare(const RasterSource& source, const TargetGrid& grid) {
+  TransformPtr to_grid = makeTransform(source.srs, grid.srs);
+  const std::unique_ptr<OGRGeometry> outline =
+      transformed(*footprint(source), to_grid.get(), source.what);
+  const std::unique_ptr<OGRGeometry> edge(outline->Boundary());
+  const std::vector<std::uint8_t> crossed = rasterize({edge.get()}, grid, true, source.what);
+  std::vector<std::uint8_t> share = rasterize({outline.get()}, grid, false, source.what);
+  const double cell_area = grid.cell * grid.cell;
+  for (std::size_t i = 0; i < share.size(); ++i) {
+    if (!crossed[i]) {
+      share[i] = share[i] ? kValidPercent : 0;
+      continue;
+    }
+    const int row = static_cast<int>(i / grid.cols), col = static_cast<int>(i % grid.cols);
+    OGRLinearRing ring;
+    const double x0 = grid.min_x + col * grid.cell, y0 = grid.max_y - row * grid.cell;
+    ring.addPoint(x0, y0);
+    ring.addPoint(x0 + grid.cell, y0);
+    ring.addPoint(x0 + grid.cell, y0 - grid.cell);
+    ring.addPoint(x0, y0 - grid.cell);
+    ring.closeRings();
+    OGRPolygon square;
+    square.addRing(&ring);
+    const std::unique_ptr<OGRGeometry> overlap(outline->Intersection(&square));
+    const double area = overlap ? OGR_G_Area(OGRGeometry::ToHandle(overlap.get())) : 0.0;
+    share[i] = static_cast<std::uint8_t>(
+        std::lround(std::clamp(area / cell_area, 0.0, 1.0) * kValidPercent));
+  }
+  return share;
+}
+
+// One GDAL warp of a single-band source onto a single-band MEM grid over `dst_data`.
+void warpInto(GDALDataset* src, void* dst_data, GDALDataType type, const TargetGrid& grid,
+              Resampling resampling, const char* src_nodata, const char* dst_nodata,
+              const ProgressFn& progress, double from, double to, const std::string& what) {
+  double grid_transform[6];
+  grid.geoTransform(grid_transform);
+  DatasetPtr dst = memDataset(grid.cols, grid.rows, grid_transform, grid.wkt, {{dst_data, type}});
+  const char* method = resampling == Resampling::Average    ? "average"
+                       : resampling == Resampling::Bilinear ? "bilinear"
+                                                            : "near";
+  const char* args[] = {"-r",         method,
+                        "-srcnodata", src_nodata,
+                        "-dstnodata", dst_nodata,
+                        "-wo",        "INIT_DEST=NO_DATA",
+                        "-wo",        "NUM_THREADS=ALL_CPUS",
+                        "-multi",     "-wm",
+                        "256",        nullptr};
+  QuietGdalErrors quiet;
+  GDALWarpAppOptions* warp_options = GDALWarpAppOptionsNew(const_cast<char**>(args), nullptr);
+  struct ProgressRange {
+    const ProgressFn* fn;
+    double from, to;
+  } range{&progress, from, to};
+  if (progress) {
+    GDALWarpAppOptionsSetProgress(
+        warp_options,
+        [](double done, const char*, void* data) -> int {
+          auto* r = static_cast<ProgressRange*>(data);
+          return (*r->fn)(r->from + done * (r->to - r->from), "warp") ? TRUE : FALSE;
+        },
+        &range);
+  }
+  GDALDatasetH sources[] = {GDALDataset::ToHandle(src)};
+  int usage_error = FALSE;
+  GDALDatasetH result =
+      GDALWarp(nullptr, GDALDataset::ToHandle(dst.get()), 1, sources, warp_options, &usage_error);
+  GDALWarpAppOptionsFree(warp_options);
+  if (result == nullptr) throw InputError(what + ": reprojection failed: " + lastGdalMessage());
+}
+
+// Resamples one band onto the grid with GDAL's warper: the mean of the valid pixels, then the
+// valid share by warping the validity mask the same way (average of 0/100). When the source
+// turned out to have no invalid pixel at all, the share is only the raster's coverage of each
+// cell, which the outline gives without a second pass over the pixels.
 WarpedBand warpBand(const RasterSource& source, const ValueScaling& scaling,
                     std::optional<double> nodata, const TargetGrid& grid, Resampling resampling,
                     const ProgressFn& progress, double progress_from, double progress_to) {
@@ -218,88 +398,24 @@ WarpedBand warpBand(const RasterSource& source, const ValueScaling& scaling,
   if (source.srs.IsGeographic()) pixel *= 111320.0 * 0.5;  // cos(60 deg): safe at any latitude
   const int pad = std::min(256, static_cast<int>(std::ceil(grid.cell / std::max(pixel, 1e-9))) + 1);
 
-  const int width = source.width + 2 * pad;
-  const int height = source.height + 2 * pad;
-  const std::size_t count = static_cast<std::size_t>(width) * height;
-  std::vector<float> values(count, kNaN);
-  std::vector<std::uint8_t> valid(count, 0);
-  {
-    QuietGdalErrors quiet;
-    if (band->RasterIO(GF_Read, 0, 0, source.width, source.height,
-                       values.data() + static_cast<std::size_t>(pad) * width + pad, source.width,
-                       source.height, GDT_Float32, sizeof(float),
-                       static_cast<GSpacing>(width) * sizeof(float), nullptr) != CE_None) {
-      throw InputError(source.what + ": cannot read band " + std::to_string(source.band) + ": " +
-                       lastGdalMessage());
-    }
-  }
-  const float nodata_as_float = static_cast<float>(nodata_value);
-  for (int row = pad; row < pad + source.height; ++row) {
-    float* line = values.data() + static_cast<std::size_t>(row) * width;
-    std::uint8_t* valid_line = valid.data() + static_cast<std::size_t>(row) * width;
-    for (int col = pad; col < pad + source.width; ++col) {
-      const float v = line[col];
-      if (!std::isfinite(v) || (use_nodata && v == nodata_as_float) ||
-          (scaling.zero_is_nodata && v == 0.0f)) {
-        line[col] = kNaN;
-      } else {
-        line[col] = static_cast<float>(v * scaling.scale + scaling.offset);
-        valid_line[col] = kValidPercent;
-      }
-    }
-  }
-  double transform[6];
-  std::copy(source.transform, source.transform + 6, transform);
-  transform[0] -= pad * (source.transform[1] + source.transform[2]);
-  transform[3] -= pad * (source.transform[4] + source.transform[5]);
-  char* source_wkt = nullptr;
-  source.srs.exportToWkt(&source_wkt);
-  const std::string source_wkt_text = source_wkt ? source_wkt : "";
-  CPLFree(source_wkt);
-  DatasetPtr src = memDataset(width, height, transform, source_wkt_text,
-                              {{values.data(), GDT_Float32}, {valid.data(), GDT_Byte}});
-
   WarpedBand out;
   const std::size_t cells = static_cast<std::size_t>(grid.rows) * grid.cols;
   out.value.assign(cells, kNaN);
-  out.valid_percent.assign(cells, 0);
-  double grid_transform[6];
-  grid.geoTransform(grid_transform);
-  DatasetPtr dst =
-      memDataset(grid.cols, grid.rows, grid_transform, grid.wkt,
-                 {{out.value.data(), GDT_Float32}, {out.valid_percent.data(), GDT_Byte}});
-
-  const char* method = resampling == Resampling::Average    ? "average"
-                       : resampling == Resampling::Bilinear ? "bilinear"
-                                                            : "near";
-  const char* args[] = {"-r", method, "-srcnodata", "nan 255", "-dstnodata", "nan 0",
-                        // Each band has its own nodata: the validity band must not inherit the
-                        // value band's, or invalid pixels would vanish from its average.
-                        "-wo", "UNIFIED_SRC_NODATA=NO", "-wo", "INIT_DEST=NO_DATA", "-wo",
-                        "NUM_THREADS=ALL_CPUS", "-multi", "-wm", "512", nullptr};
-  QuietGdalErrors quiet;
-  GDALWarpAppOptions* warp_options = GDALWarpAppOptionsNew(const_cast<char**>(args), nullptr);
-  struct ProgressRange {
-    const ProgressFn* fn;
-    double from, to;
-  } range{&progress, progress_from, progress_to};
-  if (progress) {
-    GDALWarpAppOptionsSetProgress(
-        warp_options,
-        [](double done, const char*, void* data) -> int {
-          auto* r = static_cast<ProgressRange*>(data);
-          return (*r->fn)(r->from + done * (r->to - r->from), "warp") ? TRUE : FALSE;
-        },
-        &range);
+  const double middle = (progress_from + progress_to) / 2;
+  CleanedSource values(source, scaling, use_nodata, nodata_value, pad, CleanedSource::Shows::Value);
+  warpInto(&values, out.value.data(), GDT_Float32, grid, resampling, "nan", "nan", progress,
+           progress_from, middle, source.what);
+  if (values.invalidPixelsRead() == 0) {
+    out.valid_percent = coverageShare(source, grid);
+  } else {
+    out.valid_percent.assign(cells, 0);
+    // 255 never occurs in the mask: every pixel counts, so the average is the valid share.
+    CleanedSource validity(source, scaling, use_nodata, nodata_value, pad,
+                           CleanedSource::Shows::Validity);
+    warpInto(&validity, out.valid_percent.data(), GDT_Byte, grid, resampling, "255", "0", progress,
+             middle, progress_to, source.what);
   }
-  GDALDatasetH sources[] = {GDALDataset::ToHandle(src.get())};
-  int usage_error = FALSE;
-  GDALDatasetH result =
-      GDALWarp(nullptr, GDALDataset::ToHandle(dst.get()), 1, sources, warp_options, &usage_error);
-  GDALWarpAppOptionsFree(warp_options);
-  if (result == nullptr) {
-    throw InputError(source.what + ": reprojection failed: " + lastGdalMessage());
-  }
+  if (progress) progress(progress_to, "warp");
   return out;
 }
 

@@ -2,6 +2,8 @@
 // in the paper's Changchun study area, and the vector layers a user would bring with it.
 //
 //   hcpp_make_sample_data OUT_DIR [SEED]        (scripts/make-sample-data.sh calls it)
+//   hcpp_make_sample_data --bench-raster FILE N  (an N x N Float32 EPSG:4326 CCC raster for
+//                                                scripts/bench-taskmap.sh, ~20 m pixels)
 //
 // Everything derives from SEED through std::mt19937 (whose output the C++ standard fixes), and
 // only integer draws are used, so the files are the same on every machine. See
@@ -90,9 +92,44 @@ void writeCollection(const std::string& path, const std::vector<std::string>& fe
 
 }  // namespace
 
+// The benchmark input: N x N pixels of 0.0002 x 0.00018 deg (about 16 x 20 m) from 123.6 E,
+// 45.8 N, so the area stays inside UTM zone 51 up to N = 12000. Fields of 500 pixels with a
+// seeded level each, plus pixel noise; uncompressed and tiled like a typical COG-less product.
+int writeBenchRaster(const std::string& path, int n) {
+  std::mt19937 rng(20250704u);
+  std::vector<double> field_base(64 * 64);
+  for (double& b : field_base) b = 50000 + uniform(rng) * 450000;
+  GDALAllRegister();
+  GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
+  const char* options[] = {"TILED=YES", "BIGTIFF=IF_SAFER", nullptr};
+  GDALDataset* ds = gtiff->Create(path.c_str(), n, n, 1, GDT_Float32, const_cast<char**>(options));
+  if (!ds) return 2;
+  double transform[6] = {123.6, 0.0002, 0, 45.8, 0, -0.00018};
+  ds->SetGeoTransform(transform);
+  OGRSpatialReference wgs84;
+  wgs84.importFromEPSG(4326);
+  ds->SetSpatialRef(&wgs84);
+  std::vector<float> row(n);
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) {
+      const double base = field_base[((r / 500) % 64) * 64 + (c / 500) % 64];
+      row[c] = static_cast<float>(base + 30000 * (uniform(rng) - 0.5));
+    }
+    if (ds->GetRasterBand(1)->RasterIO(GF_Write, 0, r, n, 1, row.data(), n, 1, GDT_Float32, 0,
+                                       0) != CE_None) {
+      return 2;
+    }
+  }
+  GDALClose(ds);
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--bench-raster") {
+    return writeBenchRaster(argv[2], std::stoi(argv[3]));
+  }
   if (argc < 2 || argc > 3) {
-    std::fprintf(stderr, "usage: hcpp_make_sample_data OUT_DIR [SEED]\n");
+    std::fprintf(stderr, "usage: hcpp_make_sample_data OUT_DIR [SEED] | --bench-raster FILE N\n");
     return 1;
   }
   const std::string dir = argv[1];

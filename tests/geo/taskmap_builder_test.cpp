@@ -146,6 +146,38 @@ TEST_F(TaskMapBuilder, ValidShareAndMeanOfValidPixelsPerCell) {
   EXPECT_THROW(geo::buildTaskMap(o), InputError);
 }
 
+TEST_F(TaskMapBuilder, CoverageShareOfAnAllValidRasterMatchesTheWarpedMask) {
+  // An all-valid raster takes the outline shortcut for the valid share; one nodata pixel forces
+  // the warped validity mask. Away from that pixel the two must agree, edges included (within
+  // one cell on the map's border, where a share near --min-valid may round either way).
+  RasterSpec spec;
+  spec.cols = 60;
+  spec.rows = 50;
+  spec.crs = "EPSG:4326";
+  const double transform[6] = {125.4, 0.00025, 0, 43.8, 0, -0.00018};
+  std::copy(transform, transform + 6, spec.transform);
+  std::vector<double> values(60 * 50, 300000);
+  values[25 * 60 + 30] = 12345;
+  writeRaster(path("ccc.tif"), spec, values);
+  TaskMapOptions o;
+  o.input = path("ccc.tif");
+  const grid::TaskMap shortcut = geo::buildTaskMap(o);
+  o.nodata = 12345;
+  const grid::TaskMap masked = geo::buildTaskMap(o);
+  ASSERT_EQ(shortcut.rows(), masked.rows());
+  ASSERT_EQ(shortcut.cols(), masked.cols());
+  int border_differences = 0;
+  for (int r = 0; r < shortcut.rows(); ++r) {
+    for (int c = 0; c < shortcut.cols(); ++c) {
+      if (shortcut.level({r, c}) == masked.level({r, c})) continue;
+      const bool border = r == 0 || c == 0 || r == shortcut.rows() - 1 || c == shortcut.cols() - 1;
+      EXPECT_TRUE(border) << "cell " << r << "," << c << " differs inside the map";
+      border_differences += border;
+    }
+  }
+  EXPECT_LE(border_differences, shortcut.rows() + shortcut.cols());
+}
+
 TEST_F(TaskMapBuilder, UtmZoneOfUtmEpsgFor) {
   EXPECT_EQ(geo::utmEpsgFor(125.4, 43.8), 32651);
   EXPECT_EQ(geo::utmEpsgFor(-47.9, -15.8), 32723);
