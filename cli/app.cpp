@@ -20,6 +20,7 @@ const CommandRegistrar kCommands[] = {
     &registerInfoCommand,
     &registerTaskmapCommand,
     &registerPlanCommand,
+    &registerTrainCommand,
     &registerConfigCommand,
     &registerRenderCommand,
     &registerExportCommand,

@@ -26,6 +26,7 @@ using CommandRegistrar = CommandRunner (*)(CLI::App& app);
 CommandRunner registerInfoCommand(CLI::App& app);
 CommandRunner registerTaskmapCommand(CLI::App& app);
 CommandRunner registerPlanCommand(CLI::App& app);
+CommandRunner registerTrainCommand(CLI::App& app);
 CommandRunner registerConfigCommand(CLI::App& app);
 CommandRunner registerRenderCommand(CLI::App& app);
 CommandRunner registerExportCommand(CLI::App& app);

@@ -15,6 +15,7 @@
 #include "grid/errors.h"
 #include "grid/route.h"
 #include "planner/planner.h"
+#include "planner/rl/learned_planner.h"
 #include "planner/validator.h"
 
 namespace hcpp::cli {
@@ -27,6 +28,9 @@ struct PlanOptions {
   std::uint64_t seed = 0;
   std::string output;
   double time_limit_s = 0;
+  std::string model;  // learned algorithms
+  bool repair = false;
+  std::string device = "cpu";
   SettingsOptions settings;
 };
 
@@ -55,6 +59,7 @@ void printRouteMetrics(std::ostream& out, const grid::Route& route) {
 
 CommandRunner registerPlanCommand(CLI::App& app) {
   auto options = std::make_shared<PlanOptions>();
+  planner::rl::registerLearnedPlanners();  // before --algo's check lists the planner names
   CLI::App* cmd = app.add_subcommand("plan", "Plan a coverage route on a task map");
   cmd->add_option("MAP", options->map_path, "Task map (.map or task-map GeoTIFF)")->required();
   cmd->add_option("--algo", options->algo, "Planner")
@@ -65,8 +70,25 @@ CommandRunner registerPlanCommand(CLI::App& app) {
   cmd->add_option("--time-limit", options->time_limit_s,
                   "Stop planning after this many seconds (0: no limit)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--model", options->model,
+                  "Trained model (hcpp train) for a learned algorithm: dqn, ddqn, dueling, d3qn, "
+                  "moe-d3qn");
+  cmd->add_flag("--repair", options->repair,
+                "Learned algorithms: finish an incomplete greedy route with tsp");
+  cmd->add_option("--device", options->device, "Learned algorithms: cpu or cuda")
+      ->check(CLI::IsMember({"cpu", "cuda"}))
+      ->capture_default_str();
   addSettingsOptions(*cmd, options->settings);
   return [options](Terminal& terminal) {
+    const bool learned = planner::rl::isLearnedAlgorithm(options->algo);
+    if (learned && options->model.empty()) {
+      throw CLI::ValidationError("--model", "--algo " + options->algo +
+                                                " needs --model MODEL (train one with hcpp train)");
+    }
+    if (!learned && (!options->model.empty() || options->repair)) {
+      throw CLI::ValidationError("--model/--repair",
+                                 "only for learned algorithms, not " + options->algo);
+    }
     AllSettings settings;
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
@@ -90,7 +112,17 @@ CommandRunner registerPlanCommand(CLI::App& app) {
                                          std::chrono::duration<double>(options->time_limit_s)),
                                      &interruptFlag())
             : planner::StopCondition(&interruptFlag());
-    planner::PlanResult result = planner::makePlanner(options->algo)->plan(problem, stop);
+    std::unique_ptr<planner::Planner> chosen;
+    if (learned) {
+      planner::rl::LearnedPlanOptions learned_options;
+      learned_options.model_path = options->model;
+      learned_options.repair = options->repair;
+      learned_options.device = options->device;
+      chosen = planner::rl::makeLearnedPlanner(options->algo, learned_options);
+    } else {
+      chosen = planner::makePlanner(options->algo);
+    }
+    planner::PlanResult result = chosen->plan(problem, stop);
     result.route.settings = registry.toJson();
 
     const planner::ValidationReport report =

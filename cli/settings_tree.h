@@ -7,6 +7,7 @@
 
 #include "grid/settings_registry.h"
 #include "planner/observation.h"
+#include "planner/rl/rl_settings.h"
 #include "planner/settings.h"
 
 namespace CLI {
@@ -18,6 +19,7 @@ namespace hcpp::cli {
 struct AllSettings {
   planner::PlannerSettings planner;
   planner::ObservationSettings observation;
+  planner::rl::RlSettings rl;  // network.*, training.*
 };
 
 struct SettingsOptions {

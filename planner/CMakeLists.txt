@@ -12,3 +12,6 @@ add_library(hcpp_planner STATIC
   visit_order.cpp
 )
 target_link_libraries(hcpp_planner PUBLIC hcpp_grid PRIVATE hcpp_warnings)
+
+# The learned planners (libtorch) in their own library.
+add_subdirectory(rl)

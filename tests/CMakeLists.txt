@@ -3,6 +3,7 @@ if(HCPP_BUILD_TESTS)
   add_subdirectory(grid)
   add_subdirectory(geo)
   add_subdirectory(planner)
+  add_subdirectory(planner_rl)
   add_subdirectory(cli)
 endif()
 # Benchmarks (Google Benchmark) are programs, not tests: -DHCPP_BUILD_BENCHMARKS=ON builds them;

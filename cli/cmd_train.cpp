@@ -1,0 +1,202 @@
+// `hcpp train MAP --algo moe-d3qn -o MODEL`: train a learned planner, with a progress bar,
+// checkpoints, Ctrl-C and --resume, a per-episode CSV and a reward-curve PNG.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+#include "cli/app.h"
+#include "cli/exit_codes.h"
+#include "cli/interrupt.h"
+#include "cli/settings_tree.h"
+#include "cli/task_map_loader.h"
+#include "geo/plot.h"
+#include "grid/atomic_file.h"
+#include "grid/errors.h"
+#include "planner/rl/agent.h"
+#include "planner/rl/rl_settings.h"
+#include "planner/rl/trainer.h"
+
+namespace hcpp::cli {
+
+namespace {
+
+struct TrainOptions {
+  std::string map_path;
+  std::string algo = "moe-d3qn";
+  long steps = 0;
+  std::uint64_t seed = 0;
+  std::string output;
+  std::string log;
+  std::string resume;
+  std::string checkpoint;
+  int threads = 1;
+  std::string device = "cpu";
+  int eval_every = 2000;
+  bool quiet = false;
+  SettingsOptions settings;
+};
+
+std::string clock(double seconds) {
+  const long s = static_cast<long>(seconds + 0.5);
+  std::ostringstream out;
+  out << s / 60 << ":" << std::setw(2) << std::setfill('0') << s % 60;
+  return out.str();
+}
+
+std::string csvText(const std::vector<planner::rl::EpisodeRecord>& history) {
+  std::ostringstream out;
+  out << "episode,end_step,reward,steps,path_length,coverage,efficiency,redundancy,epsilon,tau,"
+         "loss,expert_entropy,termination\n";
+  out << std::setprecision(6);
+  for (const auto& r : history) {
+    out << r.episode << "," << r.end_step << "," << r.reward << "," << r.steps << ","
+        << r.path_length << "," << r.coverage << "," << r.efficiency << "," << r.redundancy << ","
+        << r.epsilon << "," << r.tau << "," << r.loss << "," << r.expert_entropy << ","
+        << r.termination << "\n";
+  }
+  return out.str();
+}
+
+std::string plotPath(const std::string& log) {
+  const std::size_t dot = log.rfind('.');
+  const std::size_t slash = log.rfind('/');
+  const bool has_ext = dot != std::string::npos && (slash == std::string::npos || dot > slash);
+  return (has_ext ? log.substr(0, dot) : log) + ".png";
+}
+
+void writeRewardPlot(const std::string& path, const std::string& title,
+                     const std::vector<planner::rl::EpisodeRecord>& history) {
+  geo::PlotSeries raw{"episode reward", {}, {}, false};
+  geo::PlotSeries average{"moving average (20)", {}, {}, true};
+  double sum = 0;
+  for (std::size_t i = 0; i < history.size(); ++i) {
+    raw.x.push_back(double(history[i].end_step));
+    raw.y.push_back(history[i].reward);
+    sum += history[i].reward;
+    if (i >= 20) sum -= history[i - 20].reward;
+    average.x.push_back(double(history[i].end_step));
+    average.y.push_back(sum / double(std::min<std::size_t>(i + 1, 20)));
+  }
+  geo::writeLinePlot(path, title, "training steps", "episode reward", {raw, average});
+}
+
+}  // namespace
+
+CommandRunner registerTrainCommand(CLI::App& app) {
+  auto options = std::make_shared<TrainOptions>();
+  CLI::App* cmd = app.add_subcommand("train", "Train a learned planner (MoE-D3QN, DQN family)");
+  cmd->add_option("MAP", options->map_path, "Task map (.map or task-map GeoTIFF)")->required();
+  cmd->add_option("--algo", options->algo, "Algorithm")
+      ->check(CLI::IsMember(planner::rl::algorithmNames()))
+      ->capture_default_str();
+  cmd->add_option("--steps", options->steps,
+                  "Environment steps (default: training.steps, 60000; of the checkpoint when "
+                  "resuming)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", options->seed, "Random seed")->capture_default_str();
+  cmd->add_option("-o,--output", options->output, "Model file to write")->required();
+  cmd->add_option("--log", options->log,
+                  "Per-episode CSV (a reward-curve PNG is written beside it)");
+  cmd->add_option("--resume", options->resume, "Continue from this checkpoint");
+  cmd->add_option("--checkpoint", options->checkpoint,
+                  "Checkpoint file (default: MODEL.ckpt), written every training.checkpoint_every "
+                  "steps and on Ctrl-C");
+  cmd->add_option("--threads", options->threads, "Torch threads")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--device", options->device, "cpu or cuda")
+      ->check(CLI::IsMember({"cpu", "cuda"}))
+      ->capture_default_str();
+  cmd->add_option("--eval-every", options->eval_every,
+                  "Steps between greedy evaluations; the best evaluated policy is saved (0: save "
+                  "the last policy)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", options->quiet, "No progress bar");
+  addSettingsOptions(*cmd, options->settings);
+  return [options](Terminal& terminal) {
+    AllSettings settings;
+    grid::SettingsRegistry registry;
+    registerAllSettings(registry, settings);
+    loadSettings(options->settings, registry);
+    for (const std::string* out : {&options->output, &options->log, &options->checkpoint}) {
+      if (!out->empty() && grid::sameFile(*out, options->map_path)) {
+        throw InputError(*out + ": is the input map; choose another output");
+      }
+    }
+    const grid::TaskMap map = loadTaskMap(options->map_path);
+    map.validate(options->map_path);
+    planner::rl::setTorchThreads(options->threads);
+
+    planner::rl::TrainRequest request;
+    request.map = &map;
+    request.map_path = options->map_path;
+    request.planner = settings.planner;
+    request.observation = settings.observation;
+    request.rl = settings.rl;
+    request.algorithm = planner::rl::parseAlgorithm(options->algo);
+    request.seed = options->seed;
+    request.steps = options->steps;
+    request.device = options->device;
+    request.model_path = options->output;
+    request.checkpoint_path =
+        options->checkpoint.empty() ? options->output + ".ckpt" : options->checkpoint;
+    request.resume_path = options->resume;
+    request.eval_every = options->eval_every;
+
+    planner::rl::TrainCallbacks callbacks;
+    std::ostream& err = terminal.err;
+    if (!options->quiet) {
+      callbacks.progress = [&err](const planner::rl::TrainProgress& p) {
+        const int width = 24;
+        const int filled = p.total > 0 ? int(width * double(p.step) / p.total) : 0;
+        err << "\r[" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
+            << p.step << "/" << p.total << " steps " << std::fixed << std::setprecision(0)
+            << p.steps_per_second << "/s ETA " << clock(p.eta_seconds) << " | ep " << p.episode
+            << " reward " << std::setprecision(1) << p.mean_reward << " cover "
+            << std::setprecision(0) << 100 * p.coverage << "% eps " << std::setprecision(3)
+            << p.epsilon << " tau " << std::setprecision(2) << p.tau << " best eff "
+            << std::setprecision(3) << p.best_efficiency << "   " << std::defaultfloat
+            << std::flush;
+      };
+    }
+    InterruptGuard interrupt_guard;
+    const planner::StopCondition stop(&interruptFlag());
+    const planner::rl::TrainResult result = planner::rl::train(request, stop, callbacks);
+    if (!options->quiet) err << "\n";
+
+    if (!options->log.empty()) {
+      grid::writeTextAtomically(options->log, csvText(result.history));
+      writeRewardPlot(plotPath(options->log), options->algo + " on " + options->map_path,
+                      result.history);
+    }
+    terminal.out << options->output << ": " << options->algo << " trained on "
+                 << options->map_path << " for " << result.steps << " steps (" << result.episodes
+                 << " episodes, " << result.updates << " updates, " << std::fixed
+                 << std::setprecision(1) << result.total_seconds << " s)\n"
+                 << std::defaultfloat;
+    const nlohmann::json& best = result.best_evaluation;
+    if (!best.is_null()) {
+      terminal.out << "  best greedy evaluation at step " << best["step"] << ": "
+                   << (best["complete"].get<bool>() ? "complete" : "incomplete") << ", "
+                   << best["path_length"] << " steps, coverage efficiency " << std::setprecision(4)
+                   << best["coverage_efficiency"].get<double>() << ", redundancy "
+                   << 100 * best["redundancy_rate"].get<double>() << " %\n"
+                   << std::defaultfloat;
+    }
+    if (result.interrupted) {
+      terminal.out << "  interrupted: checkpoint " << request.checkpoint_path
+                   << " (continue with --resume " << request.checkpoint_path << ")\n";
+    } else {
+      std::remove(request.checkpoint_path.c_str());  // a finished run needs no checkpoint
+    }
+    return kExitOk;
+  };
+}
+
+}  // namespace hcpp::cli

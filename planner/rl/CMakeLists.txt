@@ -1,0 +1,15 @@
+# planner/rl/: the learned planners (MoE-D3QN and the DQN family). agent.cpp is the only file
+# that includes torch (each torch TU costs ~15 s to compile); torch headers are SYSTEM includes so
+# -Wall -Wextra stays about our code.
+add_library(hcpp_planner_rl STATIC
+  agent.cpp
+  learned_planner.cpp
+  model_file.cpp
+  replay_buffer.cpp
+  rl_settings.cpp
+  rollout.cpp
+  trainer.cpp
+)
+target_include_directories(hcpp_planner_rl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
+target_link_libraries(hcpp_planner_rl PUBLIC hcpp_planner nlohmann_json::nlohmann_json
+                      PRIVATE ${TORCH_LIBRARIES} hcpp_warnings)

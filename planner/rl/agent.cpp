@@ -1,0 +1,515 @@
+// The only translation unit with torch in planner/rl: the Q-networks (plain CNN heads, dueling,
+// MoE-D3QN) and the agent that trains them.
+#include "planner/rl/agent.h"
+
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "grid/errors.h"
+
+namespace hcpp::planner::rl {
+
+namespace {
+
+namespace nn = torch::nn;
+using torch::Tensor;
+
+// Squeeze-and-excitation channel attention: global average pool -> bottleneck -> sigmoid scale.
+struct SqueezeExciteImpl : nn::Module {
+  SqueezeExciteImpl(int channels, int reduction) {
+    const int bottleneck = std::max(1, channels / reduction);
+    down = register_module("down", nn::Linear(channels, bottleneck));
+    up = register_module("up", nn::Linear(bottleneck, channels));
+  }
+  Tensor forward(const Tensor& x) {
+    Tensor s = x.mean({2, 3});
+    s = torch::sigmoid(up(torch::relu(down(s))));
+    return x * s.unsqueeze(-1).unsqueeze(-1);
+  }
+  nn::Linear down{nullptr}, up{nullptr};
+};
+TORCH_MODULE(SqueezeExcite);
+
+// Depthwise 3x3 (one filter per channel) then pointwise 1x1: about 1/9 of a full 3x3's cost.
+struct SeparableBlockImpl : nn::Module {
+  SeparableBlockImpl(int in, int out, int stride, int se_reduction) {
+    depthwise = register_module(
+        "depthwise",
+        nn::Conv2d(nn::Conv2dOptions(in, in, 3).stride(stride).padding(1).groups(in)));
+    pointwise = register_module("pointwise", nn::Conv2d(nn::Conv2dOptions(in, out, 1)));
+    se = register_module("se", SqueezeExcite(out, se_reduction));
+  }
+  Tensor forward(const Tensor& x) { return se(torch::relu(pointwise(depthwise(x)))); }
+  nn::Conv2d depthwise{nullptr}, pointwise{nullptr};
+  SqueezeExcite se{nullptr};
+};
+TORCH_MODULE(SeparableBlock);
+
+// Encodes one view (the map or local crop, or the pooled global view) of a frame. The second
+// layer has stride 2: it quarters the cost of everything after it.
+struct ViewEncoderImpl : nn::Module {
+  ViewEncoderImpl(int channels, int size_h, int size_w, int width, bool separable,
+                  int se_reduction) {
+    if (separable) {
+      block1 = register_module("block1", SeparableBlock(channels, width, 1, se_reduction));
+      block2 = register_module("block2", SeparableBlock(width, width, 2, se_reduction));
+    } else {
+      conv1 = register_module("conv1",
+                              nn::Conv2d(nn::Conv2dOptions(channels, width, 3).padding(1)));
+      conv2 = register_module(
+          "conv2", nn::Conv2d(nn::Conv2dOptions(width, width, 3).stride(2).padding(1)));
+    }
+    flat = width * ((size_h + 1) / 2) * ((size_w + 1) / 2);
+  }
+  Tensor forward(const Tensor& x) {
+    Tensor y = block1 ? block2(block1(x)) : torch::relu(conv2(torch::relu(conv1(x))));
+    return y.flatten(1);
+  }
+  SeparableBlock block1{nullptr}, block2{nullptr};
+  nn::Conv2d conv1{nullptr}, conv2{nullptr};
+  int flat = 0;
+};
+TORCH_MODULE(ViewEncoder);
+
+// One expert of Eq. 11: a feature transform with its own value and advantage heads.
+struct ExpertImpl : nn::Module {
+  ExpertImpl(int in, int hidden) {
+    transform = register_module("transform", nn::Linear(in, hidden));
+    value = register_module("value", nn::Linear(hidden, 1));
+    advantage = register_module("advantage", nn::Linear(hidden, kActions));
+  }
+  Tensor forward(const Tensor& h) {
+    const Tensor t = torch::relu(transform(h));
+    const Tensor a = advantage(t);
+    return value(t) + a - a.mean(1, true);  // Eq. 9 per expert
+  }
+  nn::Linear transform{nullptr}, value{nullptr}, advantage{nullptr};
+};
+TORCH_MODULE(Expert);
+
+struct NetOutput {
+  Tensor q;     // [N, actions]
+  Tensor gate;  // [N, experts], undefined without MoE
+};
+
+struct QNetImpl : nn::Module {
+  explicit QNetImpl(const AgentSpec& spec) : spec(spec) {
+    const ObservationShape& s = spec.shape;
+    const NetworkSettings& n = spec.network;
+    moe = spec.algorithm == Algorithm::MoeD3qn;
+    const int width = moe ? n.frame_channels : n.conv_channels;
+    grid_encoder = register_module(
+        "grid_encoder", ViewEncoder(s.channels, s.height, s.width, width, moe, n.se_reduction));
+    int flat = grid_encoder->flat;
+    if (s.global_size > 0) {
+      global_encoder = register_module(
+          "global_encoder",
+          ViewEncoder(s.channels, s.global_size, s.global_size, width, moe, n.se_reduction));
+      flat += global_encoder->flat;
+    }
+    const int features = moe ? n.frame_features : n.hidden;
+    frame_fc = register_module("frame_fc", nn::Linear(flat + s.scalars, features));
+    if (!moe) {
+      if (usesDueling(spec.algorithm)) {
+        value = register_module("value", nn::Linear(features, 1));
+        advantage = register_module("advantage", nn::Linear(features, kActions));
+      } else {
+        q_head = register_module("q_head", nn::Linear(features, kActions));
+      }
+      return;
+    }
+    int state_width = features;
+    if (n.use_lstm) {
+      lstm = register_module(
+          "lstm", nn::LSTM(nn::LSTMOptions(features, n.lstm_hidden).bidirectional(true)
+                               .batch_first(true)));
+      state_width = 2 * n.lstm_hidden;
+    }
+    experts = register_module("experts", nn::ModuleList());
+    for (int e = 0; e < n.experts; ++e) experts->push_back(Expert(state_width, n.expert_hidden));
+    gate_down = register_module(
+        "gate_down", nn::Linear(nn::LinearOptions(state_width, n.gate_rank).bias(false)));
+    gate_up = register_module("gate_up", nn::Linear(n.gate_rank, n.experts));
+  }
+
+  // grid [N*T, C, H, W], global [N*T, C, G, G] or undefined, scalars [N*T, S]. The CNN runs
+  // once over all N*T frames.
+  NetOutput forward(const Tensor& grid, const Tensor& global, const Tensor& scalars, int frames,
+                    double tau) {
+    std::vector<Tensor> parts = {grid_encoder(grid)};
+    if (global_encoder) parts.push_back(global_encoder(global));
+    parts.push_back(scalars);
+    Tensor f = torch::relu(frame_fc(torch::cat(parts, 1)));
+    NetOutput out;
+    if (!moe) {
+      if (q_head) {
+        out.q = q_head(f);
+      } else {
+        const Tensor a = advantage(f);
+        out.q = value(f) + a - a.mean(1, true);  // Eq. 9
+      }
+      return out;
+    }
+    const int64_t states = f.size(0) / frames;
+    f = f.view({states, frames, f.size(1)});
+    Tensor h;
+    if (lstm) {
+      // h_n: [2 directions, N, hidden]; the forward direction's last state has read frames
+      // 1..T, the backward one's T..1. Both together are the state (Eq. 10).
+      const Tensor h_n = std::get<0>(std::get<1>(lstm->forward(f)));
+      h = torch::cat({h_n[0], h_n[1]}, 1);
+    } else {
+      h = f.select(1, frames - 1);
+    }
+    std::vector<Tensor> qs;
+    for (const auto& module : *experts) qs.push_back(module->as<Expert>()->forward(h));
+    const Tensor q_experts = torch::stack(qs, 1);                           // [N, E, A]
+    out.gate = torch::softmax(gate_up(gate_down(h)) / tau, 1);              // Eq. 12-13
+    out.q = (out.gate.unsqueeze(-1) * q_experts).sum(1);                    // Eq. 11
+    return out;
+  }
+
+  AgentSpec spec;
+  bool moe = false;
+  ViewEncoder grid_encoder{nullptr}, global_encoder{nullptr};
+  nn::Linear frame_fc{nullptr}, q_head{nullptr}, value{nullptr}, advantage{nullptr};
+  nn::LSTM lstm{nullptr};
+  nn::ModuleList experts{nullptr};
+  nn::Linear gate_down{nullptr}, gate_up{nullptr};
+};
+TORCH_MODULE(QNet);
+
+// Bit a of `masks` -> a boolean [N, actions] tensor.
+Tensor maskTensor(const std::vector<std::uint8_t>& masks, const torch::Device& device) {
+  std::vector<std::uint8_t> bits(masks.size() * kActions);
+  for (std::size_t i = 0; i < masks.size(); ++i) {
+    for (int a = 0; a < kActions; ++a) bits[i * kActions + a] = (masks[i] >> a) & 1;
+  }
+  return torch::from_blob(bits.data(), {static_cast<int64_t>(masks.size()), kActions},
+                          torch::kUInt8)
+      .to(device, torch::kBool, false, true);
+}
+
+// Eq. 8 (double) or the max target, over valid next moves when masking.
+Tensor computeTargets(const Tensor& q_online_next, const Tensor& q_target_next,
+                      const Tensor& returns, const Tensor& discounts, const Tensor& valid,
+                      bool double_dqn, bool mask_invalid) {
+  const float kNeg = -1e9f;
+  Tensor chooser = double_dqn ? q_online_next : q_target_next;
+  if (mask_invalid) chooser = chooser.masked_fill(valid.logical_not(), kNeg);
+  const Tensor best = chooser.argmax(1, true);
+  const Tensor next_value = q_target_next.gather(1, best).squeeze(1);
+  return returns + discounts * next_value;
+}
+
+Tensor floatTensor(const std::vector<float>& v, std::vector<int64_t> shape,
+                   const torch::Device& device) {
+  return torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32)
+      .to(device, false, true);
+}
+
+Tensor bytesTensor(const std::string& text) {
+  return torch::from_blob(const_cast<char*>(text.data()), {static_cast<int64_t>(text.size())},
+                          torch::kUInt8)
+      .clone();
+}
+
+std::string tensorBytes(const Tensor& t) {
+  const Tensor c = t.to(torch::kCPU).contiguous();
+  return std::string(reinterpret_cast<const char*>(c.data_ptr<std::uint8_t>()), c.numel());
+}
+
+torch::Device chooseDevice(const std::string& name) {
+  if (name == "cuda") {
+    if (!torch::cuda::is_available()) {
+      throw InputError("--device cuda: this libtorch has no CUDA support or no GPU was found");
+    }
+    return torch::Device(torch::kCUDA);
+  }
+  if (name != "cpu") throw InputError("--device " + name + ": expected cpu or cuda");
+  return torch::Device(torch::kCPU);
+}
+
+template <typename F>
+auto wrapTorch(const std::string& path, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const c10::Error& e) {
+    std::string what = e.what_without_backtrace();
+    what = what.substr(0, what.find('\n'));
+    throw InputError(path + ": cannot read or write this model/checkpoint file (" + what + ")");
+  }
+}
+
+}  // namespace
+
+struct Agent::Impl {
+  explicit Impl(const AgentSpec& spec)
+      : device(chooseDevice(spec.device)), online(spec), target(spec) {
+    online->to(device);
+    target->to(device);
+    target->eval();
+    optimizer = std::make_unique<torch::optim::Adam>(
+        online->parameters(), torch::optim::AdamOptions(spec.training.learning_rate));
+  }
+
+  NetOutput run(QNet& net, const StateBatch& s, double tau) {
+    const ObservationShape& sh = net->spec.shape;
+    const int64_t n = static_cast<int64_t>(s.batch) * s.frames;
+    const Tensor grid = floatTensor(s.grid, {n, sh.channels, sh.height, sh.width}, device);
+    Tensor global;
+    if (sh.global_size > 0) {
+      global = floatTensor(s.global, {n, sh.channels, sh.global_size, sh.global_size}, device);
+    }
+    const Tensor scalars = floatTensor(s.scalars, {n, sh.scalars}, device);
+    return net->forward(grid, global, scalars, s.frames, tau);
+  }
+
+  torch::Device device;
+  QNet online;
+  QNet target;
+  std::unique_ptr<torch::optim::Adam> optimizer;
+};
+
+Agent::Agent(const AgentSpec& spec, std::uint64_t seed) : spec_(spec) {
+  torch::manual_seed(seed);
+  impl_ = std::make_unique<Impl>(spec_);
+  copyToTarget();
+}
+
+Agent::~Agent() = default;
+
+std::vector<float> Agent::qValues(const StateBatch& states, double tau) const {
+  torch::NoGradGuard no_grad;
+  const Tensor q = impl_->run(impl_->online, states, tau).q.to(torch::kCPU).contiguous();
+  return std::vector<float>(q.data_ptr<float>(), q.data_ptr<float>() + q.numel());
+}
+
+int Agent::greedyAction(const StateBatch& state, std::uint8_t valid_mask, double tau) const {
+  const std::vector<float> q = qValues(state, tau);
+  int best = -1;
+  for (int a = 0; a < kActions; ++a) {
+    if (valid_mask != 0 && !((valid_mask >> a) & 1)) continue;
+    if (best < 0 || q[a] > q[best]) best = a;
+  }
+  return best < 0 ? 0 : best;
+}
+
+std::vector<float> Agent::gateWeights(const StateBatch& states, double tau) const {
+  torch::NoGradGuard no_grad;
+  const NetOutput out = impl_->run(impl_->online, states, tau);
+  if (!out.gate.defined()) return {};
+  const Tensor g = out.gate.to(torch::kCPU).contiguous();
+  return std::vector<float>(g.data_ptr<float>(), g.data_ptr<float>() + g.numel());
+}
+
+LearnStats Agent::learn(const Batch& batch, double tau) {
+  Impl& m = *impl_;
+  const TrainingSettings& t = spec_.training;
+  const int64_t n = batch.state.batch;
+  const Tensor actions =
+      torch::from_blob(const_cast<int64_t*>(batch.actions.data()), {n, 1}, torch::kInt64)
+          .to(m.device, false, true);
+  const Tensor returns = floatTensor(batch.returns, {n}, m.device);
+  const Tensor discounts = floatTensor(batch.discounts, {n}, m.device);
+
+  Tensor target_values;
+  {
+    torch::NoGradGuard no_grad;
+    const Tensor q_target_next = m.run(m.target, batch.next, tau).q;
+    const bool double_dqn = usesDoubleTarget(spec_.algorithm);
+    const Tensor q_online_next = double_dqn ? m.run(m.online, batch.next, tau).q : q_target_next;
+    target_values = computeTargets(q_online_next, q_target_next, returns, discounts,
+                                   maskTensor(batch.next_masks, m.device), double_dqn,
+                                   t.mask_invalid);
+  }
+
+  const NetOutput out = m.run(m.online, batch.state, tau);
+  const Tensor q_taken = out.q.gather(1, actions).squeeze(1);
+  Tensor loss = torch::nn::functional::huber_loss(
+      q_taken, target_values,
+      torch::nn::functional::HuberLossFuncOptions().delta(t.huber_delta));
+  LearnStats stats;
+  stats.loss = loss.item<double>();
+  if (out.gate.defined()) {
+    // Load balancing: E * sum_e (mean usage_e)^2 - 1, 0 when the batch uses experts evenly.
+    const Tensor usage = out.gate.mean(0);
+    const Tensor balance = usage.pow(2).sum() * static_cast<double>(usage.size(0)) - 1.0;
+    stats.balance_loss = balance.item<double>();
+    stats.expert_entropy = -(usage * torch::log(usage + 1e-12)).sum().item<double>();
+    if (t.load_balance > 0) loss = loss + t.load_balance * balance;
+  }
+  m.optimizer->zero_grad();
+  loss.backward();
+  if (t.grad_clip > 0) torch::nn::utils::clip_grad_norm_(m.online->parameters(), t.grad_clip);
+  m.optimizer->step();
+
+  if (t.polyak > 0) {
+    torch::NoGradGuard no_grad;
+    const auto src = m.online->parameters();
+    auto dst = m.target->parameters();
+    for (std::size_t i = 0; i < src.size(); ++i) dst[i].lerp_(src[i], t.polyak);
+  }
+  return stats;
+}
+
+void Agent::copyToTarget() {
+  torch::NoGradGuard no_grad;
+  const auto src = impl_->online->parameters();
+  auto dst = impl_->target->parameters();
+  for (std::size_t i = 0; i < src.size(); ++i) dst[i].copy_(src[i]);
+}
+
+std::vector<std::pair<std::string, double>> Agent::gradientNorms() const {
+  std::vector<std::pair<std::string, double>> groups;
+  for (const auto& item : impl_->online->named_parameters()) {
+    // Group by the first name component, and by expert index for "experts.<e>.".
+    std::string name = item.key();
+    std::string group = name.substr(0, name.find('.'));
+    if (group == "experts") {
+      const std::size_t second = name.find('.', 8);
+      group = name.substr(0, second);
+    }
+    const Tensor g = item.value().grad();
+    const double sq = g.defined() ? g.pow(2).sum().item<double>() : 0.0;
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&](const auto& entry) { return entry.first == group; });
+    if (it == groups.end()) {
+      groups.emplace_back(group, sq);
+    } else {
+      it->second += sq;
+    }
+  }
+  for (auto& entry : groups) entry.second = std::sqrt(entry.second);
+  return groups;
+}
+
+void Agent::saveModel(const std::string& path, const std::string& meta) const {
+  wrapTorch(path, [&] {
+    torch::serialize::OutputArchive archive;
+    torch::serialize::OutputArchive online;
+    impl_->online->save(online);
+    archive.write("online", online);
+    archive.write("meta", bytesTensor(meta));
+    archive.save_to(path);
+  });
+}
+
+void Agent::saveCheckpoint(const std::string& path, const std::string& meta,
+                           const Blobs& blobs) const {
+  wrapTorch(path, [&] {
+    torch::serialize::OutputArchive archive;
+    torch::serialize::OutputArchive online, target, optimizer;
+    impl_->online->save(online);
+    impl_->target->save(target);
+    impl_->optimizer->save(optimizer);
+    archive.write("online", online);
+    archive.write("target", target);
+    archive.write("optimizer", optimizer);
+    archive.write("meta", bytesTensor(meta));
+    std::string names;
+    for (const auto& [name, bytes] : blobs) {
+      names += name + "\n";
+      archive.write("blob_" + name,
+                    torch::from_blob(const_cast<std::uint8_t*>(bytes.data()),
+                                     {static_cast<int64_t>(bytes.size())}, torch::kUInt8));
+    }
+    archive.write("blob_names", bytesTensor(names));
+    archive.save_to(path);
+  });
+}
+
+void Agent::loadCheckpoint(const std::string& path, Blobs& blobs) {
+  wrapTorch(path, [&] {
+    torch::serialize::InputArchive archive;
+    archive.load_from(path, impl_->device);
+    torch::serialize::InputArchive online, target, optimizer;
+    archive.read("online", online);
+    archive.read("target", target);
+    archive.read("optimizer", optimizer);
+    impl_->online->load(online);
+    impl_->target->load(target);
+    impl_->optimizer->load(optimizer);
+    Tensor names_tensor;
+    archive.read("blob_names", names_tensor);
+    const std::string names = tensorBytes(names_tensor);
+    blobs.clear();
+    std::size_t at = 0;
+    while (at < names.size()) {
+      const std::size_t end = names.find('\n', at);
+      const std::string name = names.substr(at, end - at);
+      at = end + 1;
+      Tensor t;
+      archive.read("blob_" + name, t);
+      const std::string bytes = tensorBytes(t);
+      blobs.emplace_back(name, std::vector<std::uint8_t>(bytes.begin(), bytes.end()));
+    }
+  });
+}
+
+void Agent::loadModelWeights(const std::string& path) {
+  wrapTorch(path, [&] {
+    torch::serialize::InputArchive archive;
+    archive.load_from(path, impl_->device);
+    torch::serialize::InputArchive online;
+    archive.read("online", online);
+    impl_->online->load(online);
+  });
+  copyToTarget();
+}
+
+std::string Agent::exportWeights() const {
+  torch::serialize::OutputArchive archive;
+  impl_->online->save(archive);
+  std::ostringstream out;
+  archive.save_to(out);
+  return out.str();
+}
+
+void Agent::importWeights(const std::string& bytes) {
+  torch::serialize::InputArchive archive;
+  std::istringstream in(bytes);
+  archive.load_from(in, impl_->device);
+  impl_->online->load(archive);
+}
+
+std::string Agent::readMeta(const std::string& path) {
+  return wrapTorch(path, [&] {
+    torch::serialize::InputArchive archive;
+    archive.load_from(path, torch::Device(torch::kCPU));
+    Tensor meta;
+    archive.read("meta", meta);
+    return tensorBytes(meta);
+  });
+}
+
+void setTorchThreads(int threads) {
+  if (threads > 0) torch::set_num_threads(threads);
+}
+
+std::vector<float> duelingAggregate(float value, const std::vector<float>& advantages) {
+  const Tensor a = torch::tensor(advantages).unsqueeze(0);
+  const Tensor v = torch::full({1, 1}, value);
+  const Tensor q = (v + a - a.mean(1, true)).squeeze(0).contiguous();
+  return std::vector<float>(q.data_ptr<float>(), q.data_ptr<float>() + q.numel());
+}
+
+std::vector<float> tdTargets(const std::vector<float>& q_online_next,
+                             const std::vector<float>& q_target_next,
+                             const std::vector<float>& returns, const std::vector<float>& discounts,
+                             const std::vector<std::uint8_t>& next_masks, bool double_dqn,
+                             bool mask_invalid) {
+  const torch::Device cpu(torch::kCPU);
+  const int64_t n = static_cast<int64_t>(returns.size());
+  const Tensor y = computeTargets(floatTensor(q_online_next, {n, kActions}, cpu),
+                                  floatTensor(q_target_next, {n, kActions}, cpu),
+                                  floatTensor(returns, {n}, cpu), floatTensor(discounts, {n}, cpu),
+                                  maskTensor(next_masks, cpu), double_dqn, mask_invalid)
+                       .contiguous();
+  return std::vector<float>(y.data_ptr<float>(), y.data_ptr<float>() + n);
+}
+
+}  // namespace hcpp::planner::rl

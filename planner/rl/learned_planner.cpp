@@ -1,0 +1,145 @@
+#include "planner/rl/learned_planner.h"
+
+#include <chrono>
+
+#include "grid/errors.h"
+#include "planner/environment.h"
+#include "planner/observation.h"
+#include "planner/rl/model_file.h"
+#include "planner/rl/rollout.h"
+#include "planner/rl/trainer.h"
+
+namespace hcpp::planner::rl {
+
+namespace {
+
+class LearnedPlanner : public Planner {
+ public:
+  LearnedPlanner(Algorithm algorithm, LearnedPlanOptions options)
+      : algorithm_(algorithm), options_(std::move(options)) {}
+
+  PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) override {
+    const auto started = std::chrono::steady_clock::now();
+    const grid::TaskMap& map = *problem.map;
+    const std::string name = algorithmName(algorithm_);
+    LoadedModel model;
+    if (options_.model_path.empty()) {
+      model = trainInMemory(problem, stop);
+    } else {
+      model = loadModel(options_.model_path, options_.device);
+    }
+    const std::string source = options_.model_path.empty() ? "trained model" : options_.model_path;
+    if (model.spec.algorithm != algorithm_) {
+      throw InputError(source + ": the model was trained with " +
+                       algorithmName(model.spec.algorithm) + ", not " + name);
+    }
+    const ObservationBuilder builder(map, model.observation);
+    if (!(builder.shape() == model.spec.shape)) {
+      throw InputError(source + ": the model expects observations " +
+                       model.spec.shape.describe() + " but this map gives " +
+                       builder.shape().describe() + "; train a model on a map of this size");
+    }
+
+    Environment env(map, problem.settings, problem.seed);
+    const RolloutOutcome outcome = greedyRollout(env, builder, *model.agent, model.plan_tau, stop);
+    const std::size_t learned_steps = env.trajectory().size();
+    bool repaired = false;
+    if (options_.repair && !env.done() && !stop.shouldStop()) {
+      repairWithTsp(env, stop);
+      repaired = env.trajectory().size() > learned_steps;
+    } else if (options_.repair && env.done() && env.termination() == Termination::NoProgress) {
+      // The environment already ended the stalled episode; no further moves are possible in it.
+    }
+
+    PlanResult result;
+    result.route = env.toRoute(name);
+    result.route.seed = problem.seed;
+    result.route.map_path = problem.map_path;
+    if (repaired) {
+      result.route.planners = {name, "tsp"};
+      for (std::size_t i = learned_steps; i < result.route.steps.size(); ++i) {
+        result.route.steps[i].planner = 1;
+      }
+    }
+    switch (result.route.status) {
+      case grid::RouteStatus::Complete:
+        result.status = PlanStatus::Complete;
+        break;
+      case grid::RouteStatus::Incomplete:
+        result.status = PlanStatus::Incomplete;
+        break;
+      case grid::RouteStatus::Crashed:
+        result.status = PlanStatus::Failed;
+        break;
+    }
+    if (env.termination() == Termination::Stranded) result.status = PlanStatus::Failed;
+    std::string note;
+    if (outcome.looped && !repaired) {
+      note = "the greedy " + name + " policy loops after " +
+             std::to_string(learned_steps) + " steps (use --repair to finish with tsp)";
+    } else if (outcome.stopped) {
+      note = "stopped before finishing";
+    } else if (!env.done() && !repaired) {
+      note = "the greedy policy stopped";
+    }
+    if (repaired) {
+      note = "repaired: " + name + " flew " + std::to_string(learned_steps) + " steps, tsp " +
+             std::to_string(result.route.steps.size() - learned_steps);
+    }
+    if (!note.empty()) {
+      result.route.status_message =
+          result.route.status_message.empty() ? note : note + "; " + result.route.status_message;
+    }
+    if (result.status == PlanStatus::Complete && !repaired && outcome.looped) {
+      result.status = PlanStatus::Incomplete;
+    }
+    result.message = result.route.status_message;
+    result.route.planning_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return result;
+  }
+
+ private:
+  LoadedModel trainInMemory(const PlanningProblem& problem, const StopCondition& stop) {
+    TrainRequest request;
+    request.map = problem.map;
+    request.map_path = problem.map_path;
+    request.planner = problem.settings;
+    request.rl = options_.training;
+    request.algorithm = algorithm_;
+    request.seed = problem.seed;
+    request.device = options_.device;
+    const std::string path = temporaryModelPath();
+    request.model_path = path;
+    train(request, stop);
+    LoadedModel model = loadModel(path, options_.device);
+    std::remove(path.c_str());
+    return model;
+  }
+
+  static std::string temporaryModelPath() {
+    static int counter = 0;
+    const char* dir = std::getenv("TMPDIR");
+    return std::string(dir ? dir : "/tmp") + "/hcpp-model-" +
+           std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()) + "-" +
+           std::to_string(counter++) + ".pt";
+  }
+
+  Algorithm algorithm_;
+  LearnedPlanOptions options_;
+};
+
+}  // namespace
+
+std::unique_ptr<Planner> makeLearnedPlanner(const std::string& algorithm,
+                                            const LearnedPlanOptions& options) {
+  return std::make_unique<LearnedPlanner>(parseAlgorithm(algorithm), options);
+}
+
+void registerLearnedPlanners() {
+  for (const std::string& name : algorithmNames()) {
+    registerPlanner(name, [name] { return makeLearnedPlanner(name, LearnedPlanOptions{}); });
+  }
+}
+
+}  // namespace hcpp::planner::rl

@@ -1,0 +1,77 @@
+#pragma once
+// Settings of the learned planners (network.* and training.* in the settings tree), one struct
+// each with the defaults documented in docs/algorithms.md ("Learned planners"). No torch here.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "grid/settings_registry.h"
+
+namespace hcpp::planner::rl {
+
+// The five deep-RL algorithms; one implementation, these select its parts.
+enum class Algorithm { Dqn, Ddqn, Dueling, D3qn, MoeD3qn };
+const std::vector<std::string>& algorithmNames();  // "dqn", "ddqn", "dueling", "d3qn", "moe-d3qn"
+bool isLearnedAlgorithm(const std::string& name);
+Algorithm parseAlgorithm(const std::string& name);  // throws InputError
+const char* algorithmName(Algorithm a);
+inline bool usesDoubleTarget(Algorithm a) {
+  return a == Algorithm::Ddqn || a == Algorithm::D3qn || a == Algorithm::MoeD3qn;
+}
+inline bool usesDueling(Algorithm a) {
+  return a == Algorithm::Dueling || a == Algorithm::D3qn || a == Algorithm::MoeD3qn;
+}
+
+struct NetworkSettings {
+  // Plain CNN (dqn, ddqn, dueling, d3qn): two 3x3 convolutions, the second with stride 2.
+  int conv_channels = 32;
+  int hidden = 256;  // the plain CNN's fully connected layer
+  // MoE-D3QN (Eq. 10-13).
+  int frame_channels = 32;  // channels of the depthwise-separable blocks
+  int se_reduction = 4;     // squeeze-excitation bottleneck = channels / se_reduction
+  int frame_features = 128; // per-frame linear layer (the scalars join here)
+  int history = 4;          // T: frames the Bi-LSTM reads
+  bool use_lstm = true;     // false: the last frame's features only (ablation)
+  int lstm_hidden = 64;     // per direction; the state is both final hidden states, 2 x this
+  int experts = 4;          // E
+  int expert_hidden = 128;
+  int gate_rank = 8;        // r of the low-rank gate h -> r -> E
+};
+
+struct TrainingSettings {
+  int steps = 60000;             // environment steps (the paper's budget)
+  double gamma = 0.97;
+  int n_step = 3;                // n-step returns
+  double learning_rate = 5e-4;   // Adam
+  int batch_size = 64;
+  int replay_capacity = 60000;
+  int warmup_steps = 1000;       // learning starts once the replay holds this many steps
+  int train_every = 4;           // env steps per gradient update
+  int target_update = 1000;      // hard copy every C env steps
+  double polyak = 0.0;           // > 0: soft update with this rate each update instead
+  double huber_delta = 1.0;
+  double grad_clip = 10.0;       // max global gradient norm
+  double eps_max = 1.0;          // Eq. 2
+  double eps_min = 0.05;
+  double eps_decay = 60.0;       // episodes
+  double tau_start = 2.0;        // Eq. 13 gate temperature
+  double tau_min = 0.5;
+  int tau_anneal_steps = 0;      // 0 = 80 % of `steps`
+  double load_balance = 0.01;    // weight of the expert load-balancing loss
+  bool mask_invalid = true;      // never choose moves off the map or into obstacles
+  int checkpoint_every = 10000;  // env steps between checkpoints (0: only at the end / Ctrl-C)
+};
+
+struct RlSettings {
+  NetworkSettings network;
+  TrainingSettings training;
+};
+
+void registerRlSettings(grid::SettingsRegistry& registry, RlSettings& settings);
+
+// Eq. 2: epsilon(n) = eps_min + (eps_max - eps_min) * exp(-n / decay), n = episodes so far.
+double epsilonAt(const TrainingSettings& t, long episode);
+// Eq. 13: tau anneals linearly from tau_start to tau_min over the anneal steps, then stays.
+double tauAt(const TrainingSettings& t, long step);
+
+}  // namespace hcpp::planner::rl

@@ -1,0 +1,125 @@
+#include "planner/rl/rollout.h"
+
+#include <unordered_map>
+
+#include "planner/grid_paths.h"
+#include "planner/visit_order.h"
+
+namespace hcpp::planner::rl {
+
+std::uint8_t validMoveMask(const Environment& env) {
+  std::uint8_t mask = 0;
+  for (grid::Move m : grid::kAllMoves) {
+    if (env.isValidMove(m)) mask |= static_cast<std::uint8_t>(1u << grid::moveIndex(m));
+  }
+  return mask;
+}
+
+void FrameHistory::reset(const Frame& first) {
+  window_.assign(frames_, first);
+}
+
+void FrameHistory::push(const Frame& frame) {
+  window_.push_back(frame);
+  while (static_cast<int>(window_.size()) > frames_) window_.pop_front();
+}
+
+void FrameHistory::toState(StateBatch& out) const {
+  out.clear(frames_);
+  std::vector<const Frame*> frames;
+  for (const Frame& f : window_) frames.push_back(&f);
+  appendState(frames, out);
+}
+
+int reachableTaskCells(const Environment& env) {
+  int total = 0;
+  for (int k = 1; k <= env.map().levels(); ++k) total += env.reachableTaskCells(k);
+  return total;
+}
+
+int coveredCells(const Environment& env) {
+  int remaining = 0;
+  for (int k = 1; k <= env.map().levels(); ++k) remaining += env.remaining(k);
+  return reachableTaskCells(env) - remaining;
+}
+
+RolloutOutcome greedyRollout(Environment& env, const ObservationBuilder& builder,
+                             const Agent& agent, double tau, const StopCondition& stop) {
+  RolloutOutcome outcome;
+  FrameHistory history(agent.spec().frames());
+  Observation obs;
+  Frame frame;
+  StateBatch state;
+  builder.build(env, obs);
+  quantise(obs, validMoveMask(env), frame);
+  history.reset(frame);
+  // A deterministic policy that is back in the same cell with nothing new covered is probably
+  // circling; the third time settles it.
+  std::unordered_map<long long, int> visits;
+  const long long cells = env.map().cellCount();
+  while (!env.done()) {
+    if (stop.shouldStop()) {
+      outcome.stopped = true;
+      break;
+    }
+    const long long key = env.map().index(env.position()) + cells * coveredCells(env);
+    if (++visits[key] > 2) {
+      outcome.looped = true;
+      break;
+    }
+    history.toState(state);
+    const int action = agent.greedyAction(state, frame.valid_mask, tau);
+    env.step(static_cast<grid::Move>(action));
+    ++outcome.decisions;
+    builder.build(env, obs);
+    quantise(obs, validMoveMask(env), frame);
+    history.push(frame);
+  }
+  return outcome;
+}
+
+namespace {
+
+// RouteExecutor::flyTo on an environment we already have: A* legs, re-planned after a trip.
+bool flyTo(Environment& env, PathFinder& paths, grid::Cell target, const StopCondition& stop) {
+  while (!env.done() && env.position() != target) {
+    if (stop.shouldStop()) return false;
+    if (env.isCovered(target)) return true;
+    const std::vector<grid::Move> path = paths.shortestPath(env.position(), target);
+    for (grid::Move m : path) {
+      const grid::Cell expected = grid::step(env.position(), m);
+      env.step(m);
+      if (env.done()) return false;
+      if (env.position() != expected) break;
+      if (env.isCovered(target)) return true;
+    }
+  }
+  return !env.done();
+}
+
+}  // namespace
+
+void repairWithTsp(Environment& env, const StopCondition& stop) {
+  const grid::TaskMap& map = env.map();
+  const TspSettings& tsp = env.settings().tsp;
+  PathFinder paths(map);
+  while (!env.done() && env.currentLevel() > 0 && !stop.shouldStop()) {
+    const int level = env.currentLevel();
+    std::vector<grid::Cell> cells{env.position()};
+    for (int i = 0; i < map.cellCount(); ++i) {
+      const grid::Cell c = map.cellOf(i);
+      if (map.level(c) == level && env.isReachable(c) && !env.isCovered(c)) cells.push_back(c);
+    }
+    const bool exact = static_cast<int>(cells.size()) <= tsp.exact_distance_limit;
+    const CellDistances distances(map, cells, exact);
+    std::vector<int> order = nearestNeighbourPath(distances, 0);
+    improveOpenPath(order, distances, tsp.neighbours, tsp.improvement_rounds,
+                    [&] { return stop.shouldStop(); });
+    for (std::size_t i = 1; i < order.size(); ++i) {
+      if (!flyTo(env, paths, cells[order[i]], stop)) break;
+    }
+    if (env.currentLevel() == level) break;  // no progress possible
+  }
+}
+
+}  // namespace hcpp::planner::rl

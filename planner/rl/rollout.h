@@ -1,0 +1,49 @@
+#pragma once
+// Greedy rollouts of a trained agent (planning and the trainer's evaluations), and finishing an
+// unfinished flight with the tsp tour (--repair). No torch here.
+#include <deque>
+
+#include "planner/environment.h"
+#include "planner/observation.h"
+#include "planner/planner.h"
+#include "planner/rl/agent.h"
+
+namespace hcpp::planner::rl {
+
+// The valid moves of the current state as a bit mask (bit a = grid::Move a).
+std::uint8_t validMoveMask(const Environment& env);
+
+// The last T frames of an episode; before T frames exist the first one is repeated, as the
+// replay buffer does.
+class FrameHistory {
+ public:
+  explicit FrameHistory(int frames) : frames_(frames) {}
+  void reset(const Frame& first);
+  void push(const Frame& frame);
+  // The state batch of one state, built from the frames.
+  void toState(StateBatch& out) const;
+
+ private:
+  int frames_;
+  std::deque<Frame> window_;
+};
+
+int coveredCells(const Environment& env);
+int reachableTaskCells(const Environment& env);
+
+struct RolloutOutcome {
+  bool looped = false;   // the same cell with the same coverage came round a third time
+  bool stopped = false;  // the stop condition fired
+  int decisions = 0;
+};
+
+// Flies the greedy policy (invalid moves always masked) until the episode ends, it loops, or
+// `stop` fires.
+RolloutOutcome greedyRollout(Environment& env, const ObservationBuilder& builder,
+                             const Agent& agent, double tau, const StopCondition& stop);
+
+// Covers what is left with the tsp planner's tour (per level in priority order, nearest
+// neighbour + 2-opt/Or-opt over geodesic distances) from the UAV's current state.
+void repairWithTsp(Environment& env, const StopCondition& stop);
+
+}  // namespace hcpp::planner::rl

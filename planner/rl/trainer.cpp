@@ -1,0 +1,391 @@
+#include "planner/rl/trainer.h"
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <random>
+#include <sstream>
+
+#include "grid/atomic_file.h"
+#include "grid/errors.h"
+#include "grid/route.h"
+#include "planner/environment.h"
+#include "planner/rl/agent.h"
+#include "planner/rl/model_file.h"
+#include "planner/rl/replay_buffer.h"
+#include "planner/rl/rollout.h"
+
+namespace hcpp::planner::rl {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Pending {
+  std::int64_t frame = 0;
+  int action = 0;
+  double reward = 0;
+};
+
+// Time-limit endings (T_max, N_max) are truncations: the state still has a future, so the
+// n-step target bootstraps from it. Everything else really ends the episode.
+bool isTerminal(Termination t) {
+  return t != Termination::None && t != Termination::StepLimit && t != Termination::NoProgress;
+}
+
+nlohmann::json recordJson(const EpisodeRecord& r) {
+  return {{"episode", r.episode},       {"end_step", r.end_step},
+          {"reward", r.reward},         {"steps", r.steps},
+          {"path_length", r.path_length}, {"coverage", r.coverage},
+          {"efficiency", r.efficiency}, {"redundancy", r.redundancy},
+          {"epsilon", r.epsilon},       {"tau", r.tau},
+          {"loss", r.loss},             {"expert_entropy", r.expert_entropy},
+          {"termination", r.termination}};
+}
+
+EpisodeRecord recordFromJson(const nlohmann::json& j) {
+  EpisodeRecord r;
+  r.episode = j.at("episode");
+  r.end_step = j.at("end_step");
+  r.reward = j.at("reward");
+  r.steps = j.at("steps");
+  r.path_length = j.at("path_length");
+  r.coverage = j.at("coverage");
+  r.efficiency = j.at("efficiency");
+  r.redundancy = j.at("redundancy");
+  r.epsilon = j.at("epsilon");
+  r.tau = j.at("tau");
+  r.loss = j.at("loss");
+  r.expert_entropy = j.at("expert_entropy");
+  r.termination = j.at("termination");
+  return r;
+}
+
+nlohmann::json metricsJson(const grid::Route& route, long step, double tau) {
+  const grid::RouteMetrics& m = route.metrics;
+  return {{"step", step},
+          {"tau", tau},
+          {"complete", route.status == grid::RouteStatus::Complete},
+          {"path_length", m.path_length},
+          {"covered", m.covered},
+          {"coverage_rate", m.coverage_rate},
+          {"coverage_efficiency", m.coverage_efficiency},
+          {"redundancy_rate", m.redundancy_rate},
+          {"recharges", m.recharges}};
+}
+
+// Complete beats incomplete, then more coverage, then higher efficiency.
+bool better(const nlohmann::json& a, const nlohmann::json& b) {
+  if (b.is_null()) return true;
+  if (a["complete"] != b["complete"]) return a["complete"].get<bool>();
+  if (a["covered"] != b["covered"]) return a["covered"].get<int>() > b["covered"].get<int>();
+  return a["coverage_efficiency"].get<double>() >= b["coverage_efficiency"].get<double>();
+}
+
+}  // namespace
+
+TrainResult train(const TrainRequest& request, const StopCondition& stop,
+                  const TrainCallbacks& callbacks) {
+  if (!request.map) throw InputError("train: no map");
+  const grid::TaskMap& map = *request.map;
+  const Clock::time_point started = Clock::now();
+
+  AgentSpec spec;
+  ObservationSettings observation = request.observation;
+  nlohmann::json resume_meta;
+  if (!request.resume_path.empty()) {
+    resume_meta = nlohmann::json::parse(Agent::readMeta(request.resume_path), nullptr, false);
+    if (resume_meta.is_discarded() || !resume_meta.contains("checkpoint")) {
+      throw InputError("--resume " + request.resume_path + ": not an hcpp training checkpoint");
+    }
+    specFromMeta(resume_meta, request.resume_path, spec, observation);
+    if (resume_meta["checkpoint"].value("map_checksum", "") != grid::taskMapChecksum(map)) {
+      throw InputError("--resume " + request.resume_path +
+                       ": the checkpoint was trained on another map");
+    }
+  } else {
+    spec.algorithm = request.algorithm;
+    spec.network = request.rl.network;
+    spec.training = request.rl.training;
+  }
+  if (request.steps > 0) spec.training.steps = static_cast<int>(request.steps);
+  spec.device = request.device;
+  const TrainingSettings& t = spec.training;
+  const ObservationBuilder builder(map, observation);
+  spec.shape = builder.shape();
+  if (t.batch_size > t.replay_capacity) {
+    throw InputError("training.batch_size " + std::to_string(t.batch_size) +
+                     " is larger than training.replay_capacity");
+  }
+
+  Environment env(map, request.planner, request.seed);
+  Agent agent(spec, request.seed);
+  ReplayBuffer replay(spec.shape, t.replay_capacity, spec.frames());
+  std::mt19937_64 rng(request.seed * 0x9E3779B97F4A7C15ull + 1);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const long total = t.steps;
+  const int reachable = reachableTaskCells(env);
+
+  TrainResult result;
+  long step = 0, episode = 0, updates = 0;
+  double earlier_seconds = 0;
+  nlohmann::json best = nullptr;
+  std::string best_weights;
+  double best_tau = t.tau_min;
+
+  // The current episode.
+  FrameHistory history(spec.frames());
+  Observation obs;
+  Frame frame;
+  StateBatch state;
+  std::deque<Pending> pending;
+  std::vector<int> episode_actions;
+  std::int64_t current_frame = 0;
+  double episode_reward = 0, episode_loss = 0, episode_entropy = 0;
+  int episode_updates = 0;
+
+  const auto observe = [&] {
+    builder.build(env, obs);
+    quantise(obs, validMoveMask(env), frame);
+  };
+  const auto beginEpisode = [&] {
+    env.reset(request.seed + static_cast<std::uint64_t>(episode));
+    observe();
+    current_frame = replay.addFrame(frame, true);
+    history.reset(frame);
+    pending.clear();
+    episode_actions.clear();
+    episode_reward = episode_loss = episode_entropy = 0;
+    episode_updates = 0;
+  };
+
+  if (!resume_meta.is_null()) {
+    Blobs blobs;
+    agent.loadCheckpoint(request.resume_path, blobs);
+    for (const auto& [name, bytes] : blobs) {
+      if (name == "replay") replay.deserialize(bytes);
+      if (name == "best_weights") best_weights.assign(bytes.begin(), bytes.end());
+    }
+    const nlohmann::json& c = resume_meta["checkpoint"];
+    step = c.at("step");
+    episode = c.at("episode");
+    updates = c.at("updates");
+    earlier_seconds = c.value("seconds", 0.0);
+    best = c.value("best", nlohmann::json());
+    best_tau = c.value("best_tau", t.tau_min);
+    std::istringstream(c.at("rng").get<std::string>()) >> rng;
+    for (const auto& r : c.at("history")) result.history.push_back(recordFromJson(r));
+    // Re-fly the unfinished episode: the environment is deterministic given seed and moves.
+    env.reset(request.seed + static_cast<std::uint64_t>(episode));
+    observe();
+    history.reset(frame);
+    for (int a : c.at("episode_actions")) {
+      env.step(static_cast<grid::Move>(a));
+      observe();
+      history.push(frame);
+      episode_actions.push_back(a);
+    }
+    current_frame = c.at("current_frame");
+    for (const auto& p : c.at("pending")) pending.push_back({p.at(0), p.at(1), p.at(2)});
+    episode_reward = c.at("episode_reward");
+    episode_loss = c.at("episode_loss");
+    episode_entropy = c.at("episode_entropy");
+    episode_updates = c.at("episode_updates");
+  } else {
+    beginEpisode();
+  }
+  const long first_step = step;
+
+  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
+  const auto baseMeta = [&] {
+    nlohmann::json meta = modelMeta(spec, observation);
+    meta["map"] = {{"path", request.map_path},
+                   {"checksum", grid::taskMapChecksum(map)},
+                   {"rows", map.rows()},
+                   {"cols", map.cols()},
+                   {"levels", map.levels()}};
+    meta["seed"] = request.seed;
+    return meta;
+  };
+  const auto writeCheckpoint = [&] {
+    if (request.checkpoint_path.empty()) return;
+    nlohmann::json meta = baseMeta();
+    nlohmann::json records = nlohmann::json::array();
+    for (const EpisodeRecord& r : result.history) records.push_back(recordJson(r));
+    nlohmann::json pending_json = nlohmann::json::array();
+    for (const Pending& p : pending) pending_json.push_back({p.frame, p.action, p.reward});
+    std::ostringstream rng_text;
+    rng_text << rng;
+    meta["checkpoint"] = {{"step", step},
+                          {"episode", episode},
+                          {"updates", updates},
+                          {"seconds", earlier_seconds + elapsed()},
+                          {"map_checksum", grid::taskMapChecksum(map)},
+                          {"rng", rng_text.str()},
+                          {"history", records},
+                          {"episode_actions", episode_actions},
+                          {"current_frame", current_frame},
+                          {"pending", pending_json},
+                          {"episode_reward", episode_reward},
+                          {"episode_loss", episode_loss},
+                          {"episode_entropy", episode_entropy},
+                          {"episode_updates", episode_updates},
+                          {"best", best},
+                          {"best_tau", best_tau}};
+    Blobs blobs;
+    blobs.emplace_back("replay", replay.serialize());
+    blobs.emplace_back("best_weights",
+                       std::vector<std::uint8_t>(best_weights.begin(), best_weights.end()));
+    grid::writeAtomically(request.checkpoint_path, [&](const std::string& temp) {
+      agent.saveCheckpoint(temp, meta.dump(), blobs);
+    });
+    if (callbacks.checkpoint) callbacks.checkpoint(request.checkpoint_path);
+  };
+  const auto evaluate = [&] {
+    Environment eval_env(map, request.planner, request.seed);
+    const double tau = tauAt(t, step);
+    greedyRollout(eval_env, builder, agent, tau, StopCondition());
+    const nlohmann::json metrics = metricsJson(eval_env.toRoute(algorithmName(spec.algorithm)),
+                                               step, tau);
+    if (better(metrics, best)) {
+      best = metrics;
+      best_weights = agent.exportWeights();
+      best_tau = tau;
+    }
+  };
+
+  Batch batch;
+  Clock::time_point last_progress = Clock::now() - std::chrono::seconds(1);
+  const auto reportProgress = [&](bool force) {
+    if (!callbacks.progress) return;
+    const Clock::time_point now = Clock::now();
+    if (!force && now - last_progress < std::chrono::milliseconds(250)) return;
+    last_progress = now;
+    TrainProgress p;
+    p.step = step;
+    p.total = total;
+    p.episode = episode;
+    const double seconds = elapsed();
+    p.steps_per_second = seconds > 0 ? (step - first_step) / seconds : 0;
+    p.eta_seconds = p.steps_per_second > 0 ? (total - step) / p.steps_per_second : 0;
+    const std::size_t n = std::min<std::size_t>(20, result.history.size());
+    for (std::size_t i = result.history.size() - n; i < result.history.size(); ++i) {
+      p.mean_reward += result.history[i].reward / n;
+    }
+    p.coverage = result.history.empty() ? 0 : result.history.back().coverage;
+    p.epsilon = epsilonAt(t, episode);
+    p.tau = tauAt(t, step);
+    p.best_efficiency = best.is_null() || !best["complete"].get<bool>()
+                            ? 0
+                            : best["coverage_efficiency"].get<double>();
+    callbacks.progress(p);
+  };
+
+  while (step < total) {
+    if (stop.shouldStop()) {
+      result.interrupted = true;
+      break;
+    }
+    const double epsilon = epsilonAt(t, episode);
+    const double tau = tauAt(t, step);
+    const std::uint8_t mask = t.mask_invalid ? frame.valid_mask : std::uint8_t(0xff);
+    int action;
+    if (uniform(rng) < epsilon) {
+      // Eq. 1: with probability epsilon a random move (among the valid ones when masking).
+      int choices[kActions];
+      int count = 0;
+      for (int a = 0; a < kActions; ++a) {
+        if ((mask >> a) & 1) choices[count++] = a;
+      }
+      action = count > 0 ? choices[std::uniform_int_distribution<int>(0, count - 1)(rng)] : 0;
+    } else {
+      history.toState(state);
+      action = agent.greedyAction(state, t.mask_invalid ? frame.valid_mask : 0, tau);
+    }
+    const StepResult r = env.step(static_cast<grid::Move>(action));
+    ++step;
+    episode_actions.push_back(action);
+    episode_reward += r.reward;
+    observe();
+    const std::int64_t next_frame = replay.addFrame(frame, false);
+    history.push(frame);
+    pending.push_back({current_frame, action, r.reward});
+    const bool terminal = r.done && isTerminal(r.termination);
+    while (!pending.empty() && (static_cast<int>(pending.size()) >= t.n_step || r.done)) {
+      const int k = std::min<int>(t.n_step, static_cast<int>(pending.size()));
+      double ret = 0, discount = 1;
+      for (int i = 0; i < k; ++i) {
+        ret += discount * pending[i].reward;
+        discount *= t.gamma;
+      }
+      replay.addTransition({pending.front().frame, next_frame, pending.front().action,
+                            static_cast<float>(ret), terminal ? 0.0f : static_cast<float>(discount)});
+      pending.pop_front();
+    }
+    current_frame = next_frame;
+
+    if (step >= t.warmup_steps && step % t.train_every == 0 && replay.size() >= t.batch_size) {
+      replay.sample(t.batch_size, rng, batch);
+      const LearnStats stats = agent.learn(batch, tau);
+      ++updates;
+      episode_loss += stats.loss;
+      episode_entropy += stats.expert_entropy;
+      ++episode_updates;
+    }
+    if (t.polyak <= 0 && step % t.target_update == 0) agent.copyToTarget();
+
+    if (r.done) {
+      const grid::Route route = env.toRoute(algorithmName(spec.algorithm));
+      EpisodeRecord rec;
+      rec.episode = episode;
+      rec.end_step = step;
+      rec.reward = episode_reward;
+      rec.steps = static_cast<int>(episode_actions.size());
+      rec.path_length = route.metrics.path_length;
+      rec.coverage = reachable > 0 ? double(coveredCells(env)) / reachable : 1.0;
+      rec.efficiency = route.metrics.coverage_efficiency;
+      rec.redundancy = route.metrics.redundancy_rate;
+      rec.epsilon = epsilon;
+      rec.tau = tau;
+      rec.loss = episode_updates ? episode_loss / episode_updates : 0;
+      rec.expert_entropy = episode_updates ? episode_entropy / episode_updates : 0;
+      rec.termination = terminationName(r.termination);
+      result.history.push_back(rec);
+      if (callbacks.episode) callbacks.episode(rec);
+      ++episode;
+      beginEpisode();
+    }
+    if (request.eval_every > 0 && step % request.eval_every == 0) evaluate();
+    if (t.checkpoint_every > 0 && step % t.checkpoint_every == 0 && step < total) {
+      writeCheckpoint();
+    }
+    reportProgress(false);
+  }
+  if (result.interrupted) writeCheckpoint();
+  if (request.eval_every > 0 && step % request.eval_every != 0) evaluate();
+  reportProgress(true);
+
+  result.steps = step;
+  result.episodes = episode;
+  result.updates = updates;
+  result.seconds = elapsed();
+  result.total_seconds = earlier_seconds + result.seconds;
+  result.best_evaluation = best;
+
+  if (!request.model_path.empty()) {
+    nlohmann::json meta = baseMeta();
+    meta["trained_steps"] = step;
+    meta["training_seconds"] = result.total_seconds;
+    meta["plan_tau"] = request.eval_every > 0 ? best_tau : tauAt(t, step);
+    if (request.eval_every > 0 && !best_weights.empty()) {
+      agent.importWeights(best_weights);
+      meta["evaluation"] = best;
+    }
+    grid::writeAtomically(request.model_path, [&](const std::string& temp) {
+      agent.saveModel(temp, meta.dump());
+    });
+  }
+  return result;
+}
+
+}  // namespace hcpp::planner::rl

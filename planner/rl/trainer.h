@@ -1,0 +1,88 @@
+#pragma once
+// The training loop shared by every DRL algorithm: epsilon-greedy episodes (Eq. 1-2) in the
+// environment, n-step transitions into the replay buffer, a gradient step every few steps, target
+// copies, periodic greedy evaluations (the best policy becomes the model), checkpoints and resume.
+// No torch here; it never prints: progress goes through the callbacks.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "grid/task_map.h"
+#include "planner/observation.h"
+#include "planner/planner.h"
+#include "planner/rl/rl_settings.h"
+
+namespace hcpp::planner::rl {
+
+struct TrainRequest {
+  const grid::TaskMap* map = nullptr;
+  std::string map_path;
+  PlannerSettings planner;
+  ObservationSettings observation;
+  RlSettings rl;
+  Algorithm algorithm = Algorithm::MoeD3qn;
+  std::uint64_t seed = 0;
+  long steps = 0;               // > 0 overrides training.steps (also of a resumed checkpoint)
+  std::string device = "cpu";
+  std::string model_path;       // written at the end (and on Ctrl-C): the best evaluated policy
+  std::string checkpoint_path;  // "" = no checkpoints
+  std::string resume_path;      // "" = start fresh
+  int eval_every = 2000;        // env steps between greedy evaluations (0: keep the last policy)
+};
+
+struct EpisodeRecord {
+  long episode = 0;
+  long end_step = 0;  // training step count when the episode ended
+  double reward = 0;
+  int steps = 0;      // decisions in the episode
+  int path_length = 0;
+  double coverage = 0;
+  double efficiency = 0;
+  double redundancy = 0;
+  double epsilon = 0;
+  double tau = 0;
+  double loss = 0;            // mean TD loss of the updates during the episode
+  double expert_entropy = 0;  // mean entropy of expert usage (nats), MoE only
+  std::string termination;
+};
+
+struct TrainProgress {
+  long step = 0;
+  long total = 0;
+  long episode = 0;
+  double steps_per_second = 0;
+  double eta_seconds = 0;
+  double mean_reward = 0;  // over the last 20 episodes
+  double coverage = 0;     // of the last episode
+  double epsilon = 0;
+  double tau = 0;
+  double best_efficiency = 0;  // best greedy evaluation so far (0 until one is complete)
+};
+
+struct TrainCallbacks {
+  std::function<void(const TrainProgress&)> progress;  // a few times a second
+  std::function<void(const EpisodeRecord&)> episode;
+  std::function<void(const std::string&)> checkpoint;  // path written
+};
+
+struct TrainResult {
+  long steps = 0;
+  long episodes = 0;
+  long updates = 0;
+  double seconds = 0;  // wall time of this run (not counting a resumed run's earlier part)
+  double total_seconds = 0;
+  bool interrupted = false;
+  std::vector<EpisodeRecord> history;  // every episode, including those before a resume
+  nlohmann::json best_evaluation;      // metrics of the greedy policy saved as the model
+};
+
+// Trains, writes request.model_path (atomically) and returns. On `stop` it writes a checkpoint
+// (when checkpoint_path is set) and the model so far, and returns with interrupted = true.
+// Throws InputError for unusable settings or files, PlanningError when training fails.
+TrainResult train(const TrainRequest& request, const StopCondition& stop,
+                  const TrainCallbacks& callbacks = {});
+
+}  // namespace hcpp::planner::rl

@@ -1,0 +1,253 @@
+// The DRL building blocks: schedules (Eq. 2, Eq. 13), targets (Eq. 8), dueling (Eq. 9), the gate
+// (Eq. 12-13), gradients through the MoE network, and model files.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <random>
+
+#include "grid/errors.h"
+#include "planner/rl/model_file.h"
+#include "planner/rl/replay_buffer.h"
+#include "planner/rl/rollout.h"
+#include "rl_test_support.h"
+
+namespace hcpp::planner::rl {
+namespace {
+
+using testing::smallSettings;
+using testing::tinyMap;
+
+const testing::OneThread kOneThread;
+
+TEST(Schedules, EpsilonFollowsEquation2) {
+  TrainingSettings t;
+  t.eps_max = 1.0;
+  t.eps_min = 0.05;
+  t.eps_decay = 60;
+  EXPECT_DOUBLE_EQ(epsilonAt(t, 0), 1.0);
+  EXPECT_NEAR(epsilonAt(t, 60), 0.05 + 0.95 * std::exp(-1.0), 1e-12);
+  EXPECT_NEAR(epsilonAt(t, 120), 0.05 + 0.95 * std::exp(-2.0), 1e-12);
+  EXPECT_NEAR(epsilonAt(t, 100000), 0.05, 1e-12);
+  EXPECT_GT(epsilonAt(t, 10), epsilonAt(t, 11));
+}
+
+TEST(Schedules, TauAnnealsLinearlyToItsFloor) {
+  TrainingSettings t;
+  t.tau_start = 2.0;
+  t.tau_min = 0.5;
+  t.tau_anneal_steps = 1000;
+  EXPECT_DOUBLE_EQ(tauAt(t, 0), 2.0);
+  EXPECT_DOUBLE_EQ(tauAt(t, 500), 1.25);
+  EXPECT_DOUBLE_EQ(tauAt(t, 1000), 0.5);
+  EXPECT_DOUBLE_EQ(tauAt(t, 5000), 0.5);  // never below tau_min
+  t.tau_anneal_steps = 0;  // default: 80 % of training.steps
+  t.steps = 10000;
+  EXPECT_DOUBLE_EQ(tauAt(t, 4000), 1.25);
+  EXPECT_DOUBLE_EQ(tauAt(t, 9000), 0.5);
+}
+
+TEST(Targets, DoubleDqnMatchesHandComputation) {
+  // Two next states; the online net prefers action 1 in the first, action 6 in the second.
+  std::vector<float> online(16, 0.0f), target(16, 0.0f);
+  online[1] = 5;
+  target[1] = 2;
+  target[3] = 9;  // the target net's own max, which double DQN must not use
+  online[8 + 6] = 1;
+  target[8 + 6] = -4;
+  target[8 + 0] = 3;
+  const std::vector<float> returns = {1.0f, 0.5f};
+  const std::vector<float> discounts = {0.9f, 0.0f};
+  const std::vector<std::uint8_t> masks = {0xff, 0xff};
+  const auto y_double = tdTargets(online, target, returns, discounts, masks, true, true);
+  EXPECT_NEAR(y_double[0], 1.0 + 0.9 * 2.0, 1e-6);  // Q_target(s', argmax Q_online) = 2
+  EXPECT_NEAR(y_double[1], 0.5, 1e-6);              // terminal: no bootstrap
+  const auto y_max = tdTargets(online, target, returns, discounts, masks, false, true);
+  EXPECT_NEAR(y_max[0], 1.0 + 0.9 * 9.0, 1e-6);
+  // Masking action 1 away: the online net's next best is action 0 (0 > -inf), valued 0.
+  const std::vector<std::uint8_t> no_one = {0xfd, 0xff};
+  const auto y_masked = tdTargets(online, target, returns, discounts, no_one, true, true);
+  EXPECT_NEAR(y_masked[0], 1.0, 1e-6);
+}
+
+TEST(Dueling, MeanAdvantageIsRemoved) {
+  const std::vector<float> a = {1, 2, 3, 4, 5, 6, 7, 8};
+  const std::vector<float> q = duelingAggregate(10.0f, a);
+  ASSERT_EQ(q.size(), 8u);
+  EXPECT_NEAR(std::accumulate(q.begin(), q.end(), 0.0) / 8.0, 10.0, 1e-5);
+  for (int i = 0; i < 8; ++i) EXPECT_NEAR(q[i], 10.0 + a[i] - 4.5, 1e-5);
+}
+
+struct Fixture {
+  grid::TaskMap map = tinyMap();
+  PlannerSettings planner;
+  ObservationSettings observation;
+  Environment env{map, planner, 0};
+  ObservationBuilder builder{map, observation};
+
+  AgentSpec spec(Algorithm algorithm) const {
+    AgentSpec s;
+    s.algorithm = algorithm;
+    s.network = smallSettings().network;
+    s.training = smallSettings().training;
+    s.shape = builder.shape();
+    return s;
+  }
+  // A few states along a random walk, T frames each.
+  StateBatch states(int frames, int count, std::uint64_t seed) {
+    env.reset(0);
+    std::mt19937_64 rng(seed);
+    FrameHistory history(frames);
+    Observation obs;
+    Frame frame;
+    builder.build(env, obs);
+    quantise(obs, validMoveMask(env), frame);
+    history.reset(frame);
+    StateBatch all;
+    all.clear(frames);
+    for (int i = 0; i < count; ++i) {
+      StateBatch one;
+      history.toState(one);
+      all.grid.insert(all.grid.end(), one.grid.begin(), one.grid.end());
+      all.scalars.insert(all.scalars.end(), one.scalars.begin(), one.scalars.end());
+      ++all.batch;
+      grid::Move m;
+      do {
+        m = static_cast<grid::Move>(rng() % 8);
+      } while (!env.isValidMove(m));
+      env.step(m);
+      if (env.done()) env.reset(0);
+      builder.build(env, obs);
+      quantise(obs, validMoveMask(env), frame);
+      history.push(frame);
+    }
+    return all;
+  }
+};
+
+double entropy(const float* w, int n) {
+  double h = 0;
+  for (int i = 0; i < n; ++i) h -= w[i] * std::log(w[i] + 1e-12);
+  return h;
+}
+
+TEST(Gate, WeightsSumToOneAndSharpenAsTauFalls) {
+  Fixture f;
+  const Agent agent(f.spec(Algorithm::MoeD3qn), 3);
+  const StateBatch states = f.states(3, 6, 1);
+  const int experts = agent.spec().network.experts;
+  const std::vector<float> warm = agent.gateWeights(states, 2.0);
+  const std::vector<float> cold = agent.gateWeights(states, 0.1);
+  ASSERT_EQ(warm.size(), std::size_t(6 * experts));
+  for (int s = 0; s < 6; ++s) {
+    EXPECT_NEAR(std::accumulate(&warm[s * experts], &warm[(s + 1) * experts], 0.0), 1.0, 1e-5);
+    EXPECT_NEAR(std::accumulate(&cold[s * experts], &cold[(s + 1) * experts], 0.0), 1.0, 1e-5);
+    EXPECT_LT(entropy(&cold[s * experts], experts), entropy(&warm[s * experts], experts));
+  }
+  EXPECT_TRUE(Agent(f.spec(Algorithm::D3qn), 3).gateWeights(f.states(1, 2, 1), 1.0).empty());
+}
+
+TEST(Gradients, ReachEveryExpertTheGateAndTheLstm) {
+  Fixture f;
+  Agent agent(f.spec(Algorithm::MoeD3qn), 4);
+  ReplayBuffer replay(f.builder.shape(), 200, 3);
+  std::mt19937_64 rng(2);
+  Observation obs;
+  Frame frame;
+  f.env.reset(0);
+  f.builder.build(f.env, obs);
+  quantise(obs, validMoveMask(f.env), frame);
+  std::int64_t id = replay.addFrame(frame, true);
+  for (int i = 0; i < 100; ++i) {
+    grid::Move m;
+    do {
+      m = static_cast<grid::Move>(rng() % 8);
+    } while (!f.env.isValidMove(m));
+    const StepResult r = f.env.step(m);
+    f.builder.build(f.env, obs);
+    quantise(obs, validMoveMask(f.env), frame);
+    const std::int64_t next = replay.addFrame(frame, false);
+    replay.addTransition({id, next, grid::moveIndex(m), float(r.reward), r.done ? 0.0f : 0.9f});
+    id = next;
+    if (r.done) {
+      f.env.reset(0);
+      f.builder.build(f.env, obs);
+      quantise(obs, validMoveMask(f.env), frame);
+      id = replay.addFrame(frame, true);
+    }
+  }
+  Batch batch;
+  replay.sample(32, rng, batch);
+  agent.learn(batch, 1.0);
+  std::vector<std::string> seen;
+  for (const auto& [group, norm] : agent.gradientNorms()) {
+    seen.push_back(group);
+    EXPECT_GT(norm, 0.0) << group;
+  }
+  for (const char* group : {"grid_encoder", "frame_fc", "lstm", "experts.0", "experts.1",
+                            "experts.2", "gate_down", "gate_up"}) {
+    EXPECT_NE(std::find(seen.begin(), seen.end(), group), seen.end()) << group;
+  }
+}
+
+TEST(ModelFile, SaveThenLoadGivesIdenticalQValues) {
+  Fixture f;
+  for (Algorithm algorithm : {Algorithm::Dqn, Algorithm::MoeD3qn}) {
+    const AgentSpec spec = f.spec(algorithm);
+    const Agent agent(spec, 7);
+    const std::string path = testing::tempPath("model.pt");
+    agent.saveModel(path, modelMeta(spec, f.observation).dump());
+    const LoadedModel loaded = loadModel(path);
+    EXPECT_EQ(loaded.spec.algorithm, algorithm);
+    EXPECT_TRUE(loaded.spec.shape == spec.shape);
+    const StateBatch states = f.states(spec.frames(), 5, 3);
+    EXPECT_EQ(agent.qValues(states, 0.7), loaded.agent->qValues(states, 0.7));
+    std::remove(path.c_str());
+  }
+}
+
+TEST(ModelFile, NotAModelIsAnInputError) {
+  const std::string path = testing::tempPath("not_a_model.pt");
+  FILE* file = std::fopen(path.c_str(), "w");
+  std::fputs("hello", file);
+  std::fclose(file);
+  EXPECT_THROW(loadModel(path), InputError);
+  EXPECT_THROW(loadModel(testing::tempPath("missing.pt")), InputError);
+  std::remove(path.c_str());
+}
+
+TEST(ReplayBuffer, HistoryStopsAtTheEpisodeStartAndSurvivesSerialisation) {
+  Fixture f;
+  ReplayBuffer replay(f.builder.shape(), 10, 3);
+  Frame frame;
+  Observation obs;
+  f.builder.build(f.env, obs);
+  std::vector<std::int64_t> ids;
+  for (int i = 0; i < 4; ++i) {
+    obs.scalars[0] = float(i);
+    quantise(obs, 0xff, frame);
+    ids.push_back(replay.addFrame(frame, i == 0 || i == 2));
+  }
+  replay.addTransition({ids[2], ids[3], 1, 1.0f, 0.5f});
+  std::mt19937_64 rng(0);
+  Batch batch;
+  replay.sample(1, rng, batch);
+  const int s = f.builder.shape().scalars;
+  // Frames of the state at id 2: its episode starts there, so all three slots are frame 2.
+  EXPECT_EQ(batch.state.scalars[0], 2.0f);
+  EXPECT_EQ(batch.state.scalars[s], 2.0f);
+  EXPECT_EQ(batch.state.scalars[2 * s], 2.0f);
+  EXPECT_EQ(batch.next.scalars[2 * s], 3.0f);
+  EXPECT_EQ(batch.next.scalars[0], 2.0f);
+  ReplayBuffer copy(f.builder.shape(), 10, 3);
+  copy.deserialize(replay.serialize());
+  Batch again;
+  std::mt19937_64 rng2(0);
+  copy.sample(1, rng2, again);
+  EXPECT_EQ(again.state.scalars, batch.state.scalars);
+  EXPECT_EQ(again.returns, batch.returns);
+}
+
+}  // namespace
+}  // namespace hcpp::planner::rl

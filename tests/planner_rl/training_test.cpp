@@ -1,0 +1,184 @@
+// Training end to end on a tiny map: a seeded run learns a complete greedy route (a random policy
+// does not), resume continues counters and schedules exactly, and every learned planner's routes
+// pass the validator (the conformance suite for learned planners).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <random>
+
+#include "grid/errors.h"
+#include "planner/rl/learned_planner.h"
+#include "planner/rl/model_file.h"
+#include "planner/rl/rollout.h"
+#include "planner/validator.h"
+#include "rl_test_support.h"
+
+namespace hcpp::planner::rl {
+namespace {
+
+using testing::smallSettings;
+using testing::tinyMap;
+
+const testing::OneThread kOneThread;
+
+TrainRequest tinyRequest(const grid::TaskMap& map, Algorithm algorithm, int steps,
+                         const std::string& model) {
+  TrainRequest request;
+  request.map = &map;
+  request.map_path = "tiny.map";
+  request.rl = smallSettings();
+  request.rl.training.steps = steps;
+  request.algorithm = algorithm;
+  request.seed = 0;
+  request.model_path = model;
+  request.eval_every = 500;
+  return request;
+}
+
+PlanResult planWith(const std::string& algorithm, const std::string& model,
+                    const grid::TaskMap& map, bool repair = false) {
+  LearnedPlanOptions options;
+  options.model_path = model;
+  options.repair = repair;
+  PlanningProblem problem;
+  problem.map = &map;
+  problem.map_path = "tiny.map";
+  return makeLearnedPlanner(algorithm, options)->plan(problem, StopCondition());
+}
+
+TEST(Training, TinyMapLearnsACompleteRouteRandomDoesNot) {
+  const grid::TaskMap map = tinyMap();
+  const std::string model = testing::tempPath("tiny_moe.pt");
+  const auto started = std::chrono::steady_clock::now();
+  // D3QN with the CLI's batch and replay sizes: the smallest seeded setting we measured to learn
+  // this map within the time budget (see docs/algorithms.md, "Learned planners").
+  TrainRequest request = tinyRequest(map, Algorithm::D3qn, 20000, model);
+  request.rl.training.batch_size = 64;
+  request.rl.training.replay_capacity = 60000;
+  const TrainResult result = train(request, StopCondition());
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_LT(seconds, 60.0);
+  EXPECT_EQ(result.steps, 20000);
+  EXPECT_FALSE(result.interrupted);
+
+  const PlanResult learned = planWith("d3qn", model, map);
+  EXPECT_EQ(learned.status, PlanStatus::Complete) << learned.message;
+  EXPECT_EQ(learned.route.metrics.covered, map.taskCellCount());
+  const PlannerSettings settings;
+  const ValidationReport report = validateRoute(map, learned.route, settings);
+  EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+
+  // A uniformly random valid-move policy under the same episode rules.
+  Environment env(map, settings, 0);
+  std::mt19937_64 rng(0);
+  while (!env.done()) {
+    grid::Move m;
+    do {
+      m = static_cast<grid::Move>(rng() % 8);
+    } while (!env.isValidMove(m));
+    env.step(m);
+  }
+  EXPECT_LT(coveredCells(env), map.taskCellCount());
+  std::remove(model.c_str());
+}
+
+TEST(Training, ResumeContinuesCountersAndSchedules) {
+  const grid::TaskMap map = tinyMap();
+  TrainRequest full = tinyRequest(map, Algorithm::MoeD3qn, 1200, testing::tempPath("full.pt"));
+  const TrainResult uninterrupted = train(full, StopCondition());
+
+  // The same run, stopped after the first episode that ends past step 500, then resumed.
+  TrainRequest first = tinyRequest(map, Algorithm::MoeD3qn, 1200, testing::tempPath("part.pt"));
+  first.checkpoint_path = testing::tempPath("part.ckpt");
+  std::atomic<bool> cancel{false};
+  TrainCallbacks callbacks;
+  callbacks.episode = [&](const EpisodeRecord& r) {
+    if (r.end_step > 500) cancel = true;
+  };
+  const TrainResult part = train(first, StopCondition(&cancel), callbacks);
+  ASSERT_TRUE(part.interrupted);
+  ASSERT_LT(part.steps, 1200);
+
+  TrainRequest second = tinyRequest(map, Algorithm::MoeD3qn, 1200, testing::tempPath("res.pt"));
+  second.resume_path = first.checkpoint_path;
+  const TrainResult resumed = train(second, StopCondition());
+  EXPECT_EQ(resumed.steps, 1200);
+  EXPECT_EQ(resumed.updates, uninterrupted.updates);
+  EXPECT_EQ(resumed.episodes, uninterrupted.episodes);
+  ASSERT_EQ(resumed.history.size(), uninterrupted.history.size());
+  for (std::size_t i = 0; i < resumed.history.size(); ++i) {
+    EXPECT_EQ(resumed.history[i].end_step, uninterrupted.history[i].end_step) << i;
+    EXPECT_DOUBLE_EQ(resumed.history[i].epsilon, uninterrupted.history[i].epsilon) << i;
+    EXPECT_DOUBLE_EQ(resumed.history[i].tau, uninterrupted.history[i].tau) << i;
+    EXPECT_NEAR(resumed.history[i].reward, uninterrupted.history[i].reward, 1e-6) << i;
+  }
+  // A checkpoint of another map is refused.
+  const grid::TaskMap other = grid::parseMap("B.1\n.1.\n2..\n", "other.map");
+  TrainRequest wrong = tinyRequest(other, Algorithm::MoeD3qn, 1200, testing::tempPath("w.pt"));
+  wrong.resume_path = first.checkpoint_path;
+  EXPECT_THROW(train(wrong, StopCondition()), InputError);
+  for (const std::string& p : {full.model_path, first.model_path, first.checkpoint_path,
+                               second.model_path}) {
+    std::remove(p.c_str());
+  }
+}
+
+// Every learned planner: a short training, then greedy routes that pass the validator, with and
+// without --repair; --repair always completes and labels tsp's steps.
+class LearnedConformance : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(LearnedConformance, RoutesPassTheValidator) {
+  const grid::TaskMap map = tinyMap();
+  const std::string model = testing::tempPath(GetParam() + ".pt");
+  train(tinyRequest(map, parseAlgorithm(GetParam()), 1500, model), StopCondition());
+  const PlannerSettings settings;
+  for (bool repair : {false, true}) {
+    const PlanResult result = planWith(GetParam(), model, map, repair);
+    EXPECT_NE(result.status, PlanStatus::Failed) << result.message;
+    const ValidationReport report = validateRoute(map, result.route, settings);
+    EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+    EXPECT_EQ(result.route.metrics.priority_violations, 0);
+    EXPECT_EQ(result.route.planner, GetParam());
+    if (repair) {
+      EXPECT_EQ(result.status, PlanStatus::Complete) << result.message;
+      if (result.route.planners.size() == 2) {
+        EXPECT_EQ(result.route.planners[1], "tsp");
+        EXPECT_EQ(result.route.steps.back().planner, 1);
+      }
+    }
+  }
+  // Same model, same seed, same route.
+  EXPECT_EQ(grid::routeToJson(planWith(GetParam(), model, map).route)["steps"],
+            grid::routeToJson(planWith(GetParam(), model, map).route)["steps"]);
+  // A model for another algorithm or another map shape is refused.
+  const std::string other = GetParam() == "dqn" ? "ddqn" : "dqn";
+  EXPECT_THROW(planWith(other, model, map), InputError);
+  const grid::TaskMap bigger = grid::parseMap("B.1..1\n.1....\n2.....\n......\n......\n.....2\n",
+                                              "bigger.map");
+  EXPECT_THROW(planWith(GetParam(), model, bigger), InputError);
+  std::remove(model.c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Learned, LearnedConformance,
+                         ::testing::Values("dqn", "ddqn", "dueling", "d3qn", "moe-d3qn"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& c : name) {
+                             if (c == '-') c = '_';
+                           }
+                           return name;
+                         });
+
+TEST(LearnedPlanners, RegisterWithThePlannerRegistry) {
+  registerLearnedPlanners();
+  const std::vector<std::string> names = plannerNames();
+  for (const std::string& algo : algorithmNames()) {
+    EXPECT_NE(std::find(names.begin(), names.end(), algo), names.end()) << algo;
+  }
+}
+
+}  // namespace
+}  // namespace hcpp::planner::rl
