@@ -6,6 +6,7 @@ add_library(hcpp_planner STATIC
   grid_paths.cpp
   metrics.cpp
   observation.cpp
+  recharge_schedule.cpp
   route_executor.cpp
   settings.cpp
   validator.cpp

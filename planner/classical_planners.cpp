@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <numeric>
 #include <random>
+#include <tuple>
 
 #include "grid/errors.h"
 #include "planner/planner.h"
+#include "planner/recharge_schedule.h"
 #include "planner/route_executor.h"
 #include "planner/visit_order.h"
 
@@ -64,30 +66,96 @@ void flyOrders(RouteExecutor& executor, const std::vector<std::vector<Cell>>& or
   }
 }
 
-// Our strongest classical planner: per level in priority order, an open tour from where the UAV
-// is over that level's cells (nearest neighbour, then 2-opt and Or-opt on geodesic distances).
+// Our strongest classical planner. Per level in priority order, an open tour over that level's
+// cells (nearest neighbour, then 2-opt and Or-opt on geodesic distances). Two ways to fit the
+// station trips in are flown and the shorter complete route kept: (1) the tours chained level
+// after level with the trips placed by planRechargeStops (shortest path for that order); (2) the
+// environment's auto recharge, re-touring the rest of the level from the station after each trip.
 class TspPlanner : public Planner {
  public:
   PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) override {
+    PlanResult scheduled = planScheduled(problem, stop);
+    if (problem.settings.env.recharge != "auto" || problem.map->stations().empty() ||
+        problem.map->taskCellCount() > problem.settings.tsp.retour_limit) {
+      return scheduled;
+    }
+    PlanResult retoured = planRetoured(problem, stop);
+    auto rank = [](const PlanResult& r) {
+      return std::make_tuple(static_cast<int>(r.status), r.route.metrics.path_length,
+                             r.route.metrics.energy_used);
+    };
+    PlanResult& best = rank(retoured) < rank(scheduled) ? retoured : scheduled;
+    best.route.planning_seconds = scheduled.route.planning_seconds + retoured.route.planning_seconds;
+    return std::move(best);
+  }
+
+ private:
+  std::vector<Cell> levelTour(const Environment& env, int level, Cell entry,
+                              const TspSettings& tsp, const StopCondition& stop) {
+    std::vector<Cell> cells{entry};
+    for (Cell c : reachableCellsOfLevel(env, level)) {
+      if (!env.isCovered(c)) cells.push_back(c);
+    }
+    if (cells.size() == 1) return {};
+    const bool exact = static_cast<int>(cells.size()) <= tsp.exact_distance_limit;
+    const CellDistances distances(env.map(), cells, exact);
+    std::vector<int> order = nearestNeighbourPath(distances, 0);
+    improveOpenPath(order, distances, tsp.neighbours, tsp.improvement_rounds,
+                    [&] { return stop.shouldStop(); });
+    std::vector<Cell> tour;
+    for (std::size_t i = 1; i < order.size(); ++i) tour.push_back(cells[order[i]]);
+    return tour;
+  }
+
+  // Whatever a plan missed (a trip forced by noise, say) is finished nearest first.
+  void finish(RouteExecutor& executor) {
+    Environment& env = executor.env();
+    while (!executor.finished() && env.currentLevel() > 0) {
+      std::optional<Cell> next;
+      for (Cell c : reachableCellsOfLevel(env, env.currentLevel())) {
+        if (!env.isCovered(c)) {
+          next = c;
+          break;
+        }
+      }
+      if (!next || !executor.flyTo(*next)) break;
+    }
+  }
+
+  PlanResult planScheduled(const PlanningProblem& problem, const StopCondition& stop) {
     RouteExecutor executor(problem, stop);
     Environment& env = executor.env();
-    const TspSettings& tsp = problem.settings.tsp;
+    std::vector<Cell> sequence;
+    Cell entry = env.position();
+    for (int level = 1; level <= env.map().levels(); ++level) {
+      const std::vector<Cell> tour = levelTour(env, level, entry, problem.settings.tsp, stop);
+      sequence.insert(sequence.end(), tour.begin(), tour.end());
+      if (!sequence.empty()) entry = sequence.back();
+    }
+    const std::vector<bool> stops = problem.settings.env.recharge == "auto"
+                                        ? planRechargeStops(env, executor.paths(), sequence)
+                                        : std::vector<bool>(sequence.size(), false);
+    for (std::size_t k = 0; k < sequence.size() && !executor.finished(); ++k) {
+      if (!env.isCovered(sequence[k])) executor.flyTo(sequence[k]);
+      if (stops[k] && !executor.finished()) env.returnToStation();
+    }
+    finish(executor);
+    return executor.result("tsp");
+  }
+
+  PlanResult planRetoured(const PlanningProblem& problem, const StopCondition& stop) {
+    RouteExecutor executor(problem, stop);
+    Environment& env = executor.env();
     while (!executor.finished() && env.currentLevel() > 0) {
       const int level = env.currentLevel();
-      std::vector<Cell> cells{env.position()};
-      for (Cell c : reachableCellsOfLevel(env, level)) {
-        if (!env.isCovered(c)) cells.push_back(c);
+      const int recharges = env.recharges();
+      for (Cell c : levelTour(env, level, env.position(), problem.settings.tsp, stop)) {
+        if (executor.finished() || env.recharges() != recharges) break;  // re-tour from here
+        if (!env.isCovered(c)) executor.flyTo(c);
       }
-      const bool exact = static_cast<int>(cells.size()) <= tsp.exact_distance_limit;
-      const CellDistances distances(env.map(), cells, exact);
-      std::vector<int> order = nearestNeighbourPath(distances, 0);
-      improveOpenPath(order, distances, tsp.neighbours, tsp.improvement_rounds,
-                      [&] { return stop.shouldStop(); });
-      std::vector<Cell> tour;
-      for (std::size_t i = 1; i < order.size(); ++i) tour.push_back(cells[order[i]]);
-      flyOrders(executor, {tour});
-      if (env.currentLevel() == level && !executor.finished()) break;  // no progress possible
+      if (env.currentLevel() == level && env.recharges() == recharges) break;  // stuck
     }
+    finish(executor);
     return executor.result("tsp");
   }
 };

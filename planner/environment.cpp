@@ -102,6 +102,17 @@ double Environment::returnEnergyBound(Cell c, double payload) const {
   return (e.e_base + e.k_load * payload) * return_length_[i] + e.k_wind * return_headwind_[i];
 }
 
+std::vector<Move> Environment::returnPath(Cell c, Cell* station) const {
+  std::vector<Move> moves;
+  while (map_.inBounds(c) && return_move_[map_.index(c)] >= 0) {
+    const Move m = static_cast<Move>(return_move_[map_.index(c)]);
+    moves.push_back(m);
+    c = grid::step(c, m);
+  }
+  if (station) *station = c;
+  return moves;
+}
+
 void Environment::computeReturnPaths() {
   // Dijkstra outwards from the stations over reversed moves, costing each move with a full
   // tank; a hand-written search because the cost depends on the move's direction (wind).

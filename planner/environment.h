@@ -83,6 +83,9 @@ class Environment {
   // path that costs least with a full tank, which returnToStation flies. An upper bound for
   // any lighter payload.
   double returnEnergyBound(grid::Cell c, double payload) const;
+  // The moves returnToStation would fly from `c` (empty at a station or without one) and the
+  // station it ends on.
+  std::vector<grid::Move> returnPath(grid::Cell c, grid::Cell* station = nullptr) const;
 
   // Every cell entered so far, as route steps (recording can be switched off for training).
   const std::vector<grid::RouteStep>& trajectory() const { return trajectory_; }

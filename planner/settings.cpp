@@ -60,6 +60,9 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
   r.addInt("tsp.neighbours", &s.tsp.neighbours, 2, 100, "candidate neighbours per cell");
   r.addInt("tsp.improvement_rounds", &s.tsp.improvement_rounds, 0, 100000,
            "passes of 2-opt and Or-opt per level");
+  r.addInt("tsp.retour_limit", &s.tsp.retour_limit, 0, 100000000,
+           "maps with more task cells than this skip the second recharge strategy (re-touring "
+           "from the station), which doubles the planning time");
 }
 
 }  // namespace hcpp::planner

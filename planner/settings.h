@@ -55,6 +55,7 @@ struct TspSettings {
   int exact_distance_limit = 2500;  // levels up to this many cells use exact geodesic distances
   int neighbours = 10;              // candidate neighbours per cell for 2-opt / Or-opt
   int improvement_rounds = 50;      // passes of 2-opt + Or-opt per level (stop early when stuck)
+  int retour_limit = 5000;          // maps with more task cells skip the re-touring strategy
 };
 
 struct PlannerSettings {

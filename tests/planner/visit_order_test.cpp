@@ -7,6 +7,7 @@
 
 #include "grid/map_format.h"
 #include "planner/grid_paths.h"
+#include "planner/recharge_schedule.h"
 
 namespace hcpp::planner {
 namespace {
@@ -67,6 +68,34 @@ TEST(VisitOrder, SolvesALineOptimally) {
   std::vector<int> order = nearestNeighbourPath(d, 0);
   improveOpenPath(order, d, 9, 10, {});
   EXPECT_DOUBLE_EQ(openPathLength(order, d), 9);
+}
+
+}  // namespace
+}  // namespace hcpp::planner
+
+namespace hcpp::planner {
+namespace {
+
+TEST(RechargeSchedule, StopsWhereOneBatteryRunsOut) {
+  // West pair and east pair do not fit in one battery of 7; the station is below the start.
+  const grid::TaskMap map = grid::parseMap("11.S.11\n...C...\n", "r.map");
+  PlannerSettings settings;
+  settings.energy.battery_capacity = 7;
+  settings.energy.safety_margin = 0;
+  settings.energy.k_load = 0;
+  Environment env(map, settings, 1);
+  PathFinder paths(map);
+  const std::vector<grid::Cell> order{{0, 1}, {0, 0}, {0, 5}, {0, 6}};
+  const std::vector<bool> stops = planRechargeStops(env, paths, order);
+  EXPECT_EQ(stops, (std::vector<bool>{false, true, false, false}));
+}
+
+TEST(RechargeSchedule, NoStopsWhenEverythingFits) {
+  const grid::TaskMap map = grid::parseMap("11.B.11\n", "r.map");
+  Environment env(map, PlannerSettings{}, 1);
+  PathFinder paths(map);
+  const std::vector<bool> stops = planRechargeStops(env, paths, {{0, 1}, {0, 0}, {0, 5}, {0, 6}});
+  EXPECT_EQ(stops, std::vector<bool>(4, false));
 }
 
 }  // namespace
