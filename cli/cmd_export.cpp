@@ -7,6 +7,7 @@
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
+#include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
 #include "geo/export.h"
 #include "geo/export_legs.h"
@@ -26,6 +27,7 @@ struct ExportCommandOptions {
   bool simplify = false;
   bool footprints = false;
   geo::ExportSettings settings;
+  SettingsOptions tree;
 };
 
 }  // namespace
@@ -59,12 +61,26 @@ CommandRunner registerExportCommand(CLI::App& app) {
                 "Merge collinear moves into one leg (mission files always do)");
   cmd->add_flag("--footprints", options->footprints,
                 "Add a polygon for every sprayed cell (vector formats)");
-  return [options](Terminal& terminal) {
+  addSettingsOptions(*cmd, options->tree);
+  return [options, cmd](Terminal& terminal) {
+    // The settings tree (--config, --set export.*) first; flags given on this command win.
+    AllSettings tree;
+    grid::SettingsRegistry registry;
+    registerAllSettings(registry, tree);
+    loadSettings(options->tree, registry);
+    geo::ExportSettings settings = tree.export_settings;
+    if (cmd->count("--altitude")) settings.altitude_m = options->settings.altitude_m;
+    if (cmd->count("--speed")) settings.speed_m_s = options->settings.speed_m_s;
+    if (cmd->count("--spray-command")) settings.spray_command = options->settings.spray_command;
+    if (cmd->count("--servo-channel")) settings.servo_channel = options->settings.servo_channel;
+    if (cmd->count("--max-items")) {
+      settings.max_mission_items = options->settings.max_mission_items;
+    }
     geo::ExportOptions export_options;
     export_options.format = options->format.empty()
                                 ? geo::exportFormatFromPath(options->output)
                                 : geo::parseExportFormat(options->format, "--format");
-    export_options.settings = options->settings;
+    export_options.settings = settings;
     export_options.simplify = options->simplify;
     export_options.footprints = options->footprints;
     geo::validateExportSettings(export_options.settings, "export");

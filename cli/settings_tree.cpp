@@ -14,6 +14,7 @@ void addSettingsOptions(CLI::App& command, SettingsOptions& options) {
 void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings) {
   planner::registerPlannerSettings(registry, settings.planner);
   planner::registerObservationSettings(registry, settings.observation);
+  geo::registerExportSettings(registry, settings.export_settings);
   planner::rl::registerRlSettings(registry, settings.rl);
 }
 

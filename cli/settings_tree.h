@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "geo/export.h"
 #include "grid/settings_registry.h"
 #include "planner/observation.h"
 #include "planner/rl/rl_settings.h"
@@ -20,6 +21,7 @@ struct AllSettings {
   planner::PlannerSettings planner;
   planner::ObservationSettings observation;
   planner::rl::RlSettings rl;  // network.*, training.*
+  geo::ExportSettings export_settings;  // export.*
 };
 
 struct SettingsOptions {
