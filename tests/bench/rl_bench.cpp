@@ -1,0 +1,112 @@
+// Speed of the learned planners on the two-level scenario map with the default network settings:
+// gradient updates per second, training environment steps per second (acting + observation +
+// replay, without updates), and the greedy action latency. Google Benchmark; torch on 1 thread
+// unless HCPP_TORCH_THREADS is set.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <random>
+
+#include "grid/map_format.h"
+#include "planner/rl/agent.h"
+#include "planner/rl/replay_buffer.h"
+#include "planner/rl/rollout.h"
+
+namespace hcpp::planner::rl {
+namespace {
+
+struct Setup {
+  grid::TaskMap map = grid::readMapFile(std::string(HCPP_SOURCE_DIR) +
+                                        "/sample_data/scenarios/two_level.map");
+  PlannerSettings settings;
+  ObservationSettings observation;
+  ObservationBuilder builder{map, observation};
+  Environment env{map, settings, 0};
+  Setup() {
+    const char* threads = std::getenv("HCPP_TORCH_THREADS");
+    setTorchThreads(threads ? std::atoi(threads) : 1);
+  }
+  AgentSpec spec(Algorithm a) const {
+    AgentSpec s;
+    s.algorithm = a;
+    s.shape = builder.shape();
+    return s;
+  }
+  // A replay buffer of random-walk transitions.
+  ReplayBuffer filled(const AgentSpec& spec, int steps) {
+    ReplayBuffer replay(spec.shape, steps + 10, spec.frames());
+    std::mt19937_64 rng(1);
+    Observation obs;
+    Frame frame;
+    env.reset(0);
+    builder.build(env, obs);
+    quantise(obs, validMoveMask(env), frame);
+    std::int64_t id = replay.addFrame(frame, true);
+    for (int i = 0; i < steps; ++i) {
+      grid::Move m;
+      do {
+        m = static_cast<grid::Move>(rng() % 8);
+      } while (!env.isValidMove(m));
+      const StepResult r = env.step(m);
+      builder.build(env, obs);
+      quantise(obs, validMoveMask(env), frame);
+      const std::int64_t next = replay.addFrame(frame, false);
+      replay.addTransition({id, next, grid::moveIndex(m), float(r.reward), r.done ? 0.0f : 0.9f});
+      id = next;
+      if (r.done) {
+        env.reset(0);
+        builder.build(env, obs);
+        quantise(obs, validMoveMask(env), frame);
+        id = replay.addFrame(frame, true);
+      }
+    }
+    return replay;
+  }
+};
+
+void BM_Update(benchmark::State& state) {
+  Setup s;
+  const AgentSpec spec = s.spec(static_cast<Algorithm>(state.range(0)));
+  Agent agent(spec, 0);
+  ReplayBuffer replay = s.filled(spec, 2000);
+  std::mt19937_64 rng(2);
+  Batch batch;
+  for (auto _ : state) {
+    replay.sample(spec.training.batch_size, rng, batch);
+    benchmark::DoNotOptimize(agent.learn(batch, 1.0));
+  }
+  state.SetLabel(algorithmName(spec.algorithm));
+  state.counters["updates/s"] = benchmark::Counter(double(state.iterations()),
+                                                   benchmark::Counter::kIsRate);
+}
+
+void BM_GreedyAction(benchmark::State& state) {
+  Setup s;
+  const AgentSpec spec = s.spec(static_cast<Algorithm>(state.range(0)));
+  const Agent agent(spec, 0);
+  Observation obs;
+  Frame frame;
+  s.builder.build(s.env, obs);
+  quantise(obs, validMoveMask(s.env), frame);
+  FrameHistory history(spec.frames());
+  history.reset(frame);
+  StateBatch batch;
+  for (auto _ : state) {
+    s.builder.build(s.env, obs);
+    quantise(obs, validMoveMask(s.env), frame);
+    history.push(frame);
+    history.toState(batch);
+    benchmark::DoNotOptimize(agent.greedyAction(batch, frame.valid_mask, 1.0));
+  }
+  state.SetLabel(algorithmName(spec.algorithm));
+}
+
+BENCHMARK(BM_Update)->Arg(int(Algorithm::D3qn))->Arg(int(Algorithm::MoeD3qn))
+    ->Unit(benchmark::kMillisecond)->MinTime(3.0);
+BENCHMARK(BM_GreedyAction)->Arg(int(Algorithm::D3qn))->Arg(int(Algorithm::MoeD3qn))
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace hcpp::planner::rl
+
+BENCHMARK_MAIN();
