@@ -1,6 +1,7 @@
 // `hcpp taskmap INPUT -o TASKMAP.tif`: a CCC raster (or Sentinel-2 bands) -> task-map GeoTIFF,
 // with a QGIS style beside it and an optional preview picture. docs/geo.md explains the options.
 #include <gdal.h>
+#include <malloc.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
@@ -214,6 +215,10 @@ CommandRunner registerTaskmapCommand(CLI::App& app) {
     // GDAL's block cache defaults to 5% of RAM; the warper streams the source through it once,
     // so a small cache costs no time and keeps the peak memory down. GDAL_CACHEMAX still wins.
     if (!std::getenv("GDAL_CACHEMAX")) GDALSetCacheMax64(std::int64_t{192} << 20);
+    // The warper and the block cache allocate and free buffers of a few MB again and again; from
+    // glibc's heap they are reused instead of being mapped and faulted in afresh each time.
+    mallopt(M_MMAP_THRESHOLD, 512 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1024 << 20);
     grid::TaskMap map = [&] {
       try {
         return geo::buildTaskMap(options, progress);

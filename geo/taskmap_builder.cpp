@@ -349,13 +349,16 @@ void warpInto(GDALDataset* src, void* dst_data, GDALDataType type, const TargetG
   const char* method = resampling == Resampling::Average    ? "average"
                        : resampling == Resampling::Bilinear ? "bilinear"
                                                             : "near";
+  // The kernel runs on every core (NUM_THREADS); no -multi, whose I/O thread allocates its
+  // chunk buffers in its own malloc arena, where they are mapped and faulted in afresh each time
+  // (measured: 2.8x the page faults, +50% CPU on the benchmark).
   const char* args[] = {"-r",         method,
                         "-srcnodata", src_nodata,
                         "-dstnodata", dst_nodata,
                         "-wo",        "INIT_DEST=NO_DATA",
                         "-wo",        "NUM_THREADS=ALL_CPUS",
-                        "-multi",     "-wm",
-                        "256",        nullptr};
+                        "-wm",        "256",
+                        nullptr};
   QuietGdalErrors quiet;
   GDALWarpAppOptions* warp_options = GDALWarpAppOptionsNew(const_cast<char**>(args), nullptr);
   struct ProgressRange {
