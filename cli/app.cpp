@@ -22,6 +22,7 @@ const CommandRegistrar kCommands[] = {
     &registerPlanCommand,
     &registerTrainCommand,
     &registerConfigCommand,
+    &registerCompareCommand,
     &registerRenderCommand,
     &registerExportCommand,
 };

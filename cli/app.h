@@ -28,6 +28,7 @@ CommandRunner registerTaskmapCommand(CLI::App& app);
 CommandRunner registerPlanCommand(CLI::App& app);
 CommandRunner registerTrainCommand(CLI::App& app);
 CommandRunner registerConfigCommand(CLI::App& app);
+CommandRunner registerCompareCommand(CLI::App& app);
 CommandRunner registerRenderCommand(CLI::App& app);
 CommandRunner registerExportCommand(CLI::App& app);
 

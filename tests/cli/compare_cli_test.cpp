@@ -1,0 +1,49 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cli_test_util.h"
+
+namespace hcpp::testing {
+namespace {
+
+class CompareCli : public TempDirTest {};
+
+TEST_F(CompareCli, ClassicalPlannersTableAndPicturesAndResume) {
+  const std::string map = std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/two_level.map";
+  const std::string out = path("cmp");
+  CommandResult r = runHcppBinary("compare " + map + " --algos astar,tsp --seeds 2 -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string table = readAll(out + "/table.md");
+  EXPECT_NE(table.find("| tsp | 2/2 | 47 | 0.6596 | 0.00 % |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| astar | 2/2 |"), std::string::npos) << table;
+  EXPECT_NE(table.find("(paper)"), std::string::npos);
+  const std::string csv = readAll(out + "/table.csv");
+  EXPECT_NE(csv.find("two_level.map,tsp,2,47,47,47,"), std::string::npos) << csv;
+  EXPECT_TRUE(std::filesystem::exists(out + "/two_level_tsp.png"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/runs/two_level__astar__s1.json"));
+
+  // A second run keeps every finished run instead of redoing it.
+  CommandResult again = runHcppBinary("compare " + map + " --algos astar,tsp --seeds 2 -o " + out);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("[4/4] two_level tsp seed 1: kept from an earlier run"),
+            std::string::npos)
+      << again.err;
+}
+
+TEST_F(CompareCli, BadArguments) {
+  const std::string map = std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/two_level.map";
+  CommandResult unknown = runHcppBinary("compare " + map + " --algos astar,nope -o " + path("c"));
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_NE(unknown.err.find("'nope' is not an algorithm"), std::string::npos) << unknown.err;
+  const std::string file = write("file.txt", "x");
+  CommandResult is_file = runHcppBinary("compare " + map + " --algos tsp -o " + file);
+  EXPECT_EQ(is_file.exit_code, 2);
+  EXPECT_NE(is_file.err.find("is a file; give a folder"), std::string::npos) << is_file.err;
+  CommandResult missing = runHcppBinary("compare " + path("none.map") + " --algos tsp -o " + path("c"));
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(path("c")));
+}
+
+}  // namespace
+}  // namespace hcpp::testing
