@@ -1,248 +1,31 @@
 // `hcpp taskmap INPUT -o TASKMAP.tif`: a CCC raster (or Sentinel-2 bands) -> task-map GeoTIFF,
 // with a QGIS style beside it and an optional preview picture. docs/geo.md explains the options.
-#include <gdal.h>
-#include <malloc.h>
-#include <unistd.h>
 #include <CLI/CLI.hpp>
 
-#include <cmath>
-#include <cstdint>
-#include <cstdlib>
-#include <filesystem>
 #include <memory>
-#include <ostream>
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
-#include "cli/version.h"
-#include "geo/taskmap_builder.h"
-#include "geo/taskmap_preview.h"
-#include "grid/atomic_file.h"
-#include "grid/errors.h"
-#include "grid/taskmap_geotiff.h"
+#include "cli/taskmap_stage.h"
 
 namespace hcpp::cli {
 
-namespace {
-
-struct TaskmapOptions {
-  std::string input;
-  std::string output;
-  int band = 1;
-  std::string index = "none";
-  std::string b4, b5, b6, b8, b8a;
-  std::string nodata;
-  double cell_size = 20.0;
-  std::string crs = "auto";
-  std::string resampling = "average";
-  std::string aoi;
-  int levels = 3;
-  std::string thresholds;
-  bool quantiles = false;
-  std::string floor;
-  bool invert = false;
-  double min_valid = 0.5;
-  int min_patch_cells = 0;
-  std::vector<std::string> obstacles;
-  double obstacle_buffer = 0.0;
-  std::vector<std::string> station_files;
-  std::vector<std::string> stations;
-  std::string start;
-  std::string preview;
-  bool no_qml = false;
-  bool progress = false;
-};
-
-double parseNumber(const std::string& text, const std::string& option) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || std::isnan(v)) {
-    throw InputError(option + " '" + text + "': give a number");
-  }
-  return v;
-}
-
-// A band option: FILE, FILE:BAND, or a bare band number of INPUT (a multi-band stack).
-geo::BandSource bandOption(const std::string& text, const std::string& input,
-                           const std::string& option) {
-  if (text.empty()) return {};
-  if (text.find_first_not_of("0123456789") == std::string::npos) {
-    if (input.empty()) {
-      throw InputError(option + " " + text + ": a bare band number needs INPUT (the stack)");
-    }
-    return {input, std::stoi(text)};
-  }
-  return geo::parseBandSource(text, option);
-}
-
-// Refuses an output that is also an input, before any work is done.
-void checkNotAnInput(const std::string& output, const std::vector<std::string>& inputs,
-                     const std::string& option) {
-  for (const std::string& in : inputs) {
-    if (!in.empty() && grid::sameFile(output, in)) {
-      throw InputError(option + " " + output + ": is also an input (" + in +
-                       "); choose another output path");
-    }
-  }
-}
-
-// Output folders are checked up front so a failure cannot come after the GeoTIFF was written.
-void checkWritableFolder(const std::string& path, const std::string& option) {
-  const std::filesystem::path folder = std::filesystem::path(path).parent_path().empty()
-                                           ? std::filesystem::path(".")
-                                           : std::filesystem::path(path).parent_path();
-  std::error_code ec;
-  if (!std::filesystem::is_directory(folder, ec) || ::access(folder.c_str(), W_OK) != 0) {
-    throw InputError(option + " " + path + ": output folder '" + folder.string() +
-                     "' does not exist or is not writable; choose another path");
-  }
-}
-
-}  // namespace
-
 CommandRunner registerTaskmapCommand(CLI::App& app) {
-  auto o = std::make_shared<TaskmapOptions>();
+  auto o = std::make_shared<TaskmapCliOptions>();
+  auto out = std::make_shared<TaskmapOutputs>();
   CLI::App* cmd = app.add_subcommand(
       "taskmap", "Classify a CCC raster (or Sentinel-2 bands) into a georeferenced task map");
   cmd->add_option("INPUT", o->input,
                   "CCC raster, any format GDAL reads (optional with --index and --bN FILE)");
-  cmd->add_option("-o,--output", o->output, "Task-map GeoTIFF to write (.tif)")->required();
-  cmd->add_option("--band", o->band, "Band of INPUT holding CCC")->capture_default_str();
-  cmd->add_option("--index", o->index,
-                  "Derive a chlorophyll proxy instead of reading CCC: cire (B8A/B5-1), ndre, "
-                  "ndvi, mtci");
-  cmd->add_option("--b4", o->b4, "Sentinel-2 B4: FILE, FILE:BAND, or a band number of INPUT");
-  cmd->add_option("--b5", o->b5, "Sentinel-2 B5 (red edge, 20 m)");
-  cmd->add_option("--b6", o->b6, "Sentinel-2 B6 (red edge, 20 m)");
-  cmd->add_option("--b8", o->b8, "Sentinel-2 B8 (NIR, 10 m)");
-  cmd->add_option("--b8a", o->b8a, "Sentinel-2 B8A (narrow NIR, 20 m)");
-  cmd->add_option("--nodata", o->nodata, "Nodata value overriding the file's (NaN/inf always are)");
-  cmd->add_option("--cell-size", o->cell_size, "Cell side in metres")->capture_default_str();
-  cmd->add_option("--crs", o->crs, "Task-map CRS: auto (UTM zone of the area) or EPSG:N")
-      ->capture_default_str();
-  cmd->add_option("--resampling", o->resampling, "average, bilinear or nearest")
-      ->capture_default_str();
-  cmd->add_option("--aoi", o->aoi, "Field boundary polygons (GeoJSON, shapefile, GPKG, KML)");
-  cmd->add_option("--levels", o->levels, "Number of priority levels K (1-5)")
-      ->capture_default_str();
-  cmd->add_option("--thresholds", o->thresholds,
-                  "K+1 increasing values t0..tK: non-task floor, boundaries, cap (inf for none); "
-                  "default the paper's 100000,230000,410000,inf");
-  cmd->add_flag("--quantiles", o->quantiles,
-                "Levels from equal-count quantiles of the cells above the floor");
-  cmd->add_option("--floor", o->floor, "Non-task floor for --quantiles");
-  cmd->add_flag("--invert", o->invert, "Lowest values are level 1 (stressed crop first)");
-  cmd->add_option("--min-valid", o->min_valid, "Share of valid pixels a cell needs")
-      ->capture_default_str();
-  cmd->add_option("--min-patch-cells", o->min_patch_cells,
-                  "Merge priority patches smaller than this (8-connected)");
-  cmd->add_option("--obstacles", o->obstacles, "Obstacle vector file (repeatable)");
-  cmd->add_option("--obstacle-buffer", o->obstacle_buffer, "Safety margin around obstacles, m")
-      ->capture_default_str();
-  cmd->add_option("--stations", o->station_files, "Charging-station points file (repeatable)");
-  cmd->add_option("--station", o->stations, "Charging station LON,LAT in WGS84 (repeatable)");
-  cmd->add_option("--start", o->start, "Start LON,LAT in WGS84 (default: the first station)");
-  cmd->add_option("--preview", o->preview, "Also write a PNG picture of the task map");
-  cmd->add_flag("--no-qml", o->no_qml, "Do not write the QGIS style (.qml) beside the GeoTIFF");
-  cmd->add_flag("--progress", o->progress, "Show progress on stderr even when not a terminal");
-
-  return [o](Terminal& terminal) {
-    geo::TaskMapOptions options;
-    options.input = o->input;
-    options.band = o->band;
-    options.index = geo::parseIndex(o->index);
-    options.b4 = bandOption(o->b4, o->input, "--b4");
-    options.b5 = bandOption(o->b5, o->input, "--b5");
-    options.b6 = bandOption(o->b6, o->input, "--b6");
-    options.b8 = bandOption(o->b8, o->input, "--b8");
-    options.b8a = bandOption(o->b8a, o->input, "--b8a");
-    if (!o->nodata.empty()) options.nodata = parseNumber(o->nodata, "--nodata");
-    options.cell_size = o->cell_size;
-    options.crs = o->crs;
-    options.resampling = geo::parseResampling(o->resampling);
-    options.aoi = o->aoi;
-    options.levels = o->levels;
-    if (!o->thresholds.empty()) {
-      options.thresholds = geo::parseThresholds(o->thresholds, "--thresholds");
-    }
-    options.quantiles = o->quantiles;
-    if (!o->floor.empty()) options.floor = parseNumber(o->floor, "--floor");
-    options.invert = o->invert;
-    options.min_valid = o->min_valid;
-    options.min_patch_cells = o->min_patch_cells;
-    options.obstacles = o->obstacles;
-    options.obstacle_buffer = o->obstacle_buffer;
-    options.station_files = o->station_files;
-    for (const std::string& s : o->stations)
-      options.stations.push_back(geo::parseLonLat(s, "--station"));
-    if (!o->start.empty()) options.start = geo::parseLonLat(o->start, "--start");
-
-    if (!grid::isGeoTiffPath(o->output)) {
-      throw InputError("--output " + o->output + ": the task map is a GeoTIFF; give a .tif path");
-    }
-    std::vector<std::string> inputs = {o->input, o->aoi};
-    for (const geo::BandSource* b :
-         {&options.b4, &options.b5, &options.b6, &options.b8, &options.b8a}) {
-      inputs.push_back(b->path);
-    }
-    inputs.insert(inputs.end(), o->obstacles.begin(), o->obstacles.end());
-    inputs.insert(inputs.end(), o->station_files.begin(), o->station_files.end());
-    const std::string qml = grid::qmlPathFor(o->output);
-    checkNotAnInput(o->output, inputs, "--output");
-    checkWritableFolder(o->output, "--output");
-    if (!o->no_qml) checkNotAnInput(qml, inputs, "--output (its .qml)");
-    if (!o->preview.empty()) {
-      checkNotAnInput(o->preview, inputs, "--preview");
-      checkWritableFolder(o->preview, "--preview");
-    }
-
-    // GDAL-style progress ("0...10...20...") only where someone watches it, so scripted runs
-    // and error messages stay one line.
-    const bool show_progress = o->progress || ::isatty(STDERR_FILENO);
-    int printed_tenths = -1;
-    geo::ProgressFn progress;
-    if (show_progress) {
-      progress = [&terminal, &printed_tenths](double fraction, const std::string&) {
-        const int tenths = static_cast<int>(fraction * 10.0 + 1e-9);
-        while (printed_tenths < tenths) {
-          ++printed_tenths;
-          terminal.err << (printed_tenths == 0 ? "" : "...") << printed_tenths * 10;
-        }
-        terminal.err.flush();
-        return true;
-      };
-    }
-    // GDAL's block cache defaults to 5% of RAM; the warper streams the source through it once,
-    // so a small cache costs no time and keeps the peak memory down. GDAL_CACHEMAX still wins.
-    if (!std::getenv("GDAL_CACHEMAX")) GDALSetCacheMax64(std::int64_t{192} << 20);
-    // The warper and the block cache allocate and free buffers of a few MB again and again; from
-    // glibc's heap they are reused instead of being mapped and faulted in afresh each time.
-    mallopt(M_MMAP_THRESHOLD, 512 << 20);
-    mallopt(M_TRIM_THRESHOLD, 1024 << 20);
-    grid::TaskMap map = [&] {
-      try {
-        return geo::buildTaskMap(options, progress);
-      } catch (...) {
-        if (printed_tenths >= 0) terminal.err << "\n";
-        throw;
-      }
-    }();
-    if (show_progress) terminal.err << " - done.\n";
-    map.metadata()["created_by"] = std::string("hcpp ") + kVersion + " taskmap";
-
-    grid::writeTaskMapGeoTiff(o->output, map);
-    if (!o->no_qml) grid::writeTextAtomically(qml, grid::taskMapQml(map));
-    if (!o->preview.empty()) geo::writeTaskMapPreview(o->preview, map);
-
-    const grid::ClassCounts counts = map.counts();
-    terminal.out << o->output << ": " << map.rows() << " x " << map.cols() << " cells of "
-                 << map.geo().cell_size << " m in " << grid::crsShortName(map.geo().crs_wkt) << ", "
-                 << counts.task() << " task cells (";
-    for (int k = 1; k <= map.levels(); ++k) {
-      terminal.out << (k > 1 ? ", " : "") << "level " << k << ": " << counts.per_level[k - 1];
-    }
-    terminal.out << "), " << counts.obstacle << " obstacle, " << map.stations().size()
-                 << " station(s); thresholds " << map.metadata().at("thresholds") << "\n";
+  cmd->add_option("-o,--output", out->tif, "Task-map GeoTIFF to write (.tif)")->required();
+  addTaskmapOptions(*cmd, *o);
+  cmd->add_option("--preview", out->preview, "Also write a PNG picture of the task map");
+  cmd->add_flag(
+      "--no-qml", [out](std::int64_t n) { out->qml = n == 0; },
+      "Do not write the QGIS style (.qml) beside the GeoTIFF");
+  cmd->add_flag("--progress", out->progress, "Show progress on stderr even when not a terminal");
+  return [o, out](Terminal& terminal) {
+    runTaskmapStage(*o, *out, terminal);
     return kExitOk;
   };
 }
