@@ -23,6 +23,7 @@ const CommandRegistrar kCommands[] = {
     &registerTrainCommand,
     &registerConfigCommand,
     &registerCompareCommand,
+    &registerRunCommand,
     &registerRenderCommand,
     &registerExportCommand,
 };

@@ -29,6 +29,7 @@ CommandRunner registerPlanCommand(CLI::App& app);
 CommandRunner registerTrainCommand(CLI::App& app);
 CommandRunner registerConfigCommand(CLI::App& app);
 CommandRunner registerCompareCommand(CLI::App& app);
+CommandRunner registerRunCommand(CLI::App& app);
 CommandRunner registerRenderCommand(CLI::App& app);
 CommandRunner registerExportCommand(CLI::App& app);
 

@@ -2,6 +2,7 @@ add_executable(hcpp_cli_tests
   cli_basics_test.cpp
   plan_cli_test.cpp
   compare_cli_test.cpp
+  run_cli_test.cpp
   render_cli_test.cpp
   export_cli_test.cpp
   taskmap_cli_test.cpp

@@ -1,0 +1,352 @@
+// `hcpp run INPUT -o OUT_DIR`: the whole job. CCC raster -> task map -> (training, for a learned
+// algorithm without --model) -> route -> GeoJSON, KML and QGroundControl mission -> picture, and
+// a summary.md. A stage is skipped when its outputs exist, are newer than its inputs and were
+// made with the same options (recorded in OUT_DIR/run_state.json), so an interrupted run picks
+// up where it stopped.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+#include "cli/app.h"
+#include "cli/exit_codes.h"
+#include "cli/interrupt.h"
+#include "cli/route_summary.h"
+#include "cli/settings_tree.h"
+#include "cli/task_map_loader.h"
+#include "cli/taskmap_stage.h"
+#include "geo/export.h"
+#include "geo/plot.h"
+#include "geo/render.h"
+#include "grid/atomic_file.h"
+#include "grid/errors.h"
+#include "grid/taskmap_geotiff.h"
+#include "planner/planner.h"
+#include "planner/rl/agent.h"
+#include "planner/rl/learned_planner.h"
+#include "planner/rl/rl_settings.h"
+#include "planner/rl/trainer.h"
+#include "planner/validator.h"
+
+namespace fs = std::filesystem;
+
+namespace hcpp::cli {
+
+namespace {
+
+struct RunOptions {
+  TaskmapCliOptions taskmap;
+  std::string output_dir;
+  std::string algo = "moe-d3qn";
+  long steps = 0;
+  std::uint64_t seed = 0;
+  std::string model;
+  bool no_repair = false;
+  int threads = 2;
+  SettingsOptions settings;
+};
+
+// Newest modification time among `paths` (missing files count as "now", forcing a re-run).
+fs::file_time_type newest(const std::vector<std::string>& paths) {
+  fs::file_time_type t = fs::file_time_type::min();
+  std::error_code ec;
+  for (const std::string& p : paths) {
+    if (p.empty()) continue;
+    const auto w = fs::last_write_time(p, ec);
+    t = ec ? fs::file_time_type::max() : std::max(t, w);
+  }
+  return t;
+}
+
+class StageBook {
+ public:
+  explicit StageBook(fs::path dir) : path_(dir / "run_state.json") {
+    std::error_code ec;
+    if (fs::exists(path_, ec)) {
+      try {
+        state_ = nlohmann::json::parse(grid::readTextFile(path_.string()));
+      } catch (const nlohmann::json::exception&) {
+        state_ = nlohmann::json::object();  // unreadable bookkeeping only costs a re-run
+      }
+    }
+  }
+  // Up to date: same options, every output there and newer than every input.
+  bool upToDate(const std::string& stage, const nlohmann::json& signature,
+                const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
+    if (!state_.contains(stage) || state_[stage] != signature) return false;
+    std::error_code ec;
+    fs::file_time_type oldest_output = fs::file_time_type::max();
+    for (const std::string& o : outputs) {
+      if (!fs::exists(o, ec)) return false;
+      oldest_output = std::min(oldest_output, fs::last_write_time(o, ec));
+    }
+    return newest(inputs) <= oldest_output;
+  }
+  void done(const std::string& stage, const nlohmann::json& signature) {
+    state_[stage] = signature;
+    grid::writeTextAtomically(path_.string(), state_.dump(2) + "\n");
+  }
+
+ private:
+  fs::path path_;
+  nlohmann::json state_ = nlohmann::json::object();
+};
+
+}  // namespace
+
+CommandRunner registerRunCommand(CLI::App& app) {
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "run", "The whole job: raster -> task map -> (training) -> route -> GeoJSON/KML/mission + "
+             "picture + summary.md");
+  cmd->add_option("INPUT", o->taskmap.input,
+                  "CCC raster, any format GDAL reads (optional with --index and --bN FILE)");
+  cmd->add_option("-o,--output", o->output_dir, "Output folder (created)")->required();
+  addTaskmapOptions(*cmd, o->taskmap);
+  cmd->add_option("--algo", o->algo, "Planner")->capture_default_str();
+  cmd->add_option("--steps", o->steps, "Training steps (learned algorithms)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  cmd->add_option("--model", o->model, "Trained model to plan with (skips training)");
+  cmd->add_flag("--no-repair", o->no_repair,
+                "Do not finish an incomplete learned route with tsp");
+  cmd->add_option("--threads", o->threads, "Torch threads")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  addSettingsOptions(*cmd, o->settings);
+
+  return [o](Terminal& terminal) {
+    planner::rl::registerLearnedPlanners();
+    const std::vector<std::string> known = planner::plannerNames();
+    if (std::find(known.begin(), known.end(), o->algo) == known.end()) {
+      throw CLI::ValidationError("--algo", "'" + o->algo + "' is not an algorithm");
+    }
+    const bool learned = planner::rl::isLearnedAlgorithm(o->algo);
+    if (!learned && !o->model.empty()) {
+      throw CLI::ValidationError("--model", "--algo " + o->algo + " does not use a model");
+    }
+    AllSettings settings;
+    grid::SettingsRegistry registry;
+    registerAllSettings(registry, settings);
+    loadSettings(o->settings, registry);
+    std::error_code ec;
+    const fs::path out(o->output_dir);
+    if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+      throw InputError("-o " + o->output_dir + ": is a file; give a folder");
+    }
+    fs::create_directories(out, ec);
+    if (ec) throw InputError("-o " + o->output_dir + ": cannot create it (" + ec.message() + ")");
+    const auto path = [&out](const std::string& name) { return (out / name).string(); };
+    const std::vector<std::string> inputs = taskmapInputFiles(o->taskmap);
+    for (const std::string& in : inputs) refuseToOverwrite(path("taskmap.tif"), in);
+    StageBook book(out);
+    InterruptGuard interrupt_guard;
+    const planner::StopCondition stop(&interruptFlag());
+    const auto started = std::chrono::steady_clock::now();
+    std::ostream& err = terminal.err;
+    auto announce = [&err](const std::string& stage, bool skipped) {
+      err << "== " << stage << (skipped ? ": up to date, skipped" : "") << "\n";
+    };
+
+    // 1. Task map.
+    nlohmann::json taskmap_signature = {{"inputs", inputs},
+                                        {"cell_size", o->taskmap.cell_size},
+                                        {"crs", o->taskmap.crs},
+                                        {"levels", o->taskmap.levels},
+                                        {"thresholds", o->taskmap.thresholds},
+                                        {"quantiles", o->taskmap.quantiles},
+                                        {"floor", o->taskmap.floor},
+                                        {"invert", o->taskmap.invert},
+                                        {"index", o->taskmap.index},
+                                        {"band", o->taskmap.band},
+                                        {"min_valid", o->taskmap.min_valid},
+                                        {"min_patch_cells", o->taskmap.min_patch_cells},
+                                        {"obstacle_buffer", o->taskmap.obstacle_buffer},
+                                        {"stations", o->taskmap.stations},
+                                        {"start", o->taskmap.start},
+                                        {"resampling", o->taskmap.resampling},
+                                        {"nodata", o->taskmap.nodata}};
+    const std::string taskmap_tif = path("taskmap.tif");
+    if (book.upToDate("taskmap", taskmap_signature, inputs, {taskmap_tif})) {
+      announce("task map", true);
+    } else {
+      announce("task map", false);
+      TaskmapOutputs outputs;
+      outputs.tif = taskmap_tif;
+      outputs.preview = path("taskmap.png");
+      runTaskmapStage(o->taskmap, outputs, terminal);
+      book.done("taskmap", taskmap_signature);
+    }
+    const grid::TaskMap map = loadTaskMap(taskmap_tif);
+    map.validate(taskmap_tif);
+
+    // 2. Training.
+    std::string model = o->model;
+    double train_seconds = 0;
+    if (learned && model.empty()) {
+      model = path("model.pt");
+      const nlohmann::json signature = {{"algo", o->algo},
+                                        {"steps", o->steps},
+                                        {"seed", o->seed},
+                                        {"settings", registry.toJson()}};
+      if (book.upToDate("train", signature, {taskmap_tif}, {model})) {
+        announce("training", true);
+      } else {
+        announce("training " + o->algo, false);
+        planner::rl::setTorchThreads(o->threads);
+        planner::rl::TrainRequest request;
+        request.map = &map;
+        request.map_path = taskmap_tif;
+        request.planner = settings.planner;
+        request.observation = settings.observation;
+        request.rl = settings.rl;
+        request.algorithm = planner::rl::parseAlgorithm(o->algo);
+        request.seed = o->seed;
+        request.steps = o->steps;
+        request.model_path = model;
+        request.checkpoint_path = model + ".ckpt";
+        std::error_code exists_ec;
+        if (fs::exists(request.checkpoint_path, exists_ec)) request.resume_path = request.checkpoint_path;
+        planner::rl::TrainCallbacks callbacks;
+        std::vector<double> steps_x, rewards;
+        callbacks.progress = [&err](const planner::rl::TrainProgress& p) {
+          err << "\r  " << p.step << "/" << p.total << " steps, " << std::fixed
+              << std::setprecision(0) << p.steps_per_second << "/s, ETA " << p.eta_seconds
+              << " s, best efficiency " << std::setprecision(3) << p.best_efficiency << "   "
+              << std::defaultfloat << std::flush;
+        };
+        callbacks.episode = [&](const planner::rl::EpisodeRecord& e) {
+          steps_x.push_back(static_cast<double>(e.end_step));
+          rewards.push_back(e.reward);
+        };
+        const planner::rl::TrainResult trained = planner::rl::train(request, stop, callbacks);
+        err << "\n";
+        train_seconds = trained.total_seconds;
+        if (trained.interrupted) {
+          terminal.out << "interrupted during training; run the same command again to resume "
+                          "from "
+                       << request.checkpoint_path << "\n";
+          return kExitOk;
+        }
+        std::remove(request.checkpoint_path.c_str());
+        if (!rewards.empty()) {
+          geo::writeLinePlot(path("train.png"), o->algo + " training: episode reward",
+                             "training step", "reward", {{o->algo, steps_x, rewards, true}});
+        }
+        book.done("train", signature);
+      }
+    }
+
+    // 3. Route.
+    const std::string route_path = path("route.json");
+    const nlohmann::json plan_signature = {{"algo", o->algo},
+                                           {"seed", o->seed},
+                                           {"model", model},
+                                           {"repair", !o->no_repair},
+                                           {"settings", registry.toJson()}};
+    if (book.upToDate("plan", plan_signature, {taskmap_tif, model}, {route_path})) {
+      announce("route", true);
+    } else {
+      announce("route (" + o->algo + ")", false);
+      planner::PlanningProblem problem;
+      problem.map = &map;
+      problem.settings = settings.planner;
+      problem.seed = o->seed;
+      problem.map_path = "taskmap.tif";  // relative: the route travels with its folder
+      std::unique_ptr<planner::Planner> chosen;
+      if (learned) {
+        planner::rl::LearnedPlanOptions learned_options;
+        learned_options.model_path = model;
+        learned_options.repair = !o->no_repair;
+        chosen = planner::rl::makeLearnedPlanner(o->algo, learned_options);
+      } else {
+        chosen = planner::makePlanner(o->algo);
+      }
+      planner::PlanResult result = chosen->plan(problem, stop);
+      result.route.settings = registry.toJson();
+      const planner::ValidationReport report =
+          planner::validateRoute(map, result.route, settings.planner);
+      if (!report.ok()) {
+        throw PlanningError(o->algo + " produced an invalid route: " + report.problems.front());
+      }
+      grid::writeRouteFile(route_path, result.route);
+      printRouteMetrics(terminal.out, result.route);
+      book.done("plan", plan_signature);
+    }
+    const grid::Route route = grid::readRouteFile(route_path);
+
+    // 4. Exports and the picture.
+    std::vector<std::string> written = {taskmap_tif, path("taskmap.qml"), path("taskmap.png")};
+    if (!model.empty()) written.push_back(model);
+    written.push_back(route_path);
+    const nlohmann::json export_signature = registry.toJson()["export"];
+    const std::vector<std::string> exports = {path("route.geojson"), path("route.kml"),
+                                              path("route.plan"), path("route.png")};
+    std::vector<std::string> warnings;
+    if (book.upToDate("export", export_signature, {route_path, taskmap_tif}, exports)) {
+      announce("exports and picture", true);
+    } else {
+      announce("exports and picture", false);
+      for (const auto& [file, format] : {std::pair{exports[0], geo::ExportFormat::GeoJson},
+                                         std::pair{exports[1], geo::ExportFormat::Kml},
+                                         std::pair{exports[2], geo::ExportFormat::Plan}}) {
+        geo::ExportOptions export_options;
+        export_options.format = format;
+        export_options.settings = settings.export_settings;
+        const geo::ExportResult result = geo::exportRoute(map, route, file, export_options);
+        warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
+      }
+      geo::RenderOptions render;
+      render.title = "hcpp run: " + route.planner;
+      geo::writePng(exports[3], geo::renderRoute(map, route, render));
+      book.done("export", export_signature);
+    }
+    for (const std::string& w : warnings) err << "hcpp run: warning: " << w << "\n";
+    written.insert(written.end(), exports.begin(), exports.end());
+    written.push_back(path("route.qml"));
+
+    // 5. Summary.
+    const grid::ClassCounts counts = map.counts();
+    std::ostringstream md;
+    md << "# hcpp run\n\n"
+       << "- input: `" << o->taskmap.input << "`\n"
+       << "- task map: `taskmap.tif`, " << map.rows() << " x " << map.cols() << " cells of "
+       << map.geo().cell_size << " m in " << grid::crsShortName(map.geo().crs_wkt) << "\n"
+       << "- algorithm: " << o->algo;
+    if (route.planners.size() > 1) md << " (finished by " << route.planners.back() << ")";
+    md << ", seed " << o->seed << "\n\n"
+       << "| class | cells | hectares |\n|---|---|---|\n";
+    for (int k = 1; k <= map.levels(); ++k) {
+      md << "| priority " << k << " | " << counts.per_level[k - 1] << " | " << std::fixed
+         << std::setprecision(2) << map.hectares(counts.per_level[k - 1]) << " |\n";
+    }
+    md << "| non-task | " << counts.non_task << " | " << map.hectares(counts.non_task) << " |\n"
+       << "| obstacle | " << counts.obstacle << " | " << map.hectares(counts.obstacle) << " |\n\n"
+       << "## Route\n\n```\n";
+    printRouteMetrics(md, route);
+    md << "```\n\n";
+    if (route.planners.size() > 1) {
+      int by_first = 0;
+      for (const grid::RouteStep& s : route.steps) by_first += s.planner == 0;
+      md << by_first << " of " << route.steps.size() << " steps came from " << route.planners[0]
+         << ", the rest from " << route.planners.back() << ".\n\n";
+    }
+    md << "## Files\n\n";
+    for (const std::string& f : written) {
+      if (fs::exists(f, ec)) md << "- `" << fs::path(f).filename().string() << "`\n";
+    }
+    grid::writeTextAtomically(path("summary.md"), md.str());
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    terminal.out << path("summary.md") << ": done in " << std::fixed << std::setprecision(1)
+                 << seconds << " s" << std::defaultfloat << (train_seconds > 0 ? " (training included)" : "")
+                 << "; outputs in " << o->output_dir << "\n";
+    return kExitOk;
+  };
+}
+
+}  // namespace hcpp::cli
