@@ -213,18 +213,22 @@ CommandRunner registerRunCommand(CLI::App& app) {
         if (fs::exists(request.checkpoint_path, exists_ec)) request.resume_path = request.checkpoint_path;
         planner::rl::TrainCallbacks callbacks;
         std::vector<double> steps_x, rewards;
-        callbacks.progress = [&err](const planner::rl::TrainProgress& p) {
-          err << "\r  " << p.step << "/" << p.total << " steps, " << std::fixed
+        // A line per tenth of the run: readable in a log as well as on a terminal.
+        long shown_tenth = -1;
+        callbacks.progress = [&err, &shown_tenth](const planner::rl::TrainProgress& p) {
+          const long tenth = p.total > 0 ? 10 * p.step / p.total : 0;
+          if (tenth == shown_tenth) return;
+          shown_tenth = tenth;
+          err << "  " << p.step << "/" << p.total << " steps, " << std::fixed
               << std::setprecision(0) << p.steps_per_second << "/s, ETA " << p.eta_seconds
-              << " s, best efficiency " << std::setprecision(3) << p.best_efficiency << "   "
-              << std::defaultfloat << std::flush;
+              << " s, best greedy efficiency " << std::setprecision(3) << p.best_efficiency
+              << std::defaultfloat << "\n";
         };
         callbacks.episode = [&](const planner::rl::EpisodeRecord& e) {
           steps_x.push_back(static_cast<double>(e.end_step));
           rewards.push_back(e.reward);
         };
         const planner::rl::TrainResult trained = planner::rl::train(request, stop, callbacks);
-        err << "\n";
         train_seconds = trained.total_seconds;
         if (trained.interrupted) {
           terminal.out << "interrupted during training; run the same command again to resume "
