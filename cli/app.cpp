@@ -24,6 +24,7 @@ const CommandRegistrar kCommands[] = {
     &registerConfigCommand,
     &registerCompareCommand,
     &registerRunCommand,
+    &registerSensitivityCommand,
     &registerRenderCommand,
     &registerExportCommand,
 };

@@ -30,6 +30,7 @@ CommandRunner registerTrainCommand(CLI::App& app);
 CommandRunner registerConfigCommand(CLI::App& app);
 CommandRunner registerCompareCommand(CLI::App& app);
 CommandRunner registerRunCommand(CLI::App& app);
+CommandRunner registerSensitivityCommand(CLI::App& app);
 CommandRunner registerRenderCommand(CLI::App& app);
 CommandRunner registerExportCommand(CLI::App& app);
 

@@ -35,7 +35,7 @@ namespace hcpp::cli {
 
 namespace {
 
-const std::vector<std::string> kDefaultAlgos = {"astar", "ga",     "dqn", "ddqn",
+const std::vector<std::string> kDefaultAlgos = {"astar",   "ga",   "dqn",      "ddqn",
                                                 "dueling", "d3qn", "moe-d3qn", "tsp"};
 
 struct CompareOptions {
@@ -56,7 +56,9 @@ struct RunRecord {
   std::vector<double> curve_rewards;  // that episode's reward
 };
 
-std::string stem(const std::string& path) { return fs::path(path).stem().string(); }
+std::string stem(const std::string& path) {
+  return fs::path(path).stem().string();
+}
 
 std::vector<std::string> splitList(const std::string& text) {
   std::vector<std::string> items;
@@ -168,7 +170,8 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     const fs::path out(options->output_dir);
     fs::create_directories(out / "runs", ec);
     fs::create_directories(out / "models", ec);
-    if (ec) throw InputError("-o " + options->output_dir + ": cannot create it (" + ec.message() + ")");
+    if (ec)
+      throw InputError("-o " + options->output_dir + ": cannot create it (" + ec.message() + ")");
     planner::rl::setTorchThreads(options->threads);
 
     InterruptGuard interrupt_guard;
@@ -251,8 +254,8 @@ CommandRunner registerCompareCommand(CLI::App& app) {
           const planner::ValidationReport report =
               planner::validateRoute(maps[m], result.route, settings.planner);
           if (!report.ok()) {
-            throw PlanningError(algo + " on " + map_path + " produced an invalid route: " +
-                                report.problems.front());
+            throw PlanningError(algo + " on " + map_path +
+                                " produced an invalid route: " + report.problems.front());
           }
           record.route = std::move(result.route);
           grid::writeTextAtomically(run_file.string(), recordToJson(record).dump() + "\n");
@@ -295,7 +298,8 @@ CommandRunner registerCompareCommand(CLI::App& app) {
         const Stat length = collect([](const RunRecord& r) { return r.route.metrics.path_length; });
         const Stat eff =
             collect([](const RunRecord& r) { return r.route.metrics.coverage_efficiency; });
-        const Stat red = collect([](const RunRecord& r) { return r.route.metrics.redundancy_rate; });
+        const Stat red =
+            collect([](const RunRecord& r) { return r.route.metrics.redundancy_rate; });
         const Stat cov = collect([](const RunRecord& r) { return r.route.metrics.coverage_rate; });
         const Stat rech = collect([](const RunRecord& r) { return r.route.metrics.recharges; });
         const Stat energy = collect([](const RunRecord& r) { return r.route.metrics.energy_used; });
@@ -305,15 +309,16 @@ CommandRunner registerCompareCommand(CLI::App& app) {
         const Stat train_s = collect([](const RunRecord& r) { return r.train_seconds; });
         int complete = 0;
         for (const RunRecord& r : runs) complete += r.route.status == grid::RouteStatus::Complete;
-        md << "| " << algo << " | " << complete << "/" << runs.size() << " | " << statText(length, 0) << " | " << statText(eff, 4) << " | "
+        md << "| " << algo << " | " << complete << "/" << runs.size() << " | "
+           << statText(length, 0) << " | " << statText(eff, 4) << " | "
            << statText(red, 2, 100.0, " %") << " | " << statText(cov, 1, 100.0, " %") << " | "
            << statText(rech, 0) << " | " << statText(energy, 1) << " | " << statText(viol, 0)
            << " | " << statText(plan_s, 3) << " | " << statText(train_s, 1) << " |\n";
         csv << options->maps[m] << "," << algo << "," << runs.size() << "," << length.median << ","
             << length.low << "," << length.high << "," << eff.median << "," << eff.low << ","
             << eff.high << "," << red.median << "," << cov.median << "," << rech.median << ","
-            << energy.median << "," << viol.median << "," << complete << "," << plan_s.median
-            << "," << train_s.median << "\n";
+            << energy.median << "," << viol.median << "," << complete << "," << plan_s.median << ","
+            << train_s.median << "\n";
 
         // The picture shows the run whose path length is the median (the first such seed).
         const RunRecord* shown = &runs.front();
@@ -355,8 +360,8 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     terminal.out << (out / "table.md").string() << ": " << done - (interrupted ? 1 : 0) << " of "
-                 << total << " runs in " << std::fixed << std::setprecision(0) << seconds
-                 << " s" << std::defaultfloat << (interrupted ? " (interrupted: run again to resume)" : "")
+                 << total << " runs in " << std::fixed << std::setprecision(0) << seconds << " s"
+                 << std::defaultfloat << (interrupted ? " (interrupted: run again to resume)" : "")
                  << "\n";
     return kExitOk;
   };

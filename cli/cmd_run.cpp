@@ -101,8 +101,9 @@ class StageBook {
 CommandRunner registerRunCommand(CLI::App& app) {
   auto o = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "run", "The whole job: raster -> task map -> (training) -> route -> GeoJSON/KML/mission + "
-             "picture + summary.md");
+      "run",
+      "The whole job: raster -> task map -> (training) -> route -> GeoJSON/KML/mission + "
+      "picture + summary.md");
   cmd->add_option("INPUT", o->taskmap.input,
                   "CCC raster, any format GDAL reads (optional with --index and --bN FILE)");
   cmd->add_option("-o,--output", o->output_dir, "Output folder (created)")->required();
@@ -112,8 +113,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   cmd->add_option("--model", o->model, "Trained model to plan with (skips training)");
-  cmd->add_flag("--no-repair", o->no_repair,
-                "Do not finish an incomplete learned route with tsp");
+  cmd->add_flag("--no-repair", o->no_repair, "Do not finish an incomplete learned route with tsp");
   cmd->add_option("--threads", o->threads, "Torch threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
@@ -210,7 +210,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
         request.model_path = model;
         request.checkpoint_path = model + ".ckpt";
         std::error_code exists_ec;
-        if (fs::exists(request.checkpoint_path, exists_ec)) request.resume_path = request.checkpoint_path;
+        if (fs::exists(request.checkpoint_path, exists_ec))
+          request.resume_path = request.checkpoint_path;
         planner::rl::TrainCallbacks callbacks;
         std::vector<double> steps_x, rewards;
         // A line per tenth of the run: readable in a log as well as on a terminal.
@@ -347,8 +348,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     terminal.out << path("summary.md") << ": done in " << std::fixed << std::setprecision(1)
-                 << seconds << " s" << std::defaultfloat << (train_seconds > 0 ? " (training included)" : "")
-                 << "; outputs in " << o->output_dir << "\n";
+                 << seconds << " s" << std::defaultfloat
+                 << (train_seconds > 0 ? " (training included)" : "") << "; outputs in "
+                 << o->output_dir << "\n";
     return kExitOk;
   };
 }

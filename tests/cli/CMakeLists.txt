@@ -3,6 +3,7 @@ add_executable(hcpp_cli_tests
   plan_cli_test.cpp
   compare_cli_test.cpp
   run_cli_test.cpp
+  sensitivity_cli_test.cpp
   render_cli_test.cpp
   export_cli_test.cpp
   taskmap_cli_test.cpp

@@ -1,0 +1,215 @@
+// `hcpp sensitivity MAP --param NAME[,NAME...] -o DIR`: the paper's Table 3. One setting at a
+// time is moved by +-delta (relative) around its default and MoE-D3QN is retrained; the table
+// gives coverage efficiency, redundancy and completion of each variant's greedy route beside the
+// default's. Finished variants are kept in DIR/runs/, so an interrupted study resumes.
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <iomanip>
+#include <memory>
+#include <ostream>
+#include <sstream>
+
+#include "cli/app.h"
+#include "cli/exit_codes.h"
+#include "cli/interrupt.h"
+#include "cli/settings_tree.h"
+#include "cli/task_map_loader.h"
+#include "grid/atomic_file.h"
+#include "grid/errors.h"
+#include "planner/rl/agent.h"
+#include "planner/rl/learned_planner.h"
+#include "planner/rl/rl_settings.h"
+#include "planner/rl/trainer.h"
+#include "planner/validator.h"
+
+namespace fs = std::filesystem;
+
+namespace hcpp::cli {
+
+namespace {
+
+struct SensitivityOptions {
+  std::string map_path;
+  std::string params = "reward.non_task,reward.cover,reward.completion,training.tau_min";
+  double delta = 0.3;
+  long steps = 0;
+  std::string algo = "moe-d3qn";
+  std::uint64_t seed = 0;
+  int threads = 1;
+  std::string output_dir;
+  SettingsOptions settings;
+};
+
+struct Variant {
+  std::string name;  // "default", "reward.cover +30%"
+  std::string key;   // "" for the default
+  double value = 0;
+};
+
+const nlohmann::json* findSetting(const nlohmann::json& tree, const std::string& key) {
+  const nlohmann::json* node = &tree;
+  std::stringstream in(key);
+  for (std::string part; std::getline(in, part, '.');) {
+    if (!node->is_object() || !node->contains(part)) return nullptr;
+    node = &(*node)[part];
+  }
+  return node;
+}
+
+}  // namespace
+
+CommandRunner registerSensitivityCommand(CLI::App& app) {
+  auto o = std::make_shared<SensitivityOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "sensitivity", "One-at-a-time +-delta study of reward weights and the gate temperature");
+  cmd->add_option("MAP", o->map_path, "Task map (.map or task-map GeoTIFF)")->required();
+  cmd->add_option("--param", o->params, "Comma-separated numeric settings to perturb")
+      ->capture_default_str();
+  cmd->add_option("--delta", o->delta, "Relative change, e.g. 0.3 for +-30 %")
+      ->check(CLI::Range(0.001, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--steps", o->steps, "Training steps per variant (default training.steps)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--algo", o->algo, "Learned algorithm to retrain")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of every variant")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "Torch threads")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("-o,--output", o->output_dir, "Output folder (created)")->required();
+  addSettingsOptions(*cmd, o->settings);
+
+  return [o](Terminal& terminal) {
+    if (!planner::rl::isLearnedAlgorithm(o->algo)) {
+      throw CLI::ValidationError("--algo", "'" + o->algo + "' is not a learned algorithm");
+    }
+    AllSettings base;
+    grid::SettingsRegistry base_registry;
+    registerAllSettings(base_registry, base);
+    loadSettings(o->settings, base_registry);
+    const nlohmann::json defaults = base_registry.toJson();
+    std::vector<Variant> variants{{"default", "", 0}};
+    std::stringstream list(o->params);
+    for (std::string key; std::getline(list, key, ',');) {
+      if (key.empty()) continue;
+      const nlohmann::json* value = findSetting(defaults, key);
+      if (!value || !value->is_number()) {
+        throw InputError("--param " + key +
+                         ": not a numeric setting; `hcpp config dump` lists them");
+      }
+      const double v = value->get<double>();
+      for (int sign : {+1, -1}) {
+        std::ostringstream name;
+        name << key << " " << (sign > 0 ? "+" : "-") << std::fixed << std::setprecision(0)
+             << 100 * o->delta << " %";
+        variants.push_back({name.str(), key, v * (1.0 + sign * o->delta)});
+      }
+    }
+    std::error_code ec;
+    const fs::path out(o->output_dir);
+    if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
+      throw InputError("-o " + o->output_dir + ": is a file; give a folder");
+    }
+    const grid::TaskMap map = loadTaskMap(o->map_path);
+    map.validate(o->map_path);
+    fs::create_directories(out / "runs", ec);
+    if (ec) throw InputError("-o " + o->output_dir + ": cannot create it (" + ec.message() + ")");
+    planner::rl::setTorchThreads(o->threads);
+    InterruptGuard interrupt_guard;
+    const planner::StopCondition stop(&interruptFlag());
+
+    std::ostringstream md;
+    md << "# hcpp sensitivity: " << o->algo << " on " << o->map_path << "\n\n"
+       << "One setting at a time moved by +-" << 100 * o->delta << " %; seed " << o->seed << ", "
+       << (o->steps > 0 ? o->steps : base.rl.training.steps)
+       << " training steps per variant; greedy routes, no repair.\n\n"
+       << "| variant | value | complete | covered | coverage efficiency | redundancy | path length "
+          "|\n|---|---|---|---|---|---|---|\n";
+    int index = 0;
+    for (const Variant& v : variants) {
+      ++index;
+      AllSettings settings;
+      grid::SettingsRegistry registry;
+      registerAllSettings(registry, settings);
+      loadSettings(o->settings, registry);
+      if (!v.key.empty()) {
+        std::ostringstream assignment;
+        assignment << v.key << "=" << std::setprecision(10) << v.value;
+        registry.applyOverride(assignment.str(), "--param " + v.key);
+      }
+      std::string tag =
+          v.key.empty()
+              ? "default"
+              : v.key +
+                    (v.value > findSetting(defaults, v.key)->get<double>() ? "_plus" : "_minus");
+      const fs::path run_file = out / "runs" / (tag + ".json");
+      terminal.err << "[" << index << "/" << variants.size() << "] " << v.name << ": ";
+      grid::Route route;
+      if (fs::exists(run_file, ec)) {
+        route = grid::readRouteFile(run_file.string());
+        terminal.err << "kept from an earlier run\n";
+      } else {
+        planner::rl::TrainRequest request;
+        request.map = &map;
+        request.map_path = o->map_path;
+        request.planner = settings.planner;
+        request.observation = settings.observation;
+        request.rl = settings.rl;
+        request.algorithm = planner::rl::parseAlgorithm(o->algo);
+        request.seed = o->seed;
+        request.steps = o->steps;
+        request.model_path = (out / "runs" / (tag + ".pt")).string();
+        planner::rl::TrainCallbacks callbacks;
+        long shown = -1;
+        std::ostream& err = terminal.err;
+        callbacks.progress = [&err, &shown](const planner::rl::TrainProgress& p) {
+          const long tenth = p.total > 0 ? 10 * p.step / p.total : 0;
+          if (tenth == shown) return;
+          shown = tenth;
+          err << tenth * 10 << "%.." << std::flush;
+        };
+        const planner::rl::TrainResult trained = planner::rl::train(request, stop, callbacks);
+        if (trained.interrupted) {
+          terminal.err << " interrupted; run again to resume\n";
+          return kExitOk;
+        }
+        planner::PlanningProblem problem;
+        problem.map = &map;
+        problem.settings = settings.planner;
+        problem.seed = o->seed;
+        problem.map_path = o->map_path;
+        planner::rl::LearnedPlanOptions plan_options;
+        plan_options.model_path = request.model_path;
+        planner::PlanResult result =
+            planner::rl::makeLearnedPlanner(o->algo, plan_options)->plan(problem, stop);
+        result.route.settings = registry.toJson();
+        const planner::ValidationReport report =
+            planner::validateRoute(map, result.route, settings.planner);
+        if (!report.ok()) {
+          throw PlanningError(v.name + ": invalid route: " + report.problems.front());
+        }
+        route = std::move(result.route);
+        grid::writeRouteFile(run_file.string(), route);
+        terminal.err << " " << route.metrics.covered << "/" << route.metrics.task_cells
+                     << " covered\n";
+      }
+      const grid::RouteMetrics& m = route.metrics;
+      md << "| " << v.name << " | ";
+      if (v.key.empty()) {
+        md << "-";
+      } else {
+        md << std::setprecision(6) << v.value;
+      }
+      md << " | " << (route.status == grid::RouteStatus::Complete ? "yes" : "no") << " | "
+         << m.covered << "/" << m.task_cells << " | " << std::fixed << std::setprecision(4)
+         << m.coverage_efficiency << " | " << std::setprecision(2) << 100 * m.redundancy_rate
+         << " % | " << m.path_length << " |\n"
+         << std::defaultfloat;
+    }
+    grid::writeTextAtomically((out / "table.md").string(), md.str());
+    terminal.out << (out / "table.md").string() << ": " << variants.size() << " variants\n";
+    return kExitOk;
+  };
+}
+
+}  // namespace hcpp::cli
