@@ -10,6 +10,7 @@ add_library(hcpp_cli STATIC
   settings_tree.cpp
   task_map_loader.cpp
   taskmap_stage.cpp
+  training_support.cpp
   ${HCPP_CLI_COMMANDS}
 )
 target_include_directories(hcpp_cli PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/include)

@@ -18,6 +18,7 @@
 #include "cli/interrupt.h"
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
+#include "cli/training_support.h"
 #include "geo/plot.h"
 #include "geo/render.h"
 #include "grid/atomic_file.h"
@@ -209,25 +210,11 @@ CommandRunner registerCompareCommand(CLI::App& app) {
           problem.map_path = map_path;
           planner::PlanResult result;
           if (planner::rl::isLearnedAlgorithm(algo)) {
-            planner::rl::TrainRequest request;
-            request.map = &maps[m];
-            request.map_path = map_path;
-            request.planner = settings.planner;
-            request.observation = settings.observation;
-            request.rl = settings.rl;
-            request.algorithm = planner::rl::parseAlgorithm(algo);
-            request.seed = static_cast<std::uint64_t>(seed);
-            request.steps = options->steps;
-            request.model_path = (out / "models" / (tag + ".pt")).string();
+            const planner::rl::TrainRequest request = makeTrainRequest(
+                settings, maps[m], map_path, algo, static_cast<std::uint64_t>(seed), options->steps,
+                (out / "models" / (tag + ".pt")).string());
             planner::rl::TrainCallbacks callbacks;
-            std::ostream& err = terminal.err;
-            long last_shown = -1;
-            callbacks.progress = [&err, &last_shown](const planner::rl::TrainProgress& p) {
-              const long tenth = p.total > 0 ? 10 * p.step / p.total : 0;
-              if (tenth == last_shown) return;
-              last_shown = tenth;
-              err << (tenth == 0 ? "training " : "") << tenth * 10 << "%.." << std::flush;
-            };
+            callbacks.progress = tenthsProgress(terminal.err, false);
             callbacks.episode = [&record](const planner::rl::EpisodeRecord& e) {
               record.curve_steps.push_back(static_cast<double>(e.end_step));
               record.curve_rewards.push_back(e.reward);

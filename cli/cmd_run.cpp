@@ -19,6 +19,7 @@
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
 #include "cli/taskmap_stage.h"
+#include "cli/training_support.h"
 #include "geo/export.h"
 #include "geo/plot.h"
 #include "geo/render.h"
@@ -198,33 +199,15 @@ CommandRunner registerRunCommand(CLI::App& app) {
       } else {
         announce("training " + o->algo, false);
         planner::rl::setTorchThreads(o->threads);
-        planner::rl::TrainRequest request;
-        request.map = &map;
-        request.map_path = taskmap_tif;
-        request.planner = settings.planner;
-        request.observation = settings.observation;
-        request.rl = settings.rl;
-        request.algorithm = planner::rl::parseAlgorithm(o->algo);
-        request.seed = o->seed;
-        request.steps = o->steps;
-        request.model_path = model;
+        planner::rl::TrainRequest request =
+            makeTrainRequest(settings, map, taskmap_tif, o->algo, o->seed, o->steps, model);
         request.checkpoint_path = model + ".ckpt";
         std::error_code exists_ec;
         if (fs::exists(request.checkpoint_path, exists_ec))
           request.resume_path = request.checkpoint_path;
         planner::rl::TrainCallbacks callbacks;
         std::vector<double> steps_x, rewards;
-        // A line per tenth of the run: readable in a log as well as on a terminal.
-        long shown_tenth = -1;
-        callbacks.progress = [&err, &shown_tenth](const planner::rl::TrainProgress& p) {
-          const long tenth = p.total > 0 ? 10 * p.step / p.total : 0;
-          if (tenth == shown_tenth) return;
-          shown_tenth = tenth;
-          err << "  " << p.step << "/" << p.total << " steps, " << std::fixed
-              << std::setprecision(0) << p.steps_per_second << "/s, ETA " << p.eta_seconds
-              << " s, best greedy efficiency " << std::setprecision(3) << p.best_efficiency
-              << std::defaultfloat << "\n";
-        };
+        callbacks.progress = tenthsProgress(err, true);
         callbacks.episode = [&](const planner::rl::EpisodeRecord& e) {
           steps_x.push_back(static_cast<double>(e.end_step));
           rewards.push_back(e.reward);

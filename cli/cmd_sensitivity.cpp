@@ -15,6 +15,7 @@
 #include "cli/interrupt.h"
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
+#include "cli/training_support.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "planner/rl/agent.h"
@@ -149,25 +150,11 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
         route = grid::readRouteFile(run_file.string());
         terminal.err << "kept from an earlier run\n";
       } else {
-        planner::rl::TrainRequest request;
-        request.map = &map;
-        request.map_path = o->map_path;
-        request.planner = settings.planner;
-        request.observation = settings.observation;
-        request.rl = settings.rl;
-        request.algorithm = planner::rl::parseAlgorithm(o->algo);
-        request.seed = o->seed;
-        request.steps = o->steps;
-        request.model_path = (out / "runs" / (tag + ".pt")).string();
+        const planner::rl::TrainRequest request =
+            makeTrainRequest(settings, map, o->map_path, o->algo, o->seed, o->steps,
+                             (out / "runs" / (tag + ".pt")).string());
         planner::rl::TrainCallbacks callbacks;
-        long shown = -1;
-        std::ostream& err = terminal.err;
-        callbacks.progress = [&err, &shown](const planner::rl::TrainProgress& p) {
-          const long tenth = p.total > 0 ? 10 * p.step / p.total : 0;
-          if (tenth == shown) return;
-          shown = tenth;
-          err << tenth * 10 << "%.." << std::flush;
-        };
+        callbacks.progress = tenthsProgress(terminal.err, false);
         const planner::rl::TrainResult trained = planner::rl::train(request, stop, callbacks);
         if (trained.interrupted) {
           terminal.err << " interrupted; run again to resume\n";

@@ -14,6 +14,7 @@
 #include "cli/interrupt.h"
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
+#include "cli/training_support.h"
 #include "geo/plot.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
@@ -133,17 +134,10 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     map.validate(options->map_path);
     planner::rl::setTorchThreads(options->threads);
 
-    planner::rl::TrainRequest request;
-    request.map = &map;
-    request.map_path = options->map_path;
-    request.planner = settings.planner;
-    request.observation = settings.observation;
-    request.rl = settings.rl;
-    request.algorithm = planner::rl::parseAlgorithm(options->algo);
-    request.seed = options->seed;
-    request.steps = options->steps;
+    planner::rl::TrainRequest request =
+        makeTrainRequest(settings, map, options->map_path, options->algo, options->seed,
+                         options->steps, options->output);
     request.device = options->device;
-    request.model_path = options->output;
     request.checkpoint_path =
         options->checkpoint.empty() ? options->output + ".ckpt" : options->checkpoint;
     request.resume_path = options->resume;
@@ -175,10 +169,10 @@ CommandRunner registerTrainCommand(CLI::App& app) {
       writeRewardPlot(plotPath(options->log), options->algo + " on " + options->map_path,
                       result.history);
     }
-    terminal.out << options->output << ": " << options->algo << " trained on "
-                 << options->map_path << " for " << result.steps << " steps (" << result.episodes
-                 << " episodes, " << result.updates << " updates, " << std::fixed
-                 << std::setprecision(1) << result.total_seconds << " s)\n"
+    terminal.out << options->output << ": " << options->algo << " trained on " << options->map_path
+                 << " for " << result.steps << " steps (" << result.episodes << " episodes, "
+                 << result.updates << " updates, " << std::fixed << std::setprecision(1)
+                 << result.total_seconds << " s)\n"
                  << std::defaultfloat;
     const nlohmann::json& best = result.best_evaluation;
     if (!best.is_null()) {

@@ -1,0 +1,43 @@
+#include "cli/training_support.h"
+
+#include <iomanip>
+#include <memory>
+#include <ostream>
+
+namespace hcpp::cli {
+
+planner::rl::TrainRequest makeTrainRequest(const AllSettings& settings, const grid::TaskMap& map,
+                                           const std::string& map_path, const std::string& algo,
+                                           std::uint64_t seed, long steps,
+                                           const std::string& model_path) {
+  planner::rl::TrainRequest request;
+  request.map = &map;
+  request.map_path = map_path;
+  request.planner = settings.planner;
+  request.observation = settings.observation;
+  request.rl = settings.rl;
+  request.algorithm = planner::rl::parseAlgorithm(algo);
+  request.seed = seed;
+  request.steps = steps;
+  request.model_path = model_path;
+  return request;
+}
+
+std::function<void(const planner::rl::TrainProgress&)> tenthsProgress(std::ostream& err,
+                                                                      bool lines) {
+  auto shown = std::make_shared<long>(-1);
+  return [&err, lines, shown](const planner::rl::TrainProgress& p) {
+    const long tenth = p.total > 0 ? 10 * p.step / p.total : 0;
+    if (tenth == *shown) return;
+    *shown = tenth;
+    if (!lines) {
+      err << (tenth == 0 ? "training " : "") << tenth * 10 << "%.." << std::flush;
+      return;
+    }
+    err << "  " << p.step << "/" << p.total << " steps, " << std::fixed << std::setprecision(0)
+        << p.steps_per_second << "/s, ETA " << p.eta_seconds << " s, best greedy efficiency "
+        << std::setprecision(3) << p.best_efficiency << std::defaultfloat << "\n";
+  };
+}
+
+}  // namespace hcpp::cli
