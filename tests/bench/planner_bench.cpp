@@ -7,6 +7,7 @@
 
 #include "grid/map_format.h"
 #include "planner/environment.h"
+#include "planner/observation.h"
 #include "planner/planner.h"
 
 namespace {
@@ -67,6 +68,37 @@ void BM_EnvStep256x256(benchmark::State& state) {
   runRandomSteps(state, map);
 }
 BENCHMARK(BM_EnvStep256x256);
+
+// Observation building per step (what a learned planner pays on top of the environment).
+void runObservations(benchmark::State& state, const TaskMap& map) {
+  Environment env(map, PlannerSettings{}, 1);
+  env.setRecording(false);
+  ObservationBuilder builder(map, ObservationSettings{});
+  Observation observation;
+  std::mt19937 rng(3);
+  for (auto _ : state) {
+    hcpp::grid::Move m = static_cast<hcpp::grid::Move>(rng() & 7);
+    for (int tries = 0; tries < 8 && !env.isValidMove(m); ++tries) {
+      m = static_cast<hcpp::grid::Move>((static_cast<int>(m) + 1) & 7);
+    }
+    if (env.step(m).done) env.reset(1);
+    builder.build(env, observation);
+    benchmark::DoNotOptimize(observation.grid.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(builder.shape().describe());
+}
+
+void BM_ObservationScenario12x12(benchmark::State& state) {
+  runObservations(state, hcpp::grid::readMapFile(std::string(HCPP_SOURCE_DIR) +
+                                                 "/sample_data/scenarios/two_level.map"));
+}
+BENCHMARK(BM_ObservationScenario12x12);
+
+void BM_Observation256x256LocalGlobal(benchmark::State& state) {
+  runObservations(state, randomMap(256, 30000, 3, 11));
+}
+BENCHMARK(BM_Observation256x256LocalGlobal);
 
 // A field-like map: a smooth seeded "chlorophyll" surface cut into contiguous level bands, about
 // half of the cells task cells, as a real classified raster gives (not salt and pepper).
