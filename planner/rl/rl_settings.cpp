@@ -69,7 +69,9 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
   r.addDouble("training.eps_max", &t.eps_max, 0, 1, "Eq. 2: epsilon at episode 0");
   r.addDouble("training.eps_min", &t.eps_min, 0, 1, "Eq. 2: epsilon floor");
   r.addDouble("training.eps_decay", &t.eps_decay, 1e-6, 1e9,
-              "Eq. 2: decay constant in episodes");
+              "Eq. 2: decay constant, in units of n (episodes, or training.eps_unit steps)");
+  r.addInt("training.eps_unit", &t.eps_unit, 0, 2000000000,
+           "Eq. 2: 0 = n counts episodes; > 0 = n = environment steps / this");
   r.addDouble("training.tau_start", &t.tau_start, 1e-6, 1e6, "Eq. 13: initial gate temperature");
   r.addDouble("training.tau_min", &t.tau_min, 1e-6, 1e6, "Eq. 13: gate temperature floor");
   r.addInt("training.tau_anneal_steps", &t.tau_anneal_steps, 0, 2000000000,
@@ -79,12 +81,19 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
   r.addBool("training.mask_invalid", &t.mask_invalid,
             "never choose moves that leave the map or enter an obstacle (false: the episode "
             "ends there with the collision penalty, as in the paper)");
+  r.addInt("training.t_max", &t.t_max, 0, 2000000000,
+           "training episodes are truncated after this many steps (0: env T_max); evaluation "
+           "and planning use the environment's limits");
+  r.addInt("training.n_max", &t.n_max, 0, 2000000000,
+           "training episodes are truncated after this many steps without a cover (0: env "
+           "N_max)");
   r.addInt("training.checkpoint_every", &t.checkpoint_every, 0, 2000000000,
            "environment steps between checkpoints (0: only at the end and on Ctrl-C)");
 }
 
-double epsilonAt(const TrainingSettings& t, long episode) {
-  return t.eps_min + (t.eps_max - t.eps_min) * std::exp(-double(episode) / t.eps_decay);
+double epsilonAt(const TrainingSettings& t, long episode, long step) {
+  const double n = t.eps_unit > 0 ? double(step) / t.eps_unit : double(episode);
+  return t.eps_min + (t.eps_max - t.eps_min) * std::exp(-n / t.eps_decay);
 }
 
 double tauAt(const TrainingSettings& t, long step) {

@@ -42,23 +42,27 @@ struct TrainingSettings {
   int steps = 60000;             // environment steps (the paper's budget)
   double gamma = 0.97;
   int n_step = 3;                // n-step returns
-  double learning_rate = 5e-4;   // Adam
+  double learning_rate = 1e-3;   // Adam
   int batch_size = 64;
   int replay_capacity = 60000;
   int warmup_steps = 1000;       // learning starts once the replay holds this many steps
-  int train_every = 4;           // env steps per gradient update
-  int target_update = 1000;      // hard copy every C env steps
+  int train_every = 2;           // env steps per gradient update
+  int target_update = 500;       // hard copy every C env steps
   double polyak = 0.0;           // > 0: soft update with this rate each update instead
   double huber_delta = 1.0;
   double grad_clip = 10.0;       // max global gradient norm
   double eps_max = 1.0;          // Eq. 2
   double eps_min = 0.05;
-  double eps_decay = 60.0;       // episodes
+  double eps_decay = 3.0;        // in units of n (episodes, or eps_unit steps)
+  int eps_unit = 1000;           // Eq. 2's n: 0 = episodes so far; > 0 = steps so far / eps_unit
   double tau_start = 2.0;        // Eq. 13 gate temperature
   double tau_min = 0.5;
   int tau_anneal_steps = 0;      // 0 = 80 % of `steps`
   double load_balance = 0.01;    // weight of the expert load-balancing loss
   bool mask_invalid = true;      // never choose moves off the map or into obstacles
+  int t_max = 0;                 // training episodes are cut (truncated) after this many steps;
+                                 // 0 = the environment's T_max. Evaluation and planning keep it.
+  int n_max = 30;                // ... or after this many steps without a cover; 0 = env N_max
   int checkpoint_every = 10000;  // env steps between checkpoints (0: only at the end / Ctrl-C)
 };
 
@@ -69,8 +73,9 @@ struct RlSettings {
 
 void registerRlSettings(grid::SettingsRegistry& registry, RlSettings& settings);
 
-// Eq. 2: epsilon(n) = eps_min + (eps_max - eps_min) * exp(-n / decay), n = episodes so far.
-double epsilonAt(const TrainingSettings& t, long episode);
+// Eq. 2: epsilon(n) = eps_min + (eps_max - eps_min) * exp(-n / decay), n = episodes so far, or
+// with eps_unit > 0, n = step / eps_unit (the same form counted in blocks of steps).
+double epsilonAt(const TrainingSettings& t, long episode, long step = 0);
 // Eq. 13: tau anneals linearly from tau_start to tau_min over the anneal steps, then stays.
 double tauAt(const TrainingSettings& t, long step);
 

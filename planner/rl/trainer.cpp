@@ -273,7 +273,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       p.mean_reward += result.history[i].reward / n;
     }
     p.coverage = result.history.empty() ? 0 : result.history.back().coverage;
-    p.epsilon = epsilonAt(t, episode);
+    p.epsilon = epsilonAt(t, episode, step);
     p.tau = tauAt(t, step);
     p.best_efficiency = best.is_null() || !best["complete"].get<bool>()
                             ? 0
@@ -286,7 +286,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       result.interrupted = true;
       break;
     }
-    const double epsilon = epsilonAt(t, episode);
+    const double epsilon = epsilonAt(t, episode, step);
     const double tau = tauAt(t, step);
     const std::uint8_t mask = t.mask_invalid ? frame.valid_mask : std::uint8_t(0xff);
     int action;
@@ -302,9 +302,17 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       history.toState(state);
       action = agent.greedyAction(state, t.mask_invalid ? frame.valid_mask : 0, tau);
     }
-    const StepResult r = env.step(static_cast<grid::Move>(action));
+    StepResult r = env.step(static_cast<grid::Move>(action));
     ++step;
     episode_actions.push_back(action);
+    // The training-only limits (training.t_max, training.n_max) truncate like T_max / N_max.
+    bool cut = false;
+    if (!r.done && ((t.t_max > 0 && static_cast<int>(episode_actions.size()) >= t.t_max) ||
+                    (t.n_max > 0 && env.stepsSinceCover() >= t.n_max))) {
+      r.done = true;
+      r.termination = Termination::StepLimit;
+      cut = true;
+    }
     episode_reward += r.reward;
     observe();
     const std::int64_t next_frame = replay.addFrame(frame, false);
@@ -349,7 +357,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       rec.tau = tau;
       rec.loss = episode_updates ? episode_loss / episode_updates : 0;
       rec.expert_entropy = episode_updates ? episode_entropy / episode_updates : 0;
-      rec.termination = terminationName(r.termination);
+      rec.termination = cut ? "train_limit" : terminationName(r.termination);
       result.history.push_back(rec);
       if (callbacks.episode) callbacks.episode(rec);
       ++episode;

@@ -26,11 +26,25 @@ TEST(Schedules, EpsilonFollowsEquation2) {
   t.eps_max = 1.0;
   t.eps_min = 0.05;
   t.eps_decay = 60;
+  t.eps_unit = 0;  // n counts episodes
   EXPECT_DOUBLE_EQ(epsilonAt(t, 0), 1.0);
   EXPECT_NEAR(epsilonAt(t, 60), 0.05 + 0.95 * std::exp(-1.0), 1e-12);
   EXPECT_NEAR(epsilonAt(t, 120), 0.05 + 0.95 * std::exp(-2.0), 1e-12);
   EXPECT_NEAR(epsilonAt(t, 100000), 0.05, 1e-12);
   EXPECT_GT(epsilonAt(t, 10), epsilonAt(t, 11));
+}
+
+TEST(Schedules, EpsilonCanCountStepsInBlocks) {
+  TrainingSettings t;
+  t.eps_max = 1.0;
+  t.eps_min = 0.05;
+  t.eps_decay = 3;
+  t.eps_unit = 1000;  // Eq. 2 with n = step / 1000; the episode count is ignored
+  EXPECT_DOUBLE_EQ(epsilonAt(t, 7, 0), 1.0);
+  EXPECT_NEAR(epsilonAt(t, 0, 3000), 0.05 + 0.95 * std::exp(-1.0), 1e-12);
+  EXPECT_NEAR(epsilonAt(t, 99, 1500), 0.05 + 0.95 * std::exp(-0.5), 1e-12);
+  EXPECT_NEAR(epsilonAt(t, 0, 10000000), 0.05, 1e-12);
+  EXPECT_GT(epsilonAt(t, 0, 10), epsilonAt(t, 0, 11));
 }
 
 TEST(Schedules, TauAnnealsLinearlyToItsFloor) {

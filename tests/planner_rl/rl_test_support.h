@@ -36,6 +36,10 @@ inline RlSettings smallSettings() {
   s.training.target_update = 250;
   s.training.learning_rate = 1e-3;
   s.training.eps_decay = 15;
+  s.training.train_every = 4;  // the settings these tiny runs were measured with
+  s.training.eps_unit = 0;     // decay per episode
+  s.training.t_max = 0;        // and the environment's episode limits
+  s.training.n_max = 0;
   s.training.replay_capacity = 20000;
   s.training.checkpoint_every = 0;
   return s;

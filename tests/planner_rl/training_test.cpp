@@ -85,6 +85,22 @@ TEST(Training, TinyMapLearnsACompleteRouteRandomDoesNot) {
   std::remove(model.c_str());
 }
 
+TEST(Training, TrainingLimitsTruncateEpisodesOnly) {
+  const grid::TaskMap map = tinyMap();
+  TrainRequest request = tinyRequest(map, Algorithm::D3qn, 600, "");
+  request.rl.training.t_max = 20;
+  request.rl.training.n_max = 6;
+  request.eval_every = 0;
+  const TrainResult result = train(request, StopCondition());
+  ASSERT_FALSE(result.history.empty());
+  int cut = 0;
+  for (const EpisodeRecord& r : result.history) {
+    EXPECT_LE(r.steps, 20);
+    if (r.termination == "train_limit") ++cut;
+  }
+  EXPECT_GT(cut, 0);
+}
+
 TEST(Training, ResumeContinuesCountersAndSchedules) {
   const grid::TaskMap map = tinyMap();
   TrainRequest full = tinyRequest(map, Algorithm::MoeD3qn, 1200, testing::tempPath("full.pt"));
