@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <chrono>
 #include <cstdio>
 #include <random>
 
@@ -50,17 +49,15 @@ PlanResult planWith(const std::string& algorithm, const std::string& model,
 
 TEST(Training, TinyMapLearnsACompleteRouteRandomDoesNot) {
   const grid::TaskMap map = tinyMap();
-  const std::string model = testing::tempPath("tiny_moe.pt");
-  const auto started = std::chrono::steady_clock::now();
+  const std::string model = testing::tempPath("tiny_d3qn.pt");
   // D3QN with the CLI's batch and replay sizes: the smallest seeded setting we measured to learn
   // this map within the time budget (see docs/algorithms.md, "Learned planners").
   TrainRequest request = tinyRequest(map, Algorithm::D3qn, 20000, model);
   request.rl.training.batch_size = 64;
   request.rl.training.replay_capacity = 60000;
   const TrainResult result = train(request, StopCondition());
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  EXPECT_LT(seconds, 60.0);
+  // Its wall time (about 16 s on an idle core) is a benchmark figure, not asserted here: a
+  // timed unit test fails on a busy machine for reasons that have nothing to do with learning.
   EXPECT_EQ(result.steps, 20000);
   EXPECT_FALSE(result.interrupted);
 
