@@ -272,7 +272,10 @@ std::vector<std::string> mapCaptionParts(const grid::TaskMap& map) {
 std::vector<std::string> routeCaptionParts(const grid::Route& route) {
   const grid::RouteMetrics& m = route.metrics;
   std::vector<std::string> parts;
-  parts.push_back("planner " + route.planner + ", " + grid::routeStatusName(route.status));
+  // A repaired route names every planner that flew it ("moe-d3qn + tsp").
+  std::string planners = route.planner;
+  for (std::size_t i = 1; i < route.planners.size(); ++i) planners += " + " + route.planners[i];
+  parts.push_back("planner " + planners + ", " + grid::routeStatusName(route.status));
   parts.push_back("path length " + std::to_string(m.path_length) + " steps");
   parts.push_back("covered " + std::to_string(m.covered) + "/" + std::to_string(m.task_cells) +
                   formatNumber(" (%.1f %%)", m.coverage_rate * 100));
