@@ -42,6 +42,43 @@ ObservationBuilder::ObservationBuilder(const grid::TaskMap& map, const Observati
   } else {
     shape_.height = shape_.width = s.local_size;
     shape_.global_size = s.global_size;
+    const int g = s.global_size;
+    block_of_cell_.assign(static_cast<std::size_t>(rows_) * cols_, 0);
+    std::vector<int> cells_per_block(static_cast<std::size_t>(g) * g, 0);
+    // Block (gr, gc) holds rows [gr * rows / g, (gr + 1) * rows / g) and likewise columns; on a
+    // map smaller than the view some blocks hold no cell and read 0.
+    for (int gr = 0; gr < g; ++gr) {
+      for (int r = gr * rows_ / g; r < (gr + 1) * rows_ / g; ++r) {
+        for (int gc = 0; gc < g; ++gc) {
+          for (int c = gc * cols_ / g; c < (gc + 1) * cols_ / g; ++c) {
+            block_of_cell_[r * cols_ + c] = gr * g + gc;
+            ++cells_per_block[gr * g + gc];
+          }
+        }
+      }
+    }
+    block_weight_.resize(cells_per_block.size());
+    for (std::size_t b = 0; b < cells_per_block.size(); ++b) {
+      block_weight_[b] = cells_per_block[b] > 0 ? 1.0f / cells_per_block[b] : 0.0f;
+    }
+  }
+}
+
+void ObservationBuilder::cellChannels(const Environment& env, int index, int& primary,
+                                      int& current) const {
+  const grid::TaskMap& map = env.map();
+  const std::uint8_t code = map.codes()[index];
+  const grid::Cell c = map.cellOf(index);
+  current = -1;
+  if (code == grid::TaskMap::kObstacleCode) {
+    primary = levels_ + 2;
+  } else if (code == 0 || !env.isReachable(c)) {
+    primary = levels_ + 1;
+  } else if (env.isCovered(c)) {
+    primary = levels_;
+  } else {
+    primary = code - 1;
+    if (code == env.currentLevel()) current = levels_ + 5;
   }
 }
 
@@ -49,21 +86,11 @@ void ObservationBuilder::fillMapChannels(const Environment& env, std::vector<flo
   const grid::TaskMap& map = env.map();
   const int plane = rows_ * cols_;
   planes.assign(static_cast<std::size_t>(shape_.channels) * plane, 0.0f);
-  const int k_star = env.currentLevel();
-  const std::vector<std::uint8_t>& codes = map.codes();
   for (int i = 0; i < plane; ++i) {
-    const grid::Cell c = map.cellOf(i);
-    const std::uint8_t code = codes[i];
-    if (code == grid::TaskMap::kObstacleCode) {
-      planes[(levels_ + 2) * plane + i] = 1.0f;
-    } else if (code == 0 || !env.isReachable(c)) {
-      planes[(levels_ + 1) * plane + i] = 1.0f;
-    } else if (env.isCovered(c)) {
-      planes[levels_ * plane + i] = 1.0f;
-    } else {
-      planes[(code - 1) * plane + i] = 1.0f;
-      if (code == k_star) planes[(levels_ + 5) * plane + i] = 1.0f;
-    }
+    int primary = 0, current = -1;
+    cellChannels(env, i, primary, current);
+    planes[primary * plane + i] = 1.0f;
+    if (current >= 0) planes[current * plane + i] = 1.0f;
   }
   for (grid::Cell s : map.stations()) planes[(levels_ + 3) * plane + map.index(s)] = 1.0f;
   planes[(levels_ + 4) * plane + map.index(env.position())] = 1.0f;
@@ -88,48 +115,49 @@ void ObservationBuilder::build(const Environment& env, Observation& out) const {
     out.global.clear();
     return;
   }
-  std::vector<float> planes;
-  fillMapChannels(env, planes);
-  const int plane = rows_ * cols_;
+  // Large maps: the crop and the pooled view are read straight from the state, one pass over
+  // the map for the view and none for the crop, instead of building every plane first.
+  const grid::TaskMap& map = env.map();
   const int channels = shape_.channels;
-
-  // Local crop: off-map cells read as obstacles, so the network sees walls at the border.
   const int size = shape_.height;
   const int half = size / 2;
+  const int area = size * size;
   const grid::Cell at = env.position();
-  out.grid.assign(static_cast<std::size_t>(channels) * size * size, 0.0f);
+  out.grid.assign(static_cast<std::size_t>(channels) * area, 0.0f);
   for (int dr = 0; dr < size; ++dr) {
     for (int dc = 0; dc < size; ++dc) {
-      const int r = at.row - half + dr;
-      const int c = at.col - half + dc;
+      const grid::Cell cell{at.row - half + dr, at.col - half + dc};
       const int o = dr * size + dc;
-      if (r < 0 || r >= rows_ || c < 0 || c >= cols_) {
-        out.grid[(levels_ + 2) * size * size + o] = 1.0f;
+      if (!map.inBounds(cell)) {
+        out.grid[(levels_ + 2) * area + o] = 1.0f;  // off the map reads as an obstacle wall
         continue;
       }
-      for (int ch = 0; ch < channels; ++ch) {
-        out.grid[ch * size * size + o] = planes[ch * plane + r * cols_ + c];
-      }
+      int primary = 0, current = -1;
+      cellChannels(env, map.index(cell), primary, current);
+      out.grid[primary * area + o] = 1.0f;
+      if (current >= 0) out.grid[current * area + o] = 1.0f;
+      if (map.isStation(cell)) out.grid[(levels_ + 3) * area + o] = 1.0f;
     }
   }
+  out.grid[(levels_ + 4) * area + half * size + half] = 1.0f;
 
-  // Global view: the mean of each channel over a block of map cells per global cell.
   const int g = shape_.global_size;
-  out.global.assign(static_cast<std::size_t>(channels) * g * g, 0.0f);
-  for (int gr = 0; gr < g; ++gr) {
-    const int r0 = gr * rows_ / g, r1 = std::max(r0 + 1, (gr + 1) * rows_ / g);
-    for (int gc = 0; gc < g; ++gc) {
-      const int c0 = gc * cols_ / g, c1 = std::max(c0 + 1, (gc + 1) * cols_ / g);
-      const float count = static_cast<float>((r1 - r0) * (c1 - c0));
-      for (int ch = 0; ch < channels; ++ch) {
-        float sum = 0.0f;
-        for (int r = r0; r < r1 && r < rows_; ++r) {
-          for (int c = c0; c < c1 && c < cols_; ++c) sum += planes[ch * plane + r * cols_ + c];
-        }
-        out.global[(ch * g + gr) * g + gc] = sum / count;
-      }
-    }
+  const int blocks = g * g;
+  out.global.assign(static_cast<std::size_t>(channels) * blocks, 0.0f);
+  for (int i = 0; i < rows_ * cols_; ++i) {
+    const int block = block_of_cell_[i];
+    const float w = block_weight_[block];
+    int primary = 0, current = -1;
+    cellChannels(env, i, primary, current);
+    out.global[primary * blocks + block] += w;
+    if (current >= 0) out.global[current * blocks + block] += w;
   }
+  for (grid::Cell st : map.stations()) {
+    const int block = block_of_cell_[map.index(st)];
+    out.global[(levels_ + 3) * blocks + block] += block_weight_[block];
+  }
+  const int uav_block = block_of_cell_[map.index(at)];
+  out.global[(levels_ + 4) * blocks + uav_block] += block_weight_[uav_block];
 }
 
 }  // namespace hcpp::planner

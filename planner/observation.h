@@ -63,10 +63,16 @@ class ObservationBuilder {
 
  private:
   void fillMapChannels(const Environment& env, std::vector<float>& planes) const;
+  // The channels a cell lights up: its class channel, and the current-level channel for an
+  // uncovered k* cell (-1 when none). Stations and the UAV are added separately.
+  void cellChannels(const Environment& env, int index, int& primary, int& current) const;
   ObservationShape shape_;
   int levels_ = 0;
   int rows_ = 0;
   int cols_ = 0;
+  // Global view: the block each map cell pools into, and 1 / cells per block.
+  std::vector<int> block_of_cell_;
+  std::vector<float> block_weight_;
 };
 
 }  // namespace hcpp::planner

@@ -75,6 +75,60 @@ TEST(Observation, LocalCropAndGlobalViewHaveFixedSizes) {
   EXPECT_FLOAT_EQ(o.global[(0 * 4 + 1) * 4 + 1], 0.01f);
 }
 
+// The crop and the pooled view, read straight from the state, agree with cropping and pooling
+// the full-map planes.
+TEST(Observation, CropAndPooledViewMatchTheFullPlanes) {
+  grid::TaskMap map(30, 26, 2);
+  for (int r = 0; r < 30; ++r) {
+    for (int c = 0; c < 26; ++c) {
+      if ((r * 7 + c * 3) % 5 == 0) map.set({r, c}, grid::CellClass::priority(1 + (r + c) % 2));
+      if ((r * 5 + c) % 17 == 0 && !map.isTask({r, c})) map.set({r, c}, grid::CellClass::obstacle());
+    }
+  }
+  map.set({29, 0}, grid::CellClass::nonTask());
+  map.addStation({29, 0});
+  map.setStart({29, 0});
+  Environment env(map, PlannerSettings{}, 1);
+  for (grid::Move m : {grid::Move::N, grid::Move::NE, grid::Move::NE, grid::Move::E}) {
+    if (env.isValidMove(m)) env.step(m);
+  }
+  ObservationSettings full_settings;
+  full_settings.mode = "full";
+  ObservationSettings split_settings;
+  split_settings.mode = "local_global";
+  split_settings.local_size = 7;
+  split_settings.global_size = 5;
+  const ObservationBuilder full(map, full_settings), split(map, split_settings);
+  Observation f, o;
+  full.build(env, f);
+  split.build(env, o);
+  const int channels = full.shape().channels;
+  const grid::Cell at = env.position();
+  for (int ch = 0; ch < channels; ++ch) {
+    for (int dr = 0; dr < 7; ++dr) {
+      for (int dc = 0; dc < 7; ++dc) {
+        const grid::Cell c{at.row - 3 + dr, at.col - 3 + dc};
+        const float expected = map.inBounds(c) ? f.grid[(ch * 30 + c.row) * 26 + c.col]
+                                               : (ch == map.levels() + 2 ? 1.0f : 0.0f);
+        EXPECT_EQ(o.grid[(ch * 7 + dr) * 7 + dc], expected) << ch << " " << dr << " " << dc;
+      }
+    }
+    for (int gr = 0; gr < 5; ++gr) {
+      for (int gc = 0; gc < 5; ++gc) {
+        double sum = 0;
+        int cells = 0;
+        for (int r = gr * 30 / 5; r < (gr + 1) * 30 / 5; ++r) {
+          for (int c = gc * 26 / 5; c < (gc + 1) * 26 / 5; ++c) {
+            sum += f.grid[(ch * 30 + r) * 26 + c];
+            ++cells;
+          }
+        }
+        EXPECT_NEAR(o.global[(ch * 5 + gr) * 5 + gc], sum / cells, 1e-6) << ch << " " << gr << gc;
+      }
+    }
+  }
+}
+
 TEST(Observation, EvenLocalSizeIsRefused) {
   ObservationSettings settings;
   settings.local_size = 6;
