@@ -17,6 +17,7 @@
 #include "geo/export_writers.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
+#include "grid/gdal_support.h"
 
 namespace hcpp::geo::detail {
 
@@ -25,27 +26,6 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* kRoman[] = {"", "I", "II", "III", "IV", "V"};
-
-// GDAL prints through its default error handler; library code must not, so errors are
-// collected quietly and turned into one-line InputErrors.
-class QuietGdal {
- public:
-  QuietGdal() {
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    CPLErrorReset();
-  }
-  ~QuietGdal() { CPLPopErrorHandler(); }
-  QuietGdal(const QuietGdal&) = delete;
-  QuietGdal& operator=(const QuietGdal&) = delete;
-};
-
-std::string gdalMessage() {
-  std::string message = CPLGetLastErrorMsg();
-  for (char& c : message) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return message.empty() ? "unknown GDAL error" : message;
-}
 
 struct FieldSpec {
   const char* name;
@@ -133,7 +113,7 @@ class LayerWriter {
 
  private:
   [[noreturn]] void fail(const std::string& what) {
-    throw InputError(output_ + ": GDAL " + what + " (" + gdalMessage() + ")");
+    throw InputError(output_ + ": GDAL " + what + " (" + grid::lastGdalMessage() + ")");
   }
   std::string output_;
   OGRLayer* layer_ = nullptr;
@@ -263,7 +243,7 @@ void writeDataset(const std::string& output, const std::string& temp, const Targ
     // GeoPackage stamps tables with the current time; a fixed date keeps exports deterministic.
     CPLConfigOptionSetter fixed_date("OGR_CURRENT_DATE", "2000-01-01T00:00:00.000Z", true);
     GDALDataset* ds = driver->Create(named.c_str(), 0, 0, 0, GDT_Unknown, nullptr);
-    if (!ds) throw InputError(output + ": GDAL could not create the file (" + gdalMessage() + ")");
+    if (!ds) throw InputError(output + ": GDAL could not create the file (" + grid::lastGdalMessage() + ")");
     try {
       fill(ds);
     } catch (...) {
@@ -273,7 +253,7 @@ void writeDataset(const std::string& output, const std::string& temp, const Targ
     CPLErrorReset();
     GDALClose(ds);
     if (CPLGetLastErrorType() == CE_Failure || CPLGetLastErrorType() == CE_Fatal) {
-      throw InputError(output + ": GDAL could not finish the file (" + gdalMessage() + ")");
+      throw InputError(output + ": GDAL could not finish the file (" + grid::lastGdalMessage() + ")");
     }
     fs::rename(named, temp);
   } catch (...) {
@@ -288,7 +268,7 @@ ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& rout
                                const std::string& output, const ExportOptions& options) {
   static std::once_flag registered;
   std::call_once(registered, [] { GDALAllRegister(); });
-  QuietGdal quiet;
+  grid::QuietGdalErrors quiet;
 
   const Target target = targetFor(options.format);
   const Placer placer(map, target.wgs84);

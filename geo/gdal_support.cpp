@@ -2,14 +2,6 @@
 
 namespace hcpp::geo::detail {
 
-std::string lastGdalMessage() {
-  std::string message = CPLGetLastErrorMsg();
-  for (char& c : message) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return message.empty() ? "unknown GDAL error" : message;
-}
-
 OGRSpatialReference wgs84LonLat() {
   OGRSpatialReference srs;
   srs.SetWellKnownGeogCS("WGS84");

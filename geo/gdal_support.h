@@ -7,30 +7,13 @@
 #include <memory>
 #include <string>
 
+#include "grid/gdal_support.h"
+
 namespace hcpp::geo::detail {
 
-// Library code never prints: GDAL's default error handler writes to stderr, so it is silenced
-// while geo/ calls GDAL, and the last message goes into the InputError instead.
-class QuietGdalErrors {
- public:
-  QuietGdalErrors() {
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    CPLErrorReset();
-  }
-  ~QuietGdalErrors() { CPLPopErrorHandler(); }
-  QuietGdalErrors(const QuietGdalErrors&) = delete;
-  QuietGdalErrors& operator=(const QuietGdalErrors&) = delete;
-};
-
-// GDAL's last error message on one line ("unknown GDAL error" when there is none).
-std::string lastGdalMessage();
-
-struct DatasetCloser {
-  void operator()(GDALDataset* ds) const {
-    if (ds) GDALClose(ds);
-  }
-};
-using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
+using grid::DatasetPtr;
+using grid::lastGdalMessage;
+using grid::QuietGdalErrors;
 
 struct TransformDeleter {
   void operator()(OGRCoordinateTransformation* t) const {

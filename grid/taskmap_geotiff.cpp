@@ -15,36 +15,12 @@
 
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
+#include "grid/gdal_support.h"
 
 namespace hcpp::grid {
 
 namespace {
 
-// Library code never prints: GDAL's default handler writes to stderr, so it is silenced while
-// we call GDAL and its last message is put into the InputError instead.
-class QuietGdalErrors {
- public:
-  QuietGdalErrors() {
-    CPLPushErrorHandler(CPLQuietErrorHandler);
-    CPLErrorReset();
-  }
-  ~QuietGdalErrors() { CPLPopErrorHandler(); }
-  QuietGdalErrors(const QuietGdalErrors&) = delete;
-  QuietGdalErrors& operator=(const QuietGdalErrors&) = delete;
-};
-
-std::string lastGdalMessage() {
-  std::string message = CPLGetLastErrorMsg();
-  for (char& c : message) {
-    if (c == '\n' || c == '\r') c = ' ';
-  }
-  return message.empty() ? "unknown GDAL error" : message;
-}
-
-struct DatasetCloser {
-  void operator()(GDALDataset* ds) const { GDALClose(ds); }
-};
-using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
 
 // Free-form TaskMap::metadata() entries live in their own metadata domain so they can never
 // collide with GDAL's own items (AREA_OR_POINT, ...) or with the structural HCPP_* keys.
