@@ -31,14 +31,6 @@ class ExportCli : public TempDirTest {
     route_.map_path = "field.map";  // relative: resolved next to the route file
     grid::writeRouteFile(path("route.json"), route_);
   }
-  std::vector<std::string> files() const {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir_)) {
-      names.push_back(entry.path().filename().string());
-    }
-    std::sort(names.begin(), names.end());
-    return names;
-  }
   void expectFailure(const std::string& args, const std::string& message_part) {
     const std::vector<std::string> before = files();
     const CommandResult result = runHcppBinary(args);

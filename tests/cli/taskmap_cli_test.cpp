@@ -26,14 +26,6 @@ class TaskmapCli : public TempDirTest {
     writeRaster(path("ccc.tif"), spec, values);
   }
 
-  std::vector<std::string> files() const {
-    std::vector<std::string> names;
-    for (const auto& entry : fs::directory_iterator(dir_)) {
-      names.push_back(entry.path().filename().string());
-    }
-    std::sort(names.begin(), names.end());
-    return names;
-  }
 
   // Runs `hcpp taskmap ARGS` and checks that it is refused properly.
   void expectRefused(const std::string& args, const std::string& expected) {
