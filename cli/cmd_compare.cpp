@@ -52,6 +52,7 @@ struct CompareOptions {
 // One (map, algorithm, seed) run, as stored in DIR/runs/.
 struct RunRecord {
   grid::Route route;
+  long steps = 0;  // --steps it was trained with (0: the settings' training.steps)
   double train_seconds = 0;
   std::vector<double> curve_steps;    // training step at the end of each episode
   std::vector<double> curve_rewards;  // that episode's reward
@@ -72,6 +73,7 @@ std::vector<std::string> splitList(const std::string& text) {
 
 nlohmann::json recordToJson(const RunRecord& r) {
   return {{"route", grid::routeToJson(r.route)},
+          {"steps", r.steps},
           {"train_seconds", r.train_seconds},
           {"curve_steps", r.curve_steps},
           {"curve_rewards", r.curve_rewards}};
@@ -80,6 +82,7 @@ nlohmann::json recordToJson(const RunRecord& r) {
 RunRecord recordFromJson(const nlohmann::json& j, const std::string& source) {
   RunRecord r;
   r.route = grid::routeFromJson(j.at("route"), source);
+  r.steps = j.value("steps", 0L);
   r.train_seconds = j.value("train_seconds", 0.0);
   r.curve_steps = j.value("curve_steps", std::vector<double>{});
   r.curve_rewards = j.value("curve_rewards", std::vector<double>{});
@@ -196,13 +199,16 @@ CommandRunner registerCompareCommand(CLI::App& app) {
           if (fs::exists(run_file, ec)) {
             RunRecord kept = recordFromJson(
                 nlohmann::json::parse(grid::readTextFile(run_file.string())), run_file.string());
-            if (kept.route.map_checksum == checksum) {
+            // Only a run of the same map, settings and budget stands in for this one.
+            if (kept.route.map_checksum == checksum && kept.route.settings == registry.toJson() &&
+                kept.steps == options->steps) {
               terminal.err << "kept from an earlier run\n";
               records[m][algo].push_back(std::move(kept));
               continue;
             }
           }
           RunRecord record;
+          record.steps = options->steps;
           planner::PlanningProblem problem;
           problem.map = &maps[m];
           problem.settings = settings.planner;

@@ -15,6 +15,7 @@
 #include "grid/errors.h"
 #include "grid/route.h"
 #include "planner/planner.h"
+#include "planner/rl/agent.h"
 #include "planner/rl/learned_planner.h"
 #include "planner/validator.h"
 
@@ -108,12 +109,14 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     InterruptGuard interrupt_guard;
     const planner::StopCondition stop =
         options->time_limit_s > 0
-            ? planner::StopCondition(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                         std::chrono::duration<double>(options->time_limit_s)),
-                                     &interruptFlag())
+            ? planner::StopCondition(
+                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                      std::chrono::duration<double>(options->time_limit_s)),
+                  &interruptFlag())
             : planner::StopCondition(&interruptFlag());
     std::unique_ptr<planner::Planner> chosen;
     if (learned) {
+      planner::rl::setTorchThreads(1);  // one state per call: a second thread only adds overhead
       planner::rl::LearnedPlanOptions learned_options;
       learned_options.model_path = options->model;
       learned_options.repair = options->repair;
@@ -131,12 +134,13 @@ CommandRunner registerPlanCommand(CLI::App& app) {
       throw PlanningError(options->algo + " produced an invalid route: " + report.problems.front());
     }
     grid::writeRouteFile(options->output, result.route);
-    terminal.out << options->output << ": " << options->algo << " route on "
-                 << options->map_path << "\n";
+    terminal.out << options->output << ": " << options->algo << " route on " << options->map_path
+                 << "\n";
     printRouteMetrics(terminal.out, result.route);
     if (!result.route.unreachable.empty()) {
       terminal.err << "hcpp plan: " << result.route.unreachable.size()
-                   << " task cells are unreachable (walled off by obstacles or beyond battery range), e.g. (row "
+                   << " task cells are unreachable (walled off by obstacles or beyond battery "
+                      "range), e.g. (row "
                    << result.route.unreachable.front().row << ", col "
                    << result.route.unreachable.front().col << ")\n";
     }

@@ -47,7 +47,7 @@ struct RunOptions {
   std::uint64_t seed = 0;
   std::string model;
   bool no_repair = false;
-  int threads = 2;
+  int threads = 1;  // 2 measured slower: the layers are too small to split (docs/benchmarks.md)
   SettingsOptions settings;
 };
 

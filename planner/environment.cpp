@@ -21,8 +21,8 @@ constexpr double kEps = 1e-9;
 }  // namespace
 
 const char* terminationName(Termination t) {
-  static const char* kNames[] = {"none",      "complete",  "step_limit", "no_progress",
-                                 "collision", "depleted",  "stranded"};
+  static const char* kNames[] = {"none",      "complete", "step_limit", "no_progress",
+                                 "collision", "depleted", "stranded"};
   return kNames[static_cast<int>(t)];
 }
 
@@ -357,6 +357,7 @@ void Environment::updateCurrentLevel() {
 }
 
 double Environment::nearestDistance(Cell from, int level) {
+  nearest_target_ = -1;
   if (level == 0) return 0.0;
   return geodesic_ ? nearestGeodesic(from, level) : nearestEuclidean(from, level);
 }
@@ -404,6 +405,7 @@ double Environment::nearestEuclidean(Cell from, int level) {
     }
   }
   nearest_hint_ = best_index;
+  nearest_target_ = best_index;
   return best_index >= 0 ? std::sqrt(best2) : 0.0;
 }
 
@@ -428,7 +430,10 @@ double Environment::nearestGeodesic(Cell from, int level) {
     const auto [d, i] = queue.top();
     queue.pop();
     if (d > scratch_dist_[i]) continue;
-    if (isTarget(i, level)) return d;
+    if (isTarget(i, level)) {
+      nearest_target_ = i;
+      return d;
+    }
     const Cell c = map_.cellOf(i);
     for (Move m : grid::kAllMoves) {
       const Cell n = grid::step(c, m);
@@ -467,11 +472,12 @@ grid::Route Environment::toRoute(const std::string& planner) const {
                                  : "battery depleted before reaching a station";
       break;
     case Termination::Complete:
-      route.status = unreachable_.empty() ? grid::RouteStatus::Complete
-                                          : grid::RouteStatus::Incomplete;
+      route.status =
+          unreachable_.empty() ? grid::RouteStatus::Complete : grid::RouteStatus::Incomplete;
       if (!unreachable_.empty()) {
-        route.status_message = std::to_string(unreachable_.size()) +
-                               " task cells are walled off by obstacles or beyond battery range and were not covered";
+        route.status_message =
+            std::to_string(unreachable_.size()) +
+            " task cells are walled off by obstacles or beyond battery range and were not covered";
       }
       break;
     default:

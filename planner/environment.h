@@ -71,6 +71,8 @@ class Environment {
   int recharges() const { return recharges_; }
   // d_t of Eq. 6 from the current cell to level k* (0 when all covered).
   double nearestTaskDistance() const { return nearest_distance_; }
+  // The uncovered current-level cell nearestTaskDistance() measures to; -1 when none is left.
+  int nearestTargetIndex() const { return nearest_target_; }
   // Moves that stay on the map and off obstacles.
   bool isValidMove(grid::Move m) const { return map_.canMove(position_, m); }
   const std::vector<grid::Cell>& unreachableTaskCells() const { return unreachable_; }
@@ -146,6 +148,7 @@ class Environment {
   double energy_used_ = 0.0;
   double nearest_distance_ = 0.0;
   int nearest_hint_ = -1;  // last nearest target, an upper bound for the next search
+  int nearest_target_ = -1;
   Termination termination_ = Termination::None;
   bool record_ = true;
   std::vector<grid::RouteStep> trajectory_;

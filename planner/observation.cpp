@@ -1,24 +1,30 @@
 #include "planner/observation.h"
 
 #include <algorithm>
+#include <cmath>
+#include <utility>
 
 #include "grid/errors.h"
 
 namespace hcpp::planner {
 
 void registerObservationSettings(grid::SettingsRegistry& r, ObservationSettings& s) {
-  r.addChoice("observation.mode", &s.mode, {"auto", "full", "local_global"},
-              "what the network sees: the whole map, or a local crop plus a pooled global view");
+  r.addChoice("observation.mode", &s.mode, {"auto", "full", "local_full", "local_global"},
+              "what the network sees: the whole map; a local crop plus the whole map; or a "
+              "local crop plus a pooled global view (auto: local_full up to full_map_max a side, "
+              "else local_global)");
   r.addInt("observation.full_map_max", &s.full_map_max, 1, 4096,
-           "auto mode: maps up to this many cells a side are seen whole");
+           "auto mode: maps up to this many cells a side get local_full");
+  r.addInt("observation.small_local_size", &s.small_local_size, 3, 255,
+           "local_full: side of the egocentric crop beside the whole map (odd)");
   r.addInt("observation.local_size", &s.local_size, 3, 255,
            "side of the egocentric local crop (odd)");
   r.addInt("observation.global_size", &s.global_size, 1, 255, "side of the pooled global view");
 }
 
 std::string ObservationShape::describe() const {
-  std::string text = std::to_string(channels) + "x" + std::to_string(height) + "x" +
-                     std::to_string(width);
+  std::string text =
+      std::to_string(channels) + "x" + std::to_string(height) + "x" + std::to_string(width);
   if (global_size > 0) {
     text += " local + " + std::to_string(channels) + "x" + std::to_string(global_size) + "x" +
             std::to_string(global_size) + " global";
@@ -28,21 +34,27 @@ std::string ObservationShape::describe() const {
 
 ObservationBuilder::ObservationBuilder(const grid::TaskMap& map, const ObservationSettings& s)
     : levels_(map.levels()), rows_(map.rows()), cols_(map.cols()) {
-  if (s.local_size % 2 == 0) {
-    throw InputError("observation.local_size " + std::to_string(s.local_size) +
-                     " must be odd so the UAV sits in the centre");
+  const int longest_side = std::max(map.rows(), map.cols());
+  std::string mode = s.mode;
+  if (mode == "auto") mode = longest_side <= s.full_map_max ? "local_full" : "local_global";
+  for (const auto& [name, size] : {std::pair<const char*, int>{"local_size", s.local_size},
+                                   {"small_local_size", s.small_local_size}}) {
+    if (size % 2 == 0) {
+      throw InputError(std::string("observation.") + name + " " + std::to_string(size) +
+                       " must be odd so the UAV sits in the centre");
+    }
   }
-  const bool full = s.mode == "full" ||
-                    (s.mode == "auto" && std::max(map.rows(), map.cols()) <= s.full_map_max);
+  const int local = mode == "local_full" ? s.small_local_size : s.local_size;
   shape_.channels = levels_ + 6;
-  shape_.scalars = 4 + 2 * levels_;
-  if (full) {
+  shape_.scalars = 4 + 2 * levels_ + 5;
+  if (mode == "full") {
     shape_.height = map.rows();
     shape_.width = map.cols();
   } else {
-    shape_.height = shape_.width = s.local_size;
-    shape_.global_size = s.global_size;
-    const int g = s.global_size;
+    shape_.height = shape_.width = local;
+    // local_full: a view as large as the map holds one cell per block, i.e. the map itself.
+    shape_.global_size = mode == "local_full" ? longest_side : s.global_size;
+    const int g = shape_.global_size;
     block_of_cell_.assign(static_cast<std::size_t>(rows_) * cols_, 0);
     std::vector<int> cells_per_block(static_cast<std::size_t>(g) * g, 0);
     // Block (gr, gc) holds rows [gr * rows / g, (gr + 1) * rows / g) and likewise columns; on a
@@ -108,6 +120,21 @@ void ObservationBuilder::build(const Environment& env, Observation& out) const {
     const int total = env.reachableTaskCells(k);
     out.scalars[3 + k] = total > 0 ? static_cast<float>(double(env.remaining(k)) / total) : 0.0f;
     out.scalars[3 + levels_ + k] = env.currentLevel() == k ? 1.0f : 0.0f;
+  }
+  // Where the UAV is and where the nearest cell it should spray next lies: the same target the
+  // distance-guidance reward (Eq. 6) measures to. Without it a network has to find the nearest
+  // lit cell of the k* plane itself, which took most of a 60 000-step budget (docs/benchmarks.md).
+  const grid::Cell at_cell = env.position();
+  const float rows = static_cast<float>(rows_), cols = static_cast<float>(cols_);
+  const int base = 4 + 2 * levels_;
+  out.scalars[base] = at_cell.row / rows;
+  out.scalars[base + 1] = at_cell.col / cols;
+  if (env.nearestTargetIndex() >= 0) {
+    const grid::Cell target = env.map().cellOf(env.nearestTargetIndex());
+    out.scalars[base + 2] = (target.row - at_cell.row) / rows;
+    out.scalars[base + 3] = (target.col - at_cell.col) / cols;
+    out.scalars[base + 4] =
+        static_cast<float>(env.nearestTaskDistance() / std::hypot(double(rows_), double(cols_)));
   }
 
   if (fullMap()) {

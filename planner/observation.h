@@ -10,12 +10,18 @@
 //   K+3      charging stations
 //   K+4      the UAV
 //   K+5      uncovered cells of the current level k*
-// Small maps are seen whole (H x W = rows x cols). Large maps get an egocentric local crop of
-// local_size x local_size around the UAV plus a global view of global_size x global_size cells,
-// each the mean over a block of the map (the global-local scheme of Theile et al.'s UAV coverage
-// work), so one network size fits any map.
+// Large maps get an egocentric local crop of local_size x local_size around the UAV plus a global
+// view of global_size x global_size cells, each the mean over a block of the map (the global-local
+// scheme of Theile et al.'s UAV coverage work), so one network size fits any map. Small maps (auto
+// mode) get a smaller egocentric crop plus the whole map as the "global" view, one cell per block:
+// the crop puts what is next to the UAV at fixed inputs whatever its position, which a network
+// sees far more easily than the UAV's plane in a map-fixed view (on two_level.map D3QN's first
+// complete greedy route came at 28 000 steps instead of 60 000: docs/benchmarks.md). Mode "full"
+// is the map alone (H x W = rows x cols).
 // Scalars: battery share, payload share, step share of T_max, share of N_max since the last
-// cover, then per level the share still uncovered, then per level a one-hot of k*.
+// cover, then per level the share still uncovered, then per level a one-hot of k*, then the UAV's
+// row and column as shares of the map's, and the offset (rows, cols, as shares of the map's) and
+// distance (share of the map's diagonal) to the nearest uncovered cell of k* (zeros when done).
 #include <string>
 #include <vector>
 
@@ -25,9 +31,10 @@
 namespace hcpp::planner {
 
 struct ObservationSettings {
-  std::string mode = "auto";  // auto | full | local_global
-  int full_map_max = 32;      // auto: maps up to this many cells a side are seen whole
-  int local_size = 17;        // odd: the UAV sits in the centre cell
+  std::string mode = "auto";  // auto | full | local_full | local_global
+  int full_map_max = 32;      // auto: maps up to this many cells a side get local_full
+  int local_size = 17;        // local_global's crop; odd: the UAV sits in the centre cell
+  int small_local_size = 9;   // local_full's crop
   int global_size = 16;
 };
 
@@ -47,8 +54,8 @@ struct ObservationShape {
 };
 
 struct Observation {
-  std::vector<float> grid;     // channels x height x width, row-major
-  std::vector<float> global;   // channels x global_size x global_size, empty in full-map mode
+  std::vector<float> grid;    // channels x height x width, row-major
+  std::vector<float> global;  // channels x global_size x global_size, empty in full-map mode
   std::vector<float> scalars;
 };
 

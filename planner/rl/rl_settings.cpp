@@ -27,7 +27,9 @@ Algorithm parseAlgorithm(const std::string& name) {
   return static_cast<Algorithm>(it - names.begin());
 }
 
-const char* algorithmName(Algorithm a) { return algorithmNames()[static_cast<int>(a)].c_str(); }
+const char* algorithmName(Algorithm a) {
+  return algorithmNames()[static_cast<int>(a)].c_str();
+}
 
 void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
   NetworkSettings& n = s.network;
@@ -65,6 +67,9 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
   r.addDouble("training.polyak", &t.polyak, 0, 1,
               "> 0: soft target update target += polyak * (online - target) after each update");
   r.addDouble("training.huber_delta", &t.huber_delta, 1e-6, 1e6, "Huber loss threshold");
+  r.addDouble("training.reward_scale", &t.reward_scale, 1e-6, 1e6,
+              "factor on every reward before learning (keeps TD errors in the Huber loss's "
+              "quadratic part)");
   r.addDouble("training.grad_clip", &t.grad_clip, 0, 1e9, "max gradient norm (0: off)");
   r.addDouble("training.eps_max", &t.eps_max, 0, 1, "Eq. 2: epsilon at episode 0");
   r.addDouble("training.eps_min", &t.eps_min, 0, 1, "Eq. 2: epsilon floor");

@@ -27,35 +27,36 @@ struct NetworkSettings {
   int conv_channels = 32;
   int hidden = 256;  // the plain CNN's fully connected layer
   // MoE-D3QN (Eq. 10-13).
-  int frame_channels = 32;  // channels of the depthwise-separable blocks
-  int se_reduction = 4;     // squeeze-excitation bottleneck = channels / se_reduction
-  int frame_features = 128; // per-frame linear layer (the scalars join here)
-  int history = 4;          // T: frames the Bi-LSTM reads
-  bool use_lstm = true;     // false: the last frame's features only (ablation)
-  int lstm_hidden = 64;     // per direction; the state is both final hidden states, 2 x this
-  int experts = 4;          // E
+  int frame_channels = 32;   // channels of the depthwise-separable blocks
+  int se_reduction = 4;      // squeeze-excitation bottleneck = channels / se_reduction
+  int frame_features = 128;  // per-frame linear layer (the scalars join here)
+  int history = 4;           // T: frames the Bi-LSTM reads
+  bool use_lstm = true;      // false: the last frame's features only (ablation)
+  int lstm_hidden = 64;      // per direction; the state is both final hidden states, 2 x this
+  int experts = 4;           // E
   int expert_hidden = 128;
-  int gate_rank = 8;        // r of the low-rank gate h -> r -> E
+  int gate_rank = 8;  // r of the low-rank gate h -> r -> E
 };
 
 struct TrainingSettings {
-  int steps = 60000;             // environment steps (the paper's budget)
+  int steps = 60000;  // environment steps (the paper's budget)
   double gamma = 0.97;
-  int n_step = 3;                // n-step returns
-  double learning_rate = 1e-3;   // Adam
+  int n_step = 3;               // n-step returns
+  double learning_rate = 1e-3;  // Adam
   int batch_size = 64;
   int replay_capacity = 60000;
-  int warmup_steps = 1000;       // learning starts once the replay holds this many steps
-  int train_every = 2;           // env steps per gradient update
-  int target_update = 500;       // hard copy every C env steps
-  double polyak = 0.0;           // > 0: soft update with this rate each update instead
+  int warmup_steps = 1000;  // learning starts once the replay holds this many steps
+  int train_every = 2;      // env steps per gradient update
+  int target_update = 500;  // hard copy every C env steps
+  double polyak = 0.0;      // > 0: soft update with this rate each update instead
   double huber_delta = 1.0;
-  double grad_clip = 10.0;       // max global gradient norm
-  double eps_max = 1.0;          // Eq. 2
+  double reward_scale = 1.0;  // rewards are multiplied by this before they enter the replay
+  double grad_clip = 10.0;    // max global gradient norm
+  double eps_max = 1.0;       // Eq. 2
   double eps_min = 0.05;
-  double eps_decay = 3.0;        // in units of n (episodes, or eps_unit steps)
-  int eps_unit = 1000;           // Eq. 2's n: 0 = episodes so far; > 0 = steps so far / eps_unit
-  double tau_start = 2.0;        // Eq. 13 gate temperature
+  double eps_decay = 3.0;  // in units of n (episodes, or eps_unit steps)
+  int eps_unit = 1000;     // Eq. 2's n: 0 = episodes so far; > 0 = steps so far / eps_unit
+  double tau_start = 2.0;  // Eq. 13 gate temperature
   double tau_min = 0.5;
   int tau_anneal_steps = 0;      // 0 = 80 % of `steps`
   double load_balance = 0.01;    // weight of the expert load-balancing loss

@@ -34,12 +34,18 @@ bool isTerminal(Termination t) {
 }
 
 nlohmann::json recordJson(const EpisodeRecord& r) {
-  return {{"episode", r.episode},       {"end_step", r.end_step},
-          {"reward", r.reward},         {"steps", r.steps},
-          {"path_length", r.path_length}, {"coverage", r.coverage},
-          {"efficiency", r.efficiency}, {"redundancy", r.redundancy},
-          {"epsilon", r.epsilon},       {"tau", r.tau},
-          {"loss", r.loss},             {"expert_entropy", r.expert_entropy},
+  return {{"episode", r.episode},
+          {"end_step", r.end_step},
+          {"reward", r.reward},
+          {"steps", r.steps},
+          {"path_length", r.path_length},
+          {"coverage", r.coverage},
+          {"efficiency", r.efficiency},
+          {"redundancy", r.redundancy},
+          {"epsilon", r.epsilon},
+          {"tau", r.tau},
+          {"loss", r.loss},
+          {"expert_entropy", r.expert_entropy},
           {"termination", r.termination}};
 }
 
@@ -196,7 +202,9 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
   }
   const long first_step = step;
 
-  const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - started).count(); };
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(Clock::now() - started).count();
+  };
   const auto baseMeta = [&] {
     nlohmann::json meta = modelMeta(spec, observation);
     meta["map"] = {{"path", request.map_path},
@@ -245,8 +253,8 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     Environment eval_env(map, request.planner, request.seed);
     const double tau = tauAt(t, step);
     greedyRollout(eval_env, builder, agent, tau, StopCondition());
-    const nlohmann::json metrics = metricsJson(eval_env.toRoute(algorithmName(spec.algorithm)),
-                                               step, tau);
+    const nlohmann::json metrics =
+        metricsJson(eval_env.toRoute(algorithmName(spec.algorithm)), step, tau);
     if (better(metrics, best)) {
       best = metrics;
       best_weights = agent.exportWeights();
@@ -317,7 +325,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     observe();
     const std::int64_t next_frame = replay.addFrame(frame, false);
     history.push(frame);
-    pending.push_back({current_frame, action, r.reward});
+    pending.push_back({current_frame, action, r.reward * t.reward_scale});
     const bool terminal = r.done && isTerminal(r.termination);
     while (!pending.empty() && (static_cast<int>(pending.size()) >= t.n_step || r.done)) {
       const int k = std::min<int>(t.n_step, static_cast<int>(pending.size()));
@@ -327,7 +335,8 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
         discount *= t.gamma;
       }
       replay.addTransition({pending.front().frame, next_frame, pending.front().action,
-                            static_cast<float>(ret), terminal ? 0.0f : static_cast<float>(discount)});
+                            static_cast<float>(ret),
+                            terminal ? 0.0f : static_cast<float>(discount)});
       pending.pop_front();
     }
     current_frame = next_frame;
@@ -389,9 +398,8 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       agent.importWeights(best_weights);
       meta["evaluation"] = best;
     }
-    grid::writeAtomically(request.model_path, [&](const std::string& temp) {
-      agent.saveModel(temp, meta.dump());
-    });
+    grid::writeAtomically(request.model_path,
+                          [&](const std::string& temp) { agent.saveModel(temp, meta.dump()); });
   }
   return result;
 }

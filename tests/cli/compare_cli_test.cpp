@@ -29,6 +29,12 @@ TEST_F(CompareCli, ClassicalPlannersTableAndPicturesAndResume) {
   EXPECT_NE(again.err.find("[4/4] two_level tsp seed 1: kept from an earlier run"),
             std::string::npos)
       << again.err;
+
+  // Other settings make the earlier runs stale: they are redone, not reused.
+  CommandResult changed =
+      runHcppBinary("compare " + map + " --algos tsp --seeds 1 --set reward.repeat=-3 -o " + out);
+  ASSERT_EQ(changed.exit_code, 0) << changed.err;
+  EXPECT_EQ(changed.err.find("kept from an earlier run"), std::string::npos) << changed.err;
 }
 
 TEST_F(CompareCli, BadArguments) {
@@ -40,7 +46,8 @@ TEST_F(CompareCli, BadArguments) {
   CommandResult is_file = runHcppBinary("compare " + map + " --algos tsp -o " + file);
   EXPECT_EQ(is_file.exit_code, 2);
   EXPECT_NE(is_file.err.find("is a file; give a folder"), std::string::npos) << is_file.err;
-  CommandResult missing = runHcppBinary("compare " + path("none.map") + " --algos tsp -o " + path("c"));
+  CommandResult missing =
+      runHcppBinary("compare " + path("none.map") + " --algos tsp -o " + path("c"));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(path("c")));
 }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numeric>
 
 #include "grid/errors.h"
@@ -17,13 +18,15 @@ float at(const Observation& o, const ObservationShape& s, int channel, int r, in
 TEST(Observation, FullMapChannelsAndScalars) {
   const grid::TaskMap map = grid::parseMap("B12\n.#1\n", "o.map");
   Environment env(map, PlannerSettings{}, 1);
-  ObservationBuilder builder(map, ObservationSettings{});
+  ObservationSettings settings;
+  settings.mode = "full";
+  ObservationBuilder builder(map, settings);
   ASSERT_TRUE(builder.fullMap());
   const ObservationShape s = builder.shape();
   EXPECT_EQ(s.channels, 2 + 6);
   EXPECT_EQ(s.height, 2);
   EXPECT_EQ(s.width, 3);
-  EXPECT_EQ(s.scalars, 4 + 4);
+  EXPECT_EQ(s.scalars, 4 + 4 + 5);
   env.step(grid::Move::E);  // covers (0, 1), level 1
   Observation o;
   builder.build(env, o);
@@ -38,11 +41,17 @@ TEST(Observation, FullMapChannelsAndScalars) {
   EXPECT_EQ(at(o, s, 5, 0, 0), 1.0f);  // station
   EXPECT_EQ(at(o, s, 6, 0, 1), 1.0f);  // UAV
   EXPECT_FLOAT_EQ(std::accumulate(o.grid.begin() + 6 * 6, o.grid.begin() + 7 * 6, 0.0f), 1.0f);
-  EXPECT_LT(o.scalars[0], 1.0f);           // battery used
-  EXPECT_FLOAT_EQ(o.scalars[4], 0.5f);     // half of level 1 left
-  EXPECT_FLOAT_EQ(o.scalars[5], 1.0f);     // all of level 2 left
-  EXPECT_FLOAT_EQ(o.scalars[6], 1.0f);     // k* = 1
+  EXPECT_LT(o.scalars[0], 1.0f);        // battery used
+  EXPECT_FLOAT_EQ(o.scalars[4], 0.5f);  // half of level 1 left
+  EXPECT_FLOAT_EQ(o.scalars[5], 1.0f);  // all of level 2 left
+  EXPECT_FLOAT_EQ(o.scalars[6], 1.0f);  // k* = 1
   EXPECT_FLOAT_EQ(o.scalars[7], 0.0f);
+  EXPECT_FLOAT_EQ(o.scalars[8], 0.0f);         // UAV row 0 of 2
+  EXPECT_FLOAT_EQ(o.scalars[9], 1.0f / 3.0f);  // column 1 of 3
+  // The open level-1 cell (1, 2) lies one row down and one column right.
+  EXPECT_FLOAT_EQ(o.scalars[10], 0.5f);
+  EXPECT_FLOAT_EQ(o.scalars[11], 1.0f / 3.0f);
+  EXPECT_FLOAT_EQ(o.scalars[12], static_cast<float>(std::sqrt(2.0) / std::sqrt(13.0)));
 }
 
 TEST(Observation, LocalCropAndGlobalViewHaveFixedSizes) {
@@ -82,7 +91,8 @@ TEST(Observation, CropAndPooledViewMatchTheFullPlanes) {
   for (int r = 0; r < 30; ++r) {
     for (int c = 0; c < 26; ++c) {
       if ((r * 7 + c * 3) % 5 == 0) map.set({r, c}, grid::CellClass::priority(1 + (r + c) % 2));
-      if ((r * 5 + c) % 17 == 0 && !map.isTask({r, c})) map.set({r, c}, grid::CellClass::obstacle());
+      if ((r * 5 + c) % 17 == 0 && !map.isTask({r, c}))
+        map.set({r, c}, grid::CellClass::obstacle());
     }
   }
   map.set({29, 0}, grid::CellClass::nonTask());
@@ -129,10 +139,49 @@ TEST(Observation, CropAndPooledViewMatchTheFullPlanes) {
   }
 }
 
+TEST(Observation, SmallMapsGetALocalCropAndTheWholeMapCellForCell) {
+  grid::TaskMap map(30, 26, 2);
+  for (int r = 0; r < 30; ++r) {
+    for (int c = 0; c < 26; ++c) {
+      if ((r * 7 + c * 3) % 5 == 0) map.set({r, c}, grid::CellClass::priority(1 + (r + c) % 2));
+      if ((r * 5 + c) % 17 == 0) map.set({r, c}, grid::CellClass::obstacle());
+    }
+  }
+  map.set({29, 0}, grid::CellClass::nonTask());
+  map.addStation({29, 0});
+  map.setStart({29, 0});
+  Environment env(map, PlannerSettings{}, 1);
+  for (grid::Move m : {grid::Move::N, grid::Move::NE, grid::Move::NE, grid::Move::E}) {
+    if (env.isValidMove(m)) env.step(m);
+  }
+  ObservationSettings full_settings;
+  full_settings.mode = "full";
+  const ObservationSettings defaults;  // auto: 30 <= full_map_max, so local_full
+  const ObservationBuilder full(map, full_settings), small(map, defaults);
+  EXPECT_EQ(small.shape().height, defaults.small_local_size);
+  EXPECT_EQ(small.shape().global_size, 30);
+  Observation f, o;
+  full.build(env, f);
+  small.build(env, o);
+  for (int ch = 0; ch < full.shape().channels; ++ch) {
+    for (int r = 0; r < 30; ++r) {
+      for (int c = 0; c < 26; ++c) {
+        int block_col = 0;
+        while ((block_col + 1) * 26 / 30 <= c) ++block_col;
+        EXPECT_EQ(o.global[(ch * 30 + r) * 30 + block_col], f.grid[(ch * 30 + r) * 26 + c])
+            << ch << " " << r << " " << c;
+      }
+    }
+  }
+}
+
 TEST(Observation, EvenLocalSizeIsRefused) {
   ObservationSettings settings;
   settings.local_size = 6;
   const grid::TaskMap map = grid::parseMap("S1\n", "s.map");
+  EXPECT_THROW(ObservationBuilder(map, settings), InputError);
+  settings.local_size = 7;
+  settings.small_local_size = 4;
   EXPECT_THROW(ObservationBuilder(map, settings), InputError);
 }
 

@@ -56,7 +56,7 @@ TEST(Schedules, TauAnnealsLinearlyToItsFloor) {
   EXPECT_DOUBLE_EQ(tauAt(t, 500), 1.25);
   EXPECT_DOUBLE_EQ(tauAt(t, 1000), 0.5);
   EXPECT_DOUBLE_EQ(tauAt(t, 5000), 0.5);  // never below tau_min
-  t.tau_anneal_steps = 0;  // default: 80 % of training.steps
+  t.tau_anneal_steps = 0;                 // default: 80 % of training.steps
   t.steps = 10000;
   EXPECT_DOUBLE_EQ(tauAt(t, 4000), 1.25);
   EXPECT_DOUBLE_EQ(tauAt(t, 9000), 0.5);
@@ -124,6 +124,7 @@ struct Fixture {
       StateBatch one;
       history.toState(one);
       all.grid.insert(all.grid.end(), one.grid.begin(), one.grid.end());
+      all.global.insert(all.global.end(), one.global.begin(), one.global.end());
       all.scalars.insert(all.scalars.end(), one.scalars.begin(), one.scalars.end());
       ++all.batch;
       grid::Move m;
