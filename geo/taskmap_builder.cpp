@@ -193,6 +193,104 @@ DatasetPtr memDataset(int width, int height, const double transform[6], const st
   return ds;
 }
 
+// Receives one rectangle of the warped grid: w x h values, row after row, at column x, row y.
+using ChunkFn = std::function<void(int x, int y, int w, int h, const float* values)>;
+
+// A write-only destination for GDAL's warper that hands every chunk it writes to a function, so
+// the caller reduces each chunk to what it keeps (one byte per cell) while the chunk is still in
+// the cache, instead of holding a whole-grid float raster (330 MB at 10000 x 8000 cells) that is
+// filled, faulted in and read again. Reads (the warper makes none with INIT_DEST) give nodata.
+class ChunkSink : public GDALDataset {
+ public:
+  ChunkSink(const TargetGrid& grid, ChunkFn on_chunk) : on_chunk_(std::move(on_chunk)) {
+    nRasterXSize = grid.cols;
+    nRasterYSize = grid.rows;
+    eAccess = GA_Update;
+    grid.geoTransform(transform_);
+    // As the MEM driver sets it from the same WKT, so the warper builds the same transformer.
+    srs_.importFromWkt(grid.wkt.c_str());
+    srs_.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    SetBand(1, new Band(this));
+  }
+  CPLErr GetGeoTransform(double* transform) override {
+    std::copy(transform_, transform_ + 6, transform);
+    return CE_None;
+  }
+  const OGRSpatialReference* GetSpatialRef() const override { return &srs_; }
+
+ private:
+  class Band : public GDALRasterBand {
+   public:
+    explicit Band(ChunkSink* ds) {
+      poDS = ds;
+      nBand = 1;
+      eDataType = GDT_Float32;
+      eAccess = GA_Update;
+      nRasterXSize = ds->GetRasterXSize();
+      nRasterYSize = ds->GetRasterYSize();
+      nBlockXSize = nRasterXSize;
+      nBlockYSize = 1;
+    }
+    CPLErr SetNoDataValue(double value) override {
+      nodata_ = value;
+      return CE_None;
+    }
+    double GetNoDataValue(int* has) override {
+      if (has) *has = TRUE;
+      return nodata_;
+    }
+    CPLErr IReadBlock(int, int, void* data) override {
+      std::fill_n(static_cast<float*>(data), nBlockXSize, static_cast<float>(nodata_));
+      return CE_None;
+    }
+    CPLErr IWriteBlock(int, int block_y, void* data) override {
+      static_cast<ChunkSink*>(poDS)->on_chunk_(0, block_y, nBlockXSize, 1,
+                                               static_cast<const float*>(data));
+      return CE_None;
+    }
+    // Whole-resolution writes bypass the block cache: the warper's chunk goes straight to the
+    // function (converted to Float32 first if the warper worked in another type).
+    CPLErr IRasterIO(GDALRWFlag flag, int x, int y, int w, int h, void* data, int buf_w, int buf_h,
+                     GDALDataType buf_type, GSpacing pixel_space, GSpacing line_space,
+                     GDALRasterIOExtraArg* extra) override {
+      if (buf_w != w || buf_h != h) {
+        return GDALRasterBand::IRasterIO(flag, x, y, w, h, data, buf_w, buf_h, buf_type,
+                                         pixel_space, line_space, extra);
+      }
+      auto* sink = static_cast<ChunkSink*>(poDS);
+      const int type_size = GDALGetDataTypeSizeBytes(buf_type);
+      if (flag == GF_Read) {
+        const float fill = static_cast<float>(nodata_);
+        for (int r = 0; r < h; ++r) {
+          GDALCopyWords64(&fill, GDT_Float32, 0, static_cast<GByte*>(data) + r * line_space,
+                          buf_type, static_cast<int>(pixel_space), w);
+        }
+        return CE_None;
+      }
+      if (buf_type == GDT_Float32 && pixel_space == type_size && line_space == GSpacing{4} * w) {
+        sink->on_chunk_(x, y, w, h, static_cast<const float*>(data));
+        return CE_None;
+      }
+      std::vector<float>& row = sink->row_;
+      row.resize(w);
+      for (int r = 0; r < h; ++r) {
+        GDALCopyWords64(static_cast<const GByte*>(data) + r * line_space, buf_type,
+                        static_cast<int>(pixel_space), row.data(), GDT_Float32, 4, w);
+        sink->on_chunk_(x, y + r, w, 1, row.data());
+      }
+      return CE_None;
+    }
+
+   private:
+    double nodata_ = std::numeric_limits<double>::quiet_NaN();
+  };
+
+  ChunkFn on_chunk_;
+  double transform_[6];
+  OGRSpatialReference srs_;
+  std::vector<float> row_;
+};
+
 // One band resampled onto the target grid: the mean of the valid source pixels (NaN where there
 // are none) and the valid share in percent.
 struct WarpedBand {
@@ -306,8 +404,49 @@ std::vector<std::uint8_t> rasterize(const std::vector<OGRGeometry*>& geometries,
                                     const TargetGrid& grid, bool all_touched,
                                     const std::string& what);
 
+struct XY {
+  double x, y;
+};
+
+// Area of the part of polygon `ring` (any simple ring, convex or not; first point not repeated)
+// inside the rectangle [x0, x1] x [y0, y1]. Sutherland-Hodgman clipping against the four sides
+// is exact for a convex clip window: a concave ring can leave zero-width slivers along the
+// sides, which add no area. `a` and `b` are scratch space, kept by the caller between cells.
+double clippedArea(const std::vector<XY>& ring, double x0, double y0, double x1, double y1,
+                   std::vector<XY>& a, std::vector<XY>& b) {
+  a = ring;
+  // Keeps the points with sign * (coordinate - limit) >= 0, on x (axis 0) or y (axis 1).
+  auto clip = [&](int axis, double limit, double sign) {
+    b.clear();
+    const std::size_t n = a.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const XY p = a[i], q = a[(i + 1) % n];
+      const double dp = sign * ((axis == 0 ? p.x : p.y) - limit);
+      const double dq = sign * ((axis == 0 ? q.x : q.y) - limit);
+      if (dp >= 0) b.push_back(p);
+      if ((dp >= 0) != (dq >= 0)) {
+        const double t = dp / (dp - dq);
+        b.push_back({p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)});
+      }
+    }
+    a.swap(b);
+  };
+  clip(0, x0, 1);
+  clip(0, x1, -1);
+  clip(1, y0, 1);
+  clip(1, y1, -1);
+  double twice = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const XY p = a[i], q = a[(i + 1) % a.size()];
+    twice += p.x * q.y - q.x * p.y;
+  }
+  return std::abs(twice) / 2;
+}
+
 // The valid share of each cell when every source pixel is valid: the share of the cell the
 // raster covers. Cells the outline crosses get their exact overlap area; the rest are 0 or 100.
+// The overlaps are clipped here rather than with GEOS, whose Intersection() of the 128-point
+// outline with each of the ~40000 crossed cells took half a second on the benchmark.
 std::vector<std::uint8_t> coverageShare(const RasterSource& source, const TargetGrid& grid) {
   TransformPtr to_grid = makeTransform(source.srs, grid.srs);
   const std::unique_ptr<OGRGeometry> outline =
@@ -315,6 +454,12 @@ std::vector<std::uint8_t> coverageShare(const RasterSource& source, const Target
   const std::unique_ptr<OGRGeometry> edge(outline->Boundary());
   const std::vector<std::uint8_t> crossed = rasterize({edge.get()}, grid, true, source.what);
   std::vector<std::uint8_t> share = rasterize({outline.get()}, grid, false, source.what);
+  std::vector<XY> ring;
+  const OGRLinearRing* exterior = outline->toPolygon()->getExteriorRing();
+  for (int i = 0; i + 1 < exterior->getNumPoints(); ++i) {  // the last point repeats the first
+    ring.push_back({exterior->getX(i), exterior->getY(i)});
+  }
+  std::vector<XY> scratch_a, scratch_b;
   const double cell_area = grid.cell * grid.cell;
   for (std::size_t i = 0; i < share.size(); ++i) {
     if (!crossed[i]) {
@@ -322,43 +467,31 @@ std::vector<std::uint8_t> coverageShare(const RasterSource& source, const Target
       continue;
     }
     const int row = static_cast<int>(i / grid.cols), col = static_cast<int>(i % grid.cols);
-    OGRLinearRing ring;
-    const double x0 = grid.min_x + col * grid.cell, y0 = grid.max_y - row * grid.cell;
-    ring.addPoint(x0, y0);
-    ring.addPoint(x0 + grid.cell, y0);
-    ring.addPoint(x0 + grid.cell, y0 - grid.cell);
-    ring.addPoint(x0, y0 - grid.cell);
-    ring.closeRings();
-    OGRPolygon square;
-    square.addRing(&ring);
-    const std::unique_ptr<OGRGeometry> overlap(outline->Intersection(&square));
-    const double area = overlap ? OGR_G_Area(OGRGeometry::ToHandle(overlap.get())) : 0.0;
+    const double x0 = grid.min_x + col * grid.cell, y1 = grid.max_y - row * grid.cell;
+    const double area =
+        clippedArea(ring, x0, y1 - grid.cell, x0 + grid.cell, y1, scratch_a, scratch_b);
     share[i] = static_cast<std::uint8_t>(
         std::lround(std::clamp(area / cell_area, 0.0, 1.0) * kValidPercent));
   }
   return share;
 }
 
-// One GDAL warp of a single-band source onto a single-band MEM grid over `dst_data`.
-void warpInto(GDALDataset* src, void* dst_data, GDALDataType type, const TargetGrid& grid,
-              Resampling resampling, const char* src_nodata, const char* dst_nodata,
-              const ProgressFn& progress, double from, double to, const std::string& what) {
-  double grid_transform[6];
-  grid.geoTransform(grid_transform);
-  DatasetPtr dst = memDataset(grid.cols, grid.rows, grid_transform, grid.wkt, {{dst_data, type}});
+// One GDAL warp of a single-band source onto a single-band grid dataset `dst` (MEM over a buffer,
+// or a ChunkSink).
+void warpInto(GDALDataset* src, GDALDataset* dst, Resampling resampling, const char* src_nodata,
+              const char* dst_nodata, const ProgressFn& progress, double from, double to,
+              const std::string& what) {
   const char* method = resampling == Resampling::Average    ? "average"
                        : resampling == Resampling::Bilinear ? "bilinear"
                                                             : "near";
-  // The kernel runs on every core (NUM_THREADS); no -multi, whose I/O thread allocates its
-  // chunk buffers in its own malloc arena, where they are mapped and faulted in afresh each time
-  // (measured: 2.8x the page faults, +50% CPU on the benchmark).
-  const char* args[] = {"-r",         method,
-                        "-srcnodata", src_nodata,
-                        "-dstnodata", dst_nodata,
-                        "-wo",        "INIT_DEST=NO_DATA",
-                        "-wo",        "NUM_THREADS=ALL_CPUS",
-                        "-wm",        "256",
-                        nullptr};
+  // Single-threaded like gdalwarp's default, so the benchmark against it is like for like (and
+  // the kernel threads bought nothing on a busy machine). No -multi either: its I/O thread
+  // allocates its chunk buffers in its own malloc arena, where they are mapped and faulted in
+  // afresh each time (measured: 2.8x the page faults, +50% CPU on the benchmark). The 256 MB
+  // chunks fix the chunking and so, through the approximate transformer, the results.
+  const char* args[] = {"-r",         method,     "-srcnodata", src_nodata,
+                        "-dstnodata", dst_nodata, "-wo",        "INIT_DEST=NO_DATA",
+                        "-wm",        "256",      nullptr};
   QuietGdalErrors quiet;
   GDALWarpAppOptions* warp_options = GDALWarpAppOptionsNew(const_cast<char**>(args), nullptr);
   struct ProgressRange {
@@ -377,7 +510,7 @@ void warpInto(GDALDataset* src, void* dst_data, GDALDataType type, const TargetG
   GDALDatasetH sources[] = {GDALDataset::ToHandle(src)};
   int usage_error = FALSE;
   GDALDatasetH result =
-      GDALWarp(nullptr, GDALDataset::ToHandle(dst.get()), 1, sources, warp_options, &usage_error);
+      GDALWarp(nullptr, GDALDataset::ToHandle(dst), 1, sources, warp_options, &usage_error);
   GDALWarpAppOptionsFree(warp_options);
   if (result == nullptr) throw InputError(what + ": reprojection failed: " + lastGdalMessage());
 }
@@ -385,10 +518,12 @@ void warpInto(GDALDataset* src, void* dst_data, GDALDataType type, const TargetG
 // Resamples one band onto the grid with GDAL's warper: the mean of the valid pixels, then the
 // valid share by warping the validity mask the same way (average of 0/100). When the source
 // turned out to have no invalid pixel at all, the share is only the raster's coverage of each
-// cell, which the outline gives without a second pass over the pixels.
+// cell, which the outline gives without a second pass over the pixels. With `on_chunk` the
+// values go to it chunk by chunk (NaN where there are none) and WarpedBand::value stays empty.
 WarpedBand warpBand(const RasterSource& source, const ValueScaling& scaling,
                     std::optional<double> nodata, const TargetGrid& grid, Resampling resampling,
-                    const ProgressFn& progress, double progress_from, double progress_to) {
+                    const ProgressFn& progress, double progress_from, double progress_to,
+                    const ChunkFn& on_chunk = {}) {
   GDALRasterBand* band = source.ds->GetRasterBand(source.band);
   int has_nodata = 0;
   const double file_nodata = band->GetNoDataValue(&has_nodata);
@@ -403,11 +538,22 @@ WarpedBand warpBand(const RasterSource& source, const ValueScaling& scaling,
 
   WarpedBand out;
   const std::size_t cells = static_cast<std::size_t>(grid.rows) * grid.cols;
-  out.value.assign(cells, kNaN);
+  double grid_transform[6];
+  grid.geoTransform(grid_transform);
   const double middle = (progress_from + progress_to) / 2;
   CleanedSource values(source, scaling, use_nodata, nodata_value, pad, CleanedSource::Shows::Value);
-  warpInto(&values, out.value.data(), GDT_Float32, grid, resampling, "nan", "nan", progress,
-           progress_from, middle, source.what);
+  {
+    DatasetPtr dst;
+    if (on_chunk) {
+      dst.reset(new ChunkSink(grid, on_chunk));
+    } else {
+      out.value.assign(cells, kNaN);
+      dst = memDataset(grid.cols, grid.rows, grid_transform, grid.wkt,
+                       {{out.value.data(), GDT_Float32}});
+    }
+    warpInto(&values, dst.get(), resampling, "nan", "nan", progress, progress_from, middle,
+             source.what);
+  }
   if (values.invalidPixelsRead() == 0) {
     out.valid_percent = coverageShare(source, grid);
   } else {
@@ -415,8 +561,10 @@ WarpedBand warpBand(const RasterSource& source, const ValueScaling& scaling,
     // 255 never occurs in the mask: every pixel counts, so the average is the valid share.
     CleanedSource validity(source, scaling, use_nodata, nodata_value, pad,
                            CleanedSource::Shows::Validity);
-    warpInto(&validity, out.valid_percent.data(), GDT_Byte, grid, resampling, "255", "0", progress,
-             middle, progress_to, source.what);
+    DatasetPtr dst = memDataset(grid.cols, grid.rows, grid_transform, grid.wkt,
+                                {{out.valid_percent.data(), GDT_Byte}});
+    warpInto(&validity, dst.get(), resampling, "255", "0", progress, middle, progress_to,
+             source.what);
   }
   if (progress) progress(progress_to, "warp");
   return out;
@@ -861,54 +1009,92 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
                      " cells; choose a larger cell size or a smaller --aoi");
   }
 
+  // -- Thresholds, when the data does not decide them: then a single band can be classified
+  // chunk by chunk as the warper writes it, and no whole-grid float raster is ever kept.
+  Thresholds thresholds;
+  if (options.quantiles) {
+    // Computed from the values below.
+  } else if (!options.thresholds.empty()) {
+    thresholds.values = options.thresholds;
+    thresholds.method = "given (--thresholds)";
+  } else {
+    thresholds.values = paperThresholds();
+    thresholds.method = "paper CCC thresholds (Fu et al. 2025, section 2.1)";
+  }
+  // Each cell's level (0 for non-task) by its value alone, or kNoValue where the value is NaN
+  // (no valid pixel, or an index that is undefined there); the valid share and the AOI are
+  // applied afterwards.
+  constexpr std::uint8_t kNoValue = 0xff;
+  auto levelOfValue = [&](float v) {
+    return std::isfinite(v)
+               ? static_cast<std::uint8_t>(classify(v, thresholds.values, options.invert))
+               : kNoValue;
+  };
+
   // -- Warp every band onto the grid and compute the value to classify.
   const std::size_t cells = static_cast<std::size_t>(grid.rows) * grid.cols;
-  std::vector<WarpedBand> warped;
-  for (std::size_t i = 0; i < rasters.size(); ++i) {
-    const RasterSource& r = rasters[i];
-    const ValueScaling scaling = options.index == ChlorophyllIndex::None
-                                     ? ValueScaling{}
-                                     : reflectanceScaling(r.ds->GetRasterBand(r.band));
-    const double from = 0.05 + 0.8 * i / rasters.size();
-    const double to = 0.05 + 0.8 * (i + 1) / rasters.size();
-    warped.push_back(
-        warpBand(r, scaling, options.nodata, grid, options.resampling, progress, from, to));
-  }
-  std::vector<float> value;
+  std::vector<std::uint8_t> level_of;
   std::vector<std::uint8_t> valid_percent;
-  if (options.index == ChlorophyllIndex::None) {
-    value = std::move(warped[0].value);
-    valid_percent = std::move(warped[0].valid_percent);
-  } else {
-    value.assign(cells, kNaN);
-    valid_percent.assign(cells, 0);
-    for (std::size_t c = 0; c < cells; ++c) {
-      std::uint8_t share = 255;
-      for (const WarpedBand& w : warped) share = std::min(share, w.valid_percent[c]);
-      valid_percent[c] = share;
-      auto band = [&](std::size_t k) { return static_cast<double>(warped[k].value[c]); };
-      double v = NAN;
-      // Band order is that of `needed` above.
-      switch (options.index) {
-        case ChlorophyllIndex::CIRedEdge:
-          v = band(1) / band(0) - 1.0;
-          break;
-        case ChlorophyllIndex::NDRE:
-          v = (band(1) - band(0)) / (band(1) + band(0));
-          break;
-        case ChlorophyllIndex::NDVI:
-          v = (band(1) - band(0)) / (band(1) + band(0));
-          break;
-        case ChlorophyllIndex::MTCI:
-          v = (band(2) - band(1)) / (band(1) - band(0));
-          break;
-        case ChlorophyllIndex::None:
-          break;
+  std::vector<float> value;
+  if (options.index == ChlorophyllIndex::None && !options.quantiles) {
+    // Chunks the warper skips (no source pixel in them) are never written: they stay kNoValue.
+    level_of.assign(cells, kNoValue);
+    const ChunkFn classify_chunk = [&](int x, int y, int w, int h, const float* values) {
+      for (int r = 0; r < h; ++r) {
+        std::uint8_t* out = level_of.data() + static_cast<std::size_t>(y + r) * grid.cols + x;
+        const float* in = values + static_cast<std::size_t>(r) * w;
+        for (int c = 0; c < w; ++c) out[c] = levelOfValue(in[c]);
       }
-      value[c] = std::isfinite(v) ? static_cast<float>(v) : kNaN;
+    };
+    const RasterSource& r = rasters.front();
+    valid_percent = warpBand(r, ValueScaling{}, options.nodata, grid, options.resampling, progress,
+                             0.05, 0.85, classify_chunk)
+                        .valid_percent;
+  } else {
+    std::vector<WarpedBand> warped;
+    for (std::size_t i = 0; i < rasters.size(); ++i) {
+      const RasterSource& r = rasters[i];
+      const ValueScaling scaling = options.index == ChlorophyllIndex::None
+                                       ? ValueScaling{}
+                                       : reflectanceScaling(r.ds->GetRasterBand(r.band));
+      const double from = 0.05 + 0.8 * i / rasters.size();
+      const double to = 0.05 + 0.8 * (i + 1) / rasters.size();
+      warped.push_back(
+          warpBand(r, scaling, options.nodata, grid, options.resampling, progress, from, to));
+    }
+    if (options.index == ChlorophyllIndex::None) {
+      value = std::move(warped[0].value);
+      valid_percent = std::move(warped[0].valid_percent);
+    } else {
+      value.assign(cells, kNaN);
+      valid_percent.assign(cells, 0);
+      for (std::size_t c = 0; c < cells; ++c) {
+        std::uint8_t share = 255;
+        for (const WarpedBand& w : warped) share = std::min(share, w.valid_percent[c]);
+        valid_percent[c] = share;
+        auto band = [&](std::size_t k) { return static_cast<double>(warped[k].value[c]); };
+        double v = NAN;
+        // Band order is that of `needed` above.
+        switch (options.index) {
+          case ChlorophyllIndex::CIRedEdge:
+            v = band(1) / band(0) - 1.0;
+            break;
+          case ChlorophyllIndex::NDRE:
+            v = (band(1) - band(0)) / (band(1) + band(0));
+            break;
+          case ChlorophyllIndex::NDVI:
+            v = (band(1) - band(0)) / (band(1) + band(0));
+            break;
+          case ChlorophyllIndex::MTCI:
+            v = (band(2) - band(1)) / (band(1) - band(0));
+            break;
+          case ChlorophyllIndex::None:
+            break;
+        }
+        value[c] = std::isfinite(v) ? static_cast<float>(v) : kNaN;
+      }
     }
   }
-  warped.clear();
   report(0.86, "classify");
 
   // -- Which cells may be classified: enough valid pixels, and inside the AOI.
@@ -922,43 +1108,8 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
     return std::isfinite(value[c]) && valid_percent[c] >= min_percent && (!aoi || inside[c]);
   };
 
-  // Without an AOI the extent is that of the valid data: trim empty rows and columns.
-  int top = grid.rows, bottom = -1, left = grid.cols, right = -1;
-  for (int r = 0; r < grid.rows; ++r) {
-    for (int c = 0; c < grid.cols; ++c) {
-      const std::size_t i = static_cast<std::size_t>(r) * grid.cols + c;
-      if (!std::isfinite(value[i]) || (aoi && !inside[i])) continue;
-      top = std::min(top, r), bottom = std::max(bottom, r);
-      left = std::min(left, c), right = std::max(right, c);
-    }
-  }
-  if (bottom < 0) {
-    throw InputError(rasters.front().what +
-                     ": every pixel in the area is nodata (nodata value, "
-                     "NaN or inf); check --band, --nodata and --aoi");
-  }
-  if (!aoi && (top > 0 || left > 0 || bottom < grid.rows - 1 || right < grid.cols - 1)) {
-    const int rows = bottom - top + 1, cols = right - left + 1;
-    auto crop = [&](auto& data) {
-      using T = typename std::decay_t<decltype(data)>::value_type;
-      std::vector<T> out(static_cast<std::size_t>(rows) * cols);
-      for (int r = 0; r < rows; ++r) {
-        std::copy_n(data.begin() + static_cast<std::size_t>(r + top) * grid.cols + left, cols,
-                    out.begin() + static_cast<std::size_t>(r) * cols);
-      }
-      data.swap(out);
-    };
-    crop(value);
-    crop(valid_percent);
-    grid.min_x += left * grid.cell;
-    grid.max_y -= top * grid.cell;
-    grid.rows = rows;
-    grid.cols = cols;
-  }
-  const std::size_t grid_cells = static_cast<std::size_t>(grid.rows) * grid.cols;
-
-  // -- Thresholds.
-  Thresholds thresholds;
+  // -- Thresholds from the data. The cells cropped away below are all NaN or outside the AOI,
+  // so they would not count here either.
   if (options.quantiles) {
     const double floor = options.floor                             ? *options.floor
                          : !options.thresholds.empty()             ? options.thresholds.front()
@@ -966,7 +1117,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
                                                                    : -kInf;
     const double cap = options.thresholds.empty() ? kInf : options.thresholds.back();
     std::vector<float> above;
-    for (std::size_t c = 0; c < grid_cells; ++c) {
+    for (std::size_t c = 0; c < cells; ++c) {
       if (usable(c) && value[c] >= floor && value[c] <= cap) above.push_back(value[c]);
     }
     if (above.empty()) {
@@ -989,23 +1140,59 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
     }
     thresholds.method =
         "equal-count quantiles of " + std::to_string(above.size()) + " cells at or above the floor";
-  } else if (!options.thresholds.empty()) {
-    thresholds.values = options.thresholds;
-    thresholds.method = "given (--thresholds)";
-  } else {
-    thresholds.values = paperThresholds();
-    thresholds.method = "paper CCC thresholds (Fu et al. 2025, section 2.1)";
+  }
+  if (level_of.empty()) {
+    level_of.resize(cells);
+    for (std::size_t c = 0; c < cells; ++c) level_of[c] = levelOfValue(value[c]);
+    value = {};
   }
 
-  // -- Classify.
-  std::vector<std::uint8_t> level_of(grid_cells, 0);
-  for (std::size_t c = 0; c < grid_cells; ++c) {
-    if (usable(c)) {
-      level_of[c] =
-          static_cast<std::uint8_t>(classify(value[c], thresholds.values, options.invert));
+  // Without an AOI the extent is that of the valid data: trim empty rows and columns.
+  int top = grid.rows, bottom = -1, left = grid.cols, right = -1;
+  for (int r = 0; r < grid.rows; ++r) {
+    const std::uint8_t* row = level_of.data() + static_cast<std::size_t>(r) * grid.cols;
+    const std::uint8_t* row_inside =
+        aoi ? inside.data() + static_cast<std::size_t>(r) * grid.cols : nullptr;
+    int first = -1, last = -1;
+    for (int c = 0; c < grid.cols; ++c) {
+      if (row[c] == kNoValue || (row_inside && !row_inside[c])) continue;
+      if (first < 0) first = c;
+      last = c;
     }
+    if (first < 0) continue;
+    top = std::min(top, r), bottom = std::max(bottom, r);
+    left = std::min(left, first), right = std::max(right, last);
   }
-  value = {};
+  if (bottom < 0) {
+    throw InputError(rasters.front().what +
+                     ": every pixel in the area is nodata (nodata value, "
+                     "NaN or inf); check --band, --nodata and --aoi");
+  }
+
+  // -- Classify: a level only where the share of valid pixels is enough, inside the AOI.
+  for (std::size_t c = 0; c < cells; ++c) {
+    const std::uint8_t level = level_of[c];
+    level_of[c] = level != kNoValue && valid_percent[c] >= min_percent && (!aoi || inside[c])
+                      ? level
+                      : std::uint8_t{0};
+  }
+  valid_percent = {};
+  inside = {};
+  if (!aoi && (top > 0 || left > 0 || bottom < grid.rows - 1 || right < grid.cols - 1)) {
+    const int rows = bottom - top + 1, cols = right - left + 1;
+    // In place: every row moves to an earlier (or the same) position.
+    for (int r = 0; r < rows; ++r) {
+      std::memmove(level_of.data() + static_cast<std::size_t>(r) * cols,
+                   level_of.data() + static_cast<std::size_t>(r + top) * grid.cols + left, cols);
+    }
+    level_of.resize(static_cast<std::size_t>(rows) * cols);
+    level_of.shrink_to_fit();
+    grid.min_x += left * grid.cell;
+    grid.max_y -= top * grid.cell;
+    grid.rows = rows;
+    grid.cols = cols;
+  }
+  const std::size_t grid_cells = static_cast<std::size_t>(grid.rows) * grid.cols;
   int merged_patches = 0;
   if (options.min_patch_cells > 1) {
     merged_patches =
@@ -1013,8 +1200,17 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   }
   report(0.9, "obstacles");
 
+  grid::TaskMap map(grid.rows, grid.cols, options.levels);
+  map.geo().crs_wkt = grid.wkt;
+  map.geo().crs_definition = grid.definition;
+  map.geo().origin_x = grid.min_x;
+  map.geo().origin_y = grid.max_y;
+  map.geo().cell_size = grid.cell;
+  // Final codes are settled here first (in the levels' buffer), and copied into the map only
+  // once the start and the stations are known (the map refuses a task cell under its start).
+  std::vector<std::uint8_t>& code = level_of;
+
   // -- Obstacles.
-  std::vector<std::uint8_t> obstacle(grid_cells, 0);
   for (const std::string& path : options.obstacles) {
     Geometries geometries = readGeometries(path, path, grid.srs);
     std::vector<std::unique_ptr<OGRGeometry>> buffered;
@@ -1028,20 +1224,9 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
       }
     }
     const std::vector<std::uint8_t> mask = rasterize(burn, grid, true, path);
-    for (std::size_t c = 0; c < grid_cells; ++c) obstacle[c] |= mask[c];
-  }
-
-  grid::TaskMap map(grid.rows, grid.cols, options.levels);
-  map.geo().crs_wkt = grid.wkt;
-  map.geo().crs_definition = grid.definition;
-  map.geo().origin_x = grid.min_x;
-  map.geo().origin_y = grid.max_y;
-  map.geo().cell_size = grid.cell;
-  // Final codes are settled here first, and copied into the map only once the start and the
-  // stations are known (the map refuses a task cell under its start).
-  std::vector<std::uint8_t> code(grid_cells, 0);
-  for (std::size_t c = 0; c < grid_cells; ++c) {
-    code[c] = obstacle[c] ? grid::TaskMap::kObstacleCode : level_of[c];
+    for (std::size_t c = 0; c < grid_cells; ++c) {
+      if (mask[c]) code[c] = grid::TaskMap::kObstacleCode;
+    }
   }
 
   // -- Stations and start. They take their cell out of the task area.
@@ -1120,11 +1305,14 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   }
   map.setStart(*start);
   for (grid::Cell s : station_cells) map.addStation(s);
-  for (std::size_t c = 0; c < grid_cells; ++c) {
-    if (code[c] == grid::TaskMap::kObstacleCode) {
-      map.set(map.cellOf(static_cast<int>(c)), grid::CellClass::obstacle());
-    } else if (code[c] > 0) {
-      map.set(map.cellOf(static_cast<int>(c)), grid::CellClass::priority(code[c]));
+  std::vector<grid::CellClass> classes(options.levels + 1);
+  for (int k = 1; k <= options.levels; ++k) classes[k] = grid::CellClass::priority(k);
+  for (int r = 0; r < grid.rows; ++r) {
+    const std::uint8_t* row = code.data() + static_cast<std::size_t>(r) * grid.cols;
+    for (int c = 0; c < grid.cols; ++c) {
+      if (row[c] == 0) continue;
+      map.set({r, c}, row[c] == grid::TaskMap::kObstacleCode ? grid::CellClass::obstacle()
+                                                             : classes[row[c]]);
     }
   }
   if (map.taskCellCount() == 0) {

@@ -50,8 +50,9 @@ run_all() {
 sync
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 run_all ""
-# Most of taskmap's extra time is first-touch page faults on its ~1 GB of grids; transparent huge
-# pages for malloc (glibc >= 2.35) remove most of them. Measured for both tools alike.
+# Much of both tools' system time is first-touch page faults on their buffers (taskmap: the byte
+# grids, GDAL's block cache and the writer's copy, ~800 MB); transparent huge pages for malloc
+# (glibc >= 2.35) remove most of them. Measured for both tools alike.
 export GLIBC_TUNABLES=glibc.malloc.hugetlb=1
 run_all "+thp"
 unset GLIBC_TUNABLES

@@ -103,6 +103,39 @@ TEST_F(TaskMapBuilder, QuantilesGiveEqualCountsAboveTheFloor) {
             std::string::npos);
 }
 
+TEST_F(TaskMapBuilder, FixedThresholdsClassifiedPerChunkMatchTheStoredValues) {
+  // Fixed thresholds classify each chunk as the warper writes it; quantiles keep the warped
+  // values and classify afterwards. The quantiles' own thresholds given back as --thresholds
+  // must give the same map, nodata and the partial cells at the reprojected edges included.
+  RasterSpec spec;
+  spec.cols = 80;
+  spec.rows = 70;
+  spec.crs = "EPSG:4326";
+  spec.has_nodata = true;
+  spec.nodata = -1;
+  const double transform[6] = {125.4, 0.00025, 0, 43.8, 0, -0.00018};
+  std::copy(transform, transform + 6, spec.transform);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ccc(50000, 600000);
+  std::vector<double> values(80 * 70);
+  for (double& v : values) v = ccc(rng);
+  for (int i = 0; i < 40; ++i) values[i * 97 % values.size()] = i % 2 ? -1 : kNaN;
+  writeRaster(path("ccc.tif"), spec, values);
+  TaskMapOptions o;
+  o.input = path("ccc.tif");
+  o.quantiles = true;
+  const grid::TaskMap from_values = geo::buildTaskMap(o);
+  o.quantiles = false;
+  o.thresholds = geo::parseThresholds(from_values.metadata().at("thresholds"), "--thresholds");
+  // The quantiles are Float32 values, printed with 10 digits: back to the exact float.
+  for (double& t : o.thresholds) t = static_cast<float>(t);
+  const grid::TaskMap per_chunk = geo::buildTaskMap(o);
+  ASSERT_EQ(per_chunk.rows(), from_values.rows());
+  ASSERT_EQ(per_chunk.cols(), from_values.cols());
+  EXPECT_EQ(per_chunk.codes(), from_values.codes());
+  EXPECT_GT(per_chunk.taskCellCount(), 1000);
+}
+
 TEST_F(TaskMapBuilder, NanInfinityAndNodataAreNeverTaskCells) {
   RasterSpec spec;
   spec.cols = 6;
