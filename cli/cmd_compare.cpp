@@ -45,6 +45,7 @@ struct CompareOptions {
   int seeds = 3;
   long steps = 0;
   int threads = 1;
+  bool only_finished = false;
   std::string output_dir;
   SettingsOptions settings;
 };
@@ -142,6 +143,9 @@ CommandRunner registerCompareCommand(CLI::App& app) {
   cmd->add_option("--steps", options->steps,
                   "Training steps per learned run (default training.steps)")
       ->check(CLI::PositiveNumber);
+  cmd->add_flag("--only-finished", options->only_finished,
+                "Run nothing: write the tables from the runs already in the output folder (for "
+                "comparisons run in parts, e.g. one process per map)");
   cmd->add_option("--threads", options->threads, "Torch threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
@@ -207,6 +211,10 @@ CommandRunner registerCompareCommand(CLI::App& app) {
               continue;
             }
           }
+          if (options->only_finished) {
+            terminal.err << "not run (--only-finished)\n";
+            continue;
+          }
           RunRecord record;
           record.steps = options->steps;
           planner::PlanningProblem problem;
@@ -265,8 +273,8 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     // Tables: medians and ranges over the seeds that finished.
     std::ostringstream md, csv;
     md << "# hcpp compare\n\n"
-       << "Median [range] over seeds 0.." << options->seeds - 1
-       << " per algorithm; learned algorithms trained for "
+       << "Median [range] over the seeds run of 0.." << options->seeds - 1
+       << " (the complete column counts them) per algorithm; learned algorithms trained for "
        << (options->steps > 0 ? options->steps : settings.rl.training.steps)
        << " steps each. Rows marked (paper) are the paper's figures on its own maps.\n";
     csv << "map,algorithm,seeds,path_length,path_length_min,path_length_max,coverage_efficiency,"

@@ -37,14 +37,18 @@ struct SqueezeExciteImpl : nn::Module {
 TORCH_MODULE(SqueezeExcite);
 
 // Depthwise 3x3 (one filter per channel) then pointwise 1x1: about 1/9 of a full 3x3's cost.
+// se_reduction 0: no squeeze-excitation in this block.
 struct SeparableBlockImpl : nn::Module {
   SeparableBlockImpl(int in, int out, int stride, int se_reduction) {
     depthwise = register_module(
         "depthwise", nn::Conv2d(nn::Conv2dOptions(in, in, 3).stride(stride).padding(1).groups(in)));
     pointwise = register_module("pointwise", nn::Conv2d(nn::Conv2dOptions(in, out, 1)));
-    se = register_module("se", SqueezeExcite(out, se_reduction));
+    if (se_reduction > 0) se = register_module("se", SqueezeExcite(out, se_reduction));
   }
-  Tensor forward(const Tensor& x) { return se(torch::relu(pointwise(depthwise(x)))); }
+  Tensor forward(const Tensor& x) {
+    const Tensor y = torch::relu(pointwise(depthwise(x)));
+    return se ? se(y) : y;
+  }
   nn::Conv2d depthwise{nullptr}, pointwise{nullptr};
   SqueezeExcite se{nullptr};
 };
@@ -53,10 +57,14 @@ TORCH_MODULE(SeparableBlock);
 // Encodes one view (the map or local crop, or the pooled global view) of a frame. The second
 // layer has stride 2: it quarters the cost of everything after it.
 struct ViewEncoderImpl : nn::Module {
-  ViewEncoderImpl(int channels, int size_h, int size_w, int width, bool separable,
-                  int se_reduction) {
+  ViewEncoderImpl(int channels, int size_h, int size_w, int width, bool separable, int se_reduction,
+                  bool se_first_block) {
     if (separable) {
-      block1 = register_module("block1", SeparableBlock(channels, width, 1, se_reduction));
+      // Squeeze-excitation on the full-resolution block cost more than both convolutions of the
+      // encoder (3.7 ms forward + backward on [256, 32, 12, 12] against 0.7 ms after the stride-2
+      // block, measured on the 2-core machine), so by default only the second block has it.
+      block1 = register_module(
+          "block1", SeparableBlock(channels, width, 1, se_first_block ? se_reduction : 0));
       block2 = register_module("block2", SeparableBlock(width, width, 2, se_reduction));
     } else {
       conv1 =
@@ -102,14 +110,16 @@ struct QNetImpl : nn::Module {
     const ObservationShape& s = spec.shape;
     const NetworkSettings& n = spec.network;
     moe = spec.algorithm == Algorithm::MoeD3qn;
+    n_frame_skip = moe && n.use_lstm && n.frame_skip;
     const int width = moe ? n.frame_channels : n.conv_channels;
     grid_encoder = register_module(
-        "grid_encoder", ViewEncoder(s.channels, s.height, s.width, width, moe, n.se_reduction));
+        "grid_encoder",
+        ViewEncoder(s.channels, s.height, s.width, width, moe, n.se_reduction, n.se_first_block));
     int flat = grid_encoder->flat;
     if (s.global_size > 0) {
       global_encoder = register_module(
-          "global_encoder",
-          ViewEncoder(s.channels, s.global_size, s.global_size, width, moe, n.se_reduction));
+          "global_encoder", ViewEncoder(s.channels, s.global_size, s.global_size, width, moe,
+                                        n.se_reduction, n.se_first_block));
       flat += global_encoder->flat;
     }
     const int features = moe ? n.frame_features : n.hidden;
@@ -128,7 +138,7 @@ struct QNetImpl : nn::Module {
       lstm = register_module(
           "lstm",
           nn::LSTM(nn::LSTMOptions(features, n.lstm_hidden).bidirectional(true).batch_first(true)));
-      state_width = 2 * n.lstm_hidden;
+      state_width = 2 * n.lstm_hidden + (n.frame_skip ? features : 0);
     }
     experts = register_module("experts", nn::ModuleList());
     for (int e = 0; e < n.experts; ++e) experts->push_back(Expert(state_width, n.expert_hidden));
@@ -162,7 +172,8 @@ struct QNetImpl : nn::Module {
       // h_n: [2 directions, N, hidden]; the forward direction's last state has read frames
       // 1..T, the backward one's T..1. Both together are the state (Eq. 10).
       const Tensor h_n = std::get<0>(std::get<1>(lstm->forward(f)));
-      h = torch::cat({h_n[0], h_n[1]}, 1);
+      h = n_frame_skip ? torch::cat({h_n[0], h_n[1], f.select(1, frames - 1)}, 1)
+                       : torch::cat({h_n[0], h_n[1]}, 1);
     } else {
       h = f.select(1, frames - 1);
     }
@@ -176,6 +187,7 @@ struct QNetImpl : nn::Module {
 
   AgentSpec spec;
   bool moe = false;
+  bool n_frame_skip = false;
   ViewEncoder grid_encoder{nullptr}, global_encoder{nullptr};
   nn::Linear frame_fc{nullptr}, q_head{nullptr}, value{nullptr}, advantage{nullptr};
   nn::LSTM lstm{nullptr};

@@ -38,11 +38,15 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
   r.addInt("network.hidden", &n.hidden, 1, 65536, "plain CNN: fully connected layer width");
   r.addInt("network.frame_channels", &n.frame_channels, 1, 1024,
            "MoE-D3QN: channels of the depthwise-separable conv blocks");
+  r.addBool("network.se_first_block", &n.se_first_block,
+            "squeeze-excitation in the first separable block as well as the second");
   r.addInt("network.se_reduction", &n.se_reduction, 1, 1024,
            "MoE-D3QN: squeeze-excitation bottleneck = channels / this");
   r.addInt("network.frame_features", &n.frame_features, 1, 65536,
            "MoE-D3QN: per-frame feature width (the scalars join this linear layer)");
   r.addInt("network.history", &n.history, 1, 64, "MoE-D3QN: frames T the Bi-LSTM reads");
+  r.addBool("network.frame_skip", &n.frame_skip,
+            "MoE state = the Bi-LSTM's final states plus the current frame's features");
   r.addBool("network.use_lstm", &n.use_lstm,
             "MoE-D3QN: Bi-LSTM over the frames (false: last frame's features, an ablation)");
   r.addInt("network.lstm_hidden", &n.lstm_hidden, 1, 4096, "MoE-D3QN: LSTM width per direction");

@@ -27,13 +27,17 @@ struct NetworkSettings {
   int conv_channels = 32;
   int hidden = 256;  // the plain CNN's fully connected layer
   // MoE-D3QN (Eq. 10-13).
-  int frame_channels = 32;   // channels of the depthwise-separable blocks
-  int se_reduction = 4;      // squeeze-excitation bottleneck = channels / se_reduction
-  int frame_features = 128;  // per-frame linear layer (the scalars join here)
-  int history = 4;           // T: frames the Bi-LSTM reads
-  bool use_lstm = true;      // false: the last frame's features only (ablation)
-  int lstm_hidden = 64;      // per direction; the state is both final hidden states, 2 x this
-  int experts = 4;           // E
+  int frame_channels = 16;      // channels of the depthwise-separable blocks
+  bool se_first_block = false;  // squeeze-excitation in the first block too (measured slower)
+  int se_reduction = 4;         // squeeze-excitation bottleneck = channels / se_reduction
+  int frame_features = 64;      // per-frame linear layer (the scalars join here)
+  int history = 4;              // T: frames the Bi-LSTM reads
+  bool use_lstm = true;         // false: the last frame's features only (ablation)
+  int lstm_hidden = 64;         // per direction; the state is both final hidden states, 2 x this
+  // The current frame's features beside the Bi-LSTM's final states: the experts then see this
+  // frame's view without it passing through the LSTM's gates (docs/algorithms.md).
+  bool frame_skip = true;
+  int experts = 4;  // E
   int expert_hidden = 128;
   int gate_rank = 8;  // r of the low-rank gate h -> r -> E
 };

@@ -30,6 +30,17 @@ TEST_F(CompareCli, ClassicalPlannersTableAndPicturesAndResume) {
             std::string::npos)
       << again.err;
 
+  // --only-finished writes the tables from what is there and runs nothing.
+  CommandResult tables =
+      runHcppBinary("compare " + map + " --algos astar,ga,tsp --seeds 2 --only-finished -o " + out);
+  ASSERT_EQ(tables.exit_code, 0) << tables.err;
+  EXPECT_NE(tables.err.find("two_level ga seed 1: not run (--only-finished)"), std::string::npos)
+      << tables.err;
+  const std::string partial = readAll(out + "/table.md");
+  EXPECT_NE(partial.find("| tsp | 2/2 | 47 |"), std::string::npos) << partial;
+  EXPECT_EQ(partial.find("| ga |"), std::string::npos) << partial;
+  EXPECT_FALSE(std::filesystem::exists(out + "/runs/two_level__ga__s0.json"));
+
   // Other settings make the earlier runs stale: they are redone, not reused.
   CommandResult changed =
       runHcppBinary("compare " + map + " --algos tsp --seeds 1 --set reward.repeat=-3 -o " + out);
