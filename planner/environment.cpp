@@ -73,7 +73,7 @@ void Environment::reset(std::uint64_t seed) {
   recharges_ = 0;
   obstacle_entries_ = 0;
   energy_used_ = 0.0;
-  nearest_hint_ = -1;
+  nearest_target_ = -1;
   termination_ = Termination::None;
   trajectory_.clear();
   updateCurrentLevel();
@@ -353,12 +353,14 @@ void Environment::updateCurrentLevel() {
       break;
     }
   }
-  nearest_hint_ = -1;
+  nearest_target_ = -1;
 }
 
 double Environment::nearestDistance(Cell from, int level) {
-  nearest_target_ = -1;
-  if (level == 0) return 0.0;
+  if (level == 0) {
+    nearest_target_ = -1;
+    return 0.0;
+  }
   return geodesic_ ? nearestGeodesic(from, level) : nearestEuclidean(from, level);
 }
 
@@ -368,12 +370,12 @@ double Environment::nearestEuclidean(Cell from, int level) {
   // upper bound that usually ends the search after a ring or two.
   double best2 = std::numeric_limits<double>::infinity();
   int best_index = -1;
-  if (nearest_hint_ >= 0 && isTarget(nearest_hint_, level)) {
-    const Cell h = map_.cellOf(nearest_hint_);
+  if (nearest_target_ >= 0 && isTarget(nearest_target_, level)) {
+    const Cell h = map_.cellOf(nearest_target_);
     const double dr = h.row - from.row;
     const double dc = h.col - from.col;
     best2 = dr * dr + dc * dc;
-    best_index = nearest_hint_;
+    best_index = nearest_target_;
   }
   const int max_radius = std::max(map_.rows(), map_.cols());
   for (int r = 0; r <= max_radius; ++r) {
@@ -404,7 +406,6 @@ double Environment::nearestEuclidean(Cell from, int level) {
       visit(row, c1);
     }
   }
-  nearest_hint_ = best_index;
   nearest_target_ = best_index;
   return best_index >= 0 ? std::sqrt(best2) : 0.0;
 }
@@ -447,6 +448,7 @@ double Environment::nearestGeodesic(Cell from, int level) {
       }
     }
   }
+  nearest_target_ = -1;
   return 0.0;
 }
 

@@ -147,7 +147,7 @@ class Environment {
   int obstacle_entries_ = 0;
   double energy_used_ = 0.0;
   double nearest_distance_ = 0.0;
-  int nearest_hint_ = -1;  // last nearest target, an upper bound for the next search
+  // The last nearest target (-1: none); also the upper bound the next Euclidean search starts from.
   int nearest_target_ = -1;
   Termination termination_ = Termination::None;
   bool record_ = true;

@@ -110,7 +110,7 @@ struct QNetImpl : nn::Module {
     const ObservationShape& s = spec.shape;
     const NetworkSettings& n = spec.network;
     moe = spec.algorithm == Algorithm::MoeD3qn;
-    n_frame_skip = moe && n.use_lstm && n.frame_skip;
+    frame_skip = moe && n.use_lstm && n.frame_skip;
     const int width = moe ? n.frame_channels : n.conv_channels;
     grid_encoder = register_module(
         "grid_encoder",
@@ -138,7 +138,7 @@ struct QNetImpl : nn::Module {
       lstm = register_module(
           "lstm",
           nn::LSTM(nn::LSTMOptions(features, n.lstm_hidden).bidirectional(true).batch_first(true)));
-      state_width = 2 * n.lstm_hidden + (n.frame_skip ? features : 0);
+      state_width = 2 * n.lstm_hidden + (frame_skip ? features : 0);
     }
     experts = register_module("experts", nn::ModuleList());
     for (int e = 0; e < n.experts; ++e) experts->push_back(Expert(state_width, n.expert_hidden));
@@ -172,8 +172,8 @@ struct QNetImpl : nn::Module {
       // h_n: [2 directions, N, hidden]; the forward direction's last state has read frames
       // 1..T, the backward one's T..1. Both together are the state (Eq. 10).
       const Tensor h_n = std::get<0>(std::get<1>(lstm->forward(f)));
-      h = n_frame_skip ? torch::cat({h_n[0], h_n[1], f.select(1, frames - 1)}, 1)
-                       : torch::cat({h_n[0], h_n[1]}, 1);
+      h = frame_skip ? torch::cat({h_n[0], h_n[1], f.select(1, frames - 1)}, 1)
+                     : torch::cat({h_n[0], h_n[1]}, 1);
     } else {
       h = f.select(1, frames - 1);
     }
@@ -187,7 +187,7 @@ struct QNetImpl : nn::Module {
 
   AgentSpec spec;
   bool moe = false;
-  bool n_frame_skip = false;
+  bool frame_skip = false;
   ViewEncoder grid_encoder{nullptr}, global_encoder{nullptr};
   nn::Linear frame_fc{nullptr}, q_head{nullptr}, value{nullptr}, advantage{nullptr};
   nn::LSTM lstm{nullptr};

@@ -15,6 +15,30 @@ float at(const Observation& o, const ObservationShape& s, int channel, int r, in
   return o.grid[(channel * s.height + r) * s.width + c];
 }
 
+// 30 x 26 (not square, larger than the crops), two levels and obstacles scattered over it, the
+// station and start in the bottom-left corner.
+grid::TaskMap scatteredMap() {
+  grid::TaskMap map(30, 26, 2);
+  for (int r = 0; r < 30; ++r) {
+    for (int c = 0; c < 26; ++c) {
+      if ((r * 7 + c * 3) % 5 == 0) map.set({r, c}, grid::CellClass::priority(1 + (r + c) % 2));
+      if ((r * 5 + c) % 17 == 0 && !map.isTask({r, c}))
+        map.set({r, c}, grid::CellClass::obstacle());
+    }
+  }
+  map.set({29, 0}, grid::CellClass::nonTask());
+  map.addStation({29, 0});
+  map.setStart({29, 0});
+  return map;
+}
+
+// A few moves away from the corner, so the UAV is off the edge and some cells are covered.
+void walkAFewSteps(Environment& env) {
+  for (grid::Move m : {grid::Move::N, grid::Move::NE, grid::Move::NE, grid::Move::E}) {
+    if (env.isValidMove(m)) env.step(m);
+  }
+}
+
 TEST(Observation, FullMapChannelsAndScalars) {
   const grid::TaskMap map = grid::parseMap("B12\n.#1\n", "o.map");
   Environment env(map, PlannerSettings{}, 1);
@@ -87,21 +111,9 @@ TEST(Observation, LocalCropAndGlobalViewHaveFixedSizes) {
 // The crop and the pooled view, read straight from the state, agree with cropping and pooling
 // the full-map planes.
 TEST(Observation, CropAndPooledViewMatchTheFullPlanes) {
-  grid::TaskMap map(30, 26, 2);
-  for (int r = 0; r < 30; ++r) {
-    for (int c = 0; c < 26; ++c) {
-      if ((r * 7 + c * 3) % 5 == 0) map.set({r, c}, grid::CellClass::priority(1 + (r + c) % 2));
-      if ((r * 5 + c) % 17 == 0 && !map.isTask({r, c}))
-        map.set({r, c}, grid::CellClass::obstacle());
-    }
-  }
-  map.set({29, 0}, grid::CellClass::nonTask());
-  map.addStation({29, 0});
-  map.setStart({29, 0});
+  const grid::TaskMap map = scatteredMap();
   Environment env(map, PlannerSettings{}, 1);
-  for (grid::Move m : {grid::Move::N, grid::Move::NE, grid::Move::NE, grid::Move::E}) {
-    if (env.isValidMove(m)) env.step(m);
-  }
+  walkAFewSteps(env);
   ObservationSettings full_settings;
   full_settings.mode = "full";
   ObservationSettings split_settings;
@@ -140,20 +152,9 @@ TEST(Observation, CropAndPooledViewMatchTheFullPlanes) {
 }
 
 TEST(Observation, SmallMapsGetALocalCropAndTheWholeMapCellForCell) {
-  grid::TaskMap map(30, 26, 2);
-  for (int r = 0; r < 30; ++r) {
-    for (int c = 0; c < 26; ++c) {
-      if ((r * 7 + c * 3) % 5 == 0) map.set({r, c}, grid::CellClass::priority(1 + (r + c) % 2));
-      if ((r * 5 + c) % 17 == 0) map.set({r, c}, grid::CellClass::obstacle());
-    }
-  }
-  map.set({29, 0}, grid::CellClass::nonTask());
-  map.addStation({29, 0});
-  map.setStart({29, 0});
+  const grid::TaskMap map = scatteredMap();
   Environment env(map, PlannerSettings{}, 1);
-  for (grid::Move m : {grid::Move::N, grid::Move::NE, grid::Move::NE, grid::Move::E}) {
-    if (env.isValidMove(m)) env.step(m);
-  }
+  walkAFewSteps(env);
   ObservationSettings full_settings;
   full_settings.mode = "full";
   const ObservationSettings defaults;  // auto: 30 <= full_map_max, so local_full
