@@ -6,10 +6,16 @@
 
 #include <malloc.h>
 
+#include <ATen/Parallel.h>
+
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <functional>
+#include <future>
 #include <mutex>
 #include <sstream>
+#include <thread>
 
 #include "grid/errors.h"
 
@@ -272,6 +278,60 @@ void keepFreedMemoryInHeap() {
   });
 }
 
+// One long-lived thread that runs torch jobs beside the caller's (the target network's forward
+// during an update). A pool thread of torch's would do, but libtorch 1.13's C++ API exposes only
+// at::launch, whose inter-op pool may also run other work; this keeps the job on its own core.
+class TorchWorker {
+ public:
+  TorchWorker() : thread_([this] { loop(); }) {}
+  ~TorchWorker() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    thread_.join();
+  }
+  TorchWorker(const TorchWorker&) = delete;
+  TorchWorker& operator=(const TorchWorker&) = delete;
+
+  std::future<void> submit(std::function<void()> job) {
+    std::packaged_task<void()> task(std::move(job));
+    std::future<void> done = task.get_future();
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      job_ = std::move(task);
+      has_job_ = true;
+    }
+    wake_.notify_one();
+    return done;
+  }
+
+ private:
+  void loop() {
+    // OpenMP's thread count is per thread: give this one the count torch was set to.
+    at::init_num_threads();
+    for (;;) {
+      std::packaged_task<void()> task;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [this] { return stop_ || has_job_; });
+        if (stop_) return;
+        task = std::move(job_);
+        has_job_ = false;
+      }
+      task();  // an exception lands in the future
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::packaged_task<void()> job_;
+  bool has_job_ = false;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
 }  // namespace
 
 struct Agent::Impl {
@@ -280,8 +340,41 @@ struct Agent::Impl {
     online->to(device);
     target->to(device);
     target->eval();
+    flattenOnline();
     optimizer = std::make_unique<torch::optim::Adam>(
-        online->parameters(), torch::optim::AdamOptions(spec.training.learning_rate));
+        std::vector<Tensor>{flat_weights}, torch::optim::AdamOptions(spec.training.learning_rate));
+  }
+
+  // The online network's parameters become views of one flat tensor and their gradients views
+  // of another, so zeroing, clipping and Adam are a handful of ops on one tensor instead of
+  // several per parameter tensor (the MoE-D3QN network has 60 of them, and libtorch 1.13 has no
+  // multi-tensor Adam). Loading weights replaces parameter storage, so every load calls this
+  // again; the flat tensors themselves (which Adam holds) stay the same objects.
+  void flattenOnline() {
+    torch::NoGradGuard no_grad;
+    std::vector<Tensor> params = online->parameters();
+    int64_t total = 0;
+    for (const Tensor& p : params) total += p.numel();
+    if (!flat_weights.defined()) {
+      const auto options = torch::TensorOptions().dtype(torch::kFloat32).device(device);
+      flat_weights = torch::empty({total}, options);
+      flat_weights.mutable_grad() = torch::zeros({total}, options);
+    }
+    const Tensor flat_grads = flat_weights.grad();
+    int64_t at = 0;
+    for (Tensor& p : params) {
+      const int64_t n = p.numel();
+      Tensor weights = flat_weights.narrow(0, at, n).view(p.sizes());
+      weights.copy_(p);
+      p.set_data(weights);
+      p.mutable_grad() = flat_grads.narrow(0, at, n).view(p.sizes());
+      at += n;
+    }
+  }
+
+  TorchWorker& worker() {
+    if (!worker_thread) worker_thread = std::make_unique<TorchWorker>();
+    return *worker_thread;
   }
 
   NetOutput run(QNet& net, const StateBatch& s, double tau) {
@@ -294,10 +387,15 @@ struct Agent::Impl {
       throw PlanningError("internal error: a state batch does not match the network's " +
                           sh.describe() + " observation");
     }
-    const Tensor grid = floatTensor(s.grid, {n, sh.channels, sh.height, sh.width}, device);
+    // Channels-last frames: oneDNN's convolutions forward + backward on the MoE-D3QN encoder
+    // measured 20-25 % faster on the 2-core machine than with channels-first.
+    const auto channels_last = torch::MemoryFormat::ChannelsLast;
+    const Tensor grid = floatTensor(s.grid, {n, sh.channels, sh.height, sh.width}, device)
+                            .contiguous(channels_last);
     Tensor global;
     if (sh.global_size > 0) {
-      global = floatTensor(s.global, {n, sh.channels, sh.global_size, sh.global_size}, device);
+      global = floatTensor(s.global, {n, sh.channels, sh.global_size, sh.global_size}, device)
+                   .contiguous(channels_last);
     }
     const Tensor scalars = floatTensor(s.scalars, {n, sh.scalars}, device);
     return net->forward(grid, global, scalars, s.frames, tau);
@@ -306,7 +404,9 @@ struct Agent::Impl {
   torch::Device device;
   QNet online;
   QNet target;
+  Tensor flat_weights;  // every online parameter is a view of this; its grad holds theirs
   std::unique_ptr<torch::optim::Adam> optimizer;
+  std::unique_ptr<TorchWorker> worker_thread;  // made at the first parallel update
 };
 
 Agent::Agent(const AgentSpec& spec, std::uint64_t seed) : spec_(spec) {
@@ -352,18 +452,34 @@ LearnStats Agent::learn(const Batch& batch, double tau) {
   const Tensor returns = floatTensor(batch.returns, {n}, m.device);
   const Tensor discounts = floatTensor(batch.discounts, {n}, m.device);
 
+  // The target network's forward depends on nothing this update changes, so it can run on the
+  // worker while this thread runs the online network; the results are the same either way.
+  Tensor q_target_next;
+  const auto target_forward = [&] {
+    torch::NoGradGuard no_grad;
+    q_target_next = m.run(m.target, batch.next, tau).q;
+  };
+  std::future<void> target_done;
+  if (t.parallel_target) {
+    target_done = m.worker().submit(target_forward);
+  } else {
+    target_forward();
+  }
+  const bool double_dqn = usesDoubleTarget(spec_.algorithm);
+  Tensor q_online_next;
+  if (double_dqn) {
+    torch::NoGradGuard no_grad;
+    q_online_next = m.run(m.online, batch.next, tau).q;
+  }
+  const NetOutput out = m.run(m.online, batch.state, tau);
+  if (target_done.valid()) target_done.get();  // rethrows the worker's exception
   Tensor target_values;
   {
     torch::NoGradGuard no_grad;
-    const Tensor q_target_next = m.run(m.target, batch.next, tau).q;
-    const bool double_dqn = usesDoubleTarget(spec_.algorithm);
-    const Tensor q_online_next = double_dqn ? m.run(m.online, batch.next, tau).q : q_target_next;
-    target_values =
-        computeTargets(q_online_next, q_target_next, returns, discounts,
-                       maskTensor(batch.next_masks, m.device), double_dqn, t.mask_invalid);
+    target_values = computeTargets(double_dqn ? q_online_next : q_target_next, q_target_next,
+                                   returns, discounts, maskTensor(batch.next_masks, m.device),
+                                   double_dqn, t.mask_invalid);
   }
-
-  const NetOutput out = m.run(m.online, batch.state, tau);
   const Tensor q_taken = out.q.gather(1, actions).squeeze(1);
   Tensor loss = torch::nn::functional::huber_loss(
       q_taken, target_values, torch::nn::functional::HuberLossFuncOptions().delta(t.huber_delta));
@@ -377,9 +493,9 @@ LearnStats Agent::learn(const Batch& batch, double tau) {
     stats.expert_entropy = -(usage * torch::log(usage + 1e-12)).sum().item<double>();
     if (t.load_balance > 0) loss = loss + t.load_balance * balance;
   }
-  m.optimizer->zero_grad();
+  m.flat_weights.grad().zero_();
   loss.backward();
-  if (t.grad_clip > 0) torch::nn::utils::clip_grad_norm_(m.online->parameters(), t.grad_clip);
+  if (t.grad_clip > 0) torch::nn::utils::clip_grad_norm_(m.flat_weights, t.grad_clip);
   m.optimizer->step();
 
   if (t.polyak > 0) {
@@ -466,6 +582,7 @@ void Agent::loadCheckpoint(const std::string& path, Blobs& blobs) {
     archive.read("target", target);
     archive.read("optimizer", optimizer);
     impl_->online->load(online);
+    impl_->flattenOnline();
     impl_->target->load(target);
     impl_->optimizer->load(optimizer);
     Tensor names_tensor;
@@ -492,6 +609,7 @@ void Agent::loadModelWeights(const std::string& path) {
     torch::serialize::InputArchive online;
     archive.read("online", online);
     impl_->online->load(online);
+    impl_->flattenOnline();
   });
   copyToTarget();
 }
@@ -509,6 +627,7 @@ void Agent::importWeights(const std::string& bytes) {
   std::istringstream in(bytes);
   archive.load_from(in, impl_->device);
   impl_->online->load(archive);
+  impl_->flattenOnline();
 }
 
 std::string Agent::readMeta(const std::string& path) {

@@ -87,6 +87,9 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
            "Eq. 13: steps over which tau falls to tau_min; 0 = 80 % of training.steps");
   r.addDouble("training.load_balance", &t.load_balance, 0, 1e6,
               "weight of the expert load-balancing loss (0: off)");
+  r.addBool("training.parallel_target", &t.parallel_target,
+            "run the target network's forward pass on a second thread while the online network "
+            "learns (same results; uses a second core)");
   r.addBool("training.mask_invalid", &t.mask_invalid,
             "never choose moves that leave the map or enter an obstacle (false: the episode "
             "ends there with the collision penalty, as in the paper)");

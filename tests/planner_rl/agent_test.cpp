@@ -139,6 +139,36 @@ struct Fixture {
     }
     return all;
   }
+  // A replay buffer of `steps` random-walk transitions, T frames per state.
+  ReplayBuffer randomWalkReplay(int frames, int steps, std::uint64_t seed) {
+    ReplayBuffer replay(builder.shape(), steps + 10, frames);
+    std::mt19937_64 rng(seed);
+    Observation obs;
+    Frame frame;
+    env.reset(0);
+    builder.build(env, obs);
+    quantise(obs, validMoveMask(env), frame);
+    std::int64_t id = replay.addFrame(frame, true);
+    for (int i = 0; i < steps; ++i) {
+      grid::Move m;
+      do {
+        m = static_cast<grid::Move>(rng() % 8);
+      } while (!env.isValidMove(m));
+      const StepResult r = env.step(m);
+      builder.build(env, obs);
+      quantise(obs, validMoveMask(env), frame);
+      const std::int64_t next = replay.addFrame(frame, false);
+      replay.addTransition({id, next, grid::moveIndex(m), float(r.reward), r.done ? 0.0f : 0.9f});
+      id = next;
+      if (r.done) {
+        env.reset(0);
+        builder.build(env, obs);
+        quantise(obs, validMoveMask(env), frame);
+        id = replay.addFrame(frame, true);
+      }
+    }
+    return replay;
+  }
 };
 
 double entropy(const float* w, int n) {
@@ -166,32 +196,8 @@ TEST(Gate, WeightsSumToOneAndSharpenAsTauFalls) {
 TEST(Gradients, ReachEveryExpertTheGateAndTheLstm) {
   Fixture f;
   Agent agent(f.spec(Algorithm::MoeD3qn), 4);
-  ReplayBuffer replay(f.builder.shape(), 200, 3);
+  ReplayBuffer replay = f.randomWalkReplay(3, 100, 2);
   std::mt19937_64 rng(2);
-  Observation obs;
-  Frame frame;
-  f.env.reset(0);
-  f.builder.build(f.env, obs);
-  quantise(obs, validMoveMask(f.env), frame);
-  std::int64_t id = replay.addFrame(frame, true);
-  for (int i = 0; i < 100; ++i) {
-    grid::Move m;
-    do {
-      m = static_cast<grid::Move>(rng() % 8);
-    } while (!f.env.isValidMove(m));
-    const StepResult r = f.env.step(m);
-    f.builder.build(f.env, obs);
-    quantise(obs, validMoveMask(f.env), frame);
-    const std::int64_t next = replay.addFrame(frame, false);
-    replay.addTransition({id, next, grid::moveIndex(m), float(r.reward), r.done ? 0.0f : 0.9f});
-    id = next;
-    if (r.done) {
-      f.env.reset(0);
-      f.builder.build(f.env, obs);
-      quantise(obs, validMoveMask(f.env), frame);
-      id = replay.addFrame(frame, true);
-    }
-  }
   Batch batch;
   replay.sample(32, rng, batch);
   agent.learn(batch, 1.0);
@@ -203,6 +209,36 @@ TEST(Gradients, ReachEveryExpertTheGateAndTheLstm) {
   for (const char* group : {"grid_encoder", "frame_fc", "lstm", "experts.0", "experts.1",
                             "experts.2", "gate_down", "gate_up"}) {
     EXPECT_NE(std::find(seen.begin(), seen.end(), group), seen.end()) << group;
+  }
+}
+
+// The target forward on the worker thread, and weights re-imported (which re-points the
+// parameters at the optimiser's flat tensor), must not change what learning does.
+TEST(Updates, ParallelTargetAndReimportedWeightsLearnTheSame) {
+  Fixture f;
+  for (Algorithm algorithm : {Algorithm::D3qn, Algorithm::MoeD3qn}) {
+    AgentSpec parallel = f.spec(algorithm);
+    parallel.training.parallel_target = true;
+    AgentSpec serial = parallel;
+    serial.training.parallel_target = false;
+    Agent a(parallel, 5);
+    Agent b(serial, 5);
+    b.importWeights(b.exportWeights());
+    ReplayBuffer replay = f.randomWalkReplay(parallel.frames(), 80, 3);
+    const StateBatch probe = f.states(parallel.frames(), 4, 9);
+    const std::vector<float> before = a.qValues(probe, 1.0);
+    std::mt19937_64 rng_a(4), rng_b(4);
+    Batch batch;
+    for (int i = 0; i < 3; ++i) {
+      replay.sample(16, rng_a, batch);
+      const LearnStats sa = a.learn(batch, 1.0);
+      replay.sample(16, rng_b, batch);
+      const LearnStats sb = b.learn(batch, 1.0);
+      EXPECT_EQ(sa.loss, sb.loss) << algorithmName(algorithm) << " update " << i;
+    }
+    const std::vector<float> after = a.qValues(probe, 1.0);
+    EXPECT_NE(before, after) << algorithmName(algorithm) << ": learning changed nothing";
+    EXPECT_EQ(after, b.qValues(probe, 1.0)) << algorithmName(algorithm);
   }
 }
 
