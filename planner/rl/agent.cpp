@@ -4,6 +4,7 @@
 
 #include <torch/torch.h>
 
+#include <dlfcn.h>
 #include <malloc.h>
 
 #include <ATen/Parallel.h>
@@ -641,7 +642,17 @@ std::string Agent::readMeta(const std::string& path) {
 }
 
 void setTorchThreads(int threads) {
-  if (threads > 0) torch::set_num_threads(threads);
+  if (threads <= 0) return;
+  torch::set_num_threads(threads);
+  // torch does not pass its thread count on to OpenBLAS, whose pthread build then runs larger
+  // products on every core and leaves its threads spinning between calls: measured on the 2-core
+  // machine, a MoE-D3QN training run spent 11 of its 21 s wall in system time on the second
+  // core, which the parallel target forward wants. Looked up at run time because the BLAS
+  // behind libblas.so.3 may not be OpenBLAS.
+  using SetThreads = void (*)(int);
+  if (auto set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) {
+    set(threads);
+  }
 }
 
 std::vector<float> duelingAggregate(float value, const std::vector<float>& advantages) {
