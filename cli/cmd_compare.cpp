@@ -23,6 +23,7 @@
 #include "geo/render.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
+#include "planner/coverage_bound.h"
 #include "planner/planner.h"
 #include "planner/rl/agent.h"
 #include "planner/rl/learned_planner.h"
@@ -282,7 +283,12 @@ CommandRunner registerCompareCommand(CLI::App& app) {
            "recharges,energy,priority_violations,complete_runs,plan_seconds,train_seconds\n";
     for (std::size_t m = 0; m < maps.size(); ++m) {
       const std::string map_stem = stem(options->maps[m]);
+      const planner::CoverageBound bound = planner::coverageBound(maps[m]);
       md << "\n## " << options->maps[m] << "\n\n"
+         << "No complete route on this map has fewer than " << bound.min_moves
+         << " moves, so no planner's coverage efficiency exceeds " << std::fixed
+         << std::setprecision(4) << bound.maxEfficiency() << std::defaultfloat
+         << " (recharge trips not counted; see `hcpp info`).\n\n"
          << "| algorithm | complete | path length | coverage efficiency | redundancy | coverage "
             "| recharges | energy | priority violations | plan time (s) | training time (s) |\n"
          << "|---|---|---|---|---|---|---|---|---|---|---|\n";

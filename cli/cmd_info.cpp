@@ -14,9 +14,10 @@
 #include "cli/task_map_loader.h"
 #include "grid/route.h"
 #include "grid/settings_registry.h"
+#include "grid/task_map.h"
+#include "planner/coverage_bound.h"
 #include "planner/settings.h"
 #include "planner/validator.h"
-#include "grid/task_map.h"
 
 namespace hcpp::cli {
 
@@ -68,8 +69,8 @@ int describeRoute(Terminal& terminal, const InfoOptions& options) {
     } else if (report.ok()) {
       terminal.out << "  validation           ok (replayed from scratch)\n";
     } else {
-      terminal.out << "  validation           " << report.problems.size() << " problems, first: "
-                   << report.problems.front() << "\n";
+      terminal.out << "  validation           " << report.problems.size()
+                   << " problems, first: " << report.problems.front() << "\n";
     }
   }
   return same_map && report.ok() ? kExitOk : kExitIo;
@@ -90,11 +91,36 @@ std::string hectaresText(const grid::TaskMap& map, int cells) {
   return out.str();
 }
 
+nlohmann::json coverageBoundJson(const planner::CoverageBound& b) {
+  return {
+      {"reachable_task_cells", b.task_cells},
+      {"fields", b.fields},
+      {"min_moves", b.min_moves},
+      {"max_coverage_efficiency", b.maxEfficiency()},
+      {"field_order", b.order == planner::CoverageBound::Order::Exact           ? "exact"
+                      : b.order == planner::CoverageBound::Order::SpanningTrees ? "spanning_trees"
+                                                                                : "not_bounded"}};
+}
+
+// "no complete route is shorter than N moves": the line researchers compare efficiencies with.
+void printCoverageBound(std::ostream& out, const planner::CoverageBound& b) {
+  out << "  best route  >= " << b.min_moves << " moves for " << b.task_cells
+      << " reachable task cells in " << b.fields << " fields: coverage efficiency <= " << std::fixed
+      << std::setprecision(4) << b.maxEfficiency() << std::defaultfloat
+      << (b.order == planner::CoverageBound::Order::SpanningTrees
+              ? " (field order bounded by spanning trees)"
+          : b.order == planner::CoverageBound::Order::NotBounded
+              ? " (field order not bounded: too many fields)"
+              : "")
+      << "; recharge trips not counted\n";
+}
+
 nlohmann::json taskMapJson(const grid::TaskMap& map, const std::string& path) {
   const grid::ClassCounts counts = map.counts();
   nlohmann::json levels = nlohmann::json::array();
   for (int k = 1; k <= map.levels(); ++k) {
-    levels.push_back({{"level", k}, {"cells", counts.per_level[k - 1]},
+    levels.push_back({{"level", k},
+                      {"cells", counts.per_level[k - 1]},
                       {"hectares", map.hectares(counts.per_level[k - 1])}});
   }
   nlohmann::json stations = nlohmann::json::array();
@@ -113,6 +139,7 @@ nlohmann::json taskMapJson(const grid::TaskMap& map, const std::string& path) {
           {"stations", stations},
           {"start", {map.start().row, map.start().col}},
           {"start_on_station", map.isStation(map.start())},
+          {"coverage_bound", coverageBoundJson(planner::coverageBound(map))},
           {"metadata", map.metadata()}};
 }
 
@@ -123,17 +150,16 @@ void printTaskMap(std::ostream& out, const grid::TaskMap& map, const std::string
   out << "  size        " << map.rows() << " rows x " << map.cols() << " cols, cell "
       << geo.cell_size << " m, " << hectaresText(map, map.cellCount()) << "\n";
   if (geo.hasCrs()) {
-    out << "  crs         " << grid::crsShortName(geo.crs_wkt) << ", top-left corner "
-        << std::fixed << std::setprecision(3) << geo.origin_x << " " << geo.origin_y
-        << std::defaultfloat << "\n";
+    out << "  crs         " << grid::crsShortName(geo.crs_wkt) << ", top-left corner " << std::fixed
+        << std::setprecision(3) << geo.origin_x << " " << geo.origin_y << std::defaultfloat << "\n";
   } else {
     out << "  crs         none (not georeferenced)\n";
   }
   out << "  levels      " << map.levels() << "\n";
   for (int k = 1; k <= map.levels(); ++k) {
-    out << "  priority " << std::left << std::setw(3) << romanLevel(k) << std::right
-        << std::setw(6) << counts.per_level[k - 1] << " cells  "
-        << hectaresText(map, counts.per_level[k - 1]) << "\n";
+    out << "  priority " << std::left << std::setw(3) << romanLevel(k) << std::right << std::setw(6)
+        << counts.per_level[k - 1] << " cells  " << hectaresText(map, counts.per_level[k - 1])
+        << "\n";
   }
   out << "  task total  " << std::setw(6) << counts.task() << " cells  "
       << hectaresText(map, counts.task()) << "\n";
@@ -144,6 +170,7 @@ void printTaskMap(std::ostream& out, const grid::TaskMap& map, const std::string
   out << "\n";
   out << "  start       " << cellText(map.start())
       << (map.isStation(map.start()) ? " on a charging station" : "") << "\n";
+  printCoverageBound(out, planner::coverageBound(map));
   for (const auto& [key, value] : map.metadata()) out << "  " << key << ": " << value << "\n";
 }
 

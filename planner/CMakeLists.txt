@@ -2,6 +2,7 @@
 # be included from planner/rl/*.cpp.
 add_library(hcpp_planner STATIC
   classical_planners.cpp
+  coverage_bound.cpp
   environment.cpp
   grid_paths.cpp
   metrics.cpp

@@ -47,6 +47,12 @@ TEST_F(CliBasics, InfoPrintsCountsOfAMap) {
   EXPECT_NE(r.out.find("obstacle         2 cells"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("stations    1 (row 1, col 4)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("start       (row 1, col 0)\n"), std::string::npos) << r.out;
+  // By hand: 1 empty move to reach level I, none to level II, 1 on to level III's cell at
+  // (2, 0) when level II ends at (1, 2): 6 cells + 2 = 8 moves.
+  EXPECT_NE(r.out.find("best route  >= 8 moves for 6 reachable task cells in 3 fields: coverage "
+                       "efficiency <= 0.7500; recharge trips not counted"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST_F(CliBasics, InfoJsonIsMachineReadable) {
@@ -57,6 +63,9 @@ TEST_F(CliBasics, InfoJsonIsMachineReadable) {
   EXPECT_EQ(info["task_cells"], 2);
   EXPECT_EQ(info["levels"][1]["cells"], 1);
   EXPECT_EQ(info["start_on_station"], true);
+  EXPECT_EQ(info["coverage_bound"]["min_moves"], 2);
+  EXPECT_EQ(info["coverage_bound"]["max_coverage_efficiency"], 1.0);
+  EXPECT_EQ(info["coverage_bound"]["field_order"], "exact");
 }
 
 TEST_F(CliBasics, BadFilesExitTwoWithOneLineNamingTheFile) {
@@ -67,9 +76,9 @@ TEST_F(CliBasics, BadFilesExitTwoWithOneLineNamingTheFile) {
     std::string file;
     std::string expected;
   };
-  for (const Case& c : {Case{bad, bad + ":2:2: unknown character 'x'"},
-                        Case{missing, missing + ": file not found"},
-                        Case{wrong_type, wrong_type + ": not a task map"}}) {
+  for (const Case& c :
+       {Case{bad, bad + ":2:2: unknown character 'x'"}, Case{missing, missing + ": file not found"},
+        Case{wrong_type, wrong_type + ": not a task map"}}) {
     CommandResult r = runHcppBinary("info " + c.file);
     EXPECT_EQ(r.exit_code, 2) << c.file;
     EXPECT_NE(r.err.find(c.expected), std::string::npos) << r.err;

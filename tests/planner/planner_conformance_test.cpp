@@ -4,6 +4,7 @@
 
 #include "grid/errors.h"
 #include "grid/map_format.h"
+#include "planner/coverage_bound.h"
 #include "planner/metrics.h"
 #include "planner/planner.h"
 #include "planner/validator.h"
@@ -38,7 +39,7 @@ TEST_P(Conformance, ScenarioMapsCompleteAndValid) {
     EXPECT_EQ(result.route.metrics.priority_violations, 0) << name;
     // The scenario maps are built so that covering them needs a recharge.
     EXPECT_GE(result.route.metrics.recharges, 1) << name;
-    EXPECT_GE(result.route.metrics.path_length, map.taskCellCount()) << name;
+    EXPECT_GE(result.route.metrics.path_length, coverageBound(map).min_moves) << name;
   }
 }
 
@@ -135,6 +136,67 @@ TEST(Planners, TspIsNoWorseThanAstarOnTheScenarios) {
               planOn("astar", map, settings).route.metrics.path_length)
         << name;
   }
+}
+
+}  // namespace
+}  // namespace hcpp::planner
+
+namespace hcpp::planner {
+namespace {
+
+grid::TaskMap mapFrom(const std::vector<std::string>& rows, int levels) {
+  grid::TaskMap map(static_cast<int>(rows.size()), static_cast<int>(rows[0].size()), levels);
+  for (int r = 0; r < map.rows(); ++r) {
+    for (int c = 0; c < map.cols(); ++c) {
+      const char ch = rows[r][c];
+      if (ch == '#') map.set({r, c}, grid::CellClass::obstacle());
+      if (ch >= '1' && ch <= '9') map.set({r, c}, grid::CellClass::priority(ch - '0'));
+    }
+  }
+  return map;
+}
+
+// Worked by hand: start (0, 0); level 1 is the lone cell at column 6, level 2 the pair at
+// columns 2-3. Priority order forces 0 -> 6 (5 empty moves, the 6th covers) -> 3 (2 empty moves,
+// the 3rd covers) -> 2: 10 moves for 3 cells; the unordered tour 2, 3, 6 would take 6.
+TEST(CoverageBound, PriorityOrderCountsTheEmptyMovesBetweenFields) {
+  const CoverageBound bound = coverageBound(mapFrom({"..22..1"}, 2));
+  EXPECT_EQ(bound.task_cells, 3);
+  EXPECT_EQ(bound.fields, 2);
+  EXPECT_EQ(bound.order, CoverageBound::Order::Exact);
+  EXPECT_EQ(bound.min_moves, 10);
+  EXPECT_NEAR(bound.maxEfficiency(), 0.3, 1e-12);
+}
+
+// A wall makes the way round longer: the cell behind it at (0, 2) is 4 moves from the start
+// ((1, 0), (2, 1), (1, 2), (0, 2), cutting corners), so 3 of them cover nothing; the cell at
+// (0, 4) is walled off and is not part of what a route can cover.
+TEST(CoverageBound, WallsLengthenTheWayAndWalledOffCellsDoNotCount) {
+  const CoverageBound bound = coverageBound(mapFrom({".#1#1", ".#.##", "....."}, 1));
+  EXPECT_EQ(bound.task_cells, 1);
+  EXPECT_EQ(bound.min_moves, 4);
+}
+
+// Many fields: the spanning-tree bound is still below what a planner achieves. (Every planner's
+// routes on the scenario maps are checked against the exact bound in the conformance suite.)
+TEST(CoverageBound, ManyFieldsBoundStaysBelowTheTspRoute) {
+  std::vector<std::string> rows(15, std::string(15, '.'));
+  for (int r = 1; r < 15; r += 3) {
+    for (int c = 1; c < 15; c += 3) rows[r][c] = ((r + c) % 2) ? '1' : '2';
+  }
+  const grid::TaskMap scattered = mapFrom(rows, 2);
+  const CoverageBound many = coverageBound(scattered);
+  EXPECT_EQ(many.order, CoverageBound::Order::SpanningTrees);
+  EXPECT_EQ(many.fields, 25);
+  EXPECT_GT(many.min_moves, many.task_cells);
+  PlanningProblem problem;
+  problem.map = &scattered;
+  PlannerSettings settings;
+  settings.energy.battery_capacity = 1e6;  // no recharge: the bound then covers the whole route
+  problem.settings = settings;
+  const PlanResult tsp = makePlanner("tsp")->plan(problem, StopCondition());
+  ASSERT_EQ(tsp.status, PlanStatus::Complete) << tsp.message;
+  EXPECT_LE(many.min_moves, tsp.route.metrics.path_length);
 }
 
 }  // namespace
