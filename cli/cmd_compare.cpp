@@ -286,7 +286,7 @@ CommandRunner registerCompareCommand(CLI::App& app) {
       const planner::CoverageBound bound = planner::coverageBound(maps[m]);
       md << "\n## " << options->maps[m] << "\n\n"
          << "No complete route on this map has fewer than " << bound.min_moves
-         << " moves, so no planner's coverage efficiency exceeds " << std::fixed
+         << " moves, so no complete route's coverage efficiency exceeds " << std::fixed
          << std::setprecision(4) << bound.maxEfficiency() << std::defaultfloat
          << " (recharge trips not counted; see `hcpp info`).\n\n"
          << "| algorithm | complete | path length | coverage efficiency | redundancy | coverage "

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <deque>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "grid/move.h"
@@ -103,7 +104,7 @@ int exactOrderCost(const std::vector<Field>& fields, const std::vector<std::vect
 
 // Per level: the visits to its fields form a walk, which weighs at least a spanning tree of
 // them; between levels, at least the closest pair; from the start, the closest first-level field.
-int spanningTreeCost(const std::vector<Field>& fields, const std::vector<std::vector<int>>& gap,
+int spanningTreeCost(const std::vector<Field>& fields,
                      const std::vector<std::vector<int>>& direct) {
   std::vector<int> levels;
   for (const Field& f : fields) levels.push_back(f.level);
@@ -132,7 +133,7 @@ int spanningTreeCost(const std::vector<Field>& fields, const std::vector<std::ve
       cost += link[pick];
       for (std::size_t m = 0; m < members.size(); ++m) {
         if (!in_tree[m]) {
-          link[m] = std::min(link[m], gap[members[pick] + 1][members[m] + 1]);
+          link[m] = std::min(link[m], direct[members[pick] + 1][members[m] + 1]);
         }
       }
     }
@@ -149,6 +150,38 @@ int spanningTreeCost(const std::vector<Field>& fields, const std::vector<std::ve
     }
   }
   return cost;
+}
+
+// The covers of a route run through one level's fields (in any order, with returns), then
+// cross once to the next level. Chaining gaps between two fields of a level through others of
+// that level gives what the way between them costs at least when it covers cells there (a field
+// of another level covers nothing on the way: its moves are already in `direct`). The crossing
+// leaves from the level's last field covered, which may have been visited first earlier: the
+// best chain from a field to any field of its level, then directly into the next level.
+std::vector<std::vector<int>> closedGaps(const std::vector<Field>& fields,
+                                         const std::vector<std::vector<int>>& direct) {
+  const int nodes = static_cast<int>(fields.size()) + 1;
+  const auto levelOf = [&](int node) { return node == 0 ? 0 : fields[node - 1].level; };
+  std::vector<std::vector<int>> gap = direct;
+  for (int k = 1; k < nodes; ++k) {
+    for (int a = 1; a < nodes; ++a) {
+      for (int b = 1; b < nodes; ++b) {
+        if (levelOf(a) == levelOf(k) && levelOf(b) == levelOf(k)) {
+          gap[a][b] = std::min(gap[a][b], gap[a][k] + gap[k][b]);
+        }
+      }
+    }
+  }
+  for (int a = 1; a < nodes; ++a) {
+    for (int b = 1; b < nodes; ++b) {
+      if (levelOf(b) <= levelOf(a)) continue;
+      for (int last = 1; last < nodes; ++last) {
+        if (levelOf(last) == levelOf(a))
+          gap[a][b] = std::min(gap[a][b], gap[a][last] + direct[last][b]);
+      }
+    }
+  }
+  return gap;
 }
 
 }  // namespace
@@ -168,7 +201,6 @@ CoverageBound coverageBound(const grid::TaskMap& map) {
   // direct[a][b]: moves from node a (0 = the start, 1.. = fields) into field b that cover
   // nothing, i.e. the fewest moves into b minus the one that enters it.
   const int nodes = bound.fields + 1;
-  const auto levelOf = [&](int node) { return node == 0 ? 0 : fields[node - 1].level; };
   std::vector<std::vector<int>> direct(nodes, std::vector<int>(nodes, 0));
   for (int a = 0; a < nodes; ++a) {
     const std::vector<int> moves = a == 0 ? from_start : movesFrom(map, fields[a - 1].cells);
@@ -179,35 +211,14 @@ CoverageBound coverageBound(const grid::TaskMap& map) {
       direct[a][b] = std::max(0, nearest - 1);
     }
   }
-  // A route's covers run through one level's fields, in any order and with returns, then cross
-  // once to the next level. Between two fields of one level the way may cover cells of others
-  // of that level on the way (chains of gaps, closed over that level only: a field of another
-  // level on the way covers nothing, its moves are already in `direct`). The crossing leaves
-  // from the level's last field, which may be visited again after its first visit: from a field,
-  // the best chain to any field of its level and then directly on.
-  std::vector<std::vector<int>> gap = direct;
-  for (int k = 1; k < nodes; ++k) {
-    for (int a = 1; a < nodes; ++a) {
-      for (int b = 1; b < nodes; ++b) {
-        if (levelOf(a) == levelOf(k) && levelOf(b) == levelOf(k)) {
-          gap[a][b] = std::min(gap[a][b], gap[a][k] + gap[k][b]);
-        }
-      }
-    }
-  }
-  for (int a = 1; a < nodes; ++a) {
-    for (int b = 1; b < nodes; ++b) {
-      if (levelOf(b) <= levelOf(a)) continue;
-      for (int last = 1; last < nodes; ++last) {
-        if (levelOf(last) == levelOf(a)) {
-          gap[a][b] = std::min(gap[a][b], (last == a ? 0 : gap[a][last]) + direct[last][b]);
-        }
-      }
-    }
-  }
   const bool exact = bound.fields <= kExactFieldLimit;
   bound.order = exact ? CoverageBound::Order::Exact : CoverageBound::Order::SpanningTrees;
-  bound.min_moves += exact ? exactOrderCost(fields, gap) : spanningTreeCost(fields, gap, direct);
+  // A spanning tree weighs the same on `direct` as on its closure, so only the exact order needs
+  // the closure below (cubic in the fields: kept to the few fields Held-Karp takes).
+  const int extra =
+      exact ? exactOrderCost(fields, closedGaps(fields, direct)) : spanningTreeCost(fields, direct);
+  if (extra >= kFar) throw std::logic_error("coverageBound: a reachable field has no way in");
+  bound.min_moves += extra;
   return bound;
 }
 

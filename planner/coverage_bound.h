@@ -21,10 +21,12 @@ struct CoverageBound {
 // enters the second; fields are covered in priority order (all of level 1, then 2, ...). The
 // bound is task cells + the fewest non-covering moves of any order of visiting the fields
 // (exact over orders up to kExactFieldLimit fields, spanning trees per level beyond). Battery,
-// payload and recharge trips are not counted, so with recharges the true best is lower still.
+// payload and recharge trips are not counted: a route that needs recharges has more moves still.
+// Task cells a full battery cannot reach and return from are counted (the environment leaves
+// them out of the task), so on such maps the bound is about routes that cover them too.
 // One breadth-first search per field: beyond kMaxBoundWork cells searched in all the order is
 // not bounded (a large real-data map with thousands of fields would take minutes).
-inline constexpr int kExactFieldLimit = 12;
+inline constexpr int kExactFieldLimit = 16;
 inline constexpr double kMaxBoundWork = 2e8;
 CoverageBound coverageBound(const grid::TaskMap& map);
 

@@ -19,8 +19,8 @@ TEST_F(CompareCli, ClassicalPlannersTableAndPicturesAndResume) {
   EXPECT_NE(table.find("| astar | 2/2 |"), std::string::npos) << table;
   EXPECT_NE(table.find("(paper)"), std::string::npos);
   // tsp's 47 moves (with a recharge) against the map's bound of 42 without one.
-  EXPECT_NE(table.find("No complete route on this map has fewer than 42 moves, so no planner's "
-                       "coverage efficiency exceeds 0.7381"),
+  EXPECT_NE(table.find("No complete route on this map has fewer than 42 moves, so no complete "
+                       "route's coverage efficiency exceeds 0.7381"),
             std::string::npos)
       << table;
   const std::string csv = readAll(out + "/table.csv");

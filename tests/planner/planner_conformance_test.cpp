@@ -2,9 +2,13 @@
 // the scenario maps and behave on awkward maps. Learned planners join this list when they exist.
 #include <gtest/gtest.h>
 
+#include <deque>
+#include <random>
+
 #include "grid/errors.h"
 #include "grid/map_format.h"
 #include "planner/coverage_bound.h"
+#include "planner/grid_paths.h"
 #include "planner/metrics.h"
 #include "planner/planner.h"
 #include "planner/validator.h"
@@ -197,6 +201,82 @@ TEST(CoverageBound, ManyFieldsBoundStaysBelowTheTspRoute) {
   const PlanResult tsp = makePlanner("tsp")->plan(problem, StopCondition());
   ASSERT_EQ(tsp.status, PlanStatus::Complete) << tsp.message;
   EXPECT_LE(many.min_moves, tsp.route.metrics.path_length);
+}
+
+// The checker: on small random maps the bound never exceeds the true fewest moves, found by a
+// breadth-first search over (position, covered cells) under the environment's move and
+// priority rules.
+int fewestMovesByExhaustiveSearch(const grid::TaskMap& map) {
+  std::vector<int> task;  // reachable task cells
+  const std::vector<std::uint8_t> reachable = reachableFrom(map, map.start());
+  for (int i = 0; i < map.cellCount(); ++i) {
+    if (map.isTask(map.cellOf(i)) && reachable[i]) task.push_back(i);
+  }
+  const int all = (1 << task.size()) - 1;
+  std::vector<int> moves(static_cast<std::size_t>(map.cellCount()) << task.size(), -1);
+  const auto state = [&](int cell, int covered) { return (covered * map.cellCount()) + cell; };
+  std::deque<std::pair<int, int>> queue{{map.index(map.start()), 0}};
+  moves[state(map.index(map.start()), 0)] = 0;
+  while (!queue.empty()) {
+    const auto [cell, covered] = queue.front();
+    queue.pop_front();
+    if (covered == all) return moves[state(cell, covered)];
+    int current_level = 99;
+    for (std::size_t t = 0; t < task.size(); ++t) {
+      if (!((covered >> t) & 1))
+        current_level = std::min(current_level, map.level(map.cellOf(task[t])));
+    }
+    for (grid::Move m : grid::kAllMoves) {
+      const grid::Cell next = grid::step(map.cellOf(cell), m);
+      if (!map.isFlyable(next)) continue;
+      int now = covered;
+      for (std::size_t t = 0; t < task.size(); ++t) {
+        if (task[t] == map.index(next) && map.level(next) == current_level) now |= 1 << t;
+      }
+      int& seen = moves[state(map.index(next), now)];
+      if (seen >= 0) continue;
+      seen = moves[state(cell, covered)] + 1;
+      queue.push_back({map.index(next), now});
+    }
+  }
+  return 0;  // no task cell reachable
+}
+
+TEST(CoverageBound, NeverAboveTheExhaustiveFewestMoves) {
+  std::mt19937_64 rng(11);
+  int tight = 0;
+  const int maps = 300;
+  for (int i = 0; i < maps; ++i) {
+    std::vector<std::string> rows(2 + rng() % 3, std::string(3 + rng() % 3, '.'));
+    int cells = 0;
+    for (std::string& row : rows) {
+      for (char& ch : row) {
+        const int roll = static_cast<int>(rng() % 10);
+        if (roll < 2) ch = '#';
+        if (roll >= 7 && cells < 7) {
+          ch = static_cast<char>('1' + rng() % 3);
+          ++cells;
+        }
+      }
+    }
+    rows[0][0] = '.';  // the start
+    const grid::TaskMap map = mapFrom(rows, 3);
+    const CoverageBound bound = coverageBound(map);
+    const int truth = fewestMovesByExhaustiveSearch(map);
+    ASSERT_LE(bound.min_moves, truth) << ::testing::PrintToString(rows);
+    tight += bound.min_moves == truth;
+  }
+  EXPECT_GT(tight, maps / 2);  // and it is a useful bound: exact on most small maps
+}
+
+// An elongated field: the bound treats a field as reachable from its nearest cell, so it misses
+// the sweep back (true fewest moves 11: right along the 1s, back to the 2).
+TEST(CoverageBound, ElongatedFieldsMakeItLooseButStillBelow) {
+  std::vector<std::string> rows = {"2.11111"};
+  grid::TaskMap map = mapFrom(rows, 2);
+  map.setStart({0, 1});
+  EXPECT_EQ(fewestMovesByExhaustiveSearch(map), 11);
+  EXPECT_EQ(coverageBound(map).min_moves, 7);
 }
 
 }  // namespace
