@@ -296,6 +296,7 @@ class TorchWorker {
   TorchWorker(const TorchWorker&) = delete;
   TorchWorker& operator=(const TorchWorker&) = delete;
 
+  // One job at a time: the caller waits on the returned future before submitting the next.
   std::future<void> submit(std::function<void()> job) {
     std::packaged_task<void()> task(std::move(job));
     std::future<void> done = task.get_future();
@@ -468,11 +469,18 @@ LearnStats Agent::learn(const Batch& batch, double tau) {
   }
   const bool double_dqn = usesDoubleTarget(spec_.algorithm);
   Tensor q_online_next;
-  if (double_dqn) {
-    torch::NoGradGuard no_grad;
-    q_online_next = m.run(m.online, batch.next, tau).q;
+  NetOutput out;
+  try {
+    if (double_dqn) {
+      torch::NoGradGuard no_grad;
+      q_online_next = m.run(m.online, batch.next, tau).q;
+    }
+    out = m.run(m.online, batch.state, tau);
+  } catch (...) {
+    // The worker's job refers to this frame's tensors: let it finish before they go.
+    if (target_done.valid()) target_done.wait();
+    throw;
   }
-  const NetOutput out = m.run(m.online, batch.state, tau);
   if (target_done.valid()) target_done.get();  // rethrows the worker's exception
   Tensor target_values;
   {

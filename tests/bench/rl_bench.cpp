@@ -14,6 +14,7 @@
 #include "planner/rl/agent.h"
 #include "planner/rl/replay_buffer.h"
 #include "planner/rl/rollout.h"
+#include "tests/planner_rl/random_walk_replay.h"
 
 namespace hcpp::planner::rl {
 namespace {
@@ -55,43 +56,13 @@ struct Setup {
     s.shape = builder.shape();
     return s;
   }
-  // A replay buffer of random-walk transitions.
-  ReplayBuffer filled(const AgentSpec& spec, int steps) {
-    ReplayBuffer replay(spec.shape, steps + 10, spec.frames());
-    std::mt19937_64 rng(1);
-    Observation obs;
-    Frame frame;
-    env.reset(0);
-    builder.build(env, obs);
-    quantise(obs, validMoveMask(env), frame);
-    std::int64_t id = replay.addFrame(frame, true);
-    for (int i = 0; i < steps; ++i) {
-      grid::Move m;
-      do {
-        m = static_cast<grid::Move>(rng() % 8);
-      } while (!env.isValidMove(m));
-      const StepResult r = env.step(m);
-      builder.build(env, obs);
-      quantise(obs, validMoveMask(env), frame);
-      const std::int64_t next = replay.addFrame(frame, false);
-      replay.addTransition({id, next, grid::moveIndex(m), float(r.reward), r.done ? 0.0f : 0.9f});
-      id = next;
-      if (r.done) {
-        env.reset(0);
-        builder.build(env, obs);
-        quantise(obs, validMoveMask(env), frame);
-        id = replay.addFrame(frame, true);
-      }
-    }
-    return replay;
-  }
 };
 
 void BM_Update(benchmark::State& state) {
   Setup s;
   const AgentSpec spec = s.spec(static_cast<Algorithm>(state.range(0)));
   Agent agent(spec, 0);
-  ReplayBuffer replay = s.filled(spec, 2000);
+  ReplayBuffer replay = testing::randomWalkReplay(s.env, s.builder, spec.frames(), 2000, 1);
   std::mt19937_64 rng(2);
   Batch batch;
   for (auto _ : state) {

@@ -11,6 +11,7 @@
 #include "planner/rl/model_file.h"
 #include "planner/rl/replay_buffer.h"
 #include "planner/rl/rollout.h"
+#include "random_walk_replay.h"
 #include "rl_test_support.h"
 
 namespace hcpp::planner::rl {
@@ -139,35 +140,8 @@ struct Fixture {
     }
     return all;
   }
-  // A replay buffer of `steps` random-walk transitions, T frames per state.
   ReplayBuffer randomWalkReplay(int frames, int steps, std::uint64_t seed) {
-    ReplayBuffer replay(builder.shape(), steps + 10, frames);
-    std::mt19937_64 rng(seed);
-    Observation obs;
-    Frame frame;
-    env.reset(0);
-    builder.build(env, obs);
-    quantise(obs, validMoveMask(env), frame);
-    std::int64_t id = replay.addFrame(frame, true);
-    for (int i = 0; i < steps; ++i) {
-      grid::Move m;
-      do {
-        m = static_cast<grid::Move>(rng() % 8);
-      } while (!env.isValidMove(m));
-      const StepResult r = env.step(m);
-      builder.build(env, obs);
-      quantise(obs, validMoveMask(env), frame);
-      const std::int64_t next = replay.addFrame(frame, false);
-      replay.addTransition({id, next, grid::moveIndex(m), float(r.reward), r.done ? 0.0f : 0.9f});
-      id = next;
-      if (r.done) {
-        env.reset(0);
-        builder.build(env, obs);
-        quantise(obs, validMoveMask(env), frame);
-        id = replay.addFrame(frame, true);
-      }
-    }
-    return replay;
+    return testing::randomWalkReplay(env, builder, frames, steps, seed);
   }
 };
 
