@@ -1,5 +1,6 @@
 #include "geo/export.h"
 
+#include <cstdio>
 #include <filesystem>
 
 #include "geo/export_legs.h"
@@ -9,6 +10,21 @@ namespace hcpp::geo {
 
 std::string qgisStylePath(const std::string& output) {
   return std::filesystem::path(output).replace_extension(".qml").string();
+}
+
+std::string qgisPointStylePath(const std::string& output) {
+  return std::filesystem::path(output).replace_extension(".points.qml").string();
+}
+
+std::string qgisFootprintStylePath(const std::string& output) {
+  return std::filesystem::path(output).replace_extension(".footprints.qml").string();
+}
+
+std::string sortieMissionPath(const std::string& output, int index) {
+  char number[16];
+  std::snprintf(number, sizeof number, ".sortie-%02d", index);
+  const std::filesystem::path path(output);
+  return std::filesystem::path(path).replace_extension(number + path.extension().string()).string();
 }
 
 ExportResult exportRoute(const grid::TaskMap& map, const grid::Route& route,

@@ -54,23 +54,39 @@ struct ExportOptions {
   ExportSettings settings;
   bool simplify = false;    // vector formats: drop collinear vertices (mission files always do)
   bool footprints = false;  // vector formats: add a polygon per sprayed cell
+  // Mission formats: one complete mission per sortie (geo/sorties.h), each taking off where the
+  // sortie starts and ending with a landing on its station, or a return to launch when the route
+  // ends in the field. Written to sortieMissionPath(output, 1..n); a route of one sortie is
+  // written to `output` itself. Without it, one mission holds the whole route.
+  bool per_sortie = false;
 };
 
 struct ExportResult {
   std::vector<std::string> files;     // every file written, the main output first
   std::vector<std::string> warnings;  // one line each, for the caller to show
   int features = 0;                   // vector formats: features written, all layers
-  int mission_items = 0;              // mission files: items, not counting home
+  int mission_items = 0;              // mission files: items, not counting home, in all files
+  std::vector<int> sortie_items;      // per_sortie missions: items of each file, as in `files`
 };
 
-// Writes `route` (planned on `map`) to `output`, and for vector formats a QGIS style
-// `<stem>.qml` beside it. Every file appears whole or not at all. Throws InputError when the
-// route does not fit the map, the map has no CRS (needed for every format but GeoPackage), the
-// output cannot be written, or GDAL fails.
+// Writes `route` (planned on `map`) to `output` (or, per sortie, to the files named in
+// ExportOptions::per_sortie), and for vector formats QGIS styles beside it: qgisStylePath for the
+// route lines, qgisPointStylePath for the points, qgisFootprintStylePath with footprints. Every
+// file appears whole or not at all, and a failure leaves none of the files of this call. Throws
+// InputError when the route does not fit the map, the map has no CRS (needed for every format but
+// GeoPackage), an output cannot be written, or GDAL fails.
 ExportResult exportRoute(const grid::TaskMap& map, const grid::Route& route,
                          const std::string& output, const ExportOptions& options);
 
-// The QGIS style file written beside vector outputs: `route.geojson` -> `route.qml`.
+// The QGIS style files written beside vector outputs. QGIS gives every layer of a file the style
+// of the file's name, which only suits the line layer, so points and footprints have their own:
+// `route.geojson` -> `route.qml` (lines), `route.points.qml`, `route.footprints.qml`.
 std::string qgisStylePath(const std::string& output);
+std::string qgisPointStylePath(const std::string& output);
+std::string qgisFootprintStylePath(const std::string& output);
+
+// The mission file of sortie `index` (1-based) of a per-sortie export to `output`:
+// `out/mission.plan` -> `out/mission.sortie-01.plan` (two digits, more past 99).
+std::string sortieMissionPath(const std::string& output, int index);
 
 }  // namespace hcpp::geo

@@ -21,18 +21,21 @@ LegKind kindOfStep(const grid::RouteStep& step, int segment, bool covered_in_seg
   return LegKind::AfterRecharge;
 }
 
-// Keeps the cells where the direction of flight changes, plus both ends.
-std::vector<grid::Cell> dropCollinear(const std::vector<grid::Cell>& cells) {
-  if (cells.size() <= 2) return cells;
-  std::vector<grid::Cell> kept{cells.front()};
-  for (std::size_t i = 1; i + 1 < cells.size(); ++i) {
-    const int in_dr = cells[i].row - cells[i - 1].row;
-    const int in_dc = cells[i].col - cells[i - 1].col;
-    const int out_dr = cells[i + 1].row - cells[i].row;
-    const int out_dc = cells[i + 1].col - cells[i].col;
-    if (in_dr != out_dr || in_dc != out_dc) kept.push_back(cells[i]);
+// Keeps the points where the direction of flight changes, plus both ends. Grid points are
+// multiples of 0.5, so the cross and dot products below are exact.
+std::vector<GridPoint> dropCollinear(const std::vector<GridPoint>& points) {
+  if (points.size() <= 2) return points;
+  std::vector<GridPoint> kept{points.front()};
+  for (std::size_t i = 1; i + 1 < points.size(); ++i) {
+    const double in_dr = points[i].row - points[i - 1].row;
+    const double in_dc = points[i].col - points[i - 1].col;
+    const double out_dr = points[i + 1].row - points[i].row;
+    const double out_dc = points[i + 1].col - points[i].col;
+    const bool straight =
+        in_dr * out_dc - in_dc * out_dr == 0 && in_dr * out_dr + in_dc * out_dc > 0;
+    if (!straight) kept.push_back(points[i]);
   }
-  kept.push_back(cells.back());
+  kept.push_back(points.back());
   return kept;
 }
 
@@ -104,10 +107,9 @@ const char* legColourClass(LegKind kind, int segment) {
 
 std::vector<RouteLeg> splitRouteIntoLegs(const grid::TaskMap& map, const grid::Route& route,
                                          double speed_m_s, bool simplify) {
+  // First which moves belong together: a leg owns the moves whose entered cells share its kind,
+  // segment, spray state and level.
   std::vector<RouteLeg> legs;
-  const double cell_m = map.geo().cell_size;
-  grid::Cell at = route.start;
-  double elapsed_m = 0;
   int covered_segment = -1;  // the last segment in which a cell was sprayed
   bool break_after_previous = false;
   for (std::size_t i = 0; i < route.steps.size(); ++i) {
@@ -121,30 +123,67 @@ std::vector<RouteLeg> splitRouteIntoLegs(const grid::TaskMap& map, const grid::R
                           legs.back().segment == segment && legs.back().kind == kind &&
                           legs.back().spray == spray && legs.back().level == level;
     if (!same_leg) {
+      // A take-off (the route's start, or a station just recharged at) is a cell centre, not an
+      // edge: a spraying leg starting there gets a lead-in so the valve opens on the edge.
+      const bool after_takeoff = legs.empty() || break_after_previous;
+      if (spray && after_takeoff) {
+        RouteLeg lead_in;
+        lead_in.segment = segment;
+        lead_in.kind = segment == 0 ? LegKind::Outbound : LegKind::FromStation;
+        lead_in.first_step = static_cast<int>(i);
+        legs.push_back(lead_in);
+      }
       RouteLeg leg;
       leg.segment = segment;
       leg.kind = kind;
       leg.spray = spray;
       leg.level = level;
       leg.first_step = static_cast<int>(i);
-      leg.start_s = elapsed_m / speed_m_s;
-      leg.vertices.push_back(at);
-      legs.push_back(std::move(leg));
+      legs.push_back(leg);
     }
     RouteLeg& leg = legs.back();
-    const double length = grid::moveLength(step.move) * cell_m;
-    elapsed_m += length;
     leg.step_count += 1;
     leg.covered += spray ? 1 : 0;
     leg.repeats += step.event == grid::StepEvent::Repeat ? 1 : 0;
-    leg.length_m += length;
-    leg.energy += step.energy;
-    leg.end_s = elapsed_m / speed_m_s;
-    leg.vertices.push_back(step.cell);
-    // A recharge always ends a leg, so mission files can place the stop exactly there.
+    // A recharge always ends a leg, so mission files can place the landing exactly there.
     break_after_previous = step.event == grid::StepEvent::Recharge;
     if (break_after_previous) leg.recharges = 1;
-    at = step.cell;
+  }
+
+  // Then the geometry. The boundary between two legs is the edge crossed by the first move of
+  // the second, except after a landing (the station's centre); the moves either side of a
+  // boundary are cut there in half.
+  const double cell_m = map.geo().cell_size;
+  const auto cell_before = [&](int step) {
+    return step == 0 ? route.start : route.steps[step - 1].cell;
+  };
+  const auto move_length = [&](int step) {
+    return grid::moveLength(route.steps[step].move) * cell_m;
+  };
+  double elapsed_m = 0;
+  for (std::size_t l = 0; l < legs.size(); ++l) {
+    RouteLeg& leg = legs[l];
+    const int first = leg.first_step;
+    const int last = first + leg.step_count - 1;  // first - 1 for a lead-in
+    const bool starts_on_edge = l > 0 && legs[l - 1].recharges == 0;
+    const bool ends_on_edge = l + 1 < legs.size() && leg.recharges == 0;
+    const int next = last + 1;  // the move that crosses the leg's far edge
+    leg.start_s = elapsed_m / speed_m_s;
+    leg.vertices.push_back(starts_on_edge ? edgeBetween(cell_before(first), route.steps[first].cell)
+                                          : centreOf(cell_before(first)));
+    for (int s = first; s <= last; ++s) {
+      const bool halved = s == first && starts_on_edge;
+      leg.length_m += halved ? move_length(s) / 2 : move_length(s);
+      leg.energy += halved ? route.steps[s].energy / 2 : route.steps[s].energy;
+      leg.vertices.push_back(centreOf(route.steps[s].cell));
+    }
+    if (ends_on_edge) {
+      leg.length_m += move_length(next) / 2;
+      leg.energy += route.steps[next].energy / 2;
+      leg.vertices.push_back(edgeBetween(cell_before(next), route.steps[next].cell));
+    }
+    elapsed_m += leg.length_m;
+    leg.end_s = elapsed_m / speed_m_s;
   }
   if (simplify) {
     for (RouteLeg& leg : legs) leg.vertices = dropCollinear(leg.vertices);

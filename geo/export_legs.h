@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "grid/geo_ref.h"
 #include "grid/route.h"
 #include "grid/task_map.h"
 
@@ -39,29 +40,63 @@ const char* legKindName(LegKind kind);
 // repeated red. Station transits take the colour of the segment they belong to.
 const char* legColourClass(LegKind kind, int segment);
 
+// A point in grid coordinates: `row` grows southwards and `col` eastwards, cell centres sit at
+// integer coordinates, so cell (r, c) is the square [r - 0.5, r + 0.5] x [c - 0.5, c + 0.5].
+// Leg ends need it because the sprayer switches where the flight crosses a cell's edge, halfway
+// between two centres.
+struct GridPoint {
+  double row = 0;
+  double col = 0;
+  friend bool operator==(GridPoint a, GridPoint b) { return a.row == b.row && a.col == b.col; }
+  friend bool operator!=(GridPoint a, GridPoint b) { return !(a == b); }
+};
+
+inline GridPoint centreOf(grid::Cell c) {
+  return {double(c.row), double(c.col)};
+}
+// The point a move from `a` to its neighbour `b` crosses from one cell into the other: the middle
+// of their shared edge, or their shared corner for a diagonal move.
+inline GridPoint edgeBetween(grid::Cell a, grid::Cell b) {
+  return {(a.row + b.row) / 2.0, (a.col + b.col) / 2.0};
+}
+// The point in the map's CRS (the same affine transform as GeoRef::cellCenter).
+inline grid::PointXY mapPoint(const grid::GeoRef& geo, GridPoint p) {
+  return {geo.origin_x + (p.col + 0.5) * geo.cell_size,
+          geo.origin_y - (p.row + 0.5) * geo.cell_size};
+}
+
 struct RouteLeg {
   int segment = 0;
   LegKind kind = LegKind::Outbound;
   bool spray = false;   // true when every move of the leg sprays the cell it enters
   int level = 0;        // the priority level sprayed (0 when not spraying)
-  int first_step = 0;   // index into route.steps of the leg's first move
-  int step_count = 0;   // moves in the leg
+  int first_step = 0;   // index into route.steps of the first move whose cell the leg owns
+  int step_count = 0;   // moves whose entered cell belongs to the leg (0 for a lead-in)
   int covered = 0;      // cells sprayed on the leg
   int repeats = 0;      // moves into already-covered cells
   int recharges = 0;    // 1 when the leg ends on a recharge
-  double length_m = 0;  // flown distance
-  double energy = 0;    // energy used by the leg's moves
+  double length_m = 0;  // flown distance between the leg's two ends
+  double energy = 0;    // energy used between them (a move cut at an edge counts half each side)
   double start_s = 0;   // seconds after take-off at the cruise speed (recharge time excluded)
   double end_s = 0;
-  // Vertices in grid cells: the cell before the first move, then the cells entered. With
-  // `simplify`, only the cells where the direction changes (and the two ends) are kept.
-  std::vector<grid::Cell> vertices;
+  // The flown polyline in grid coordinates, continuous from leg to leg: it starts where the
+  // previous leg ended (the route's start, a station after a recharge, or the edge where the
+  // flight enters the leg's first cell), passes the centres of the cells entered, and ends at
+  // the edge where the flight leaves the last one (at a cell centre for the route's last leg and
+  // for a landing on a station). With `simplify`, only the points where the direction changes
+  // (and the two ends) are kept.
+  std::vector<GridPoint> vertices;
 };
 
-// Cuts the route into legs at every change of segment, kind, spray state or level. With
-// `simplify`, collinear vertices inside a leg are dropped; the legs themselves (and so every
-// spray on/off change and recharge, which always end a leg) are unchanged, and their lengths
-// and energies still add up to the route's totals.
+// Cuts the route into legs at every change of segment, kind, spray state or level, and after
+// every recharge. Leg boundaries lie on the cell edges the flight crosses, so a spraying leg
+// covers exactly its cells: it starts on the edge of its first sprayed cell and ends on the edge
+// of its last. The move across a boundary is split there, half its length and energy on each
+// side. A spraying leg that would begin at a take-off (the route's start or a station) is
+// preceded by a lead-in leg of no moves: the half move from the take-off cell's centre to the
+// edge, flown with the sprayer off. With `simplify`, collinear vertices inside a leg are dropped;
+// the legs themselves are unchanged. Over all legs, steps, covered, repeats, recharges, length
+// and energy add up to the route's totals.
 std::vector<RouteLeg> splitRouteIntoLegs(const grid::TaskMap& map, const grid::Route& route,
                                          double speed_m_s, bool simplify);
 

@@ -6,12 +6,14 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 
 #include "geo/export.h"
 #include "geo/export_crs.h"
 #include "geo/export_legs.h"
 #include "geo/export_writers.h"
+#include "geo/sorties.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 
@@ -21,6 +23,7 @@ namespace {
 
 // MAVLink command and frame numbers (common.xml and ardupilotmega.xml).
 constexpr int kNavWaypoint = 16;
+constexpr int kNavReturnToLaunch = 20;
 constexpr int kNavLand = 21;
 constexpr int kNavTakeoff = 22;
 constexpr int kDoChangeSpeed = 178;
@@ -80,42 +83,108 @@ MissionItem sprayItem(const ExportSettings& s, bool on) {
   return item;
 }
 
-// Take off at home, set the speed, then fly the simplified legs. A DO_ command runs when the
-// NAV item before it is reached, so each spray switch sits just before the first waypoint of the
-// leg it applies to. A recharge lands on the station; after the battery and tank are swapped the
-// operator restarts the mission at the following take-off item.
-Mission buildMission(const grid::TaskMap& map, const grid::Route& route,
-                     const ExportSettings& settings) {
-  const Wgs84Transform wgs84(map, "export");
-  const std::vector<RouteLeg> legs =
-      splitRouteIntoLegs(map, route, settings.speed_m_s, /*simplify=*/true);
-  Mission mission;
-  mission.home = wgs84.cellCentre(route.start);
-  auto& items = mission.items;
-  items.push_back(navItem(kNavTakeoff, mission.home, settings.altitude_m));
+MissionItem returnToLaunchItem() {
+  MissionItem item;
+  item.command = kNavReturnToLaunch;
+  return item;
+}
+
+// The legs of one sortie, [first, last) into the route's legs. Legs split at every landing, so
+// each sortie owns whole legs: those whose first move is one of its steps.
+struct SortieLegs {
+  std::size_t first = 0;
+  std::size_t last = 0;
+  grid::Cell takeoff;
+};
+
+std::vector<SortieLegs> sortieLegs(const grid::TaskMap& map, const grid::Route& route,
+                                   const std::vector<RouteLeg>& legs) {
+  std::vector<SortieLegs> ranges;
+  std::size_t leg = 0;
+  for (const SortieSummary& sortie : summarizeSorties(route, map.geo().cell_size)) {
+    SortieLegs range;
+    range.first = leg;
+    while (leg < legs.size() && legs[leg].first_step <= sortie.last_step) ++leg;
+    range.last = leg;
+    range.takeoff = sortie.takeoff;
+    ranges.push_back(range);
+  }
+  return ranges;
+}
+
+// How a sortie that does not land on a station ends.
+enum class SortieEnd { ReturnToLaunch, OverLastCell };
+
+// Takes off at the sortie's take-off cell, sets the speed and flies its simplified legs. A DO_
+// command runs when the NAV item before it is reached, and every leg ends at a waypoint on the
+// cell edge where the spray state changes, so each switch sits right after that waypoint. A
+// sortie ending on a station lands there; one ending in the field returns to launch (per-sortie
+// missions) or stays over its last cell (the whole-route mission, as it always did).
+void appendSortie(std::vector<MissionItem>& items, const grid::TaskMap& map,
+                  const Wgs84Transform& wgs84, const std::vector<RouteLeg>& legs,
+                  const SortieLegs& sortie, const ExportSettings& settings, SortieEnd field_end) {
+  const auto at = [&](GridPoint p) { return wgs84.toWgs84(mapPoint(map.geo(), p)); };
+  items.push_back(navItem(kNavTakeoff, wgs84.cellCentre(sortie.takeoff), settings.altitude_m));
   items.push_back(speedItem(settings.speed_m_s));
   bool spraying = false;
-  for (std::size_t i = 0; i < legs.size(); ++i) {
+  for (std::size_t i = sortie.first; i < sortie.last; ++i) {
     const RouteLeg& leg = legs[i];
     if (leg.spray != spraying) {
       items.push_back(sprayItem(settings, leg.spray));
       spraying = leg.spray;
     }
     for (std::size_t v = 1; v < leg.vertices.size(); ++v) {
-      items.push_back(
-          navItem(kNavWaypoint, wgs84.cellCentre(leg.vertices[v]), settings.altitude_m));
-    }
-    if (leg.recharges > 0) {
-      const LonLat station = wgs84.cellCentre(leg.vertices.back());
-      items.push_back(navItem(kNavLand, station, 0));
-      if (i + 1 < legs.size()) {
-        items.push_back(navItem(kNavTakeoff, station, settings.altitude_m));
-        items.push_back(speedItem(settings.speed_m_s));
-      }
+      items.push_back(navItem(kNavWaypoint, at(leg.vertices[v]), settings.altitude_m));
     }
   }
   if (spraying) items.push_back(sprayItem(settings, false));
+  if (sortie.last > sortie.first && legs[sortie.last - 1].recharges > 0) {
+    items.push_back(navItem(kNavLand, at(legs[sortie.last - 1].vertices.back()), 0));
+  } else if (field_end == SortieEnd::ReturnToLaunch) {
+    items.push_back(returnToLaunchItem());
+  }
+}
+
+// The whole route as one mission: the sorties one after the other, each landing followed by the
+// next take-off from the same station. After the battery and tank are swapped the operator
+// restarts the mission at that take-off item.
+Mission wholeRouteMission(const grid::TaskMap& map, const grid::Route& route,
+                          const std::vector<RouteLeg>& legs, const ExportSettings& settings) {
+  const Wgs84Transform wgs84(map, "export");
+  Mission mission;
+  mission.home = wgs84.cellCentre(route.start);
+  const std::vector<SortieLegs> sorties = sortieLegs(map, route, legs);
+  if (sorties.empty()) {
+    mission.items.push_back(navItem(kNavTakeoff, mission.home, settings.altitude_m));
+    mission.items.push_back(speedItem(settings.speed_m_s));
+  }
+  for (const SortieLegs& sortie : sorties) {
+    appendSortie(mission.items, map, wgs84, legs, sortie, settings, SortieEnd::OverLastCell);
+  }
   return mission;
+}
+
+// One complete mission per sortie, home at its take-off.
+std::vector<Mission> sortieMissions(const grid::TaskMap& map, const grid::Route& route,
+                                    const std::vector<RouteLeg>& legs,
+                                    const ExportSettings& settings) {
+  const Wgs84Transform wgs84(map, "export");
+  std::vector<Mission> missions;
+  for (const SortieLegs& sortie : sortieLegs(map, route, legs)) {
+    Mission mission;
+    mission.home = wgs84.cellCentre(sortie.takeoff);
+    appendSortie(mission.items, map, wgs84, legs, sortie, settings, SortieEnd::ReturnToLaunch);
+    missions.push_back(std::move(mission));
+  }
+  if (missions.empty()) {
+    // A route without moves still gets a mission that takes off and comes back.
+    Mission mission;
+    mission.home = wgs84.cellCentre(route.start);
+    mission.items = {navItem(kNavTakeoff, mission.home, settings.altitude_m),
+                     speedItem(settings.speed_m_s), returnToLaunchItem()};
+    missions.push_back(std::move(mission));
+  }
+  return missions;
 }
 
 nlohmann::json paramJson(double value) {
@@ -194,19 +263,61 @@ std::string waypointsText(const Mission& mission) {
 ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& route,
                                 const std::string& output, const ExportOptions& options) {
   const ExportSettings& settings = options.settings;
-  const Mission mission = buildMission(map, route, settings);
-  ExportResult result;
-  result.mission_items = static_cast<int>(mission.items.size());
-  if (result.mission_items > settings.max_mission_items) {
-    result.warnings.push_back(output + ": the mission has " + std::to_string(result.mission_items) +
-                              " items, more than " + "export.max_mission_items = " +
-                              std::to_string(settings.max_mission_items) +
-                              "; many autopilots refuse it, so split the route or raise the limit");
+  const std::vector<RouteLeg> legs =
+      splitRouteIntoLegs(map, route, settings.speed_m_s, /*simplify=*/true);
+  const std::vector<Mission> missions =
+      options.per_sortie ? sortieMissions(map, route, legs, settings)
+                         : std::vector<Mission>{wholeRouteMission(map, route, legs, settings)};
+  std::vector<std::string> paths;
+  if (missions.size() == 1) {
+    paths.push_back(output);
+  } else {
+    for (std::size_t i = 0; i < missions.size(); ++i) {
+      paths.push_back(sortieMissionPath(output, static_cast<int>(i) + 1));
+    }
   }
-  grid::writeTextAtomically(output, options.format == ExportFormat::Plan
-                                        ? planText(map, mission, settings)
-                                        : waypointsText(mission));
-  result.files = {output};
+
+  ExportResult result;
+  for (std::size_t i = 0; i < missions.size(); ++i) {
+    const int items = static_cast<int>(missions[i].items.size());
+    result.mission_items += items;
+    if (options.per_sortie) result.sortie_items.push_back(items);
+    if (items > settings.max_mission_items) {
+      result.warnings.push_back(paths[i] + ": the mission has " + std::to_string(items) +
+                                " items, more than export.max_mission_items = " +
+                                std::to_string(settings.max_mission_items) +
+                                "; many autopilots refuse it, so split the route or raise the "
+                                "limit");
+    }
+  }
+  // Each file is atomic on its own; all or nothing across them by removing, on a failure, the
+  // ones this call already wrote (a half set of sorties would be flown with a gap).
+  std::vector<std::string> written;
+  try {
+    for (std::size_t i = 0; i < missions.size(); ++i) {
+      grid::writeTextAtomically(paths[i], options.format == ExportFormat::Plan
+                                              ? planText(map, missions[i], settings)
+                                              : waypointsText(missions[i]));
+      written.push_back(paths[i]);
+    }
+  } catch (...) {
+    for (const std::string& path : written) {
+      std::error_code ec;
+      std::filesystem::remove(path, ec);
+    }
+    throw;
+  }
+  if (options.per_sortie) {
+    // Sortie files of an earlier, longer export would look like part of this mission.
+    for (int i = missions.size() == 1 ? 1 : static_cast<int>(missions.size()) + 1;; ++i) {
+      const std::string stale = sortieMissionPath(output, i);
+      std::error_code ec;
+      if (!std::filesystem::exists(stale, ec)) break;
+      result.warnings.push_back(stale + ": left from an earlier export and not part of this " +
+                                "mission; delete it before flying");
+    }
+  }
+  result.files = paths;
   return result;
 }
 

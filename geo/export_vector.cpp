@@ -70,6 +70,7 @@ class Placer {
     return {ll.lon, ll.lat};
   }
   OGRPoint cellCentre(grid::Cell c) const { return point(geo_.cellCenter(c)); }
+  OGRPoint gridPoint(GridPoint p) const { return point(mapPoint(geo_, p)); }
   OGRPoint corner(int row, int col) const {
     return point({geo_.origin_x + col * geo_.cell_size, geo_.origin_y - row * geo_.cell_size});
   }
@@ -167,8 +168,9 @@ void addKmlStyles(GDALDataset* ds) {
 }
 
 // QGIS loads a GeoPackage layer's default style from the `layer_styles` table (its own
-// convention), not from a .qml beside the file, so the same style goes in there too.
-void addGpkgDefaultStyle(GDALDataset* ds, const std::string& output) {
+// convention), not from a .qml beside the file, so the same styles go in there too, one row per
+// layer.
+void addGpkgDefaultStyles(GDALDataset* ds, const std::string& output, bool footprints) {
   CPLStringList table_options;
   table_options.SetNameValue("FID", "id");
   table_options.SetNameValue("DESCRIPTION", "QGIS layer styles");
@@ -185,21 +187,31 @@ void addGpkgDefaultStyle(GDALDataset* ds, const std::string& output) {
                                          {"ui", OFTString},
                                          {"update_time", OFTDateTime}};
   LayerWriter styles(ds, output, "layer_styles", nullptr, wkbNone, fields, table_options.List());
-  OGRFeature feature = styles.make();
-  styles.set(feature, "f_table_catalog", "");
-  styles.set(feature, "f_table_schema", "");
-  styles.set(feature, "f_table_name", "route");
-  styles.set(feature, "f_geometry_column", "geom");
-  styles.set(feature, "styleName", "hcpp route");
-  styles.set(feature, "styleQML", qgisRouteStyle().c_str());
-  styles.set(feature, "styleSLD", "");
-  styles.set(feature, "useAsDefault", 1);
-  styles.set(feature, "description", "hcpp: the paper's route colours");
-  styles.set(feature, "owner", "");
-  styles.set(feature, "ui", "");
-  // A fixed time keeps the file deterministic.
-  feature.SetField(feature.GetFieldIndex("update_time"), 2000, 1, 1, 0, 0, 0.0f, 100);
-  styles.add(feature, nullptr, "");
+  struct Row {
+    const char* layer;
+    const char* name;
+    std::string qml;
+  };
+  std::vector<Row> rows = {{"route", "hcpp route", qgisRouteStyle()},
+                           {"points", "hcpp points", qgisPointStyle()}};
+  if (footprints) rows.push_back({"footprints", "hcpp footprints", qgisFootprintStyle()});
+  for (const Row& row : rows) {
+    OGRFeature feature = styles.make();
+    styles.set(feature, "f_table_catalog", "");
+    styles.set(feature, "f_table_schema", "");
+    styles.set(feature, "f_table_name", row.layer);
+    styles.set(feature, "f_geometry_column", "geom");
+    styles.set(feature, "styleName", row.name);
+    styles.set(feature, "styleQML", row.qml.c_str());
+    styles.set(feature, "styleSLD", "");
+    styles.set(feature, "useAsDefault", 1);
+    styles.set(feature, "description", "hcpp: the paper's route colours");
+    styles.set(feature, "owner", "");
+    styles.set(feature, "ui", "");
+    // A fixed time keeps the file deterministic.
+    feature.SetField(feature.GetFieldIndex("update_time"), 2000, 1, 1, 0, 0, 0.0f, 100);
+    styles.add(feature, nullptr, "");
+  }
 }
 
 struct Target {
@@ -341,8 +353,8 @@ ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& rout
       route_layer->set(feature, "start_s", leg.start_s);
       route_layer->set(feature, "end_s", leg.end_s);
       OGRLineString line;
-      for (grid::Cell c : leg.vertices) {
-        const OGRPoint p = placer.cellCentre(c);
+      for (GridPoint v : leg.vertices) {
+        const OGRPoint p = placer.gridPoint(v);
         line.addPoint(p.getX(), p.getY());
       }
       route_layer->add(feature, &line, legStyle(leg));
@@ -394,21 +406,38 @@ ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& rout
         }
       }
     }
-    if (options.format == ExportFormat::Gpkg) addGpkgDefaultStyle(ds, output);
+    if (options.format == ExportFormat::Gpkg) addGpkgDefaultStyles(ds, output, options.footprints);
     result.features = route_layer->count() + (point_layer ? point_layer->count() : 0) +
                       (footprint_layer ? footprint_layer->count() : 0);
   };
 
-  const std::string style_path = qgisStylePath(output);
-  if (style_path == output) {
-    throw InputError(output + ": a vector export cannot be named .qml (its QGIS style goes " +
-                     "there); choose another file name");
+  // One style per geometry type: QGIS refuses a line style on the point layer.
+  std::vector<std::pair<std::string, std::string>> styles = {
+      {qgisStylePath(output), qgisRouteStyle()}, {qgisPointStylePath(output), qgisPointStyle()}};
+  if (options.footprints) styles.emplace_back(qgisFootprintStylePath(output), qgisFootprintStyle());
+  for (const auto& style : styles) {
+    if (style.first == output) {
+      throw InputError(output + ": a vector export cannot be named like its QGIS style " +
+                       "(.qml); choose another file name");
+    }
   }
   grid::writeAtomically(output, [&](const std::string& temp) {
     writeDataset(output, temp, target, fill);
-    grid::writeTextAtomically(style_path, qgisRouteStyle());
+    // The styles go into place before the dataset's rename; if one fails, the ones already
+    // written go too, so a failed export leaves none of its files.
+    std::vector<std::string> written;
+    try {
+      for (const auto& [path, text] : styles) {
+        grid::writeTextAtomically(path, text);
+        written.push_back(path);
+      }
+    } catch (...) {
+      for (const std::string& path : written) removeQuietly(path);
+      throw;
+    }
   });
-  result.files = {output, style_path};
+  result.files = {output};
+  for (const auto& style : styles) result.files.push_back(style.first);
   return result;
 }
 

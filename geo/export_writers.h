@@ -6,7 +6,7 @@
 
 namespace hcpp::geo::detail {
 
-// GeoJSON, KML or GeoPackage through the GDAL/OGR drivers, plus the .qml style beside it.
+// GeoJSON, KML or GeoPackage through the GDAL/OGR drivers, plus the .qml styles beside it.
 ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& route,
                                const std::string& output, const ExportOptions& options);
 
@@ -16,5 +16,9 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
 
 // The QGIS style for the route line layer: a categorized renderer on the `style` field.
 std::string qgisRouteStyle();
+// For the point layer (stations, start, end): a categorized renderer on the `role` field.
+std::string qgisPointStyle();
+// For the footprint polygons.
+std::string qgisFootprintStyle();
 
 }  // namespace hcpp::geo::detail

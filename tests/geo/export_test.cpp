@@ -4,10 +4,13 @@
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -17,6 +20,7 @@
 
 #include "geo/export_crs.h"
 #include "geo/export_legs.h"
+#include "geo/sorties.h"
 #include "grid/errors.h"
 #include "grid/map_format.h"
 #include "route_test_util.h"
@@ -106,6 +110,200 @@ void expectSumsMatchMetrics(const std::map<std::string, double>& sums,
   EXPECT_NEAR(sums.at("energy"), m.energy_used, 1e-6);
 }
 
+// The length of segment a-b (grid coordinates) inside cell c's square, by Liang-Barsky clipping.
+double lengthInsideCell(GridPoint a, GridPoint b, Cell c) {
+  const double dr = b.row - a.row, dc = b.col - a.col;
+  double t0 = 0, t1 = 1;
+  // Keeps the part where p * t <= q.
+  const auto clip = [&](double p, double q) {
+    if (p == 0) return q >= 0;
+    const double t = q / p;
+    if (p < 0) {
+      t0 = std::max(t0, t);
+    } else {
+      t1 = std::min(t1, t);
+    }
+    return t0 <= t1;
+  };
+  const bool inside = clip(-dr, a.row - (c.row - 0.5)) && clip(dr, c.row + 0.5 - a.row) &&
+                      clip(-dc, a.col - (c.col - 0.5)) && clip(dc, c.col + 0.5 - a.col);
+  return inside ? (t1 - t0) * std::hypot(dr, dc) : 0.0;
+}
+
+double segmentLength(GridPoint a, GridPoint b) {
+  return std::hypot(b.row - a.row, b.col - a.col);
+}
+
+// How much of segment a-b lies outside every one of `cells` (their squares only touch).
+double lengthOutside(GridPoint a, GridPoint b, const std::set<Cell>& cells) {
+  double inside = 0;
+  for (Cell c : cells) inside += lengthInsideCell(a, b, c);
+  return segmentLength(a, b) - inside;
+}
+
+// On the boundary of cell c's square: on an edge, or a corner.
+bool onEdgeOf(GridPoint p, Cell c, double tolerance = 1e-9) {
+  const double d = std::max(std::abs(p.row - c.row), std::abs(p.col - c.col));
+  return std::abs(d - 0.5) <= tolerance;
+}
+
+double distanceToSegment(GridPoint p, GridPoint a, GridPoint b) {
+  const double dr = b.row - a.row, dc = b.col - a.col;
+  const double length2 = dr * dr + dc * dc;
+  double t = length2 > 0 ? ((p.row - a.row) * dr + (p.col - a.col) * dc) / length2 : 0;
+  t = std::clamp(t, 0.0, 1.0);
+  return std::hypot(a.row + t * dr - p.row, a.col + t * dc - p.col);
+}
+
+std::set<Cell> sprayedCells(const grid::Route& route, int first = 0, int count = -1) {
+  std::set<Cell> cells;
+  const int end = count < 0 ? static_cast<int>(route.steps.size()) : first + count;
+  for (int s = first; s < end; ++s) {
+    if (route.steps[s].event == grid::StepEvent::Cover) cells.insert(route.steps[s].cell);
+  }
+  return cells;
+}
+
+// The cell a flight ends over when its last move sprays it (the sprayer then stops at its
+// centre, the end of the flight).
+std::optional<Cell> sprayedEnd(const grid::Route& route, int last_step) {
+  const grid::RouteStep& step = route.steps.at(last_step);
+  if (step.event != grid::StepEvent::Cover) return std::nullopt;
+  return step.cell;
+}
+
+// A mission file read back: its items and home, positions in the task map's grid coordinates.
+struct MissionItemRead {
+  int command = 0;
+  double param1 = 0, param2 = 0;
+  bool has_position = false;
+  GridPoint at;
+};
+struct MissionRead {
+  GridPoint home;
+  std::vector<MissionItemRead> items;
+};
+
+GridPoint toGridPoint(const grid::TaskMap& map, const Wgs84Transform& wgs84, double lat,
+                      double lon) {
+  const grid::PointXY xy = wgs84.toGrid({lon, lat});
+  const grid::GeoRef& geo = map.geo();
+  return {(geo.origin_y - xy.y) / geo.cell_size - 0.5, (xy.x - geo.origin_x) / geo.cell_size - 0.5};
+}
+
+MissionRead readMission(const grid::TaskMap& map, const std::string& file, ExportFormat format) {
+  const Wgs84Transform wgs84(map, "test");
+  MissionRead mission;
+  const auto positioned = [](int command) {
+    return command == 16 || command == 21 || command == 22;
+  };
+  if (format == ExportFormat::Plan) {
+    const nlohmann::json plan = nlohmann::json::parse(readText(file));
+    const nlohmann::json& home = plan.at("mission").at("plannedHomePosition");
+    mission.home = toGridPoint(map, wgs84, home.at(0), home.at(1));
+    for (const nlohmann::json& item : plan.at("mission").at("items")) {
+      MissionItemRead read;
+      read.command = item.at("command");
+      const nlohmann::json& params = item.at("params");
+      read.param1 = params.at(0).is_null() ? 0.0 : params.at(0).get<double>();
+      read.param2 = params.at(1).is_null() ? 0.0 : params.at(1).get<double>();
+      read.has_position = positioned(read.command);
+      if (read.has_position) read.at = toGridPoint(map, wgs84, params.at(4), params.at(5));
+      mission.items.push_back(read);
+    }
+  } else {
+    std::istringstream in(readText(file));
+    std::string line;
+    std::getline(in, line);  // header
+    for (int index = 0; std::getline(in, line); ++index) {
+      std::vector<std::string> f;
+      std::stringstream split(line);
+      for (std::string field; std::getline(split, field, '\t');) f.push_back(field);
+      const GridPoint at = toGridPoint(map, wgs84, std::stod(f.at(8)), std::stod(f.at(9)));
+      if (index == 0) {
+        mission.home = at;
+        continue;
+      }
+      MissionItemRead read;
+      read.command = std::stoi(f.at(3));
+      read.param1 = std::stod(f.at(4));
+      read.param2 = std::stod(f.at(5));
+      read.has_position = positioned(read.command);
+      read.at = at;
+      mission.items.push_back(read);
+    }
+  }
+  return mission;
+}
+
+bool isSprayOn(const MissionItemRead& item) {
+  return (item.command == 183 && item.param2 == 1900) || (item.command == 216 && item.param1 == 1);
+}
+bool isSprayOff(const MissionItemRead& item) {
+  return (item.command == 183 && item.param2 == 1100) || (item.command == 216 && item.param1 == 0);
+}
+
+// The segments flown with the sprayer on. A DO_ command runs when the NAV item before it is
+// reached, so the state after the DO_ items that follow a waypoint holds until the next one.
+struct SprayedPath {
+  std::vector<std::pair<GridPoint, GridPoint>> segments;
+  std::vector<GridPoint> switch_on;   // where the sprayer is switched on
+  std::vector<GridPoint> switch_off;  // and off
+};
+
+SprayedPath sprayedPath(const MissionRead& mission) {
+  SprayedPath path;
+  bool spraying = false;
+  std::optional<GridPoint> at;
+  for (const MissionItemRead& item : mission.items) {
+    if (isSprayOn(item) || isSprayOff(item)) {
+      EXPECT_TRUE(at.has_value()) << "a spray switch before any waypoint";
+      if (at) (isSprayOn(item) ? path.switch_on : path.switch_off).push_back(*at);
+      spraying = isSprayOn(item);
+    } else if (item.has_position) {
+      if (spraying && at) path.segments.emplace_back(*at, item.at);
+      at = item.at;
+    }
+  }
+  EXPECT_FALSE(spraying) << "the mission ends with the sprayer on";
+  return path;
+}
+
+// Every sprayed stretch of a mission lies inside the sprayed cells, every sprayed cell is flown
+// over with the sprayer on, and the sprayer switches on the edges of sprayed cells, except that
+// it goes off at `end`'s centre: the last cell when the flight ends just after spraying it.
+void expectSprayingExactlyOverCells(const MissionRead& mission, const std::set<Cell>& cells,
+                                    std::optional<Cell> end = std::nullopt) {
+  const SprayedPath path = sprayedPath(mission);
+  constexpr double kTolerance = 1e-4;  // cells: PROJ round trip of 20 m cells, well under 1 mm
+  for (const auto& [a, b] : path.segments) {
+    EXPECT_LT(lengthOutside(a, b, cells), kTolerance)
+        << "sprayed outside the cells from (" << a.row << ", " << a.col << ") to (" << b.row << ", "
+        << b.col << ")";
+  }
+  for (Cell c : cells) {
+    double nearest = 1e9;
+    for (const auto& [a, b] : path.segments) {
+      nearest = std::min(nearest, distanceToSegment(centreOf(c), a, b));
+    }
+    EXPECT_LT(nearest, kTolerance) << "cell " << c.row << "," << c.col << " is not sprayed";
+  }
+  EXPECT_EQ(path.switch_on.size(), path.switch_off.size());
+  for (const std::vector<GridPoint>* switches : {&path.switch_on, &path.switch_off}) {
+    for (std::size_t i = 0; i < switches->size(); ++i) {
+      const GridPoint p = (*switches)[i];
+      const bool last_off = switches == &path.switch_off && i + 1 == switches->size();
+      if (last_off && end) {
+        EXPECT_LT(segmentLength(p, centreOf(*end)), kTolerance);
+        continue;
+      }
+      bool on_edge = false;
+      for (Cell c : cells) on_edge = on_edge || onEdgeOf(p, c, kTolerance);
+      EXPECT_TRUE(on_edge) << "spray switch at (" << p.row << ", " << p.col << ")";
+    }
+  }
+}
+
 TEST_F(ExportTest, LegsSplitAtKindChangesAndAddUpToTheMetrics) {
   ASSERT_EQ(route_.metrics.recharges, 1);
   ASSERT_EQ(route_.metrics.repeats, 2);
@@ -123,7 +321,9 @@ TEST_F(ExportTest, LegsSplitAtKindChangesAndAddUpToTheMetrics) {
       energy += leg.energy;
       if (leg.recharges) {
         // The recharging move closes the flight to the station, in the segment before it.
-        EXPECT_TRUE(map_.isStation(leg.vertices.back()));
+        const Cell station = route_.steps[leg.first_step + leg.step_count - 1].cell;
+        EXPECT_TRUE(map_.isStation(station));
+        EXPECT_EQ(leg.vertices.back(), centreOf(station));
         EXPECT_EQ(leg.kind, LegKind::ToStation);
         EXPECT_EQ(leg.segment, 0);
         EXPECT_GT(leg.step_count, 1);
@@ -132,7 +332,15 @@ TEST_F(ExportTest, LegsSplitAtKindChangesAndAddUpToTheMetrics) {
         EXPECT_EQ(leg.vertices.front(), legs[i - 1].vertices.back());
         EXPECT_DOUBLE_EQ(leg.start_s, legs[i - 1].end_s);
       }
-      EXPECT_EQ(leg.spray, leg.covered == leg.step_count);
+      if (leg.step_count > 0) {
+        EXPECT_EQ(leg.spray, leg.covered == leg.step_count);
+      } else {
+        // A lead-in: the half move from a take-off to the first sprayed cell's edge.
+        EXPECT_FALSE(leg.spray);
+        ASSERT_LT(i + 1, legs.size());
+        EXPECT_TRUE(legs[i + 1].spray);
+        EXPECT_EQ(leg.vertices.size(), 2u);
+      }
     }
     EXPECT_EQ(steps, route_.metrics.path_length);
     EXPECT_EQ(covered, route_.metrics.covered);
@@ -186,7 +394,11 @@ TEST_F(ExportTest, GeoJsonIsRfc7946WithPathsPointsAndFootprints) {
   const int expected = static_cast<int>(legs.size()) + 1 /*station*/ + 2 /*start, end*/ +
                        route_.metrics.covered /*footprints*/;
   EXPECT_EQ(result.features, expected);
-  EXPECT_EQ(filesInDir(), (std::vector<std::string>{"route.geojson", "route.qml"}));
+  EXPECT_EQ(filesInDir(), (std::vector<std::string>{"route.footprints.qml", "route.geojson",
+                                                    "route.points.qml", "route.qml"}));
+  EXPECT_EQ(result.files,
+            (std::vector<std::string>{path("route.geojson"), path("route.qml"),
+                                      path("route.points.qml"), path("route.footprints.qml")}));
 
   const std::string text = readText(path("route.geojson"));
   EXPECT_EQ(text.find("\"crs\""), std::string::npos);  // RFC 7946: no crs member
@@ -213,7 +425,7 @@ TEST_F(ExportTest, GeoJsonIsRfc7946WithPathsPointsAndFootprints) {
   expectSumsMatchMetrics(pathSums(layer, &path_features), route_.metrics);
   EXPECT_EQ(path_features, static_cast<int>(legs.size()));
 
-  // Read back, the path vertices project onto the cell centres within 1 cm.
+  // Read back, the path vertices (cell centres and edge points) project back within 1 cm.
   OGRSpatialReference utm, wgs84;
   utm.importFromEPSG(32651);
   wgs84.importFromEPSG(4326);
@@ -233,8 +445,8 @@ TEST_F(ExportTest, GeoJsonIsRfc7946WithPathsPointsAndFootprints) {
     for (int i = 0; i < line->getNumPoints(); ++i) {
       double x = line->getX(i), y = line->getY(i);
       ASSERT_TRUE(back->Transform(1, &x, &y));
-      const grid::PointXY centre = map_.geo().cellCenter(leg.vertices[i]);
-      EXPECT_LT(std::hypot(x - centre.x, y - centre.y), 0.01);
+      const grid::PointXY vertex = mapPoint(map_.geo(), leg.vertices[i]);
+      EXPECT_LT(std::hypot(x - vertex.x, y - vertex.y), 0.01);
     }
   }
   EXPECT_EQ(roles["station"], 1);
@@ -288,19 +500,26 @@ TEST_F(ExportTest, KmlCarriesThePaperColoursAndPlacemarks) {
 
 TEST_F(ExportTest, GeoPackageKeepsTheMetricCrsAndLeavesNoSidecars) {
   const ExportResult result = run("route.gpkg", ExportFormat::Gpkg, /*footprints=*/true);
-  EXPECT_EQ(filesInDir(), (std::vector<std::string>{"route.gpkg", "route.qml"}));
+  EXPECT_EQ(filesInDir(), (std::vector<std::string>{"route.footprints.qml", "route.gpkg",
+                                                    "route.points.qml", "route.qml"}));
   Dataset ds = openVector(path("route.gpkg"));
   ASSERT_TRUE(ds);
   EXPECT_EQ(ds->GetLayerCount(), 4);
-  // QGIS's default-style table, so the route opens in the paper's colours.
+  // QGIS's default-style table, one row per layer with the style of its geometry type, so every
+  // layer opens styled.
   OGRLayer* styles = ds->GetLayerByName("layer_styles");
   ASSERT_TRUE(styles);
-  ASSERT_EQ(styles->GetFeatureCount(), 1);
-  std::unique_ptr<OGRFeature> style(styles->GetNextFeature());
-  EXPECT_STREQ(style->GetFieldAsString("f_table_name"), "route");
-  EXPECT_EQ(style->GetFieldAsInteger("useAsDefault"), 1);
-  EXPECT_NE(std::string(style->GetFieldAsString("styleQML")).find("categorizedSymbol"),
-            std::string::npos);
+  ASSERT_EQ(styles->GetFeatureCount(), 3);
+  std::map<std::string, std::string> qml_of;
+  for (auto& style : *styles) {
+    EXPECT_EQ(style->GetFieldAsInteger("useAsDefault"), 1);
+    qml_of[style->GetFieldAsString("f_table_name")] = style->GetFieldAsString("styleQML");
+  }
+  EXPECT_NE(qml_of["route"].find("categorizedSymbol"), std::string::npos);
+  EXPECT_NE(qml_of["route"].find("<layerGeometryType>1<"), std::string::npos);
+  EXPECT_NE(qml_of["points"].find("<layerGeometryType>0<"), std::string::npos);
+  EXPECT_NE(qml_of["footprints"].find("<layerGeometryType>2<"), std::string::npos);
+  EXPECT_EQ(qml_of["points"], readText(path("route.points.qml")));
   OGRLayer* route_layer = ds->GetLayerByName("route");
   OGRLayer* footprints = ds->GetLayerByName("footprints");
   ASSERT_TRUE(route_layer && footprints && ds->GetLayerByName("points"));
@@ -356,6 +575,253 @@ TEST_F(ExportTest, QgisStyleCategorisesEveryLegStyle) {
     EXPECT_NE(qml.find("value=\"" + style + "\""), std::string::npos) << style;
   }
   EXPECT_NE(qml.find("255,215,0,255"), std::string::npos);  // outbound yellow
+}
+
+TEST_F(ExportTest, SprayedLegsLieInsideTheirCellsAndSwitchOnTheirEdges) {
+  const std::vector<grid::Route> routes = {
+      route_, testing::walkRoute(map_, testing::twoRechargeWaypoints())};
+  const double cell_m = map_.geo().cell_size;
+  for (const grid::Route& route : routes) {
+    for (bool simplify : {false, true}) {
+      const std::vector<RouteLeg> legs = splitRouteIntoLegs(map_, route, 4.0, simplify);
+      int spray_legs = 0;
+      for (std::size_t i = 0; i < legs.size(); ++i) {
+        const RouteLeg& leg = legs[i];
+        // A leg's length and times are those of its own polyline, cut at the edges.
+        double polyline = 0;
+        for (std::size_t v = 1; v < leg.vertices.size(); ++v) {
+          polyline += segmentLength(leg.vertices[v - 1], leg.vertices[v]);
+        }
+        EXPECT_NEAR(polyline * cell_m, leg.length_m, 1e-9);
+        EXPECT_NEAR(leg.end_s - leg.start_s, leg.length_m / 4.0, 1e-9);
+        if (!leg.spray) continue;
+        ++spray_legs;
+        const std::set<Cell> cells = sprayedCells(route, leg.first_step, leg.step_count);
+        ASSERT_EQ(static_cast<int>(cells.size()), leg.step_count);
+        for (std::size_t v = 1; v < leg.vertices.size(); ++v) {
+          EXPECT_NEAR(lengthOutside(leg.vertices[v - 1], leg.vertices[v], cells), 0.0, 1e-9)
+              << "leg " << i << " sprays outside its cells";
+        }
+        // On: the edge (or corner) the flight crosses into the first sprayed cell.
+        const Cell first = route.steps[leg.first_step].cell;
+        const Cell before =
+            leg.first_step == 0 ? route.start : route.steps[leg.first_step - 1].cell;
+        EXPECT_TRUE(onEdgeOf(leg.vertices.front(), first)) << "leg " << i;
+        EXPECT_TRUE(onEdgeOf(leg.vertices.front(), before)) << "leg " << i;
+        // Off: the edge the flight crosses out of the last one.
+        const int last = leg.first_step + leg.step_count - 1;
+        if (last + 1 < static_cast<int>(route.steps.size())) {
+          EXPECT_TRUE(onEdgeOf(leg.vertices.back(), route.steps[last].cell)) << "leg " << i;
+          EXPECT_TRUE(onEdgeOf(leg.vertices.back(), route.steps[last + 1].cell)) << "leg " << i;
+        } else {
+          EXPECT_EQ(leg.vertices.back(), centreOf(route.steps[last].cell));
+        }
+      }
+      EXPECT_GE(spray_legs, 2);
+      // The sprayed stretches together cover every sprayed cell's full side-to-side crossing:
+      // their length is the sum of the cells' crossings (1 or sqrt 2 cells each), except the
+      // route's last cell when it is sprayed (flown to its centre only).
+      double sprayed = 0, expected = 0;
+      for (const RouteLeg& leg : legs) {
+        if (leg.spray) sprayed += leg.length_m;
+      }
+      for (std::size_t s = 0; s < route.steps.size(); ++s) {
+        if (route.steps[s].event != grid::StepEvent::Cover) continue;
+        const double in = grid::moveLength(route.steps[s].move) / 2;
+        const double out =
+            s + 1 < route.steps.size() ? grid::moveLength(route.steps[s + 1].move) / 2 : 0.0;
+        expected += (in + out) * cell_m;
+      }
+      EXPECT_NEAR(sprayed, expected, 1e-9);
+    }
+  }
+}
+
+TEST_F(ExportTest, WholeRouteMissionSwitchesTheSprayerOnCellEdges) {
+  for (ExportFormat format : {ExportFormat::Plan, ExportFormat::Waypoints}) {
+    const std::string name = format == ExportFormat::Plan ? "route.plan" : "route.waypoints";
+    const ExportResult result = run(name, format);
+    EXPECT_EQ(result.files, std::vector<std::string>{path(name)});
+    EXPECT_TRUE(result.sortie_items.empty());
+    const MissionRead mission = readMission(map_, path(name), format);
+    expectSprayingExactlyOverCells(mission, sprayedCells(route_),
+                                   sprayedEnd(route_, route_.metrics.path_length - 1));
+  }
+}
+
+TEST_F(ExportTest, SortieSummariesSplitTheRouteAtEveryLanding) {
+  const grid::Route route = testing::walkRoute(map_, testing::twoRechargeWaypoints());
+  ASSERT_EQ(route.metrics.recharges, 2);
+  ASSERT_TRUE(route.metrics.complete);
+  const std::vector<SortieSummary> sorties = summarizeSorties(route, map_.geo().cell_size);
+  ASSERT_EQ(sorties.size(), 3u);
+  const Cell station = map_.stations().at(0);
+  int moves = 0, sprayed = 0;
+  double distance = 0, energy = 0;
+  for (std::size_t i = 0; i < sorties.size(); ++i) {
+    const SortieSummary& s = sorties[i];
+    EXPECT_EQ(s.index, static_cast<int>(i) + 1);
+    EXPECT_EQ(s.first_step, i == 0 ? 0 : sorties[i - 1].last_step + 1);
+    EXPECT_EQ(s.moves, s.last_step - s.first_step + 1);
+    EXPECT_EQ(s.takeoff, i == 0 ? route.start : station);
+    EXPECT_EQ(s.sprayed_cells, static_cast<int>(sprayedCells(route, s.first_step, s.moves).size()));
+    moves += s.moves;
+    sprayed += s.sprayed_cells;
+    distance += s.distance_m;
+    energy += s.energy;
+  }
+  EXPECT_EQ(sorties[0].landing, std::optional<Cell>(station));
+  EXPECT_EQ(sorties[1].landing, std::optional<Cell>(station));
+  EXPECT_EQ(sorties[2].landing, std::nullopt);
+  EXPECT_EQ(sorties[2].last_step, static_cast<int>(route.steps.size()) - 1);
+  EXPECT_EQ(route.steps[sorties[0].last_step].event, grid::StepEvent::Recharge);
+  EXPECT_EQ(moves, route.metrics.path_length);
+  EXPECT_EQ(sprayed, route.metrics.covered);
+  EXPECT_NEAR(distance, route.metrics.distance_m, 1e-9);
+  EXPECT_NEAR(energy, route.metrics.energy_used, 1e-9);
+  EXPECT_GT(sorties[1].sprayed_cells, 0);
+  EXPECT_GT(sorties[2].sprayed_cells, 0);
+
+  // A route that ends on its landing has no empty sortie after it; no steps, no sortie.
+  const grid::Route to_station =
+      testing::walkRoute(map_, {{1, 1}, {1, 3}, {2, 3}, {2, 1}, {3, 1}, {3, 5}, {4, 6}, {5, 9}});
+  ASSERT_EQ(to_station.steps.back().event, grid::StepEvent::Recharge);
+  EXPECT_EQ(summarizeSorties(to_station, 20).size(), 1u);
+  EXPECT_TRUE(summarizeSorties(testing::walkRoute(map_, {}), 20).empty());
+}
+
+TEST_F(ExportTest, PerSortieMissionsAreCompleteFlightsThatTogetherSprayEveryCell) {
+  const grid::Route route = testing::walkRoute(map_, testing::twoRechargeWaypoints());
+  const std::vector<SortieSummary> sorties = summarizeSorties(route, map_.geo().cell_size);
+  ASSERT_EQ(sorties.size(), 3u);
+  for (ExportFormat format : {ExportFormat::Plan, ExportFormat::Waypoints}) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    const std::string ext = format == ExportFormat::Plan ? ".plan" : ".waypoints";
+    ExportOptions options;
+    options.format = format;
+    options.per_sortie = true;
+    const ExportResult result = exportRoute(map_, route, path("mission" + ext), options);
+    const std::vector<std::string> names = {"mission.sortie-01" + ext, "mission.sortie-02" + ext,
+                                            "mission.sortie-03" + ext};
+    EXPECT_EQ(filesInDir(), names);  // and no whole-route mission.plan
+    ASSERT_EQ(result.files.size(), 3u);
+    ASSERT_EQ(result.sortie_items.size(), 3u);
+    EXPECT_TRUE(result.warnings.empty());
+    int total = 0;
+    std::set<Cell> sprayed_by_files;
+    for (std::size_t i = 0; i < 3; ++i) {
+      EXPECT_EQ(result.files[i], path(names[i]));
+      const MissionRead mission = readMission(map_, result.files[i], format);
+      ASSERT_EQ(static_cast<int>(mission.items.size()), result.sortie_items[i]);
+      total += result.sortie_items[i];
+      const SortieSummary& sortie = sorties[i];
+      // Home and take-off at the sortie's start: the route's start, then the station.
+      EXPECT_LT(segmentLength(mission.home, centreOf(sortie.takeoff)), 1e-4) << names[i];
+      ASSERT_GE(mission.items.size(), 3u);
+      EXPECT_EQ(mission.items.front().command, 22) << names[i];
+      EXPECT_LT(segmentLength(mission.items.front().at, centreOf(sortie.takeoff)), 1e-4);
+      const MissionItemRead& end = mission.items.back();
+      if (sortie.landing) {
+        EXPECT_EQ(end.command, 21) << names[i];
+        EXPECT_LT(segmentLength(end.at, centreOf(*sortie.landing)), 1e-4);
+      } else {
+        EXPECT_EQ(end.command, 20) << names[i];  // ends in the field: return to launch
+      }
+      // One take-off and one landing each: nothing to restart by hand in the middle.
+      for (std::size_t k = 1; k + 1 < mission.items.size(); ++k) {
+        EXPECT_NE(mission.items[k].command, 21);
+        EXPECT_NE(mission.items[k].command, 22);
+        EXPECT_NE(mission.items[k].command, 20);
+      }
+      const std::set<Cell> cells = sprayedCells(route, sortie.first_step, sortie.moves);
+      expectSprayingExactlyOverCells(mission, cells, sprayedEnd(route, sortie.last_step));
+      sprayed_by_files.insert(cells.begin(), cells.end());
+    }
+    EXPECT_EQ(total, result.mission_items);
+    EXPECT_EQ(sprayed_by_files, sprayedCells(route));
+    EXPECT_EQ(static_cast<int>(sprayed_by_files.size()), map_.taskCellCount());
+  }
+}
+
+TEST_F(ExportTest, OneSortieRouteIsWrittenToTheOutputItself) {
+  // Ends in the field: returns to launch. Ends on the station: lands there.
+  const std::vector<std::pair<std::vector<Cell>, int>> cases = {
+      {{{1, 1}, {1, 3}, {2, 3}, {2, 1}}, 20},
+      {{{1, 1}, {1, 3}, {2, 3}, {2, 1}, {3, 1}, {3, 5}, {4, 6}, {5, 9}}, 21}};
+  for (const auto& [waypoints, last_command] : cases) {
+    const grid::Route route = testing::walkRoute(map_, waypoints);
+    ExportOptions options;
+    options.format = ExportFormat::Plan;
+    options.per_sortie = true;
+    const ExportResult result = exportRoute(map_, route, path("mission.plan"), options);
+    EXPECT_EQ(filesInDir(), std::vector<std::string>{"mission.plan"});
+    EXPECT_EQ(result.files, std::vector<std::string>{path("mission.plan")});
+    ASSERT_EQ(result.sortie_items.size(), 1u);
+    EXPECT_EQ(result.sortie_items[0], result.mission_items);
+    const MissionRead mission = readMission(map_, path("mission.plan"), ExportFormat::Plan);
+    EXPECT_EQ(static_cast<int>(mission.items.size()), result.mission_items);
+    EXPECT_EQ(mission.items.front().command, 22);
+    EXPECT_EQ(mission.items.back().command, last_command);
+    expectSprayingExactlyOverCells(mission, sprayedCells(route),
+                                   sprayedEnd(route, route.metrics.path_length - 1));
+  }
+}
+
+TEST_F(ExportTest, PerSortieExportIsAllOrNothingAndWarnsPerFile) {
+  const grid::Route route = testing::walkRoute(map_, testing::twoRechargeWaypoints());
+  ExportOptions options;
+  options.format = ExportFormat::Plan;
+  options.per_sortie = true;
+  // The second file cannot be written: the first, already in place, is taken away again.
+  fs::create_directory(path("mission.sortie-02.plan"));
+  EXPECT_THROW(exportRoute(map_, route, path("mission.plan"), options), InputError);
+  EXPECT_EQ(filesInDir(), std::vector<std::string>{"mission.sortie-02.plan"});
+  fs::remove(path("mission.sortie-02.plan"));
+
+  options.settings.max_mission_items = 5;
+  const ExportResult result = exportRoute(map_, route, path("mission.plan"), options);
+  ASSERT_EQ(result.warnings.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(result.warnings[i].rfind(result.files[i] + ": the mission has ", 0), 0u)
+        << result.warnings[i];
+    EXPECT_NE(result.warnings[i].find("max_mission_items"), std::string::npos);
+  }
+  // A shorter route exported over them: the earlier sortie files are named as left over.
+  options.settings.max_mission_items = 700;
+  const ExportResult shorter =
+      exportRoute(map_, testing::walkRoute(map_, {{1, 1}, {1, 3}}), path("mission.plan"), options);
+  ASSERT_EQ(shorter.warnings.size(), 3u);
+  EXPECT_NE(shorter.warnings[0].find("mission.sortie-01.plan: left from an earlier export"),
+            std::string::npos)
+      << shorter.warnings[0];
+}
+
+TEST_F(ExportTest, PointAndFootprintStylesMatchTheirLayers) {
+  run("route.geojson", ExportFormat::GeoJson, /*footprints=*/true);
+  const std::string lines = readText(path("route.qml"));
+  const std::string points = readText(path("route.points.qml"));
+  const std::string footprints = readText(path("route.footprints.qml"));
+  EXPECT_NE(lines.find("<layerGeometryType>1</layerGeometryType>"), std::string::npos);
+  EXPECT_NE(points.find("<layerGeometryType>0</layerGeometryType>"), std::string::npos);
+  EXPECT_NE(footprints.find("<layerGeometryType>2</layerGeometryType>"), std::string::npos);
+  EXPECT_EQ(points.find("type=\"line\""), std::string::npos);
+  EXPECT_NE(points.find("attr=\"role\""), std::string::npos);
+  Dataset ds = openVector(path("route.geojson"));
+  ASSERT_TRUE(ds);
+  int point_features = 0;
+  for (auto& feature : *ds->GetLayer(0)) {
+    if (feature->GetGeometryRef()->getGeometryType() != wkbPoint) continue;
+    ++point_features;
+    const std::string role = feature->GetFieldAsString("role");
+    EXPECT_NE(points.find("value=\"" + role + "\""), std::string::npos) << role;
+  }
+  EXPECT_EQ(point_features, 3);
+  // Without footprints there is no footprint style.
+  fs::remove_all(dir_);
+  fs::create_directories(dir_);
+  run("route.kml", ExportFormat::Kml);
+  EXPECT_EQ(filesInDir(), (std::vector<std::string>{"route.kml", "route.points.qml", "route.qml"}));
 }
 
 TEST_F(ExportTest, PlanHasTheFieldsQGroundControlRequires) {
@@ -474,8 +940,7 @@ TEST_F(ExportTest, BadInputsThrowAndWriteNothing) {
   ExportOptions gpkg;
   gpkg.format = ExportFormat::Gpkg;
   EXPECT_NO_THROW(exportRoute(no_crs, route_, path("local.gpkg"), gpkg));
-  fs::remove(path("local.gpkg"));
-  fs::remove(path("local.qml"));
+  for (const char* name : {"local.gpkg", "local.qml", "local.points.qml"}) fs::remove(path(name));
 
   ExportOptions geojson;
   EXPECT_THROW(exportRoute(map_, route_, path("missing/folder/route.geojson"), geojson),

@@ -128,4 +128,11 @@ inline std::vector<grid::Cell> fieldWaypoints() {
           {5, 9}, {4, 8}, {4, 2}, {5, 2}, {5, 5}, {2, 2}};
 }
 
+// Three sorties on kFieldMapText: level 1 then the station (recharge 1), half of level 2 and back
+// to the station along row 6 (recharge 2), then the rest of level 2, ending in the field.
+inline std::vector<grid::Cell> twoRechargeWaypoints() {
+  return {{1, 1}, {1, 3}, {2, 3}, {2, 1}, {3, 1}, {3, 5}, {4, 6}, {5, 9},
+          {4, 8}, {4, 2}, {5, 2}, {6, 3}, {6, 8}, {5, 9}, {5, 3}};
+}
+
 }  // namespace hcpp::testing
