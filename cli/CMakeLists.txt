@@ -7,6 +7,7 @@ file(GLOB HCPP_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.
 add_library(hcpp_cli STATIC
   app.cpp
   interrupt.cpp
+  route_check.cpp
   settings_tree.cpp
   task_map_loader.cpp
   taskmap_stage.cpp

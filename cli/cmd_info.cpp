@@ -10,13 +10,12 @@
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
+#include "cli/route_check.h"
 #include "cli/route_summary.h"
 #include "cli/task_map_loader.h"
 #include "grid/route.h"
-#include "grid/settings_registry.h"
 #include "grid/task_map.h"
 #include "planner/coverage_bound.h"
-#include "planner/settings.h"
 #include "planner/validator.h"
 
 namespace hcpp::cli {
@@ -41,16 +40,8 @@ int describeRoute(Terminal& terminal, const InfoOptions& options) {
   const std::string map_path = resolveRouteMapPath(options.path, route, options.map_path);
   const grid::TaskMap map = loadTaskMap(map_path);
   const bool same_map = grid::taskMapChecksum(map) == route.map_checksum;
-  planner::PlannerSettings settings;
-  grid::SettingsRegistry registry;
-  planner::registerPlannerSettings(registry, settings);
-  nlohmann::json planner_settings = nlohmann::json::object();
-  for (const char* section : {"env", "energy", "reward", "ga", "tsp"}) {
-    if (route.settings.contains(section)) planner_settings[section] = route.settings[section];
-  }
-  registry.applyJson(planner_settings, options.path + " (settings)");
   const planner::ValidationReport report =
-      same_map ? planner::validateRoute(map, route, settings) : planner::ValidationReport{};
+      same_map ? validateRouteAsPlanned(map, route, options.path) : planner::ValidationReport{};
   if (options.json) {
     nlohmann::json j = grid::routeToJson(route);
     j.erase("steps");

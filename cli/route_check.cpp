@@ -1,0 +1,30 @@
+#include "cli/route_check.h"
+
+#include <nlohmann/json.hpp>
+
+#include "grid/settings_registry.h"
+
+namespace hcpp::cli {
+
+planner::PlannerSettings routePlannerSettings(const grid::Route& route,
+                                              const std::string& route_source) {
+  planner::PlannerSettings settings;
+  grid::SettingsRegistry registry;
+  planner::registerPlannerSettings(registry, settings);
+  // The sections come from the registry itself, so a section added to the planner settings is
+  // replayed without a change here.
+  const nlohmann::json known = registry.toJson();
+  nlohmann::json planner_settings = nlohmann::json::object();
+  for (auto it = known.begin(); it != known.end(); ++it) {
+    if (route.settings.contains(it.key())) planner_settings[it.key()] = route.settings[it.key()];
+  }
+  registry.applyJson(planner_settings, route_source + " (settings)");
+  return settings;
+}
+
+planner::ValidationReport validateRouteAsPlanned(const grid::TaskMap& map, const grid::Route& route,
+                                                 const std::string& route_source) {
+  return planner::validateRoute(map, route, routePlannerSettings(route, route_source));
+}
+
+}  // namespace hcpp::cli
