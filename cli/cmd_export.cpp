@@ -1,5 +1,6 @@
 // `hcpp export ROUTE.json -o OUT [--format ...]`: a planned route as GeoJSON, KML or GeoPackage
-// for QGIS and Google Earth, or as a QGroundControl .plan / .waypoints mission for the UAV.
+// for QGIS and Google Earth, or as QGroundControl .plan / .waypoints missions for the UAV, one per
+// sortie. Only a route that replays on its map (as `hcpp info` checks it) is exported.
 #include <CLI/CLI.hpp>
 
 #include <memory>
@@ -7,10 +8,12 @@
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
+#include "cli/route_check.h"
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
 #include "geo/export.h"
 #include "geo/export_legs.h"
+#include "geo/sorties.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "grid/route.h"
@@ -26,6 +29,7 @@ struct ExportCommandOptions {
   std::string map_path;
   bool simplify = false;
   bool footprints = false;
+  bool allow_incomplete = false;
   geo::ExportSettings settings;
   SettingsOptions tree;
 };
@@ -61,6 +65,8 @@ CommandRunner registerExportCommand(CLI::App& app) {
                 "Merge collinear moves into one leg (mission files always do)");
   cmd->add_flag("--footprints", options->footprints,
                 "Add a polygon for every sprayed cell (vector formats)");
+  cmd->add_flag("--allow-incomplete", options->allow_incomplete,
+                "Export a route that does not cover every task cell");
   addSettingsOptions(*cmd, options->tree);
   return [options, cmd](Terminal& terminal) {
     // The settings tree (--config, --set export.*) first; flags given on this command win.
@@ -83,30 +89,70 @@ CommandRunner registerExportCommand(CLI::App& app) {
     export_options.settings = settings;
     export_options.simplify = options->simplify;
     export_options.footprints = options->footprints;
+    const bool mission = export_options.format == geo::ExportFormat::Plan ||
+                         export_options.format == geo::ExportFormat::Waypoints;
+    // An autopilot takes one take-off to landing per mission; a route with recharges becomes
+    // one file per sortie.
+    export_options.per_sortie = mission;
     geo::validateExportSettings(export_options.settings, "export");
 
     const grid::Route route = grid::readRouteFile(options->route_path);
     const std::string map_path = resolveRouteMapPath(options->route_path, route, options->map_path);
-    refuseToOverwrite(options->output, options->route_path);
-    refuseToOverwrite(options->output, map_path);
-    refuseToOverwrite(geo::qgisStylePath(options->output), options->route_path);
-    refuseToOverwrite(geo::qgisStylePath(options->output), map_path);
+    std::vector<std::string> outputs;
+    if (mission) {
+      const std::size_t sorties = geo::summarizeSorties(route, 1.0).size();
+      if (sorties <= 1) outputs.push_back(options->output);
+      for (std::size_t i = 1; sorties > 1 && i <= sorties; ++i) {
+        outputs.push_back(geo::sortieMissionPath(options->output, static_cast<int>(i)));
+      }
+    } else {
+      outputs = {options->output, geo::qgisStylePath(options->output),
+                 geo::qgisPointStylePath(options->output)};
+      if (options->footprints) outputs.push_back(geo::qgisFootprintStylePath(options->output));
+    }
+    for (const std::string& output : outputs) {
+      refuseToOverwrite(output, options->route_path);
+      refuseToOverwrite(output, map_path);
+    }
     const grid::TaskMap map = loadTaskMap(map_path);
     geo::checkRouteMatchesMap(map, route, options->route_path, map_path);
+    // The same replay `hcpp info` does: a route edited by hand (through an obstacle, on an empty
+    // battery, with events the priority rule does not give) must not reach an autopilot.
+    const planner::ValidationReport report =
+        validateRouteAsPlanned(map, route, options->route_path);
+    if (!report.ok()) {
+      throw InputError(options->route_path + ": the route does not replay on its map (" +
+                       std::to_string(report.problems.size()) +
+                       (report.problems.size() == 1 ? " problem" : " problems") +
+                       ", first: " + report.problems.front() + "); re-plan it");
+    }
+    if (route.status != grid::RouteStatus::Complete && !options->allow_incomplete) {
+      throw PlanningError(options->route_path + ": the route is incomplete: " +
+                          (route.status_message.empty() ? grid::routeStatusName(route.status)
+                                                        : route.status_message) +
+                          "; re-plan, or pass --allow-incomplete to export it anyway");
+    }
 
     const geo::ExportResult result = geo::exportRoute(map, route, options->output, export_options);
     for (const std::string& warning : result.warnings) {
       terminal.err << "hcpp export: warning: " << warning << "\n";
     }
-    terminal.out << options->output << ": " << geo::exportFormatName(export_options.format);
-    if (result.mission_items > 0) {
-      terminal.out << ", " << result.mission_items << " mission items";
+    const char* format = geo::exportFormatName(export_options.format);
+    if (mission && result.files.size() > 1) {
+      for (std::size_t i = 0; i < result.files.size(); ++i) {
+        terminal.out << result.files[i] << ": " << format << ", sortie " << i + 1 << " of "
+                     << result.files.size() << ", " << result.sortie_items[i] << " mission items\n";
+      }
+    } else if (mission) {
+      terminal.out << options->output << ": " << format << ", " << result.mission_items
+                   << " mission items\n";
     } else {
-      terminal.out << ", " << result.features << " features";
-    }
-    terminal.out << "\n";
-    for (std::size_t i = 1; i < result.files.size(); ++i) {
-      terminal.out << result.files[i] << ": QGIS style\n";
+      terminal.out << options->output << ": " << format << ", " << result.features << " features\n";
+      const char* kStyleNames[] = {"QGIS style, route lines", "QGIS style, points",
+                                   "QGIS style, footprints"};
+      for (std::size_t i = 1; i < result.files.size() && i <= 3; ++i) {
+        terminal.out << result.files[i] << ": " << kStyleNames[i - 1] << "\n";
+      }
     }
     return kExitOk;
   };

@@ -1,7 +1,10 @@
-// `hcpp export` run as a user would: files appear beside each other, bad inputs fail with exit 2,
-// one line on stderr, and nothing written.
+// `hcpp export` run as a user would: files appear beside each other, bad inputs (and routes that
+// do not replay on their map) fail with exit 2, incomplete routes with exit 3, one line on stderr,
+// and nothing written.
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 #include <gdal_priv.h>
 #include <ogrsf_frmts.h>
@@ -22,19 +25,41 @@ int lineCount(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
+// A field too large for one tank or battery: the planner recharges on the station, so the route
+// has several sorties. Obstacles beside the task cells give a hand-edited route somewhere to
+// crash.
+std::string bigFieldMapText() {
+  std::string text = "cell_size 20\ncrs EPSG:32651\norigin 500000 4800000\n";
+  for (int r = 0; r < 12; ++r) {
+    std::string row(24, '.');
+    for (int c = 1; r >= 1 && r <= 8 && c <= 20; ++c) row[c] = c <= 10 ? '1' : '2';
+    if (r == 0) row[0] = 'S';
+    if (r == 4 || r == 5) row[21] = '#';
+    if (r == 10) row[22] = 'C';
+    text += row + "\n";
+  }
+  return text;
+}
+
 class ExportCli : public TempDirTest {
  protected:
+  // Routes come from the planner, so they replay exactly as `hcpp export` checks them.
   void SetUp() override {
     TempDirTest::SetUp();
     map_path_ = write("field.map", kFieldMapText);
-    route_ = walkRoute(grid::readMapFile(map_path_), fieldWaypoints());
-    route_.map_path = "field.map";  // relative: resolved next to the route file
-    grid::writeRouteFile(path("route.json"), route_);
+    route_ = plan("field.map", "route.json");
   }
-  void expectFailure(const std::string& args, const std::string& message_part) {
+  grid::Route plan(const std::string& map, const std::string& route,
+                   const std::string& extra = "") {
+    const CommandResult result =
+        runHcppBinary("plan " + path(map) + " --algo tsp -o " + path(route) + " " + extra);
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    return grid::readRouteFile(path(route));
+  }
+  void expectFailure(const std::string& args, const std::string& message_part, int exit_code = 2) {
     const std::vector<std::string> before = files();
     const CommandResult result = runHcppBinary(args);
-    EXPECT_EQ(result.exit_code, 2) << args << "\n" << result.err;
+    EXPECT_EQ(result.exit_code, exit_code) << args << "\n" << result.err;
     EXPECT_EQ(lineCount(result.err), 1) << result.err;
     EXPECT_NE(result.err.find(message_part), std::string::npos) << result.err;
     EXPECT_EQ(files(), before) << "something was written for: " << args;
@@ -52,6 +77,7 @@ TEST_F(ExportCli, WritesEveryFormatFromTheExtension) {
     EXPECT_TRUE(result.err.empty()) << result.err;
   }
   EXPECT_TRUE(fs::exists(path("r.qml")));
+  EXPECT_TRUE(fs::exists(path("r.points.qml")));
   const nlohmann::json plan = nlohmann::json::parse(readAll(path("r.plan")));
   EXPECT_EQ(plan["fileType"], "Plan");
 }
@@ -87,6 +113,135 @@ TEST_F(ExportCli, MissingOrChangedMapIsRefused) {
   expectFailure(
       "export " + path("route.json") + " --map " + path("other.map") + " -o " + path("r.geojson"),
       "has changed");
+}
+
+TEST_F(ExportCli, RouteOfOneSortieIsExactlyTheOutputFile) {
+  ASSERT_EQ(route_.metrics.recharges, 0);
+  const CommandResult result =
+      runHcppBinary("export " + path("route.json") + " -o " + path("mission.plan"));
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(files(), (std::vector<std::string>{"field.map", "mission.plan", "route.json"}));
+  const nlohmann::json items =
+      nlohmann::json::parse(readAll(path("mission.plan")))["mission"]["items"];
+  EXPECT_EQ(items.front()["command"], 22);
+  EXPECT_EQ(items.back()["command"], 20);  // the route ends in the field: return to launch
+  EXPECT_EQ(result.out,
+            path("mission.plan") + ": plan, " + std::to_string(items.size()) + " mission items\n");
+}
+
+TEST_F(ExportCli, RouteWithRechargesBecomesOneMissionPerSortie) {
+  write("big.map", bigFieldMapText());
+  const grid::Route route = plan("big.map", "big.json");
+  ASSERT_GE(route.metrics.recharges, 2);
+  const int sorties =
+      route.metrics.recharges + (route.steps.back().event == grid::StepEvent::Recharge ? 0 : 1);
+  for (const std::string ext : {".plan", ".waypoints"}) {
+    const CommandResult result =
+        runHcppBinary("export " + path("big.json") + " -o " + path("mission" + ext));
+    ASSERT_EQ(result.exit_code, 0) << result.err;
+    EXPECT_FALSE(fs::exists(path("mission" + ext)));  // no whole-route mission beside them
+    std::istringstream out(result.out);
+    std::string line;
+    for (int i = 1; i <= sorties; ++i) {
+      char name[32];
+      std::snprintf(name, sizeof name, "mission.sortie-%02d", i);
+      const std::string file = path(name + ext);
+      ASSERT_TRUE(fs::exists(file)) << file;
+      int items = 0;
+      int first = 0, last = 0;
+      if (ext == ".plan") {
+        const nlohmann::json plan = nlohmann::json::parse(readAll(file));
+        const nlohmann::json& list = plan["mission"]["items"];
+        items = static_cast<int>(list.size());
+        first = list.front()["command"];
+        last = list.back()["command"];
+      } else {
+        std::istringstream text(readAll(file));
+        std::vector<std::string> lines;
+        for (std::string l; std::getline(text, l);) lines.push_back(l);
+        items = static_cast<int>(lines.size()) - 2;  // header and home
+        const auto command = [](const std::string& l) {
+          std::stringstream split(l);
+          std::string field;
+          for (int f = 0; f < 4; ++f) std::getline(split, field, '\t');
+          return std::stoi(field);
+        };
+        first = command(lines.at(2));
+        last = command(lines.back());
+      }
+      EXPECT_EQ(first, 22) << file;
+      const bool lands = i < sorties || route.steps.back().event == grid::StepEvent::Recharge;
+      EXPECT_EQ(last, lands ? 21 : 20) << file;
+      ASSERT_TRUE(std::getline(out, line));
+      EXPECT_EQ(line, file + ": " + ext.substr(1) + ", sortie " + std::to_string(i) + " of " +
+                          std::to_string(sorties) + ", " + std::to_string(items) +
+                          " mission items");
+    }
+    EXPECT_FALSE(std::getline(out, line)) << line;
+  }
+}
+
+TEST_F(ExportCli, RouteThroughAnObstacleIsRefused) {
+  // Cut the planned route where it passes an obstacle and fly into it instead, the way a route
+  // edited by hand would: the steps still chain, so only the replay can tell.
+  write("big.map", bigFieldMapText());
+  const grid::TaskMap map = grid::readMapFile(path("big.map"));
+  grid::Route route = plan("big.map", "big.json");
+  bool edited = false;
+  for (std::size_t i = 0; i < route.steps.size() && !edited; ++i) {
+    const grid::Cell from = i == 0 ? route.start : route.steps[i - 1].cell;
+    for (int m = 0; m < 8 && !edited; ++m) {
+      const grid::Move move = static_cast<grid::Move>(m);
+      const grid::Cell into = grid::step(from, move);
+      if (!map.inBounds(into) || !map.isObstacle(into)) continue;
+      route.steps.resize(i + 1);
+      route.steps[i].move = move;
+      route.steps[i].cell = into;
+      route.steps[i].event = grid::StepEvent::Transit;
+      route.steps[i].level = 0;
+      edited = true;
+    }
+  }
+  ASSERT_TRUE(edited);
+  grid::writeRouteFile(path("crash.json"), route);
+  expectFailure("export " + path("crash.json") + " -o " + path("crash.plan"), "enters an obstacle");
+  expectFailure("export " + path("crash.json") + " -o " + path("crash.geojson"), "crash.json");
+}
+
+TEST_F(ExportCli, RouteOnANegativeBatteryIsRefused) {
+  // A route file whose battery runs out halfway: the steps still chain and the map matches.
+  grid::Route route = route_;
+  for (std::size_t i = route.steps.size() / 2; i < route.steps.size(); ++i) {
+    route.steps[i].battery = -1.0 - static_cast<double>(i);
+  }
+  grid::writeRouteFile(path("empty.json"), route);
+  expectFailure("export " + path("empty.json") + " -o " + path("empty.plan"),
+                "step " + std::to_string(route.steps.size() / 2) + ": reported battery");
+}
+
+TEST_F(ExportCli, RouteWithLyingEventsIsRefused) {
+  grid::Route route = route_;
+  for (grid::RouteStep& step : route.steps) {
+    if (step.event == grid::StepEvent::Transit) {
+      step.event = grid::StepEvent::Cover;  // claims to spray a non-task cell
+      break;
+    }
+  }
+  grid::writeRouteFile(path("lie.json"), route);
+  expectFailure("export " + path("lie.json") + " -o " + path("lie.waypoints"), "priority rule");
+}
+
+TEST_F(ExportCli, IncompleteRouteNeedsAllowIncomplete) {
+  const grid::Route route = plan("field.map", "short.json", "--set env.t_max=8 --allow-incomplete");
+  ASSERT_NE(route.status, grid::RouteStatus::Complete);
+  expectFailure("export " + path("short.json") + " -o " + path("short.plan"),
+                "the route is incomplete", 3);
+  expectFailure("export " + path("short.json") + " -o " + path("short.geojson"),
+                "--allow-incomplete", 3);
+  const CommandResult allowed = runHcppBinary("export " + path("short.json") + " -o " +
+                                              path("short.plan") + " --allow-incomplete");
+  EXPECT_EQ(allowed.exit_code, 0) << allowed.err;
+  EXPECT_TRUE(fs::exists(path("short.plan")));
 }
 
 TEST_F(ExportCli, RouteThatDoesNotFitItsMapIsRefused) {
@@ -128,8 +283,9 @@ TEST_F(ExportCli, RouteFromTheGeographicSampleRasterLandsOnTheField) {
       runHcppBinary("plan " + path("field.tif") + " --algo tsp -o " + path("field_route.json"));
   ASSERT_NE(plan.exit_code, 1) << plan.err;  // incomplete routes (battery) are fine here
   ASSERT_TRUE(fs::exists(path("field_route.json"))) << plan.err;
-  const CommandResult exported = runHcppBinary("export " + path("field_route.json") + " -o " +
-                                               path("field.geojson") + " --footprints");
+  const CommandResult exported =
+      runHcppBinary("export " + path("field_route.json") + " -o " + path("field.geojson") +
+                    " --footprints --allow-incomplete");
   ASSERT_EQ(exported.exit_code, 0) << exported.err;
 
   GDALAllRegister();
