@@ -31,6 +31,7 @@ struct PlanOptions {
   double time_limit_s = 0;
   std::string model;  // learned algorithms
   bool repair = false;
+  bool allow_incomplete = false;
   std::string device = "cpu";
   SettingsOptions settings;
 };
@@ -39,23 +40,47 @@ struct PlanOptions {
 
 void printRouteMetrics(std::ostream& out, const grid::Route& route) {
   const grid::RouteMetrics& m = route.metrics;
+  const bool si = route.energy_units == "si";
+  const bool complete = route.status == grid::RouteStatus::Complete;
   out << std::fixed << std::setprecision(4);
   out << "  status               " << grid::routeStatusName(route.status);
   if (!route.status_message.empty()) out << " (" << route.status_message << ")";
   out << "\n";
-  out << "  path length          " << m.path_length << " steps (lower bound " << m.task_cells
-      << ", gap " << m.lower_bound_gap << ")\n";
+  out << std::setprecision(1);
+  out << "  sorties              " << m.sorties << " (take-off to landing)\n";
+  out << "  flight time          " << m.flight_time_s / 60.0 << " min\n";
+  out << "  sprayed              " << std::setprecision(2) << m.sprayed_l
+      << (si ? " L" : " payload units") << "\n";
+  out << "  turns                " << m.turns << " (" << std::setprecision(0) << m.turn_angle_deg
+      << " degrees in all)\n";
+  out << "  path length          " << m.path_length << " steps";
+  // A gap or an efficiency of a route that leaves cells out would compare it with complete ones.
+  if (complete) out << " (lower bound " << m.task_cells << ", gap " << m.lower_bound_gap << ")";
+  out << "\n";
   out << "  covered              " << m.covered << " / " << m.task_cells << " task cells\n";
-  out << "  coverage efficiency  " << m.coverage_efficiency << "\n";
+  out << std::setprecision(4);
+  if (complete) {
+    out << "  coverage efficiency  " << m.coverage_efficiency << "\n";
+  } else {
+    out << "  coverage efficiency  n/a (incomplete route)\n";
+  }
   out << "  redundancy rate      " << std::setprecision(2) << 100.0 * m.redundancy_rate << " % ("
       << m.repeats << " repeated visits)\n";
   out << "  coverage rate        " << 100.0 * m.coverage_rate << " %\n";
   out << "  recharges            " << m.recharges << "\n";
-  out << "  energy used          " << m.energy_used << "\n";
+  out << "  energy used          " << m.energy_used << (si ? " Wh" : "") << "\n";
   out << "  distance             " << std::setprecision(1) << m.distance_m << " m\n";
   out << "  priority violations  " << m.priority_violations << "\n";
   out << "  planning time        " << std::setprecision(3) << route.planning_seconds << " s\n";
   out << std::defaultfloat;
+}
+
+std::string incompleteRouteMessage(const grid::Route& route) {
+  const grid::RouteMetrics& m = route.metrics;
+  std::string why = route.status_message.empty() ? std::string(grid::routeStatusName(route.status))
+                                                 : route.status_message;
+  return "the route is incomplete (" + std::to_string(m.covered) + " of " +
+         std::to_string(m.task_cells) + " task cells covered): " + why;
 }
 
 CommandRunner registerPlanCommand(CLI::App& app) {
@@ -76,6 +101,8 @@ CommandRunner registerPlanCommand(CLI::App& app) {
                   "moe-d3qn");
   cmd->add_flag("--repair", options->repair,
                 "Learned algorithms: finish an incomplete greedy route with tsp");
+  cmd->add_flag("--allow-incomplete", options->allow_incomplete,
+                "Exit 0 even when the route leaves task cells uncovered (it is still written)");
   cmd->add_option("--device", options->device, "Learned algorithms: cpu or cuda")
       ->check(CLI::IsMember({"cpu", "cuda"}))
       ->capture_default_str();
@@ -137,16 +164,11 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     terminal.out << options->output << ": " << options->algo << " route on " << options->map_path
                  << "\n";
     printRouteMetrics(terminal.out, result.route);
-    if (!result.route.unreachable.empty()) {
-      terminal.err << "hcpp plan: " << result.route.unreachable.size()
-                   << " task cells are unreachable (walled off by obstacles or beyond battery "
-                      "range), e.g. (row "
-                   << result.route.unreachable.front().row << ", col "
-                   << result.route.unreachable.front().col << ")\n";
-    }
-    if (result.status == planner::PlanStatus::Failed) {
-      terminal.err << "hcpp plan: planning failed: " << result.message << "\n";
-      return kExitPlanning;
+    if (result.route.status != grid::RouteStatus::Complete) {
+      terminal.err << "hcpp plan: " << incompleteRouteMessage(result.route)
+                   << (options->allow_incomplete ? " (allowed by --allow-incomplete)" : "")
+                   << "\n";
+      if (!options->allow_incomplete) return kExitPlanning;
     }
     return kExitOk;
   };

@@ -23,9 +23,11 @@
 #include "geo/export.h"
 #include "geo/plot.h"
 #include "geo/render.h"
+#include "geo/sorties.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "grid/taskmap_geotiff.h"
+#include "planner/metrics.h"
 #include "planner/planner.h"
 #include "planner/rl/agent.h"
 #include "planner/rl/learned_planner.h"
@@ -47,6 +49,7 @@ struct RunOptions {
   std::uint64_t seed = 0;
   std::string model;
   bool no_repair = false;
+  bool allow_incomplete = false;
   int threads = 1;  // 2 measured slower: the layers are too small to split (docs/benchmarks.md)
   SettingsOptions settings;
 };
@@ -115,6 +118,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
   cmd->add_option("--model", o->model, "Trained model to plan with (skips training)");
   cmd->add_flag("--no-repair", o->no_repair, "Do not finish an incomplete learned route with tsp");
+  cmd->add_flag("--allow-incomplete", o->allow_incomplete,
+                "Write missions and exit 0 even when the route leaves task cells uncovered");
   cmd->add_option("--threads", o->threads, "Torch threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
@@ -134,6 +139,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
     loadSettings(o->settings, registry);
+    // One swath per cell row: the planner's passes are then the sprayer's.
+    if (o->taskmap.cell_size <= 0) o->taskmap.cell_size = settings.planner.uav.swath_m;
     std::error_code ec;
     const fs::path out(o->output_dir);
     if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
@@ -266,35 +273,66 @@ CommandRunner registerRunCommand(CLI::App& app) {
       book.done("plan", plan_signature);
     }
     const grid::Route route = grid::readRouteFile(route_path);
+    const bool flyable = route.status == grid::RouteStatus::Complete || o->allow_incomplete;
 
-    // 4. Exports and the picture.
+    // 4. Exports and the picture. Missions, one per sortie, only for a route that covers the
+    // field (or with --allow-incomplete): what a UAV flies must be the whole job.
     std::vector<std::string> written = {taskmap_tif, path("taskmap.qml"), path("taskmap.png")};
     if (!model.empty()) written.push_back(model);
     written.push_back(route_path);
-    const nlohmann::json export_signature = registry.toJson()["export"];
-    const std::vector<std::string> exports = {path("route.geojson"), path("route.kml"),
-                                              path("route.plan"), path("route.png")};
+    const std::vector<geo::SortieSummary> sorties =
+        geo::summarizeSorties(route, map.geo().cell_size);
+    // A route of one sortie would be written to the -o path itself: name it as a sortie too.
+    const std::string mission_output =
+        sorties.size() == 1 ? geo::sortieMissionPath(path("route.plan"), 1) : path("route.plan");
+    std::vector<std::string> exports = {path("route.geojson"), path("route.kml"),
+                                        path("route.png")};
+    std::vector<std::string> missions;
+    for (int i = 1; flyable && i <= static_cast<int>(sorties.size()); ++i) {
+      missions.push_back(geo::sortieMissionPath(path("route.plan"), i));
+    }
+    // Missions of an earlier run of this folder that this route does not have must not stay.
+    for (int i = static_cast<int>(missions.size()) + 1;; ++i) {
+      const std::string stale = geo::sortieMissionPath(path("route.plan"), i);
+      if (!fs::exists(stale, ec)) break;
+      fs::remove(stale, ec);
+    }
+    std::vector<std::string> export_outputs = exports;
+    export_outputs.insert(export_outputs.end(), missions.begin(), missions.end());
     std::vector<std::string> warnings;
-    if (book.upToDate("export", export_signature, {route_path, taskmap_tif}, exports)) {
+    std::vector<int> sortie_items;
+    nlohmann::json export_signature = registry.toJson()["export"];
+    export_signature["missions"] = flyable;
+    if (book.upToDate("export", export_signature, {route_path, taskmap_tif}, export_outputs)) {
       announce("exports and picture", true);
     } else {
       announce("exports and picture", false);
       for (const auto& [file, format] : {std::pair{exports[0], geo::ExportFormat::GeoJson},
-                                         std::pair{exports[1], geo::ExportFormat::Kml},
-                                         std::pair{exports[2], geo::ExportFormat::Plan}}) {
+                                         std::pair{exports[1], geo::ExportFormat::Kml}}) {
         geo::ExportOptions export_options;
         export_options.format = format;
         export_options.settings = settings.export_settings;
         const geo::ExportResult result = geo::exportRoute(map, route, file, export_options);
         warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
       }
+      if (flyable && !route.steps.empty()) {
+        geo::ExportOptions export_options;
+        export_options.format = geo::ExportFormat::Plan;
+        export_options.settings = settings.export_settings;
+        export_options.per_sortie = true;
+        const geo::ExportResult result =
+            geo::exportRoute(map, route, mission_output, export_options);
+        warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
+        sortie_items = result.sortie_items;
+      }
       geo::RenderOptions render;
       render.title = "hcpp run: " + route.planner;
-      geo::writePng(exports[3], geo::renderRoute(map, route, render));
+      geo::writePng(exports[2], geo::renderRoute(map, route, render));
       book.done("export", export_signature);
     }
     for (const std::string& w : warnings) err << "hcpp run: warning: " << w << "\n";
     written.insert(written.end(), exports.begin(), exports.end());
+    written.insert(written.end(), missions.begin(), missions.end());
     written.push_back(path("route.qml"));
 
     // 5. Summary.
@@ -323,6 +361,43 @@ CommandRunner registerRunCommand(CLI::App& app) {
       md << by_first << " of " << route.steps.size() << " steps came from " << route.planners[0]
          << ", the rest from " << route.planners.back() << ".\n\n";
     }
+    if (!sorties.empty()) {
+      const planner::EnergyModel model(settings.planner.energy, settings.planner.uav,
+                                       map.geo().cell_size);
+      const bool si = route.energy_units == "si";
+      md << "## Sorties\n\n"
+         << "Each sortie takes off, sprays and lands; batteries are swapped and the tank refilled "
+            "between them.\n\n"
+         << "| sortie | take-off (row, col) | lands | moves | sprayed cells | "
+         << (si ? "litres" : "payload") << " | flight time (min) | energy"
+         << (si ? " (Wh)" : "") << " | mission |\n|---|---|---|---|---|---|---|---|---|\n";
+      for (std::size_t i = 0; i < sorties.size(); ++i) {
+        const geo::SortieSummary& sortie = sorties[i];
+        const std::vector<grid::RouteStep> steps(route.steps.begin() + sortie.first_step,
+                                                 route.steps.begin() + sortie.last_step + 1);
+        const grid::RouteMetrics m = planner::computeMetrics(map, steps, route.unreachable, model);
+        md << "| " << sortie.index << " | " << sortie.takeoff.row << ", " << sortie.takeoff.col
+           << " | " << (sortie.landing ? "station" : "in the field") << " | " << sortie.moves
+           << " | " << sortie.sprayed_cells << " | " << std::setprecision(1) << m.sprayed_l
+           << " | " << m.flight_time_s / 60.0 << " | " << sortie.energy << " | ";
+        if (i < missions.size()) {
+          md << "`" << fs::path(missions[i]).filename().string() << "`";
+          if (i < sortie_items.size()) md << " (" << sortie_items[i] << " items)";
+        } else {
+          md << "none";
+        }
+        md << " |\n";
+      }
+      md << "\nIn all: " << route.metrics.sorties << " sorties, flight time "
+         << route.metrics.flight_time_s / 60.0 << " min, " << route.metrics.sprayed_l
+         << (si ? " litres" : " payload units") << " sprayed on "
+         << std::setprecision(2) << map.hectares(route.metrics.covered) << " ha.\n\n";
+    }
+    if (!flyable) {
+      md << "**No mission was written: " << incompleteRouteMessage(route)
+         << ".** Re-plan (a bigger battery or tank, another station), or run again with "
+            "`--allow-incomplete` to export the partial route.\n\n";
+    }
     md << "## Files\n\n";
     for (const std::string& f : written) {
       if (fs::exists(f, ec)) md << "- `" << fs::path(f).filename().string() << "`\n";
@@ -334,6 +409,12 @@ CommandRunner registerRunCommand(CLI::App& app) {
                  << seconds << " s" << std::defaultfloat
                  << (train_seconds > 0 ? " (training included)" : "") << "; outputs in "
                  << o->output_dir << "\n";
+    if (route.status != grid::RouteStatus::Complete) {
+      err << "hcpp run: " << incompleteRouteMessage(route)
+          << (flyable ? " (missions written: --allow-incomplete)" : "; no mission written")
+          << "\n";
+      if (!flyable) return kExitPlanning;
+    }
     return kExitOk;
   };
 }

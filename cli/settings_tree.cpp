@@ -5,6 +5,10 @@
 namespace hcpp::cli {
 
 void addSettingsOptions(CLI::App& command, SettingsOptions& options) {
+  command.add_option("--preset", options.preset,
+                     "paper: the paper's per-cell energy model (energy.units=cells), to reproduce "
+                     "its experiments; default: the physical UAV of uav.*")
+      ->check(CLI::IsMember({"paper"}));
   command.add_option("--config", options.config_file,
                      "JSON settings file (see `hcpp config dump`)");
   command.add_option("--set", options.overrides,
@@ -19,6 +23,7 @@ void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings
 }
 
 void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& registry) {
+  if (options.preset == "paper") registry.applyOverride("energy.units=cells", "--preset paper");
   if (!options.config_file.empty()) registry.applyFile(options.config_file);
   for (const std::string& assignment : options.overrides) registry.applyOverride(assignment, "--set");
 }

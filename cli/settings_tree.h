@@ -25,17 +25,19 @@ struct AllSettings {
 };
 
 struct SettingsOptions {
+  std::string preset;  // "" or "paper" (energy.units=cells), applied before the config file
   std::string config_file;
   std::vector<std::string> overrides;
 };
 
-// Adds --config and --set to a subcommand.
+// Adds --preset, --config and --set to a subcommand.
 void addSettingsOptions(CLI::App& command, SettingsOptions& options);
 
 // Binds every section of `settings` to `registry`.
 void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings);
 
-// Defaults, then the config file, then each --set; throws InputError naming the file or option.
+// Defaults, then the preset, then the config file, then each --set; throws InputError naming the
+// file or option.
 void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& registry);
 
 }  // namespace hcpp::cli

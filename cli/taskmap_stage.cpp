@@ -22,6 +22,7 @@
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "grid/taskmap_geotiff.h"
+#include "planner/settings.h"
 
 namespace hcpp::cli {
 
@@ -83,7 +84,7 @@ geo::TaskMapOptions toLibraryOptions(const TaskmapCliOptions& o) {
   options.b8 = bandOption(o.b8, o.input, "--b8");
   options.b8a = bandOption(o.b8a, o.input, "--b8a");
   if (!o.nodata.empty()) options.nodata = parseNumber(o.nodata, "--nodata");
-  options.cell_size = o.cell_size;
+  options.cell_size = o.cell_size > 0 ? o.cell_size : planner::UavSettings{}.swath_m;
   options.crs = o.crs;
   options.resampling = geo::parseResampling(o.resampling);
   options.aoi = o.aoi;
@@ -120,7 +121,9 @@ void addTaskmapOptions(CLI::App& cmd_ref, TaskmapCliOptions& o) {
   cmd->add_option("--b8", o.b8, "Sentinel-2 B8 (NIR, 10 m)");
   cmd->add_option("--b8a", o.b8a, "Sentinel-2 B8A (narrow NIR, 20 m)");
   cmd->add_option("--nodata", o.nodata, "Nodata value overriding the file's (NaN/inf always are)");
-  cmd->add_option("--cell-size", o.cell_size, "Cell side in metres")->capture_default_str();
+  cmd->add_option("--cell-size", o.cell_size,
+                  "Cell side in metres (default: the UAV's swath width uav.swath_m, 11 m)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--crs", o.crs, "Task-map CRS: auto (UTM zone of the area) or EPSG:N")
       ->capture_default_str();
   cmd->add_option("--resampling", o.resampling, "average, bilinear or nearest")
@@ -222,6 +225,11 @@ grid::TaskMap runTaskmapStage(const TaskmapCliOptions& o, const TaskmapOutputs& 
   }
   terminal.out << "), " << counts.obstacle << " obstacle, " << map.stations().size()
                << " station(s); thresholds " << map.metadata().at("thresholds") << "\n";
+  if (!map.hasExplicitStations()) {
+    terminal.out << "  " << map.metadata()["start_source"] << ": row " << map.start().row
+                 << ", col " << map.start().col
+                 << "; batteries are swapped and the tank refilled there\n";
+  }
   return map;
 }
 

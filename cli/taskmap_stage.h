@@ -19,7 +19,7 @@ struct TaskmapCliOptions {
   std::string index = "none";
   std::string b4, b5, b6, b8, b8a;
   std::string nodata;
-  double cell_size = 20.0;
+  double cell_size = 0.0;  // 0: the UAV's swath width (uav.swath_m), one pass per cell row
   std::string crs = "auto";
   std::string resampling = "average";
   std::string aoi;

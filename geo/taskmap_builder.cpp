@@ -1289,19 +1289,59 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
     start = station_cells.front();
     start_source = "first charging station";
   } else {
-    // No station and no start: the first non-task cell in row order, or when every cell is a
-    // task cell the first non-obstacle one (taken out of the task area, as --start would).
-    for (std::size_t c = 0; c < grid_cells && !start; ++c) {
-      if (code[c] == 0) start = map.cellOf(static_cast<int>(c));
+    // No station and no start: the home base is the free (non-task, non-obstacle) cell nearest
+    // the centre of the task cells, so sorties start close to the work; in a grid of task cells
+    // only, the cell of the grid's edge nearest that centre, taken out of the task area (as
+    // --start would). Ties go to the first cell in row order.
+    double sum_row = 0, sum_col = 0, task_cells = 0;
+    for (std::size_t c = 0; c < grid_cells; ++c) {
+      if (code[c] != 0 && code[c] != grid::TaskMap::kObstacleCode) {
+        sum_row += static_cast<double>(c / grid.cols);
+        sum_col += static_cast<double>(c % grid.cols);
+        ++task_cells;
+      }
     }
-    for (std::size_t c = 0; c < grid_cells && !start; ++c) {
-      if (code[c] != grid::TaskMap::kObstacleCode) start = map.cellOf(static_cast<int>(c));
+    const double centre_row = task_cells > 0 ? sum_row / task_cells : 0.0;
+    const double centre_col = task_cells > 0 ? sum_col / task_cells : 0.0;
+    auto nearest = [&](auto&& eligible) {
+      std::optional<grid::Cell> best;
+      double best_d2 = 0;
+      for (std::size_t c = 0; c < grid_cells; ++c) {
+        const grid::Cell cell = map.cellOf(static_cast<int>(c));
+        if (!eligible(c, cell)) continue;
+        const double d2 = (cell.row - centre_row) * (cell.row - centre_row) +
+                          (cell.col - centre_col) * (cell.col - centre_col);
+        if (!best || d2 < best_d2 - 1e-9) {
+          best = cell;
+          best_d2 = d2;
+        }
+      }
+      return best;
+    };
+    auto on_edge = [&](grid::Cell cell) {
+      return cell.row == 0 || cell.col == 0 || cell.row == grid.rows - 1 ||
+             cell.col == grid.cols - 1;
+    };
+    start = nearest([&](std::size_t c, grid::Cell cell) { return code[c] == 0 && on_edge(cell); });
+    start_source =
+        "home base: the free cell on the grid's edge nearest the field's centre (no --start or "
+        "station)";
+    if (!start) {
+      start = nearest([&](std::size_t c, grid::Cell) { return code[c] == 0; });
+      start_source = "home base: the free cell nearest the field's centre (no --start or station)";
+    }
+    if (!start) {
+      start = nearest([&](std::size_t c, grid::Cell cell) {
+        return on_edge(cell) && code[c] != grid::TaskMap::kObstacleCode;
+      });
+      start_source =
+          "home base: the grid-edge cell nearest the field's centre, taken out of the task (no "
+          "--start or station, and no free cell)";
     }
     if (!start) {
       throw InputError("--obstacles: every cell is an obstacle; there is nothing to plan");
     }
     code[map.index(*start)] = 0;
-    start_source = "first free cell in row order (no --start or station given)";
   }
   map.setStart(*start);
   for (grid::Cell s : station_cells) map.addStation(s);

@@ -86,7 +86,12 @@ nlohmann::json routeToJson(const Route& route) {
                             {"obstacle_entries", m.obstacle_entries},
                             {"complete", m.complete},
                             {"distance_m", m.distance_m},
-                            {"lower_bound_gap", m.lower_bound_gap}};
+                            {"lower_bound_gap", m.lower_bound_gap},
+                            {"flight_time_s", m.flight_time_s},
+                            {"sprayed_l", m.sprayed_l},
+                            {"sorties", m.sorties},
+                            {"turns", m.turns},
+                            {"turn_angle_deg", m.turn_angle_deg}};
   nlohmann::json unreachable = nlohmann::json::array();
   for (Cell c : route.unreachable) unreachable.push_back(cellJson(c));
   return {{"schema", "hcpp-route"},
@@ -99,6 +104,7 @@ nlohmann::json routeToJson(const Route& route) {
           {"start", cellJson(route.start)},
           {"initial_battery", route.initial_battery},
           {"initial_payload", route.initial_payload},
+          {"energy_units", route.energy_units},
           {"status", routeStatusName(route.status)},
           {"status_message", route.status_message},
           {"unreachable", unreachable},
@@ -128,6 +134,10 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
     route.start = cellFromJson(j.at("start"));
     route.initial_battery = j.at("initial_battery").get<double>();
     route.initial_payload = j.at("initial_payload").get<double>();
+    route.energy_units = j.at("energy_units").get<std::string>();
+    if (route.energy_units != "si" && route.energy_units != "cells") {
+      throw InputError("energy_units '" + route.energy_units + "' is not si or cells");
+    }
     route.status = parseStatus(j.at("status").get<std::string>(), source);
     route.status_message = j.value("status_message", "");
     for (const auto& c : j.at("unreachable")) route.unreachable.push_back(cellFromJson(c));
@@ -149,6 +159,11 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
     metrics.complete = m.at("complete").get<bool>();
     metrics.distance_m = m.at("distance_m").get<double>();
     metrics.lower_bound_gap = m.at("lower_bound_gap").get<int>();
+    metrics.flight_time_s = m.at("flight_time_s").get<double>();
+    metrics.sprayed_l = m.at("sprayed_l").get<double>();
+    metrics.sorties = m.at("sorties").get<int>();
+    metrics.turns = m.at("turns").get<int>();
+    metrics.turn_angle_deg = m.at("turn_angle_deg").get<double>();
     int index = 0;
     for (const auto& s : j.at("steps")) {
       RouteStep step;

@@ -13,7 +13,7 @@
 
 namespace hcpp::grid {
 
-inline constexpr int kRouteSchemaVersion = 1;
+inline constexpr int kRouteSchemaVersion = 2;
 
 // What happened on entering a cell.
 enum class StepEvent : std::uint8_t {
@@ -56,6 +56,12 @@ struct RouteMetrics {
   bool complete = false;            // every reachable task cell covered, no crash
   double distance_m = 0;            // flown distance (diagonals sqrt(2) cells) in metres
   int lower_bound_gap = 0;          // path_length - task_cells (>= 0 for a complete route)
+  // What an operator plans with (energy.units "si"; in "cells" units litres are payload units).
+  double flight_time_s = 0;         // airborne time at the spray/transit speeds, turns included
+  double sprayed_l = 0;             // covered cells times the dose per cell
+  int sorties = 0;                  // take-off to landing; each recharge ends one
+  int turns = 0;                    // changes of heading within a sortie
+  double turn_angle_deg = 0;        // their summed angles
 };
 
 enum class RouteStatus : std::uint8_t {
@@ -76,6 +82,7 @@ struct Route {
   Cell start;
   double initial_battery = 0;
   double initial_payload = 0;
+  std::string energy_units = "si";     // "si": battery in Wh, payload in litres; "cells": paper's
   std::vector<RouteStep> steps;
   RouteMetrics metrics;
   RouteStatus status = RouteStatus::Incomplete;

@@ -77,18 +77,21 @@ void TaskMap::set(Cell c, CellClass cls) {
 void TaskMap::addStation(Cell c) {
   if (!inBounds(c)) throw std::invalid_argument("charging station outside the task map");
   if (codes_[index(c)] != 0) throw std::invalid_argument("charging station on a non-free cell");
-  if (isStation(c)) throw std::invalid_argument("charging station listed twice");
+  if (std::find(stations_.begin(), stations_.end(), c) != stations_.end()) {
+    throw std::invalid_argument("charging station listed twice");
+  }
   stations_.push_back(c);
 }
 
 bool TaskMap::isStation(Cell c) const {
-  return std::find(stations_.begin(), stations_.end(), c) != stations_.end();
+  return std::find(stations().begin(), stations().end(), c) != stations().end();
 }
 
 void TaskMap::setStart(Cell c) {
   if (!inBounds(c)) throw std::invalid_argument("start outside the task map");
   if (codes_[index(c)] != 0) throw std::invalid_argument("start on a task or obstacle cell");
   start_ = c;
+  home_ = {c};
   start_set_ = true;
 }
 
@@ -129,7 +132,7 @@ void TaskMap::validate(const std::string& what) const {
 
 bool operator==(const TaskMap& a, const TaskMap& b) {
   return a.rows_ == b.rows_ && a.cols_ == b.cols_ && a.levels_ == b.levels_ &&
-         a.codes_ == b.codes_ && a.stations_ == b.stations_ && a.start_ == b.start_ &&
+         a.codes_ == b.codes_ && a.stations() == b.stations() && a.start_ == b.start_ &&
          a.geo_.crs_wkt == b.geo_.crs_wkt && a.geo_.origin_x == b.geo_.origin_x &&
          a.geo_.origin_y == b.geo_.origin_y && a.geo_.cell_size == b.geo_.cell_size;
 }

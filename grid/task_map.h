@@ -60,7 +60,10 @@ class TaskMap {
   bool isFlyable(Cell c) const { return inBounds(c) && !isObstacle(c); }
 
   // Charging stations are non-task cells where the UAV recharges its battery and refills payload.
-  const std::vector<Cell>& stations() const { return stations_; }
+  // A map given none has one at its start: the home base where the operator swaps batteries and
+  // refills the tank, as spray UAVs are usually flown.
+  const std::vector<Cell>& stations() const { return stations_.empty() ? home_ : stations_; }
+  bool hasExplicitStations() const { return !stations_.empty(); }
   void addStation(Cell c);  // throws std::invalid_argument unless in bounds, non-task, not listed
   bool isStation(Cell c) const;
 
@@ -98,6 +101,7 @@ class TaskMap {
   int levels_;
   std::vector<std::uint8_t> codes_;
   std::vector<Cell> stations_;
+  std::vector<Cell> home_;  // {start_}: the stations of a map that lists none
   Cell start_;
   bool start_set_ = false;  // until setStart, (0, 0) is only a placeholder
   GeoRef geo_;

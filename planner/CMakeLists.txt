@@ -5,6 +5,7 @@ add_library(hcpp_planner STATIC
   coverage_bound.cpp
   environment.cpp
   grid_paths.cpp
+  energy_model.cpp
   metrics.cpp
   observation.cpp
   recharge_schedule.cpp

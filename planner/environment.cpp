@@ -15,7 +15,6 @@ using grid::StepEvent;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = 1e-9;
 
 }  // namespace
@@ -28,20 +27,16 @@ const char* terminationName(Termination t) {
 
 Environment::Environment(const grid::TaskMap& map, const PlannerSettings& settings,
                          std::uint64_t seed)
-    : map_(map), settings_(settings), codes_(map.codes()) {
+    : map_(map),
+      settings_(settings),
+      model_(settings.energy, settings.uav, map.geo().cell_size),
+      codes_(map.codes()) {
   map.validate("task map");
-  const EnergySettings& e = settings_.energy;
-  if (e.dose_per_cell > e.payload_capacity) {
-    throw InputError("energy.dose_per_cell (" + std::to_string(e.dose_per_cell) +
-                     ") exceeds energy.payload_capacity; a full tank could not spray one cell");
-  }
   auto_recharge_ = settings_.env.recharge == "auto";
   geodesic_ = settings_.env.distance == "geodesic";
-  const double from = e.wind_from_deg * kPi / 180.0;
-  wind_east_ = e.wind_speed * std::sin(from);
-  wind_north_ = e.wind_speed * std::cos(from);
 
-  reachable_ = reachableFrom(map, map.start());
+  connected_ = reachableFrom(map, map.start());
+  reachable_ = connected_;
   computeReturnPaths();
   if (auto_recharge_ && !map.stations().empty()) excludeCellsBeyondRange();
   level_total_.assign(map.levels() + 1, 0);
@@ -63,8 +58,9 @@ void Environment::reset(std::uint64_t seed) {
   rng_.seed(seed);
   noise_.reset();
   position_ = map_.start();
-  battery_ = settings_.energy.battery_capacity;
-  payload_ = settings_.energy.payload_capacity;
+  battery_ = model_.batteryCapacity();
+  payload_ = model_.tankCapacity();
+  heading_ = -1;
   covered_.assign(map_.cellCount(), 0);
   remaining_ = level_total_;
   steps_ = 0;
@@ -81,25 +77,20 @@ void Environment::reset(std::uint64_t seed) {
   if (current_level_ == 0) termination_ = Termination::Complete;
 }
 
-double Environment::headwind(Move m) const {
-  const double length = grid::moveLength(m);
-  // Unit vector of the move in (east, north); row 0 is north.
-  const double east = grid::colDelta(m) / length;
-  const double north = -grid::rowDelta(m) / length;
-  return std::max(0.0, wind_east_ * east + wind_north_ * north);
-}
-
 double Environment::moveEnergy(Move m, double payload) const {
-  const EnergySettings& e = settings_.energy;
-  const double length = grid::moveLength(m);
-  return (e.e_base + e.k_load * payload) * length + e.k_wind * headwind(m) * length;
+  return model_.moveEnergy(m, payload, true, 0.0);
 }
 
-double Environment::returnEnergyBound(Cell c, double payload) const {
-  const EnergySettings& e = settings_.energy;
+double Environment::returnEnergyBound(Cell c, double payload, int heading) const {
   const int i = map_.index(c);
   if (return_length_[i] == kUnreachable) return kUnreachable;
-  return (e.e_base + e.k_load * payload) * return_length_[i] + e.k_wind * return_headwind_[i];
+  double energy = return_base_[i] + return_per_payload_[i] * payload;
+  if (heading >= 0 && return_move_[i] >= 0) {
+    const Move first = static_cast<Move>(return_move_[i]);
+    energy += model_.moveEnergy(first, payload, false, turnDegrees(heading, first)) -
+              model_.moveEnergy(first, payload, false, 0.0);
+  }
+  return energy;
 }
 
 std::vector<Move> Environment::returnPath(Cell c, Cell* station) const {
@@ -114,13 +105,17 @@ std::vector<Move> Environment::returnPath(Cell c, Cell* station) const {
 }
 
 void Environment::computeReturnPaths() {
-  // Dijkstra outwards from the stations over reversed moves, costing each move with a full
-  // tank; a hand-written search because the cost depends on the move's direction (wind).
+  // Dijkstra outwards from the stations over reversed moves, costing each move at transit speed
+  // with a full tank plus the turn onto the rest of the path; a hand-written search because the
+  // cost depends on the move's direction (wind) and on the path already chosen (turns). With
+  // turns the tree is not always the cheapest path, but each cell's cost is exactly that of the
+  // path returnToStation flies from it.
   const int n = map_.cellCount();
   std::vector<double> energy(n, kUnreachable);
   return_move_.assign(n, -1);
   return_length_.assign(n, kUnreachable);
-  return_headwind_.assign(n, 0.0);
+  return_base_.assign(n, 0.0);
+  return_per_payload_.assign(n, 0.0);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
   for (Cell s : map_.stations()) {
@@ -128,23 +123,36 @@ void Environment::computeReturnPaths() {
     return_length_[map_.index(s)] = 0.0;
     queue.push({0.0, map_.index(s)});
   }
-  const double full = settings_.energy.payload_capacity;
+  const double full = model_.tankCapacity();
   while (!queue.empty()) {
     const auto [cost, i] = queue.top();
     queue.pop();
     if (cost > energy[i]) continue;
     const Cell here = map_.cellOf(i);
     for (Move m : grid::kAllMoves) {
-      // A UAV at `from` would fly m to reach `here`.
+      // A UAV at `from` would fly m to reach `here`, then turn onto here's own way back.
       const Cell from{here.row - grid::rowDelta(m), here.col - grid::colDelta(m)};
       if (!map_.isFlyable(from)) continue;
       const int fi = map_.index(from);
-      const double c = cost + moveEnergy(m, full);
+      // The turn at `here` is paid on the next move, here's own first move back.
+      double empty = model_.moveEnergy(m, 0.0, false, 0.0);
+      double slope = model_.moveEnergy(m, 1.0, false, 0.0) - empty;
+      if (return_move_[i] >= 0) {
+        const Move next = static_cast<Move>(return_move_[i]);
+        const double turn = turnDegrees(grid::moveIndex(m), next);
+        const double straight0 = model_.moveEnergy(next, 0.0, false, 0.0);
+        const double turned0 = model_.moveEnergy(next, 0.0, false, turn);
+        empty += turned0 - straight0;
+        slope += (model_.moveEnergy(next, 1.0, false, turn) - turned0) -
+                 (model_.moveEnergy(next, 1.0, false, 0.0) - straight0);
+      }
+      const double c = cost + empty + slope * full;
       if (c < energy[fi] - kEps) {
         energy[fi] = c;
         return_move_[fi] = grid::moveIndex(m);
         return_length_[fi] = return_length_[i] + grid::moveLength(m);
-        return_headwind_[fi] = return_headwind_[i] + headwind(m) * grid::moveLength(m);
+        return_base_[fi] = return_base_[i] + empty;
+        return_per_payload_[fi] = return_per_payload_[i] + slope;
         queue.push({c, fi});
       }
     }
@@ -161,7 +169,7 @@ void Environment::excludeCellsBeyondRange() {
     outbound[map_.index(s)] = 0.0;
     queue.push({0.0, map_.index(s)});
   }
-  const double full = settings_.energy.payload_capacity;
+  const double full = model_.tankCapacity();
   while (!queue.empty()) {
     const auto [cost, i] = queue.top();
     queue.pop();
@@ -169,18 +177,22 @@ void Environment::excludeCellsBeyondRange() {
     for (Move m : grid::kAllMoves) {
       const Cell to = grid::step(map_.cellOf(i), m);
       if (!map_.isFlyable(to)) continue;
-      const double c = cost + moveEnergy(m, full);
+      const double c = cost + model_.moveEnergy(m, full, false, 0.0);
       if (c < outbound[map_.index(to)] - kEps) {
         outbound[map_.index(to)] = c;
         queue.push({c, map_.index(to)});
       }
     }
   }
-  const EnergySettings& e = settings_.energy;
-  const double usable = e.battery_capacity * (1.0 - e.safety_margin);
+  // Turning round on the cell (180 degrees) is the worst turn onto the way back.
+  const double usable = model_.usableBattery();
   for (int i = 0; i < n; ++i) {
     if (!reachable_[i] || codes_[i] == 0 || codes_[i] > grid::kMaxLevels) continue;
-    if (outbound[i] + returnEnergyBound(map_.cellOf(i), full) > usable) reachable_[i] = 0;
+    const int reversed = return_move_[i] >= 0 ? (return_move_[i] + 4) % 8 : -1;
+    if (outbound[i] + returnEnergyBound(map_.cellOf(i), full, reversed) > usable) {
+      reachable_[i] = 0;
+      ++beyond_range_;
+    }
   }
 }
 
@@ -189,13 +201,13 @@ bool Environment::needsStationFirst(Move m) const {
   const Cell next = grid::step(position_, m);
   if (map_.isStation(next)) return false;
   const int index = map_.index(next);
-  const EnergySettings& e = settings_.energy;
   // Out of spray: go and refill before the next cell that would be sprayed.
-  if (current_level_ > 0 && isTarget(index, current_level_) && payload_ + kEps < e.dose_per_cell) {
-    return true;
-  }
-  const double after_move = battery_ - moveEnergy(m, payload_);
-  return after_move - returnEnergyBound(next, payload_) < e.safety_margin * e.battery_capacity;
+  const bool target = current_level_ > 0 && isTarget(index, current_level_);
+  if (target && payload_ + kEps < model_.dosePerCell()) return true;
+  const double after_move =
+      battery_ - model_.moveEnergy(m, payload_, target, turnDegrees(heading_, m));
+  return after_move - returnEnergyBound(next, payload_, grid::moveIndex(m)) <
+         model_.reserve() * model_.batteryCapacity();
 }
 
 StepResult Environment::step(Move m) {
@@ -252,34 +264,24 @@ StepResult Environment::returnToStation() {
   return result;
 }
 
-double Environment::enter(Move m, bool to_station) {
+double Environment::enter(Move m, bool to_station, bool final_landing) {
   const RewardSettings& r = settings_.reward;
-  const EnergySettings& e = settings_.energy;
   const int level_before = current_level_;
   const double distance_before = nearest_distance_;
-
-  double energy = moveEnergy(m, payload_);
-  if (e.noise_sigma > 0.0) energy = std::max(0.0, energy + e.noise_sigma * noise_(rng_));
-  battery_ -= energy;
-  energy_used_ += energy;
-  position_ = grid::step(position_, m);
-  ++steps_;
-  if (!to_station) ++steps_since_cover_;
-
-  const int index = map_.index(position_);
+  const Cell next = grid::step(position_, m);
+  const int index = map_.index(next);
   const int level = codes_[index] <= grid::kMaxLevels ? codes_[index] : 0;
+  const double dose = model_.dosePerCell();
+
+  // The event first: the move's speed, and so its energy, depends on whether it sprays.
   StepEvent event = StepEvent::Transit;
   double reward = 0.0;
   if (level > 0 && reachable_[index]) {
     if (covered_[index]) {
       event = StepEvent::Repeat;
       reward += r.repeat;
-    } else if (level == current_level_ && payload_ + kEps >= e.dose_per_cell) {
+    } else if (level == current_level_ && payload_ + kEps >= dose) {
       event = StepEvent::Cover;
-      covered_[index] = 1;
-      --remaining_[level];
-      payload_ = std::max(0.0, payload_ - e.dose_per_cell);
-      steps_since_cover_ = 0;
       reward += r.cover;
     } else if (level > current_level_) {
       event = StepEvent::Early;
@@ -291,11 +293,29 @@ double Environment::enter(Move m, bool to_station) {
   } else {
     reward += r.non_task;
   }
-  if (battery_ >= 0.0 && map_.isStation(position_) &&
-      (battery_ < e.battery_capacity - kEps || payload_ < e.payload_capacity - kEps)) {
+  double energy = model_.moveEnergy(m, payload_, event == StepEvent::Cover,
+                                    turnDegrees(heading_, m));
+  if (settings_.energy.noise_sigma > 0.0) {
+    energy = std::max(0.0, energy + settings_.energy.noise_sigma * noise_(rng_));
+  }
+  battery_ -= energy;
+  energy_used_ += energy;
+  position_ = next;
+  heading_ = grid::moveIndex(m);
+  ++steps_;
+  if (!to_station) ++steps_since_cover_;
+  if (event == StepEvent::Cover) {
+    covered_[index] = 1;
+    --remaining_[level];
+    payload_ = std::max(0.0, payload_ - dose);
+    steps_since_cover_ = 0;
+  }
+  if (!final_landing && battery_ >= 0.0 && map_.isStation(position_) &&
+      (battery_ < model_.batteryCapacity() - kEps || payload_ < model_.tankCapacity() - kEps)) {
     event = StepEvent::Recharge;
-    battery_ = e.battery_capacity;
-    payload_ = e.payload_capacity;
+    battery_ = model_.batteryCapacity();
+    payload_ = model_.tankCapacity();
+    heading_ = -1;  // landed: the next sortie takes off straight
     ++segment_;
     ++recharges_;
     steps_since_cover_ = 0;
@@ -333,7 +353,8 @@ void Environment::checkEndOfEpisode(StepResult& result) {
       termination_ = Termination::Depleted;
       result.reward += settings_.reward.depletion;
     } else if (current_level_ == 0) {
-      termination_ = Termination::Complete;
+      if (model_.physical() && auto_recharge_) flyHome(result);
+      termination_ = battery_ < 0.0 ? Termination::Depleted : Termination::Complete;
       result.reward += settings_.reward.completion;
     } else if (steps_ > t_max_) {
       termination_ = Termination::StepLimit;
@@ -343,6 +364,18 @@ void Environment::checkEndOfEpisode(StepResult& result) {
   }
   result.done = done();
   result.termination = termination_;
+}
+
+void Environment::flyHome(StepResult& result) {
+  // A real sortie ends on the ground: the last one lands at the nearest station, as
+  // returnToStation flies it (reserve permitting, which needsStationFirst kept). The landing is
+  // no recharge: nothing follows it.
+  while (!map_.isStation(position_) && battery_ >= 0.0) {
+    const int move = return_move_[map_.index(position_)];
+    if (move < 0) break;
+    result.reward += enter(static_cast<Move>(move), true, /*final_landing=*/true);
+    ++result.moves;
+  }
 }
 
 void Environment::updateCurrentLevel() {
@@ -452,15 +485,43 @@ double Environment::nearestGeodesic(Cell from, int level) {
   return 0.0;
 }
 
+std::string Environment::unreachableReason() const {
+  const auto cellText = [](Cell c) {
+    return "row " + std::to_string(c.row) + ", col " + std::to_string(c.col);
+  };
+  const int walled = static_cast<int>(unreachable_.size()) - beyond_range_;
+  std::string text = std::to_string(unreachable_.size()) + " task cells cannot be covered:";
+  if (walled > 0) {
+    const auto it = std::find_if(unreachable_.begin(), unreachable_.end(), [&](Cell c) {
+      return connected_[map_.index(c)] == 0;
+    });
+    text += " " + std::to_string(walled) + " walled off by obstacles or the map edge (e.g. " +
+            cellText(*it) + ")";
+  }
+  if (beyond_range_ > 0) {
+    const auto it = std::find_if(unreachable_.begin(), unreachable_.end(), [&](Cell c) {
+      return connected_[map_.index(c)] != 0;
+    });
+    text += std::string(walled > 0 ? ";" : "") + " " + std::to_string(beyond_range_) +
+            " beyond battery range (a full battery cannot fly to " + cellText(*it) +
+            " and back to a station keeping the reserve; " +
+            (model_.physical() ? "raise uav.battery_wh, lower uav.reserve" : "raise "
+                                                                              "energy.battery_capacity") +
+            " or add a station nearer the field)";
+  }
+  return text;
+}
+
 grid::Route Environment::toRoute(const std::string& planner) const {
   grid::Route route;
   route.planner = planner;
   route.planners = {planner};
   route.start = map_.start();
-  route.initial_battery = settings_.energy.battery_capacity;
-  route.initial_payload = settings_.energy.payload_capacity;
+  route.initial_battery = model_.batteryCapacity();
+  route.initial_payload = model_.tankCapacity();
+  route.energy_units = model_.physical() ? "si" : "cells";
   route.steps = trajectory_;
-  route.metrics = computeMetrics(map_, trajectory_, unreachable_);
+  route.metrics = computeMetrics(map_, trajectory_, unreachable_, model_);
   route.metrics.obstacle_entries += obstacle_entries_;
   route.unreachable = unreachable_;
   route.map_checksum = grid::taskMapChecksum(map_);
@@ -476,11 +537,7 @@ grid::Route Environment::toRoute(const std::string& planner) const {
     case Termination::Complete:
       route.status =
           unreachable_.empty() ? grid::RouteStatus::Complete : grid::RouteStatus::Incomplete;
-      if (!unreachable_.empty()) {
-        route.status_message =
-            std::to_string(unreachable_.size()) +
-            " task cells are walled off by obstacles or beyond battery range and were not covered";
-      }
+      if (!unreachable_.empty()) route.status_message = unreachableReason();
       break;
     default:
       route.status = grid::RouteStatus::Incomplete;

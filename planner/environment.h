@@ -10,6 +10,7 @@
 
 #include "grid/route.h"
 #include "grid/task_map.h"
+#include "planner/energy_model.h"
 #include "planner/grid_paths.h"
 #include "planner/settings.h"
 
@@ -36,7 +37,8 @@ struct StepResult {
 
 class Environment {
  public:
-  // Throws InputError when the map or settings cannot be flown (no start, dose > capacity...).
+  // Throws InputError when the map or settings are unusable (no start...) and PlanningError when
+  // the UAV cannot do the task at all (a tank smaller than one cell's dose).
   Environment(const grid::TaskMap& map, const PlannerSettings& settings, std::uint64_t seed);
 
   // Back to the start with full battery and payload; the noise RNG restarts from `seed`.
@@ -48,11 +50,13 @@ class Environment {
   StepResult step(grid::Move m);
 
   // Flies straight to the nearest station and recharges (used by planners and the agent mode).
+  // With physical units a completed route also ends with this flight home (a UAV lands).
   StepResult returnToStation();
 
   // --- state ---
   const grid::TaskMap& map() const { return map_; }
   const PlannerSettings& settings() const { return settings_; }
+  const EnergyModel& energyModel() const { return model_; }
   grid::Cell position() const { return position_; }
   double battery() const { return battery_; }
   double payload() const { return payload_; }
@@ -76,15 +80,19 @@ class Environment {
   // Moves that stay on the map and off obstacles.
   bool isValidMove(grid::Move m) const { return map_.canMove(position_, m); }
   const std::vector<grid::Cell>& unreachableTaskCells() const { return unreachable_; }
+  // Of those, the ones a path reaches but a full battery cannot fly to and back from.
+  int beyondRangeTaskCells() const { return beyond_range_; }
   // Length of the return path to the nearest station (kUnreachable without stations).
   double stationDistance(grid::Cell c) const { return return_length_[map_.index(c)]; }
 
-  // The deterministic part of Eq. 7 for a move flown with `payload` on board.
+  // The deterministic part of Eq. 7 for a spraying move flown with `payload` on board and no
+  // turn before it (the planners' estimate; the environment adds turns and transit speeds).
   double moveEnergy(grid::Move m, double payload) const;
   // The energy (without noise) of the return path from `c` to a station carrying `payload`: the
-  // path that costs least with a full tank, which returnToStation flies. An upper bound for
-  // any lighter payload.
-  double returnEnergyBound(grid::Cell c, double payload) const;
+  // path that costs least with a full tank, which returnToStation flies, with its turns. An upper
+  // bound for any lighter payload. `heading` is the move that reached `c` (-1: none), for the
+  // turn onto the path.
+  double returnEnergyBound(grid::Cell c, double payload, int heading = -1) const;
   // The moves returnToStation would fly from `c` (empty at a station or without one) and the
   // station it ends on.
   std::vector<grid::Move> returnPath(grid::Cell c, grid::Cell* station = nullptr) const;
@@ -96,10 +104,10 @@ class Environment {
   grid::Route toRoute(const std::string& planner) const;
 
  private:
-  // Enters the neighbour cell through move m (which must be valid) and applies every rule.
-  double enter(grid::Move m, bool to_station);
+  // Enters the neighbour cell through move m (which must be valid) and applies every rule; a
+  // final landing on a station does not recharge.
+  double enter(grid::Move m, bool to_station, bool final_landing = false);
   void updateCurrentLevel();
-  double headwind(grid::Move m) const;
   double nearestDistance(grid::Cell from, int level);
   double nearestEuclidean(grid::Cell from, int level);
   double nearestGeodesic(grid::Cell from, int level);
@@ -108,17 +116,23 @@ class Environment {
   }
   bool needsStationFirst(grid::Move m) const;
   void checkEndOfEpisode(StepResult& result);
+  void flyHome(StepResult& result);
+  std::string unreachableReason() const;
 
   const grid::TaskMap& map_;
   PlannerSettings settings_;
+  EnergyModel model_;
   const std::vector<std::uint8_t>& codes_;
-  std::vector<std::uint8_t> reachable_;
+  std::vector<std::uint8_t> connected_;  // connected to the start around obstacles
+  std::vector<std::uint8_t> reachable_;      // and within battery range: the task
   std::vector<grid::Cell> unreachable_;
   // Per cell: the first move of the cheapest (full-tank) way back to a station, its length in
-  // cells and its summed positive headwind times length.
+  // cells and its energy as return_base_ + return_per_payload_ * payload (turns included).
   std::vector<int> return_move_;
   std::vector<double> return_length_;
-  std::vector<double> return_headwind_;
+  std::vector<double> return_base_;
+  std::vector<double> return_per_payload_;
+  int beyond_range_ = 0;
   void computeReturnPaths();
   // Cells a full battery cannot reach from a station and come back from: left out like
   // walled-off cells, since no route could cover them safely.
@@ -128,8 +142,6 @@ class Environment {
   int n_max_ = 0;
   bool auto_recharge_ = true;
   bool geodesic_ = false;
-  double wind_east_ = 0.0;  // unit vector the wind comes FROM, times its speed
-  double wind_north_ = 0.0;
 
   // Episode state.
   std::mt19937_64 rng_;
@@ -137,6 +149,7 @@ class Environment {
   grid::Cell position_;
   double battery_ = 0.0;
   double payload_ = 0.0;
+  int heading_ = -1;  // the last move flown; -1 after a take-off
   std::vector<std::uint8_t> covered_;
   std::vector<int> remaining_;
   int current_level_ = 0;

@@ -5,7 +5,8 @@ namespace hcpp::planner {
 
 grid::RouteMetrics computeMetrics(const grid::TaskMap& map,
                                   const std::vector<grid::RouteStep>& steps,
-                                  const std::vector<grid::Cell>& excluded) {
+                                  const std::vector<grid::Cell>& excluded,
+                                  const EnergyModel& model) {
   grid::RouteMetrics m;
   m.path_length = static_cast<int>(steps.size());
   m.task_cells = map.taskCellCount();
@@ -18,8 +19,16 @@ grid::RouteMetrics computeMetrics(const grid::TaskMap& map,
     if (map.inBounds(c) && map.isTask(c)) --uncovered[map.level(c)];
   }
   double cells_flown = 0.0;
+  int heading = -1;  // no turn on a take-off
   for (const grid::RouteStep& s : steps) {
     cells_flown += grid::moveLength(s.move);
+    const double turn = turnDegrees(heading, s.move);
+    if (turn > 0) {
+      ++m.turns;
+      m.turn_angle_deg += turn;
+    }
+    m.flight_time_s += model.moveSeconds(s.move, s.event == grid::StepEvent::Cover, turn);
+    heading = s.event == grid::StepEvent::Recharge ? -1 : grid::moveIndex(s.move);
     m.energy_used += s.energy;
     if (!map.isFlyable(s.cell)) ++m.obstacle_entries;
     switch (s.event) {
@@ -51,6 +60,10 @@ grid::RouteMetrics computeMetrics(const grid::TaskMap& map,
   m.complete = m.task_cells > 0 && m.covered == m.task_cells && m.obstacle_entries == 0;
   m.distance_m = cells_flown * map.geo().cell_size;
   m.lower_bound_gap = m.path_length - m.task_cells;
+  m.sprayed_l = m.covered * model.dosePerCell();
+  // Every landing ends a sortie; a route that stops in the field ends one more.
+  m.sorties = m.recharges;
+  if (!steps.empty() && steps.back().event != grid::StepEvent::Recharge) ++m.sorties;
   return m;
 }
 

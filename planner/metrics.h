@@ -4,13 +4,17 @@
 
 #include "grid/route.h"
 #include "grid/task_map.h"
+#include "planner/energy_model.h"
 
 namespace hcpp::planner {
 
 // Recomputes every metric from the steps alone (events as recorded, priority order replayed on
 // the map). `excluded` are task cells no route can cover (walled off, beyond battery range): they
 // do not hold back lower levels. obstacle_entries counts steps onto obstacles or off the map.
-grid::RouteMetrics computeMetrics(const grid::TaskMap& map, const std::vector<grid::RouteStep>& steps,
-                                  const std::vector<grid::Cell>& excluded);
+// `model` gives the flight time and litres (speeds, turn time, dose per cell).
+grid::RouteMetrics computeMetrics(const grid::TaskMap& map,
+                                  const std::vector<grid::RouteStep>& steps,
+                                  const std::vector<grid::Cell>& excluded,
+                                  const EnergyModel& model);
 
 }  // namespace hcpp::planner

@@ -109,11 +109,11 @@ void ObservationBuilder::fillMapChannels(const Environment& env, std::vector<flo
 }
 
 void ObservationBuilder::build(const Environment& env, Observation& out) const {
-  const EnergySettings& e = env.settings().energy;
+  const EnergyModel& e = env.energyModel();
   out.scalars.assign(shape_.scalars, 0.0f);
-  out.scalars[0] = static_cast<float>(std::max(0.0, env.battery()) / e.battery_capacity);
+  out.scalars[0] = static_cast<float>(std::max(0.0, env.battery()) / e.batteryCapacity());
   out.scalars[1] =
-      e.payload_capacity > 0 ? static_cast<float>(env.payload() / e.payload_capacity) : 0.0f;
+      e.tankCapacity() > 0 ? static_cast<float>(env.payload() / e.tankCapacity()) : 0.0f;
   out.scalars[2] = static_cast<float>(std::min(1.0, double(env.steps()) / env.tMax()));
   out.scalars[3] = static_cast<float>(std::min(1.0, double(env.stepsSinceCover()) / env.nMax()));
   for (int k = 1; k <= levels_; ++k) {

@@ -15,13 +15,19 @@ struct Leg {
   double b = 0.0;
 };
 
-Leg legAlong(const Environment& env, const std::vector<grid::Move>& moves) {
+// `heading` is the move flown before the leg (-1 after a take-off; kUnknownHeading: assume the
+// worst turn, a reversal), so turns are counted too (with physical units they cost energy).
+constexpr int kUnknownHeading = -2;
+
+Leg legAlong(const EnergyModel& model, const std::vector<grid::Move>& moves, int heading) {
   Leg leg;
   leg.steps = static_cast<int>(moves.size());
   for (grid::Move m : moves) {
-    const double base = env.moveEnergy(m, 0.0);
+    const double turn = heading == kUnknownHeading ? 180.0 : turnDegrees(heading, m);
+    const double base = model.moveEnergy(m, 0.0, true, turn);
     leg.a += base;
-    leg.b += env.moveEnergy(m, 1.0) - base;
+    leg.b += model.moveEnergy(m, 1.0, true, turn) - base;
+    heading = grid::moveIndex(m);
   }
   return leg;
 }
@@ -47,6 +53,7 @@ std::vector<Leg> legsFromStation(const Environment& env, grid::Cell station) {
       const double nd = d + grid::moveLength(m);
       if (nd < length[ni] - 1e-12) {
         length[ni] = nd;
+        // Turns on the way out are not tracked here: a reversal's worth per leg is added below.
         const double base = env.moveEnergy(m, 0.0);
         legs[ni] = {legs[i].steps + 1, legs[i].a + base, legs[i].b + env.moveEnergy(m, 1.0) - base};
         queue.push({nd, ni});
@@ -64,30 +71,44 @@ std::vector<bool> planRechargeStops(const Environment& env, PathFinder& paths,
   std::vector<bool> stops(n, false);
   const grid::TaskMap& map = env.map();
   if (n == 0 || map.stations().empty()) return stops;
-  const EnergySettings& e = env.settings().energy;
-  const double usable = e.battery_capacity * (1.0 - e.safety_margin) - 1e-9;
-  const double full = e.payload_capacity;
-  const int cells_per_tank =
-      e.dose_per_cell > 0 ? static_cast<int>(full / e.dose_per_cell + 1e-9) : n + 1;
+  const EnergyModel& model = env.energyModel();
+  const double usable = model.usableBattery() - 1e-9;
+  const double full = model.tankCapacity();
+  const double dose = model.dosePerCell();
+  const int cells_per_tank = dose > 0 ? static_cast<int>(full / dose + 1e-9) : n + 1;
+  // A landed UAV's last sortie must reach a station too (see Environment::flyHome).
+  const bool ends_home = model.physical();
 
   // legs[k]: from order[k-1] (or the current position for k = 0) to order[k].
   std::vector<Leg> legs(n);
+  std::vector<int> arrival_heading(n, -1);
   grid::Cell from = env.position();
+  int heading = env.steps() == 0 ? -1 : kUnknownHeading;
   for (int k = 0; k < n; ++k) {
-    legs[k] = legAlong(env, paths.shortestPath(from, order[k]));
+    const std::vector<grid::Move> path = paths.shortestPath(from, order[k]);
+    legs[k] = legAlong(model, path, heading);
+    if (!path.empty()) heading = grid::moveIndex(path.back());
+    arrival_heading[k] = heading;
     from = order[k];
   }
+  // The unknown turn at the start of a leg out of a station, as a reversal.
+  const grid::Move any = grid::Move::N;
+  const Leg reversal{0, model.moveEnergy(any, 0.0, true, 180.0) - model.moveEnergy(any, 0.0, true, 0),
+                     (model.moveEnergy(any, 1.0, true, 180.0) - model.moveEnergy(any, 1.0, true, 0)) -
+                         (model.moveEnergy(any, 0.0, true, 180.0) - model.moveEnergy(any, 0.0, true, 0))};
   // Trip after visiting order[j]: home along the return path, then out to order[j + 1].
   std::vector<std::vector<Leg>> from_station;
   for (grid::Cell s : map.stations()) from_station.push_back(legsFromStation(env, s));
   std::vector<Leg> home(n), out(n);
   for (int j = 0; j < n; ++j) {
     grid::Cell station;
-    home[j] = legAlong(env, env.returnPath(order[j], &station));
+    home[j] = legAlong(model, env.returnPath(order[j], &station), arrival_heading[j]);
     if (j + 1 < n) {
       const auto s = std::find(map.stations().begin(), map.stations().end(), station);
       if (s != map.stations().end()) {
         out[j + 1] = from_station[s - map.stations().begin()][map.index(order[j + 1])];
+        out[j + 1].a += reversal.a;
+        out[j + 1].b += reversal.b;
       }
     }
   }
@@ -110,9 +131,9 @@ std::vector<bool> planRechargeStops(const Environment& env, PathFinder& paths,
     const double a = sum_a[j + 1] - sum_a[i + 1];
     const double b = sum_b[j + 1] - sum_b[i + 1];
     const double bk = sum_bk[j + 1] - sum_bk[i + 1];
-    energy += a + full * b - e.dose_per_cell * (bk - i * b);
+    energy += a + full * b - dose * (bk - i * b);
     if (returns) {
-      const double payload_left = std::max(0.0, full - e.dose_per_cell * (j - i + 1));
+      const double payload_left = std::max(0.0, full - dose * (j - i + 1));
       energy += home[j].a + home[j].b * payload_left;
     }
     return energy;
@@ -145,7 +166,7 @@ std::vector<bool> planRechargeStops(const Environment& env, PathFinder& paths,
         trips[j + 1] = trips[i] + 1;
       }
       if (j == n - 1) {
-        const int total = best[i] + segment_steps(i, j, false);
+        const int total = best[i] + segment_steps(i, j, ends_home);
         if (total < best_total || (total == best_total && trips[i] < best_trips)) {
           best_total = total;
           best_last = i;

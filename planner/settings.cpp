@@ -13,6 +13,9 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
   r.addInt("env.n_max", &s.env.n_max, 0, 100000000,
            "steps without covering a cell before the episode ends; 0 = 2*(rows+cols)+20");
 
+  r.addChoice("energy.units", &s.energy.units, {"si", "cells"},
+              "si: the UAV of uav.* in Wh, litres, metres and seconds; cells: the paper's "
+              "per-cell model of the energy.* keys marked (cells) (--preset paper)");
   r.addDouble("energy.battery_capacity", &s.energy.battery_capacity, 1e-6, kBig,
               "battery energy when full");
   r.addDouble("energy.e_base", &s.energy.e_base, 0, kBig, "energy per cell flown with no payload");
@@ -31,6 +34,26 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
               "payload used to spray one task cell");
   r.addDouble("energy.safety_margin", &s.energy.safety_margin, 0, 0.9,
               "share of battery capacity kept in reserve for the way back");
+
+  r.addDouble("uav.battery_wh", &s.uav.battery_wh, 1e-3, kBig, "battery energy when full, Wh");
+  r.addDouble("uav.hover_min_empty", &s.uav.hover_min_empty, 1e-3, 10000,
+              "flight time with an empty tank, minutes (spec sheet)");
+  r.addDouble("uav.hover_min_full", &s.uav.hover_min_full, 1e-3, 10000,
+              "flight time with a full tank, minutes (spec sheet; at most hover_min_empty)");
+  r.addDouble("uav.tank_l", &s.uav.tank_l, 1e-6, 100000, "spray tank, litres");
+  r.addDouble("uav.application_rate_l_ha", &s.uav.application_rate_l_ha, 1e-6, 100000,
+              "application rate, litres per hectare");
+  r.addDouble("uav.swath_m", &s.uav.swath_m, 0.1, 1000,
+              "effective spray width, m (the default task-map cell size)");
+  r.addDouble("uav.spray_speed_m_s", &s.uav.spray_speed_m_s, 0.1, 100,
+              "ground speed while spraying, m/s");
+  r.addDouble("uav.transit_speed_m_s", &s.uav.transit_speed_m_s, 0.1, 100,
+              "ground speed on transit moves, m/s");
+  r.addDouble("uav.reserve", &s.uav.reserve, 0, 0.9, "share of the battery kept in reserve");
+  r.addDouble("uav.turn_s_per_180", &s.uav.turn_s_per_180, 0, 3600,
+              "extra seconds a 180-degree turn costs (pro rata by angle)");
+  r.addDouble("uav.headwind_w_per_m_s", &s.uav.headwind_w_per_m_s, 0, kBig,
+              "extra power per m/s of headwind, W");
 
   r.addDouble("reward.cover", &s.reward.cover, -kBig, kBig, "cover a cell of the current level");
   r.addDouble("reward.early", &s.reward.early, -kBig, kBig,
@@ -64,5 +87,7 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
            "maps with more task cells than this skip the second recharge strategy (re-touring "
            "from the station), which doubles the planning time");
 }
+
+void applyPaperPreset(PlannerSettings& settings) { settings.energy.units = "cells"; }
 
 }  // namespace hcpp::planner

@@ -9,18 +9,38 @@
 namespace hcpp::planner {
 
 // Eq. 7: e_t = (e_base + k_load * m_t) * L + k_wind * max(0, headwind_t) * L + noise.
-// Energy units are arbitrary (think Wh); L is in cells, so e_base is energy per cell flown.
+// With units "cells" (the paper's preset) energy units are arbitrary and L is in cells, so e_base
+// is energy per cell flown. With units "si" (the default) the same form is evaluated from the UAV's
+// spec sheet (UavSettings) in Wh, litres, metres and seconds, plus a turn term; the fields below
+// marked (cells) are then unused. planner/energy_model.h turns either into per-move energies.
 struct EnergySettings {
-  double battery_capacity = 90.0;  // a full battery flies about 45 loaded cells
-  double e_base = 1.0;             // energy per cell flown empty
-  double k_load = 0.1;             // extra energy per cell per unit of payload mass
-  double k_wind = 0.2;             // energy per cell per m/s of headwind
+  std::string units = "si";        // si: physical UAV (uav.*) | cells: the paper's per-cell model
+  double battery_capacity = 90.0;  // (cells) a full battery flies about 45 loaded cells
+  double e_base = 1.0;             // (cells) energy per cell flown empty
+  double k_load = 0.1;             // (cells) extra energy per cell per unit of payload mass
+  double k_wind = 0.2;             // (cells) energy per cell per m/s of headwind
   double wind_speed = 0.0;         // m/s
   double wind_from_deg = 0.0;      // direction the wind blows FROM, degrees clockwise from north
   double noise_sigma = 0.0;        // standard deviation of the Gaussian noise per move
-  double payload_capacity = 10.0;  // payload mass when full (kg)
-  double dose_per_cell = 0.2;      // payload sprayed on one task cell (kg)
-  double safety_margin = 0.05;     // share of capacity kept in reserve when deciding to return
+  double payload_capacity = 10.0;  // (cells) payload mass when full (kg)
+  double dose_per_cell = 0.2;      // (cells) payload sprayed on one task cell (kg)
+  double safety_margin = 0.05;     // (cells) share of capacity kept in reserve
+};
+
+// A spray UAV as its spec sheet describes it (units "si"). Defaults: DJI Agras T40, a common 40 L
+// class sprayer (docs/algorithms.md cites the sheet); the turn and headwind terms are estimates.
+struct UavSettings {
+  double battery_wh = 1566.0;            // DB1560: 30 000 mAh at 52.22 V
+  double hover_min_empty = 18.0;         // hover time with an empty tank (50 kg take-off)
+  double hover_min_full = 7.0;           // hover time with a full tank (90 kg take-off)
+  double tank_l = 40.0;                  // spray tank
+  double application_rate_l_ha = 15.0;   // dose; litres per cell follow from the cell area
+  double swath_m = 11.0;                 // effective spray width; the default task-map cell size
+  double spray_speed_m_s = 7.0;          // ground speed while spraying
+  double transit_speed_m_s = 10.0;       // ground speed on every other move
+  double reserve = 0.2;                  // share of the battery never planned for (landing, wind)
+  double turn_s_per_180 = 4.0;           // extra seconds a 180-degree turn costs, pro rata by angle
+  double headwind_w_per_m_s = 200.0;     // extra power per m/s of headwind
 };
 
 struct RewardSettings {
@@ -61,13 +81,18 @@ struct TspSettings {
 struct PlannerSettings {
   EnvSettings env;
   EnergySettings energy;
+  UavSettings uav;
   RewardSettings reward;
   GaSettings ga;
   TspSettings tsp;
 };
 
-// Binds every field of `settings` to the tree (keys env.*, energy.*, reward.*, ga.*, tsp.*).
+// Binds every field of `settings` to the tree (keys env.*, energy.*, uav.*, reward.*, ga.*, tsp.*).
 // `settings` must outlive the registry.
 void registerPlannerSettings(grid::SettingsRegistry& registry, PlannerSettings& settings);
+
+// The paper's preset: units "cells" (battery and tank counted per cell, no turn term), so the
+// paper's experiments and the scenario maps' benchmark rows stay reproducible.
+void applyPaperPreset(PlannerSettings& settings);
 
 }  // namespace hcpp::planner

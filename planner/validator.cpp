@@ -16,14 +16,45 @@ constexpr double kPi = 3.14159265358979323846;
 bool near(double a, double b) { return std::abs(a - b) <= kTolerance * std::max(1.0, std::abs(b)); }
 
 // Eq. 7's deterministic part, written out again on purpose so the validator does not trust the
-// environment's implementation.
-double modelEnergy(const EnergySettings& e, grid::Move m, double payload) {
-  const double length = grid::moveLength(m);
-  const double from = e.wind_from_deg * kPi / 180.0;
-  const double east = grid::colDelta(m) / length;
-  const double north = -grid::rowDelta(m) / length;
-  const double headwind = e.wind_speed * (std::sin(from) * east + std::cos(from) * north);
-  return (e.e_base + e.k_load * payload) * length + e.k_wind * std::max(0.0, headwind) * length;
+// environment's implementation (planner/energy_model.cpp).
+struct ReplayModel {
+  bool si = false;
+  double capacity = 0, tank = 0, dose = 0;
+  const EnergySettings* e = nullptr;
+  const UavSettings* u = nullptr;
+  double cell_m = 0;
+
+  ReplayModel(const PlannerSettings& settings, double cell_size_m)
+      : si(settings.energy.units == "si"), e(&settings.energy), u(&settings.uav),
+        cell_m(cell_size_m) {
+    capacity = si ? u->battery_wh : e->battery_capacity;
+    tank = si ? u->tank_l : e->payload_capacity;
+    dose = si ? u->application_rate_l_ha * cell_m * cell_m / 1e4 : e->dose_per_cell;
+  }
+
+  double energy(grid::Move m, double payload, bool spraying, double turn_deg) const {
+    const double length = grid::moveLength(m);
+    const double from = e->wind_from_deg * kPi / 180.0;
+    const double east = grid::colDelta(m) / length;
+    const double north = -grid::rowDelta(m) / length;
+    const double headwind =
+        std::max(0.0, e->wind_speed * (std::sin(from) * east + std::cos(from) * north));
+    if (!si) return (e->e_base + e->k_load * payload) * length + e->k_wind * headwind * length;
+    // Power (W) from the spec sheet's hover times, times the move's hours.
+    const double empty_w = u->battery_wh * 60.0 / u->hover_min_empty;
+    const double full_w = u->battery_wh * 60.0 / u->hover_min_full;
+    const double watts =
+        empty_w + (full_w - empty_w) * payload / u->tank_l + u->headwind_w_per_m_s * headwind;
+    const double speed = spraying ? u->spray_speed_m_s : u->transit_speed_m_s;
+    const double seconds = length * cell_m / speed + u->turn_s_per_180 * turn_deg / 180.0;
+    return watts * seconds / 3600.0;
+  }
+};
+
+double headingChange(int previous, grid::Move m) {
+  if (previous < 0) return 0.0;
+  const double a = std::abs(previous - grid::moveIndex(m)) % 8;
+  return 45.0 * std::min(a, 8.0 - a);
 }
 
 }  // namespace
@@ -36,7 +67,7 @@ ValidationReport validateRoute(const grid::TaskMap& map, const grid::Route& rout
       report.problems.push_back("step " + std::to_string(step) + ": " + what);
     }
   };
-  const EnergySettings& e = settings.energy;
+  const ReplayModel model(settings, map.geo().cell_size);
   // Cells the route declares uncoverable must be task cells; they are not required.
   std::vector<std::uint8_t> excluded(map.cellCount(), 0);
   for (grid::Cell c : route.unreachable) {
@@ -63,7 +94,16 @@ ValidationReport validateRoute(const grid::TaskMap& map, const grid::Route& rout
   grid::Cell position = route.start;
   double battery = route.initial_battery;
   double payload = route.initial_payload;
+  if (!near(battery, model.capacity) || !near(payload, model.tank)) {
+    report.problems.push_back("the route starts with another battery or tank than its settings");
+  }
+  const std::string units = model.si ? "si" : "cells";
+  if (route.energy_units != units) {
+    report.problems.push_back("the route's energy_units '" + route.energy_units +
+                              "' differ from the settings' energy.units '" + units + "'");
+  }
   int segment = 0;
+  int heading = -1;
   for (std::size_t i = 0; i < route.steps.size(); ++i) {
     const grid::RouteStep& s = route.steps[i];
     if (grid::step(position, s.move) != s.cell) {
@@ -76,9 +116,9 @@ ValidationReport validateRoute(const grid::TaskMap& map, const grid::Route& rout
     }
     if (map.isObstacle(s.cell)) problem(i, "enters an obstacle");
     if (s.energy < 0.0) problem(i, "negative energy");
-    if (e.noise_sigma == 0.0 && !near(s.energy, modelEnergy(e, s.move, payload))) {
-      problem(i, "energy differs from the energy model");
-    }
+    const double turn = headingChange(heading, s.move);
+    heading = grid::moveIndex(s.move);
+    const double payload_before = payload;
     battery -= s.energy;
     if (battery < -kTolerance) problem(i, "battery below zero");
 
@@ -92,21 +132,27 @@ ValidationReport validateRoute(const grid::TaskMap& map, const grid::Route& rout
         expected = grid::StepEvent::Transit;  // left out of the task: flown over as ground
       } else if (covered[index]) {
         expected = grid::StepEvent::Repeat;
-      } else if (level == k_star && payload + 1e-9 >= e.dose_per_cell) {
+      } else if (level == k_star && payload + 1e-9 >= model.dose) {
         expected = grid::StepEvent::Cover;
       } else if (level > k_star) {
         expected = grid::StepEvent::Early;
       }
     }
+    if (settings.energy.noise_sigma == 0.0 &&
+        !near(s.energy, model.energy(s.move, payload_before,
+                                     expected == grid::StepEvent::Cover, turn))) {
+      problem(i, "energy differs from the energy model");
+    }
     if (expected == grid::StepEvent::Cover) {
       covered[index] = 1;
       --remaining[level];
-      payload = std::max(0.0, payload - e.dose_per_cell);
+      payload = std::max(0.0, payload - model.dose);
     }
     if (s.event == grid::StepEvent::Recharge) {
       if (!map.isStation(s.cell)) problem(i, "recharges away from a charging station");
-      battery = e.battery_capacity;
-      payload = e.payload_capacity;
+      battery = model.capacity;
+      payload = model.tank;
+      heading = -1;  // landed
       ++segment;
       if (expected != grid::StepEvent::Transit) problem(i, "recharge on a task cell");
     } else if (s.event != expected) {
@@ -118,7 +164,9 @@ ValidationReport validateRoute(const grid::TaskMap& map, const grid::Route& rout
     if (s.segment != segment) problem(i, "segment number differs from the recharges so far");
   }
 
-  const grid::RouteMetrics m = computeMetrics(map, route.steps, route.unreachable);
+  const grid::RouteMetrics m =
+      computeMetrics(map, route.steps, route.unreachable,
+                     EnergyModel(settings.energy, settings.uav, map.geo().cell_size));
   const grid::RouteMetrics& r = route.metrics;
   auto check = [&](const char* name, double reported, double recomputed) {
     if (!near(reported, recomputed)) {
@@ -139,6 +187,11 @@ ValidationReport validateRoute(const grid::TaskMap& map, const grid::Route& rout
   check("priority_violations", r.priority_violations, m.priority_violations);
   check("distance_m", r.distance_m, m.distance_m);
   check("lower_bound_gap", r.lower_bound_gap, m.lower_bound_gap);
+  check("flight_time_s", r.flight_time_s, m.flight_time_s);
+  check("sprayed_l", r.sprayed_l, m.sprayed_l);
+  check("sorties", r.sorties, m.sorties);
+  check("turns", r.turns, m.turns);
+  check("turn_angle_deg", r.turn_angle_deg, m.turn_angle_deg);
   if (m.priority_violations > 0) {
     report.problems.push_back(std::to_string(m.priority_violations) + " priority violations");
   }

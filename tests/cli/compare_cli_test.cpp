@@ -12,7 +12,7 @@ class CompareCli : public TempDirTest {};
 TEST_F(CompareCli, ClassicalPlannersTableAndPicturesAndResume) {
   const std::string map = std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/two_level.map";
   const std::string out = path("cmp");
-  CommandResult r = runHcppBinary("compare " + map + " --algos astar,tsp --seeds 2 -o " + out);
+  CommandResult r = runHcppBinary("compare " + map + " --preset paper --algos astar,tsp --seeds 2 -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string table = readAll(out + "/table.md");
   EXPECT_NE(table.find("| tsp | 2/2 | 47 | 0.6596 | 0.00 % |"), std::string::npos) << table;
@@ -29,7 +29,7 @@ TEST_F(CompareCli, ClassicalPlannersTableAndPicturesAndResume) {
   EXPECT_TRUE(std::filesystem::exists(out + "/runs/two_level__astar__s1.json"));
 
   // A second run keeps every finished run instead of redoing it.
-  CommandResult again = runHcppBinary("compare " + map + " --algos astar,tsp --seeds 2 -o " + out);
+  CommandResult again = runHcppBinary("compare " + map + " --preset paper --algos astar,tsp --seeds 2 -o " + out);
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.err.find("[4/4] two_level tsp seed 1: kept from an earlier run"),
             std::string::npos)
@@ -37,7 +37,7 @@ TEST_F(CompareCli, ClassicalPlannersTableAndPicturesAndResume) {
 
   // --only-finished writes the tables from what is there and runs nothing.
   CommandResult tables =
-      runHcppBinary("compare " + map + " --algos astar,ga,tsp --seeds 2 --only-finished -o " + out);
+      runHcppBinary("compare " + map + " --preset paper --algos astar,ga,tsp --seeds 2 --only-finished -o " + out);
   ASSERT_EQ(tables.exit_code, 0) << tables.err;
   EXPECT_NE(tables.err.find("two_level ga seed 1: not run (--only-finished)"), std::string::npos)
       << tables.err;
@@ -48,7 +48,7 @@ TEST_F(CompareCli, ClassicalPlannersTableAndPicturesAndResume) {
 
   // Other settings make the earlier runs stale: they are redone, not reused.
   CommandResult changed =
-      runHcppBinary("compare " + map + " --algos tsp --seeds 1 --set reward.repeat=-3 -o " + out);
+      runHcppBinary("compare " + map + " --preset paper --algos tsp --seeds 1 --set reward.repeat=-3 -o " + out);
   ASSERT_EQ(changed.exit_code, 0) << changed.err;
   EXPECT_EQ(changed.err.find("kept from an earlier run"), std::string::npos) << changed.err;
 }

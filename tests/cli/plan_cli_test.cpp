@@ -34,7 +34,7 @@ TEST_F(PlanCli, PlansAScenarioAndWritesAValidRoute) {
 TEST_F(PlanCli, SettingsFromConfigAndSetReachTheRoute) {
   const std::string config = write("c.json", R"({"energy": {"battery_capacity": 200}})");
   const std::string route = path("route.json");
-  CommandResult r = runHcppBinary("plan " + scenario("two_level.map") + " --config " + config +
+  CommandResult r = runHcppBinary("plan " + scenario("two_level.map") + " --preset paper --config " + config +
                                   " --set reward.cover=11 -o " + route);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(readAll(route));

@@ -443,8 +443,9 @@ TEST_F(TaskMapBuilder, IntegerReflectanceGivesTheSameIndexAsFractions) {
     EXPECT_EQ(maps[0], maps[1]) << geo::indexName(index);
     EXPECT_EQ(maps[0].metadata().at("thresholds"), maps[1].metadata().at("thresholds"))
         << geo::indexName(index);
-    // Every cell is a task cell except the start, which takes the first cell without a station.
-    EXPECT_EQ(maps[0].start(), (grid::Cell{0, 0}));
+    // Every cell is a task cell except the home base: with no station and no free cell, the
+    // grid-edge cell nearest the field's centre (the first of the tied ones in row order).
+    EXPECT_EQ(maps[0].start(), (grid::Cell{0, (n - 1) / 2}));
     EXPECT_EQ(maps[0].taskCellCount(), n * n - 1);
   }
 }

@@ -1,3 +1,4 @@
+#include "../planner/paper_settings.h"
 #include "planner/environment.h"
 
 #include <gtest/gtest.h>
@@ -16,7 +17,7 @@ using grid::StepEvent;
 
 // Settings where only the term under test is non-zero, so each expectation is exact.
 PlannerSettings quiet() {
-  PlannerSettings s;
+  PlannerSettings s = paperSettings();
   s.reward = RewardSettings{0, 0, 0, 0, 0, 0, 0, 0, 0};
   s.energy.battery_capacity = 1000;
   s.energy.k_load = 0;
@@ -175,9 +176,9 @@ TEST(Environment, StepLimitAndNoProgress) {
   s.env.n_max = 2;
   Environment idle(m, s, 1);
   idle.step(Move::E);
-  idle.step(Move::W);
+  idle.step(Move::E);  // not back home: landing there would count as a recharge, i.e. progress
   EXPECT_FALSE(idle.done());
-  idle.step(Move::E);
+  idle.step(Move::W);
   EXPECT_EQ(idle.termination(), Termination::NoProgress);
 }
 
@@ -282,7 +283,8 @@ TEST(Environment, RefusesADoseLargerThanTheTank) {
   const grid::TaskMap m = map("S1\n");
   PlannerSettings s = quiet();
   s.energy.dose_per_cell = 20;
-  EXPECT_THROW(Environment(m, s, 1), InputError);
+  // Not a bad input but an impossible task: a planning failure.
+  EXPECT_THROW(Environment(m, s, 1), PlanningError);
 }
 
 TEST(Environment, ResetRestoresTheStart) {

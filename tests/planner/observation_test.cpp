@@ -1,3 +1,4 @@
+#include "../planner/paper_settings.h"
 #include "planner/observation.h"
 
 #include <gtest/gtest.h>
@@ -41,7 +42,7 @@ void walkAFewSteps(Environment& env) {
 
 TEST(Observation, FullMapChannelsAndScalars) {
   const grid::TaskMap map = grid::parseMap("B12\n.#1\n", "o.map");
-  Environment env(map, PlannerSettings{}, 1);
+  Environment env(map, paperSettings(), 1);
   ObservationSettings settings;
   settings.mode = "full";
   ObservationBuilder builder(map, settings);
@@ -88,7 +89,7 @@ TEST(Observation, LocalCropAndGlobalViewHaveFixedSizes) {
   big.set({10, 10}, grid::CellClass::priority(1));
   big.setStart({0, 0});
   for (const grid::TaskMap* map : {&small, static_cast<const grid::TaskMap*>(&big)}) {
-    Environment env(*map, PlannerSettings{}, 1);
+    Environment env(*map, paperSettings(), 1);
     ObservationBuilder builder(*map, settings);
     EXPECT_EQ(builder.shape().height, 5);
     EXPECT_EQ(builder.shape().global_size, 4);
@@ -101,7 +102,7 @@ TEST(Observation, LocalCropAndGlobalViewHaveFixedSizes) {
     EXPECT_EQ(o.grid[(3 * 5 + 0) * 5 + 0], 1.0f);
   }
   // In the 40x40 map's global view, the one task cell is 1/100 of its block.
-  Environment env(big, PlannerSettings{}, 1);
+  Environment env(big, paperSettings(), 1);
   ObservationBuilder builder(big, settings);
   Observation o;
   builder.build(env, o);
@@ -112,7 +113,7 @@ TEST(Observation, LocalCropAndGlobalViewHaveFixedSizes) {
 // the full-map planes.
 TEST(Observation, CropAndPooledViewMatchTheFullPlanes) {
   const grid::TaskMap map = scatteredMap();
-  Environment env(map, PlannerSettings{}, 1);
+  Environment env(map, paperSettings(), 1);
   walkAFewSteps(env);
   ObservationSettings full_settings;
   full_settings.mode = "full";
@@ -153,7 +154,7 @@ TEST(Observation, CropAndPooledViewMatchTheFullPlanes) {
 
 TEST(Observation, SmallMapsGetALocalCropAndTheWholeMapCellForCell) {
   const grid::TaskMap map = scatteredMap();
-  Environment env(map, PlannerSettings{}, 1);
+  Environment env(map, paperSettings(), 1);
   walkAFewSteps(env);
   ObservationSettings full_settings;
   full_settings.mode = "full";

@@ -7,6 +7,7 @@
 
 #include "grid/errors.h"
 #include "grid/map_format.h"
+#include "../planner/paper_settings.h"
 #include "planner/coverage_bound.h"
 #include "planner/grid_paths.h"
 #include "planner/metrics.h"
@@ -34,7 +35,7 @@ class Conformance : public ::testing::TestWithParam<std::string> {};
 TEST_P(Conformance, ScenarioMapsCompleteAndValid) {
   for (const char* name : {"two_level.map", "three_level.map"}) {
     const grid::TaskMap map = grid::readMapFile(scenario(name));
-    const PlannerSettings settings;
+    const PlannerSettings settings = paperSettings();
     const PlanResult result = planOn(GetParam(), map, settings);
     EXPECT_EQ(result.status, PlanStatus::Complete) << name << ": " << result.message;
     const ValidationReport report = validateRoute(map, result.route, settings);
@@ -49,7 +50,7 @@ TEST_P(Conformance, ScenarioMapsCompleteAndValid) {
 
 TEST_P(Conformance, SameSeedSameRoute) {
   const grid::TaskMap map = grid::readMapFile(scenario("three_level.map"));
-  PlannerSettings settings;
+  PlannerSettings settings = paperSettings();
   settings.energy.noise_sigma = 0.05;
   const PlanResult a = planOn(GetParam(), map, settings, 5);
   const PlanResult b = planOn(GetParam(), map, settings, 5);
@@ -62,7 +63,7 @@ TEST_P(Conformance, WalledOffCellsAreReportedNotHung) {
       "..1..#2#\n"
       ".22..###\n",
       "walled.map");
-  const PlannerSettings settings;
+  const PlannerSettings settings = paperSettings();
   const PlanResult result = planOn(GetParam(), map, settings);
   EXPECT_EQ(result.status, PlanStatus::Incomplete);
   ASSERT_EQ(result.route.unreachable.size(), 1u);
@@ -73,7 +74,7 @@ TEST_P(Conformance, WalledOffCellsAreReportedNotHung) {
 
 TEST_P(Conformance, WindAndNoiseStillGiveValidRoutes) {
   const grid::TaskMap map = grid::readMapFile(scenario("two_level.map"));
-  PlannerSettings settings;
+  PlannerSettings settings = paperSettings();
   settings.energy.battery_capacity = 80;  // so the headwind leaves every cell in range
   settings.energy.wind_speed = 2;
   settings.energy.wind_from_deg = 225;
@@ -89,7 +90,7 @@ INSTANTIATE_TEST_SUITE_P(AllPlanners, Conformance, ::testing::ValuesIn(plannerNa
 
 TEST(Validator, CatchesTamperedRoutes) {
   const grid::TaskMap map = grid::readMapFile(scenario("two_level.map"));
-  const PlannerSettings settings;
+  const PlannerSettings settings = paperSettings();
   const grid::Route good = planOn("astar", map, settings).route;
   ASSERT_TRUE(validateRoute(map, good, settings).ok());
 
@@ -114,7 +115,7 @@ TEST(Validator, FlagsPriorityViolations) {
   const grid::TaskMap map = grid::parseMap("S21\n", "p.map");
   grid::Route route;
   route.start = map.start();
-  PlannerSettings settings;
+  PlannerSettings settings = paperSettings();
   route.initial_battery = settings.energy.battery_capacity;
   route.initial_payload = settings.energy.payload_capacity;
   grid::RouteStep step;
@@ -123,7 +124,9 @@ TEST(Validator, FlagsPriorityViolations) {
   step.event = grid::StepEvent::Cover;  // level 2 sprayed while level 1 is open
   step.level = 2;
   route.steps.push_back(step);
-  route.metrics = computeMetrics(map, route.steps, {});
+  route.energy_units = "cells";
+  route.metrics = computeMetrics(map, route.steps, {},
+                                 EnergyModel(settings.energy, settings.uav, map.geo().cell_size));
   EXPECT_EQ(route.metrics.priority_violations, 1);
   EXPECT_FALSE(validateRoute(map, route, settings).ok());
 }
@@ -135,7 +138,7 @@ TEST(Planners, UnknownNameIsAnInputError) {
 TEST(Planners, TspIsNoWorseThanAstarOnTheScenarios) {
   for (const char* name : {"two_level.map", "three_level.map"}) {
     const grid::TaskMap map = grid::readMapFile(scenario(name));
-    const PlannerSettings settings;
+    const PlannerSettings settings = paperSettings();
     EXPECT_LE(planOn("tsp", map, settings).route.metrics.path_length,
               planOn("astar", map, settings).route.metrics.path_length)
         << name;
@@ -195,7 +198,7 @@ TEST(CoverageBound, ManyFieldsBoundStaysBelowTheTspRoute) {
   EXPECT_GT(many.min_moves, many.task_cells);
   PlanningProblem problem;
   problem.map = &scattered;
-  PlannerSettings settings;
+  PlannerSettings settings = paperSettings();
   settings.energy.battery_capacity = 1e6;  // no recharge: the bound then covers the whole route
   problem.settings = settings;
   const PlanResult tsp = makePlanner("tsp")->plan(problem, StopCondition());

@@ -1,3 +1,4 @@
+#include "../planner/paper_settings.h"
 #include "planner/visit_order.h"
 
 #include <gtest/gtest.h>
@@ -79,7 +80,7 @@ namespace {
 TEST(RechargeSchedule, StopsWhereOneBatteryRunsOut) {
   // West pair and east pair do not fit in one battery of 7; the station is below the start.
   const grid::TaskMap map = grid::parseMap("11.S.11\n...C...\n", "r.map");
-  PlannerSettings settings;
+  PlannerSettings settings = paperSettings();
   settings.energy.battery_capacity = 7;
   settings.energy.safety_margin = 0;
   settings.energy.k_load = 0;
@@ -92,7 +93,7 @@ TEST(RechargeSchedule, StopsWhereOneBatteryRunsOut) {
 
 TEST(RechargeSchedule, NoStopsWhenEverythingFits) {
   const grid::TaskMap map = grid::parseMap("11.B.11\n", "r.map");
-  Environment env(map, PlannerSettings{}, 1);
+  Environment env(map, paperSettings(), 1);
   PathFinder paths(map);
   const std::vector<bool> stops = planRechargeStops(env, paths, {{0, 1}, {0, 0}, {0, 5}, {0, 6}});
   EXPECT_EQ(stops, std::vector<bool>(4, false));

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "grid/errors.h"
+#include "../planner/paper_settings.h"
 #include "planner/rl/model_file.h"
 #include "planner/rl/replay_buffer.h"
 #include "planner/rl/rollout.h"
@@ -96,7 +97,7 @@ TEST(Dueling, MeanAdvantageIsRemoved) {
 
 struct Fixture {
   grid::TaskMap map = tinyMap();
-  PlannerSettings planner;
+  PlannerSettings planner = paperSettings();
   ObservationSettings observation;
   Environment env{map, planner, 0};
   ObservationBuilder builder{map, observation};

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "grid/errors.h"
+#include "../planner/paper_settings.h"
 #include "planner/rl/learned_planner.h"
 #include "planner/rl/model_file.h"
 #include "planner/rl/rollout.h"
@@ -27,6 +28,7 @@ TrainRequest tinyRequest(const grid::TaskMap& map, Algorithm algorithm, int step
   TrainRequest request;
   request.map = &map;
   request.map_path = "tiny.map";
+  request.planner = paperSettings();
   request.rl = smallSettings();
   request.rl.training.steps = steps;
   request.algorithm = algorithm;
@@ -44,6 +46,7 @@ PlanResult planWith(const std::string& algorithm, const std::string& model,
   PlanningProblem problem;
   problem.map = &map;
   problem.map_path = "tiny.map";
+  problem.settings = paperSettings();
   return makeLearnedPlanner(algorithm, options)->plan(problem, StopCondition());
 }
 
@@ -64,7 +67,7 @@ TEST(Training, TinyMapLearnsACompleteRouteRandomDoesNot) {
   const PlanResult learned = planWith("d3qn", model, map);
   EXPECT_EQ(learned.status, PlanStatus::Complete) << learned.message;
   EXPECT_EQ(learned.route.metrics.covered, map.taskCellCount());
-  const PlannerSettings settings;
+  const PlannerSettings settings = paperSettings();
   const ValidationReport report = validateRoute(map, learned.route, settings);
   EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
 
@@ -147,7 +150,7 @@ TEST_P(LearnedConformance, RoutesPassTheValidator) {
   const grid::TaskMap map = tinyMap();
   const std::string model = testing::tempPath(GetParam() + ".pt");
   train(tinyRequest(map, parseAlgorithm(GetParam()), 1500, model), StopCondition());
-  const PlannerSettings settings;
+  const PlannerSettings settings = paperSettings();
   for (bool repair : {false, true}) {
     const PlanResult result = planWith(GetParam(), model, map, repair);
     EXPECT_NE(result.status, PlanStatus::Failed) << result.message;

@@ -1,0 +1,100 @@
+#include "planner/energy_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "grid/errors.h"
+
+namespace hcpp::planner {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+}  // namespace
+
+double turnDegrees(int from, grid::Move to) {
+  if (from < 0) return 0.0;
+  // Moves are numbered clockwise in 45-degree steps (grid/move.h): the turn is the shorter way.
+  const int steps = std::abs(from - grid::moveIndex(to)) % 8;
+  return 45.0 * std::min(steps, 8 - steps);
+}
+
+EnergyModel::EnergyModel(const EnergySettings& e, const UavSettings& u, double cell_size_m)
+    : physical_(e.units == "si"), cell_m_(cell_size_m) {
+  const double from = e.wind_from_deg * kPi / 180.0;
+  wind_east_ = e.wind_speed * std::sin(from);
+  wind_north_ = e.wind_speed * std::cos(from);
+  spray_speed_ = u.spray_speed_m_s;
+  transit_speed_ = u.transit_speed_m_s;
+  if (!physical_) {
+    battery_ = e.battery_capacity;
+    tank_ = e.payload_capacity;
+    dose_ = e.dose_per_cell;
+    reserve_ = e.safety_margin;
+    base_ = e.e_base;
+    load_ = e.k_load;
+    wind_coef_ = e.k_wind;
+    if (dose_ > tank_) {
+      throw PlanningError("energy.dose_per_cell (" + number(dose_) +
+                          ") exceeds energy.payload_capacity (" + number(tank_) +
+                          "): a full tank cannot spray one cell");
+    }
+    return;
+  }
+  if (u.hover_min_full > u.hover_min_empty) {
+    throw InputError("uav.hover_min_full (" + number(u.hover_min_full) +
+                     " min) is longer than uav.hover_min_empty (" + number(u.hover_min_empty) +
+                     " min); a full tank cannot make the flight longer");
+  }
+  if (!(cell_size_m > 0) || !std::isfinite(cell_size_m)) {
+    throw InputError("the task map's cell size (" + number(cell_size_m) +
+                     " m) must be a positive number of metres for energy.units=si");
+  }
+  battery_ = u.battery_wh;
+  tank_ = u.tank_l;
+  reserve_ = u.reserve;
+  dose_ = u.application_rate_l_ha * cell_size_m * cell_size_m / 10000.0;
+  // Power from the spec sheet's hover times, linear in the litres on board (Eq. 7's payload term).
+  // Hover power is an upper bound for forward flight at spraying speeds (translational lift).
+  base_ = u.battery_wh / (u.hover_min_empty / 60.0);
+  load_ = (u.battery_wh / (u.hover_min_full / 60.0) - base_) / u.tank_l;
+  wind_coef_ = u.headwind_w_per_m_s;
+  turn_s_per_deg_ = u.turn_s_per_180 / 180.0;
+  if (dose_ > tank_) {
+    throw PlanningError("uav.tank_l (" + number(tank_) + " L) is smaller than one cell's dose (" +
+                        number(dose_) + " L = uav.application_rate_l_ha " +
+                        number(u.application_rate_l_ha) + " x " + number(cell_size_m) + " m x " +
+                        number(cell_size_m) + " m); lower the rate or the cell size");
+  }
+}
+
+double EnergyModel::headwind(grid::Move m) const {
+  const double length = grid::moveLength(m);
+  // Unit vector of the move in (east, north); row 0 is north.
+  const double east = grid::colDelta(m) / length;
+  const double north = -grid::rowDelta(m) / length;
+  return std::max(0.0, wind_east_ * east + wind_north_ * north);
+}
+
+double EnergyModel::moveSeconds(grid::Move m, bool spraying, double turn_deg) const {
+  const double metres = grid::moveLength(m) * cell_m_;
+  return metres / (spraying ? spray_speed_ : transit_speed_) +
+         (physical_ ? turn_s_per_deg_ * turn_deg : 0.0);
+}
+
+double EnergyModel::moveEnergy(grid::Move m, double payload, bool spraying,
+                               double turn_deg) const {
+  const double t = physical_ ? moveSeconds(m, spraying, turn_deg) / 3600.0 : grid::moveLength(m);
+  return (base_ + load_ * payload) * t + wind_coef_ * headwind(m) * t;
+}
+
+}  // namespace hcpp::planner
