@@ -140,7 +140,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
     registerAllSettings(registry, settings);
     loadSettings(o->settings, registry);
     // One swath per cell row: the planner's passes are then the sprayer's.
-    if (o->taskmap.cell_size <= 0) o->taskmap.cell_size = settings.planner.uav.swath_m;
+    if (!o->taskmap.cell_size_given) {
+      o->taskmap.cell_size = settings.planner.uav.swath_m;
+      o->taskmap.cell_size_given = true;
+    }
     std::error_code ec;
     const fs::path out(o->output_dir);
     if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {

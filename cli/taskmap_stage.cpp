@@ -84,7 +84,7 @@ geo::TaskMapOptions toLibraryOptions(const TaskmapCliOptions& o) {
   options.b8 = bandOption(o.b8, o.input, "--b8");
   options.b8a = bandOption(o.b8a, o.input, "--b8a");
   if (!o.nodata.empty()) options.nodata = parseNumber(o.nodata, "--nodata");
-  options.cell_size = o.cell_size > 0 ? o.cell_size : planner::UavSettings{}.swath_m;
+  options.cell_size = o.cell_size_given ? o.cell_size : planner::UavSettings{}.swath_m;
   options.crs = o.crs;
   options.resampling = geo::parseResampling(o.resampling);
   options.aoi = o.aoi;
@@ -123,7 +123,7 @@ void addTaskmapOptions(CLI::App& cmd_ref, TaskmapCliOptions& o) {
   cmd->add_option("--nodata", o.nodata, "Nodata value overriding the file's (NaN/inf always are)");
   cmd->add_option("--cell-size", o.cell_size,
                   "Cell side in metres (default: the UAV's swath width uav.swath_m, 11 m)")
-      ->check(CLI::PositiveNumber);
+      ->each([&o](const std::string&) { o.cell_size_given = true; });
   cmd->add_option("--crs", o.crs, "Task-map CRS: auto (UTM zone of the area) or EPSG:N")
       ->capture_default_str();
   cmd->add_option("--resampling", o.resampling, "average, bilinear or nearest")

@@ -19,7 +19,8 @@ struct TaskmapCliOptions {
   std::string index = "none";
   std::string b4, b5, b6, b8, b8a;
   std::string nodata;
-  double cell_size = 0.0;  // 0: the UAV's swath width (uav.swath_m), one pass per cell row
+  double cell_size = 0.0;
+  bool cell_size_given = false;  // without --cell-size: the UAV's swath width (uav.swath_m)
   std::string crs = "auto";
   std::string resampling = "average";
   std::string aoi;

@@ -99,7 +99,7 @@ class TspPlanner : public Planner {
     if (cells.size() == 1) return {};
     const bool exact = static_cast<int>(cells.size()) <= tsp.exact_distance_limit;
     const CellDistances distances(env.map(), cells, exact);
-    std::vector<int> order = nearestNeighbourPath(distances, 0);
+    std::vector<int> order = nearestNeighbourPath(distances, 0, [&] { return stop.shouldStop(); });
     improveOpenPath(order, distances, tsp.neighbours, tsp.improvement_rounds,
                     [&] { return stop.shouldStop(); });
     std::vector<Cell> tour;
@@ -133,7 +133,8 @@ class TspPlanner : public Planner {
       if (!sequence.empty()) entry = sequence.back();
     }
     const std::vector<bool> stops = problem.settings.env.recharge == "auto"
-                                        ? planRechargeStops(env, executor.paths(), sequence)
+                                        ? planRechargeStops(env, executor.paths(), sequence,
+                                                            [&] { return stop.shouldStop(); })
                                         : std::vector<bool>(sequence.size(), false);
     for (std::size_t k = 0; k < sequence.size() && !executor.finished(); ++k) {
       if (!env.isCovered(sequence[k])) executor.flyTo(sequence[k]);

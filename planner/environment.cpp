@@ -50,6 +50,9 @@ Environment::Environment(const grid::TaskMap& map, const PlannerSettings& settin
     }
   }
   t_max_ = settings_.env.t_max > 0 ? settings_.env.t_max : 4 * map.cellCount() + 100;
+  // A physical UAV may need a sortie per few cells (a 150 m cell takes most of a 40 L tank): by
+  // default each landing adds the steps of a flight across the map and back to the limit.
+  if (settings_.env.t_max == 0 && model_.physical()) sortie_steps_ = 2 * (map.rows() + map.cols());
   n_max_ = settings_.env.n_max > 0 ? settings_.env.n_max : 2 * (map.rows() + map.cols()) + 20;
   reset(seed);
 }
@@ -356,7 +359,7 @@ void Environment::checkEndOfEpisode(StepResult& result) {
       if (model_.physical() && auto_recharge_) flyHome(result);
       termination_ = battery_ < 0.0 ? Termination::Depleted : Termination::Complete;
       result.reward += settings_.reward.completion;
-    } else if (steps_ > t_max_) {
+    } else if (steps_ > tMax()) {
       termination_ = Termination::StepLimit;
     } else if (steps_since_cover_ > n_max_) {
       termination_ = Termination::NoProgress;
@@ -541,9 +544,12 @@ grid::Route Environment::toRoute(const std::string& planner) const {
       break;
     default:
       route.status = grid::RouteStatus::Incomplete;
-      route.status_message = std::string("stopped (") + terminationName(termination_) + ") with " +
-                             std::to_string(route.metrics.task_cells - route.metrics.covered) +
-                             " task cells uncovered";
+      route.status_message =
+          (termination_ == Termination::None ? std::string("stopped early")
+                                             : std::string("stopped (") +
+                                                   terminationName(termination_) + ")") +
+          " with " + std::to_string(route.metrics.task_cells - route.metrics.covered) +
+          " task cells uncovered";
       break;
   }
   return route;

@@ -68,7 +68,8 @@ class Environment {
   int reachableTaskCells(int level) const { return level_total_[level]; }
   int steps() const { return steps_; }
   int stepsSinceCover() const { return steps_since_cover_; }
-  int tMax() const { return t_max_; }
+  // T_max; with physical units and env.t_max = 0 it grows with every recharge.
+  int tMax() const { return t_max_ + sortie_steps_ * recharges_; }
   int nMax() const { return n_max_; }
   bool done() const { return termination_ != Termination::None; }
   Termination termination() const { return termination_; }
@@ -139,6 +140,7 @@ class Environment {
   void excludeCellsBeyondRange();
   std::vector<int> level_total_;  // reachable task cells per level, index 1..K
   int t_max_ = 0;
+  int sortie_steps_ = 0;  // added to T_max per recharge
   int n_max_ = 0;
   bool auto_recharge_ = true;
   bool geodesic_ = false;

@@ -66,7 +66,9 @@ std::vector<Leg> legsFromStation(const Environment& env, grid::Cell station) {
 }  // namespace
 
 std::vector<bool> planRechargeStops(const Environment& env, PathFinder& paths,
-                                    const std::vector<grid::Cell>& order) {
+                                    const std::vector<grid::Cell>& order,
+                                    const std::function<bool()>& stop) {
+  const auto stopped = [&](int k) { return k % 1024 == 0 && stop && stop(); };
   const int n = static_cast<int>(order.size());
   std::vector<bool> stops(n, false);
   const grid::TaskMap& map = env.map();
@@ -85,6 +87,7 @@ std::vector<bool> planRechargeStops(const Environment& env, PathFinder& paths,
   grid::Cell from = env.position();
   int heading = env.steps() == 0 ? -1 : kUnknownHeading;
   for (int k = 0; k < n; ++k) {
+    if (stopped(k)) return stops;
     const std::vector<grid::Move> path = paths.shortestPath(from, order[k]);
     legs[k] = legAlong(model, path, heading);
     if (!path.empty()) heading = grid::moveIndex(path.back());
@@ -101,6 +104,7 @@ std::vector<bool> planRechargeStops(const Environment& env, PathFinder& paths,
   for (grid::Cell s : map.stations()) from_station.push_back(legsFromStation(env, s));
   std::vector<Leg> home(n), out(n);
   for (int j = 0; j < n; ++j) {
+    if (stopped(j)) return stops;
     grid::Cell station;
     home[j] = legAlong(model, env.returnPath(order[j], &station), arrival_heading[j]);
     if (j + 1 < n) {
@@ -150,6 +154,7 @@ std::vector<bool> planRechargeStops(const Environment& env, PathFinder& paths,
   best[0] = 0;
   int best_total = kNone, best_last = -1, best_trips = 0;
   for (int j = 0; j < n; ++j) {
+    if (stopped(j)) return std::vector<bool>(n, false);
     // Longer segments only cost more energy, so scan i downwards and stop when one no longer
     // fits (the first segment starts elsewhere, so it is checked on its own).
     for (int i = j; i >= 0; --i) {

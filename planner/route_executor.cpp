@@ -54,7 +54,10 @@ PlanResult RouteExecutor::result(const std::string& planner_name) {
       break;
     case grid::RouteStatus::Incomplete:
       result.status = PlanStatus::Incomplete;
-      if (stopped_) result.route.status_message = "stopped before finishing: " + result.route.status_message;
+      if (stopped_) {
+        result.route.status_message =
+            "the time limit or Ctrl-C stopped planning: " + result.route.status_message;
+      }
       break;
     case grid::RouteStatus::Crashed:
       result.status = PlanStatus::Failed;

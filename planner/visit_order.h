@@ -16,6 +16,7 @@ class CellDistances {
   double operator()(int a, int b) const;
   int size() const { return static_cast<int>(cells_.size()); }
   const std::vector<grid::Cell>& cells() const { return cells_; }
+  bool exact() const { return exact_; }
 
  private:
   std::vector<grid::Cell> cells_;
@@ -26,8 +27,11 @@ class CellDistances {
 // Length of the open path order[0] -> order[1] -> ... under `d`.
 double openPathLength(const std::vector<int>& order, const CellDistances& d);
 
-// Nearest-neighbour open path over all cells of `d`, starting at index `first`.
-std::vector<int> nearestNeighbourPath(const CellDistances& d, int first);
+// Nearest-neighbour open path over all cells of `d`, starting at index `first`. With octile
+// distances the nearest cell is searched in rings around the last one, so large lists cost about
+// n log n, not n^2. When `stop` returns true the path so far is returned (fewer nodes).
+std::vector<int> nearestNeighbourPath(const CellDistances& d, int first,
+                                      const std::function<bool()>& stop = {});
 
 // Improves an open path whose first node is fixed with 2-opt and Or-opt (segments of 1-3 nodes)
 // over candidate lists of the `neighbours` nearest nodes, for at most `rounds` passes or until

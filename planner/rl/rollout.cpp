@@ -112,7 +112,7 @@ void repairWithTsp(Environment& env, const StopCondition& stop) {
     }
     const bool exact = static_cast<int>(cells.size()) <= tsp.exact_distance_limit;
     const CellDistances distances(map, cells, exact);
-    std::vector<int> order = nearestNeighbourPath(distances, 0);
+    std::vector<int> order = nearestNeighbourPath(distances, 0, [&] { return stop.shouldStop(); });
     improveOpenPath(order, distances, tsp.neighbours, tsp.improvement_rounds,
                     [&] { return stop.shouldStop(); });
     for (std::size_t i = 1; i < order.size(); ++i) {

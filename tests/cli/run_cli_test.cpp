@@ -22,7 +22,7 @@ TEST_F(RunCli, WholeJobThenEveryStageSkippedOnARerun) {
   CommandResult r = runHcppBinary("run " + sampleArgs() + " --algo tsp -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* file : {"taskmap.tif", "taskmap.qml", "taskmap.png", "route.json",
-                           "route.geojson", "route.kml", "route.plan", "route.png", "summary.md"}) {
+                           "route.geojson", "route.kml", "route.sortie-01.plan", "route.png", "summary.md"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
   }
   const std::string summary = readAll(out + "/summary.md");

@@ -45,8 +45,8 @@ class TaskmapCli : public TempDirTest {
 
 TEST_F(TaskmapCli, WritesGeoTiffQmlAndPreviewThatInfoReads) {
   const CommandResult r =
-      runHcppBinary("taskmap " + path("ccc.tif") + " -o " + path("out.tif") + " --preview " +
-                    path("out.png") + " --station " + lonLat(500010, 4799990));
+      runHcppBinary("taskmap " + path("ccc.tif") + " -o " + path("out.tif") + " --cell-size 20" +
+                    " --preview " + path("out.png") + " --station " + lonLat(500010, 4799990));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("10 x 10 cells of 20 m in EPSG:32651, 99 task cells"), std::string::npos)
       << r.out;
@@ -137,7 +137,8 @@ TEST_F(TaskmapCli, AllNodataRaster) {
 TEST_F(TaskmapCli, StationOrStartOutsideTheGridOrOnAnObstacle) {
   write("pole.geojson", geoJson({pointJson(500110, 4799890)}, 32651));  // cell (5, 5)
   const std::string base =
-      path("ccc.tif") + " -o " + path("out.tif") + " --obstacles " + path("pole.geojson");
+      path("ccc.tif") + " -o " + path("out.tif") + " --cell-size 20 --obstacles " +
+      path("pole.geojson");
   expectRefused(base + " --station " + lonLat(510000, 4799890), "--station ");
   expectRefused(base + " --station " + lonLat(510000, 4799890), "outside the task-map grid");
   expectRefused(base + " --start " + lonLat(500110, 4799890), "on an obstacle cell (row 5, col 5)");
