@@ -1,8 +1,9 @@
-// GeoJSON, KML and GeoPackage exports, written with GDAL/OGR's own drivers.
+// GeoJSON, KML and GeoPackage exports. GeoJSON and GeoPackage are written with GDAL/OGR's own
+// drivers; KML features are built the same way in a Memory dataset and written out by
+// export_kml.cpp (GDAL's KML drivers are too slow or cannot write styles, see there).
 #include <cpl_error.h>
 #include <gdal_priv.h>
 #include <ogr_feature.h>
-#include <ogr_featurestyle.h>
 #include <ogr_geometry.h>
 #include <ogrsf_frmts.h>
 
@@ -143,30 +144,6 @@ std::string legName(const RouteLeg& leg, int index) {
   return name;
 }
 
-// The paper's colours (yellow outbound, green after a recharge, red repeats) as OGR style
-// strings, which the LIBKML driver turns into KML <Style> elements.
-void addKmlStyles(GDALDataset* ds) {
-  OGRStyleTable table;
-  const struct {
-    const char* colour_class;
-    const char* rgb;
-  } kLines[] = {{"outbound", "#FFD700"}, {"after_recharge", "#00AA28"}, {"repeat", "#E60000"}};
-  for (const auto& line : kLines) {
-    table.AddStyle((std::string(line.colour_class) + "_spray").c_str(),
-                   (std::string("PEN(c:") + line.rgb + "FF,w:5px)").c_str());
-    table.AddStyle((std::string(line.colour_class) + "_transit").c_str(),
-                   (std::string("PEN(c:") + line.rgb + "FF,w:2px)").c_str());
-  }
-  const std::string icons = "http://maps.google.com/mapfiles/kml/shapes/";
-  table.AddStyle("station", ("SYMBOL(id:\"" + icons + "star.png\",c:#DC1E1EFF,s:1.3)").c_str());
-  table.AddStyle("start",
-                 ("SYMBOL(id:\"" + icons + "placemark_circle.png\",c:#00AA28FF,s:1.2)").c_str());
-  table.AddStyle("end",
-                 ("SYMBOL(id:\"" + icons + "placemark_circle.png\",c:#FF69B4FF,s:1.2)").c_str());
-  table.AddStyle("footprint", "BRUSH(fc:#3182BD55);PEN(c:#3182BDFF,w:1px)");
-  ds->SetStyleTable(&table);
-}
-
 // QGIS loads a GeoPackage layer's default style from the `layer_styles` table (its own
 // convention), not from a .qml beside the file, so the same styles go in there too, one row per
 // layer.
@@ -216,15 +193,16 @@ void addGpkgDefaultStyles(GDALDataset* ds, const std::string& output, bool footp
 
 struct Target {
   const char* driver;
-  const char* extension;  // drivers such as LIBKML choose what to write from the extension
+  const char* extension;
   bool wgs84;
   bool single_layer;  // GeoJSON holds one FeatureCollection per file
+  bool kml = false;   // built in memory, then written by writeKmlDocument
 };
 
 Target targetFor(ExportFormat format) {
   switch (format) {
     case ExportFormat::Kml:
-      return {"LIBKML", ".kml", true, false};
+      return {"Memory", ".kml", true, false, true};
     case ExportFormat::Gpkg:
       return {"GPKG", ".gpkg", false, false};
     default:
@@ -248,16 +226,19 @@ void writeDataset(const std::string& output, const std::string& temp, const Targ
   };
   try {
     GDALDriver* driver = GetGDALDriverManager()->GetDriverByName(target.driver);
+    if (!driver && target.kml) driver = GetGDALDriverManager()->GetDriverByName("MEM");
     if (!driver) {
       throw InputError(output + ": this GDAL has no " + target.driver +
                        " driver; install GDAL with it or choose another --format");
     }
     // GeoPackage stamps tables with the current time; a fixed date keeps exports deterministic.
     CPLConfigOptionSetter fixed_date("OGR_CURRENT_DATE", "2000-01-01T00:00:00.000Z", true);
-    GDALDataset* ds = driver->Create(named.c_str(), 0, 0, 0, GDT_Unknown, nullptr);
+    GDALDataset* ds =
+        driver->Create(target.kml ? "" : named.c_str(), 0, 0, 0, GDT_Unknown, nullptr);
     if (!ds) throw InputError(output + ": GDAL could not create the file (" + grid::lastGdalMessage() + ")");
     try {
       fill(ds);
+      if (target.kml) writeKmlDocument(*ds, named, output);
     } catch (...) {
       GDALClose(ds);
       throw;
@@ -302,7 +283,6 @@ ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& rout
 
   ExportResult result;
   const auto fill = [&](GDALDataset* ds) {
-    if (options.format == ExportFormat::Kml) addKmlStyles(ds);
     const std::vector<FieldSpec> leg_fields(std::begin(kLegFields), std::end(kLegFields));
     const std::vector<FieldSpec> point_fields(std::begin(kPointFields), std::end(kPointFields));
     const std::vector<FieldSpec> footprint_fields(std::begin(kFootprintFields),

@@ -4,11 +4,17 @@
 
 #include "geo/export.h"
 
+class GDALDataset;
+
 namespace hcpp::geo::detail {
 
 // GeoJSON, KML or GeoPackage through the GDAL/OGR drivers, plus the .qml styles beside it.
 ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& route,
                                const std::string& output, const ExportOptions& options);
+
+// Writes the layers of `source` (an OGR dataset in WGS84, one KML Document per layer) to `path`
+// as KML with the route styles; errors name `output`.
+void writeKmlDocument(GDALDataset& source, const std::string& path, const std::string& output);
 
 // QGroundControl .plan or QGC WPL 110 .waypoints.
 ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& route,

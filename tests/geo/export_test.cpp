@@ -498,6 +498,40 @@ TEST_F(ExportTest, KmlCarriesThePaperColoursAndPlacemarks) {
   EXPECT_TRUE(route_layer->GetSpatialRef()->IsGeographic());
 }
 
+// hcpp writes the KML itself (GDAL 3.6's LIBKML is quadratic on close), so check what a reader
+// gets back: typed fields from the schema, the footprint polygons with their style, and every
+// placemark once.
+TEST_F(ExportTest, KmlReadsBackWithTypedFieldsAndFootprints) {
+  const ExportResult result = run("route.kml", ExportFormat::Kml, /*footprints=*/true);
+  const std::string text = readText(path("route.kml"));
+  EXPECT_NE(text.find("<Style id=\"footprint\">"), std::string::npos);
+  EXPECT_NE(text.find("<color>55bd8231</color>"), std::string::npos);
+  EXPECT_NE(text.find("<styleUrl>#footprint</styleUrl>"), std::string::npos);
+  std::size_t placemarks = 0;
+  for (std::size_t at = text.find("<Placemark "); at != std::string::npos;
+       at = text.find("<Placemark ", at + 1)) {
+    ++placemarks;
+  }
+  EXPECT_EQ(placemarks, static_cast<std::size_t>(result.features));
+
+  Dataset ds = openVector(path("route.kml"));
+  ASSERT_TRUE(ds);
+  OGRLayer* route_layer = ds->GetLayerByName("route");
+  OGRLayer* footprints = ds->GetLayerByName("footprints");
+  ASSERT_TRUE(route_layer && footprints && ds->GetLayerByName("points"));
+  EXPECT_EQ(footprints->GetFeatureCount(), route_.metrics.covered);
+  OGRFeatureDefn* defn = route_layer->GetLayerDefn();
+  ASSERT_GE(defn->GetFieldIndex("length_m"), 0);
+  EXPECT_EQ(defn->GetFieldDefn(defn->GetFieldIndex("length_m"))->GetType(), OFTReal);
+  EXPECT_EQ(defn->GetFieldDefn(defn->GetFieldIndex("steps"))->GetType(), OFTInteger);
+  EXPECT_EQ(defn->GetFieldDefn(defn->GetFieldIndex("kind"))->GetType(), OFTString);
+  expectSumsMatchMetrics(pathSums(route_layer), route_.metrics);
+  footprints->ResetReading();
+  std::unique_ptr<OGRFeature> first(footprints->GetNextFeature());
+  ASSERT_TRUE(first && first->GetGeometryRef());
+  EXPECT_EQ(wkbFlatten(first->GetGeometryRef()->getGeometryType()), wkbPolygon);
+}
+
 TEST_F(ExportTest, GeoPackageKeepsTheMetricCrsAndLeavesNoSidecars) {
   const ExportResult result = run("route.gpkg", ExportFormat::Gpkg, /*footprints=*/true);
   EXPECT_EQ(filesInDir(), (std::vector<std::string>{"route.footprints.qml", "route.gpkg",
