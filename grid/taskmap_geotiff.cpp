@@ -331,8 +331,10 @@ std::string taskMapQml(const TaskMap& map) {
   for (std::uint8_t code : codes) {
     char colour[8];
     std::snprintf(colour, sizeof colour, "#%06x", taskMapColour(code, map.levels()));
+    // Non-task cells are see-through so the basemap shows the field's surroundings.
+    const int alpha = code == kTiffNonTask ? 0 : 255;
     out << "        <paletteEntry value=\"" << int(code) << "\" color=\"" << colour
-        << "\" alpha=\"255\" label=\"" << taskMapClassName(code) << "\"/>\n";
+        << "\" alpha=\"" << alpha << "\" label=\"" << taskMapClassName(code) << "\"/>\n";
   }
   out << "      </colorPalette>\n"
       << "    </rasterrenderer>\n"

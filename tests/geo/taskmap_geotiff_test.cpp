@@ -1,6 +1,8 @@
 // grid/taskmap_geotiff: a task map written as GeoTIFF reads back as the same TaskMap.
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include "geo/taskmap_builder.h"
 #include "geo_test_util.h"
 #include "grid/errors.h"
@@ -92,6 +94,13 @@ TEST_F(TaskMapGeoTiff, QmlListsEveryClassWithItsColour) {
       << qml;
   EXPECT_NE(qml.find("label=\"obstacle\""), std::string::npos);
   EXPECT_EQ(qml.find("priority V\""), std::string::npos);
+  // Only the non-task class is transparent, so a basemap shows through around the field.
+  const std::regex entry("<paletteEntry value=\"(\\d+)\"[^>]* alpha=\"(\\d+)\"");
+  int entries = 0;
+  for (std::sregex_iterator it(qml.begin(), qml.end(), entry), end; it != end; ++it, ++entries) {
+    EXPECT_EQ((*it)[2].str(), (*it)[1].str() == "0" ? "0" : "255") << (*it)[0].str();
+  }
+  EXPECT_EQ(entries, 1 + handMadeMap().levels() + 4);
   EXPECT_EQ(grid::qmlPathFor("/a/b/field.tif"), "/a/b/field.qml");
 }
 
