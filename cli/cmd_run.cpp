@@ -381,7 +381,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
         const grid::RouteMetrics m = planner::computeMetrics(map, steps, route.unreachable, model);
         md << "| " << sortie.index << " | " << sortie.takeoff.row << ", " << sortie.takeoff.col
            << " | " << (sortie.landing ? "station" : "in the field") << " | " << sortie.moves
-           << " | " << sortie.sprayed_cells << " | " << std::setprecision(1) << m.sprayed_l
+           << " | " << sortie.sprayed_cells << " | " << std::fixed << std::setprecision(1)
+           << m.sprayed_l
            << " | " << m.flight_time_s / 60.0 << " | " << sortie.energy << " | ";
         if (i < missions.size()) {
           md << "`" << fs::path(missions[i]).filename().string() << "`";
@@ -391,7 +392,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
         }
         md << " |\n";
       }
-      md << "\nIn all: " << route.metrics.sorties << " sorties, flight time "
+      md << std::fixed << std::setprecision(1) << "\nIn all: " << route.metrics.sorties << " sorties, flight time "
          << route.metrics.flight_time_s / 60.0 << " min, " << route.metrics.sprayed_l
          << (si ? " litres" : " payload units") << " sprayed on "
          << std::setprecision(2) << map.hectares(route.metrics.covered) << " ha.\n\n";

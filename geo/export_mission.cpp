@@ -4,6 +4,7 @@
 // nlohmann::json, the .waypoints as tab-separated text lines (its whole grammar is one header line
 // and twelve fields per item).
 #include <array>
+#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -95,6 +96,7 @@ struct SortieLegs {
   std::size_t first = 0;
   std::size_t last = 0;
   grid::Cell takeoff;
+  std::optional<grid::Cell> landing;
 };
 
 std::vector<SortieLegs> sortieLegs(const grid::TaskMap& map, const grid::Route& route,
@@ -107,6 +109,7 @@ std::vector<SortieLegs> sortieLegs(const grid::TaskMap& map, const grid::Route& 
     while (leg < legs.size() && legs[leg].first_step <= sortie.last_step) ++leg;
     range.last = leg;
     range.takeoff = sortie.takeoff;
+    range.landing = sortie.landing;
     ranges.push_back(range);
   }
   return ranges;
@@ -138,8 +141,8 @@ void appendSortie(std::vector<MissionItem>& items, const grid::TaskMap& map,
     }
   }
   if (spraying) items.push_back(sprayItem(settings, false));
-  if (sortie.last > sortie.first && legs[sortie.last - 1].recharges > 0) {
-    items.push_back(navItem(kNavLand, at(legs[sortie.last - 1].vertices.back()), 0));
+  if (sortie.landing) {
+    items.push_back(navItem(kNavLand, wgs84.cellCentre(*sortie.landing), 0));
   } else if (field_end == SortieEnd::ReturnToLaunch) {
     items.push_back(returnToLaunchItem());
   }

@@ -28,6 +28,11 @@ std::vector<SortieSummary> summarizeSorties(const grid::Route& route, double cel
       in_flight = false;
     }
   }
+  // A physical route ends with the flight home (to_station moves that end on a station, where
+  // nothing is recharged because nothing follows): that last sortie lands too.
+  if (!sorties.empty() && !sorties.back().landing && route.steps.back().to_station) {
+    sorties.back().landing = route.steps.back().cell;
+  }
   return sorties;
 }
 

@@ -19,7 +19,9 @@ struct SortieSummary {
   int sprayed_cells = 0;              // moves whose event is Cover
   double distance_m = 0;              // diagonal moves count sqrt(2) cells
   double energy = 0;                  // the energy the steps record, in the route's units
-  std::optional<grid::Cell> landing;  // the station it lands on; none when it ends in the field
+  // The station it lands on (a recharge, or the flight home that ends a physical route); none
+  // when it ends in the field.
+  std::optional<grid::Cell> landing;
 };
 
 // The sorties of `route` in flight order, from its steps alone (`cell_size_m` turns moves into

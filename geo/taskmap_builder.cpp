@@ -1290,9 +1290,10 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
     start_source = "first charging station";
   } else {
     // No station and no start: the home base is the free (non-task, non-obstacle) cell nearest
-    // the centre of the task cells, so sorties start close to the work; in a grid of task cells
-    // only, the cell of the grid's edge nearest that centre, taken out of the task area (as
-    // --start would). Ties go to the first cell in row order.
+    // the centre of the task cells (a track or a gap in the crop), so that every sortie starts
+    // close to its work and a full battery reaches the whole field from it; in a grid of task
+    // cells only, the grid-edge cell nearest that centre, taken out of the task area (as --start
+    // would). Ties go to the first cell in row order.
     double sum_row = 0, sum_col = 0, task_cells = 0;
     for (std::size_t c = 0; c < grid_cells; ++c) {
       if (code[c] != 0 && code[c] != grid::TaskMap::kObstacleCode) {
@@ -1322,14 +1323,8 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
       return cell.row == 0 || cell.col == 0 || cell.row == grid.rows - 1 ||
              cell.col == grid.cols - 1;
     };
-    start = nearest([&](std::size_t c, grid::Cell cell) { return code[c] == 0 && on_edge(cell); });
-    start_source =
-        "home base: the free cell on the grid's edge nearest the field's centre (no --start or "
-        "station)";
-    if (!start) {
-      start = nearest([&](std::size_t c, grid::Cell) { return code[c] == 0; });
-      start_source = "home base: the free cell nearest the field's centre (no --start or station)";
-    }
+    start = nearest([&](std::size_t c, grid::Cell) { return code[c] == 0; });
+    start_source = "home base: the free cell nearest the field's centre (no --start or station)";
     if (!start) {
       start = nearest([&](std::size_t c, grid::Cell cell) {
         return on_edge(cell) && code[c] != grid::TaskMap::kObstacleCode;

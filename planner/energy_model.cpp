@@ -50,10 +50,16 @@ EnergyModel::EnergyModel(const EnergySettings& e, const UavSettings& u, double c
     }
     return;
   }
-  if (u.hover_min_full > u.hover_min_empty) {
+  const bool from_times = u.hover_min_empty > 0 && u.hover_min_full > 0;
+  if (from_times && u.hover_min_full > u.hover_min_empty) {
     throw InputError("uav.hover_min_full (" + number(u.hover_min_full) +
                      " min) is longer than uav.hover_min_empty (" + number(u.hover_min_empty) +
                      " min); a full tank cannot make the flight longer");
+  }
+  if (!from_times && u.power_full_w < u.power_empty_w) {
+    throw InputError("uav.power_full_w (" + number(u.power_full_w) +
+                     " W) is below uav.power_empty_w (" + number(u.power_empty_w) +
+                     " W); a full tank cannot need less power");
   }
   if (!(cell_size_m > 0) || !std::isfinite(cell_size_m)) {
     throw InputError("the task map's cell size (" + number(cell_size_m) +
@@ -63,10 +69,12 @@ EnergyModel::EnergyModel(const EnergySettings& e, const UavSettings& u, double c
   tank_ = u.tank_l;
   reserve_ = u.reserve;
   dose_ = u.application_rate_l_ha * cell_size_m * cell_size_m / 10000.0;
-  // Power from the spec sheet's hover times, linear in the litres on board (Eq. 7's payload term).
-  // Hover power is an upper bound for forward flight at spraying speeds (translational lift).
-  base_ = u.battery_wh / (u.hover_min_empty / 60.0);
-  load_ = (u.battery_wh / (u.hover_min_full / 60.0) - base_) / u.tank_l;
+  // Power, linear in the litres on board (Eq. 7's payload term), from the spec sheet's hover
+  // times. Hover power is an upper bound for forward flight at spraying speeds (translational
+  // lift), so the estimate errs on the safe side.
+  base_ = from_times ? u.battery_wh / (u.hover_min_empty / 60.0) : u.power_empty_w;
+  const double full = from_times ? u.battery_wh / (u.hover_min_full / 60.0) : u.power_full_w;
+  load_ = (full - base_) / u.tank_l;
   wind_coef_ = u.headwind_w_per_m_s;
   turn_s_per_deg_ = u.turn_s_per_180 / 180.0;
   if (dose_ > tank_) {

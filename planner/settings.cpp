@@ -36,10 +36,15 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
               "share of battery capacity kept in reserve for the way back");
 
   r.addDouble("uav.battery_wh", &s.uav.battery_wh, 1e-3, kBig, "battery energy when full, Wh");
-  r.addDouble("uav.hover_min_empty", &s.uav.hover_min_empty, 1e-3, 10000,
-              "flight time with an empty tank, minutes (spec sheet)");
-  r.addDouble("uav.hover_min_full", &s.uav.hover_min_full, 1e-3, 10000,
-              "flight time with a full tank, minutes (spec sheet; at most hover_min_empty)");
+  r.addDouble("uav.power_empty_w", &s.uav.power_empty_w, 1e-3, kBig,
+              "power flying with an empty tank, W");
+  r.addDouble("uav.power_full_w", &s.uav.power_full_w, 1e-3, kBig,
+              "power flying with a full tank, W (at least power_empty_w)");
+  r.addDouble("uav.hover_min_empty", &s.uav.hover_min_empty, 0, 10000,
+              "flight time with an empty tank, minutes; with hover_min_full > 0 it sets "
+              "power_empty_w = battery_wh / time (0: use the powers)");
+  r.addDouble("uav.hover_min_full", &s.uav.hover_min_full, 0, 10000,
+              "flight time with a full tank, minutes (see hover_min_empty)");
   r.addDouble("uav.tank_l", &s.uav.tank_l, 1e-6, 100000, "spray tank, litres");
   r.addDouble("uav.application_rate_l_ha", &s.uav.application_rate_l_ha, 1e-6, 100000,
               "application rate, litres per hectare");

@@ -31,8 +31,12 @@ struct EnergySettings {
 // class sprayer (docs/algorithms.md cites the sheet); the turn and headwind terms are estimates.
 struct UavSettings {
   double battery_wh = 1566.0;            // DB1560: 30 000 mAh at 52.22 V
-  double hover_min_empty = 18.0;         // hover time with an empty tank (50 kg take-off)
-  double hover_min_full = 7.0;           // hover time with a full tank (90 kg take-off)
+  double power_empty_w = 5220.0;         // 1566 Wh over the 18 min hover with an empty tank
+  double power_full_w = 13422.9;         // 1566 Wh over the 7 min hover with a full tank
+  // Flight times from a spec sheet instead of powers: when both are > 0, each power is
+  // battery_wh divided by its time.
+  double hover_min_empty = 0.0;
+  double hover_min_full = 0.0;
   double tank_l = 40.0;                  // spray tank
   double application_rate_l_ha = 15.0;   // dose; litres per cell follow from the cell area
   double swath_m = 11.0;                 // effective spray width; the default task-map cell size

@@ -41,8 +41,9 @@ struct ReplayModel {
         std::max(0.0, e->wind_speed * (std::sin(from) * east + std::cos(from) * north));
     if (!si) return (e->e_base + e->k_load * payload) * length + e->k_wind * headwind * length;
     // Power (W) from the spec sheet's hover times, times the move's hours.
-    const double empty_w = u->battery_wh * 60.0 / u->hover_min_empty;
-    const double full_w = u->battery_wh * 60.0 / u->hover_min_full;
+    const bool times = u->hover_min_empty > 0 && u->hover_min_full > 0;
+    const double empty_w = times ? u->battery_wh * 60.0 / u->hover_min_empty : u->power_empty_w;
+    const double full_w = times ? u->battery_wh * 60.0 / u->hover_min_full : u->power_full_w;
     const double watts =
         empty_w + (full_w - empty_w) * payload / u->tank_l + u->headwind_w_per_m_s * headwind;
     const double speed = spraying ? u->spray_speed_m_s : u->transit_speed_m_s;

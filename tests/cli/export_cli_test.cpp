@@ -124,7 +124,7 @@ TEST_F(ExportCli, RouteOfOneSortieIsExactlyTheOutputFile) {
   const nlohmann::json items =
       nlohmann::json::parse(readAll(path("mission.plan")))["mission"]["items"];
   EXPECT_EQ(items.front()["command"], 22);
-  EXPECT_EQ(items.back()["command"], 20);  // the route ends in the field: return to launch
+  EXPECT_EQ(items.back()["command"], 21);  // a physical route ends with the landing at home
   EXPECT_EQ(result.out,
             path("mission.plan") + ": plan, " + std::to_string(items.size()) + " mission items\n");
 }
@@ -170,8 +170,8 @@ TEST_F(ExportCli, RouteWithRechargesBecomesOneMissionPerSortie) {
         last = command(lines.back());
       }
       EXPECT_EQ(first, 22) << file;
-      const bool lands = i < sorties || route.steps.back().event == grid::StepEvent::Recharge;
-      EXPECT_EQ(last, lands ? 21 : 20) << file;
+      // Every sortie lands: at a recharge, and the last one home at the end of the route.
+      EXPECT_EQ(last, 21) << file;
       ASSERT_TRUE(std::getline(out, line));
       EXPECT_EQ(line, file + ": " + ext.substr(1) + ", sortie " + std::to_string(i) + " of " +
                           std::to_string(sorties) + ", " + std::to_string(items) +

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -41,6 +42,39 @@ TEST_F(PlanCli, SettingsFromConfigAndSetReachTheRoute) {
   EXPECT_EQ(j["settings"]["energy"]["battery_capacity"], 200.0);
   EXPECT_EQ(j["settings"]["reward"]["cover"], 11.0);
   EXPECT_EQ(j["metrics"]["recharges"], 0);  // a big battery needs no station
+}
+
+TEST_F(PlanCli, AnIncompleteRouteIsAPlanningFailureUnlessAllowed) {
+  const std::string map = write("far.map", "cell_size 11\nS.........11\n");
+  const std::string route = path("route.json");
+  CommandResult r =
+      runHcppBinary("plan " + map + " --algo tsp --set uav.battery_wh=20 -o " + route);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("the route is incomplete (0 of 2 task cells covered)"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("beyond battery range"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  // No efficiency or gap that would compare it with complete routes.
+  EXPECT_NE(r.out.find("coverage efficiency  n/a"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("gap"), std::string::npos) << r.out;
+  CommandResult allowed = runHcppBinary("plan " + map + " --algo tsp --set uav.battery_wh=20 " +
+                                        "--allow-incomplete -o " + route);
+  EXPECT_EQ(allowed.exit_code, 0) << allowed.err;
+}
+
+TEST_F(PlanCli, PhysicalUnitsByDefaultAndThePaperPresetOnRequest) {
+  const std::string route = path("route.json");
+  CommandResult si = runHcppBinary("plan " + scenario("two_level.map") + " --algo tsp -o " + route);
+  ASSERT_EQ(si.exit_code, 0) << si.err;
+  EXPECT_NE(si.out.find(" Wh"), std::string::npos) << si.out;
+  EXPECT_NE(si.out.find("flight time"), std::string::npos) << si.out;
+  EXPECT_EQ(nlohmann::json::parse(readAll(route))["energy_units"], "si");
+  CommandResult paper = runHcppBinary("plan " + scenario("two_level.map") +
+                                      " --preset paper --algo tsp -o " + route);
+  ASSERT_EQ(paper.exit_code, 0) << paper.err;
+  const nlohmann::json j = nlohmann::json::parse(readAll(route));
+  EXPECT_EQ(j["energy_units"], "cells");
+  EXPECT_EQ(j["metrics"]["path_length"], 47);  // the paper-preset benchmark row
 }
 
 TEST_F(PlanCli, BadInputsExitWithOneLineAndWriteNothing) {

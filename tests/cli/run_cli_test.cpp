@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "cli_test_util.h"
 
@@ -39,6 +41,55 @@ TEST_F(RunCli, WholeJobThenEveryStageSkippedOnARerun) {
   ASSERT_EQ(changed.exit_code, 0) << changed.err;
   EXPECT_NE(changed.err.find("== task map: up to date, skipped"), std::string::npos);
   EXPECT_NE(changed.err.find("== route (astar)"), std::string::npos) << changed.err;
+}
+
+// What a user has: a raster and a field boundary, nothing else. The take-off point becomes the
+// home base, and every sortie gets its own mission.
+TEST_F(RunCli, FieldBoundaryOnlyGivesOneMissionPerSortieAndAnOperatorsSummary) {
+  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
+  const std::string out = path("out");
+  const CommandResult r = runHcppBinary("run " + data + "changchun_ccc.tif --cell-size 60 --aoi " +
+                                        data + "field_boundary.geojson --algo tsp -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("home base"), std::string::npos) << r.out;
+  const nlohmann::json route = nlohmann::json::parse(readAll(out + "/route.json"));
+  ASSERT_EQ(route["status"], "complete");
+  const int sorties = route["metrics"]["sorties"];
+  ASSERT_GT(sorties, 1);  // 0.36 ha cells at 15 L/ha: 7 cells per 40 L tank
+  for (int i = 1; i <= sorties; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/route.sortie-%02d.plan", i);
+    ASSERT_TRUE(std::filesystem::exists(out + name)) << name;
+    const nlohmann::json plan = nlohmann::json::parse(readAll(out + name));
+    const auto& items = plan["mission"]["items"];
+    EXPECT_LE(items.size(), 700u) << name;
+    EXPECT_EQ(items.front()["command"], 22) << name;  // take-off
+    EXPECT_EQ(items.back()["command"], 21) << name;   // land: every sortie ends at home
+  }
+  EXPECT_FALSE(std::filesystem::exists(out + "/route.plan"));
+  const std::string summary = readAll(out + "/summary.md");
+  EXPECT_NE(summary.find("## Sorties"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("flight time"), std::string::npos);
+  EXPECT_NE(summary.find("litres sprayed"), std::string::npos);
+  EXPECT_NE(summary.find("| " + std::to_string(sorties) + " | "), std::string::npos);
+}
+
+TEST_F(RunCli, ATinyBatteryExitsThreeWithTheReasonAndWritesNoMission) {
+  const std::string out = path("out");
+  const CommandResult r = runHcppBinary("run " + sampleArgs() +
+                                        " --algo tsp --set uav.battery_wh=20 -o " + out);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("beyond battery range"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no mission written"), std::string::npos) << r.err;
+  for (const auto& entry : std::filesystem::directory_iterator(out)) {
+    EXPECT_NE(entry.path().extension(), ".plan") << entry.path();
+  }
+  EXPECT_NE(readAll(out + "/summary.md").find("No mission was written"), std::string::npos);
+
+  // The operator may still want the partial route: then it is flown as asked.
+  const CommandResult allowed = runHcppBinary(
+      "run " + sampleArgs() + " --algo tsp --set uav.battery_wh=300 --allow-incomplete -o " + out);
+  EXPECT_EQ(allowed.exit_code, 0) << allowed.err;
 }
 
 TEST_F(RunCli, BadArguments) {

@@ -1,6 +1,7 @@
 add_executable(hcpp_planner_tests
   environment_test.cpp
   observation_test.cpp
+  physical_model_test.cpp
   planner_conformance_test.cpp
   settings_test.cpp
   visit_order_test.cpp

@@ -1,0 +1,201 @@
+// The physical UAV model (energy.units = si, the default): Eq. 7 in Wh from the spec sheet, the
+// dose from L/ha and the cell area, turns, the home base, the final landing and honest outcomes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "grid/errors.h"
+#include "grid/map_format.h"
+#include "planner/energy_model.h"
+#include "planner/environment.h"
+#include "planner/metrics.h"
+#include "planner/planner.h"
+#include "planner/validator.h"
+
+namespace hcpp::planner {
+namespace {
+
+using grid::Move;
+
+grid::TaskMap mapWithCells(const char* text, double cell_m) {
+  grid::TaskMap map = grid::parseMap(text, "si.map");
+  map.geo().cell_size = cell_m;
+  return map;
+}
+
+PlanResult plan(const std::string& planner, const grid::TaskMap& map,
+                const PlannerSettings& settings) {
+  PlanningProblem problem;
+  problem.map = &map;
+  problem.settings = settings;
+  return makePlanner(planner)->plan(problem, StopCondition());
+}
+
+TEST(EnergyModel, PowerFromTheSpecSheetTimesTheMoveDuration) {
+  const PlannerSettings s;  // the T40 defaults
+  const EnergyModel model(s.energy, s.uav, 10.0);
+  ASSERT_TRUE(model.physical());
+  EXPECT_DOUBLE_EQ(model.batteryCapacity(), 1566.0);
+  EXPECT_DOUBLE_EQ(model.tankCapacity(), 40.0);
+  // 15 L/ha on 10 m x 10 m = 0.01 ha.
+  EXPECT_NEAR(model.dosePerCell(), 0.15, 1e-12);
+  // Empty: 1566 Wh over 18 min is 5220 W; full: over 7 min, 13 422.9 W.
+  const double empty_w = 5220.0;
+  const double full_w = 13422.9;
+  // A 10 m spraying move at 7 m/s, empty, no turn.
+  EXPECT_NEAR(model.moveEnergy(Move::E, 0.0, true, 0.0), empty_w * (10.0 / 7.0) / 3600.0, 1e-9);
+  // Full tank, transit at 10 m/s, diagonal.
+  EXPECT_NEAR(model.moveEnergy(Move::NE, 40.0, false, 0.0),
+              full_w * (std::sqrt(2.0) * 10.0 / 10.0) / 3600.0, 1e-9);
+  // A reversal adds uav.turn_s_per_180 seconds, a right angle half of that.
+  EXPECT_NEAR(model.moveSeconds(Move::E, true, 180.0) - model.moveSeconds(Move::E, true, 0.0), 4.0,
+              1e-12);
+  EXPECT_NEAR(model.moveSeconds(Move::E, true, 90.0) - model.moveSeconds(Move::E, true, 0.0), 2.0,
+              1e-12);
+  EXPECT_NEAR(model.moveEnergy(Move::E, 0.0, true, 90.0) - model.moveEnergy(Move::E, 0.0, true, 0),
+              empty_w * 2.0 / 3600.0, 1e-9);
+}
+
+TEST(EnergyModel, TurnAnglesAndHeadwind) {
+  EXPECT_DOUBLE_EQ(turnDegrees(-1, Move::S), 0.0);  // a take-off
+  EXPECT_DOUBLE_EQ(turnDegrees(grid::moveIndex(Move::N), Move::N), 0.0);
+  EXPECT_DOUBLE_EQ(turnDegrees(grid::moveIndex(Move::N), Move::E), 90.0);
+  EXPECT_DOUBLE_EQ(turnDegrees(grid::moveIndex(Move::NW), Move::NE), 90.0);
+  EXPECT_DOUBLE_EQ(turnDegrees(grid::moveIndex(Move::N), Move::S), 180.0);
+  EXPECT_DOUBLE_EQ(turnDegrees(grid::moveIndex(Move::W), Move::SE), 135.0);
+  PlannerSettings s;
+  s.energy.wind_speed = 5.0;
+  s.energy.wind_from_deg = 90.0;  // from the east
+  const EnergyModel model(s.energy, s.uav, 10.0);
+  EXPECT_NEAR(model.headwind(Move::E), 5.0, 1e-12);
+  EXPECT_NEAR(model.headwind(Move::W), 0.0, 1e-12);
+  // 200 W per m/s of headwind over the move's 10/7 s.
+  EXPECT_NEAR(model.moveEnergy(Move::E, 0.0, true, 0.0) - model.moveEnergy(Move::N, 0.0, true, 0),
+              200.0 * 5.0 * (10.0 / 7.0) / 3600.0, 1e-9);
+}
+
+TEST(EnergyModel, ImpossibleUavsAreRefusedWithTheSettingNamed) {
+  PlannerSettings s;
+  s.uav.tank_l = 0.1;  // less than one 20 m cell's 0.6 L
+  try {
+    EnergyModel(s.energy, s.uav, 20.0);
+    FAIL() << "a tank smaller than one cell's dose was accepted";
+  } catch (const PlanningError& e) {
+    EXPECT_NE(std::string(e.what()).find("uav.tank_l"), std::string::npos) << e.what();
+  }
+  s = PlannerSettings{};
+  s.uav.hover_min_empty = 18;
+  s.uav.hover_min_full = 30;
+  EXPECT_THROW(EnergyModel(s.energy, s.uav, 20.0), InputError);
+  s = PlannerSettings{};
+  s.uav.power_full_w = 100;
+  EXPECT_THROW(EnergyModel(s.energy, s.uav, 20.0), InputError);
+}
+
+TEST(EnergyModel, FlightTimesFromASpecSheetGiveThePowers) {
+  PlannerSettings s;
+  s.uav.battery_wh = 1000;
+  s.uav.hover_min_empty = 20;  // 3000 W
+  s.uav.hover_min_full = 10;   // 6000 W
+  const EnergyModel model(s.energy, s.uav, 7.0);
+  // 7 m at 7 m/s is one second.
+  EXPECT_NEAR(model.moveEnergy(Move::N, 0.0, true, 0.0), 3000.0 / 3600.0, 1e-9);
+  EXPECT_NEAR(model.moveEnergy(Move::N, 40.0, true, 0.0), 6000.0 / 3600.0, 1e-9);
+  EXPECT_NEAR(model.moveEnergy(Move::N, 20.0, true, 0.0), 4500.0 / 3600.0, 1e-9);
+}
+
+TEST(HomeBase, AMapWithoutStationsHasOneAtItsStart) {
+  const grid::TaskMap map = mapWithCells("S11\n.11\n", 11.0);
+  ASSERT_FALSE(map.hasExplicitStations());
+  ASSERT_EQ(map.stations().size(), 1u);
+  EXPECT_EQ(map.stations()[0], map.start());
+  EXPECT_TRUE(map.isStation(map.start()));
+  // Written and read back, it is the same map.
+  EXPECT_EQ(grid::parseMap(grid::formatMap(map), "again.map"), map);
+}
+
+class PhysicalPlanners : public ::testing::TestWithParam<std::string> {};
+
+// 23 cells of 11 m with a 2 L tank (11 cells of 0.18 L each) need several sorties. Every planner
+// must cover them, land at the end and pass the validator, with the metrics a user plans with.
+TEST_P(PhysicalPlanners, CompleteLandedAndValidWithSorties) {
+  const grid::TaskMap map = mapWithCells(
+      "S.........\n"
+      ".1111222..\n"
+      ".1111222..\n"
+      ".11#1222..\n"
+      "..........\n",
+      11.0);
+  PlannerSettings s;
+  s.uav.tank_l = 2.0;  // 0.18 L per cell: 11 cells per tank
+  const PlanResult result = plan(GetParam(), map, s);
+  ASSERT_EQ(result.status, PlanStatus::Complete) << result.message;
+  const grid::Route& route = result.route;
+  EXPECT_EQ(route.energy_units, "si");
+  const ValidationReport report = validateRoute(map, route, s);
+  EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+  // The last sortie lands at home, and landing is no recharge.
+  EXPECT_TRUE(map.isStation(route.steps.back().cell));
+  EXPECT_NE(route.steps.back().event, grid::StepEvent::Recharge);
+  const grid::RouteMetrics& m = route.metrics;
+  const int cells = map.taskCellCount();
+  EXPECT_GE(m.sorties, (cells + 10) / 11);  // the tank alone needs this many
+  EXPECT_EQ(m.sorties, m.recharges + 1);
+  EXPECT_NEAR(m.sprayed_l, cells * 15.0 * 11 * 11 / 10000.0, 1e-9);
+  // Flight time: every move at its speed, plus the turns.
+  double seconds = 0;
+  for (const grid::RouteStep& step : route.steps) {
+    const double metres = grid::moveLength(step.move) * 11.0;
+    seconds += metres / (step.event == grid::StepEvent::Cover ? 7.0 : 10.0);
+  }
+  EXPECT_NEAR(m.flight_time_s, seconds + 4.0 * m.turn_angle_deg / 180.0, 1e-6);
+  EXPECT_GT(m.turns, 0);
+  // Never below the reserve before landing: 20 % of 1566 Wh.
+  for (const grid::RouteStep& step : route.steps) EXPECT_GE(step.battery, 0.2 * 1566.0 - 1e-6);
+}
+
+TEST_P(PhysicalPlanners, ATinyBatteryIsAnIncompleteRouteWithTheReason) {
+  const grid::TaskMap map = mapWithCells("S.......11\n..........\n", 11.0);
+  PlannerSettings s;
+  s.uav.battery_wh = 20;  // about 10 s of flight with a full tank
+  const PlanResult result = plan(GetParam(), map, s);
+  EXPECT_NE(result.status, PlanStatus::Complete);
+  EXPECT_EQ(result.route.status, grid::RouteStatus::Incomplete);
+  EXPECT_EQ(result.route.metrics.covered, 0);
+  EXPECT_NE(result.route.status_message.find("beyond battery range"), std::string::npos)
+      << result.route.status_message;
+  EXPECT_NE(result.route.status_message.find("uav.battery_wh"), std::string::npos);
+  EXPECT_TRUE(validateRoute(map, result.route, s).ok());
+}
+
+TEST_P(PhysicalPlanners, WalledOffCellsAreNamedAsSuch) {
+  const grid::TaskMap map = mapWithCells("S.1.###\n....#1#\n....###\n", 11.0);
+  const PlanResult result = plan(GetParam(), map, PlannerSettings{});
+  EXPECT_EQ(result.route.status, grid::RouteStatus::Incomplete);
+  EXPECT_NE(result.route.status_message.find("walled off by obstacles"), std::string::npos)
+      << result.route.status_message;
+  EXPECT_NE(result.route.status_message.find("row 1, col 5"), std::string::npos);
+}
+
+INSTANTIATE_TEST_SUITE_P(Classical, PhysicalPlanners, ::testing::Values("astar", "ga", "tsp"),
+                         [](const auto& info) { return info.param; });
+
+TEST(PhysicalValidator, CatchesATamperedFlightTimeAndUnits) {
+  const grid::TaskMap map = mapWithCells("S.11\n.111\n", 11.0);
+  const PlannerSettings s;
+  const grid::Route good = plan("tsp", map, s).route;
+  ASSERT_TRUE(validateRoute(map, good, s).ok());
+  grid::Route time = good;
+  time.metrics.flight_time_s *= 0.9;
+  EXPECT_FALSE(validateRoute(map, time, s).ok());
+  grid::Route energy = good;
+  energy.steps[1].energy *= 0.5;
+  EXPECT_FALSE(validateRoute(map, energy, s).ok());
+  // The same route checked against the paper's per-cell settings is not that route.
+  PlannerSettings paper;
+  applyPaperPreset(paper);
+  EXPECT_FALSE(validateRoute(map, good, paper).ok());
+}
+
+}  // namespace
+}  // namespace hcpp::planner
