@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/exit_codes.h"
+#include "cli/interrupt.h"
 #include "cli/version.h"
 #include "grid/errors.h"
 
@@ -41,7 +42,7 @@ std::string oneLine(std::string message) {
 int runHcpp(int argc, const char* const* argv, Terminal& terminal) {
   CLI::App app{"hcpp: prioritised spray routes for agricultural UAVs from canopy chlorophyll "
                "rasters.\nExit codes: 0 ok, 1 usage error, 2 input/output error, "
-               "3 planning failed.",
+               "3 planning failed (incomplete routes too), 4 internal error, 130 interrupted.",
                "hcpp"};
   app.set_version_flag("--version", std::string("hcpp ") + kVersion);
   app.require_subcommand(1);
@@ -53,6 +54,20 @@ int runHcpp(int argc, const char* const* argv, Terminal& terminal) {
     runners.emplace_back(app.get_subcommands({}).back(), std::move(runner));
   }
 
+  // CLI11 reads an unknown first word as a stray argument and says a subcommand is required.
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    std::string names;
+    for (const auto& [command, runner] : runners) {
+      known = known || command->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + command->get_name();
+    }
+    if (!known) {
+      terminal.err << "hcpp: '" << oneLine(argv[1]) << "' is not a command; choose one of " << names
+                   << " (see hcpp --help)\n";
+      return kExitUsage;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
@@ -72,7 +87,9 @@ int runHcpp(int argc, const char* const* argv, Terminal& terminal) {
   for (auto& [command, runner] : runners) {
     if (!command->parsed()) continue;
     try {
-      return runner(terminal);
+      const int code = runner(terminal);
+      // However a command ends after Ctrl-C (it keeps what it did), the shell hears 130.
+      return interruptFlag().load() ? kExitInterrupted : code;
     } catch (const CLI::ParseError& e) {
       terminal.err << "hcpp " << command->get_name() << ": " << oneLine(e.what()) << "\n";
       return kExitUsage;
@@ -83,9 +100,9 @@ int runHcpp(int argc, const char* const* argv, Terminal& terminal) {
       terminal.err << "hcpp " << command->get_name() << ": " << oneLine(e.what()) << "\n";
       return kExitPlanning;
     } catch (const std::exception& e) {
-      terminal.err << "hcpp " << command->get_name() << ": internal error: " << oneLine(e.what())
-                   << "\n";
-      return kExitPlanning;
+      terminal.err << "hcpp " << command->get_name() << ": internal error (a bug; please report "
+                   << "it with the command): " << oneLine(e.what()) << "\n";
+      return kExitInternal;
     }
   }
   return kExitUsage;

@@ -1,6 +1,8 @@
 // `hcpp plan MAP --algo astar|ga|tsp -o route.json`: plan a route and print its metrics.
 #include <CLI/CLI.hpp>
 
+#include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <memory>
 #include <ostream>
@@ -95,7 +97,11 @@ CommandRunner registerPlanCommand(CLI::App& app) {
   cmd->add_option("-o,--output", options->output, "Route file to write (route.json)")->required();
   cmd->add_option("--time-limit", options->time_limit_s,
                   "Stop planning after this many seconds (0: no limit)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->check([](const std::string& text) {
+        const double v = std::strtod(text.c_str(), nullptr);
+        return std::isfinite(v) && v < 1e9 ? std::string() : "give a number of seconds";
+      });
   cmd->add_option("--model", options->model,
                   "Trained model (hcpp train) for a learned algorithm: dqn, ddqn, dueling, d3qn, "
                   "moe-d3qn");
@@ -153,6 +159,11 @@ CommandRunner registerPlanCommand(CLI::App& app) {
       chosen = planner::makePlanner(options->algo);
     }
     planner::PlanResult result = chosen->plan(problem, stop);
+    if (interruptFlag().load()) {
+      // A route cut short by Ctrl-C is no plan: nothing is written.
+      terminal.err << "hcpp plan: interrupted; no route written\n";
+      return kExitInterrupted;
+    }
     result.route.settings = registry.toJson();
 
     const planner::ValidationReport report =

@@ -265,6 +265,11 @@ CommandRunner registerRunCommand(CLI::App& app) {
         chosen = planner::makePlanner(o->algo);
       }
       planner::PlanResult result = chosen->plan(problem, stop);
+      if (interruptFlag().load()) {
+        // A route cut short by Ctrl-C is no result: nothing is written or marked done.
+        terminal.out << "interrupted while planning; run the same command again to plan\n";
+        return kExitInterrupted;
+      }
       result.route.settings = registry.toJson();
       const planner::ValidationReport report =
           planner::validateRoute(map, result.route, settings.planner);

@@ -2,6 +2,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "grid/errors.h"
+
 namespace hcpp::cli {
 
 void addSettingsOptions(CLI::App& command, SettingsOptions& options) {
@@ -25,7 +27,14 @@ void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings
 void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& registry) {
   if (options.preset == "paper") registry.applyOverride("energy.units=cells", "--preset paper");
   if (!options.config_file.empty()) registry.applyFile(options.config_file);
-  for (const std::string& assignment : options.overrides) registry.applyOverride(assignment, "--set");
+  // A bad --set is a command-line mistake (exit 1); a bad config file is a bad input (exit 2).
+  for (const std::string& assignment : options.overrides) {
+    try {
+      registry.applyOverride(assignment, "--set");
+    } catch (const InputError& e) {
+      throw CLI::ValidationError(e.what());
+    }
+  }
 }
 
 }  // namespace hcpp::cli

@@ -90,7 +90,11 @@ TaskMap parseMap(const std::string& text, const std::string& source) {
       const std::string value = line.substr(key.size());
       if (key == "cell_size") {
         std::optional<double> size = words.size() == 2 ? parseNumber(words[1]) : std::nullopt;
-        if (!size || !(*size > 0.0)) fail(source, line_number, 0, "cell_size needs one positive number of metres");
+        // Finite and below a UTM zone's width: anything else makes every distance meaningless.
+        if (!size || !(*size > 0.0) || !(*size <= 1e6)) {
+          fail(source, line_number, 0,
+               "cell_size needs one positive number of metres, at most 1000000");
+        }
         geo.cell_size = *size;
       } else if (key == "crs") {
         // The rest of the line, so a one-line WKT with spaces is accepted too.

@@ -199,7 +199,7 @@ Route readRouteFile(const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw InputError(path + ": not valid JSON (" + e.what() + "); is this a route.json?");
   }
   return routeFromJson(j, path);

@@ -130,7 +130,7 @@ void SettingsRegistry::applyFile(const std::string& path) {
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw InputError(path + ": not valid JSON: " + e.what());
   }
   applyJson(json, path);
@@ -146,8 +146,8 @@ void SettingsRegistry::applyOverride(const std::string& assignment, const std::s
   nlohmann::json value;
   try {
     value = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
-    value = text;  // a bare word such as `geodesic` is a string
+  } catch (const nlohmann::json::exception&) {
+    value = text;  // a bare word such as `geodesic` is a string (and 1e999 is refused as one)
   }
   nlohmann::json tree = nlohmann::json::object();
   insertAt(tree, key, value);

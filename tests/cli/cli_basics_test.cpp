@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "cli_test_util.h"
@@ -27,6 +29,39 @@ TEST_F(CliBasics, UsageErrorsExitOne) {
     // One line on stderr.
     ASSERT_FALSE(r.err.empty()) << args;
     EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << args << ": " << r.err;
+  }
+}
+
+// The exit-code contract (docs/usage.md): a mistake on the command line is 1, a bad file 2,
+// each with one line that names the option or file, and nothing written.
+TEST_F(CliBasics, ExitCodeContractForOptionsAndFiles) {
+  const std::string map = write("f.map", "cell_size 20\nS11\n");
+  const std::string out = path("route.json");
+  struct Case {
+    std::string args;
+    int code;
+    std::string names;
+  };
+  write("huge.json", R"({"energy": {"battery_capacity": 1e999}})");
+  write("inf.map", "cell_size inf\nS1\n");
+  write("big.map", "cell_size 1e300\nS1\n");
+  const Case cases[] = {
+      {"frobnicate", 1, "'frobnicate' is not a command"},
+      {"plan " + map + " --set energy.units=joules -o " + out, 1, "--set"},
+      {"plan " + map + " --set reward.cover -o " + out, 1, "--set"},
+      {"plan " + map + " --time-limit nan -o " + out, 1, "--time-limit"},
+      {"plan " + map + " --time-limit inf -o " + out, 1, "--time-limit"},
+      {"plan " + map + " --config " + path("huge.json") + " -o " + out, 2, "huge.json"},
+      {"plan " + path("inf.map") + " -o " + out, 2, "cell_size"},
+      {"plan " + path("big.map") + " -o " + out, 2, "cell_size"},
+  };
+  for (const Case& c : cases) {
+    const CommandResult r = runHcppBinary(c.args);
+    EXPECT_EQ(r.exit_code, c.code) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
   }
 }
 

@@ -90,7 +90,8 @@ TEST_F(PlanCli, BadInputsExitWithOneLineAndWriteNothing) {
            Case{"plan " + path("none.map") + " -o " + route, 2, "none.map: file not found"},
            Case{"plan " + scenario("two_level.map") + " --config " + bad_config + " -o " + route, 2,
                 "unknown setting 'reward.cuver'"},
-           Case{"plan " + scenario("two_level.map") + " --set ga.population=1 -o " + route, 2,
+           // A bad --set is a usage error (1); the same value in a config file an input one.
+           Case{"plan " + scenario("two_level.map") + " --set ga.population=1 -o " + route, 1,
                 "setting 'ga.population' is 1"},
            Case{"plan " + scenario("two_level.map") + " -o " + path("no/such/dir/r.json"), 2,
                 "does not exist"},
