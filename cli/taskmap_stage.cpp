@@ -225,6 +225,10 @@ grid::TaskMap runTaskmapStage(const TaskmapCliOptions& o, const TaskmapOutputs& 
   }
   terminal.out << "), " << counts.obstacle << " obstacle, " << map.stations().size()
                << " station(s); thresholds " << map.metadata().at("thresholds") << "\n";
+  terminal.out << "  levels: " << map.metadata()["threshold_method"] << "\n";
+  if (map.metadata().count("warning")) {
+    terminal.err << "hcpp: warning: " << map.metadata()["warning"] << "\n";
+  }
   if (!map.hasExplicitStations()) {
     terminal.out << "  " << map.metadata()["start_source"] << ": row " << map.start().row
                  << ", col " << map.start().col

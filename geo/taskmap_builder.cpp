@@ -1110,20 +1110,26 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
 
   // -- Thresholds from the data. The cells cropped away below are all NaN or outside the AOI,
   // so they would not count here either.
+  std::string quantile_warning;
   if (options.quantiles) {
-    const double floor = options.floor                             ? *options.floor
-                         : !options.thresholds.empty()             ? options.thresholds.front()
-                         : options.index == ChlorophyllIndex::None ? paperThresholds().front()
-                                                                   : -kInf;
+    // No --floor means no floor: every valid cell is a task cell. The paper's CCC floor would
+    // be in another unit than an index or a rescaled band, and naming a floor the user never
+    // gave in an error helps nobody.
+    const double floor = options.floor                 ? *options.floor
+                         : !options.thresholds.empty() ? options.thresholds.front()
+                                                       : -kInf;
     const double cap = options.thresholds.empty() ? kInf : options.thresholds.back();
     std::vector<float> above;
     for (std::size_t c = 0; c < cells; ++c) {
       if (usable(c) && value[c] >= floor && value[c] <= cap) above.push_back(value[c]);
     }
     if (above.empty()) {
-      throw InputError("--floor " + number(floor) +
-                       ": no cell reaches the non-task floor; lower "
-                       "--floor or check the input");
+      throw InputError(std::isfinite(floor) ? "--floor " + number(floor) +
+                                                  ": no cell reaches the non-task floor; lower "
+                                                  "--floor or check the input"
+                                            : rasters.front().what +
+                                                  ": no valid cell to classify; check the input "
+                                                  "and --nodata");
     }
     thresholds.values.push_back(floor);
     for (int k = 1; k < options.levels; ++k) {
@@ -1139,7 +1145,24 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
       }
     }
     thresholds.method =
-        "equal-count quantiles of " + std::to_string(above.size()) + " cells at or above the floor";
+        "equal-count quantiles of " + std::to_string(above.size()) +
+        (std::isfinite(floor) ? " cells at or above the floor"
+                              : " valid cells (no --floor: every valid cell is a task cell)");
+    // Classes whose boundaries lie closer than a few percent of the values' spread are noise,
+    // not crop: say so rather than plan priorities on them.
+    const auto [lowest, highest] = std::minmax_element(above.begin(), above.end());
+    const double spread = static_cast<double>(*highest) - *lowest;
+    for (std::size_t i = 1; i + 2 < thresholds.values.size(); ++i) {
+      const double gap = thresholds.values[i + 1] - thresholds.values[i];
+      if (spread > 0 && gap < 0.02 * spread) {
+        quantile_warning = "levels " + std::to_string(i) + " and " + std::to_string(i + 1) +
+                           " are split by only " + number(gap) + " (" +
+                           number(100.0 * gap / spread) +
+                           " % of the value range): the classes may be noise; use fewer "
+                           "--levels or fixed --thresholds";
+        break;
+      }
+    }
   }
   if (level_of.empty()) {
     level_of.resize(cells);
@@ -1381,6 +1404,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   meta["levels"] = std::to_string(options.levels);
   meta["thresholds"] = joinNumbers(thresholds.values);
   meta["threshold_method"] = thresholds.method;
+  if (!quantile_warning.empty()) meta["warning"] = quantile_warning;
   meta["level_order"] =
       options.invert ? "lowest values are level 1 (--invert)" : "highest values are level 1";
   meta["min_valid"] = number(options.min_valid);

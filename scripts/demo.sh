@@ -14,26 +14,35 @@ start=$(date +%s)
 
 step() { echo; echo "== $*"; "$@"; }
 
-# The whole job in one command: 150 m cells give a paper-scale grid (15 x 15) of the sample
-# fields; MoE-D3QN trains for a short budget (HCPP_DEMO_STEPS) so the demo stays within minutes,
-# and whatever its greedy route leaves is finished by tsp (the route says which steps are whose).
-step "$hcpp" run "$data/changchun_ccc.tif" --cell-size 150 \
+# What a user runs: the raster and the field boundary, nothing else. Cells are the UAV's swath
+# (11 m), the home base is picked on the field, and each sortie of the physical UAV (a 40 L
+# class sprayer, uav.* settings) gets its own mission.
+step "$hcpp" run "$data/changchun_ccc.tif" --aoi "$data/field_boundary.geojson" --algo tsp \
+  -o "$out/field"
+
+# The paper's method on a paper-scale grid (15 x 15 cells of 150 m) with the paper's per-cell
+# energy model (--preset paper): MoE-D3QN trains for a short budget (HCPP_DEMO_STEPS) so the demo
+# stays within minutes, and whatever its greedy route leaves is finished by tsp (the route says
+# which steps are whose).
+step "$hcpp" run "$data/changchun_ccc.tif" --cell-size 150 --preset paper \
   --aoi "$data/field_boundary.geojson" --obstacles "$data/obstacles.geojson" \
   --stations "$data/stations.geojson" --algo moe-d3qn --steps "${HCPP_DEMO_STEPS:-4000}" \
   -o "$out"
 step "$hcpp" info "$out/route.json"
 for map in "$data"/scenarios/*.map; do
   name=$(basename "$map" .map)
-  step "$hcpp" plan "$map" --algo tsp -o "$out/$name.route.json"
+  step "$hcpp" plan "$map" --preset paper --algo tsp -o "$out/$name.route.json"
   step "$hcpp" render "$map" --route "$out/$name.route.json" -o "$out/$name.png"
 done
 
 echo
 echo "demo.sh: finished in $(( $(date +%s) - start )) s. Outputs in $out:"
-echo "  summary         $out/summary.md"
+echo "  the field       $out/field/summary.md: sorties, flight time, litres; one"
+echo "                  QGroundControl mission per sortie ($out/field/route.sortie-NN.plan)"
+echo "  summary         $out/summary.md (the paper's method, --preset paper)"
 echo "  task map        $out/taskmap.tif (+ .qml style, preview taskmap.png)"
 echo "  model           $out/model.pt (training curve train.png)"
 echo "  route           $out/route.json, picture route.png"
 echo "  for QGIS        $out/route.geojson, $out/route.kml (+ route.qml)"
-echo "  for the UAV     $out/route.plan (QGroundControl)"
+echo "  for the UAV     $out/route.sortie-NN.plan (QGroundControl, one per sortie)"
 echo "  scenario maps   $out/two_level.png, $out/three_level.png"

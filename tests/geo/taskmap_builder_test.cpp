@@ -86,6 +86,30 @@ TEST_F(TaskMapBuilder, ExplicitThresholdsCapAndInvert) {
   EXPECT_EQ(levelAt(map, 1, 3), 3);
 }
 
+TEST_F(TaskMapBuilder, QuantilesWithoutAFloorMakeEveryValidCellATaskCell) {
+  std::vector<double> raster;
+  for (int i = 0; i < 120; ++i) raster.push_back(i < 20 ? 1.0 : 10.0 + i);  // CCC far below 1e5
+  TaskMapOptions o = options(utmRaster(raster, 12, 10));
+  o.quantiles = true;
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  // Every cell but the home base (taken out of a grid with no free cell) is a task cell.
+  EXPECT_EQ(map.taskCellCount(), 119);
+  EXPECT_NE(map.metadata().at("threshold_method").find("no --floor"), std::string::npos);
+  EXPECT_EQ(map.metadata().count("warning"), 0u);
+}
+
+TEST_F(TaskMapBuilder, QuantileClassesThatAreNoiseAreWarnedAbout) {
+  std::vector<double> raster;
+  // Two thirds of the cells share one value: both quantile boundaries fall on it.
+  for (int i = 0; i < 120; ++i) raster.push_back(i >= 20 && i < 100 ? 50.0 : 1.0 + i);
+  TaskMapOptions o = options(utmRaster(raster, 12, 10));
+  o.quantiles = true;
+  o.levels = 3;
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  ASSERT_EQ(map.metadata().count("warning"), 1u);
+  EXPECT_NE(map.metadata().at("warning").find("may be noise"), std::string::npos);
+}
+
 TEST_F(TaskMapBuilder, QuantilesGiveEqualCountsAboveTheFloor) {
   std::vector<double> raster;
   for (int i = 0; i < 120; ++i) raster.push_back(i < 20 ? 1.0 : 10.0 + i);  // 20 below the floor
