@@ -821,8 +821,11 @@ LonLat parseLonLat(const std::string& text, const std::string& option) {
   std::istringstream in(text);
   if (!(in >> p.lon >> comma >> p.lat) || comma != ',' || !(in >> std::ws).eof() ||
       std::abs(p.lon) > 180 || std::abs(p.lat) > 90) {
+    // A latitude above 90 that would be a fine longitude is a LAT,LON pair.
+    const bool swapped = std::abs(p.lat) > 90 && std::abs(p.lat) <= 180 && std::abs(p.lon) <= 90;
     throw InputError(option + " '" + text +
-                     "': give WGS84 longitude,latitude in degrees, e.g. 125.35,43.88");
+                     "': give WGS84 longitude,latitude in degrees, e.g. 125.35,43.88" +
+                     (swapped ? " (this looks like LAT,LON: give LONGITUDE,LATITUDE)" : ""));
   }
   return p;
 }
@@ -1258,10 +1261,10 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
     wgs84_to_grid->Transform(1, &x, &y);
     return map.geo().cellAt({x, y});
   };
-  auto checkPlace = [&](grid::Cell cell, const std::string& what) {
+  auto checkPlace = [&](grid::Cell cell, const std::string& what, const std::string& hint = "") {
     if (!map.inBounds(cell)) {
       throw InputError(what + ": outside the task-map grid (" + std::to_string(map.rows()) + " x " +
-                       std::to_string(map.cols()) + " cells); place it inside the area");
+                       std::to_string(map.cols()) + " cells); place it inside the area" + hint);
     }
     if (code[map.index(cell)] == grid::TaskMap::kObstacleCode) {
       throw InputError(what + ": on an obstacle cell (row " + std::to_string(cell.row) + ", col " +
@@ -1269,7 +1272,16 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
     }
     code[map.index(cell)] = 0;
   };
+  // A point given as LAT,LON lands far away; when the swapped pair falls on the grid, say so.
+  auto lonLatHint = [&](LonLat p) {
+    if (!(std::abs(p.lon) <= 90.0)) return std::string();
+    return map.inBounds(placeLonLat({p.lat, p.lon}))
+               ? std::string("; swapped, ") + lonLatText({p.lat, p.lon}) +
+                     " is on the grid: give LONGITUDE,LATITUDE"
+               : std::string();
+  };
   std::vector<std::pair<grid::Cell, std::string>> stations;
+  std::vector<std::string> hints;  // per station: the LAT,LON hint of a --station
   for (const std::string& path : options.station_files) {
     Geometries geometries = readGeometries(path, path, grid.srs);
     int points = 0;
@@ -1284,6 +1296,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
         ++points;
         const grid::Cell cell = map.geo().cellAt({point->getX(), point->getY()});
         stations.push_back({cell, path + ": station " + std::to_string(points)});
+        hints.push_back("");
       }
     }
     if (points == 0) {
@@ -1292,10 +1305,12 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   }
   for (LonLat p : options.stations) {
     stations.push_back({placeLonLat(p), "--station " + lonLatText(p)});
+    hints.push_back(lonLatHint(p));
   }
   std::vector<grid::Cell> station_cells;
-  for (const auto& [cell, what] : stations) {
-    checkPlace(cell, what);
+  for (std::size_t i = 0; i < stations.size(); ++i) {
+    const auto& [cell, what] = stations[i];
+    checkPlace(cell, what, hints[i]);
     // Two stations in one cell count once.
     if (std::find(station_cells.begin(), station_cells.end(), cell) == station_cells.end()) {
       station_cells.push_back(cell);
@@ -1306,7 +1321,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   if (options.start) {
     const std::string what = "--start " + lonLatText(*options.start);
     start = placeLonLat(*options.start);
-    checkPlace(*start, what);
+    checkPlace(*start, what, lonLatHint(*options.start));
     start_source = what;
   } else if (!station_cells.empty()) {
     start = station_cells.front();

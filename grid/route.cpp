@@ -108,7 +108,8 @@ nlohmann::json routeToJson(const Route& route) {
           {"status", routeStatusName(route.status)},
           {"status_message", route.status_message},
           {"unreachable", unreachable},
-          {"planning_seconds", route.planning_seconds},
+          // Timings only here, so two runs of the same command differ in this block alone.
+          {"timing", {{"planning_seconds", route.planning_seconds}}},
           {"metrics", metrics},
           {"settings", route.settings},
           {"steps", steps}};
@@ -141,7 +142,9 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
     route.status = parseStatus(j.at("status").get<std::string>(), source);
     route.status_message = j.value("status_message", "");
     for (const auto& c : j.at("unreachable")) route.unreachable.push_back(cellFromJson(c));
-    route.planning_seconds = j.value("planning_seconds", 0.0);
+    if (j.contains("timing")) {
+      route.planning_seconds = j.at("timing").value("planning_seconds", 0.0);
+    }
     route.settings = j.value("settings", nlohmann::json::object());
     const auto& m = j.at("metrics");
     RouteMetrics& metrics = route.metrics;

@@ -88,7 +88,7 @@ struct Route {
   RouteStatus status = RouteStatus::Incomplete;
   std::string status_message;          // why it is incomplete, in one line
   std::vector<Cell> unreachable;       // task cells no flyable path reaches
-  double planning_seconds = 0;
+  double planning_seconds = 0;          // in route.json's "timing" block, which diffs skip
 };
 
 // Content checksum of a task map (cells, levels, stations, start, georeference), independent of

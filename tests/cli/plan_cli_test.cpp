@@ -77,6 +77,24 @@ TEST_F(PlanCli, PhysicalUnitsByDefaultAndThePaperPresetOnRequest) {
   EXPECT_EQ(j["metrics"]["path_length"], 47);  // the paper-preset benchmark row
 }
 
+// Same command, same route.json, but for the timing block (which is where timings live).
+TEST_F(PlanCli, SameCommandTwiceGivesTheSameRouteButForTiming) {
+  for (const std::string algo : {"astar", "ga", "tsp"}) {
+    nlohmann::json routes[2];
+    for (int run = 0; run < 2; ++run) {
+      const std::string route = path(algo + std::to_string(run) + ".json");
+      const CommandResult r = runHcppBinary("plan " + scenario("three_level.map") + " --algo " +
+                                            algo + " --seed 3 --set energy.noise_sigma=0.05 -o " +
+                                            route);
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      routes[run] = nlohmann::json::parse(readAll(route));
+      ASSERT_TRUE(routes[run].contains("timing")) << algo;
+      routes[run].erase("timing");
+    }
+    EXPECT_EQ(routes[0], routes[1]) << algo;
+  }
+}
+
 TEST_F(PlanCli, BadInputsExitWithOneLineAndWriteNothing) {
   const std::string route = path("route.json");
   const std::string bad_config = write("bad.json", R"({"reward": {"cuver": 1}})");

@@ -146,6 +146,10 @@ TEST_F(TaskmapCli, StationOrStartOutsideTheGridOrOnAnObstacle) {
   expectRefused(base + " --stations " + path("stations.geojson"),
                 path("stations.geojson") + ": station 1: on an obstacle cell");
   expectRefused(base + " --station 125.3", "--station '125.3': give WGS84 longitude,latitude");
+  // Latitude first: the error says which order would have fitted.
+  const auto [lon, lat] = utm51ToLonLat(500110, 4799890);
+  expectRefused(base + " --station " + num(lat) + "," + num(lon), "give LONGITUDE,LATITUDE");
+  expectRefused(base + " --start " + num(lat) + "," + num(lon), "give LONGITUDE,LATITUDE");
 }
 
 TEST_F(TaskmapCli, UnwritableOutputOrOutputEqualToAnInput) {

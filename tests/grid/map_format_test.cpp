@@ -126,7 +126,10 @@ TEST(MapFormat, MissingStartIsAnError) {
 TEST(MapFormat, HeaderErrors) {
   EXPECT_EQ(errorOf("colour red\nS1\n"),
             "t.map:1:1: unknown header key 'colour' (known: cell_size, crs, origin, levels)");
-  EXPECT_EQ(errorOf("cell_size -2\nS1\n"), "t.map:1: cell_size needs one positive number of metres");
+  EXPECT_EQ(errorOf("cell_size -2\nS1\n"),
+            "t.map:1: cell_size needs one positive number of metres, at most 1000000");
+  EXPECT_EQ(errorOf("cell_size inf\nS1\n"),
+            "t.map:1: cell_size needs one positive number of metres, at most 1000000");
   EXPECT_EQ(errorOf("origin 1\nS1\n"), "t.map:1: origin needs two numbers: X Y of the top-left corner");
   EXPECT_EQ(errorOf("levels 2\nS13\n"), "t.map:1: levels 2 but the grid uses level 3");
   EXPECT_NE(errorOf("crs EPSG:999999\nS1\n").find("t.map:1: CRS 'EPSG:999999' is not understood"),
