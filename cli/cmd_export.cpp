@@ -133,6 +133,13 @@ CommandRunner registerExportCommand(CLI::App& app) {
                           "; re-plan, or pass --allow-incomplete to export it anyway");
     }
 
+    // A physical route's mission flies the speeds it was planned with, unless --speed says
+    // otherwise (then one speed throughout).
+    if (route.energy_units == "si" && !cmd->count("--speed")) {
+      const planner::PlannerSettings planned = routePlannerSettings(route, options->route_path);
+      export_options.settings.speed_m_s = planned.uav.spray_speed_m_s;
+      export_options.settings.transit_speed_m_s = planned.uav.transit_speed_m_s;
+    }
     const geo::ExportResult result = geo::exportRoute(map, route, options->output, export_options);
     for (const std::string& warning : result.warnings) {
       terminal.err << "hcpp export: warning: " << warning << "\n";

@@ -309,6 +309,11 @@ CommandRunner registerRunCommand(CLI::App& app) {
     export_outputs.insert(export_outputs.end(), missions.begin(), missions.end());
     std::vector<std::string> warnings;
     std::vector<int> sortie_items;
+    // Missions fly the speeds the route was planned with.
+    if (route.energy_units == "si") {
+      settings.export_settings.speed_m_s = settings.planner.uav.spray_speed_m_s;
+      settings.export_settings.transit_speed_m_s = settings.planner.uav.transit_speed_m_s;
+    }
     nlohmann::json export_signature = registry.toJson()["export"];
     export_signature["missions"] = flyable;
     if (book.upToDate("export", export_signature, {route_path, taskmap_tif}, export_outputs)) {

@@ -18,6 +18,9 @@ namespace hcpp::geo {
 struct ExportSettings {
   double altitude_m = 3.0;  // flight altitude above home; spray UAVs work 2-4 m over the crop
   double speed_m_s = 4.0;   // cruise speed, for the mission and the legs' estimated times
+  // Ground speed between spray legs; 0: speed_m_s throughout. With it, missions change speed at
+  // every spray switch (hcpp run and export give a physical route's uav.* speeds).
+  double transit_speed_m_s = 0.0;
   // How mission files switch the sprayer at spray on/off boundaries:
   //   "servo":   MAV_CMD_DO_SET_SERVO (183) on servo_channel with the on/off PWM (any autopilot
   //              that drives a pump or valve from a servo output);

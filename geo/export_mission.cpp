@@ -127,13 +127,20 @@ void appendSortie(std::vector<MissionItem>& items, const grid::TaskMap& map,
                   const Wgs84Transform& wgs84, const std::vector<RouteLeg>& legs,
                   const SortieLegs& sortie, const ExportSettings& settings, SortieEnd field_end) {
   const auto at = [&](GridPoint p) { return wgs84.toWgs84(mapPoint(map.geo(), p)); };
+  // With a transit speed the UAV flies it between spray legs and slows to the spraying speed
+  // (the dose per hectare depends on it) as the sprayer opens.
+  const bool two_speeds =
+      settings.transit_speed_m_s > 0 && settings.transit_speed_m_s != settings.speed_m_s;
   items.push_back(navItem(kNavTakeoff, wgs84.cellCentre(sortie.takeoff), settings.altitude_m));
-  items.push_back(speedItem(settings.speed_m_s));
+  items.push_back(speedItem(two_speeds ? settings.transit_speed_m_s : settings.speed_m_s));
   bool spraying = false;
   for (std::size_t i = sortie.first; i < sortie.last; ++i) {
     const RouteLeg& leg = legs[i];
     if (leg.spray != spraying) {
       items.push_back(sprayItem(settings, leg.spray));
+      if (two_speeds) {
+        items.push_back(speedItem(leg.spray ? settings.speed_m_s : settings.transit_speed_m_s));
+      }
       spraying = leg.spray;
     }
     for (std::size_t v = 1; v < leg.vertices.size(); ++v) {

@@ -34,6 +34,7 @@ void readValue(const nlohmann::json& json, const std::string& key, T& value) {
 void to_json(nlohmann::json& json, const ExportSettings& s) {
   json = {{"altitude_m", s.altitude_m},
           {"speed_m_s", s.speed_m_s},
+          {"transit_speed_m_s", s.transit_speed_m_s},
           {"spray_command", s.spray_command},
           {"servo_channel", s.servo_channel},
           {"servo_pwm_on", s.servo_pwm_on},
@@ -52,6 +53,8 @@ void from_json(const nlohmann::json& json, ExportSettings& settings) {
       readValue(json, key, s.altitude_m);
     } else if (key == "speed_m_s") {
       readValue(json, key, s.speed_m_s);
+    } else if (key == "transit_speed_m_s") {
+      readValue(json, key, s.transit_speed_m_s);
     } else if (key == "spray_command") {
       readValue(json, key, s.spray_command);
     } else if (key == "servo_channel") {
@@ -64,7 +67,7 @@ void from_json(const nlohmann::json& json, ExportSettings& settings) {
       readValue(json, key, s.max_mission_items);
     } else {
       throw InputError(keyName(key) +
-                       ": unknown setting; known: altitude_m, speed_m_s, spray_command, "
+                       ": unknown setting; known: altitude_m, speed_m_s, transit_speed_m_s, spray_command, "
                        "servo_channel, servo_pwm_on, servo_pwm_off, max_mission_items");
     }
     (void)value;
@@ -79,6 +82,11 @@ void validateExportSettings(const ExportSettings& s, const std::string& source) 
   };
   if (!std::isfinite(s.altitude_m) || s.altitude_m < kMinAltitude || s.altitude_m > kMaxAltitude) {
     fail("altitude_m", "must be 0.1 to 500 m");
+  }
+  if (!std::isfinite(s.transit_speed_m_s) ||
+      (s.transit_speed_m_s != 0 &&
+       (s.transit_speed_m_s < kMinSpeed || s.transit_speed_m_s > kMaxSpeed))) {
+    fail("transit_speed_m_s", "must be 0 (the cruise speed) or 0.1 to 50 m/s");
   }
   if (!std::isfinite(s.speed_m_s) || s.speed_m_s < kMinSpeed || s.speed_m_s > kMaxSpeed) {
     fail("speed_m_s", "must be 0.1 to 50 m/s");
@@ -101,7 +109,10 @@ void registerExportSettings(grid::SettingsRegistry& r, ExportSettings& s) {
   r.addDouble("export.altitude_m", &s.altitude_m, kMinAltitude, kMaxAltitude,
               "mission flight altitude above home, m");
   r.addDouble("export.speed_m_s", &s.speed_m_s, kMinSpeed, kMaxSpeed,
-              "cruise ground speed for missions and leg times, m/s");
+              "cruise ground speed for missions and leg times, m/s (spraying speed when "
+              "transit_speed_m_s is set)");
+  r.addDouble("export.transit_speed_m_s", &s.transit_speed_m_s, 0, kMaxSpeed,
+              "ground speed between spray legs, m/s; 0: speed_m_s throughout");
   r.addChoice("export.spray_command", &s.spray_command, {"servo", "sprayer"},
               "spray switch in missions: servo (MAV_CMD_DO_SET_SERVO) or sprayer "
               "(MAV_CMD_DO_SPRAYER)");

@@ -65,6 +65,16 @@ TEST_F(RunCli, FieldBoundaryOnlyGivesOneMissionPerSortieAndAnOperatorsSummary) {
     EXPECT_LE(items.size(), 700u) << name;
     EXPECT_EQ(items.front()["command"], 22) << name;  // take-off
     EXPECT_EQ(items.back()["command"], 21) << name;   // land: every sortie ends at home
+    // The planned speeds: transit (uav.transit_speed_m_s) until the sprayer opens, then the
+    // spraying speed (uav.spray_speed_m_s) the dose per hectare was planned for.
+    EXPECT_EQ(items[1]["command"], 178) << name;
+    EXPECT_EQ(items[1]["params"][1], 10.0) << name;
+    for (std::size_t k = 0; k + 1 < items.size(); ++k) {
+      if (items[k]["command"] == 183 && items[k]["params"][1] == 1900) {
+        EXPECT_EQ(items[k + 1]["command"], 178) << name;
+        EXPECT_EQ(items[k + 1]["params"][1], 7.0) << name;
+      }
+    }
   }
   EXPECT_FALSE(std::filesystem::exists(out + "/route.plan"));
   const std::string summary = readAll(out + "/summary.md");
