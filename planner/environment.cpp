@@ -16,6 +16,9 @@ using grid::StepEvent;
 namespace {
 
 constexpr double kEps = 1e-9;
+// With physical units the way back to a station is flown with the valve closed at the transit
+// speed (enter() does not spray on it), so the return bound costs its moves as transit.
+constexpr bool kReturnSprays = false;
 
 }  // namespace
 
@@ -70,6 +73,8 @@ void Environment::reset(std::uint64_t seed) {
   steps_since_cover_ = 0;
   segment_ = 0;
   recharges_ = 0;
+  productive_recharges_ = 0;
+  sortie_covered_ = false;
   obstacle_entries_ = 0;
   energy_used_ = 0.0;
   nearest_target_ = -1;
@@ -90,8 +95,8 @@ double Environment::returnEnergyBound(Cell c, double payload, int heading) const
   double energy = return_base_[i] + return_per_payload_[i] * payload;
   if (heading >= 0 && return_move_[i] >= 0) {
     const Move first = static_cast<Move>(return_move_[i]);
-    energy += model_.moveEnergy(first, payload, false, turnDegrees(heading, first)) -
-              model_.moveEnergy(first, payload, false, 0.0);
+    energy += model_.moveEnergy(first, payload, kReturnSprays, turnDegrees(heading, first)) -
+              model_.moveEnergy(first, payload, kReturnSprays, 0.0);
   }
   return energy;
 }
@@ -138,16 +143,16 @@ void Environment::computeReturnPaths() {
       if (!map_.isFlyable(from)) continue;
       const int fi = map_.index(from);
       // The turn at `here` is paid on the next move, here's own first move back.
-      double empty = model_.moveEnergy(m, 0.0, false, 0.0);
-      double slope = model_.moveEnergy(m, 1.0, false, 0.0) - empty;
+      double empty = model_.moveEnergy(m, 0.0, kReturnSprays, 0.0);
+      double slope = model_.moveEnergy(m, 1.0, kReturnSprays, 0.0) - empty;
       if (return_move_[i] >= 0) {
         const Move next = static_cast<Move>(return_move_[i]);
         const double turn = turnDegrees(grid::moveIndex(m), next);
-        const double straight0 = model_.moveEnergy(next, 0.0, false, 0.0);
-        const double turned0 = model_.moveEnergy(next, 0.0, false, turn);
+        const double straight0 = model_.moveEnergy(next, 0.0, kReturnSprays, 0.0);
+        const double turned0 = model_.moveEnergy(next, 0.0, kReturnSprays, turn);
         empty += turned0 - straight0;
-        slope += (model_.moveEnergy(next, 1.0, false, turn) - turned0) -
-                 (model_.moveEnergy(next, 1.0, false, 0.0) - straight0);
+        slope += (model_.moveEnergy(next, 1.0, kReturnSprays, turn) - turned0) -
+                 (model_.moveEnergy(next, 1.0, kReturnSprays, 0.0) - straight0);
       }
       const double c = cost + empty + slope * full;
       if (c < energy[fi] - kEps) {
@@ -180,19 +185,22 @@ void Environment::excludeCellsBeyondRange() {
     for (Move m : grid::kAllMoves) {
       const Cell to = grid::step(map_.cellOf(i), m);
       if (!map_.isFlyable(to)) continue;
-      const double c = cost + model_.moveEnergy(m, full, false, 0.0);
+      const double c = cost + model_.moveEnergy(m, full, kReturnSprays, 0.0);
       if (c < outbound[map_.index(to)] - kEps) {
         outbound[map_.index(to)] = c;
         queue.push({c, map_.index(to)});
       }
     }
   }
-  // Turning round on the cell (180 degrees) is the worst turn onto the way back.
+  // Turning round on the cell (180 degrees) is the worst turn onto the way back; the way out's
+  // turns are not tracked, so two more reversals stand for them.
   const double usable = model_.usableBattery();
+  const double reversal = model_.moveEnergy(grid::Move::N, full, kReturnSprays, 180.0) -
+                          model_.moveEnergy(grid::Move::N, full, kReturnSprays, 0.0);
   for (int i = 0; i < n; ++i) {
     if (!reachable_[i] || codes_[i] == 0 || codes_[i] > grid::kMaxLevels) continue;
     const int reversed = return_move_[i] >= 0 ? (return_move_[i] + 4) % 8 : -1;
-    if (outbound[i] + returnEnergyBound(map_.cellOf(i), full, reversed) > usable) {
+    if (outbound[i] + 2 * reversal + returnEnergyBound(map_.cellOf(i), full, reversed) > usable) {
       reachable_[i] = 0;
       ++beyond_range_;
     }
@@ -231,7 +239,18 @@ StepResult Environment::step(Move m) {
     result.termination = termination_;
     return result;
   }
-  if (needsStationFirst(m)) return returnToStation();
+  if (needsStationFirst(m)) {
+    if (map_.isStation(position_) && battery_ >= model_.batteryCapacity() - kEps &&
+        payload_ >= model_.tankCapacity() - kEps) {
+      // Fresh battery and full tank at a station, and still the move cannot be flown safely:
+      // nothing more can be.
+      termination_ = Termination::Stranded;
+      result.done = true;
+      result.termination = termination_;
+      return result;
+    }
+    return returnToStation();
+  }
   result.reward = enter(m, false);
   result.moves = 1;
   checkEndOfEpisode(result);
@@ -246,11 +265,8 @@ StepResult Environment::returnToStation() {
     return result;
   }
   if (map_.isStation(position_)) {
-    // Already here with a fresh battery and still not enough for the next move: nothing more
-    // can be flown safely.
-    termination_ = Termination::Stranded;
-    result.done = true;
-    result.termination = termination_;
+    // Already here: entering a station recharged (step() tells a move that cannot be flown even
+    // fresh from here), so a planned trip that auto recharge has already flown is no move.
     return result;
   }
   while (!map_.isStation(position_) && !done()) {
@@ -283,7 +299,8 @@ double Environment::enter(Move m, bool to_station, bool final_landing) {
     if (covered_[index]) {
       event = StepEvent::Repeat;
       reward += r.repeat;
-    } else if (level == current_level_ && payload_ + kEps >= dose) {
+    } else if (level == current_level_ && payload_ + kEps >= dose &&
+               !(to_station && model_.physical())) {
       event = StepEvent::Cover;
       reward += r.cover;
     } else if (level > current_level_) {
@@ -308,6 +325,7 @@ double Environment::enter(Move m, bool to_station, bool final_landing) {
   ++steps_;
   if (!to_station) ++steps_since_cover_;
   if (event == StepEvent::Cover) {
+    sortie_covered_ = true;
     covered_[index] = 1;
     --remaining_[level];
     payload_ = std::max(0.0, payload_ - dose);
@@ -321,7 +339,13 @@ double Environment::enter(Move m, bool to_station, bool final_landing) {
     heading_ = -1;  // landed: the next sortie takes off straight
     ++segment_;
     ++recharges_;
-    steps_since_cover_ = 0;
+    // A sortie that sprayed something is progress; one that did not (flown out and forced back)
+    // must not keep an episode alive for ever, so it neither resets N_max nor extends T_max.
+    if (sortie_covered_ || !model_.physical()) {  // the paper's rule: every recharge resets
+      steps_since_cover_ = 0;
+      ++productive_recharges_;
+    }
+    sortie_covered_ = false;
   }
   reward += r.energy * energy;
 

@@ -69,7 +69,7 @@ class Environment {
   int steps() const { return steps_; }
   int stepsSinceCover() const { return steps_since_cover_; }
   // T_max; with physical units and env.t_max = 0 it grows with every recharge.
-  int tMax() const { return t_max_ + sortie_steps_ * recharges_; }
+  int tMax() const { return t_max_ + sortie_steps_ * productive_recharges_; }
   int nMax() const { return n_max_; }
   bool done() const { return termination_ != Termination::None; }
   Termination termination() const { return termination_; }
@@ -159,6 +159,8 @@ class Environment {
   int steps_since_cover_ = 0;
   int segment_ = 0;
   int recharges_ = 0;
+  int productive_recharges_ = 0;  // landings after a sortie that sprayed at least one cell
+  bool sortie_covered_ = false;
   int obstacle_entries_ = 0;
   double energy_used_ = 0.0;
   double nearest_distance_ = 0.0;

@@ -133,7 +133,8 @@ ValidationReport validateRoute(const grid::TaskMap& map, const grid::Route& rout
         expected = grid::StepEvent::Transit;  // left out of the task: flown over as ground
       } else if (covered[index]) {
         expected = grid::StepEvent::Repeat;
-      } else if (level == k_star && payload + 1e-9 >= model.dose) {
+      } else if (level == k_star && payload + 1e-9 >= model.dose && !(model.si && s.to_station)) {
+        // (With physical units the flight to a station is flown with the valve closed.)
         expected = grid::StepEvent::Cover;
       } else if (level > k_star) {
         expected = grid::StepEvent::Early;

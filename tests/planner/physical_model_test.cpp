@@ -154,6 +154,28 @@ TEST_P(PhysicalPlanners, CompleteLandedAndValidWithSorties) {
   for (const grid::RouteStep& step : route.steps) EXPECT_GE(step.battery, 0.2 * 1566.0 - 1e-6);
 }
 
+// With a battery for a few dozen moves, the flights home cross cells still to spray: they are
+// flown with the valve closed (at the transit speed the return bound assumes), so no landing
+// eats into the reserve.
+TEST_P(PhysicalPlanners, FlightsHomeKeepTheValveClosedAndTheReserve) {
+  const grid::TaskMap map = mapWithCells(
+      "S111111111111111111111111\n"
+      "1111111111111111111111111\n"
+      "1111111111111111111111111\n",
+      11.0);
+  PlannerSettings s;
+  s.uav.battery_wh = 400;
+  s.uav.tank_l = 4;  // 22 cells a tank
+  const PlanResult result = plan(GetParam(), map, s);
+  ASSERT_EQ(result.status, PlanStatus::Complete) << result.message;
+  EXPECT_GE(result.route.metrics.sorties, 3);
+  EXPECT_TRUE(validateRoute(map, result.route, s).ok());
+  for (const grid::RouteStep& step : result.route.steps) {
+    EXPECT_GE(step.battery, 0.2 * 400 - 1e-6);
+    if (step.to_station) EXPECT_NE(step.event, grid::StepEvent::Cover);
+  }
+}
+
 TEST_P(PhysicalPlanners, ATinyBatteryIsAnIncompleteRouteWithTheReason) {
   const grid::TaskMap map = mapWithCells("S.......11\n..........\n", 11.0);
   PlannerSettings s;
