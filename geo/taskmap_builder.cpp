@@ -1,5 +1,6 @@
 #include "geo/taskmap_builder.h"
 
+#include <cpl_vsi.h>
 #include <gdal_alg.h>
 #include <gdal_utils.h>
 #include <ogrsf_frmts.h>
@@ -8,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -52,9 +54,24 @@ std::string joinNumbers(const std::vector<double>& values) {
   return out;
 }
 
+// GDAL's virtual file systems (/vsizip/, /vsicurl/...) are asked through GDAL itself.
 bool fileExists(const std::string& path) {
+  if (path.rfind("/vsi", 0) == 0) {
+    VSIStatBufL stat;
+    return VSIStatL(path.c_str(), &stat) == 0;
+  }
   std::error_code ec;
   return std::filesystem::exists(path, ec);
+}
+
+// A zipped vector file (a shapefile's parts, a GeoJSON) opens through GDAL's /vsizip/.
+std::string vectorPath(const std::string& path) {
+  const std::string::size_type dot = path.rfind('.');
+  const bool zip = dot != std::string::npos && path.size() - dot == 4 &&
+                   std::tolower(static_cast<unsigned char>(path[dot + 1])) == 'z' &&
+                   std::tolower(static_cast<unsigned char>(path[dot + 2])) == 'i' &&
+                   std::tolower(static_cast<unsigned char>(path[dot + 3])) == 'p';
+  return zip && path.rfind("/vsi", 0) != 0 ? "/vsizip/" + path : path;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -581,11 +598,11 @@ Geometries readGeometries(const std::string& path, const std::string& what,
                           const OGRSpatialReference& to) {
   if (!fileExists(path)) throw InputError(what + ": file not found; check the path");
   QuietGdalErrors quiet;
-  DatasetPtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  DatasetPtr ds(GDALDataset::Open(vectorPath(path).c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
   if (!ds) {
     throw InputError(what +
                      ": not a vector file OGR can read; give GeoJSON, shapefile, "
-                     "GeoPackage or KML");
+                     "GeoPackage, KML or a .zip of one");
   }
   Geometries out;
   const OGRSpatialReference wgs84 = detail::wgs84LonLat();

@@ -1,5 +1,6 @@
 // `hcpp taskmap` run as a user would: every bad input gets exit code 2, one line on stderr that
 // names the file or option, and leaves no output file behind.
+#include <cpl_vsi.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -104,6 +105,28 @@ TEST_F(TaskmapCli, BadAreaOfInterest) {
                                                    "has no polygons");
   write("junk.geojson", "{not json");
   expectRefused(base + path("junk.geojson"), "not a vector file");
+}
+
+// A field boundary as users get it from a farm-management export: zipped.
+TEST_F(TaskmapCli, ZippedAoiOpensLikeThePlainFile) {
+  const std::string aoi = geoJson({polygonJson(500000, 4799800, 500200, 4800000)}, 32651);
+  write("aoi.geojson", aoi);
+  const std::string inside = "/vsizip/" + path("aoi.zip") + "/field.geojson";
+  VSILFILE* zipped = VSIFOpenL(inside.c_str(), "wb");
+  ASSERT_NE(zipped, nullptr);
+  ASSERT_EQ(VSIFWriteL(aoi.data(), 1, aoi.size(), zipped), aoi.size());
+  VSIFCloseL(zipped);
+  std::string outputs[3];
+  const std::string aois[3] = {path("aoi.geojson"), path("aoi.zip"), inside};
+  for (int i = 0; i < 3; ++i) {
+    const CommandResult r = runHcppBinary("taskmap " + path("ccc.tif") + " --cell-size 20 --aoi " +
+                                          aois[i] + " -o " + path("out.tif"));
+    ASSERT_EQ(r.exit_code, 0) << aois[i] << "\n" << r.err;
+    outputs[i] = r.out.substr(r.out.find(':'));  // the summary after the file name
+  }
+  EXPECT_NE(outputs[0].find("task cells"), std::string::npos) << outputs[0];
+  EXPECT_EQ(outputs[1], outputs[0]);
+  EXPECT_EQ(outputs[2], outputs[0]);
 }
 
 TEST_F(TaskmapCli, BadThresholdsAndCellSizes) {
