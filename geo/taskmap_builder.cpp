@@ -175,6 +175,19 @@ ValueScaling reflectanceScaling(GDALRasterBand* band) {
   return scaling;
 }
 
+// A CCC (or any single-value) band: its scale/offset tags, if any, give physical values (NDVI
+// stored x250 with scale 0.004), so thresholds and floors are in the units the tags describe.
+ValueScaling taggedScaling(GDALRasterBand* band) {
+  ValueScaling scaling;
+  int has_scale = 0;
+  int has_offset = 0;
+  const double scale = band->GetScale(&has_scale);
+  const double offset = band->GetOffset(&has_offset);
+  if (has_scale) scaling.scale = scale;
+  if (has_offset) scaling.offset = offset;
+  return scaling;
+}
+
 // The metric grid of the task map.
 struct TargetGrid {
   OGRSpatialReference srs;
@@ -1067,15 +1080,15 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
       }
     };
     const RasterSource& r = rasters.front();
-    valid_percent = warpBand(r, ValueScaling{}, options.nodata, grid, options.resampling, progress,
-                             0.05, 0.85, classify_chunk)
+    valid_percent = warpBand(r, taggedScaling(r.ds->GetRasterBand(r.band)), options.nodata, grid,
+                             options.resampling, progress, 0.05, 0.85, classify_chunk)
                         .valid_percent;
   } else {
     std::vector<WarpedBand> warped;
     for (std::size_t i = 0; i < rasters.size(); ++i) {
       const RasterSource& r = rasters[i];
       const ValueScaling scaling = options.index == ChlorophyllIndex::None
-                                       ? ValueScaling{}
+                                       ? taggedScaling(r.ds->GetRasterBand(r.band))
                                        : reflectanceScaling(r.ds->GetRasterBand(r.band));
       const double from = 0.05 + 0.8 * i / rasters.size();
       const double to = 0.05 + 0.8 * (i + 1) / rasters.size();

@@ -1,4 +1,5 @@
 // geo::buildTaskMap on synthetic rasters whose every pixel the test chooses.
+#include <gdal.h>
 #include <gdal_utils.h>
 #include <gtest/gtest.h>
 
@@ -84,6 +85,25 @@ TEST_F(TaskMapBuilder, ExplicitThresholdsCapAndInvert) {
   map = geo::buildTaskMap(o);
   EXPECT_EQ(levelAt(map, 1, 1), 1);
   EXPECT_EQ(levelAt(map, 1, 3), 3);
+}
+
+// NDVI stored as integers x250 with a scale tag: thresholds are given in NDVI, as the tag says.
+TEST_F(TaskMapBuilder, ThresholdsAreInThePhysicalUnitsOfTheScaleTag) {
+  std::vector<double> stored;
+  for (int i = 0; i < 120; ++i) stored.push_back(i < 40 ? 25 : i < 80 ? 150 : 225);  // 0.1 0.6 0.9
+  const std::string input = utmRaster(stored, 12, 10);
+  {
+    GDALDatasetH ds = GDALOpen(input.c_str(), GA_Update);
+    ASSERT_NE(ds, nullptr);
+    GDALSetRasterScale(GDALGetRasterBand(ds, 1), 0.004);
+    GDALClose(ds);
+  }
+  TaskMapOptions o = options(input);
+  o.levels = 2;
+  o.thresholds = {0.2, 0.75, std::numeric_limits<double>::infinity()};
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  // 0.1 is below the floor; 0.9 is level 1 (highest first), 0.6 level 2.
+  EXPECT_EQ(map.counts().per_level, (std::vector<int>{40, 40}));
 }
 
 TEST_F(TaskMapBuilder, QuantilesWithoutAFloorMakeEveryValidCellATaskCell) {
