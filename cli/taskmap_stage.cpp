@@ -223,8 +223,13 @@ grid::TaskMap runTaskmapStage(const TaskmapCliOptions& o, const TaskmapOutputs& 
   for (int k = 1; k <= map.levels(); ++k) {
     terminal.out << (k > 1 ? ", " : "") << "level " << k << ": " << counts.per_level[k - 1];
   }
-  terminal.out << "), " << counts.obstacle << " obstacle, " << map.stations().size()
-               << " station(s); thresholds " << map.metadata().at("thresholds") << "\n";
+  terminal.out << "), " << counts.obstacle << " obstacle, ";
+  if (map.hasExplicitStations()) {
+    terminal.out << map.stations().size() << " station(s)";
+  } else {
+    terminal.out << "no station (the home base below)";
+  }
+  terminal.out << "; thresholds " << map.metadata().at("thresholds") << "\n";
   terminal.out << "  levels: " << map.metadata()["threshold_method"] << "\n";
   if (map.metadata().count("warning")) {
     terminal.err << "hcpp: warning: " << map.metadata()["warning"] << "\n";

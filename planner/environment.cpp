@@ -516,8 +516,11 @@ std::string Environment::unreachableReason() const {
   const auto cellText = [](Cell c) {
     return "row " + std::to_string(c.row) + ", col " + std::to_string(c.col);
   };
+  const auto count = [](std::size_t n) {
+    return std::to_string(n) + (n == 1 ? " task cell" : " task cells");
+  };
   const int walled = static_cast<int>(unreachable_.size()) - beyond_range_;
-  std::string text = std::to_string(unreachable_.size()) + " task cells cannot be covered:";
+  std::string text = count(unreachable_.size()) + " cannot be covered:";
   if (walled > 0) {
     const auto it = std::find_if(unreachable_.begin(), unreachable_.end(), [&](Cell c) {
       return connected_[map_.index(c)] == 0;
