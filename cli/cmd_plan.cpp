@@ -93,7 +93,9 @@ CommandRunner registerPlanCommand(CLI::App& app) {
   cmd->add_option("--algo", options->algo, "Planner")
       ->check(CLI::IsMember(planner::plannerNames()))
       ->capture_default_str();
-  cmd->add_option("--seed", options->seed, "Random seed (GA, energy noise)")->capture_default_str();
+  cmd->add_option("--seed", options->seed, "Random seed (GA, energy noise)")
+      ->check(CLI::NonNegativeNumber)  // "-1" would wrap to 2^64-1 silently
+      ->capture_default_str();
   cmd->add_option("-o,--output", options->output, "Route file to write (route.json)")->required();
   cmd->add_option("--time-limit", options->time_limit_s,
                   "Stop planning after this many seconds (0: no limit)")
@@ -128,6 +130,7 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     registerAllSettings(registry, settings);
     loadSettings(options->settings, registry);
     refuseToOverwrite(options->output, options->map_path);
+    checkOutputPath(options->output, "-o");
     if (!options->settings.config_file.empty()) {
       refuseToOverwrite(options->output, options->settings.config_file);
     }

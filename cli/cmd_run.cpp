@@ -115,7 +115,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
   cmd->add_option("--algo", o->algo, "Planner")->capture_default_str();
   cmd->add_option("--steps", o->steps, "Training steps (learned algorithms)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", o->seed, "Random seed")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Random seed")
+      ->check(CLI::NonNegativeNumber)  // "-1" would wrap to 2^64-1 silently
+      ->capture_default_str();
   cmd->add_option("--model", o->model, "Trained model to plan with (skips training)");
   cmd->add_flag("--no-repair", o->no_repair, "Do not finish an incomplete learned route with tsp");
   cmd->add_flag("--allow-incomplete", o->allow_incomplete,

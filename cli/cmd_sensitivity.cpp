@@ -73,7 +73,9 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
   cmd->add_option("--steps", o->steps, "Training steps per variant (default training.steps)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--algo", o->algo, "Learned algorithm to retrain")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of every variant")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of every variant")
+      ->check(CLI::NonNegativeNumber)  // "-1" would wrap to 2^64-1 silently
+      ->capture_default_str();
   cmd->add_option("--threads", o->threads, "Torch threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();

@@ -99,7 +99,9 @@ CommandRunner registerTrainCommand(CLI::App& app) {
                   "Environment steps (default: training.steps, 60000; of the checkpoint when "
                   "resuming)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", options->seed, "Random seed")->capture_default_str();
+  cmd->add_option("--seed", options->seed, "Random seed")
+      ->check(CLI::NonNegativeNumber)  // "-1" would wrap to 2^64-1 silently
+      ->capture_default_str();
   cmd->add_option("-o,--output", options->output, "Model file to write")->required();
   cmd->add_option("--log", options->log,
                   "Per-episode CSV (a reward-curve PNG is written beside it)");
@@ -130,6 +132,11 @@ CommandRunner registerTrainCommand(CLI::App& app) {
         throw InputError(*out + ": is the input map; choose another output");
       }
     }
+    // Before training, not after it: a wrong folder must not cost a training run.
+    checkOutputPath(options->output, "-o");
+    if (!options->log.empty()) checkOutputPath(options->log, "--log");
+    checkOutputPath(options->checkpoint.empty() ? options->output + ".ckpt" : options->checkpoint,
+                    "--checkpoint");
     const grid::TaskMap map = loadTaskMap(options->map_path);
     map.validate(options->map_path);
     planner::rl::setTorchThreads(options->threads);

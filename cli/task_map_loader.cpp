@@ -1,5 +1,7 @@
 #include "cli/task_map_loader.h"
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "grid/atomic_file.h"
@@ -47,6 +49,22 @@ void refuseToOverwrite(const std::string& output, const std::string& input) {
   if (grid::sameFile(output, input)) {
     throw InputError("-o " + output + ": would overwrite the input " + input +
                      "; choose another output path");
+  }
+}
+
+void checkOutputPath(const std::string& path, const std::string& option) {
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path().empty()
+                                           ? std::filesystem::path(".")
+                                           : std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec) || ::access(folder.c_str(), W_OK) != 0) {
+    throw InputError(option + " " + path + ": output folder '" + folder.string() +
+                     "' does not exist or is not writable; choose another path");
+  }
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw InputError(option + " " + path +
+                     ": is not a regular file (a device, folder or pipe); give a file path");
   }
 }
 

@@ -21,4 +21,9 @@ std::string resolveRouteMapPath(const std::string& route_path, const grid::Route
 // Throws InputError when writing `output` would overwrite the input `input`.
 void refuseToOverwrite(const std::string& output, const std::string& input);
 
+// Outputs are checked before the work starts, so a failure cannot come at its end: the folder
+// must exist and be writable, and whatever stands at the path must be a regular file (writing by
+// rename would turn a device such as /dev/full into a file). Throws InputError naming `option`.
+void checkOutputPath(const std::string& path, const std::string& option);
+
 }  // namespace hcpp::cli

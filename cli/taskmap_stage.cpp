@@ -16,6 +16,7 @@
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
+#include "cli/task_map_loader.h"
 #include "cli/version.h"
 #include "geo/taskmap_builder.h"
 #include "geo/taskmap_preview.h"
@@ -58,18 +59,6 @@ void checkNotAnInput(const std::string& output, const std::vector<std::string>& 
       throw InputError(option + " " + output + ": is also an input (" + in +
                        "); choose another output path");
     }
-  }
-}
-
-// Output folders are checked up front so a failure cannot come after the GeoTIFF was written.
-void checkWritableFolder(const std::string& path, const std::string& option) {
-  const std::filesystem::path folder = std::filesystem::path(path).parent_path().empty()
-                                           ? std::filesystem::path(".")
-                                           : std::filesystem::path(path).parent_path();
-  std::error_code ec;
-  if (!std::filesystem::is_directory(folder, ec) || ::access(folder.c_str(), W_OK) != 0) {
-    throw InputError(option + " " + path + ": output folder '" + folder.string() +
-                     "' does not exist or is not writable; choose another path");
   }
 }
 
@@ -171,11 +160,11 @@ grid::TaskMap runTaskmapStage(const TaskmapCliOptions& o, const TaskmapOutputs& 
   }
   const std::string qml = grid::qmlPathFor(out.tif);
   checkNotAnInput(out.tif, inputs, "--output");
-  checkWritableFolder(out.tif, "--output");
+  checkOutputPath(out.tif, "--output");
   if (out.qml) checkNotAnInput(qml, inputs, "--output (its .qml)");
   if (!out.preview.empty()) {
     checkNotAnInput(out.preview, inputs, "--preview");
-    checkWritableFolder(out.preview, "--preview");
+    checkOutputPath(out.preview, "--preview");
   }
 
   // GDAL-style progress ("0...10...20...") only where someone watches it, so scripted runs

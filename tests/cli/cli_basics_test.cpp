@@ -51,9 +51,18 @@ TEST_F(CliBasics, ExitCodeContractForOptionsAndFiles) {
       {"plan " + map + " --set reward.cover -o " + out, 1, "--set"},
       {"plan " + map + " --time-limit nan -o " + out, 1, "--time-limit"},
       {"plan " + map + " --time-limit inf -o " + out, 1, "--time-limit"},
+      {"plan " + map + " --seed -1 -o " + out, 1, "--seed"},
       {"plan " + map + " --config " + path("huge.json") + " -o " + out, 2, "huge.json"},
       {"plan " + path("inf.map") + " -o " + out, 2, "cell_size"},
       {"plan " + path("big.map") + " -o " + out, 2, "cell_size"},
+      // Outputs are checked before the work: a device stays a device, a missing folder costs no
+      // training run.
+      {"plan " + map + " -o /dev/full", 2, "not a regular file"},
+      {"train " + map + " --algo dqn --steps 50000 -o " + path("no/dir/m.pt"), 2,
+       "does not exist"},
+      {"train " + map + " --algo dqn --steps 50000 --log " + path("no/dir/log.csv") + " -o " +
+           path("m.pt"),
+       2, "--log"},
   };
   for (const Case& c : cases) {
     const CommandResult r = runHcppBinary(c.args);
@@ -62,7 +71,9 @@ TEST_F(CliBasics, ExitCodeContractForOptionsAndFiles) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
     EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
+    EXPECT_FALSE(std::filesystem::exists(path("m.pt"))) << c.args;
   }
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/full"));
 }
 
 TEST_F(CliBasics, InfoPrintsCountsOfAMap) {
