@@ -103,7 +103,8 @@ CommandRunner registerExportCommand(CLI::App& app) {
       const std::size_t sorties = geo::summarizeSorties(route, 1.0).size();
       if (sorties <= 1) outputs.push_back(options->output);
       for (std::size_t i = 1; sorties > 1 && i <= sorties; ++i) {
-        outputs.push_back(geo::sortieMissionPath(options->output, static_cast<int>(i)));
+        outputs.push_back(geo::sortieMissionPath(options->output, static_cast<int>(i),
+                                                 static_cast<int>(sorties)));
       }
     } else {
       outputs = {options->output, geo::qgisStylePath(options->output),

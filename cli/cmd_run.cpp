@@ -293,19 +293,21 @@ CommandRunner registerRunCommand(CLI::App& app) {
     const std::vector<geo::SortieSummary> sorties =
         geo::summarizeSorties(route, map.geo().cell_size);
     // A route of one sortie would be written to the -o path itself: name it as a sortie too.
-    const std::string mission_output =
-        sorties.size() == 1 ? geo::sortieMissionPath(path("route.plan"), 1) : path("route.plan");
+    const int sortie_count = static_cast<int>(sorties.size());
+    const std::string mission_output = sortie_count == 1
+                                           ? geo::sortieMissionPath(path("route.plan"), 1, 1)
+                                           : path("route.plan");
     std::vector<std::string> exports = {path("route.geojson"), path("route.kml"),
                                         path("route.png")};
     std::vector<std::string> missions;
-    for (int i = 1; flyable && i <= static_cast<int>(sorties.size()); ++i) {
-      missions.push_back(geo::sortieMissionPath(path("route.plan"), i));
+    for (int i = 1; flyable && i <= sortie_count; ++i) {
+      missions.push_back(geo::sortieMissionPath(path("route.plan"), i, sortie_count));
     }
     // Missions of an earlier run of this folder that this route does not have must not stay.
-    for (int i = static_cast<int>(missions.size()) + 1;; ++i) {
-      const std::string stale = geo::sortieMissionPath(path("route.plan"), i);
-      if (!fs::exists(stale, ec)) break;
-      fs::remove(stale, ec);
+    for (const std::string& stale : geo::existingSortieMissionFiles(path("route.plan"))) {
+      if (std::find(missions.begin(), missions.end(), stale) == missions.end()) {
+        fs::remove(stale, ec);
+      }
     }
     std::vector<std::string> export_outputs = exports;
     export_outputs.insert(export_outputs.end(), missions.begin(), missions.end());

@@ -1,5 +1,7 @@
 #include "geo/export.h"
 
+#include <algorithm>
+
 #include <cstdio>
 #include <filesystem>
 
@@ -20,11 +22,34 @@ std::string qgisFootprintStylePath(const std::string& output) {
   return std::filesystem::path(output).replace_extension(".footprints.qml").string();
 }
 
-std::string sortieMissionPath(const std::string& output, int index) {
-  char number[16];
-  std::snprintf(number, sizeof number, ".sortie-%02d", index);
+std::string sortieMissionPath(const std::string& output, int index, int count) {
+  const int width = std::max(2, static_cast<int>(std::to_string(std::max(count, index)).size()));
+  char number[32];
+  std::snprintf(number, sizeof number, ".sortie-%0*d", width, index);
   const std::filesystem::path path(output);
   return std::filesystem::path(path).replace_extension(number + path.extension().string()).string();
+}
+
+std::vector<std::string> existingSortieMissionFiles(const std::string& output) {
+  const std::filesystem::path path(output);
+  const std::string prefix = path.stem().string() + ".sortie-";
+  const std::string extension = path.extension().string();
+  const std::filesystem::path folder = path.parent_path().empty() ? "." : path.parent_path();
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= prefix.size() + extension.size() || name.rfind(prefix, 0) != 0 ||
+        name.compare(name.size() - extension.size(), extension.size(), extension) != 0) {
+      continue;
+    }
+    const std::string digits =
+        name.substr(prefix.size(), name.size() - prefix.size() - extension.size());
+    if (digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    found.push_back((path.parent_path() / name).string());
+  }
+  std::sort(found.begin(), found.end());
+  return found;
 }
 
 ExportResult exportRoute(const grid::TaskMap& map, const grid::Route& route,

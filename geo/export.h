@@ -88,8 +88,12 @@ std::string qgisStylePath(const std::string& output);
 std::string qgisPointStylePath(const std::string& output);
 std::string qgisFootprintStylePath(const std::string& output);
 
-// The mission file of sortie `index` (1-based) of a per-sortie export to `output`:
-// `out/mission.plan` -> `out/mission.sortie-01.plan` (two digits, more past 99).
-std::string sortieMissionPath(const std::string& output, int index);
+// The mission file of sortie `index` (1-based) of a per-sortie export of `count` sorties to
+// `output`: `out/mission.plan` -> `out/mission.sortie-01.plan`. The number has as many digits as
+// `count` needs (at least two), so the files sort in flying order (`sortie-007` of 243).
+std::string sortieMissionPath(const std::string& output, int index, int count = 0);
+// Every existing file that a per-sortie export to `output` could have written (`<stem>.sortie-`
+// digits `<ext>` beside it), sorted: what an earlier, longer export may have left.
+std::vector<std::string> existingSortieMissionFiles(const std::string& output);
 
 }  // namespace hcpp::geo

@@ -3,6 +3,7 @@
 // nor any other library here writes these, so they are produced here: the .plan through
 // nlohmann::json, the .waypoints as tab-separated text lines (its whole grammar is one header line
 // and twelve fields per item).
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <cmath>
@@ -283,7 +284,8 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
     paths.push_back(output);
   } else {
     for (std::size_t i = 0; i < missions.size(); ++i) {
-      paths.push_back(sortieMissionPath(output, static_cast<int>(i) + 1));
+      paths.push_back(
+          sortieMissionPath(output, static_cast<int>(i) + 1, static_cast<int>(missions.size())));
     }
   }
 
@@ -318,11 +320,9 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
     throw;
   }
   if (options.per_sortie) {
-    // Sortie files of an earlier, longer export would look like part of this mission.
-    for (int i = missions.size() == 1 ? 1 : static_cast<int>(missions.size()) + 1;; ++i) {
-      const std::string stale = sortieMissionPath(output, i);
-      std::error_code ec;
-      if (!std::filesystem::exists(stale, ec)) break;
+    // Sortie files of an earlier export would look like part of this mission.
+    for (const std::string& stale : existingSortieMissionFiles(output)) {
+      if (std::find(paths.begin(), paths.end(), stale) != paths.end()) continue;
       result.warnings.push_back(stale + ": left from an earlier export and not part of this " +
                                 "mission; delete it before flying");
     }

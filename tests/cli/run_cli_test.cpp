@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -23,8 +24,14 @@ TEST_F(RunCli, WholeJobThenEveryStageSkippedOnARerun) {
   const std::string out = path("out");
   CommandResult r = runHcppBinary("run " + sampleArgs() + " --algo tsp -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* file : {"taskmap.tif", "taskmap.qml", "taskmap.png", "route.json",
-                           "route.geojson", "route.kml", "route.sortie-01.plan", "route.png", "summary.md"}) {
+  const int sorties = nlohmann::json::parse(readAll(out + "/route.json"))["metrics"]["sorties"];
+  const std::string first_mission =
+      sorties < 100 ? "route.sortie-01.plan" : "route.sortie-001.plan";  // as many digits as needed
+  for (const std::string file : {std::string("taskmap.tif"), std::string("taskmap.qml"),
+                                 std::string("taskmap.png"), std::string("route.json"),
+                                 std::string("route.geojson"), std::string("route.kml"),
+                                 first_mission, std::string("route.png"),
+                                 std::string("summary.md")}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
   }
   const std::string summary = readAll(out + "/summary.md");
@@ -58,7 +65,8 @@ TEST_F(RunCli, FieldBoundaryOnlyGivesOneMissionPerSortieAndAnOperatorsSummary) {
   ASSERT_GT(sorties, 1);  // 0.36 ha cells at 15 L/ha: 7 cells per 40 L tank
   for (int i = 1; i <= sorties; ++i) {
     char name[32];
-    std::snprintf(name, sizeof name, "/route.sortie-%02d.plan", i);
+    const int width = std::max(2, static_cast<int>(std::to_string(sorties).size()));
+    std::snprintf(name, sizeof name, "/route.sortie-%0*d.plan", width, i);
     ASSERT_TRUE(std::filesystem::exists(out + name)) << name;
     const nlohmann::json plan = nlohmann::json::parse(readAll(out + name));
     const auto& items = plan["mission"]["items"];

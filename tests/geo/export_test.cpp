@@ -778,6 +778,26 @@ TEST_F(ExportTest, PerSortieMissionsAreCompleteFlightsThatTogetherSprayEveryCell
   }
 }
 
+// An operator flies the files in name order: past 99 sorties the numbers get a digit more.
+TEST(SortieMissionPath, NumbersSortInFlyingOrder) {
+  EXPECT_EQ(geo::sortieMissionPath("out/m.plan", 1), "out/m.sortie-01.plan");
+  EXPECT_EQ(geo::sortieMissionPath("out/m.plan", 7, 12), "out/m.sortie-07.plan");
+  EXPECT_EQ(geo::sortieMissionPath("out/m.plan", 7, 243), "out/m.sortie-007.plan");
+  EXPECT_EQ(geo::sortieMissionPath("m.waypoints", 243, 243), "m.sortie-243.waypoints");
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / "hcpp_sortie_files";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  for (const char* name : {"m.sortie-01.plan", "m.sortie-100.plan", "m.sortie-x.plan", "m.plan",
+                           "n.sortie-01.plan", "m.sortie-02.waypoints"}) {
+    std::ofstream((dir / name).string()) << "x";
+  }
+  EXPECT_EQ(geo::existingSortieMissionFiles((dir / "m.plan").string()),
+            (std::vector<std::string>{(dir / "m.sortie-01.plan").string(),
+                                      (dir / "m.sortie-100.plan").string()}));
+  std::filesystem::remove_all(dir);
+}
+
 TEST_F(ExportTest, OneSortieRouteIsWrittenToTheOutputItself) {
   // Ends in the field: returns to launch. Ends on the station: lands there.
   const std::vector<std::pair<std::vector<Cell>, int>> cases = {
