@@ -158,23 +158,6 @@ struct ValueScaling {
   bool zero_is_nodata = false;  // Sentinel-2 integer reflectance: 0 means "no data"
 };
 
-ValueScaling reflectanceScaling(GDALRasterBand* band) {
-  ValueScaling scaling;
-  int has_scale = 0;
-  int has_offset = 0;
-  const double scale = band->GetScale(&has_scale);
-  const double offset = band->GetOffset(&has_offset);
-  const bool integer = GDALDataTypeIsInteger(band->GetRasterDataType());
-  if ((has_scale && scale != 1.0) || (has_offset && offset != 0.0)) {
-    scaling.scale = scale;
-    scaling.offset = offset;
-  } else if (integer) {
-    scaling.scale = 1.0 / 10000.0;
-  }
-  scaling.zero_is_nodata = integer;
-  return scaling;
-}
-
 // A CCC (or any single-value) band: its scale/offset tags, if any, give physical values (NDVI
 // stored x250 with scale 0.004), so thresholds and floors are in the units the tags describe.
 ValueScaling taggedScaling(GDALRasterBand* band) {
@@ -185,6 +168,15 @@ ValueScaling taggedScaling(GDALRasterBand* band) {
   const double offset = band->GetOffset(&has_offset);
   if (has_scale) scaling.scale = scale;
   if (has_offset) scaling.offset = offset;
+  return scaling;
+}
+
+// A reflectance band: its tags, or else integers taken as x10000.
+ValueScaling reflectanceScaling(GDALRasterBand* band) {
+  ValueScaling scaling = taggedScaling(band);
+  const bool integer = GDALDataTypeIsInteger(band->GetRasterDataType());
+  if (integer && scaling.scale == 1.0 && scaling.offset == 0.0) scaling.scale = 1.0 / 10000.0;
+  scaling.zero_is_nodata = integer;
   return scaling;
 }
 
