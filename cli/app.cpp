@@ -1,6 +1,9 @@
 #include "cli/app.h"
 
 #include <CLI/CLI.hpp>
+#include <cpl_error.h>
+#include <cpl_conv.h>
+#include <cpl_string.h>
 
 #include <exception>
 #include <iostream>
@@ -40,9 +43,15 @@ std::string oneLine(std::string message) {
 }  // namespace
 
 int runHcpp(int argc, const char* const* argv, Terminal& terminal) {
+  // GDAL, PROJ and GEOS report through CPLError, whose default handler prints "ERROR 1: ..." and
+  // "GEOS warning" lines. What matters reaches the user in our own one-line messages (the
+  // libraries read CPLGetLastErrorMsg into their exceptions), so the raw lines only show when
+  // debugging GDAL (CPL_DEBUG=ON).
+  if (!CPLTestBool(CPLGetConfigOption("CPL_DEBUG", "NO"))) CPLSetErrorHandler(CPLQuietErrorHandler);
   CLI::App app{"hcpp: prioritised spray routes for agricultural UAVs from canopy chlorophyll "
                "rasters.\nExit codes: 0 ok, 1 usage error, 2 input/output error, "
-               "3 planning failed (incomplete routes too), 4 internal error, 130 interrupted.",
+               "3 planning failed (incomplete routes too), 4 internal error, 130 interrupted "
+               "(143 for SIGTERM).",
                "hcpp"};
   app.set_version_flag("--version", std::string("hcpp ") + kVersion);
   app.require_subcommand(1);
@@ -88,14 +97,16 @@ int runHcpp(int argc, const char* const* argv, Terminal& terminal) {
     if (!command->parsed()) continue;
     try {
       const int code = runner(terminal);
-      // However a command ends after Ctrl-C (it keeps what it did), the shell hears 130.
-      return interruptFlag().load() ? kExitInterrupted : code;
+      // However a command ends after Ctrl-C or SIGTERM (it keeps what it did), the shell hears
+      // 130 or 143.
+      return interruptFlag().load() ? interruptExitCode() : code;
     } catch (const CLI::ParseError& e) {
       terminal.err << "hcpp " << command->get_name() << ": " << oneLine(e.what()) << "\n";
       return kExitUsage;
     } catch (const InputError& e) {
       terminal.err << "hcpp " << command->get_name() << ": " << oneLine(e.what()) << "\n";
-      return kExitIo;
+      // Work cancelled by the signal ends in an error of its own ("cancelled by the user").
+      return interruptFlag().load() ? interruptExitCode() : kExitIo;
     } catch (const PlanningError& e) {
       terminal.err << "hcpp " << command->get_name() << ": " << oneLine(e.what()) << "\n";
       return kExitPlanning;

@@ -8,6 +8,8 @@
 #include "cli/app.h"
 #include "cli/exit_codes.h"
 #include "cli/settings_tree.h"
+#include "grid/errors.h"
+#include "planner/energy_model.h"
 
 namespace hcpp::cli {
 
@@ -35,6 +37,14 @@ CommandRunner registerConfigCommand(CLI::App& app) {
       terminal.out << registry.dump().dump(2) << "\n";
     } else if (check->parsed()) {
       registry.applyFile(options->check_file);
+      // What `plan` would refuse about the settings alone, at the default cell size (the swath).
+      try {
+        const planner::EnergyModel model(settings.planner.energy, settings.planner.uav,
+                                         settings.planner.uav.swath_m);
+      } catch (const PlanningError& e) {
+        throw InputError(options->check_file + ": " + e.what() + " (at the default cell size, " +
+                         "uav.swath_m)");
+      }
       terminal.out << options->check_file << ": ok, " << registry.keys().size()
                    << " settings known\n";
     }

@@ -115,7 +115,7 @@ CommandRunner registerPlanCommand(CLI::App& app) {
       ->check(CLI::IsMember({"cpu", "cuda"}))
       ->capture_default_str();
   addSettingsOptions(*cmd, options->settings);
-  return [options](Terminal& terminal) {
+  return [options](Terminal& terminal) -> int {
     const bool learned = planner::rl::isLearnedAlgorithm(options->algo);
     if (learned && options->model.empty()) {
       throw CLI::ValidationError("--model", "--algo " + options->algo +
@@ -165,7 +165,7 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     if (interruptFlag().load()) {
       // A route cut short by Ctrl-C is no plan: nothing is written.
       terminal.err << "hcpp plan: interrupted; no route written\n";
-      return kExitInterrupted;
+      return interruptExitCode();
     }
     result.route.settings = registry.toJson();
 

@@ -127,7 +127,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       ->capture_default_str();
   addSettingsOptions(*cmd, o->settings);
 
-  return [o](Terminal& terminal) {
+  return [o](Terminal& terminal) -> int {
     planner::rl::registerLearnedPlanners();
     const std::vector<std::string> known = planner::plannerNames();
     if (std::find(known.begin(), known.end(), o->algo) == known.end()) {
@@ -182,7 +182,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
                                         {"stations", o->taskmap.stations},
                                         {"start", o->taskmap.start},
                                         {"resampling", o->taskmap.resampling},
-                                        {"nodata", o->taskmap.nodata}};
+                                        {"nodata", o->taskmap.nodata},
+                                        {"scale", o->taskmap.scale},
+                                        {"offset", o->taskmap.offset}};
     const std::string taskmap_tif = path("taskmap.tif");
     if (book.upToDate("taskmap", taskmap_signature, inputs, {taskmap_tif})) {
       announce("task map", true);
@@ -270,7 +272,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       if (interruptFlag().load()) {
         // A route cut short by Ctrl-C is no result: nothing is written or marked done.
         terminal.out << "interrupted while planning; run the same command again to plan\n";
-        return kExitInterrupted;
+        return interruptExitCode();
       }
       result.route.settings = registry.toJson();
       const planner::ValidationReport report =

@@ -6,6 +6,7 @@
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
+#include "cli/interrupt.h"
 #include "cli/taskmap_stage.h"
 
 namespace hcpp::cli {
@@ -25,6 +26,7 @@ CommandRunner registerTaskmapCommand(CLI::App& app) {
       "Do not write the QGIS style (.qml) beside the GeoTIFF");
   cmd->add_flag("--progress", out->progress, "Show progress on stderr even when not a terminal");
   return [o, out](Terminal& terminal) {
+    InterruptGuard interrupt_guard;  // Ctrl-C: the build stops, nothing is written
     runTaskmapStage(*o, *out, terminal);
     return kExitOk;
   };

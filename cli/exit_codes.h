@@ -9,7 +9,7 @@ enum ExitCode : int {
   kExitIo = 2,        // an input file is missing or unusable, or an output cannot be written
   kExitPlanning = 3,  // inputs fine, but planning or training failed (an incomplete route too)
   kExitInternal = 4,  // a bug: an unexpected exception inside hcpp
-  kExitInterrupted = 130,  // Ctrl-C: work so far kept where the command says, as shells expect
+  kExitInterrupted = 130,  // Ctrl-C (SIGTERM: 143): work so far kept where the command says
 };
 
 }  // namespace hcpp::cli

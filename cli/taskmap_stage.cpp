@@ -16,6 +16,7 @@
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
+#include "cli/interrupt.h"
 #include "cli/task_map_loader.h"
 #include "cli/version.h"
 #include "geo/taskmap_builder.h"
@@ -73,6 +74,13 @@ geo::TaskMapOptions toLibraryOptions(const TaskmapCliOptions& o) {
   options.b8 = bandOption(o.b8, o.input, "--b8");
   options.b8a = bandOption(o.b8a, o.input, "--b8a");
   if (!o.nodata.empty()) options.nodata = parseNumber(o.nodata, "--nodata");
+  if (!o.scale.empty()) {
+    options.scale = parseNumber(o.scale, "--scale");
+    if (*options.scale == 0 || !std::isfinite(*options.scale)) {
+      throw InputError("--scale " + o.scale + ": must be a finite, non-zero factor (e.g. 0.004)");
+    }
+  }
+  if (!o.offset.empty()) options.offset = parseNumber(o.offset, "--offset");
   options.cell_size = o.cell_size_given ? o.cell_size : planner::UavSettings{}.swath_m;
   options.crs = o.crs;
   options.resampling = geo::parseResampling(o.resampling);
@@ -110,6 +118,10 @@ void addTaskmapOptions(CLI::App& cmd_ref, TaskmapCliOptions& o) {
   cmd->add_option("--b8", o.b8, "Sentinel-2 B8 (NIR, 10 m)");
   cmd->add_option("--b8a", o.b8a, "Sentinel-2 B8A (narrow NIR, 20 m)");
   cmd->add_option("--nodata", o.nodata, "Nodata value overriding the file's (NaN/inf always are)");
+  cmd->add_option("--scale", o.scale,
+                  "Physical value = stored x SCALE + OFFSET, overriding the band's scale tag "
+                  "(e.g. 0.004 for NDVI stored x250; 0.0001 for reflectance x10000)");
+  cmd->add_option("--offset", o.offset, "Offset added after --scale (the band's offset tag)");
   cmd->add_option("--cell-size", o.cell_size,
                   "Cell side in metres (default: the UAV's swath width uav.swath_m, 11 m)")
       ->each([&o](const std::string&) { o.cell_size_given = true; });
@@ -171,9 +183,12 @@ grid::TaskMap runTaskmapStage(const TaskmapCliOptions& o, const TaskmapOutputs& 
   // and error messages stay one line.
   const bool show_progress = out.progress || ::isatty(STDERR_FILENO);
   int printed_tenths = -1;
-  geo::ProgressFn progress;
-  if (show_progress) {
-    progress = [&terminal, &printed_tenths](double fraction, const std::string&) {
+  // Also how a Ctrl-C reaches the builder: it stops at its next progress report.
+  geo::ProgressFn progress = [&terminal, &printed_tenths, show_progress](double fraction,
+                                                                         const std::string&) {
+    if (interruptFlag().load()) return false;
+    if (!show_progress) return true;
+    {
       const int tenths = static_cast<int>(fraction * 10.0 + 1e-9);
       while (printed_tenths < tenths) {
         ++printed_tenths;
@@ -181,8 +196,8 @@ grid::TaskMap runTaskmapStage(const TaskmapCliOptions& o, const TaskmapOutputs& 
       }
       terminal.err.flush();
       return true;
-    };
-  }
+    }
+  };
   // GDAL's block cache defaults to 5% of RAM; the warper streams the source through it once,
   // so a small cache costs no time and keeps the peak memory down. GDAL_CACHEMAX still wins.
   if (!std::getenv("GDAL_CACHEMAX")) GDALSetCacheMax64(std::int64_t{192} << 20);
@@ -200,6 +215,7 @@ grid::TaskMap runTaskmapStage(const TaskmapCliOptions& o, const TaskmapOutputs& 
   }();
   if (show_progress) terminal.err << " - done.\n";
   map.metadata()["created_by"] = std::string("hcpp ") + kVersion + " taskmap";
+  if (interruptFlag().load()) throw InputError("interrupted: no task map written");
 
   grid::writeTaskMapGeoTiff(out.tif, map);
   if (out.qml) grid::writeTextAtomically(qml, grid::taskMapQml(map));

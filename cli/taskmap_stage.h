@@ -19,6 +19,7 @@ struct TaskmapCliOptions {
   std::string index = "none";
   std::string b4, b5, b6, b8, b8a;
   std::string nodata;
+  std::string scale, offset;  // physical = stored x scale + offset, overriding the file's tags
   double cell_size = 0.0;
   bool cell_size_given = false;  // without --cell-size: the UAV's swath width (uav.swath_m)
   std::string crs = "auto";

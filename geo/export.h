@@ -62,6 +62,10 @@ struct ExportOptions {
   // ends in the field. Written to sortieMissionPath(output, 1..n); a route of one sortie is
   // written to `output` itself. Without it, one mission holds the whole route.
   bool per_sortie = false;
+  // Close the sprayer where the flight is outside the field boundary the task map was built from
+  // (its metadata, geo/export_legs.h): border cells count when their centre is in the field, so
+  // up to half of one may lie outside. No effect on maps without a recorded boundary.
+  bool clip_to_boundary = true;
 };
 
 struct ExportResult {

@@ -100,4 +100,24 @@ struct RouteLeg {
 std::vector<RouteLeg> splitRouteIntoLegs(const grid::TaskMap& map, const grid::Route& route,
                                          double speed_m_s, bool simplify);
 
+// The task-map metadata key holding the field boundary (the AOI, in the map's CRS, as WKT) that
+// the task map was built from; exports close the sprayer outside it.
+inline constexpr const char* kBoundaryMetadataKey = "aoi_wkt";
+
+// A border cell is a task cell when its centre lies in the field, so half of it may lie outside:
+// spraying it whole would put spray on the neighbour's crop or the farm track. This closes the
+// sprayer wherever a spraying leg is outside `boundary_wkt` (a polygon or multipolygon in the
+// map's CRS): such a leg is cut where it crosses the boundary into pieces that spray inside and
+// fly with the sprayer off outside. Length, energy and time are shared out by length; the
+// leg's moves, covered cells and repeats stay with its first piece inside (or its first piece),
+// a recharge with its last. Pieces and gaps shorter than a centimetre (rounding where the
+// boundary runs along a leg) are not cut. Throws InputError when the WKT is not a polygon.
+std::vector<RouteLeg> clipSprayToBoundary(const grid::TaskMap& map, const std::vector<RouteLeg>& legs,
+                                          const std::string& boundary_wkt);
+
+// splitRouteIntoLegs, then clipSprayToBoundary when `clip` is set and the map records a
+// boundary (kBoundaryMetadataKey): the legs every export draws and flies.
+std::vector<RouteLeg> exportLegs(const grid::TaskMap& map, const grid::Route& route,
+                                 double speed_m_s, bool simplify, bool clip);
+
 }  // namespace hcpp::geo

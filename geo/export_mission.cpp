@@ -275,7 +275,7 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
                                 const std::string& output, const ExportOptions& options) {
   const ExportSettings& settings = options.settings;
   const std::vector<RouteLeg> legs =
-      splitRouteIntoLegs(map, route, settings.speed_m_s, /*simplify=*/true);
+      exportLegs(map, route, settings.speed_m_s, /*simplify=*/true, options.clip_to_boundary);
   const std::vector<Mission> missions =
       options.per_sortie ? sortieMissions(map, route, legs, settings)
                          : std::vector<Mission>{wholeRouteMission(map, route, legs, settings)};

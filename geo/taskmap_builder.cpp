@@ -20,6 +20,7 @@
 #include <map>
 #include <sstream>
 
+#include "geo/export_legs.h"
 #include "geo/gdal_support.h"
 #include "grid/errors.h"
 #include "grid/geo_ref.h"
@@ -177,6 +178,16 @@ ValueScaling reflectanceScaling(GDALRasterBand* band) {
   const bool integer = GDALDataTypeIsInteger(band->GetRasterDataType());
   if (integer && scaling.scale == 1.0 && scaling.offset == 0.0) scaling.scale = 1.0 / 10000.0;
   scaling.zero_is_nodata = integer;
+  return scaling;
+}
+
+// --scale/--offset win over whatever the file says.
+ValueScaling withOverrides(ValueScaling scaling, const TaskMapOptions& options) {
+  if (options.scale) {
+    scaling.scale = *options.scale;
+    scaling.offset = 0.0;
+  }
+  if (options.offset) scaling.offset = *options.offset;
   return scaling;
 }
 
@@ -874,6 +885,29 @@ int utmEpsgFor(double lon, double lat) {
   return (lat >= 0 ? 32600 : 32700) + zone;
 }
 
+namespace {
+
+// A station or start given by the user, in the grid's CRS.
+struct Place {
+  grid::PointXY xy;
+  std::string what;              // how the message names it
+  std::optional<LonLat> given;   // the coordinates as typed, for the LAT,LON hint
+  bool station = true;           // false: the start
+};
+
+// How far outside the area a station or start may be and still grow the grid to hold it.
+constexpr double kMaxPlaceDistanceM = 1000.0;
+
+// Distance from `p` to the rectangle `e` (0 inside); NaN coordinates are infinitely far.
+double distanceOutside(const OGREnvelope& e, grid::PointXY p) {
+  if (!std::isfinite(p.x) || !std::isfinite(p.y)) return std::numeric_limits<double>::infinity();
+  const double dx = std::max({e.MinX - p.x, 0.0, p.x - e.MaxX});
+  const double dy = std::max({e.MinY - p.y, 0.0, p.y - e.MaxY});
+  return std::hypot(dx, dy);
+}
+
+}  // namespace
+
 grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& progress) {
   GDALAllRegister();
   auto report = [&](double fraction, const std::string& stage) {
@@ -996,6 +1030,22 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
     throw InputError("--crs " + grid.definition +
                      ": the task map needs a projected CRS in metres (a UTM zone); use auto");
   }
+  // A UTM zone far from the area distorts distances and areas (a 125 E field in zone 1 comes out
+  // at twice its width): accepted, since it may be the farm's convention, but said.
+  std::vector<std::string> warnings;
+  {
+    int north = 0;
+    const int zone = grid.srs.GetUTMZone(&north);
+    const double lon = (area_envelope.MinX + area_envelope.MaxX) / 2;
+    const int area_zone = utmEpsgFor(lon, 0.0) - 32600;
+    const int apart = std::min(std::abs(zone - area_zone), 60 - std::abs(zone - area_zone));
+    if (zone != 0 && apart > 2) {
+      warnings.push_back("--crs " + grid.definition + " is UTM zone " + std::to_string(zone) +
+                         ", " + std::to_string(apart) + " zones from the area's zone " +
+                         std::to_string(area_zone) +
+                         "; distances and areas will be distorted (use --crs auto)");
+    }
+  }
 
   // -- The grid's extent, snapped to the cell size.
   TransformPtr wgs84_to_grid = makeTransform(wgs84, grid.srs);
@@ -1022,12 +1072,58 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
                      number(std::round(width_m)) + " m x " + number(std::round(height_m)) +
                      " m); choose a smaller cell size");
   }
-  grid.min_x = std::floor(extent.MinX / grid.cell) * grid.cell;
-  grid.max_y = std::ceil(extent.MaxY / grid.cell) * grid.cell;
-  grid.cols = static_cast<int>(
-      std::llround((std::ceil(extent.MaxX / grid.cell) * grid.cell - grid.min_x) / grid.cell));
-  grid.rows = static_cast<int>(
-      std::llround((grid.max_y - std::floor(extent.MinY / grid.cell) * grid.cell) / grid.cell));
+
+  // -- Stations and start, in the grid's CRS. One a little outside the area (a farm track beside
+  // the field, a yard across the road) grows the grid to hold it, with non-task cells between;
+  // farther away it is refused below, as a likely mistake (a swapped LAT,LON, another field).
+  std::vector<Place> places;
+  for (const std::string& path : options.station_files) {
+    int points = 0;
+    for (const auto& g : readGeometries(path, path, grid.srs)) {
+      std::vector<const OGRPoint*> found;
+      if (wkbFlatten(g->getGeometryType()) == wkbPoint) {
+        found.push_back(g->toPoint());
+      } else if (wkbFlatten(g->getGeometryType()) == wkbMultiPoint) {
+        for (const OGRGeometry* part : *g->toMultiPoint()) found.push_back(part->toPoint());
+      }
+      for (const OGRPoint* point : found) {
+        ++points;
+        places.push_back({{point->getX(), point->getY()},
+                          path + ": station " + std::to_string(points), std::nullopt, true});
+      }
+    }
+    if (points == 0) {
+      throw InputError(path + ": no points in the charging-station file; give a point layer");
+    }
+  }
+  auto projected = [&](LonLat p) {
+    double x = p.lon, y = p.lat;
+    if (!wgs84_to_grid->Transform(1, &x, &y)) return grid::PointXY{NAN, NAN};
+    return grid::PointXY{x, y};
+  };
+  for (LonLat p : options.stations) {
+    places.push_back({projected(p), "--station " + lonLatText(p), p, true});
+  }
+  if (options.start) {
+    places.push_back(
+        {projected(*options.start), "--start " + lonLatText(*options.start), *options.start, false});
+  }
+  const OGREnvelope area_extent = extent;
+  for (const Place& place : places) {
+    if (distanceOutside(area_extent, place.xy) <= kMaxPlaceDistanceM) {
+      extent.Merge(place.xy.x, place.xy.y);
+    }
+  }
+
+  // Snapped outwards to whole cells. The tolerance keeps an edge that lies on a cell multiple
+  // (an AOI drawn on the grid) from gaining an empty row through rounding in the reprojection.
+  const double snap = 1e-6;
+  grid.min_x = std::floor(extent.MinX / grid.cell + snap) * grid.cell;
+  grid.max_y = std::ceil(extent.MaxY / grid.cell - snap) * grid.cell;
+  grid.cols = static_cast<int>(std::llround(
+      (std::ceil(extent.MaxX / grid.cell - snap) * grid.cell - grid.min_x) / grid.cell));
+  grid.rows = static_cast<int>(std::llround(
+      (grid.max_y - std::floor(extent.MinY / grid.cell + snap) * grid.cell) / grid.cell));
   if (static_cast<double>(grid.rows) * grid.cols > 4.0e8) {
     throw InputError("--cell-size " + number(grid.cell) + ": the grid would have " +
                      std::to_string(grid.rows) + " x " + std::to_string(grid.cols) +
@@ -1072,16 +1168,18 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
       }
     };
     const RasterSource& r = rasters.front();
-    valid_percent = warpBand(r, taggedScaling(r.ds->GetRasterBand(r.band)), options.nodata, grid,
+    valid_percent = warpBand(r, withOverrides(taggedScaling(r.ds->GetRasterBand(r.band)), options),
+                             options.nodata, grid,
                              options.resampling, progress, 0.05, 0.85, classify_chunk)
                         .valid_percent;
   } else {
     std::vector<WarpedBand> warped;
     for (std::size_t i = 0; i < rasters.size(); ++i) {
       const RasterSource& r = rasters[i];
-      const ValueScaling scaling = options.index == ChlorophyllIndex::None
-                                       ? taggedScaling(r.ds->GetRasterBand(r.band))
-                                       : reflectanceScaling(r.ds->GetRasterBand(r.band));
+      const ValueScaling scaling = withOverrides(
+          options.index == ChlorophyllIndex::None ? taggedScaling(r.ds->GetRasterBand(r.band))
+                                                  : reflectanceScaling(r.ds->GetRasterBand(r.band)),
+          options);
       const double from = 0.05 + 0.8 * i / rasters.size();
       const double to = 0.05 + 0.8 * (i + 1) / rasters.size();
       warped.push_back(
@@ -1216,6 +1314,14 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
                      ": every pixel in the area is nodata (nodata value, "
                      "NaN or inf); check --band, --nodata and --aoi");
   }
+  // The trim keeps the stations and the start that grew the grid.
+  for (const Place& place : places) {
+    const double col = std::floor((place.xy.x - grid.min_x) / grid.cell);
+    const double row = std::floor((grid.max_y - place.xy.y) / grid.cell);
+    if (!(row >= 0 && row < grid.rows && col >= 0 && col < grid.cols)) continue;
+    top = std::min(top, int(row)), bottom = std::max(bottom, int(row));
+    left = std::min(left, int(col)), right = std::max(right, int(col));
+  }
 
   // -- Classify: a level only where the share of valid pixels is enough, inside the AOI.
   for (std::size_t c = 0; c < cells; ++c) {
@@ -1278,15 +1384,12 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   }
 
   // -- Stations and start. They take their cell out of the task area.
-  auto placeLonLat = [&](LonLat p) {
-    double x = p.lon, y = p.lat;
-    wgs84_to_grid->Transform(1, &x, &y);
-    return map.geo().cellAt({x, y});
-  };
+  auto placeLonLat = [&](LonLat p) { return map.geo().cellAt(projected(p)); };
   auto checkPlace = [&](grid::Cell cell, const std::string& what, const std::string& hint = "") {
     if (!map.inBounds(cell)) {
       throw InputError(what + ": outside the task-map grid (" + std::to_string(map.rows()) + " x " +
-                       std::to_string(map.cols()) + " cells); place it inside the area" + hint);
+                       std::to_string(map.cols()) + " cells) and more than " +
+                       number(kMaxPlaceDistanceM) + " m from the area; place it nearer" + hint);
     }
     if (code[map.index(cell)] == grid::TaskMap::kObstacleCode) {
       throw InputError(what + ": on an obstacle cell (row " + std::to_string(cell.row) + ", col " +
@@ -1295,8 +1398,9 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
     code[map.index(cell)] = 0;
   };
   // A point given as LAT,LON lands far away; when the swapped pair falls on the grid, say so.
-  auto lonLatHint = [&](LonLat p) {
-    if (!(std::abs(p.lon) <= 90.0)) return std::string();
+  auto lonLatHint = [&](const std::optional<LonLat>& given) {
+    if (!given || !(std::abs(given->lon) <= 90.0)) return std::string();
+    const LonLat p = *given;
     return map.inBounds(placeLonLat({p.lat, p.lon}))
                ? std::string("; swapped, ") + lonLatText({p.lat, p.lon}) +
                      " is on the grid: give LONGITUDE,LATITUDE"
@@ -1304,30 +1408,10 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   };
   std::vector<std::pair<grid::Cell, std::string>> stations;
   std::vector<std::string> hints;  // per station: the LAT,LON hint of a --station
-  for (const std::string& path : options.station_files) {
-    Geometries geometries = readGeometries(path, path, grid.srs);
-    int points = 0;
-    for (const auto& g : geometries) {
-      std::vector<const OGRPoint*> found;
-      if (wkbFlatten(g->getGeometryType()) == wkbPoint) {
-        found.push_back(g->toPoint());
-      } else if (wkbFlatten(g->getGeometryType()) == wkbMultiPoint) {
-        for (const OGRGeometry* part : *g->toMultiPoint()) found.push_back(part->toPoint());
-      }
-      for (const OGRPoint* point : found) {
-        ++points;
-        const grid::Cell cell = map.geo().cellAt({point->getX(), point->getY()});
-        stations.push_back({cell, path + ": station " + std::to_string(points)});
-        hints.push_back("");
-      }
-    }
-    if (points == 0) {
-      throw InputError(path + ": no points in the charging-station file; give a point layer");
-    }
-  }
-  for (LonLat p : options.stations) {
-    stations.push_back({placeLonLat(p), "--station " + lonLatText(p)});
-    hints.push_back(lonLatHint(p));
+  for (const Place& place : places) {
+    if (!place.station) continue;
+    stations.push_back({map.geo().cellAt(place.xy), place.what});
+    hints.push_back(lonLatHint(place.given));
   }
   std::vector<grid::Cell> station_cells;
   for (std::size_t i = 0; i < stations.size(); ++i) {
@@ -1343,7 +1427,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   if (options.start) {
     const std::string what = "--start " + lonLatText(*options.start);
     start = placeLonLat(*options.start);
-    checkPlace(*start, what, lonLatHint(*options.start));
+    checkPlace(*start, what, lonLatHint(options.start));
     start_source = what;
   } else if (!station_cells.empty()) {
     start = station_cells.front();
@@ -1433,6 +1517,8 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   meta["source_size_px"] =
       std::to_string(rasters.front().width) + "x" + std::to_string(rasters.front().height);
   if (options.nodata) meta["nodata_override"] = number(*options.nodata);
+  if (options.scale) meta["scale_override"] = number(*options.scale);
+  if (options.offset) meta["offset_override"] = number(*options.offset);
   meta["crs"] = grid.definition + (options.crs == "auto" ? " (auto: UTM zone of the area)" : "");
   meta["cell_size_m"] = number(grid.cell);
   meta["resampling"] = options.resampling == Resampling::Average    ? "average"
@@ -1441,13 +1527,18 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   meta["levels"] = std::to_string(options.levels);
   meta["thresholds"] = joinNumbers(thresholds.values);
   meta["threshold_method"] = thresholds.method;
-  if (!quantile_warning.empty()) meta["warning"] = quantile_warning;
+  if (!quantile_warning.empty()) warnings.push_back(quantile_warning);
+  std::string warning_text;
+  for (const std::string& w : warnings) warning_text += (warning_text.empty() ? "" : "; ") + w;
+  if (!warning_text.empty()) meta["warning"] = warning_text;
   meta["level_order"] =
       options.invert ? "lowest values are level 1 (--invert)" : "highest values are level 1";
   meta["min_valid"] = number(options.min_valid);
   meta["min_patch_cells"] = std::to_string(options.min_patch_cells);
   meta["patches_merged"] = std::to_string(merged_patches);
   if (!options.aoi.empty()) recordFile(meta, "aoi", options.aoi);
+  // The boundary itself, in the map's CRS: exports close the sprayer outside it.
+  if (aoi) meta[kBoundaryMetadataKey] = aoi->exportToWkt();
   std::string obstacle_files;
   for (const std::string& path : options.obstacles) {
     obstacle_files += (obstacle_files.empty() ? "" : ";") + path;

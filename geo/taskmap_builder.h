@@ -54,6 +54,11 @@ struct TaskMapOptions {
   BandSource b4, b5, b6, b8, b8a;  // Sentinel-2 bands for --index (a file or FILE:BAND)
 
   std::optional<double> nodata;  // overrides the file's nodata (in stored units)
+  // Physical value = stored x scale + offset for every input band, overriding its scale/offset
+  // tags (and, for --index bands, the x10000 reflectance guess). Thresholds and floors are in the
+  // physical units.
+  std::optional<double> scale;
+  std::optional<double> offset;
   double cell_size = 20.0;       // metres
   std::string crs = "auto";      // "auto" or anything GDAL's SetFromUserInput reads
   Resampling resampling = Resampling::Average;

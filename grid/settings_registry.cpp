@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "grid/atomic_file.h"
@@ -128,10 +129,40 @@ void SettingsRegistry::applyJson(const nlohmann::json& json, const std::string& 
 void SettingsRegistry::applyFile(const std::string& path) {
   const std::string text = readTextFile(path);
   nlohmann::json json;
+  // JSON readers keep the last of two equal keys, so a section written twice would silently lose
+  // the first one's settings: found while parsing, per object, and refused.
+  std::vector<std::set<std::string>> keys_per_object;
+  std::vector<std::string> key_path;  // the key that opened each open object
+  std::string last_key, duplicate;
+  const auto on_event = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) {
+      keys_per_object.emplace_back();
+      key_path.push_back(last_key);
+    } else if (event == Event::object_end) {
+      if (!keys_per_object.empty()) keys_per_object.pop_back();
+      if (!key_path.empty()) key_path.pop_back();
+    } else if (event == Event::key && !keys_per_object.empty()) {
+      last_key = parsed.get<std::string>();
+      if (!keys_per_object.back().insert(last_key).second && duplicate.empty()) {
+        for (const std::string& part : key_path) {
+          if (!part.empty()) duplicate += part + ".";
+        }
+        duplicate += last_key;
+      }
+    } else if (event == Event::array_start) {
+      last_key.clear();
+    }
+    return true;
+  };
   try {
-    json = nlohmann::json::parse(text);
+    json = nlohmann::json::parse(text, on_event);
   } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw InputError(path + ": not valid JSON: " + e.what());
+  }
+  if (!duplicate.empty()) {
+    throw InputError(path + ": '" + duplicate +
+                     "' appears twice in one object; merge them (only the last would count)");
   }
   applyJson(json, path);
 }

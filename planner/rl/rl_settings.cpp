@@ -101,6 +101,9 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
            "N_max)");
   r.addInt("training.checkpoint_every", &t.checkpoint_every, 0, 2000000000,
            "environment steps between checkpoints (0: only at the end and on Ctrl-C)");
+  r.addDouble("training.checkpoint_minutes", &t.checkpoint_minutes, 0, 1e6,
+              "also checkpoint when this many minutes passed since the last one (0: by steps "
+              "only)");
 }
 
 double epsilonAt(const TrainingSettings& t, long episode, long step) {

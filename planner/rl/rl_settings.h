@@ -69,6 +69,9 @@ struct TrainingSettings {
                                  // 0 = the environment's T_max. Evaluation and planning keep it.
   int n_max = 30;                // ... or after this many steps without a cover; 0 = env N_max
   int checkpoint_every = 10000;  // env steps between checkpoints (0: only at the end / Ctrl-C)
+  // ... and wall-clock minutes between them (0: by steps only), so a slow or shared machine
+  // loses at most this much to a kill (SIGKILL, power). Checkpoints never change the training.
+  double checkpoint_minutes = 10.0;
   bool parallel_target = true;   // target network's forward on a second thread during updates
 };
 

@@ -215,6 +215,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     meta["seed"] = request.seed;
     return meta;
   };
+  Clock::time_point last_checkpoint = Clock::now();
   const auto writeCheckpoint = [&] {
     if (request.checkpoint_path.empty()) return;
     nlohmann::json meta = baseMeta();
@@ -373,8 +374,14 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       beginEpisode();
     }
     if (request.eval_every > 0 && step % request.eval_every == 0) evaluate();
-    if (t.checkpoint_every > 0 && step % t.checkpoint_every == 0 && step < total) {
+    const bool checkpoint_due =
+        (t.checkpoint_every > 0 && step % t.checkpoint_every == 0) ||
+        (t.checkpoint_minutes > 0 &&
+         std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
+             60.0 * t.checkpoint_minutes);
+    if (checkpoint_due && step < total) {
       writeCheckpoint();
+      last_checkpoint = Clock::now();
     }
     reportProgress(false);
   }

@@ -7,6 +7,7 @@ add_executable(hcpp_cli_tests
   render_cli_test.cpp
   export_cli_test.cpp
   taskmap_cli_test.cpp
+  signal_cli_test.cpp
 )
 target_link_libraries(hcpp_cli_tests PRIVATE hcpp_cli GTest::gtest_main
                       nlohmann_json::nlohmann_json hcpp_warnings)

@@ -145,6 +145,27 @@ TEST_F(PlanCli, ConfigDumpReadsBackAndCheckNamesBadKeys) {
   CommandResult r = runHcppBinary("config check " + bad);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("setting 'env.t_max' is -1"), std::string::npos) << r.err;
+
+  // A section written twice would lose the first one's settings: refused, by name.
+  const std::string twice =
+      write("twice.json", R"({"uav": {"tank_l": 30}, "env": {"t_max": 5}, "uav": {"swath_m": 9}})");
+  r = runHcppBinary("config check " + twice);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("'uav' appears twice"), std::string::npos) << r.err;
+  const std::string nested = write("nested.json", R"({"uav": {"tank_l": 30, "tank_l": 20}})");
+  r = runHcppBinary("config check " + nested);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("'uav.tank_l' appears twice"), std::string::npos) << r.err;
+  // Equal keys in different objects are fine.
+  const std::string apart = write("apart.json", R"({"uav": {"tank_l": 30}, "export": {}})");
+  EXPECT_EQ(runHcppBinary("config check " + apart).exit_code, 0);
+
+  // What plan would refuse about the settings alone: a tank smaller than one cell's dose.
+  const std::string small_tank = write("tank.json", R"({"uav": {"tank_l": 0.1}})");
+  r = runHcppBinary("config check " + small_tank);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("uav.tank_l"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("tank.json"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
+#include <gdal_priv.h>
 #include <gtest/gtest.h>
+#include <ogrsf_frmts.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "cli_test_util.h"
@@ -27,7 +30,7 @@ TEST_F(RunCli, WholeJobThenEveryStageSkippedOnARerun) {
   const int sorties = nlohmann::json::parse(readAll(out + "/route.json"))["metrics"]["sorties"];
   const std::string first_mission =
       sorties < 100 ? "route.sortie-01.plan" : "route.sortie-001.plan";  // as many digits as needed
-  for (const std::string file : {std::string("taskmap.tif"), std::string("taskmap.qml"),
+  for (const std::string& file : {std::string("taskmap.tif"), std::string("taskmap.qml"),
                                  std::string("taskmap.png"), std::string("route.json"),
                                  std::string("route.geojson"), std::string("route.kml"),
                                  first_mission, std::string("route.png"),
@@ -90,6 +93,60 @@ TEST_F(RunCli, FieldBoundaryOnlyGivesOneMissionPerSortieAndAnOperatorsSummary) {
   EXPECT_NE(summary.find("flight time"), std::string::npos);
   EXPECT_NE(summary.find("litres sprayed"), std::string::npos);
   EXPECT_NE(summary.find("| " + std::to_string(sorties) + " | "), std::string::npos);
+}
+
+// Metres of `layer`'s sprayed lines (spray = 1) outside `boundary`, both in UTM 51N.
+double sprayedOutsideM(const std::string& route_geojson, const std::string& boundary_file) {
+  GDALAllRegister();
+  OGRSpatialReference utm;
+  utm.importFromEPSG(32651);
+  utm.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  const auto open = [](const std::string& file) {
+    return std::unique_ptr<GDALDataset>(
+        GDALDataset::Open(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  };
+  const auto boundary_ds = open(boundary_file);
+  const auto route_ds = open(route_geojson);
+  EXPECT_TRUE(boundary_ds && route_ds);
+  if (!boundary_ds || !route_ds) return 1e9;
+  OGRFeature* field = boundary_ds->GetLayer(0)->GetNextFeature();
+  std::unique_ptr<OGRGeometry> boundary(field->GetGeometryRef()->clone());
+  OGRFeature::DestroyFeature(field);
+  boundary->transformTo(&utm);
+  double outside = 0;
+  int sprayed_legs = 0;
+  OGRLayer* legs = route_ds->GetLayerByName("route");
+  EXPECT_NE(legs, nullptr);
+  if (!legs) return 1e9;
+  for (auto& leg : *legs) {
+    if (leg->GetFieldAsInteger("spray") != 1) continue;
+    ++sprayed_legs;
+    std::unique_ptr<OGRGeometry> line(leg->GetGeometryRef()->clone());
+    line->transformTo(&utm);
+    std::unique_ptr<OGRGeometry> rest(line->Difference(boundary.get()));
+    if (!rest || rest->IsEmpty()) continue;
+    const OGRwkbGeometryType type = wkbFlatten(rest->getGeometryType());
+    if (type == wkbLineString) outside += rest->toLineString()->get_Length();
+    if (type == wkbMultiLineString) outside += rest->toMultiLineString()->get_Length();
+  }
+  EXPECT_GE(sprayed_legs, 3);  // one per level at least
+  return outside;
+}
+
+// Border cells count when their centre is in the field, so their outer halves stick out of it:
+// the sprayer closes there. No GDAL, PROJ or GEOS chatter on the way either.
+TEST_F(RunCli, NothingIsSprayedOutsideTheFieldBoundary) {
+  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
+  const std::string out = path("out");
+  const std::string aoi = data + "parcel_boundary.geojson";
+  const CommandResult r =
+      runHcppBinary("run " + data + "changchun_ccc.tif --aoi " + aoi + " --algo tsp -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_LT(sprayedOutsideM(out + "/route.geojson", aoi), 0.01);
+  for (const char* noise : {"ERROR ", "Warning ", "GEOS"}) {
+    EXPECT_EQ(r.err.find(noise), std::string::npos) << r.err;
+    EXPECT_EQ(r.out.find(noise), std::string::npos) << r.out;
+  }
 }
 
 TEST_F(RunCli, ATinyBatteryExitsThreeWithTheReasonAndWritesNoMission) {

@@ -778,6 +778,125 @@ TEST_F(ExportTest, PerSortieMissionsAreCompleteFlightsThatTogetherSprayEveryCell
   }
 }
 
+// A field boundary in grid coordinates (rows grow south), as WKT in the map's CRS: cols 0.7 to
+// 5.3, so the outer halves of the cells in columns 1 and 5 lie outside, with a hole (a pond)
+// around the point (1, 2) that the level-1 pass over row 1 crosses.
+std::string clipBoundaryWkt(const grid::TaskMap& map) {
+  const auto xy = [&](double row, double col) {
+    const grid::PointXY p = mapPoint(map.geo(), {row, col});
+    return std::to_string(p.x) + " " + std::to_string(p.y);
+  };
+  const auto ring = [&](double r0, double c0, double r1, double c1) {
+    return "(" + xy(r0, c0) + "," + xy(r0, c1) + "," + xy(r1, c1) + "," + xy(r1, c0) + "," +
+           xy(r0, c0) + ")";
+  };
+  return "POLYGON (" + ring(-0.5, 0.7, 9.5, 5.3) + "," + ring(0.8, 1.8, 1.2, 2.2) + ")";
+}
+
+// The length (in cells) of segment a-b that lies outside `boundary` (map CRS).
+double cellsOutside(const grid::TaskMap& map, const OGRGeometry& boundary, GridPoint a,
+                    GridPoint b) {
+  OGRLineString line;
+  const grid::PointXY pa = mapPoint(map.geo(), a), pb = mapPoint(map.geo(), b);
+  line.addPoint(pa.x, pa.y);
+  line.addPoint(pb.x, pb.y);
+  std::unique_ptr<OGRGeometry> outside(line.Difference(&boundary));
+  if (!outside || outside->IsEmpty()) return 0.0;
+  const OGRwkbGeometryType type = wkbFlatten(outside->getGeometryType());
+  double length = 0;
+  if (type == wkbLineString) length = outside->toLineString()->get_Length();
+  if (type == wkbMultiLineString) length = outside->toMultiLineString()->get_Length();
+  return length / map.geo().cell_size;
+}
+
+TEST_F(ExportTest, SprayStopsWhereTheFlightLeavesTheFieldBoundary) {
+  const grid::Route route = testing::walkRoute(map_, testing::twoRechargeWaypoints());
+  grid::TaskMap bounded = map_;
+  bounded.metadata()[kBoundaryMetadataKey] = clipBoundaryWkt(map_);
+  OGRGeometry* parsed = nullptr;
+  const std::string wkt = clipBoundaryWkt(map_);
+  ASSERT_EQ(OGRGeometryFactory::createFromWkt(wkt.c_str(), nullptr, &parsed), OGRERR_NONE);
+  const std::unique_ptr<OGRGeometry> boundary(parsed);
+
+  for (bool simplify : {false, true}) {
+    const std::vector<RouteLeg> plain = splitRouteIntoLegs(map_, route, 4.0, simplify);
+    const std::vector<RouteLeg> clipped = exportLegs(bounded, route, 4.0, simplify, true);
+    EXPECT_GT(clipped.size(), plain.size());
+    // Without a boundary, or with clipping off, nothing changes.
+    EXPECT_EQ(exportLegs(map_, route, 4.0, simplify, true).size(), plain.size());
+    EXPECT_EQ(exportLegs(bounded, route, 4.0, simplify, false).size(), plain.size());
+
+    double sprayed_outside = 0, sprayed = 0, plain_inside = 0;
+    double length = 0, plain_length = 0, energy = 0, plain_energy = 0;
+    int steps = 0, covered = 0, recharges = 0;
+    for (std::size_t i = 0; i < clipped.size(); ++i) {
+      const RouteLeg& leg = clipped[i];
+      length += leg.length_m;
+      energy += leg.energy;
+      steps += leg.step_count;
+      covered += leg.covered;
+      recharges += leg.recharges;
+      if (i > 0) {
+        EXPECT_EQ(leg.vertices.front(), clipped[i - 1].vertices.back()) << "leg " << i;
+      }
+      if (!leg.spray) continue;
+      for (std::size_t v = 1; v < leg.vertices.size(); ++v) {
+        sprayed_outside += cellsOutside(map_, *boundary, leg.vertices[v - 1], leg.vertices[v]);
+        sprayed += segmentLength(leg.vertices[v - 1], leg.vertices[v]);
+      }
+    }
+    for (const RouteLeg& leg : plain) {
+      plain_length += leg.length_m;
+      plain_energy += leg.energy;
+      if (!leg.spray) continue;
+      for (std::size_t v = 1; v < leg.vertices.size(); ++v) {
+        plain_inside += segmentLength(leg.vertices[v - 1], leg.vertices[v]) -
+                        cellsOutside(map_, *boundary, leg.vertices[v - 1], leg.vertices[v]);
+      }
+    }
+    EXPECT_LT(sprayed_outside, 1e-6);
+    // Every stretch the unclipped route sprays inside the boundary is still sprayed (the pond's
+    // 0.4-cell crossing and the 0.2-cell rims are what is lost).
+    EXPECT_NEAR(sprayed, plain_inside, 1e-6);
+    EXPECT_NEAR(length, plain_length, 1e-6);
+    EXPECT_NEAR(energy, plain_energy, 1e-6);
+    EXPECT_EQ(steps, route.metrics.path_length);
+    EXPECT_EQ(covered, route.metrics.covered);
+    EXPECT_EQ(recharges, route.metrics.recharges);
+  }
+
+  // The missions fly it: the sprayer is off over the pond and outside the rims.
+  ExportOptions options;
+  options.format = ExportFormat::Plan;
+  options.per_sortie = true;
+  const ExportResult result = exportRoute(bounded, route, path("mission.plan"), options);
+  ASSERT_EQ(result.files.size(), 3u);
+  double mission_outside = 0, mission_sprayed = 0;
+  for (const std::string& file : result.files) {
+    const SprayedPath sprayed = sprayedPath(readMission(bounded, file, ExportFormat::Plan));
+    for (const auto& [a, b] : sprayed.segments) {
+      mission_outside += cellsOutside(map_, *boundary, a, b);
+      mission_sprayed += segmentLength(a, b);
+    }
+  }
+  EXPECT_LT(mission_outside, 1e-4);  // the PROJ round trip of the mission's WGS84 points
+  EXPECT_GT(mission_sprayed, 10.0);
+}
+
+TEST_F(ExportTest, BoundaryThatIsNotAPolygonIsRefusedByName) {
+  grid::TaskMap bounded = map_;
+  bounded.metadata()[kBoundaryMetadataKey] = "LINESTRING (0 0, 1 1)";
+  ExportOptions options;
+  options.format = ExportFormat::Plan;
+  try {
+    exportRoute(bounded, route_, path("mission.plan"), options);
+    FAIL() << "a line boundary was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(kBoundaryMetadataKey), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(filesInDir().empty());
+}
+
 // An operator flies the files in name order: past 99 sorties the numbers get a digit more.
 TEST(SortieMissionPath, NumbersSortInFlyingOrder) {
   EXPECT_EQ(geo::sortieMissionPath("out/m.plan", 1), "out/m.sortie-01.plan");

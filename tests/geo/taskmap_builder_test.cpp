@@ -2,9 +2,11 @@
 #include <gdal.h>
 #include <gdal_utils.h>
 #include <gtest/gtest.h>
+#include <ogr_geometry.h>
 
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <random>
 
 #include "geo/taskmap_builder.h"
@@ -422,6 +424,111 @@ TEST_F(TaskMapBuilder, StationsAndStartArePlacedFromLonLatAndFiles) {
   o.start = geo::LonLat{start_lon, start_lat};
   map = geo::buildTaskMap(o);
   EXPECT_EQ(map.start(), (grid::Cell{0, 9}));
+}
+
+TEST_F(TaskMapBuilder, AoiOnCellMultiplesGivesNoExtraRowOrColumn) {
+  utmRaster(std::vector<double>(20 * 20, 300000), 20, 20);
+  // Edges exactly on the 20 m grid; the AOI goes through WGS84 and back, which moves them by
+  // nanometres, and must not add a row or column of empty cells.
+  writeFile(path("aoi.geojson"), geoJson({polygonJson(500040, 4799960, 500240, 4799760)}, 32651));
+  TaskMapOptions o = options(path("ccc.tif"));
+  o.aoi = path("aoi.geojson");
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  EXPECT_EQ(map.geo().origin_x, 500040);
+  EXPECT_EQ(map.geo().origin_y, 4799960);
+  EXPECT_EQ(map.cols(), 10);
+  EXPECT_EQ(map.rows(), 10);
+  EXPECT_EQ(map.taskCellCount(), 100 - 1);  // all but the home base
+}
+
+TEST_F(TaskMapBuilder, AoiIsRecordedInTheMapCrsForTheExports) {
+  utmRaster(std::vector<double>(20 * 20, 300000), 20, 20);
+  writeFile(path("aoi.geojson"), geoJson({polygonJson(500045, 4799955, 500235, 4799765)}, 32651));
+  TaskMapOptions o = options(path("ccc.tif"));
+  o.aoi = path("aoi.geojson");
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  const std::string wkt = map.metadata().at("aoi_wkt");
+  OGRGeometry* parsed = nullptr;
+  ASSERT_EQ(OGRGeometryFactory::createFromWkt(wkt.c_str(), nullptr, &parsed), OGRERR_NONE) << wkt;
+  const std::unique_ptr<OGRGeometry> boundary(parsed);
+  EXPECT_EQ(wkbFlatten(boundary->getGeometryType()), wkbPolygon);
+  OGREnvelope e;
+  boundary->getEnvelope(&e);  // metres in the map's CRS, not degrees
+  EXPECT_NEAR(e.MinX, 500045, 1e-3);
+  EXPECT_NEAR(e.MaxX, 500235, 1e-3);
+  EXPECT_NEAR(e.MinY, 4799765, 1e-3);
+  EXPECT_NEAR(e.MaxY, 4799955, 1e-3);
+  // Without an AOI there is no boundary to record.
+  EXPECT_EQ(geo::buildTaskMap(options(path("ccc.tif"))).metadata().count("aoi_wkt"), 0u);
+}
+
+TEST_F(TaskMapBuilder, StationOrStartBesideTheAreaGrowsTheGrid) {
+  utmRaster(std::vector<double>(40 * 40, 300000), 40, 40);
+  writeFile(path("aoi.geojson"), geoJson({polygonJson(500000, 4800000, 500200, 4799800)}, 32651));
+  TaskMapOptions o = options(path("ccc.tif"));
+  o.aoi = path("aoi.geojson");
+  // A yard 110 m east of the field (the raster covers it), a take-off point 50 m north of the
+  // raster itself (no data there).
+  writeFile(path("stations.geojson"), geoJson({pointJson(500310, 4799890)}, 32651));
+  o.station_files = {path("stations.geojson")};
+  const auto [lon, lat] = utm51ToLonLat(500090, 4800050);
+  o.start = geo::LonLat{lon, lat};
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  EXPECT_EQ(map.geo().origin_x, 500000);
+  EXPECT_EQ(map.geo().origin_y, 4800060);  // three rows added to the north
+  EXPECT_EQ(map.cols(), 16);                // col 15 holds the station
+  EXPECT_EQ(map.rows(), 13);
+  ASSERT_EQ(map.stations().size(), 1u);
+  EXPECT_EQ(map.stations()[0], (grid::Cell{8, 15}));
+  EXPECT_EQ(map.start(), (grid::Cell{0, 4}));
+  // The field is what it was: the cells outside the AOI are non-task.
+  EXPECT_EQ(map.taskCellCount(), 100);
+  EXPECT_EQ(map.level({5, 12}), 0);
+  EXPECT_EQ(map.level({1, 4}), 0);
+
+  // Without an AOI the data trim keeps them too.
+  o.aoi.clear();
+  const grid::TaskMap trimmed = geo::buildTaskMap(o);
+  EXPECT_TRUE(trimmed.inBounds(trimmed.start()));
+  EXPECT_EQ(trimmed.geo().cellCenter(trimmed.start()).y, 4800050);
+
+  // Far away it is a mistake, said as such.
+  writeFile(path("stations.geojson"), geoJson({pointJson(502500, 4799890)}, 32651));
+  o.aoi = path("aoi.geojson");
+  try {
+    geo::buildTaskMap(o);
+    FAIL() << "a station 2.3 km away was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("more than 1000 m from the area"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(TaskMapBuilder, ScaleAndOffsetOptionsGivePhysicalValues) {
+  // Stored as CCC / 1000 - 10, so 310 is 320000 (level II) once scaled.
+  std::vector<double> values(10 * 10, 310);
+  for (int c = 0; c < 10; ++c) values[c] = 500;  // row 0: 510000, level I
+  TaskMapOptions o = options(utmRaster(values, 10, 10));
+  EXPECT_THROW(geo::buildTaskMap(o), InputError);  // 310 is below the paper's floor
+  o.scale = 1000;
+  o.offset = 10000;
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  EXPECT_EQ(map.level({5, 5}), 2);
+  EXPECT_EQ(map.level({0, 3}), 1);
+  EXPECT_EQ(map.metadata().at("scale_override"), "1000");
+}
+
+TEST_F(TaskMapBuilder, UtmZoneFarFromTheAreaIsAWarning) {
+  utmRaster(std::vector<double>(10 * 10, 300000), 10, 10);  // zone 51, 123 E
+  TaskMapOptions o = options(path("ccc.tif"));
+  o.crs = "EPSG:32652";  // the next zone: fine
+  EXPECT_EQ(geo::buildTaskMap(o).metadata().count("warning"), 0u);
+  o.crs = "EPSG:32601";
+  const grid::TaskMap far = geo::buildTaskMap(o);
+  ASSERT_EQ(far.metadata().count("warning"), 1u);
+  EXPECT_NE(far.metadata().at("warning").find("10 zones from the area's zone 51"),
+            std::string::npos)
+      << far.metadata().at("warning");
 }
 
 TEST_F(TaskMapBuilder, SmallPatchesMergeIntoTheirNeighbourOrDrop) {

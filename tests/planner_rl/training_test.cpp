@@ -101,6 +101,37 @@ TEST(Training, TrainingLimitsTruncateEpisodesOnly) {
   EXPECT_GT(cut, 0);
 }
 
+// A checkpoint by wall time as well as by steps, so a kill on a slow machine loses little; and a
+// checkpointed run learns exactly what an unbroken one does.
+TEST(Training, CheckpointsByTimeDoNotChangeTheTraining) {
+  const grid::TaskMap map = tinyMap();
+  TrainRequest plain = tinyRequest(map, Algorithm::D3qn, 200, testing::tempPath("plain.pt"));
+  plain.rl.training.checkpoint_every = 0;
+  plain.rl.training.checkpoint_minutes = 0;
+  const TrainResult unbroken = train(plain, StopCondition());
+
+  TrainRequest timed = tinyRequest(map, Algorithm::D3qn, 200, testing::tempPath("timed.pt"));
+  timed.rl.training.checkpoint_every = 0;
+  timed.rl.training.checkpoint_minutes = 1e-9;  // due after every step
+  timed.checkpoint_path = testing::tempPath("timed.ckpt");
+  int written = 0;
+  TrainCallbacks callbacks;
+  callbacks.checkpoint = [&](const std::string& path) {
+    EXPECT_EQ(path, timed.checkpoint_path);
+    ++written;
+  };
+  const TrainResult checkpointed = train(timed, StopCondition(), callbacks);
+  EXPECT_GE(written, 150);  // one per step but the last
+  ASSERT_EQ(checkpointed.history.size(), unbroken.history.size());
+  for (std::size_t i = 0; i < unbroken.history.size(); ++i) {
+    EXPECT_EQ(checkpointed.history[i].end_step, unbroken.history[i].end_step) << i;
+    EXPECT_DOUBLE_EQ(checkpointed.history[i].reward, unbroken.history[i].reward) << i;
+  }
+  for (const std::string& p : {plain.model_path, timed.model_path, timed.checkpoint_path}) {
+    std::remove(p.c_str());
+  }
+}
+
 TEST(Training, ResumeContinuesCountersAndSchedules) {
   const grid::TaskMap map = tinyMap();
   TrainRequest full = tinyRequest(map, Algorithm::MoeD3qn, 1200, testing::tempPath("full.pt"));
