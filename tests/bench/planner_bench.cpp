@@ -39,6 +39,7 @@ TaskMap randomMap(int size, int task, int levels, unsigned seed) {
 
 void runRandomSteps(benchmark::State& state, const TaskMap& map) {
   PlannerSettings settings;
+  applyPaperPreset(settings);  // the per-cell model these numbers have always measured
   settings.env.t_max = 1 << 30;
   settings.env.n_max = 1 << 30;
   Environment env(map, settings, 1);
@@ -71,7 +72,9 @@ BENCHMARK(BM_EnvStep256x256);
 
 // Observation building per step (what a learned planner pays on top of the environment).
 void runObservations(benchmark::State& state, const TaskMap& map) {
-  Environment env(map, PlannerSettings{}, 1);
+  PlannerSettings settings;
+  applyPaperPreset(settings);
+  Environment env(map, settings, 1);
   env.setRecording(false);
   ObservationBuilder builder(map, ObservationSettings{});
   Observation observation;
@@ -133,6 +136,7 @@ void BM_TspPlan200x200(benchmark::State& state) {
   problem.map = &map;
   // One battery and tank for the whole map: this measures the tour, not the station trips
   // (with the default 10 kg tank at 0.2 kg a cell the UAV refills every 50 cells).
+  applyPaperPreset(problem.settings);
   problem.settings.energy.battery_capacity = 100000;
   problem.settings.energy.dose_per_cell = 0.0004;
   double efficiency = 0;
