@@ -33,11 +33,60 @@ const CommandRegistrar kCommands[] = {
     &registerExportCommand,
 };
 
-std::string oneLine(std::string message) {
-  for (char& c : message) {
-    if (c == '\n' || c == '\r') c = ' ';
+// Length of the valid UTF-8 sequence at text[i], or 0 (RFC 3629: no overlong forms, no
+// surrogates, nothing above U+10FFFF).
+std::size_t utf8SequenceLength(const std::string& text, std::size_t i) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  const unsigned char lead = byte(i);
+  std::size_t length = 0;
+  unsigned char low = 0x80, high = 0xbf;  // allowed range of the second byte
+  if (lead >= 0xc2 && lead <= 0xdf) {
+    length = 2;
+  } else if (lead >= 0xe0 && lead <= 0xef) {
+    length = 3;
+    if (lead == 0xe0) low = 0xa0;
+    if (lead == 0xed) high = 0x9f;
+  } else if (lead >= 0xf0 && lead <= 0xf4) {
+    length = 4;
+    if (lead == 0xf0) low = 0x90;
+    if (lead == 0xf4) high = 0x8f;
+  } else {
+    return 0;
   }
-  return message;
+  if (i + length > text.size()) return 0;
+  if (byte(i + 1) < low || byte(i + 1) > high) return 0;
+  for (std::size_t k = 2; k < length; ++k) {
+    if (byte(i + k) < 0x80 || byte(i + k) > 0xbf) return 0;
+  }
+  return length;
+}
+
+// Error messages quote what the user typed (paths, values). They are printed on one line, and
+// control bytes (a NUL, an escape sequence) and invalid UTF-8 in them, which would garble or
+// drive the terminal, are shown as \xNN.
+std::string oneLine(const std::string& message) {
+  std::string line;
+  line.reserve(message.size());
+  for (std::size_t i = 0; i < message.size();) {
+    const unsigned char c = static_cast<unsigned char>(message[i]);
+    if (c == '\n' || c == '\r' || c == '\t') {
+      line += ' ';
+      ++i;
+    } else if (c >= 0x20 && c < 0x7f) {
+      line += static_cast<char>(c);
+      ++i;
+    } else if (const std::size_t n = c >= 0x80 ? utf8SequenceLength(message, i) : 0; n > 0) {
+      line.append(message, i, n);
+      i += n;
+    } else {
+      static const char* hex = "0123456789abcdef";
+      line += "\\x";
+      line += hex[c >> 4];
+      line += hex[c & 15];
+      ++i;
+    }
+  }
+  return line;
 }
 
 }  // namespace

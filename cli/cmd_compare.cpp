@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli/app.h"
+#include "cli/option_checks.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
 #include "cli/settings_tree.h"
@@ -143,7 +144,7 @@ CommandRunner registerCompareCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--steps", options->steps,
                   "Training steps per learned run (default training.steps)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   cmd->add_flag("--only-finished", options->only_finished,
                 "Run nothing: write the tables from the runs already in the output folder (for "
                 "comparisons run in parts, e.g. one process per map)");

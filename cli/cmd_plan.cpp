@@ -8,6 +8,7 @@
 #include <ostream>
 
 #include "cli/app.h"
+#include "cli/option_checks.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
 #include "cli/route_summary.h"
@@ -94,12 +95,12 @@ CommandRunner registerPlanCommand(CLI::App& app) {
       ->check(CLI::IsMember(planner::plannerNames()))
       ->capture_default_str();
   cmd->add_option("--seed", options->seed, "Random seed (GA, energy noise)")
-      ->check(CLI::NonNegativeNumber)  // "-1" would wrap to 2^64-1 silently
+      ->check(nonNegativeNumber())  // "-1" would wrap to 2^64-1 silently
       ->capture_default_str();
   cmd->add_option("-o,--output", options->output, "Route file to write (route.json)")->required();
   cmd->add_option("--time-limit", options->time_limit_s,
                   "Stop planning after this many seconds (0: no limit)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(nonNegativeNumber())
       ->check([](const std::string& text) {
         const double v = std::strtod(text.c_str(), nullptr);
         return std::isfinite(v) && v < 1e9 ? std::string() : "give a number of seconds";

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "cli/app.h"
+#include "cli/option_checks.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
 #include "cli/route_summary.h"
@@ -114,9 +115,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
   addTaskmapOptions(*cmd, o->taskmap);
   cmd->add_option("--algo", o->algo, "Planner")->capture_default_str();
   cmd->add_option("--steps", o->steps, "Training steps (learned algorithms)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   cmd->add_option("--seed", o->seed, "Random seed")
-      ->check(CLI::NonNegativeNumber)  // "-1" would wrap to 2^64-1 silently
+      ->check(nonNegativeNumber())  // "-1" would wrap to 2^64-1 silently
       ->capture_default_str();
   cmd->add_option("--model", o->model, "Trained model to plan with (skips training)");
   cmd->add_flag("--no-repair", o->no_repair, "Do not finish an incomplete learned route with tsp");

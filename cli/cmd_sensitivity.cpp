@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli/app.h"
+#include "cli/option_checks.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
 #include "cli/settings_tree.h"
@@ -71,10 +72,10 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
       ->check(CLI::Range(0.001, 10.0))
       ->capture_default_str();
   cmd->add_option("--steps", o->steps, "Training steps per variant (default training.steps)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   cmd->add_option("--algo", o->algo, "Learned algorithm to retrain")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of every variant")
-      ->check(CLI::NonNegativeNumber)  // "-1" would wrap to 2^64-1 silently
+      ->check(nonNegativeNumber())  // "-1" would wrap to 2^64-1 silently
       ->capture_default_str();
   cmd->add_option("--threads", o->threads, "Torch threads")
       ->check(CLI::Range(1, 256))

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cli/app.h"
+#include "cli/option_checks.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
 #include "cli/settings_tree.h"
@@ -98,9 +99,9 @@ CommandRunner registerTrainCommand(CLI::App& app) {
   cmd->add_option("--steps", options->steps,
                   "Environment steps (default: training.steps, 60000; of the checkpoint when "
                   "resuming)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveNumber());
   cmd->add_option("--seed", options->seed, "Random seed")
-      ->check(CLI::NonNegativeNumber)  // "-1" would wrap to 2^64-1 silently
+      ->check(nonNegativeNumber())  // "-1" would wrap to 2^64-1 silently
       ->capture_default_str();
   cmd->add_option("-o,--output", options->output, "Model file to write")->required();
   cmd->add_option("--log", options->log,
@@ -118,7 +119,7 @@ CommandRunner registerTrainCommand(CLI::App& app) {
   cmd->add_option("--eval-every", options->eval_every,
                   "Steps between greedy evaluations; the best evaluated policy is saved (0: save "
                   "the last policy)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(nonNegativeNumber())
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", options->quiet, "No progress bar");
   addSettingsOptions(*cmd, options->settings);

@@ -24,11 +24,26 @@ std::string temporaryPathFor(const std::string& path) {
   return (target.parent_path() / name).string();
 }
 
+// Where a write to `path` lands. A symbolic link is followed to the file it names (so a link
+// such as `latest.tif -> maps/2026-06-01.tif` keeps pointing at the refreshed file), even when
+// that file does not exist yet; renaming over the link itself would replace it with a file.
+fs::path resolvedTarget(const std::string& path) {
+  fs::path target(path);
+  std::error_code ec;
+  for (int hops = 0; fs::is_symlink(fs::symlink_status(target, ec)); ++hops) {
+    if (hops == 40) throw InputError(path + ": too many levels of symbolic links");
+    const fs::path next = fs::read_symlink(target, ec);
+    if (ec) throw InputError(path + ": cannot read the symbolic link: " + ec.message());
+    target = next.is_absolute() ? next : target.parent_path() / next;
+  }
+  return target;
+}
+
 }  // namespace
 
 void writeAtomically(const std::string& path,
                      const std::function<void(const std::string&)>& write) {
-  const fs::path target(path);
+  const fs::path target = resolvedTarget(path);
   const fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) {
@@ -38,11 +53,15 @@ void writeAtomically(const std::string& path,
   if (fs::is_directory(target, ec)) {
     throw InputError(path + ": is a folder; give a file name for the output");
   }
+  const fs::file_status status = fs::status(target, ec);
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    throw InputError(path + ": is not a regular file (a device or pipe); give a file path");
+  }
   if (access(folder.c_str(), W_OK) != 0) {
     throw InputError(path + ": output folder '" + folder.string() +
                      "' is not writable; choose another path");
   }
-  const std::string temp = temporaryPathFor(path);
+  const std::string temp = temporaryPathFor(target.string());
   try {
     write(temp);
     fs::rename(temp, target);

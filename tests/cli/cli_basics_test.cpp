@@ -52,6 +52,11 @@ TEST_F(CliBasics, ExitCodeContractForOptionsAndFiles) {
       {"plan " + map + " --time-limit nan -o " + out, 1, "--time-limit"},
       {"plan " + map + " --time-limit inf -o " + out, 1, "--time-limit"},
       {"plan " + map + " --seed -1 -o " + out, 1, "--seed"},
+      // A range error quotes the value, not the largest double (309 digits).
+      {"plan " + map + " --time-limit 1e400 -o " + out, 1, "'1e400' is not a non-negative"},
+      {"train " + map + " --steps -5 -o " + path("m.pt"), 1, "--steps"},
+      // Bytes that would drive the terminal are shown escaped.
+      {"info '" + path("a\x01" "b\xff.map") + "'", 2, "a\\x01b\\xff.map"},
       {"plan " + map + " --config " + path("huge.json") + " -o " + out, 2, "huge.json"},
       {"plan " + path("inf.map") + " -o " + out, 2, "cell_size"},
       {"plan " + path("big.map") + " -o " + out, 2, "cell_size"},
@@ -70,6 +75,8 @@ TEST_F(CliBasics, ExitCodeContractForOptionsAndFiles) {
     EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+    EXPECT_LT(r.err.size(), 400u) << r.err;
+    for (unsigned char ch : r.err) EXPECT_TRUE(ch == '\n' || (ch >= 0x20 && ch != 0x7f)) << r.err;
     EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
     EXPECT_FALSE(std::filesystem::exists(path("m.pt"))) << c.args;
   }

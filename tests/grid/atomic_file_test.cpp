@@ -53,6 +53,34 @@ TEST_F(AtomicFile, MissingFolderIsAnInputError) {
   EXPECT_THROW(writeTextAtomically(dir_.string(), "x"), InputError);
 }
 
+// The documented symlink policy: a link is followed to the file it names, which is replaced
+// (created when missing); the link stays a link.
+TEST_F(AtomicFile, SymbolicLinksAreFollowedAndKept) {
+  fs::create_directories(dir_ / "maps");
+  writeTextAtomically((dir_ / "maps" / "june.txt").string(), "old");
+  fs::create_symlink("maps/june.txt", dir_ / "latest.txt");
+  writeTextAtomically((dir_ / "latest.txt").string(), "new");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir_ / "latest.txt")));
+  EXPECT_EQ(readTextFile((dir_ / "maps" / "june.txt").string()), "new");
+  // A dangling link: the file it names is created.
+  fs::create_symlink(dir_ / "maps" / "july.txt", dir_ / "next.txt");
+  writeTextAtomically((dir_ / "next.txt").string(), "july");
+  EXPECT_TRUE(fs::is_symlink(fs::symlink_status(dir_ / "next.txt")));
+  EXPECT_EQ(readTextFile((dir_ / "maps" / "july.txt").string()), "july");
+  // A loop is an error, not a hang.
+  fs::create_symlink("loop_b", dir_ / "loop_a");
+  fs::create_symlink("loop_a", dir_ / "loop_b");
+  EXPECT_THROW(writeTextAtomically((dir_ / "loop_a").string(), "x"), InputError);
+}
+
+// A device stays a device: renaming over /dev/null would make it a regular file.
+TEST_F(AtomicFile, DevicesAreRefused) {
+  EXPECT_THROW(writeTextAtomically("/dev/null", "x"), InputError);
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  fs::create_symlink("/dev/null", dir_ / "sink.txt");
+  EXPECT_THROW(writeTextAtomically((dir_ / "sink.txt").string(), "x"), InputError);
+}
+
 TEST_F(AtomicFile, SameFileSeesThroughDifferentSpellings) {
   const std::string path = (dir_ / "a.txt").string();
   writeTextAtomically(path, "x");

@@ -1,0 +1,28 @@
+#pragma once
+// Number checks for command-line options. CLI11's own NonNegativeNumber / PositiveNumber name
+// their range's upper end when they refuse a value, which for a double is a 309-digit number.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+namespace hcpp::cli {
+
+inline CLI::Validator numberCheck(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& text) {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        const bool number = !text.empty() && end && *end == '\0' && std::isfinite(v);
+        if (number && (allow_zero ? v >= 0 : v > 0)) return std::string();
+        return "'" + text + "' is not a " + (allow_zero ? "non-negative" : "positive") +
+               " finite number";
+      },
+      allow_zero ? "NONNEGATIVE" : "POSITIVE");
+}
+
+inline CLI::Validator nonNegativeNumber() { return numberCheck(true); }
+inline CLI::Validator positiveNumber() { return numberCheck(false); }
+
+}  // namespace hcpp::cli
