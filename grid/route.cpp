@@ -1,5 +1,7 @@
 #include "grid/route.h"
 
+#include <cmath>
+
 #include <cstdio>
 
 #include "grid/atomic_file.h"
@@ -115,71 +117,105 @@ nlohmann::json routeToJson(const Route& route) {
           {"steps", steps}};
 }
 
+namespace {
+
+// One field of a route object, with a message that names it (`metrics.sorties has the wrong
+// type ("x")`) instead of the JSON library's type error.
+template <class T>
+T field(const nlohmann::json& object, const char* key, const std::string& where) {
+  const std::string name = where.empty() ? key : where + "." + key;
+  if (!object.is_object() || !object.contains(key)) {
+    throw InputError(name + " is missing");
+  }
+  const nlohmann::json& value = object.at(key);
+  try {
+    return value.get<T>();
+  } catch (const nlohmann::json::exception&) {
+    std::string shown = value.dump();
+    if (shown.size() > 40) shown = shown.substr(0, 40) + "...";
+    throw InputError(name + " has the wrong type (" + shown + ")");
+  }
+}
+
+}  // namespace
+
 Route routeFromJson(const nlohmann::json& j, const std::string& source) {
-  if (!j.is_object() || j.value("schema", "") != "hcpp-route") {
+  if (!j.is_object() || !j.contains("schema") || j.at("schema") != "hcpp-route") {
     throw InputError(source + ": not an hcpp route file (expected \"schema\": \"hcpp-route\")");
   }
-  const int version = j.value("schema_version", 0);
+  const auto version_it = j.find("schema_version");
+  const int version = version_it != j.end() && version_it->is_number_integer() &&
+                              std::abs(version_it->get<long long>()) < 1000000
+                          ? static_cast<int>(version_it->get<long long>())
+                          : 0;
   if (version != kRouteSchemaVersion) {
     throw InputError(source + ": route schema version " + std::to_string(version) +
                      " is not supported (this hcpp reads " + std::to_string(kRouteSchemaVersion) +
                      "); re-plan it with this version");
   }
+  std::string where;  // the part being read, for messages the field helper cannot name
   try {
     Route route;
-    route.planner = j.at("planner").get<std::string>();
-    route.planners = j.at("planners").get<std::vector<std::string>>();
-    route.seed = j.at("seed").get<std::uint64_t>();
-    route.map_path = j.at("map").at("path").get<std::string>();
-    route.map_checksum = j.at("map").at("checksum").get<std::string>();
+    route.planner = field<std::string>(j, "planner", "");
+    route.planners = field<std::vector<std::string>>(j, "planners", "");
+    route.seed = field<std::uint64_t>(j, "seed", "");
+    route.map_path = field<std::string>(j.at("map"), "path", "map");
+    route.map_checksum = field<std::string>(j.at("map"), "checksum", "map");
+    where = "start";
     route.start = cellFromJson(j.at("start"));
-    route.initial_battery = j.at("initial_battery").get<double>();
-    route.initial_payload = j.at("initial_payload").get<double>();
-    route.energy_units = j.at("energy_units").get<std::string>();
+    where = "";
+    route.initial_battery = field<double>(j, "initial_battery", "");
+    route.initial_payload = field<double>(j, "initial_payload", "");
+    route.energy_units = field<std::string>(j, "energy_units", "");
     if (route.energy_units != "si" && route.energy_units != "cells") {
       throw InputError("energy_units '" + route.energy_units + "' is not si or cells");
     }
-    route.status = parseStatus(j.at("status").get<std::string>(), source);
+    route.status = parseStatus(field<std::string>(j, "status", ""), source);
     route.status_message = j.value("status_message", "");
+    where = "unreachable";
     for (const auto& c : j.at("unreachable")) route.unreachable.push_back(cellFromJson(c));
+    where = "";
     if (j.contains("timing")) {
       route.planning_seconds = j.at("timing").value("planning_seconds", 0.0);
     }
     route.settings = j.value("settings", nlohmann::json::object());
+    where = "metrics";
     const auto& m = j.at("metrics");
     RouteMetrics& metrics = route.metrics;
-    metrics.path_length = m.at("path_length").get<int>();
-    metrics.task_cells = m.at("task_cells").get<int>();
-    metrics.covered = m.at("covered").get<int>();
-    metrics.repeats = m.at("repeats").get<int>();
-    metrics.coverage_efficiency = m.at("coverage_efficiency").get<double>();
-    metrics.redundancy_rate = m.at("redundancy_rate").get<double>();
-    metrics.coverage_rate = m.at("coverage_rate").get<double>();
-    metrics.energy_used = m.at("energy_used").get<double>();
-    metrics.recharges = m.at("recharges").get<int>();
-    metrics.priority_violations = m.at("priority_violations").get<int>();
-    metrics.obstacle_entries = m.at("obstacle_entries").get<int>();
-    metrics.complete = m.at("complete").get<bool>();
-    metrics.distance_m = m.at("distance_m").get<double>();
-    metrics.lower_bound_gap = m.at("lower_bound_gap").get<int>();
-    metrics.flight_time_s = m.at("flight_time_s").get<double>();
-    metrics.sprayed_l = m.at("sprayed_l").get<double>();
-    metrics.sorties = m.at("sorties").get<int>();
-    metrics.turns = m.at("turns").get<int>();
-    metrics.turn_angle_deg = m.at("turn_angle_deg").get<double>();
+    metrics.path_length = field<int>(m, "path_length", "metrics");
+    metrics.task_cells = field<int>(m, "task_cells", "metrics");
+    metrics.covered = field<int>(m, "covered", "metrics");
+    metrics.repeats = field<int>(m, "repeats", "metrics");
+    metrics.coverage_efficiency = field<double>(m, "coverage_efficiency", "metrics");
+    metrics.redundancy_rate = field<double>(m, "redundancy_rate", "metrics");
+    metrics.coverage_rate = field<double>(m, "coverage_rate", "metrics");
+    metrics.energy_used = field<double>(m, "energy_used", "metrics");
+    metrics.recharges = field<int>(m, "recharges", "metrics");
+    metrics.priority_violations = field<int>(m, "priority_violations", "metrics");
+    metrics.obstacle_entries = field<int>(m, "obstacle_entries", "metrics");
+    metrics.complete = field<bool>(m, "complete", "metrics");
+    metrics.distance_m = field<double>(m, "distance_m", "metrics");
+    metrics.lower_bound_gap = field<int>(m, "lower_bound_gap", "metrics");
+    metrics.flight_time_s = field<double>(m, "flight_time_s", "metrics");
+    metrics.sprayed_l = field<double>(m, "sprayed_l", "metrics");
+    metrics.sorties = field<int>(m, "sorties", "metrics");
+    metrics.turns = field<int>(m, "turns", "metrics");
+    metrics.turn_angle_deg = field<double>(m, "turn_angle_deg", "metrics");
     int index = 0;
     for (const auto& s : j.at("steps")) {
+      const std::string step_name = "steps[" + std::to_string(index) + "]";
+      where = step_name;
       RouteStep step;
-      const auto move = parseMove(s.at("move").get<std::string>());
+      const auto move = parseMove(field<std::string>(s, "move", step_name));
       if (!move) throw InputError("step " + std::to_string(index) + " has an unknown move");
       step.move = *move;
       step.cell = cellFromJson(s.at("cell"));
-      step.event = parseStepEvent(s.at("event").get<std::string>());
-      step.level = s.at("level").get<int>();
-      step.energy = s.at("energy").get<double>();
-      step.battery = s.at("battery").get<double>();
-      step.payload = s.at("payload").get<double>();
-      step.segment = s.at("segment").get<int>();
+      step.event = parseStepEvent(field<std::string>(s, "event", step_name));
+      step.level = field<int>(s, "level", step_name);
+      step.energy = field<double>(s, "energy", step_name);
+      step.battery = field<double>(s, "battery", step_name);
+      step.payload = field<double>(s, "payload", step_name);
+      step.segment = field<int>(s, "segment", step_name);
       step.to_station = s.value("to_station", false);
       step.planner = s.value("planner", 0);
       if (step.planner < 0 || step.planner >= static_cast<int>(route.planners.size())) {
@@ -191,7 +227,8 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
     }
     return route;
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(source + ": malformed route file: " + e.what());
+    throw InputError(source + ": malformed route file" + (where.empty() ? "" : " at " + where) +
+                     ": " + e.what());
   } catch (const InputError& e) {
     throw InputError(source + ": " + e.what());
   }

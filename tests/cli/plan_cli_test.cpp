@@ -95,6 +95,27 @@ TEST_F(PlanCli, SameCommandTwiceGivesTheSameRouteButForTiming) {
   }
 }
 
+// The learned path too: the same seed on one thread trains the same network, whose greedy route
+// is the same route.
+TEST_F(PlanCli, TrainThenPlanTwiceGivesTheSameRoute) {
+  nlohmann::json routes[2];
+  for (int run = 0; run < 2; ++run) {
+    const std::string model = path("m" + std::to_string(run) + ".pt");
+    const std::string route = path("r" + std::to_string(run) + ".json");
+    const CommandResult trained =
+        runHcppBinary("train " + scenario("two_level.map") +
+                      " --preset paper --algo d3qn --steps 800 --seed 2 --threads 1 -q -o " + model);
+    ASSERT_EQ(trained.exit_code, 0) << trained.err;
+    const CommandResult planned =
+        runHcppBinary("plan " + scenario("two_level.map") + " --preset paper --algo d3qn --model " +
+                      model + " --repair --seed 2 -o " + route);
+    ASSERT_EQ(planned.exit_code, 0) << planned.err;
+    routes[run] = nlohmann::json::parse(readAll(route));
+    routes[run].erase("timing");
+  }
+  EXPECT_EQ(routes[0], routes[1]);
+}
+
 TEST_F(PlanCli, BadInputsExitWithOneLineAndWriteNothing) {
   const std::string route = path("route.json");
   const std::string bad_config = write("bad.json", R"({"reward": {"cuver": 1}})");

@@ -58,6 +58,34 @@ TEST(Route, RejectsOtherJsonAndNewerSchemas) {
   EXPECT_THROW(routeFromJson(j, "r.json"), InputError);
 }
 
+// A wrong type is an input error that names the field, never the JSON library's message alone
+// (and never an internal error).
+TEST(Route, WrongTypesNameTheField) {
+  const auto message = [](const nlohmann::json& j) {
+    try {
+      routeFromJson(j, "r.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  nlohmann::json j = routeToJson(sampleRoute());
+  j["metrics"]["sorties"] = "x";
+  EXPECT_NE(message(j).find("metrics.sorties has the wrong type"), std::string::npos) << message(j);
+  j = routeToJson(sampleRoute());
+  j["steps"][1]["energy"] = nlohmann::json::array({1});
+  EXPECT_NE(message(j).find("steps[1].energy has the wrong type"), std::string::npos) << message(j);
+  j = routeToJson(sampleRoute());
+  j["map"].erase("checksum");
+  EXPECT_NE(message(j).find("map.checksum is missing"), std::string::npos) << message(j);
+  j = routeToJson(sampleRoute());
+  j["schema_version"] = "2";
+  EXPECT_NE(message(j).find("schema version"), std::string::npos) << message(j);
+  j = routeToJson(sampleRoute());
+  j["schema"] = 7;
+  EXPECT_NE(message(j).find("not an hcpp route file"), std::string::npos) << message(j);
+}
+
 TEST(Route, ChecksumChangesWithTheMapNotTheFormat) {
   const TaskMap a = parseMap("S11\n.2.\n", "a.map");
   TaskMap b = parseMap("S11\n.2.\n", "b.map");
