@@ -141,6 +141,10 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
         assignment << v.key << "=" << std::setprecision(10) << v.value;
         registry.applyOverride(assignment.str(), "--param " + v.key);
       }
+      // --steps goes into the settings too, so the route records everything its run depended on.
+      if (o->steps > 0) {
+        registry.applyOverride("training.steps=" + std::to_string(o->steps), "--steps");
+      }
       std::string tag =
           v.key.empty()
               ? "default"
@@ -149,10 +153,19 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
       const fs::path run_file = out / "runs" / (tag + ".json");
       terminal.err << "[" << index << "/" << variants.size() << "] " << v.name << ": ";
       grid::Route route;
+      // An earlier run stands in for this one only if it had the same map, settings (the
+      // variant, --config, --set, --steps) and seed; otherwise it is run again and replaced.
+      bool kept = false;
       if (fs::exists(run_file, ec)) {
-        route = grid::readRouteFile(run_file.string());
-        terminal.err << "kept from an earlier run\n";
-      } else {
+        grid::Route earlier = grid::readRouteFile(run_file.string());
+        if (earlier.map_checksum == grid::taskMapChecksum(map) &&
+            earlier.settings == registry.toJson() && earlier.seed == o->seed) {
+          route = std::move(earlier);
+          kept = true;
+          terminal.err << "kept from an earlier run\n";
+        }
+      }
+      if (!kept) {
         const planner::rl::TrainRequest request =
             makeTrainRequest(settings, map, o->map_path, o->algo, o->seed, o->steps,
                              (out / "runs" / (tag + ".pt")).string());

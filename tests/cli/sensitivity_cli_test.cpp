@@ -29,6 +29,22 @@ TEST_F(SensitivityCli, VariantsAroundTheDefaultAndResume) {
   EXPECT_NE(again.err.find("[5/5] training.tau_min -50 %: kept from an earlier run"),
             std::string::npos)
       << again.err;
+  // Another seed, budget or map is another study: nothing is kept.
+  for (const std::string& change :
+       {std::string("--steps 150 --seed 4"), std::string("--steps 160")}) {
+    const CommandResult changed = runHcppBinary(
+        "sensitivity " + map + " --param reward.cover --delta 0.5 " + change +
+        " --set training.warmup_steps=50 -o " + out);
+    ASSERT_EQ(changed.exit_code, 0) << changed.err;
+    EXPECT_EQ(changed.err.find("kept from an earlier run"), std::string::npos)
+        << change << "\n" << changed.err;
+  }
+  write("tiny.map", "B.1\n.22\n...\n");
+  const CommandResult other_map = runHcppBinary(
+      "sensitivity " + map + " --param reward.cover --delta 0.5 --steps 160 "
+      "--set training.warmup_steps=50 -o " + out);
+  ASSERT_EQ(other_map.exit_code, 0) << other_map.err;
+  EXPECT_EQ(other_map.err.find("kept from an earlier run"), std::string::npos) << other_map.err;
 }
 
 TEST_F(SensitivityCli, BadArguments) {
