@@ -31,6 +31,7 @@ const CommandRegistrar kCommands[] = {
     &registerSensitivityCommand,
     &registerRenderCommand,
     &registerExportCommand,
+    &registerGenerateCommand,
 };
 
 // Length of the valid UTF-8 sequence at text[i], or 0 (RFC 3629: no overlong forms, no

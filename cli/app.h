@@ -33,6 +33,7 @@ CommandRunner registerRunCommand(CLI::App& app);
 CommandRunner registerSensitivityCommand(CLI::App& app);
 CommandRunner registerRenderCommand(CLI::App& app);
 CommandRunner registerExportCommand(CLI::App& app);
+CommandRunner registerGenerateCommand(CLI::App& app);
 
 // Parses argv and runs the chosen subcommand; returns the process exit code.
 int runHcpp(int argc, const char* const* argv, Terminal& terminal);

@@ -1,5 +1,6 @@
 add_executable(hcpp_planner_tests
   environment_test.cpp
+  map_generator_test.cpp
   observation_test.cpp
   physical_model_test.cpp
   planner_conformance_test.cpp
