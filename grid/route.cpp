@@ -91,7 +91,9 @@ nlohmann::json routeToJson(const Route& route) {
                             {"sprayed_l", m.sprayed_l},
                             {"sorties", m.sorties},
                             {"turns", m.turns},
-                            {"turn_angle_deg", m.turn_angle_deg}};
+                            {"turn_angle_deg", m.turn_angle_deg},
+                            {"passes", m.passes},
+                            {"transit_over_sprayed", m.transit_over_sprayed}};
   nlohmann::json unreachable = nlohmann::json::array();
   for (Cell c : route.unreachable) unreachable.push_back(cellJson(c));
   return {{"schema", "hcpp-route"},
@@ -167,6 +169,9 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
     metrics.sorties = m.at("sorties").get<int>();
     metrics.turns = m.at("turns").get<int>();
     metrics.turn_angle_deg = m.at("turn_angle_deg").get<double>();
+    // Added after schema 2 was released: older files lack them and still read.
+    metrics.passes = m.value("passes", -1);
+    metrics.transit_over_sprayed = m.value("transit_over_sprayed", -1.0);
     int index = 0;
     for (const auto& s : j.at("steps")) {
       RouteStep step;

@@ -62,6 +62,12 @@ struct RouteMetrics {
   int sorties = 0;                  // take-off to landing; each recharge ends one
   int turns = 0;                    // changes of heading within a sortie
   double turn_angle_deg = 0;        // their summed angles
+  // Straight spraying lines: maximal runs of consecutive covering moves that keep one heading
+  // after their first cell (entered from anywhere). -1: not in the file (an older route).
+  int passes = 0;
+  // Share of the moves that spray nothing (transits, station trips) flown over sprayed crop:
+  // repeats / (path_length - covered). -1: not in the file.
+  double transit_over_sprayed = 0;
 };
 
 enum class RouteStatus : std::uint8_t {

@@ -11,6 +11,7 @@ add_library(hcpp_planner STATIC
   recharge_schedule.cpp
   route_executor.cpp
   settings.cpp
+  swath_planner.cpp
   validator.cpp
   visit_order.cpp
 )

@@ -9,6 +9,7 @@
 #include "planner/planner.h"
 #include "planner/recharge_schedule.h"
 #include "planner/route_executor.h"
+#include "planner/swath_planner.h"
 #include "planner/visit_order.h"
 
 namespace hcpp::planner {
@@ -284,6 +285,7 @@ std::vector<std::pair<std::string, PlannerFactory>>& registry() {
       {"astar", [] { return std::make_unique<AStarPlanner>(); }},
       {"ga", [] { return std::make_unique<GaPlanner>(); }},
       {"tsp", [] { return std::make_unique<TspPlanner>(); }},
+      {"swath", [] { return makeSwathPlanner(); }},
   };
   return planners;
 }

@@ -20,7 +20,22 @@ grid::RouteMetrics computeMetrics(const grid::TaskMap& map,
   }
   double cells_flown = 0.0;
   int heading = -1;  // no turn on a take-off
+  int pass_cells = 0;  // covering moves in the current pass; 0 outside one
+  int pass_move = -1;
   for (const grid::RouteStep& s : steps) {
+    if (s.event == grid::StepEvent::Cover) {
+      // A pass's first cell may be entered from any side (the turn onto it); the second sets
+      // the pass's heading and every later one must keep it.
+      if (pass_cells > 0 && (pass_cells == 1 || grid::moveIndex(s.move) == pass_move)) {
+        if (pass_cells == 1) pass_move = grid::moveIndex(s.move);
+        ++pass_cells;
+      } else {
+        ++m.passes;
+        pass_cells = 1;
+      }
+    } else {
+      pass_cells = 0;
+    }
     cells_flown += grid::moveLength(s.move);
     const double turn = turnDegrees(heading, s.move);
     if (turn > 0) {
@@ -57,6 +72,8 @@ grid::RouteMetrics computeMetrics(const grid::TaskMap& map,
   m.coverage_efficiency = m.path_length > 0 ? double(m.covered) / m.path_length : 0.0;
   m.redundancy_rate = m.covered > 0 ? double(m.repeats) / m.covered : 0.0;
   m.coverage_rate = m.task_cells > 0 ? double(m.covered) / m.task_cells : 0.0;
+  const int transit_moves = m.path_length - m.covered;
+  m.transit_over_sprayed = transit_moves > 0 ? double(m.repeats) / transit_moves : 0.0;
   m.complete = m.task_cells > 0 && m.covered == m.task_cells && m.obstacle_entries == 0;
   m.distance_m = cells_flown * map.geo().cell_size;
   m.lower_bound_gap = m.path_length - m.task_cells;

@@ -60,8 +60,9 @@ class Planner {
   virtual PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) = 0;
 };
 
-// The planner registry. The classical planners ("astar", "ga", "tsp") are always there; other
-// libraries (planner/rl/) add theirs with registerPlanner, so this module needs no link to them.
+// The planner registry. The classical planners ("astar", "ga", "tsp", "swath") are always there;
+// other libraries (planner/rl/) add theirs with registerPlanner, so this module needs no link to
+// them.
 using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
 void registerPlanner(const std::string& name, PlannerFactory factory);  // replaces a same name
 // Registered names in registration order, the classical planners first.

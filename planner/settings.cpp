@@ -91,6 +91,20 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
   r.addInt("tsp.retour_limit", &s.tsp.retour_limit, 0, 100000000,
            "maps with more task cells than this skip the second recharge strategy (re-touring "
            "from the station), which doubles the planning time");
+
+  r.addChoice("swath.heading", &s.swath.heading, {"auto", "rows", "columns"},
+              "pass heading: auto picks, per connected region of a level, the one with fewer "
+              "passes; rows: east-west passes; columns: north-south passes");
+  r.addDouble("swath.split_share", &s.swath.split_share, 0, 1,
+              "a pass that does not fit in what is left of a sortie is split there only when the "
+              "part that fits is at least this share of a full tank; otherwise the UAV returns "
+              "at the end of the previous pass");
+  r.addDouble("swath.sprayed_detour", &s.swath.sprayed_detour, 0, 100,
+              "transit cost of a cell of sprayed ground, on top of its length (detours round it)");
+  r.addDouble("swath.uncovered_detour", &s.swath.uncovered_detour, 0, 100,
+              "transit cost of an unsprayed cell of the current level, on top of its length");
+  r.addInt("swath.improvement_rounds", &s.swath.improvement_rounds, 0, 100000,
+           "passes of 2-opt and Or-opt over each level's tour of fields");
 }
 
 void applyPaperPreset(PlannerSettings& settings) { settings.energy.units = "cells"; }

@@ -82,6 +82,17 @@ struct TspSettings {
   int retour_limit = 5000;          // maps with more task cells skip the re-touring strategy
 };
 
+// The swath planner (docs/algorithms.md, "swath"): straight passes per field.
+struct SwathSettings {
+  std::string heading = "auto";    // auto: per region the heading with fewer passes | rows | columns
+  double split_share = 0.25;       // a pass that does not fit is split only when the part that
+                                   // fits is at least this share of a full tank; else return first
+  double sprayed_detour = 0.5;     // transits: extra cost per cell of sprayed ground (x length)
+  double uncovered_detour = 1.0;   // transits: extra cost per cell of the current level not yet
+                                   // sprayed (crossing it would spray it out of pass order)
+  int improvement_rounds = 20;     // passes of 2-opt and Or-opt over each level's field tour
+};
+
 struct PlannerSettings {
   EnvSettings env;
   EnergySettings energy;
@@ -89,9 +100,11 @@ struct PlannerSettings {
   RewardSettings reward;
   GaSettings ga;
   TspSettings tsp;
+  SwathSettings swath;
 };
 
-// Binds every field of `settings` to the tree (keys env.*, energy.*, uav.*, reward.*, ga.*, tsp.*).
+// Binds every field of `settings` to the tree (keys env.*, energy.*, uav.*, reward.*, ga.*, tsp.*,
+// swath.*).
 // `settings` must outlive the registry.
 void registerPlannerSettings(grid::SettingsRegistry& registry, PlannerSettings& settings);
 

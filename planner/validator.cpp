@@ -194,6 +194,11 @@ ValidationReport validateRoute(const grid::TaskMap& map, const grid::Route& rout
   check("sorties", r.sorties, m.sorties);
   check("turns", r.turns, m.turns);
   check("turn_angle_deg", r.turn_angle_deg, m.turn_angle_deg);
+  // Routes written before these metrics existed read them as -1: nothing to compare.
+  if (r.passes >= 0) check("passes", r.passes, m.passes);
+  if (r.transit_over_sprayed >= 0) {
+    check("transit_over_sprayed", r.transit_over_sprayed, m.transit_over_sprayed);
+  }
   if (m.priority_violations > 0) {
     report.problems.push_back(std::to_string(m.priority_violations) + " priority violations");
   }

@@ -4,6 +4,7 @@ add_executable(hcpp_planner_tests
   physical_model_test.cpp
   planner_conformance_test.cpp
   settings_test.cpp
+  swath_planner_test.cpp
   visit_order_test.cpp
 )
 target_link_libraries(hcpp_planner_tests PRIVATE hcpp_planner GTest::gtest_main hcpp_warnings)

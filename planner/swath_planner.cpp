@@ -1,0 +1,774 @@
+// The swath planner: field-scale priority coverage in straight passes (docs/algorithms.md,
+// "swath"). Per level in priority order: boustrophedon fields, a tour over the fields' entry and
+// exit corners, then each field flown pass by pass in serpentine order through the environment,
+// which stays the judge of moves, energy and recharges. Sortie breaks are decided here, before a
+// pass: a pass that would not leave enough to get home is flown on the next sortie.
+#include "planner/swath_planner.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include "grid/errors.h"
+#include "planner/environment.h"
+
+namespace hcpp::planner {
+
+using grid::Cell;
+using grid::Move;
+
+namespace {
+
+constexpr double kEps = 1e-9;
+
+bool stopped(const std::function<bool()>& stop) { return stop && stop(); }
+
+// Runs of set cells along each line: the passes a heading would fly.
+struct Run {
+  int begin, end;
+};
+
+// Cells of `level` under `mask`, viewed along a heading: line-major access.
+class LineView {
+ public:
+  LineView(const grid::TaskMap& map, SwathHeading heading) : map_(map), heading_(heading) {}
+  int lines() const { return heading_ == SwathHeading::Rows ? map_.rows() : map_.cols(); }
+  int length() const { return heading_ == SwathHeading::Rows ? map_.cols() : map_.rows(); }
+  int index(int line, int pos) const {
+    return heading_ == SwathHeading::Rows ? line * map_.cols() + pos : pos * map_.cols() + line;
+  }
+
+ private:
+  const grid::TaskMap& map_;
+  SwathHeading heading_;
+};
+
+void runsOfLine(const LineView& view, int line, const std::vector<std::uint8_t>& in,
+                std::vector<Run>& runs) {
+  runs.clear();
+  const int n = view.length();
+  for (int pos = 0; pos < n;) {
+    if (!in[view.index(line, pos)]) {
+      ++pos;
+      continue;
+    }
+    const int begin = pos;
+    while (pos < n && in[view.index(line, pos)]) ++pos;
+    runs.push_back({begin, pos - 1});
+  }
+}
+
+// The boustrophedon cells of the set cells `in` along one heading. A run continues the field of
+// the run on the line before when each overlaps only the other; a split (one run above, two
+// below), a merge or a start begins a new field, so no field is concave across its passes.
+void decomposeAlong(const grid::TaskMap& map, int level, SwathHeading heading,
+                    const std::vector<std::uint8_t>& in, std::vector<SwathField>& fields,
+                    const std::function<bool()>& stop) {
+  const LineView view(map, heading);
+  std::vector<Run> previous, current;
+  std::vector<int> previous_field, current_field;
+  std::vector<int> previous_overlaps, current_overlaps, current_partner;
+  for (int line = 0; line < view.lines(); ++line) {
+    if ((line & 63) == 0 && stopped(stop)) return;
+    runsOfLine(view, line, in, current);
+    current_field.assign(current.size(), -1);
+    current_overlaps.assign(current.size(), 0);
+    current_partner.assign(current.size(), -1);
+    previous_overlaps.assign(previous.size(), 0);
+    // Both lists are sorted and disjoint: a two-pointer sweep finds every overlapping pair.
+    for (std::size_t i = 0, j = 0; i < current.size() && j < previous.size();) {
+      if (current[i].begin <= previous[j].end && previous[j].begin <= current[i].end) {
+        ++current_overlaps[i];
+        ++previous_overlaps[j];
+        current_partner[i] = static_cast<int>(j);
+      }
+      if (current[i].end < previous[j].end) {
+        ++i;
+      } else {
+        ++j;
+      }
+    }
+    for (std::size_t i = 0; i < current.size(); ++i) {
+      const int j = current_partner[i];
+      if (current_overlaps[i] == 1 && previous_overlaps[j] == 1) {
+        current_field[i] = previous_field[j];
+      } else {
+        SwathField field;
+        field.level = level;
+        field.heading = heading;
+        field.first_line = line;
+        current_field[i] = static_cast<int>(fields.size());
+        fields.push_back(std::move(field));
+      }
+      fields[current_field[i]].runs.emplace_back(current[i].begin, current[i].end);
+    }
+    std::swap(previous, current);
+    std::swap(previous_field, current_field);
+  }
+}
+
+}  // namespace
+
+std::vector<SwathField> decomposeLevel(const grid::TaskMap& map, int level,
+                                       const std::vector<std::uint8_t>& mask, HeadingChoice choice,
+                                       const std::function<bool()>& stop) {
+  const int n = map.cellCount();
+  const std::vector<std::uint8_t>& codes = map.codes();
+  std::vector<std::uint8_t> in_rows(n, 0), in_cols(n, 0);
+  if (choice != HeadingChoice::Auto) {
+    std::vector<std::uint8_t>& in = choice == HeadingChoice::Rows ? in_rows : in_cols;
+    for (int i = 0; i < n; ++i) in[i] = codes[i] == level && mask[i];
+  } else {
+    // Per 8-connected region, the heading with fewer runs: fewer passes, so fewer turns.
+    std::vector<int> region(n, -1);
+    std::vector<int> row_runs, col_runs;
+    std::vector<int> stack;
+    for (int i = 0; i < n; ++i) {
+      if ((i & 0xffff) == 0 && stopped(stop)) return {};
+      if (codes[i] != level || !mask[i] || region[i] >= 0) continue;
+      const int id = static_cast<int>(row_runs.size());
+      row_runs.push_back(0);
+      col_runs.push_back(0);
+      region[i] = id;
+      stack.push_back(i);
+      while (!stack.empty()) {
+        const Cell c = map.cellOf(stack.back());
+        stack.pop_back();
+        for (Move m : grid::kAllMoves) {
+          const Cell nb = grid::step(c, m);
+          if (!map.inBounds(nb)) continue;
+          const int ni = map.index(nb);
+          if (codes[ni] != level || !mask[ni] || region[ni] >= 0) continue;
+          region[ni] = id;
+          stack.push_back(ni);
+        }
+      }
+    }
+    const auto inLevel = [&](int row, int col) {
+      if (row < 0 || col < 0 || row >= map.rows() || col >= map.cols()) return false;
+      const int i = row * map.cols() + col;
+      return codes[i] == level && mask[i] != 0;
+    };
+    for (int i = 0; i < n; ++i) {
+      if (region[i] < 0) continue;
+      const Cell c = map.cellOf(i);
+      if (!inLevel(c.row, c.col - 1)) ++row_runs[region[i]];
+      if (!inLevel(c.row - 1, c.col)) ++col_runs[region[i]];
+    }
+    for (int i = 0; i < n; ++i) {
+      if (region[i] < 0) continue;
+      (col_runs[region[i]] < row_runs[region[i]] ? in_cols : in_rows)[i] = 1;
+    }
+  }
+  std::vector<SwathField> fields;
+  decomposeAlong(map, level, SwathHeading::Rows, in_rows, fields, stop);
+  decomposeAlong(map, level, SwathHeading::Columns, in_cols, fields, stop);
+  return fields;
+}
+
+namespace {
+
+// How a field is flown: from its first or last pass (reverse), the first pass forwards along
+// its line or backwards; serpentine after that.
+struct FieldVisit {
+  int field = 0;
+  int option = 0;  // bit 0: start at the last pass; bit 1: first pass flown backwards
+};
+
+struct FieldEnds {
+  Cell entry, exit;
+};
+
+FieldEnds fieldEnds(const SwathField& f, int option) {
+  const int p = f.passes();
+  const bool reverse = option & 1;
+  const bool backwards = option & 2;
+  const int first = reverse ? p - 1 : 0;
+  const int last = reverse ? 0 : p - 1;
+  const bool last_backwards = backwards != ((p - 1) % 2 == 1);
+  const auto& fr = f.runs[first];
+  const auto& lr = f.runs[last];
+  FieldEnds ends;
+  ends.entry = f.cell(f.first_line + first, backwards ? fr.second : fr.first);
+  ends.exit = f.cell(f.first_line + last, last_backwards ? lr.first : lr.second);
+  return ends;
+}
+
+// The same field flown the other way round: its exit becomes the entry.
+int reversedOption(const SwathField& f, int option) {
+  const bool backwards = option & 2;
+  const bool last_backwards = backwards != ((f.passes() - 1) % 2 == 1);
+  return (option & 1 ? 0 : 1) | (last_backwards ? 0 : 2);
+}
+
+double octile(Cell a, Cell b) {
+  const int dr = std::abs(a.row - b.row), dc = std::abs(a.col - b.col);
+  return std::max(dr, dc) + (grid::kSqrt2 - 1.0) * std::min(dr, dc);
+}
+
+// Order and orientation of one level's fields: nearest neighbour over entry corners (a bucket
+// grid keeps it near-linear), then windowed 2-opt and Or-opt on the open tour, then the best
+// orientation of every field for that order (exact: a 4-state dynamic programme).
+class FieldTour {
+ public:
+  FieldTour(const grid::TaskMap& map, const std::vector<SwathField>& fields, Cell from,
+            const std::function<bool()>& stop)
+      : map_(map), fields_(fields), from_(from), stop_(stop) {}
+
+  std::vector<FieldVisit> plan(int rounds) {
+    std::vector<FieldVisit> tour = nearestNeighbour();
+    for (int round = 0; round < rounds && !stopped(stop_); ++round) {
+      bool better = twoOpt(tour);
+      better = orOpt(tour) || better;
+      better = orient(tour) || better;
+      if (!better) break;
+    }
+    return tour;
+  }
+
+ private:
+  static constexpr int kBucket = 16;
+  static constexpr int kWindow = 40;
+
+  FieldEnds ends(const FieldVisit& v) const { return fieldEnds(fields_[v.field], v.option); }
+  Cell exitOf(const std::vector<FieldVisit>& tour, int i) const {
+    return i < 0 ? from_ : ends(tour[i]).exit;
+  }
+  double link(const std::vector<FieldVisit>& tour, int i) const {  // exit of i-1 to entry of i
+    return octile(exitOf(tour, i - 1), ends(tour[i]).entry);
+  }
+
+  std::vector<FieldVisit> nearestNeighbour() {
+    const int n = static_cast<int>(fields_.size());
+    const int brows = map_.rows() / kBucket + 1, bcols = map_.cols() / kBucket + 1;
+    std::vector<std::vector<FieldVisit>> buckets(static_cast<std::size_t>(brows) * bcols);
+    for (int f = 0; f < n; ++f) {
+      for (int option = 0; option < 4; ++option) {
+        const Cell e = fieldEnds(fields_[f], option).entry;
+        buckets[(e.row / kBucket) * bcols + e.col / kBucket].push_back({f, option});
+      }
+    }
+    std::vector<std::uint8_t> used(n, 0);
+    std::vector<FieldVisit> tour;
+    tour.reserve(n);
+    Cell here = from_;
+    for (int k = 0; k < n; ++k) {
+      if ((k & 255) == 0 && stopped(stop_)) {
+        // Stopped: the rest in index order, so every field is still in the tour.
+        for (int f = 0; f < n; ++f) {
+          if (!used[f]) tour.push_back({f, 0});
+        }
+        return tour;
+      }
+      const int br = here.row / kBucket, bc = here.col / kBucket;
+      FieldVisit best{-1, 0};
+      double best_d = std::numeric_limits<double>::infinity();
+      const int max_ring = std::max(brows, bcols);
+      for (int ring = 0; ring <= max_ring; ++ring) {
+        // Every point in ring r is at least (r - 1) * kBucket away.
+        if (best.field >= 0 && (ring - 1) * kBucket > best_d) break;
+        for (int r = br - ring; r <= br + ring; ++r) {
+          if (r < 0 || r >= brows) continue;
+          const bool edge_row = r == br - ring || r == br + ring;
+          for (int c = bc - ring; c <= bc + ring; c += edge_row ? 1 : 2 * std::max(ring, 1)) {
+            if (c < 0 || c >= bcols) continue;
+            std::vector<FieldVisit>& bucket = buckets[r * bcols + c];
+            // Drop used fields as they are met so crowded buckets do not stay expensive.
+            bucket.erase(std::remove_if(bucket.begin(), bucket.end(),
+                                        [&](const FieldVisit& v) { return used[v.field] != 0; }),
+                         bucket.end());
+            for (const FieldVisit& v : bucket) {
+              const double d = octile(here, ends(v).entry);
+              if (d < best_d - kEps || (std::abs(d - best_d) <= kEps &&
+                                        (v.field < best.field ||
+                                         (v.field == best.field && v.option < best.option)))) {
+                best_d = d;
+                best = v;
+              }
+            }
+          }
+        }
+      }
+      used[best.field] = 1;
+      tour.push_back(best);
+      here = ends(best).exit;
+    }
+    return tour;
+  }
+
+  // Reverses tour[i..j] (flying each field the other way round) when that shortens the links.
+  bool twoOpt(std::vector<FieldVisit>& tour) {
+    const int n = static_cast<int>(tour.size());
+    bool improved = false;
+    for (int i = 0; i < n; ++i) {
+      if ((i & 255) == 0 && stopped(stop_)) return improved;
+      for (int j = i + 1; j < std::min(n, i + kWindow); ++j) {
+        const Cell a = exitOf(tour, i - 1);
+        const double before = octile(a, ends(tour[i]).entry) +
+                              (j + 1 < n ? octile(ends(tour[j]).exit, ends(tour[j + 1]).entry) : 0);
+        // Reversed, tour[j] flown backwards comes first: its old exit is the new entry.
+        const double after = octile(a, ends(tour[j]).exit) +
+                             (j + 1 < n ? octile(ends(tour[i]).entry, ends(tour[j + 1]).entry) : 0);
+        if (after < before - 1e-7) {
+          std::reverse(tour.begin() + i, tour.begin() + j + 1);
+          for (int k = i; k <= j; ++k) {
+            tour[k].option = reversedOption(fields_[tour[k].field], tour[k].option);
+          }
+          improved = true;
+        }
+      }
+    }
+    return improved;
+  }
+
+  // Moves one field to a better place within the window, in its best orientation there.
+  bool orOpt(std::vector<FieldVisit>& tour) {
+    const int n = static_cast<int>(tour.size());
+    bool improved = false;
+    for (int i = 0; i < n; ++i) {
+      if ((i & 255) == 0 && stopped(stop_)) return improved;
+      const Cell prev = exitOf(tour, i - 1);
+      const bool has_next = i + 1 < n;
+      const double removed = link(tour, i) + (has_next ? link(tour, i + 1) : 0.0) -
+                             (has_next ? octile(prev, ends(tour[i + 1]).entry) : 0.0);
+      double best_gain = 1e-7;
+      int best_at = -1, best_option = 0;
+      const int lo = std::max(0, i - kWindow), hi = std::min(n, i + kWindow);
+      for (int at = lo; at <= hi; ++at) {  // insert before old index `at` (after at - 1)
+        if (at == i || at == i + 1) continue;
+        const Cell a = exitOf(tour, at - 1);
+        const bool has_b = at < n;
+        const Cell b = has_b ? ends(tour[at]).entry : Cell{};
+        for (int option = 0; option < 4; ++option) {
+          const FieldEnds e = fieldEnds(fields_[tour[i].field], option);
+          const double added =
+              octile(a, e.entry) + (has_b ? octile(e.exit, b) - octile(a, b) : 0.0);
+          if (removed - added > best_gain) {
+            best_gain = removed - added;
+            best_at = at;
+            best_option = option;
+          }
+        }
+      }
+      if (best_at >= 0) {
+        FieldVisit moved{tour[i].field, best_option};
+        tour.erase(tour.begin() + i);
+        tour.insert(tour.begin() + (best_at > i ? best_at - 1 : best_at), moved);
+        improved = true;
+      }
+    }
+    return improved;
+  }
+
+  // For the fixed order, the orientation of every field that minimises the summed links.
+  bool orient(std::vector<FieldVisit>& tour) {
+    const int n = static_cast<int>(tour.size());
+    if (n == 0) return false;
+    std::vector<std::array<double, 4>> cost(n);
+    std::vector<std::array<int, 4>> from(n);
+    for (int o = 0; o < 4; ++o) {
+      cost[0][o] = octile(from_, fieldEnds(fields_[tour[0].field], o).entry);
+    }
+    for (int i = 1; i < n; ++i) {
+      for (int o = 0; o < 4; ++o) {
+        const Cell entry = fieldEnds(fields_[tour[i].field], o).entry;
+        cost[i][o] = std::numeric_limits<double>::infinity();
+        for (int p = 0; p < 4; ++p) {
+          const double c = cost[i - 1][p] + octile(fieldEnds(fields_[tour[i - 1].field], p).exit,
+                                                   entry);
+          if (c < cost[i][o] - 1e-12) {
+            cost[i][o] = c;
+            from[i][o] = p;
+          }
+        }
+      }
+    }
+    int o = static_cast<int>(std::min_element(cost[n - 1].begin(), cost[n - 1].end()) -
+                             cost[n - 1].begin());
+    double old_cost = link(tour, 0);
+    for (int i = 1; i < n; ++i) old_cost += link(tour, i);
+    if (cost[n - 1][o] >= old_cost - 1e-7) return false;
+    for (int i = n - 1; i >= 0; --i) {
+      tour[i].option = o;
+      if (i > 0) o = from[i][o];
+    }
+    return true;
+  }
+
+  const grid::TaskMap& map_;
+  const std::vector<SwathField>& fields_;
+  Cell from_;
+  const std::function<bool()>& stop_;
+};
+
+// A* for transits with extra cost on ground that should not be crossed: sprayed cells (every
+// crossing is a repeated visit) and unsprayed cells of the current level (crossing would spray
+// them out of pass order). Costs are >= the move length, so the octile heuristic stays exact.
+class TransitFinder {
+ public:
+  TransitFinder(const Environment& env, const SwathSettings& s)
+      : env_(env),
+        map_(env.map()),
+        sprayed_(s.sprayed_detour),
+        uncovered_(s.uncovered_detour),
+        g_(map_.cellCount(), 0.0),
+        parent_(map_.cellCount(), -1),
+        stamp_(map_.cellCount(), 0) {}
+
+  std::vector<Move> path(Cell from, Cell to) {
+    if (from == to) return {};
+    if (++generation_ == 0) {
+      std::fill(stamp_.begin(), stamp_.end(), 0);
+      generation_ = 1;
+    }
+    const int level = env_.currentLevel();
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+    const int start = map_.index(from), goal = map_.index(to);
+    stamp_[start] = generation_;
+    g_[start] = 0.0;
+    parent_[start] = -1;
+    open.push({octile(from, to), start});
+    while (!open.empty()) {
+      const auto [f, i] = open.top();
+      open.pop();
+      if (i == goal) break;
+      const Cell c = map_.cellOf(i);
+      const double g = g_[i];
+      if (f > g + octile(c, to) + 1e-9) continue;  // stale
+      for (Move m : grid::kAllMoves) {
+        const Cell nb = grid::step(c, m);
+        if (!map_.isFlyable(nb)) continue;
+        const int ni = map_.index(nb);
+        double factor = 1.0;
+        if (ni != goal && map_.isTask(nb) && env_.isReachable(nb)) {
+          if (env_.isCovered(nb)) {
+            factor += sprayed_;
+          } else if (map_.level(nb) == level) {
+            factor += uncovered_;
+          }
+        }
+        const double ng = g + grid::moveLength(m) * factor;
+        if (stamp_[ni] != generation_ || ng < g_[ni] - 1e-12) {
+          stamp_[ni] = generation_;
+          g_[ni] = ng;
+          parent_[ni] = grid::moveIndex(m);
+          open.push({ng + octile(nb, to), ni});
+        }
+      }
+    }
+    if (stamp_[goal] != generation_) {
+      throw PlanningError("swath: no flyable path to row " + std::to_string(to.row) + ", col " +
+                          std::to_string(to.col));
+    }
+    std::vector<Move> moves;
+    for (int i = goal; i != start;) {
+      const Move m = static_cast<Move>(parent_[i]);
+      moves.push_back(m);
+      const Cell c = map_.cellOf(i);
+      i = map_.index({c.row - grid::rowDelta(m), c.col - grid::colDelta(m)});
+    }
+    std::reverse(moves.begin(), moves.end());
+    return moves;
+  }
+
+ private:
+  const Environment& env_;
+  const grid::TaskMap& map_;
+  double sprayed_, uncovered_;
+  std::vector<double> g_;
+  std::vector<int> parent_;
+  std::vector<unsigned> stamp_;
+  unsigned generation_ = 0;
+};
+
+class SwathPlanner : public Planner {
+ public:
+  PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) override {
+    const auto started = std::chrono::steady_clock::now();
+    const std::function<bool()> should_stop = [&] { return stop.shouldStop(); };
+    Environment env(*problem.map, problem.settings, problem.seed);
+    const SwathSettings& s = problem.settings.swath;
+    const HeadingChoice choice = s.heading == "rows"      ? HeadingChoice::Rows
+                                 : s.heading == "columns" ? HeadingChoice::Columns
+                                                          : HeadingChoice::Auto;
+    Flight flight(env, s, stop);
+    std::vector<std::uint8_t> mask(problem.map->cellCount());
+    for (int i = 0; i < problem.map->cellCount(); ++i) {
+      mask[i] = env.isReachable(problem.map->cellOf(i));
+    }
+
+    // Plan every level up front: level k's tour starts where level k-1's ends.
+    Cell from = env.position();
+    for (int level = 1; level <= problem.map->levels() && !stop.shouldStop(); ++level) {
+      std::vector<SwathField> fields = decomposeLevel(*problem.map, level, mask, choice,
+                                                      should_stop);
+      if (fields.empty()) continue;
+      FieldTour tour(*problem.map, fields, from, should_stop);
+      const std::vector<FieldVisit> order = tour.plan(s.improvement_rounds);
+      if (!order.empty()) from = fieldEnds(fields[order.back().field], order.back().option).exit;
+      flight.addLevel(std::move(fields), order);
+    }
+    flight.fly();
+
+    PlanResult result;
+    result.route = env.toRoute("swath");
+    result.route.seed = problem.seed;
+    result.route.map_path = problem.map_path;
+    result.route.planning_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    switch (result.route.status) {
+      case grid::RouteStatus::Complete:
+        result.status = PlanStatus::Complete;
+        break;
+      case grid::RouteStatus::Incomplete:
+        result.status = PlanStatus::Incomplete;
+        if (stop.shouldStop() || flight.stopped()) {
+          result.route.status_message =
+              "the time limit or Ctrl-C stopped planning: " + result.route.status_message;
+        }
+        break;
+      case grid::RouteStatus::Crashed:
+        result.status = PlanStatus::Failed;
+        break;
+    }
+    if (env.termination() == Termination::Stranded) {
+      result.status = PlanStatus::Failed;
+      result.route.status_message =
+          "stranded: a full battery cannot reach the remaining cells and return to a station; "
+          "raise the battery capacity or add a station";
+    }
+    result.message = result.route.status_message;
+    return result;
+  }
+
+ private:
+  // Flies the planned passes through the environment.
+  class Flight {
+   public:
+    Flight(Environment& env, const SwathSettings& s, const StopCondition& stop)
+        : env_(env),
+          model_(env.energyModel()),
+          stop_(stop),
+          transit_(env, s),
+          split_cells_(s.split_share * model_.tankCapacity() /
+                       std::max(model_.dosePerCell(), 1e-12)) {}
+
+    void addLevel(std::vector<SwathField> fields, const std::vector<FieldVisit>& order) {
+      levels_.push_back({std::move(fields), order});
+    }
+    bool stopped() const { return stopped_; }
+
+    void fly() {
+      for (const PlannedLevel& planned : levels_) {
+        for (const FieldVisit& visit : planned.order) {
+          const SwathField& f = planned.fields[visit.field];
+          if (!finishHigherLevels(f.level)) return;
+          if (env_.currentLevel() != f.level) break;  // level already done (or none left)
+          const int p = f.passes();
+          const bool reverse = visit.option & 1;
+          bool backwards = visit.option & 2;
+          for (int k = 0; k < p; ++k, backwards = !backwards) {
+            const int i = reverse ? p - 1 - k : k;
+            const auto [b, e] = f.runs[i];
+            std::vector<Cell> cells;
+            cells.reserve(e - b + 1);
+            for (int pos = 0; pos <= e - b; ++pos) {
+              cells.push_back(f.cell(f.first_line + i, backwards ? e - pos : b + pos));
+            }
+            if (!flyPass(cells)) return;
+          }
+        }
+      }
+      finishHigherLevels(grid::kMaxLevels + 1);
+    }
+
+   private:
+    struct PlannedLevel {
+      std::vector<SwathField> fields;
+      std::vector<FieldVisit> order;
+    };
+
+    bool halted() {
+      if (env_.done()) return true;
+      if (stop_.shouldStop()) stopped_ = true;
+      return stopped_;
+    }
+
+    // Whatever a higher level still has (cells crossed with an empty tank, a trip forced by
+    // noise) is finished first, cell by cell in row-major order, so the priority rule holds.
+    bool finishHigherLevels(int level) {
+      while (!halted() && env_.currentLevel() > 0 && env_.currentLevel() < level) {
+        const int current = env_.currentLevel();
+        const grid::TaskMap& map = env_.map();
+        bool any = false;
+        for (int i = 0; i < map.cellCount() && !halted() && env_.currentLevel() == current; ++i) {
+          const Cell c = map.cellOf(i);
+          if (map.level(c) != current || !env_.isReachable(c) || env_.isCovered(c)) continue;
+          any = true;
+          if (!flyPass({c})) return false;
+        }
+        if (!any) break;
+      }
+      return !halted();
+    }
+
+    int heading() const {
+      const auto& t = env_.trajectory();
+      if (t.empty() || t.back().event == grid::StepEvent::Recharge) return -1;
+      return grid::moveIndex(t.back().move);
+    }
+
+    bool fresh() const {
+      return env_.map().isStation(env_.position()) &&
+             env_.battery() >= model_.batteryCapacity() - kEps &&
+             env_.payload() >= model_.tankCapacity() - kEps;
+    }
+
+    // How many of `cells` (a straight pass after the transit `path`) can be flown from here and
+    // still leave the way home with the reserve, as the environment will check it; 0 when the
+    // transit itself does not fit.
+    int cellsThatFit(const std::vector<Move>& path, const std::vector<Cell>& cells) const {
+      const grid::TaskMap& map = env_.map();
+      const bool guarded = !map.stations().empty();
+      double battery = env_.battery(), payload = env_.payload();
+      int heading = this->heading();
+      const int level = env_.currentLevel();
+      const double reserve = model_.reserve() * model_.batteryCapacity();
+      const double sigma = env_.settings().energy.noise_sigma;
+      int moves = 0;
+      Cell at = env_.position();
+      auto fly = [&](Move m, bool pass_cell) {
+        const Cell next = grid::step(at, m);
+        const bool target = map.level(next) == level && env_.isReachable(next) &&
+                            !env_.isCovered(next) &&
+                            std::find(covered_.begin(), covered_.end(), next) == covered_.end();
+        if (pass_cell && target && payload + kEps < model_.dosePerCell()) return false;
+        const bool spray = target && payload + kEps >= model_.dosePerCell();
+        const double after = battery - model_.moveEnergy(m, payload, spray, turnDegrees(heading, m));
+        ++moves;
+        const double margin = sigma > 0 ? 3.0 * sigma * std::sqrt(double(moves)) : 0.0;
+        if (guarded && !map.isStation(next) &&
+            after - env_.returnEnergyBound(next, payload, grid::moveIndex(m)) < reserve + margin) {
+          return false;
+        }
+        battery = after;
+        heading = grid::moveIndex(m);
+        if (spray) {
+          payload = std::max(0.0, payload - model_.dosePerCell());
+          covered_.push_back(next);
+        }
+        if (map.isStation(next)) {
+          battery = model_.batteryCapacity();
+          payload = model_.tankCapacity();
+          heading = -1;
+        }
+        at = next;
+        return true;
+      };
+      covered_.clear();
+      // The transit ends on the pass's first cell (and sprays it).
+      for (Move m : path) {
+        if (!fly(m, false)) return 0;
+      }
+      int fit = 1;
+      for (std::size_t k = 1; k < cells.size(); ++k) {
+        const auto m = grid::moveBetween(at, cells[k]);
+        if (!m || !fly(*m, true)) break;
+        ++fit;
+      }
+      return fit;
+    }
+
+    // Flies `from` -> the path's end, move by move; false when a station trip intervened or the
+    // episode ended.
+    bool flyMoves(const std::vector<Move>& moves) {
+      for (Move m : moves) {
+        if (halted()) return false;
+        const Cell expected = grid::step(env_.position(), m);
+        env_.step(m);
+        if (env_.position() != expected) return false;
+      }
+      return !halted();
+    }
+
+    // Home by a transit that avoids sprayed ground, to the station the environment's own way
+    // home leads to; the environment takes over if the detour gets too expensive.
+    void goHome() {
+      if (env_.map().isStation(env_.position())) return;
+      Cell station;
+      env_.returnPath(env_.position(), &station);
+      if (!env_.map().isStation(station)) {
+        env_.returnToStation();
+        return;
+      }
+      flyMoves(transit_.path(env_.position(), station));
+      if (!halted() && !env_.map().isStation(env_.position())) env_.returnToStation();
+    }
+
+    // One straight pass (cells in flying order). Before it starts, the pass must fit in what is
+    // left of the sortie; if it does not, the UAV goes home first, unless the pass is longer than
+    // a sortie or enough of it fits (swath.split_share): then the part that fits is flown.
+    bool flyPass(const std::vector<Cell>& cells) {
+      std::size_t next = 0;
+      int attempts = 0;
+      while (!halted()) {
+        while (next < cells.size() && env_.isCovered(cells[next])) ++next;
+        std::size_t last = cells.size();
+        while (last > next && env_.isCovered(cells[last - 1])) --last;
+        if (next >= last) return true;
+        if (env_.currentLevel() != env_.map().level(cells[next])) return true;
+        const std::vector<Cell> rest(cells.begin() + next, cells.begin() + last);
+        const std::vector<Move> path = transit_.path(env_.position(), rest.front());
+        const int fit = cellsThatFit(path, rest);
+        const int want = static_cast<int>(rest.size());
+        int fly = want;
+        if (fit < want) {
+          if (!fresh() && fit < std::max(1.0, split_cells_)) {
+            goHome();
+            if (++attempts > 3) fly = want;  // the environment decides (stranded, say)
+            else continue;
+          } else {
+            fly = std::max(fit, 1);  // fresh: at least try; the environment guards the flight
+          }
+        }
+        if (!flyMoves(path)) continue;  // a station trip intervened: plan again from there
+        bool interrupted = false;
+        for (int k = 1; k < fly; ++k) {
+          const auto m = grid::moveBetween(env_.position(), rest[k]);
+          if (!m) {
+            interrupted = true;
+            break;
+          }
+          const Cell expected = rest[k];
+          env_.step(*m);
+          if (halted()) return false;
+          if (env_.position() != expected) {
+            interrupted = true;
+            break;
+          }
+        }
+        if (interrupted) continue;
+        if (fly < want) goHome();
+      }
+      return false;
+    }
+
+    Environment& env_;
+    const EnergyModel& model_;
+    const StopCondition& stop_;
+    TransitFinder transit_;
+    double split_cells_;
+    std::vector<PlannedLevel> levels_;
+    bool stopped_ = false;
+    mutable std::vector<Cell> covered_;
+  };
+};
+
+}  // namespace
+
+std::unique_ptr<Planner> makeSwathPlanner() { return std::make_unique<SwathPlanner>(); }
+
+}  // namespace hcpp::planner

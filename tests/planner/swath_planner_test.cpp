@@ -1,0 +1,286 @@
+// The swath planner: the boustrophedon decomposition, straight serpentine passes, the priority
+// order, pass-end sortie breaks, the stop condition, and the passes metric on hand-made routes.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <map>
+#include <random>
+#include <set>
+
+#include "../planner/paper_settings.h"
+#include "grid/map_format.h"
+#include "planner/metrics.h"
+#include "planner/planner.h"
+#include "planner/swath_planner.h"
+#include "planner/validator.h"
+
+namespace hcpp::planner {
+namespace {
+
+using grid::Cell;
+
+PlanResult planSwath(const grid::TaskMap& map, const PlannerSettings& settings,
+                     const StopCondition& stop = StopCondition()) {
+  PlanningProblem problem;
+  problem.map = &map;
+  problem.settings = settings;
+  return makePlanner("swath")->plan(problem, stop);
+}
+
+std::vector<std::uint8_t> everywhere(const grid::TaskMap& map) {
+  return std::vector<std::uint8_t>(map.cellCount(), 1);
+}
+
+// Each field: consecutive lines, one run per line, each run overlapping the next; every cell of
+// the level in exactly one pass.
+void expectExactDecomposition(const grid::TaskMap& map, int level,
+                              const std::vector<SwathField>& fields) {
+  std::map<int, int> seen;
+  for (const SwathField& f : fields) {
+    EXPECT_EQ(f.level, level);
+    ASSERT_GT(f.passes(), 0);
+    for (int i = 0; i < f.passes(); ++i) {
+      const auto [b, e] = f.runs[i];
+      ASSERT_LE(b, e);
+      if (i > 0) {
+        const auto [pb, pe] = f.runs[i - 1];
+        EXPECT_TRUE(b <= pe && pb <= e) << "passes " << i - 1 << " and " << i << " do not overlap";
+      }
+      for (int pos = b; pos <= e; ++pos) {
+        const Cell c = f.cell(f.first_line + i, pos);
+        ASSERT_TRUE(map.inBounds(c));
+        EXPECT_EQ(map.level(c), level);
+        ++seen[map.index(c)];
+      }
+    }
+  }
+  int level_cells = 0;
+  for (int i = 0; i < map.cellCount(); ++i) {
+    if (map.level(map.cellOf(i)) != level) continue;
+    ++level_cells;
+    EXPECT_EQ(seen[i], 1) << "cell " << i << " in " << seen[i] << " passes";
+  }
+  EXPECT_EQ(static_cast<int>(seen.size()), level_cells);
+}
+
+TEST(SwathDecomposition, CoversEveryCellOfEachLevelExactlyOnce) {
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int rows = 3 + static_cast<int>(rng() % 12), cols = 3 + static_cast<int>(rng() % 12);
+    grid::TaskMap map(rows, cols, 3);
+    for (int r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        const int roll = static_cast<int>(rng() % 10);
+        if (roll < 6) map.set({r, c}, grid::CellClass::priority(1 + roll % 3));
+        if (roll == 9) map.set({r, c}, grid::CellClass::obstacle());
+      }
+    }
+    for (int level = 1; level <= 3; ++level) {
+      for (HeadingChoice choice : {HeadingChoice::Auto, HeadingChoice::Rows, HeadingChoice::Columns}) {
+        expectExactDecomposition(map, level, decomposeLevel(map, level, everywhere(map), choice));
+      }
+    }
+  }
+}
+
+TEST(SwathDecomposition, AutoPicksTheHeadingWithFewerPasses) {
+  // Tall and narrow: 2 columns beat 9 rows.
+  const grid::TaskMap tall = grid::parseMap(
+      "S...\n.11.\n.11.\n.11.\n.11.\n.11.\n.11.\n.11.\n.11.\n.11.\n", "tall.map");
+  const std::vector<SwathField> fields =
+      decomposeLevel(tall, 1, everywhere(tall), HeadingChoice::Auto);
+  ASSERT_EQ(fields.size(), 1u);
+  EXPECT_EQ(fields[0].heading, SwathHeading::Columns);
+  EXPECT_EQ(fields[0].passes(), 2);
+}
+
+TEST(SwathDecomposition, AConcaveFieldIsSplitNotDoubleCovered) {
+  // A U open to the north: two arms and the base are three boustrophedon cells along rows.
+  const grid::TaskMap u = grid::parseMap(
+      "S.......\n"
+      ".11..11.\n"
+      ".11..11.\n"
+      ".11..11.\n"
+      ".111111.\n",
+      "u.map");
+  const std::vector<SwathField> fields = decomposeLevel(u, 1, everywhere(u), HeadingChoice::Rows);
+  EXPECT_EQ(fields.size(), 3u);
+  expectExactDecomposition(u, 1, fields);
+
+  PlannerSettings settings = paperSettings();
+  settings.energy.battery_capacity = 1e6;  // one sortie
+  settings.energy.dose_per_cell = 1e-3;
+  settings.swath.heading = "rows";
+  const PlanResult result = planSwath(u, settings);
+  ASSERT_EQ(result.status, PlanStatus::Complete) << result.message;
+  EXPECT_TRUE(validateRoute(u, result.route, settings).ok());
+  // No cell sprayed twice (the environment sprays a cell once) and no zig-zag over sprayed
+  // ground between the arms.
+  EXPECT_EQ(result.route.metrics.covered, u.taskCellCount());
+  EXPECT_LE(result.route.metrics.repeats, 1);
+}
+
+TEST(SwathPlanner, ARectangleIsFlownInStraightSerpentinePasses) {
+  // 6 rows of 10: six east-west passes, joined by two 90-degree turns each; not one step wasted.
+  std::string text = "S1111111111\n";
+  for (int r = 1; r < 6; ++r) text += ".1111111111\n";
+  const grid::TaskMap map = grid::parseMap(text, "rect.map");
+  PlannerSettings settings = paperSettings();
+  settings.energy.battery_capacity = 1e6;
+  settings.energy.dose_per_cell = 1e-3;
+  const PlanResult result = planSwath(map, settings);
+  ASSERT_EQ(result.status, PlanStatus::Complete) << result.message;
+  const ValidationReport report = validateRoute(map, result.route, settings);
+  EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+  const grid::RouteMetrics& m = result.route.metrics;
+  EXPECT_EQ(m.passes, 6);
+  EXPECT_EQ(m.turns, 2 * (m.passes - 1));
+  EXPECT_DOUBLE_EQ(m.turn_angle_deg, 180.0 * (m.passes - 1));
+  EXPECT_EQ(m.path_length, 60);
+  EXPECT_EQ(m.repeats, 0);
+  // Every pass is one row flown straight: all its moves but the first go the same way.
+  for (const grid::RouteStep& s : result.route.steps) {
+    EXPECT_TRUE(s.move == grid::Move::E || s.move == grid::Move::W || s.move == grid::Move::S)
+        << grid::moveName(s.move);
+  }
+}
+
+TEST(SwathPlanner, PriorityOrderHoldsAndRoutesValidate) {
+  std::mt19937_64 rng(3);
+  for (int trial = 0; trial < 10; ++trial) {
+    grid::TaskMap map(14, 16, 3);
+    for (int r = 0; r < 14; ++r) {
+      for (int c = 0; c < 16; ++c) {
+        const int roll = static_cast<int>(rng() % 12);
+        if (roll < 7) map.set({r, c}, grid::CellClass::priority(1 + (r / 5 + c / 6 + roll) % 3));
+        if (roll == 11) map.set({r, c}, grid::CellClass::obstacle());
+      }
+    }
+    map.set({0, 0}, grid::CellClass::nonTask());
+    map.setStart({0, 0});
+    for (const bool physical : {false, true}) {
+      PlannerSettings settings = physical ? PlannerSettings() : paperSettings();
+      const PlanResult result = planSwath(map, settings);
+      const ValidationReport report = validateRoute(map, result.route, settings);
+      EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+      EXPECT_EQ(result.route.metrics.priority_violations, 0);
+      EXPECT_EQ(result.route.metrics.covered + static_cast<int>(result.route.unreachable.size()),
+                map.taskCellCount());
+      // Covers never go back up a level.
+      int level = 1;
+      for (const grid::RouteStep& s : result.route.steps) {
+        if (s.event != grid::StepEvent::Cover) continue;
+        EXPECT_GE(s.level, level);
+        level = s.level;
+      }
+    }
+  }
+}
+
+TEST(SwathPlanner, SortiesEndAtPassEndsOnASmallBattery) {
+  // 8 passes of 11 cells; the paper's battery (90) and tank (50 cells) cover about 3 a sortie.
+  std::string text = "B...........\n";
+  for (int r = 0; r < 8; ++r) text += ".11111111111\n";
+  const grid::TaskMap map = grid::parseMap(text, "rows.map");
+  const PlannerSettings settings = paperSettings();
+  const PlanResult result = planSwath(map, settings);
+  ASSERT_EQ(result.status, PlanStatus::Complete) << result.message;
+  const ValidationReport report = validateRoute(map, result.route, settings);
+  EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+  EXPECT_GE(result.route.metrics.recharges, 1);
+  // Every pass (row) is sprayed within one sortie: no break in the middle of one.
+  std::map<int, std::set<int>> sorties_of_row;
+  for (const grid::RouteStep& s : result.route.steps) {
+    if (s.event == grid::StepEvent::Cover) sorties_of_row[s.cell.row].insert(s.segment);
+  }
+  ASSERT_EQ(sorties_of_row.size(), 8u);
+  for (const auto& [row, segments] : sorties_of_row) {
+    EXPECT_EQ(segments.size(), 1u) << "row " << row << " is split across sorties";
+  }
+  EXPECT_EQ(result.route.metrics.passes, 8);
+}
+
+TEST(SwathPlanner, PassesLongerThanASortieAreSplitNotStranded) {
+  // One row of 80 cells; a tank sprays 50: the pass must be split.
+  const grid::TaskMap map =
+      grid::parseMap("B" + std::string(80, '1') + "\n." + std::string(80, '.') + "\n", "long.map");
+  PlannerSettings settings = paperSettings();
+  settings.energy.battery_capacity = 400;
+  const PlanResult result = planSwath(map, settings);
+  ASSERT_EQ(result.status, PlanStatus::Complete) << result.message;
+  EXPECT_TRUE(validateRoute(map, result.route, settings).ok());
+  EXPECT_GE(result.route.metrics.recharges, 1);
+}
+
+TEST(SwathPlanner, StopConditionEndsPlanningSoon) {
+  grid::TaskMap map(600, 600, 2);
+  for (int r = 1; r < 600; ++r) {
+    for (int c = 0; c < 600; ++c) map.set({r, c}, grid::CellClass::priority(1 + (r / 40 + c / 40) % 2));
+  }
+  map.setStart({0, 0});
+  const PlannerSettings settings;
+  const auto started = std::chrono::steady_clock::now();
+  const PlanResult result = planSwath(map, settings, StopCondition(std::chrono::milliseconds(300)));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  EXPECT_LT(seconds, 5.0);
+  EXPECT_EQ(result.status, PlanStatus::Incomplete);
+  EXPECT_NE(result.message.find("time limit"), std::string::npos) << result.message;
+}
+
+TEST(SwathPlanner, SameMapSameRoute) {
+  const grid::TaskMap map = grid::readMapFile(std::string(HCPP_SOURCE_DIR) +
+                                              "/sample_data/scenarios/three_level.map");
+  const PlannerSettings settings;
+  const PlanResult a = planSwath(map, settings);
+  const PlanResult b = planSwath(map, settings);
+  EXPECT_EQ(grid::routeToJson(a.route)["steps"], grid::routeToJson(b.route)["steps"]);
+}
+
+// Turns and passes counted on hand-made routes.
+TEST(RouteMetrics, PassesAndTurnsOfAHandMadeRoute) {
+  const grid::TaskMap map = grid::parseMap("S111\n.111\n", "hand.map");
+  const PlannerSettings settings = paperSettings();
+  const EnergyModel model(settings.energy, settings.uav, map.geo().cell_size);
+  using grid::Move;
+  using grid::StepEvent;
+  auto step = [](Move m, Cell c, StepEvent e) {
+    grid::RouteStep s;
+    s.move = m;
+    s.cell = c;
+    s.event = e;
+    return s;
+  };
+  // E E E (one pass), S (turn 90, a new pass starts), W W (turn 90, the same pass), then back
+  // E over a sprayed cell (a 180-degree turn, a transit over sprayed ground).
+  const std::vector<grid::RouteStep> steps = {
+      step(Move::E, {0, 1}, StepEvent::Cover), step(Move::E, {0, 2}, StepEvent::Cover),
+      step(Move::E, {0, 3}, StepEvent::Cover), step(Move::S, {1, 3}, StepEvent::Cover),
+      step(Move::W, {1, 2}, StepEvent::Cover), step(Move::W, {1, 1}, StepEvent::Cover),
+      step(Move::E, {1, 2}, StepEvent::Repeat)};
+  const grid::RouteMetrics m = computeMetrics(map, steps, {}, model);
+  EXPECT_EQ(m.passes, 2);
+  EXPECT_EQ(m.turns, 3);
+  EXPECT_DOUBLE_EQ(m.turn_angle_deg, 360.0);
+  EXPECT_DOUBLE_EQ(m.transit_over_sprayed, 1.0);
+  // A zig-zag: every change of heading after a pass's second cell starts a new pass.
+  const std::vector<grid::RouteStep> zigzag = {
+      step(Move::E, {0, 1}, StepEvent::Cover), step(Move::SE, {1, 2}, StepEvent::Cover),
+      step(Move::NE, {0, 3}, StepEvent::Cover), step(Move::S, {1, 3}, StepEvent::Cover)};
+  EXPECT_EQ(computeMetrics(map, zigzag, {}, model).passes, 2);
+}
+
+TEST(RouteMetrics, OlderRoutesWithoutPassesStillReadAndValidate) {
+  const grid::TaskMap map = grid::parseMap("S11\n", "old.map");
+  const PlannerSettings settings = paperSettings();
+  grid::Route route = planSwath(map, settings).route;
+  nlohmann::json j = grid::routeToJson(route);
+  j["metrics"].erase("passes");
+  j["metrics"].erase("transit_over_sprayed");
+  const grid::Route old = grid::routeFromJson(j, "old.json");
+  EXPECT_EQ(old.metrics.passes, -1);
+  EXPECT_TRUE(validateRoute(map, old, settings).ok());
+}
+
+}  // namespace
+}  // namespace hcpp::planner
