@@ -37,8 +37,8 @@ namespace hcpp::cli {
 
 namespace {
 
-const std::vector<std::string> kDefaultAlgos = {"astar",   "ga",   "dqn",      "ddqn",
-                                                "dueling", "d3qn", "moe-d3qn", "tsp"};
+const std::vector<std::string> kDefaultAlgos = {"astar", "ga",       "dqn", "ddqn", "dueling",
+                                                "d3qn",  "moe-d3qn", "tsp", "swath"};
 
 struct CompareOptions {
   std::vector<std::string> maps;
@@ -118,12 +118,12 @@ std::string statText(const Stat& s, int precision, double scale = 1.0, const cha
 // The paper's own figures (section 5 and Table 3 prose), on its maps, not ours.
 std::string paperRows(const std::string& map_stem) {
   if (map_stem == "two_level") {
-    return "| moe-d3qn (paper) | - | - | 0.8378 | 3.23 % | - | - | - | - | - | - |\n"
-           "| astar (paper) | - | - | - | 41.94 % | - | - | - | - | - | - |\n"
-           "| ga (paper) | - | - | - | 38.71 % | - | - | - | - | - | - |\n";
+    return "| moe-d3qn (paper) | - | - | 0.8378 | 3.23 % | - | - | - | - | - | - | - | - | - |\n"
+           "| astar (paper) | - | - | - | 41.94 % | - | - | - | - | - | - | - | - | - |\n"
+           "| ga (paper) | - | - | - | 38.71 % | - | - | - | - | - | - | - | - | - |\n";
   }
   if (map_stem == "three_level") {
-    return "| moe-d3qn (paper) | - | - | 0.8261 | 5.26 % | - | - | - | - | - | - |\n";
+    return "| moe-d3qn (paper) | - | - | 0.8261 | 5.26 % | - | - | - | - | - | - | - | - | - |\n";
   }
   return "";
 }
@@ -137,7 +137,7 @@ CommandRunner registerCompareCommand(CLI::App& app) {
   cmd->add_option("MAP", options->maps, "Task maps (.map or task-map GeoTIFF)")->required();
   cmd->add_option("--algos", options->algos,
                   "Comma-separated algorithms (default: astar,ga,dqn,ddqn,dueling,d3qn,moe-d3qn,"
-                  "tsp)");
+                  "tsp,swath)");
   cmd->add_option("--seeds", options->seeds, "Seeds 0..N-1 per algorithm and map")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
@@ -280,7 +280,8 @@ CommandRunner registerCompareCommand(CLI::App& app) {
        << " steps each. Rows marked (paper) are the paper's figures on its own maps.\n";
     csv << "map,algorithm,seeds,path_length,path_length_min,path_length_max,coverage_efficiency,"
            "coverage_efficiency_min,coverage_efficiency_max,redundancy_rate,coverage_rate,"
-           "recharges,energy,priority_violations,complete_runs,plan_seconds,train_seconds\n";
+           "recharges,energy,priority_violations,complete_runs,plan_seconds,train_seconds,turns,"
+           "passes,transit_over_sprayed\n";
     for (std::size_t m = 0; m < maps.size(); ++m) {
       const std::string map_stem = stem(options->maps[m]);
       const planner::CoverageBound bound = planner::coverageBound(maps[m]);
@@ -290,8 +291,9 @@ CommandRunner registerCompareCommand(CLI::App& app) {
          << std::setprecision(4) << bound.maxEfficiency() << std::defaultfloat
          << " (recharge trips not counted; see `hcpp info`).\n\n"
          << "| algorithm | complete | path length | coverage efficiency | redundancy | coverage "
-            "| recharges | energy | priority violations | plan time (s) | training time (s) |\n"
-         << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+            "| recharges | energy | priority violations | plan time (s) | training time (s) "
+            "| turns | passes | transit over sprayed |\n"
+         << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
       std::vector<geo::PlotSeries> curves;
       for (const std::string& algo : algos) {
         const auto found = records[m].find(algo);
@@ -314,18 +316,25 @@ CommandRunner registerCompareCommand(CLI::App& app) {
             collect([](const RunRecord& r) { return r.route.metrics.priority_violations; });
         const Stat plan_s = collect([](const RunRecord& r) { return r.route.planning_seconds; });
         const Stat train_s = collect([](const RunRecord& r) { return r.train_seconds; });
+        const Stat turns = collect([](const RunRecord& r) { return r.route.metrics.turns; });
+        const Stat passes = collect([](const RunRecord& r) { return r.route.metrics.passes; });
+        const Stat over =
+            collect([](const RunRecord& r) { return r.route.metrics.transit_over_sprayed; });
         int complete = 0;
         for (const RunRecord& r : runs) complete += r.route.status == grid::RouteStatus::Complete;
         md << "| " << algo << " | " << complete << "/" << runs.size() << " | "
            << statText(length, 0) << " | " << statText(eff, 4) << " | "
            << statText(red, 2, 100.0, " %") << " | " << statText(cov, 1, 100.0, " %") << " | "
            << statText(rech, 0) << " | " << statText(energy, 1) << " | " << statText(viol, 0)
-           << " | " << statText(plan_s, 3) << " | " << statText(train_s, 1) << " |\n";
+           << " | " << statText(plan_s, 3) << " | " << statText(train_s, 1) << " | "
+           << statText(turns, 0) << " | " << statText(passes, 0) << " | "
+           << statText(over, 2, 100.0, " %") << " |\n";
         csv << options->maps[m] << "," << algo << "," << runs.size() << "," << length.median << ","
             << length.low << "," << length.high << "," << eff.median << "," << eff.low << ","
             << eff.high << "," << red.median << "," << cov.median << "," << rech.median << ","
             << energy.median << "," << viol.median << "," << complete << "," << plan_s.median << ","
-            << train_s.median << "\n";
+            << train_s.median << "," << turns.median << "," << passes.median << "," << over.median
+            << "\n";
 
         // The picture shows the run whose path length is the median (the first such seed).
         const RunRecord* shown = &runs.front();

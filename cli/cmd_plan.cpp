@@ -1,4 +1,5 @@
-// `hcpp plan MAP --algo astar|ga|tsp -o route.json`: plan a route and print its metrics.
+// `hcpp plan MAP [--algo swath|tsp|astar|ga|...] -o route.json`: plan a route and print its
+// metrics. swath (straight passes, field scale) is the default; tsp optimises the step count.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -27,7 +28,7 @@ namespace {
 
 struct PlanOptions {
   std::string map_path;
-  std::string algo = "tsp";
+  std::string algo = "swath";
   std::uint64_t seed = 0;
   std::string output;
   double time_limit_s = 0;
@@ -55,6 +56,7 @@ void printRouteMetrics(std::ostream& out, const grid::Route& route) {
       << (si ? " L" : " payload units") << "\n";
   out << "  turns                " << m.turns << " (" << std::setprecision(0) << m.turn_angle_deg
       << " degrees in all)\n";
+  if (m.passes >= 0) out << "  passes               " << m.passes << " (straight spraying lines)\n";
   out << "  path length          " << m.path_length << " steps";
   // A gap or an efficiency of a route that leaves cells out would compare it with complete ones.
   if (complete) out << " (lower bound " << m.task_cells << ", gap " << m.lower_bound_gap << ")";
@@ -68,6 +70,10 @@ void printRouteMetrics(std::ostream& out, const grid::Route& route) {
   }
   out << "  redundancy rate      " << std::setprecision(2) << 100.0 * m.redundancy_rate << " % ("
       << m.repeats << " repeated visits)\n";
+  if (m.transit_over_sprayed >= 0) {
+    out << "  transit over sprayed " << std::setprecision(2) << 100.0 * m.transit_over_sprayed
+        << " % of the moves that spray nothing\n";
+  }
   out << "  coverage rate        " << 100.0 * m.coverage_rate << " %\n";
   out << "  recharges            " << m.recharges << "\n";
   out << "  energy used          " << m.energy_used << (si ? " Wh" : "") << "\n";

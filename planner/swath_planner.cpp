@@ -23,7 +23,9 @@ namespace {
 
 constexpr double kEps = 1e-9;
 
-bool stopped(const std::function<bool()>& stop) { return stop && stop(); }
+bool stopped(const std::function<bool()>& stop) {
+  return stop && stop();
+}
 
 // Runs of set cells along each line: the passes a heading would fly.
 struct Run {
@@ -208,6 +210,46 @@ double octile(Cell a, Cell b) {
   return std::max(dr, dc) + (grid::kSqrt2 - 1.0) * std::min(dr, dc);
 }
 
+// For fields flown in a fixed order from `from`, the orientation of each (entry corner and first
+// direction) that minimises the summed links: an exact 4-state dynamic programme. Returns
+// whether it changed `options` for the better.
+bool orientSequence(const std::vector<const SwathField*>& sequence, std::vector<int>& options,
+                    Cell from) {
+  const int n = static_cast<int>(sequence.size());
+  if (n == 0) return false;
+  std::vector<std::array<double, 4>> cost(n);
+  std::vector<std::array<int, 4>> previous(n);
+  for (int o = 0; o < 4; ++o) cost[0][o] = octile(from, fieldEnds(*sequence[0], o).entry);
+  for (int i = 1; i < n; ++i) {
+    std::array<Cell, 4> exits;
+    for (int p = 0; p < 4; ++p) exits[p] = fieldEnds(*sequence[i - 1], p).exit;
+    for (int o = 0; o < 4; ++o) {
+      const Cell entry = fieldEnds(*sequence[i], o).entry;
+      cost[i][o] = std::numeric_limits<double>::infinity();
+      for (int p = 0; p < 4; ++p) {
+        const double c = cost[i - 1][p] + octile(exits[p], entry);
+        if (c < cost[i][o] - 1e-12) {
+          cost[i][o] = c;
+          previous[i][o] = p;
+        }
+      }
+    }
+  }
+  double old_cost = octile(from, fieldEnds(*sequence[0], options[0]).entry);
+  for (int i = 1; i < n; ++i) {
+    old_cost += octile(fieldEnds(*sequence[i - 1], options[i - 1]).exit,
+                       fieldEnds(*sequence[i], options[i]).entry);
+  }
+  int o = static_cast<int>(std::min_element(cost[n - 1].begin(), cost[n - 1].end()) -
+                           cost[n - 1].begin());
+  if (cost[n - 1][o] >= old_cost - 1e-7) return false;
+  for (int i = n - 1; i >= 0; --i) {
+    options[i] = o;
+    if (i > 0) o = previous[i][o];
+  }
+  return true;
+}
+
 // Order and orientation of one level's fields: nearest neighbour over entry corners (a bucket
 // grid keeps it near-linear), then windowed 2-opt and Or-opt on the open tour, then the best
 // orientation of every field for that order (exact: a 4-state dynamic programme).
@@ -281,9 +323,9 @@ class FieldTour {
                          bucket.end());
             for (const FieldVisit& v : bucket) {
               const double d = octile(here, ends(v).entry);
-              if (d < best_d - kEps || (std::abs(d - best_d) <= kEps &&
-                                        (v.field < best.field ||
-                                         (v.field == best.field && v.option < best.option)))) {
+              if (d < best_d - kEps ||
+                  (std::abs(d - best_d) <= kEps &&
+                   (v.field < best.field || (v.field == best.field && v.option < best.option)))) {
                 best_d = d;
                 best = v;
               }
@@ -364,36 +406,14 @@ class FieldTour {
 
   // For the fixed order, the orientation of every field that minimises the summed links.
   bool orient(std::vector<FieldVisit>& tour) {
-    const int n = static_cast<int>(tour.size());
-    if (n == 0) return false;
-    std::vector<std::array<double, 4>> cost(n);
-    std::vector<std::array<int, 4>> from(n);
-    for (int o = 0; o < 4; ++o) {
-      cost[0][o] = octile(from_, fieldEnds(fields_[tour[0].field], o).entry);
+    std::vector<const SwathField*> sequence;
+    std::vector<int> options;
+    for (const FieldVisit& v : tour) {
+      sequence.push_back(&fields_[v.field]);
+      options.push_back(v.option);
     }
-    for (int i = 1; i < n; ++i) {
-      for (int o = 0; o < 4; ++o) {
-        const Cell entry = fieldEnds(fields_[tour[i].field], o).entry;
-        cost[i][o] = std::numeric_limits<double>::infinity();
-        for (int p = 0; p < 4; ++p) {
-          const double c = cost[i - 1][p] + octile(fieldEnds(fields_[tour[i - 1].field], p).exit,
-                                                   entry);
-          if (c < cost[i][o] - 1e-12) {
-            cost[i][o] = c;
-            from[i][o] = p;
-          }
-        }
-      }
-    }
-    int o = static_cast<int>(std::min_element(cost[n - 1].begin(), cost[n - 1].end()) -
-                             cost[n - 1].begin());
-    double old_cost = link(tour, 0);
-    for (int i = 1; i < n; ++i) old_cost += link(tour, i);
-    if (cost[n - 1][o] >= old_cost - 1e-7) return false;
-    for (int i = n - 1; i >= 0; --i) {
-      tour[i].option = o;
-      if (i > 0) o = from[i][o];
-    }
+    if (!orientSequence(sequence, options, from_)) return false;
+    for (std::size_t i = 0; i < tour.size(); ++i) tour[i].option = options[i];
     return true;
   }
 
@@ -417,7 +437,8 @@ class TransitFinder {
         parent_(map_.cellCount(), -1),
         stamp_(map_.cellCount(), 0) {}
 
-  std::vector<Move> path(Cell from, Cell to) {
+  // `plain`: the shortest path, no detours (when the battery is short).
+  std::vector<Move> path(Cell from, Cell to, bool plain = false) {
     if (from == to) return {};
     if (++generation_ == 0) {
       std::fill(stamp_.begin(), stamp_.end(), 0);
@@ -443,7 +464,7 @@ class TransitFinder {
         if (!map_.isFlyable(nb)) continue;
         const int ni = map_.index(nb);
         double factor = 1.0;
-        if (ni != goal && map_.isTask(nb) && env_.isReachable(nb)) {
+        if (!plain && ni != goal && map_.isTask(nb) && env_.isReachable(nb)) {
           if (env_.isCovered(nb)) {
             factor += sprayed_;
           } else if (map_.level(nb) == level) {
@@ -503,8 +524,8 @@ class SwathPlanner : public Planner {
     // Plan every level up front: level k's tour starts where level k-1's ends.
     Cell from = env.position();
     for (int level = 1; level <= problem.map->levels() && !stop.shouldStop(); ++level) {
-      std::vector<SwathField> fields = decomposeLevel(*problem.map, level, mask, choice,
-                                                      should_stop);
+      std::vector<SwathField> fields =
+          decomposeLevel(*problem.map, level, mask, choice, should_stop);
       if (fields.empty()) continue;
       FieldTour tour(*problem.map, fields, from, should_stop);
       const std::vector<FieldVisit> order = tour.plan(s.improvement_rounds);
@@ -562,27 +583,227 @@ class SwathPlanner : public Planner {
     bool stopped() const { return stopped_; }
 
     void fly() {
+      buildPasses();
+      splitLongPasses();
+      const std::vector<std::uint8_t> home_after = scheduleSorties();
+      for (std::size_t k = 0; k < passes_.size(); ++k) {
+        const PlannedPass& pass = passes_[k];
+        if (!finishHigherLevels(pass.level)) return;
+        if (env_.currentLevel() != pass.level) continue;  // level already done
+        if (!flyPass(pass.cells)) return;
+        if (home_after[k] && !halted()) goHome();
+      }
+      finishHigherLevels(grid::kMaxLevels + 1);
+    }
+
+   private:
+    struct PlannedPass {
+      int level = 0;
+      std::vector<Cell> cells;  // in flying order, one straight line
+    };
+
+    // The passes of every level in flying order: fields in tour order, each serpentine.
+    void buildPasses() {
+      // The levels' tours were each oriented on their own; across a level change the last
+      // field's exit matters too, so orient the whole sequence once more.
+      std::vector<const SwathField*> sequence;
+      std::vector<int> options;
+      for (const PlannedLevel& planned : levels_) {
+        for (const FieldVisit& visit : planned.order) {
+          sequence.push_back(&planned.fields[visit.field]);
+          options.push_back(visit.option);
+        }
+      }
+      orientSequence(sequence, options, env_.position());
+      std::size_t next = 0;
+      for (PlannedLevel& planned : levels_) {
+        for (FieldVisit& visit : planned.order) visit.option = options[next++];
+      }
       for (const PlannedLevel& planned : levels_) {
         for (const FieldVisit& visit : planned.order) {
           const SwathField& f = planned.fields[visit.field];
-          if (!finishHigherLevels(f.level)) return;
-          if (env_.currentLevel() != f.level) break;  // level already done (or none left)
           const int p = f.passes();
           const bool reverse = visit.option & 1;
           bool backwards = visit.option & 2;
           for (int k = 0; k < p; ++k, backwards = !backwards) {
             const int i = reverse ? p - 1 - k : k;
             const auto [b, e] = f.runs[i];
-            std::vector<Cell> cells;
-            cells.reserve(e - b + 1);
+            PlannedPass pass;
+            pass.level = f.level;
+            pass.cells.reserve(e - b + 1);
             for (int pos = 0; pos <= e - b; ++pos) {
-              cells.push_back(f.cell(f.first_line + i, backwards ? e - pos : b + pos));
+              pass.cells.push_back(f.cell(f.first_line + i, backwards ? e - pos : b + pos));
             }
-            if (!flyPass(cells)) return;
+            passes_.push_back(std::move(pass));
           }
         }
       }
-      finishHigherLevels(grid::kMaxLevels + 1);
+      levels_.clear();  // the passes hold it all now
+    }
+
+    // Energy estimates for the sortie schedule. Transit legs are costed as straight and
+    // diagonal moves at the worst heading for the wind, with a reversal's worth of turns;
+    // the way home is the environment's own bound.
+    struct Linear {  // energy = a + b * payload
+      double a = 0, b = 0;
+      double at(double payload) const { return a + b * payload; }
+    };
+    Linear moveCost(bool diagonal, bool spraying, double turn) const {
+      Linear worst;
+      for (Move m : grid::kAllMoves) {
+        if (grid::isDiagonal(m) != diagonal) continue;
+        const double a = model_.moveEnergy(m, 0.0, spraying, turn);
+        const double b = model_.moveEnergy(m, 1.0, spraying, turn) - a;
+        worst.a = std::max(worst.a, a);
+        worst.b = std::max(worst.b, b);
+      }
+      return worst;
+    }
+    // A leg of `steps` moves, `diagonals` of them diagonal, whose last move sprays.
+    double legEnergy(int steps, int diagonals, double payload, bool turns) const {
+      if (steps == 0) return 0.0;
+      const Linear straight = moveCost(false, false, 0), diagonal = moveCost(true, false, 0);
+      const Linear last = moveCost(diagonals > 0, true, 0);
+      double e = (steps - diagonals) * straight.at(payload) + diagonals * diagonal.at(payload);
+      e += last.at(payload) - (diagonals > 0 ? diagonal : straight).at(payload);
+      if (turns) e += moveCost(false, false, 180).at(payload) - straight.at(payload);
+      return e;
+    }
+    static int chebyshev(Cell a, Cell b) {
+      return std::max(std::abs(a.row - b.row), std::abs(a.col - b.col));
+    }
+    static int diagonalSteps(Cell a, Cell b) {
+      return std::min(std::abs(a.row - b.row), std::abs(a.col - b.col));
+    }
+    // The moves inside a pass after its first cell, sprayed from `payload` down.
+    double passEnergy(const PlannedPass& pass, double payload) const {
+      const int n = static_cast<int>(pass.cells.size());
+      if (n < 2) return 0.0;
+      const Linear move = moveCost(false, true, 0);
+      const double dose = model_.dosePerCell();
+      // Sum over k = 1..n-1 of a + b * (payload - dose * k).
+      return (n - 1) * (move.a + move.b * payload) - move.b * dose * (n - 1) * n / 2.0;
+    }
+    int homeSteps(Cell c) const { return static_cast<int>(env_.returnPath(c).size()); }
+
+    // A pass longer than a fresh sortie can spray is cut where the sortie would end, so the
+    // schedule sees pieces that each fit.
+    void splitLongPasses() {
+      const grid::TaskMap& map = env_.map();
+      if (map.stations().empty()) return;
+      const double usable = model_.usableBattery();
+      const double dose = model_.dosePerCell();
+      const double full = model_.tankCapacity();
+      std::vector<PlannedPass> split;
+      split.reserve(passes_.size());
+      for (std::size_t k = 0; k < passes_.size(); ++k) {
+        if ((k & 1023) == 0 && halted()) return;
+        PlannedPass& pass = passes_[k];
+        std::size_t begin = 0;
+        while (begin < pass.cells.size()) {
+          const Cell first = pass.cells[begin];
+          double used = env_.returnEnergyBound(first, full);  // out: the way home reversed
+          double payload = full - dose;
+          std::size_t end = begin + 1;  // the first cell always goes in
+          const Linear move = moveCost(false, true, 0);
+          while (end < pass.cells.size()) {
+            const double next = used + move.at(payload);
+            if (payload - dose < -kEps ||
+                next + env_.returnEnergyBound(pass.cells[end], payload - dose) > usable) {
+              break;
+            }
+            used = next;
+            payload -= dose;
+            ++end;
+          }
+          PlannedPass piece;
+          piece.level = pass.level;
+          piece.cells.assign(pass.cells.begin() + begin, pass.cells.begin() + end);
+          split.push_back(std::move(piece));
+          begin = end;
+        }
+        pass.cells.clear();
+        pass.cells.shrink_to_fit();
+      }
+      passes_ = std::move(split);
+    }
+
+    // Where the sorties end: after which passes to fly home, chosen by a shortest-path
+    // programme over pass ends (fewest moves in all), every sortie fitting one battery (the way
+    // home included, checked at each pass's start and end) and one tank. Only pass ends are
+    // considered, so a sortie never ends in the middle of a pass. The flight checks again
+    // before each pass and goes home early if the estimate was short.
+    std::vector<std::uint8_t> scheduleSorties() {
+      const int m = static_cast<int>(passes_.size());
+      std::vector<std::uint8_t> home_after(m, 0);
+      const grid::TaskMap& map = env_.map();
+      if (m == 0 || map.stations().empty()) return home_after;
+      const double usable = model_.usableBattery();
+      const double dose = model_.dosePerCell();
+      const double full = model_.tankCapacity();
+      const bool ends_home = model_.physical();
+      std::vector<int> out_steps(m), end_home_steps(m);
+      for (int k = 0; k < m; ++k) {
+        if ((k & 1023) == 0 && halted()) return home_after;
+        out_steps[k] = homeSteps(passes_[k].cells.front());
+        end_home_steps[k] = homeSteps(passes_[k].cells.back());
+      }
+      constexpr long kNone = std::numeric_limits<long>::max();
+      std::vector<long> best(m + 1, kNone);
+      std::vector<int> choice(m + 1, -1);
+      best[0] = 0;
+      long best_total = kNone;
+      int best_last = -1;
+      for (int i = 0; i < m; ++i) {
+        if ((i & 255) == 0 && halted()) return home_after;
+        if (best[i] == kNone) continue;
+        // Sortie starting with pass i: from the start (i = 0) or out from the station.
+        double used, payload;
+        long steps;
+        if (i == 0) {
+          const Cell from = env_.position();
+          const Cell to = passes_[0].cells.front();
+          used = model_.batteryCapacity() - env_.battery();
+          payload = env_.payload();
+          used += legEnergy(chebyshev(from, to), diagonalSteps(from, to), payload, true);
+          steps = chebyshev(from, to);
+        } else {
+          used = env_.returnEnergyBound(passes_[i].cells.front(), full);
+          payload = full;
+          steps = out_steps[i];
+        }
+        for (int j = i; j < m; ++j) {
+          const PlannedPass& pass = passes_[j];
+          if (j > i) {
+            const Cell from = passes_[j - 1].cells.back(), to = pass.cells.front();
+            used += legEnergy(chebyshev(from, to), diagonalSteps(from, to), payload, true);
+            steps += chebyshev(from, to);
+          }
+          const int n = static_cast<int>(pass.cells.size());
+          if (payload - dose * n < -kEps) break;
+          // A sortie's first pass always goes in (pieces of split passes fit on their own).
+          if (j > i && used + env_.returnEnergyBound(pass.cells.front(), payload) > usable) break;
+          used += passEnergy(pass, payload);
+          payload -= dose * n;
+          steps += n - 1;
+          if (used + env_.returnEnergyBound(pass.cells.back(), payload) > usable && j > i) break;
+          const long with_trip = best[i] + steps + end_home_steps[j];
+          if (with_trip < best[j + 1]) {
+            best[j + 1] = with_trip;
+            choice[j + 1] = i;
+          }
+          if (j == m - 1) {
+            const long total = best[i] + steps + (ends_home ? end_home_steps[j] : 0);
+            if (total < best_total) {
+              best_total = total;
+              best_last = i;
+            }
+          }
+        }
+      }
+      if (best_last < 0) return home_after;  // nothing fits: the flight checks decide
+      for (int i = best_last; i > 0; i = choice[i]) home_after[i - 1] = 1;
+      return home_after;
     }
 
    private:
@@ -644,10 +865,11 @@ class SwathPlanner : public Planner {
         const Cell next = grid::step(at, m);
         const bool target = map.level(next) == level && env_.isReachable(next) &&
                             !env_.isCovered(next) &&
-                            std::find(covered_.begin(), covered_.end(), next) == covered_.end();
+                            sprayed_stamp_[map.index(next)] != generation_;
         if (pass_cell && target && payload + kEps < model_.dosePerCell()) return false;
         const bool spray = target && payload + kEps >= model_.dosePerCell();
-        const double after = battery - model_.moveEnergy(m, payload, spray, turnDegrees(heading, m));
+        const double after =
+            battery - model_.moveEnergy(m, payload, spray, turnDegrees(heading, m));
         ++moves;
         const double margin = sigma > 0 ? 3.0 * sigma * std::sqrt(double(moves)) : 0.0;
         if (guarded && !map.isStation(next) &&
@@ -658,7 +880,7 @@ class SwathPlanner : public Planner {
         heading = grid::moveIndex(m);
         if (spray) {
           payload = std::max(0.0, payload - model_.dosePerCell());
-          covered_.push_back(next);
+          sprayed_stamp_[map.index(next)] = generation_;
         }
         if (map.isStation(next)) {
           battery = model_.batteryCapacity();
@@ -668,7 +890,11 @@ class SwathPlanner : public Planner {
         at = next;
         return true;
       };
-      covered_.clear();
+      if (sprayed_stamp_.empty()) sprayed_stamp_.assign(map.cellCount(), 0);
+      if (++generation_ == 0) {
+        std::fill(sprayed_stamp_.begin(), sprayed_stamp_.end(), 0);
+        generation_ = 1;
+      }
       // The transit ends on the pass's first cell (and sprays it).
       for (Move m : path) {
         if (!fly(m, false)) return 0;
@@ -721,15 +947,26 @@ class SwathPlanner : public Planner {
         if (next >= last) return true;
         if (env_.currentLevel() != env_.map().level(cells[next])) return true;
         const std::vector<Cell> rest(cells.begin() + next, cells.begin() + last);
-        const std::vector<Move> path = transit_.path(env_.position(), rest.front());
-        const int fit = cellsThatFit(path, rest);
+        std::vector<Move> path = transit_.path(env_.position(), rest.front());
+        int fit = cellsThatFit(path, rest);
         const int want = static_cast<int>(rest.size());
+        if (fit < want) {
+          // Detours cost energy: near the end of a sortie or of the range, fly straight.
+          std::vector<Move> straight = transit_.path(env_.position(), rest.front(), true);
+          const int straight_fit = cellsThatFit(straight, rest);
+          if (straight_fit > fit) {
+            path = std::move(straight);
+            fit = straight_fit;
+          }
+        }
         int fly = want;
         if (fit < want) {
           if (!fresh() && fit < std::max(1.0, split_cells_)) {
             goHome();
-            if (++attempts > 3) fly = want;  // the environment decides (stranded, say)
-            else continue;
+            if (++attempts > 3)
+              fly = want;  // the environment decides (stranded, say)
+            else
+              continue;
           } else {
             fly = std::max(fit, 1);  // fresh: at least try; the environment guards the flight
           }
@@ -762,13 +999,18 @@ class SwathPlanner : public Planner {
     TransitFinder transit_;
     double split_cells_;
     std::vector<PlannedLevel> levels_;
+    std::vector<PlannedPass> passes_;
     bool stopped_ = false;
-    mutable std::vector<Cell> covered_;
+    // Cells the look-ahead has sprayed (stamped with its generation), so none counts twice.
+    mutable std::vector<unsigned> sprayed_stamp_;
+    mutable unsigned generation_ = 0;
   };
 };
 
 }  // namespace
 
-std::unique_ptr<Planner> makeSwathPlanner() { return std::make_unique<SwathPlanner>(); }
+std::unique_ptr<Planner> makeSwathPlanner() {
+  return std::make_unique<SwathPlanner>();
+}
 
 }  // namespace hcpp::planner

@@ -76,7 +76,8 @@ TEST(SwathDecomposition, CoversEveryCellOfEachLevelExactlyOnce) {
       }
     }
     for (int level = 1; level <= 3; ++level) {
-      for (HeadingChoice choice : {HeadingChoice::Auto, HeadingChoice::Rows, HeadingChoice::Columns}) {
+      for (HeadingChoice choice :
+           {HeadingChoice::Auto, HeadingChoice::Rows, HeadingChoice::Columns}) {
         expectExactDecomposition(map, level, decomposeLevel(map, level, everywhere(map), choice));
       }
     }
@@ -85,8 +86,8 @@ TEST(SwathDecomposition, CoversEveryCellOfEachLevelExactlyOnce) {
 
 TEST(SwathDecomposition, AutoPicksTheHeadingWithFewerPasses) {
   // Tall and narrow: 2 columns beat 9 rows.
-  const grid::TaskMap tall = grid::parseMap(
-      "S...\n.11.\n.11.\n.11.\n.11.\n.11.\n.11.\n.11.\n.11.\n.11.\n", "tall.map");
+  const grid::TaskMap tall =
+      grid::parseMap("S...\n.11.\n.11.\n.11.\n.11.\n.11.\n.11.\n.11.\n.11.\n.11.\n", "tall.map");
   const std::vector<SwathField> fields =
       decomposeLevel(tall, 1, everywhere(tall), HeadingChoice::Auto);
   ASSERT_EQ(fields.size(), 1u);
@@ -215,7 +216,8 @@ TEST(SwathPlanner, PassesLongerThanASortieAreSplitNotStranded) {
 TEST(SwathPlanner, StopConditionEndsPlanningSoon) {
   grid::TaskMap map(600, 600, 2);
   for (int r = 1; r < 600; ++r) {
-    for (int c = 0; c < 600; ++c) map.set({r, c}, grid::CellClass::priority(1 + (r / 40 + c / 40) % 2));
+    for (int c = 0; c < 600; ++c)
+      map.set({r, c}, grid::CellClass::priority(1 + (r / 40 + c / 40) % 2));
   }
   map.setStart({0, 0});
   const PlannerSettings settings;
@@ -229,8 +231,8 @@ TEST(SwathPlanner, StopConditionEndsPlanningSoon) {
 }
 
 TEST(SwathPlanner, SameMapSameRoute) {
-  const grid::TaskMap map = grid::readMapFile(std::string(HCPP_SOURCE_DIR) +
-                                              "/sample_data/scenarios/three_level.map");
+  const grid::TaskMap map =
+      grid::readMapFile(std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/three_level.map");
   const PlannerSettings settings;
   const PlanResult a = planSwath(map, settings);
   const PlanResult b = planSwath(map, settings);
