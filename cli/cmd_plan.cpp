@@ -26,6 +26,9 @@ namespace hcpp::cli {
 
 namespace {
 
+// The largest map `hcpp plan` accepts (docs/benchmarks.md, "Swath planner": field scale).
+constexpr int kMaxPlanTaskCells = 2000000;
+
 struct PlanOptions {
   std::string map_path;
   std::string algo = "swath";
@@ -142,12 +145,24 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     }
     const grid::TaskMap map = loadTaskMap(options->map_path);
     map.validate(options->map_path);
+    if (map.taskCellCount() > kMaxPlanTaskCells) {
+      // Planning fits (swath: 4 M task cells in 30 s and 1 GB), but route.json is built as one
+      // JSON tree, about 2.2 KB of memory per step: 2 M task cells make about 2.7 M steps, 6 GB.
+      throw InputError(options->map_path + " has " + std::to_string(map.taskCellCount()) +
+                       " task cells; hcpp plan writes routes of at most " +
+                       std::to_string(kMaxPlanTaskCells) +
+                       " (route.json needs about 2 KB of memory per step); split the field "
+                       "into blocks (hcpp taskmap --aoi) and plan each");
+    }
 
     planner::PlanningProblem problem;
     problem.map = &map;
     problem.settings = settings.planner;
     problem.seed = options->seed;
     problem.map_path = options->map_path;
+    problem.progress = [&terminal](const std::string& note) {
+      terminal.err << "hcpp plan: " << note << "\n";
+    };
     InterruptGuard interrupt_guard;
     const planner::StopCondition stop =
         options->time_limit_s > 0

@@ -20,6 +20,9 @@ struct PlanningProblem {
   PlannerSettings settings;
   std::uint64_t seed = 0;
   std::string map_path;  // recorded in the route
+  // Optional: one-line progress notes from planners that can take long (swath calls it at most
+  // about once a second, and not in the first second); the CLI prints them on stderr.
+  std::function<void(const std::string&)> progress;
 };
 
 // Planning stops early when the deadline passes or the flag is raised (Ctrl-C).

@@ -105,6 +105,9 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
               "transit cost of an unsprayed cell of the current level, on top of its length");
   r.addInt("swath.improvement_rounds", &s.swath.improvement_rounds, 0, 100000,
            "passes of 2-opt and Or-opt over each level's tour of fields");
+  r.addInt("swath.variant_limit", &s.swath.variant_limit, 0, 100000000,
+           "with heading auto, maps with at most this many task cells are also flown all-rows "
+           "and all-columns and the best route kept (flight time, or moves with --preset paper)");
 }
 
 void applyPaperPreset(PlannerSettings& settings) { settings.energy.units = "cells"; }

@@ -87,10 +87,12 @@ struct SwathSettings {
   std::string heading = "auto";    // auto: per region the heading with fewer passes | rows | columns
   double split_share = 0.25;       // a pass that does not fit is split only when the part that
                                    // fits is at least this share of a full tank; else return first
-  double sprayed_detour = 0.5;     // transits: extra cost per cell of sprayed ground (x length)
-  double uncovered_detour = 1.0;   // transits: extra cost per cell of the current level not yet
+  double sprayed_detour = 0.2;     // transits: extra cost per cell of sprayed ground (x length)
+  double uncovered_detour = 0.0;   // transits: extra cost per cell of the current level not yet
                                    // sprayed (crossing it would spray it out of pass order)
   int improvement_rounds = 20;     // passes of 2-opt and Or-opt over each level's field tour
+  int variant_limit = 50000;       // heading auto on maps up to this many task cells: also fly
+                                   // all-rows and all-columns and keep the best route
 };
 
 struct PlannerSettings {

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <tuple>
 
 #include "grid/errors.h"
 #include "planner/environment.h"
@@ -437,9 +438,14 @@ class TransitFinder {
         parent_(map_.cellCount(), -1),
         stamp_(map_.cellCount(), 0) {}
 
-  // `plain`: the shortest path, no detours (when the battery is short).
-  std::vector<Move> path(Cell from, Cell to, bool plain = false) {
+  enum class Kind { Detours, Shortest, NoSpray };
+  // Detours: the settings' costs. Shortest: no detours (when the battery is short). NoSpray:
+  // round unsprayed cells of the current level, which a transit would spray at the slower spray
+  // speed (at the edge of the battery range that is what makes a pass unreachable).
+  std::vector<Move> path(Cell from, Cell to, Kind kind = Kind::Detours) {
     if (from == to) return {};
+    const double sprayed = kind == Kind::Detours ? sprayed_ : 0.0;
+    const double uncovered = kind == Kind::Detours ? uncovered_ : kind == Kind::NoSpray ? 2.0 : 0.0;
     if (++generation_ == 0) {
       std::fill(stamp_.begin(), stamp_.end(), 0);
       generation_ = 1;
@@ -464,11 +470,11 @@ class TransitFinder {
         if (!map_.isFlyable(nb)) continue;
         const int ni = map_.index(nb);
         double factor = 1.0;
-        if (!plain && ni != goal && map_.isTask(nb) && env_.isReachable(nb)) {
+        if (ni != goal && map_.isTask(nb) && env_.isReachable(nb)) {
           if (env_.isCovered(nb)) {
-            factor += sprayed_;
+            factor += sprayed;
           } else if (map_.level(nb) == level) {
-            factor += uncovered_;
+            factor += uncovered;
           }
         }
         const double ng = g + grid::moveLength(m) * factor;
@@ -505,17 +511,70 @@ class TransitFinder {
   unsigned generation_ = 0;
 };
 
+// Progress notes at most once a second, none in the first second (short plans stay quiet).
+class Progress {
+ public:
+  explicit Progress(const std::function<void(const std::string&)>& sink)
+      : sink_(sink), started_(std::chrono::steady_clock::now()), last_(started_) {}
+  void note(const std::function<std::string()>& text) {
+    if (!sink_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - started_ < std::chrono::seconds(1) || now - last_ < std::chrono::seconds(1)) return;
+    last_ = now;
+    sink_(text());
+  }
+
+ private:
+  const std::function<void(const std::string&)>& sink_;
+  std::chrono::steady_clock::time_point started_, last_;
+};
+
 class SwathPlanner : public Planner {
  public:
   PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) override {
     const auto started = std::chrono::steady_clock::now();
+    const SwathSettings& s = problem.settings.swath;
+    std::vector<HeadingChoice> choices;
+    if (s.heading == "rows") {
+      choices = {HeadingChoice::Rows};
+    } else if (s.heading == "columns") {
+      choices = {HeadingChoice::Columns};
+    } else if (problem.map->taskCellCount() <= s.variant_limit) {
+      // Small maps: the per-region choice is a heuristic (it counts passes, not the transits
+      // and sortie breaks between fields), so fly all-rows and all-columns too, keep the best.
+      choices = {HeadingChoice::Auto, HeadingChoice::Rows, HeadingChoice::Columns};
+    } else {
+      choices = {HeadingChoice::Auto};
+    }
+    // Complete first; then the shorter flight (physical units) or fewer moves (the paper's).
+    const bool si = problem.settings.energy.units == "si";
+    auto rank = [si](const PlanResult& r) {
+      const grid::RouteMetrics& m = r.route.metrics;
+      return std::make_tuple(static_cast<int>(r.status), si ? m.flight_time_s : m.path_length,
+                             m.path_length);
+    };
+    PlanResult best;
+    bool have = false;
+    for (HeadingChoice choice : choices) {
+      PlanResult result = planWith(problem, stop, choice);
+      if (!have || rank(result) < rank(best)) best = std::move(result);
+      have = true;
+      if (stop.shouldStop()) break;
+    }
+    best.route.planning_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return best;
+  }
+
+ private:
+  PlanResult planWith(const PlanningProblem& problem, const StopCondition& stop,
+                      HeadingChoice choice) {
+    const auto started = std::chrono::steady_clock::now();
     const std::function<bool()> should_stop = [&] { return stop.shouldStop(); };
     Environment env(*problem.map, problem.settings, problem.seed);
     const SwathSettings& s = problem.settings.swath;
-    const HeadingChoice choice = s.heading == "rows"      ? HeadingChoice::Rows
-                                 : s.heading == "columns" ? HeadingChoice::Columns
-                                                          : HeadingChoice::Auto;
-    Flight flight(env, s, stop);
+    Progress progress(problem.progress);
+    Flight flight(env, s, stop, progress);
     std::vector<std::uint8_t> mask(problem.map->cellCount());
     for (int i = 0; i < problem.map->cellCount(); ++i) {
       mask[i] = env.isReachable(problem.map->cellOf(i));
@@ -527,6 +586,10 @@ class SwathPlanner : public Planner {
       std::vector<SwathField> fields =
           decomposeLevel(*problem.map, level, mask, choice, should_stop);
       if (fields.empty()) continue;
+      progress.note([&] {
+        return "swath: level " + std::to_string(level) + ": " + std::to_string(fields.size()) +
+               " fields, ordering them";
+      });
       FieldTour tour(*problem.map, fields, from, should_stop);
       const std::vector<FieldVisit> order = tour.plan(s.improvement_rounds);
       if (!order.empty()) from = fieldEnds(fields[order.back().field], order.back().option).exit;
@@ -555,6 +618,11 @@ class SwathPlanner : public Planner {
         result.status = PlanStatus::Failed;
         break;
     }
+    if (result.status == PlanStatus::Incomplete && flight.unreachablePasses()) {
+      result.route.status_message +=
+          " (some passes are beyond what one sortie can fly to, spray and return from; add a "
+          "station nearer them or raise the battery)";
+    }
     if (env.termination() == Termination::Stranded) {
       result.status = PlanStatus::Failed;
       result.route.status_message =
@@ -565,14 +633,14 @@ class SwathPlanner : public Planner {
     return result;
   }
 
- private:
   // Flies the planned passes through the environment.
   class Flight {
    public:
-    Flight(Environment& env, const SwathSettings& s, const StopCondition& stop)
+    Flight(Environment& env, const SwathSettings& s, const StopCondition& stop, Progress& progress)
         : env_(env),
           model_(env.energyModel()),
           stop_(stop),
+          progress_(progress),
           transit_(env, s),
           split_cells_(s.split_share * model_.tankCapacity() /
                        std::max(model_.dosePerCell(), 1e-12)) {}
@@ -581,12 +649,20 @@ class SwathPlanner : public Planner {
       levels_.push_back({std::move(fields), order});
     }
     bool stopped() const { return stopped_; }
+    // Some pass could not be flown even by a fresh sortie (beyond the practical range).
+    bool unreachablePasses() const { return unreachable_passes_; }
 
     void fly() {
       buildPasses();
       splitLongPasses();
       const std::vector<std::uint8_t> home_after = scheduleSorties();
       for (std::size_t k = 0; k < passes_.size(); ++k) {
+        if ((k & 63) == 0) {
+          progress_.note([&] {
+            return "swath: flying pass " + std::to_string(k + 1) + " of " +
+                   std::to_string(passes_.size()) + ", " + std::to_string(env_.steps()) + " moves";
+          });
+        }
         const PlannedPass& pass = passes_[k];
         if (!finishHigherLevels(pass.level)) return;
         if (env_.currentLevel() != pass.level) continue;  // level already done
@@ -824,14 +900,15 @@ class SwathPlanner : public Planner {
       while (!halted() && env_.currentLevel() > 0 && env_.currentLevel() < level) {
         const int current = env_.currentLevel();
         const grid::TaskMap& map = env_.map();
-        bool any = false;
+        const int before = env_.remaining(current);
         for (int i = 0; i < map.cellCount() && !halted() && env_.currentLevel() == current; ++i) {
           const Cell c = map.cellOf(i);
           if (map.level(c) != current || !env_.isReachable(c) || env_.isCovered(c)) continue;
-          any = true;
           if (!flyPass({c})) return false;
         }
-        if (!any) break;
+        // Nothing more of this level can be flown (passes out of practical range): the lower
+        // levels must wait, so the route ends here, incomplete.
+        if (env_.currentLevel() == current && env_.remaining(current) == before) return false;
       }
       return !halted();
     }
@@ -950,14 +1027,22 @@ class SwathPlanner : public Planner {
         std::vector<Move> path = transit_.path(env_.position(), rest.front());
         int fit = cellsThatFit(path, rest);
         const int want = static_cast<int>(rest.size());
-        if (fit < want) {
-          // Detours cost energy: near the end of a sortie or of the range, fly straight.
-          std::vector<Move> straight = transit_.path(env_.position(), rest.front(), true);
-          const int straight_fit = cellsThatFit(straight, rest);
-          if (straight_fit > fit) {
-            path = std::move(straight);
-            fit = straight_fit;
+        // Detours cost energy: near the end of a sortie or of the range, fly straight, or round
+        // the cells a transit would spray.
+        for (const auto kind : {TransitFinder::Kind::Shortest, TransitFinder::Kind::NoSpray}) {
+          if (fit >= want) break;
+          std::vector<Move> other = transit_.path(env_.position(), rest.front(), kind);
+          const int other_fit = cellsThatFit(other, rest);
+          if (other_fit > fit) {
+            path = std::move(other);
+            fit = other_fit;
           }
+        }
+        if (fit == 0 && fresh()) {
+          // Not even a fresh sortie gets there and back: the environment's range check is an
+          // estimate. Leave the pass; the route reports its cells uncovered.
+          unreachable_passes_ = true;
+          return true;
         }
         int fly = want;
         if (fit < want) {
@@ -968,7 +1053,7 @@ class SwathPlanner : public Planner {
             else
               continue;
           } else {
-            fly = std::max(fit, 1);  // fresh: at least try; the environment guards the flight
+            fly = std::max(fit, 1);  // the part that fits; the environment guards the flight
           }
         }
         if (!flyMoves(path)) continue;  // a station trip intervened: plan again from there
@@ -996,11 +1081,13 @@ class SwathPlanner : public Planner {
     Environment& env_;
     const EnergyModel& model_;
     const StopCondition& stop_;
+    Progress& progress_;
     TransitFinder transit_;
     double split_cells_;
     std::vector<PlannedLevel> levels_;
     std::vector<PlannedPass> passes_;
     bool stopped_ = false;
+    bool unreachable_passes_ = false;
     // Cells the look-ahead has sprayed (stamped with its generation), so none counts twice.
     mutable std::vector<unsigned> sprayed_stamp_;
     mutable unsigned generation_ = 0;

@@ -2,7 +2,8 @@
 # The "Swath planner" tables of docs/benchmarks.md: `hcpp plan --algo swath` against `--algo tsp`
 # on real fields (the BigEarthNet L2A patches of ../shared/realdata, the sample raster with its
 # field boundary, the hand-drawn parcel), on the paper's scenario maps (--preset paper), and at
-# field scale (1 km and 2 km blocks of the sample raster at 5 m, a synthetic 2000 x 2000 map).
+# field scale (1 km and 2.15 km blocks of the sample raster at 5 m, synthetic 1400 x 1400 and
+# 2000 x 2000 maps).
 # Each row: wall time and peak RSS from /usr/bin/time, the rest from the route's metrics.
 # Usage: scripts/bench-swath.sh [hcpp] [--scale-only|--no-scale]
 set -u
@@ -79,7 +80,8 @@ if [ "$mode" != "--no-scale" ]; then
   echo
   echo "### Field scale"
   echo
-  # Square blocks of the sample raster round its centre (125.40 E, 43.8092 N): 1 km and 2 km.
+  # Square blocks of the sample raster round its centre (125.40 E, 43.8092 N): 1 km and 2.15 km
+  # (the size that gives about 150 000 task cells at 5 m).
   block() {  # NAME HALF_DEG_LON HALF_DEG_LAT
     python3 - "$out/$1.geojson" "$2" "$3" <<'PY'
 import json, sys
@@ -91,31 +93,40 @@ json.dump({"type": "FeatureCollection", "features": [{"type": "Feature", "proper
 PY
   }
   block block-1km 0.006225 0.0045
-  block block-2km 0.01245 0.009
+  block block-2.15km 0.013385 0.009675
   taskmap "$out/block-1km-5m.tif" "$sample" --aoi "$out/block-1km.geojson" --cell-size 5
-  taskmap "$out/block-2km-5m.tif" "$sample" --aoi "$out/block-2km.geojson" --cell-size 5
-  # 2000 x 2000 cells, three levels in 50-cell bands, a start and home base in the corner.
-  [ -f "$out/synthetic-2000.map" ] || python3 - "$out/synthetic-2000.map" <<'PY'
+  taskmap "$out/block-2.15km-5m.tif" "$sample" --aoi "$out/block-2.15km.geojson" --cell-size 5
+  # N x N cells of 5 m, three levels in 50-cell bands, the start in a non-task corner and a
+  # station every 200 cells (1 km), as a sprayer on so large a block needs.
+  synthetic() {  # N
+    [ -f "$out/synthetic-$1.map" ] || python3 - "$out/synthetic-$1.map" "$1" <<'PY'
 import sys
-n = 2000
+n = int(sys.argv[2])
 with open(sys.argv[1], "w") as f:
     f.write("cell_size 5\n")
     for r in range(n):
-        row = "".join("123"[((r // 50) + (c // 50)) % 3] for c in range(n))
+        row = ["123"[((r // 50) + (c // 50)) % 3] for c in range(n)]
         if r < 15:
-            row = "." * 15 + row[15:]  # a non-task corner for the home base
+            row[:15] = "." * 15
+        for c in range(100, n, 200):
+            if r % 200 == 100:
+                row[c] = "C"
         if r == 0:
-            row = "B" + row[1:]
-        f.write(row + "\n")
+            row[0] = "S"
+        f.write("".join(row) + "\n")
 PY
+  }
+  synthetic 1400
+  synthetic 2000
   header
   plan_row block-1km-5m "$out/block-1km-5m.tif" tsp
   plan_row block-1km-5m "$out/block-1km-5m.tif" swath
-  plan_row block-2km-5m "$out/block-2km-5m.tif" swath
-  # tsp on the 2 km block: the issue measured 6 min 13 s and 8.4 GB; bounded here by a limit.
-  plan_row block-2km-5m "$out/block-2km-5m.tif" tsp --time-limit 60 --allow-incomplete
-  plan_row synthetic-2000-limit5 "$out/synthetic-2000.map" swath --time-limit 5 --allow-incomplete
-  if [ "${HCPP_BENCH_FULL_2000:-0}" = 1 ]; then
-    plan_row synthetic-2000 "$out/synthetic-2000.map" swath
-  fi
+  plan_row block-2.15km-5m "$out/block-2.15km-5m.tif" swath
+  # tsp on the large block (the issue measured 6 min 13 s and 8.4 GB on its 2 km block).
+  plan_row block-2.15km-5m "$out/block-2.15km-5m.tif" tsp
+  plan_row synthetic-1400-limit5 "$out/synthetic-1400.map" swath --time-limit 5 --allow-incomplete
+  plan_row synthetic-1400 "$out/synthetic-1400.map" swath
+  # Above hcpp plan's limit (2 000 000 task cells): refused at once, with the reason.
+  plan_row synthetic-2000 "$out/synthetic-2000.map" swath
+  tail -n 1 "$out/synthetic-2000.swath.log"
 fi
