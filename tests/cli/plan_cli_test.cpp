@@ -32,6 +32,42 @@ TEST_F(PlanCli, PlansAScenarioAndWritesAValidRoute) {
   EXPECT_NE(info.out.find("validation           ok"), std::string::npos) << info.out;
 }
 
+// Without --algo, hcpp plan flies the swath planner: straight passes, with their count printed.
+TEST_F(PlanCli, SwathIsTheDefaultAndPassesAreReported) {
+  const std::string route = path("route.json");
+  CommandResult r = runHcppBinary("plan " + scenario("two_level.map") + " -o " + route);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("swath route on"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  passes               "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  transit over sprayed "), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(readAll(route));
+  EXPECT_EQ(j["planner"], "swath");
+  EXPECT_EQ(j["metrics"]["covered"], 31);
+  EXPECT_GT(j["metrics"]["passes"].get<int>(), 0);
+  EXPECT_TRUE(j["metrics"].contains("transit_over_sprayed"));
+  CommandResult info = runHcppBinary("info " + route);
+  EXPECT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("validation           ok"), std::string::npos) << info.out;
+  // The paper's preset: within 10 % of tsp's 47 moves on this map.
+  CommandResult paper = runHcppBinary("plan " + scenario("two_level.map") + " --preset paper -o " +
+                                      route);
+  ASSERT_EQ(paper.exit_code, 0) << paper.err;
+  EXPECT_LE(nlohmann::json::parse(readAll(route))["metrics"]["path_length"].get<int>(), 51);
+}
+
+// A map whose route.json would not fit in memory is refused before planning, with the limit.
+TEST_F(PlanCli, MapsAboveThePlanLimitAreRefusedWithTheReason) {
+  std::string text = "cell_size 5\nS" + std::string(1419, '1') + "\n";
+  for (int r = 1; r < 1420; ++r) text += std::string(1420, '1') + "\n";
+  const std::string map = write("huge.map", text);
+  const std::string route = path("route.json");
+  CommandResult r = runHcppBinary("plan " + map + " -o " + route);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("2016399 task cells"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("at most 2000000"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(route));
+}
+
 TEST_F(PlanCli, SettingsFromConfigAndSetReachTheRoute) {
   const std::string config = write("c.json", R"({"energy": {"battery_capacity": 200}})");
   const std::string route = path("route.json");
@@ -79,7 +115,7 @@ TEST_F(PlanCli, PhysicalUnitsByDefaultAndThePaperPresetOnRequest) {
 
 // Same command, same route.json, but for the timing block (which is where timings live).
 TEST_F(PlanCli, SameCommandTwiceGivesTheSameRouteButForTiming) {
-  for (const std::string algo : {"astar", "ga", "tsp"}) {
+  for (const std::string algo : {"astar", "ga", "tsp", "swath"}) {
     nlohmann::json routes[2];
     for (int run = 0; run < 2; ++run) {
       const std::string route = path(algo + std::to_string(run) + ".json");
