@@ -667,7 +667,9 @@ class SwathPlanner : public Planner {
         if (!finishHigherLevels(pass.level)) return;
         if (env_.currentLevel() != pass.level) continue;  // level already done
         if (!flyPass(pass.cells)) return;
-        if (home_after[k] && !halted()) goHome();
+        if (home_after[k] && !halted()) {
+          if (k + 1 >= passes_.size() || !fillSortie(passes_[k + 1].cells)) goHome();
+        }
       }
       finishHigherLevels(grid::kMaxLevels + 1);
     }
@@ -1014,66 +1016,90 @@ class SwathPlanner : public Planner {
     // One straight pass (cells in flying order). Before it starts, the pass must fit in what is
     // left of the sortie; if it does not, the UAV goes home first, unless the pass is longer than
     // a sortie or enough of it fits (swath.split_share): then the part that fits is flown.
-    bool flyPass(const std::vector<Cell>& cells) {
+    // The uncovered rest of a pass, the transit to it and how much of it fits.
+    struct Approach {
+      std::vector<Cell> rest;
+      std::vector<Move> path;
+      int fit = 0, want = 0;
+    };
+    // False when nothing of the pass is left for now (covered, or not the current level).
+    bool approach(const std::vector<Cell>& cells, Approach& a) {
       std::size_t next = 0;
+      while (next < cells.size() && env_.isCovered(cells[next])) ++next;
+      std::size_t last = cells.size();
+      while (last > next && env_.isCovered(cells[last - 1])) --last;
+      if (next >= last) return false;
+      if (env_.currentLevel() != env_.map().level(cells[next])) return false;
+      a.rest.assign(cells.begin() + next, cells.begin() + last);
+      a.path = transit_.path(env_.position(), a.rest.front());
+      a.fit = cellsThatFit(a.path, a.rest);
+      a.want = static_cast<int>(a.rest.size());
+      // Detours cost energy: near the end of a sortie or of the range, fly straight, or round
+      // the cells a transit would spray.
+      for (const auto kind : {TransitFinder::Kind::Shortest, TransitFinder::Kind::NoSpray}) {
+        if (a.fit >= a.want) break;
+        std::vector<Move> other = transit_.path(env_.position(), a.rest.front(), kind);
+        const int other_fit = cellsThatFit(other, a.rest);
+        if (other_fit > a.fit) {
+          a.path = std::move(other);
+          a.fit = other_fit;
+        }
+      }
+      return true;
+    }
+    // Flies the transit and the first `count` cells; false when a station trip intervened or
+    // the episode ended (then plan again from where the UAV is).
+    bool flyApproach(const Approach& a, int count) {
+      if (!flyMoves(a.path)) return false;
+      for (int k = 1; k < count; ++k) {
+        const auto m = grid::moveBetween(env_.position(), a.rest[k]);
+        if (!m) return false;
+        env_.step(*m);
+        if (halted() || env_.position() != a.rest[k]) return false;
+      }
+      return !halted();
+    }
+
+    // At a scheduled sortie end, before the next pass: what is left of the sortie may still fly
+    // all of that pass (the schedule's estimates are conservative: then no trip home now) or a
+    // worthwhile part of it (swath.split_share). Returns whether the trip home was dealt with.
+    bool fillSortie(const std::vector<Cell>& next) {
+      Approach a;
+      if (!approach(next, a) || a.fit <= 0) return false;
+      if (a.fit >= a.want) return true;  // the whole pass fits: fly it on this sortie
+      if (a.fit < std::max(1.0, split_cells_)) return false;
+      if (flyApproach(a, a.fit) && !halted()) goHome();
+      return true;
+    }
+
+    // One straight pass (cells in flying order). Before it starts, the pass must fit in what is
+    // left of the sortie; if it does not, the UAV goes home first, unless the pass is longer than
+    // a sortie or enough of it fits (swath.split_share): then the part that fits is flown.
+    bool flyPass(const std::vector<Cell>& cells) {
       int attempts = 0;
       while (!halted()) {
-        while (next < cells.size() && env_.isCovered(cells[next])) ++next;
-        std::size_t last = cells.size();
-        while (last > next && env_.isCovered(cells[last - 1])) --last;
-        if (next >= last) return true;
-        if (env_.currentLevel() != env_.map().level(cells[next])) return true;
-        const std::vector<Cell> rest(cells.begin() + next, cells.begin() + last);
-        std::vector<Move> path = transit_.path(env_.position(), rest.front());
-        int fit = cellsThatFit(path, rest);
-        const int want = static_cast<int>(rest.size());
-        // Detours cost energy: near the end of a sortie or of the range, fly straight, or round
-        // the cells a transit would spray.
-        for (const auto kind : {TransitFinder::Kind::Shortest, TransitFinder::Kind::NoSpray}) {
-          if (fit >= want) break;
-          std::vector<Move> other = transit_.path(env_.position(), rest.front(), kind);
-          const int other_fit = cellsThatFit(other, rest);
-          if (other_fit > fit) {
-            path = std::move(other);
-            fit = other_fit;
-          }
-        }
-        if (fit == 0 && fresh()) {
+        Approach a;
+        if (!approach(cells, a)) return true;
+        if (a.fit == 0 && fresh()) {
           // Not even a fresh sortie gets there and back: the environment's range check is an
           // estimate. Leave the pass; the route reports its cells uncovered.
           unreachable_passes_ = true;
           return true;
         }
-        int fly = want;
-        if (fit < want) {
-          if (!fresh() && fit < std::max(1.0, split_cells_)) {
+        int fly = a.want;
+        if (a.fit < a.want) {
+          if (!fresh() && a.fit < std::max(1.0, split_cells_)) {
             goHome();
             if (++attempts > 3)
-              fly = want;  // the environment decides (stranded, say)
+              fly = a.want;  // the environment decides (stranded, say)
             else
               continue;
           } else {
-            fly = std::max(fit, 1);  // the part that fits; the environment guards the flight
+            fly = std::max(a.fit, 1);  // the part that fits; the environment guards the flight
           }
         }
-        if (!flyMoves(path)) continue;  // a station trip intervened: plan again from there
-        bool interrupted = false;
-        for (int k = 1; k < fly; ++k) {
-          const auto m = grid::moveBetween(env_.position(), rest[k]);
-          if (!m) {
-            interrupted = true;
-            break;
-          }
-          const Cell expected = rest[k];
-          env_.step(*m);
-          if (halted()) return false;
-          if (env_.position() != expected) {
-            interrupted = true;
-            break;
-          }
-        }
-        if (interrupted) continue;
-        if (fly < want) goHome();
+        if (!flyApproach(a, fly)) continue;  // a station trip intervened: plan again from there
+        if (fly < a.want) goHome();
       }
       return false;
     }
