@@ -14,8 +14,8 @@ out="${TMPDIR:-/tmp}/hcpp-bench-swath"
 mkdir -p "$out"
 
 header() {
-  echo "| map | planner | exit | task cells | complete | steps | turns | passes | flight time | sorties | repeats (redundancy) | transit over sprayed | priority violations | plan wall | peak RSS |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| map | planner | exit | task cells | complete | steps | turns | passes | flight time | sorties | sortie ends mid-pass | repeats (redundancy) | transit over sprayed | priority violations | plan wall | peak RSS |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 }
 
 plan_row() {  # NAME MAP ALGO [ARGS...]: hcpp plan MAP --algo ALGO ARGS, one markdown row
@@ -32,12 +32,28 @@ route, name, algo, rc, timing = sys.argv[1:]
 wall, rss_kb = open(timing).read().split()[-2:]
 rss = f"{int(rss_kb) / 1024:.0f} MB"
 if not os.path.exists(route):
-    print(f"| {name} | {algo} | {rc} | - | no route | - | - | - | - | - | - | - | - | {float(wall):.2f} s | {rss} |")
+    print(f"| {name} | {algo} | {rc} | - | no route | - | - | - | - | - | - | - | - | - | {float(wall):.2f} s | {rss} |")
     sys.exit()
-m = json.load(open(route))["metrics"]
+r = json.load(open(route))
+m = r["metrics"]
+# A sortie that ends mid-pass: the next sortie's first sprayed cell continues the line of the
+# last one sprayed before the trip home (the next cell along the last spraying move).
+deltas = {"N": (-1, 0), "S": (1, 0), "E": (0, 1), "W": (0, -1), "NE": (-1, 1), "SE": (1, 1),
+          "SW": (1, -1), "NW": (-1, -1)}
+mid, last_cover, resume = 0, None, False
+for s in r["steps"]:
+    if s["event"] == "recharge":
+        resume = last_cover is not None
+    elif s["event"] == "cover":
+        if resume:
+            d = deltas[last_cover["move"]]
+            c = last_cover["cell"]
+            mid += s["cell"] == [c[0] + d[0], c[1] + d[1]]
+            resume = False
+        last_cover = s
 print(f"| {name} | {algo} | {rc} | {m['task_cells']} | {'yes' if m['complete'] else 'no'} "
       f"| {m['path_length']} | {m['turns']} | {m['passes']} | {m['flight_time_s'] / 60:.1f} min "
-      f"| {m['sorties']} | {m['repeats']} ({100 * m['redundancy_rate']:.2f} %) "
+      f"| {m['sorties']} | {mid} | {m['repeats']} ({100 * m['redundancy_rate']:.2f} %) "
       f"| {100 * m['transit_over_sprayed']:.2f} % | {m['priority_violations']} "
       f"| {float(wall):.2f} s | {rss} |")
 PY
@@ -47,6 +63,52 @@ taskmap() {  # OUT.tif ARGS...: hcpp taskmap ARGS -o OUT.tif (kept between runs)
   local tif="$1"
   shift
   [ -f "$tif" ] || "$hcpp" taskmap "$@" -o "$tif" >"$tif.log" 2>&1
+}
+
+# The best single-heading boustrophedon of each region (8-connected same-level cells): the fewer
+# of its row runs and its column runs, summed; the yardstick for a route's turns.
+boustrophedon() {  # MAP(.tif|.map) ROUTE.json NAME
+  local grid="$1"
+  if [ "${1%.tif}" != "$1" ]; then
+    grid="$out/$(basename "$1" .tif).asc"
+    gdal_translate -q -of AAIGrid "$1" "$grid"
+  fi
+  python3 - "$grid" "$2" "$3" <<'PY'
+import json, sys
+path, route, name = sys.argv[1:]
+lines = open(path).read().split("\n")
+if path.endswith(".asc"):
+    rows = [[int(v) for v in l.split()] for l in lines[5:] if l.strip()]
+else:  # .map: digits are levels
+    rows = [[int(ch) if ch.isdigit() else 0 for ch in l] for l in lines[1:] if l]
+h, w = len(rows), len(rows[0])
+seen = [[False] * w for _ in range(h)]
+regions = passes = 0
+for r0 in range(h):
+    for c0 in range(w):
+        k = rows[r0][c0]
+        if not 1 <= k <= 5 or seen[r0][c0]:
+            continue
+        regions += 1
+        cells, stack = [], [(r0, c0)]
+        seen[r0][c0] = True
+        while stack:
+            r, c = stack.pop()
+            cells.append((r, c))
+            for dr in (-1, 0, 1):
+                for dc in (-1, 0, 1):
+                    rr, cc = r + dr, c + dc
+                    if 0 <= rr < h and 0 <= cc < w and not seen[rr][cc] and rows[rr][cc] == k:
+                        seen[rr][cc] = True
+                        stack.append((rr, cc))
+        inside = set(cells)
+        row_runs = sum((r, c - 1) not in inside for r, c in cells)
+        col_runs = sum((r - 1, c) not in inside for r, c in cells)
+        passes += min(row_runs, col_runs)
+m = json.load(open(route))["metrics"]
+print(f"| {name} | {regions} | {passes} | {m['passes']} | {m['turns']} | "
+      f"{m['turns'] / max(passes, 1):.2f} | {m['turns'] / max(2 * passes, 1):.2f} |")
+PY
 }
 
 sample="$root/sample_data/changchun_ccc.tif"
@@ -67,6 +129,17 @@ if [ "$mode" != "--scale-only" ]; then
   for name in "${maps[@]}"; do
     for algo in tsp swath; do plan_row "$name" "$out/$name.tif" "$algo"; done
   done
+  # The parcel in one sortie: a battery and tank big enough that no trip home is needed.
+  for algo in tsp swath; do
+    plan_row "parcel-11m, one sortie" "$out/parcel-11m.tif" "$algo" --set uav.battery_wh=20000 \
+      --set uav.tank_l=200
+  done
+  echo
+  echo "Turns against the best single-heading boustrophedon of each region (swath routes):"
+  echo
+  echo "| map | regions | boustrophedon passes | route passes | route turns | turns / passes | turns / (2 x passes) |"
+  echo "|---|---|---|---|---|---|---|"
+  for name in "${maps[@]}"; do boustrophedon "$out/$name.tif" "$out/$name.swath.json" "$name"; done
   echo
   echo "### Scenario maps (--preset paper)"
   echo
@@ -121,6 +194,19 @@ PY
   header
   plan_row block-1km-5m "$out/block-1km-5m.tif" tsp
   plan_row block-1km-5m "$out/block-1km-5m.tif" swath
+  # Mission size: one QGroundControl mission per sortie; the largest item count of each (printed
+  # after the table).
+  rm -f "$out/missions.txt"
+  for algo in tsp swath; do
+    mkdir -p "$out/missions-$algo" && rm -f "$out/missions-$algo"/*.plan
+    "$hcpp" export "$out/block-1km-5m.$algo.json" -o "$out/missions-$algo/m.plan" >/dev/null 2>&1
+    python3 - "$out/missions-$algo" "$algo" <<'PY'
+import glob, json, sys
+items = [len(json.load(open(p))["mission"]["items"]) for p in glob.glob(sys.argv[1] + "/*.plan")]
+print(f"(block-1km-5m {sys.argv[2]}: {len(items)} missions, at most {max(items)} items, "
+      f"{sum(items)} in all)")
+PY
+  done >>"$out/missions.txt"
   plan_row block-2.15km-5m "$out/block-2.15km-5m.tif" swath
   # tsp on the large block (the issue measured 6 min 13 s and 8.4 GB on its 2 km block).
   plan_row block-2.15km-5m "$out/block-2.15km-5m.tif" tsp
@@ -128,5 +214,7 @@ PY
   plan_row synthetic-1400 "$out/synthetic-1400.map" swath
   # Above hcpp plan's limit (2 000 000 task cells): refused at once, with the reason.
   plan_row synthetic-2000 "$out/synthetic-2000.map" swath
+  echo
   tail -n 1 "$out/synthetic-2000.swath.log"
+  cat "$out/missions.txt"
 fi
