@@ -84,7 +84,7 @@ struct TspSettings {
 
 // The swath planner (docs/algorithms.md, "swath"): straight passes per field.
 struct SwathSettings {
-  std::string heading = "auto";    // auto: per region the heading with fewer passes | rows | columns
+  std::string heading = "auto";    // auto: per region the heading with fewer passes; rows; columns
   double split_share = 0.25;       // a pass that does not fit is split only when the part that
                                    // fits is at least this share of a full tank; else return first
   double sprayed_detour = 0.2;     // transits: extra cost per cell of sprayed ground (x length)

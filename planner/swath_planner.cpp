@@ -943,8 +943,7 @@ class SwathPlanner : public Planner {
       auto fly = [&](Move m, bool pass_cell) {
         const Cell next = grid::step(at, m);
         const bool target = map.level(next) == level && env_.isReachable(next) &&
-                            !env_.isCovered(next) &&
-                            sprayed_stamp_[map.index(next)] != generation_;
+                            !env_.isCovered(next) && sprayed_stamp_[map.index(next)] != generation_;
         if (pass_cell && target && payload + kEps < model_.dosePerCell()) return false;
         const bool spray = target && payload + kEps >= model_.dosePerCell();
         const double after =
