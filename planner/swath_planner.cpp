@@ -23,6 +23,8 @@ using grid::Move;
 namespace {
 
 constexpr double kEps = 1e-9;
+// Transit cost of a change of heading, in cells (see TransitFinder::path).
+constexpr double kTurnCost = 0.05;
 
 bool stopped(const std::function<bool()>& stop) {
   return stop && stop();
@@ -477,7 +479,10 @@ class TransitFinder {
             factor += uncovered;
           }
         }
-        const double ng = g + grid::moveLength(m) * factor;
+        // A small cost per change of heading picks the straightest of near-equal paths (the
+        // search keeps one heading per cell, so this is a tie-break, not a turn-exact search).
+        const double turn = parent_[i] >= 0 && parent_[i] != grid::moveIndex(m) ? kTurnCost : 0.0;
+        const double ng = g + grid::moveLength(m) * factor + turn;
         if (stamp_[ni] != generation_ || ng < g_[ni] - 1e-12) {
           stamp_[ni] = generation_;
           g_[ni] = ng;
