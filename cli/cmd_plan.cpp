@@ -1,4 +1,5 @@
-// `hcpp plan MAP --algo astar|ga|tsp -o route.json`: plan a route and print its metrics.
+// `hcpp plan MAP [--algo swath|tsp|astar|ga|...] -o route.json`: plan a route and print its
+// metrics. swath (straight passes, field scale) is the default; tsp optimises the step count.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
@@ -26,9 +27,12 @@ namespace hcpp::cli {
 
 namespace {
 
+// The largest map `hcpp plan` accepts (docs/benchmarks.md, "Swath planner": field scale).
+constexpr int kMaxPlanTaskCells = 2000000;
+
 struct PlanOptions {
   std::string map_path;
-  std::string algo = "tsp";
+  std::string algo = "swath";
   std::uint64_t seed = 0;
   std::string output;
   double time_limit_s = 0;
@@ -56,6 +60,7 @@ void printRouteMetrics(std::ostream& out, const grid::Route& route) {
       << (si ? " L" : " payload units") << "\n";
   out << "  turns                " << m.turns << " (" << std::setprecision(0) << m.turn_angle_deg
       << " degrees in all)\n";
+  if (m.passes >= 0) out << "  passes               " << m.passes << " (straight spraying lines)\n";
   out << "  path length          " << m.path_length << " steps";
   // A gap or an efficiency of a route that leaves cells out would compare it with complete ones.
   if (complete) out << " (lower bound " << m.task_cells << ", gap " << m.lower_bound_gap << ")";
@@ -69,6 +74,10 @@ void printRouteMetrics(std::ostream& out, const grid::Route& route) {
   }
   out << "  redundancy rate      " << std::setprecision(2) << 100.0 * m.redundancy_rate << " % ("
       << m.repeats << " repeated visits)\n";
+  if (m.transit_over_sprayed >= 0) {
+    out << "  transit over sprayed " << std::setprecision(2) << 100.0 * m.transit_over_sprayed
+        << " % of the moves that spray nothing\n";
+  }
   out << "  coverage rate        " << 100.0 * m.coverage_rate << " %\n";
   out << "  recharges            " << m.recharges << "\n";
   out << "  energy used          " << m.energy_used << (si ? " Wh" : "") << "\n";
@@ -137,12 +146,24 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     }
     const grid::TaskMap map = loadTaskMap(options->map_path);
     map.validate(options->map_path);
+    if (map.taskCellCount() > kMaxPlanTaskCells) {
+      // Planning fits (swath: 4 M task cells in 30 s and 1 GB), but route.json is built as one
+      // JSON tree, about 2.2 KB of memory per step: 2 M task cells make about 2.7 M steps, 6 GB.
+      throw InputError(options->map_path + " has " + std::to_string(map.taskCellCount()) +
+                       " task cells; hcpp plan writes routes of at most " +
+                       std::to_string(kMaxPlanTaskCells) +
+                       " (route.json needs about 2 KB of memory per step); split the field "
+                       "into blocks (hcpp taskmap --aoi) and plan each");
+    }
 
     planner::PlanningProblem problem;
     problem.map = &map;
     problem.settings = settings.planner;
     problem.seed = options->seed;
     problem.map_path = options->map_path;
+    problem.progress = [&terminal](const std::string& note) {
+      terminal.err << "hcpp plan: " << note << "\n";
+    };
     InterruptGuard interrupt_guard;
     const planner::StopCondition stop =
         options->time_limit_s > 0

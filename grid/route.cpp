@@ -93,7 +93,9 @@ nlohmann::json routeToJson(const Route& route) {
                             {"sprayed_l", m.sprayed_l},
                             {"sorties", m.sorties},
                             {"turns", m.turns},
-                            {"turn_angle_deg", m.turn_angle_deg}};
+                            {"turn_angle_deg", m.turn_angle_deg},
+                            {"passes", m.passes},
+                            {"transit_over_sprayed", m.transit_over_sprayed}};
   nlohmann::json unreachable = nlohmann::json::array();
   for (Cell c : route.unreachable) unreachable.push_back(cellJson(c));
   return {{"schema", "hcpp-route"},
@@ -201,6 +203,11 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
     metrics.sorties = field<int>(m, "sorties", "metrics");
     metrics.turns = field<int>(m, "turns", "metrics");
     metrics.turn_angle_deg = field<double>(m, "turn_angle_deg", "metrics");
+    // Added after schema 2 was released: older files lack them and still read.
+    metrics.passes = m.contains("passes") ? field<int>(m, "passes", "metrics") : -1;
+    metrics.transit_over_sprayed =
+        m.contains("transit_over_sprayed") ? field<double>(m, "transit_over_sprayed", "metrics")
+                                           : -1.0;
     int index = 0;
     for (const auto& s : j.at("steps")) {
       const std::string step_name = "steps[" + std::to_string(index) + "]";

@@ -12,6 +12,7 @@ add_library(hcpp_planner STATIC
   recharge_schedule.cpp
   route_executor.cpp
   settings.cpp
+  swath_planner.cpp
   validator.cpp
   visit_order.cpp
 )

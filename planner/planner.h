@@ -20,6 +20,9 @@ struct PlanningProblem {
   PlannerSettings settings;
   std::uint64_t seed = 0;
   std::string map_path;  // recorded in the route
+  // Optional: one-line progress notes from planners that can take long (swath calls it at most
+  // about once a second, and not in the first second); the CLI prints them on stderr.
+  std::function<void(const std::string&)> progress;
 };
 
 // Planning stops early when the deadline passes or the flag is raised (Ctrl-C).
@@ -60,8 +63,9 @@ class Planner {
   virtual PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) = 0;
 };
 
-// The planner registry. The classical planners ("astar", "ga", "tsp") are always there; other
-// libraries (planner/rl/) add theirs with registerPlanner, so this module needs no link to them.
+// The planner registry. The classical planners ("astar", "ga", "tsp", "swath") are always there;
+// other libraries (planner/rl/) add theirs with registerPlanner, so this module needs no link to
+// them.
 using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
 void registerPlanner(const std::string& name, PlannerFactory factory);  // replaces a same name
 // Registered names in registration order, the classical planners first.
