@@ -172,7 +172,9 @@ TEST_P(PhysicalPlanners, FlightsHomeKeepTheValveClosedAndTheReserve) {
   EXPECT_TRUE(validateRoute(map, result.route, s).ok());
   for (const grid::RouteStep& step : result.route.steps) {
     EXPECT_GE(step.battery, 0.2 * 400 - 1e-6);
-    if (step.to_station) EXPECT_NE(step.event, grid::StepEvent::Cover);
+    if (step.to_station) {
+      EXPECT_NE(step.event, grid::StepEvent::Cover);
+    }
   }
 }
 
