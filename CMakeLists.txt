@@ -27,6 +27,25 @@ if(HCPP_BUILD_BENCHMARKS)
   find_package(benchmark CONFIG REQUIRED)
 endif()
 
+# Sanitized build (scripts/test.sh --sanitize, clang): AddressSanitizer + UndefinedBehaviorSanitizer
+# on every target of ours; any UB report aborts (-fno-sanitize-recover) so a test cannot pass over
+# it. Third-party libraries (libtorch, GDAL, OpenCV) stay uninstrumented Debian builds.
+option(HCPP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# libFuzzer targets in fuzz/ (scripts/fuzz.sh, clang only). Implies the sanitizers; adds coverage
+# instrumentation for the fuzzer to every target, so it belongs in its own build directory.
+option(HCPP_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+if(HCPP_SANITIZE OR HCPP_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(HCPP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HCPP_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Warnings apply to our own targets only, not to third-party headers pulled in as SYSTEM.
 add_library(hcpp_warnings INTERFACE)
 target_compile_options(hcpp_warnings INTERFACE -Wall -Wextra)
@@ -36,6 +55,10 @@ add_subdirectory(grid)
 add_subdirectory(geo)
 add_subdirectory(planner)
 add_subdirectory(cli)
+
+if(HCPP_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(HCPP_BUILD_TESTS OR HCPP_BUILD_BENCHMARKS)
   enable_testing()
