@@ -28,8 +28,7 @@ void expectOnlyInputErrors(Body&& body) {
   } catch (const InputError&) {
     // Refused with a message naming the problem: fine.
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "hcpp fuzz finding: escaped a reader as a non-InputError: %s\n",
-                 e.what());
+    std::fprintf(stderr, "hcpp fuzz finding: escaped a reader as a non-InputError: %s\n", e.what());
     std::abort();
   } catch (...) {
     std::fprintf(stderr, "hcpp fuzz finding: a non-std exception escaped a reader\n");

@@ -24,7 +24,11 @@ void GeoRef::toGeoTransform(double out[6]) const {
 
 std::string crsToWkt(const std::string& definition, const std::string& what) {
   OGRSpatialReference srs;
-  if (srs.SetFromUserInput(definition.c_str()) != OGRERR_NONE) {
+  // Without the limitations GDAL takes a file name or URL as a definition and reads or fetches it,
+  // so a `.map` header could make hcpp read any file or go online (seen fuzzing the .map reader).
+  if (srs.SetFromUserInput(definition.c_str(),
+                           OGRSpatialReference::SET_FROM_USER_INPUT_LIMITATIONS_get()) !=
+      OGRERR_NONE) {
     throw InputError(what + ": CRS '" + definition +
                      "' is not understood; use a form such as EPSG:32651 or a WKT string");
   }

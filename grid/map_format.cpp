@@ -1,6 +1,7 @@
 #include "grid/map_format.h"
 
 #include <charconv>
+#include <cmath>
 #include <optional>
 #include <sstream>
 #include <vector>
@@ -105,12 +106,17 @@ TaskMap parseMap(const std::string& text, const std::string& source) {
       } else if (key == "origin") {
         std::optional<double> x = words.size() == 3 ? parseNumber(words[1]) : std::nullopt;
         std::optional<double> y = words.size() == 3 ? parseNumber(words[2]) : std::nullopt;
-        if (!x || !y) fail(source, line_number, 0, "origin needs two numbers: X Y of the top-left corner");
+        // Finite: a NaN or infinite origin puts every cell nowhere and does not read back equal
+        // (found by fuzzing the parseMap(formatMap(m)) == m round trip).
+        if (!x || !y || !std::isfinite(*x) || !std::isfinite(*y)) {
+          fail(source, line_number, 0, "origin needs two numbers: X Y of the top-left corner");
+        }
         geo.origin_x = *x;
         geo.origin_y = *y;
       } else if (key == "levels") {
         std::optional<double> k = words.size() == 2 ? parseNumber(words[1]) : std::nullopt;
-        if (!k || *k != static_cast<int>(*k) || *k < 1 || *k > kMaxLevels) {
+        // The range first: casting 1e300 or NaN to int is undefined (found by fuzzing).
+        if (!k || !(*k >= 1 && *k <= kMaxLevels) || *k != static_cast<int>(*k)) {
           fail(source, line_number, 0, "levels needs a whole number from 1 to " + std::to_string(kMaxLevels));
         }
         declared_levels = static_cast<int>(*k);

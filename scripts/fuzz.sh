@@ -56,7 +56,7 @@ for t in "${targets[@]}"; do
   rc=0
   "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$findings/$t-" "${dict[@]}" "$build_dir/corpus/$t" >"$log" 2>&1 || rc=$?
-  execs=$(awk -F: '/stat::number_of_executed_units/ {gsub(/ /, "", $2); print $2}' "$log" | tail -1)
+  execs=$(awk '/stat::number_of_executed_units/ {print $2}' "$log" | tail -1)
   corpus=$(find "$build_dir/corpus/$t" -type f | wc -l)
   if [ "$rc" -ne 0 ]; then
     status=1

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <string>
 
 #include "grid/errors.h"
@@ -131,10 +133,38 @@ TEST(MapFormat, HeaderErrors) {
   EXPECT_EQ(errorOf("cell_size inf\nS1\n"),
             "t.map:1: cell_size needs one positive number of metres, at most 1000000");
   EXPECT_EQ(errorOf("origin 1\nS1\n"), "t.map:1: origin needs two numbers: X Y of the top-left corner");
+  // Fuzzing finding: a NaN origin was accepted, and the map did not read back equal to itself.
+  for (const char* xy : {"6 nan", "nan 6", "inf 0", "0 -inf"}) {
+    EXPECT_EQ(errorOf(std::string("origin ") + xy + "\nS1\n"),
+              "t.map:1: origin needs two numbers: X Y of the top-left corner")
+        << xy;
+  }
   EXPECT_EQ(errorOf("levels 2\nS13\n"), "t.map:1: levels 2 but the grid uses level 3");
+  // Fuzzing finding: a level count beyond int was cast to int before the range check (UB).
+  for (const char* k : {"1e300", "-1e300", "nan", "inf", "2.5", "0"}) {
+    EXPECT_EQ(errorOf(std::string("levels ") + k + "\nS1\n"),
+              "t.map:1: levels needs a whole number from 1 to 5")
+        << k;
+  }
   EXPECT_NE(errorOf("crs EPSG:999999\nS1\n").find("t.map:1: CRS 'EPSG:999999' is not understood"),
             std::string::npos);
   EXPECT_EQ(errorOf("S1\ncell_size 3\n"), "t.map:2:1: header line after the grid rows; move it to the top");
+}
+
+// Fuzzing finding: GDAL took a crs value naming a file (or a URL) as a definition and read it.
+// A map file must not make hcpp read other files or go online; EPSG codes and WKT still work.
+TEST(MapFormat, CrsNamingAFileIsRefusedNotRead) {
+  const std::string prj = ::testing::TempDir() + "map_format_test_crs.prj";
+  {
+    std::ofstream out(prj);
+    out << crsToWkt("EPSG:32651", "test");
+  }
+  EXPECT_NE(errorOf("crs " + prj + "\nS1\n").find("is not understood"), std::string::npos);
+  EXPECT_NE(errorOf("crs /vsicurl/http://127.0.0.1:9/x.prj\nS1\n").find("is not understood"),
+            std::string::npos);
+  std::remove(prj.c_str());
+  const TaskMap wkt = parseMap("crs " + crsToWkt("EPSG:32651", "test") + "\nS1\n", "t.map");
+  EXPECT_EQ(crsShortName(wkt.geo().crs_wkt), "EPSG:32651");
 }
 
 TEST(MapFormat, EmptyAndBrokenGrids) {
