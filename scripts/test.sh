@@ -41,8 +41,14 @@ HCPP_BUILD_DIR="$build_dir" bash "$root/scripts/build.sh" \
 built=$(date +%s)
 echo "test.sh: sanitized build done in $(( built - start )) s"
 hcpp_check_sanitizer_logs
-ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" \
-  ${HCPP_SANITIZE_CTEST_EXCLUDE:+-E "$HCPP_SANITIZE_CTEST_EXCLUDE"} || {
+# One test is left out of the sanitized run: Training.TinyMapLearnsACompleteRouteRandomDoesNot
+# trains D3QN for 20 000 steps to check that it *learns* (about 16 s idle in Release, 173 s under
+# ASan), time spent in libtorch, which is not instrumented. The same trainer, replay buffer and
+# environment code runs sanitized in the other Training.* and LearnedConformance tests (shorter
+# trainings), so leaving it out loses little instrumented code, and it still runs in the normal
+# suite. docs/benchmarks.md ("Sanitizers") has the timings.
+sanitize_exclude='^Training\.TinyMapLearnsACompleteRouteRandomDoesNot$'
+ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" -E "$sanitize_exclude" || {
   hcpp_check_sanitizer_logs
   exit 1
 }
