@@ -201,6 +201,16 @@ TaskMap readTaskMapGeoTiff(const std::string& path) {
   }
   const int rows = ds->GetRasterYSize();
   const int cols = ds->GetRasterXSize();
+  // A GeoTIFF's size is whatever its header says: a 300 KB sparse file can declare 50000 x 50000
+  // cells, which were allocated before anything else was checked (found fuzzing the reader).
+  // 10^8 cells (10 000 x 10 000: 110 km at 11 m) is far past what any planner handles, and keeps
+  // rows * cols inside int for the cell loops here and in TaskMap.
+  constexpr long long kMaxCells = 100'000'000;
+  if (static_cast<long long>(rows) * cols > kMaxCells) {
+    throw InputError(path + ": " + std::to_string(rows) + " x " + std::to_string(cols) +
+                     " cells is more than a task map may have (100000000); make it with a "
+                     "larger cell size (hcpp taskmap --cell-size)");
+  }
   std::vector<std::uint8_t> codes(static_cast<std::size_t>(rows) * cols);
   if (ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, cols, rows, codes.data(), cols, rows, GDT_Byte,
                                      0, 0) != CE_None) {

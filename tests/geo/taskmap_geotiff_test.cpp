@@ -136,5 +136,31 @@ TEST_F(TaskMapGeoTiff, ForeignByteGeoTiffWithCodesReads) {
   EXPECT_EQ(map.taskCellCount(), 97);
 }
 
+// Fuzzing finding: the reader allocated whatever size the header declared (2.5 GB here, from a
+// file of a few hundred KB) before checking anything; past 10^8 cells it is refused instead.
+TEST_F(TaskMapGeoTiff, HeaderDeclaringAHugeGridIsRefusedWithoutAllocatingIt) {
+  GDALAllRegister();
+  GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
+  ASSERT_NE(gtiff, nullptr);
+  const char* options[] = {"SPARSE_OK=TRUE", "TILED=YES", nullptr};
+  GDALDataset* ds = gtiff->Create(path("huge.tif").c_str(), 50000, 50000, 1, GDT_Byte,
+                                  const_cast<char**>(options));
+  ASSERT_NE(ds, nullptr);
+  double transform[6] = {500000, 10, 0, 4800000, 0, -10};
+  ds->SetGeoTransform(transform);
+  OGRSpatialReference srs;
+  srs.importFromEPSG(32651);
+  ds->SetSpatialRef(&srs);
+  GDALClose(ds);
+  try {
+    grid::readTaskMapGeoTiff(path("huge.tif"));
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("50000 x 50000 cells is more than a task map may have"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace hcpp::testing
