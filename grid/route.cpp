@@ -1,6 +1,9 @@
 #include "grid/route.h"
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
+#include <limits>
 
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
@@ -14,7 +17,33 @@ constexpr const char* kStatusNames[] = {"complete", "incomplete", "crashed"};
 
 nlohmann::json cellJson(Cell c) { return nlohmann::json::array({c.row, c.col}); }
 
-Cell cellFromJson(const nlohmann::json& j) { return {j.at(0).get<int>(), j.at(1).get<int>()}; }
+// nlohmann's get<int>() static_casts whatever number it holds, so 1e20 was undefined behaviour
+// and 4294967296 wrapped (found by fuzzing the route reader): whole numbers are checked here.
+template <typename Int>
+Int wholeNumber(const nlohmann::json& j, const char* key) {
+  if (j.is_number_unsigned()) {
+    const std::uint64_t v = j.get<std::uint64_t>();
+    if (v <= static_cast<std::uint64_t>(std::numeric_limits<Int>::max()))
+      return static_cast<Int>(v);
+  } else if (j.is_number_integer()) {
+    const std::int64_t v = j.get<std::int64_t>();
+    if (v >= 0 || std::numeric_limits<Int>::is_signed) {
+      if (v >= static_cast<std::int64_t>(std::numeric_limits<Int>::min()) &&
+          static_cast<std::uint64_t>(std::max<std::int64_t>(v, 0)) <=
+              static_cast<std::uint64_t>(std::numeric_limits<Int>::max())) {
+        return static_cast<Int>(v);
+      }
+    }
+  }
+  throw InputError(std::string("'") + key + "' must be a whole number from " +
+                   std::to_string(std::numeric_limits<Int>::min()) + " to " +
+                   std::to_string(std::numeric_limits<Int>::max()) + ", not " +
+                   j.dump().substr(0, 40));
+}
+
+Cell cellFromJson(const nlohmann::json& j) {
+  return {wholeNumber<int>(j.at(0), "cell"), wholeNumber<int>(j.at(1), "cell")};
+}
 
 RouteStatus parseStatus(const std::string& name, const std::string& source) {
   for (int i = 0; i < 3; ++i) {
@@ -116,10 +145,17 @@ nlohmann::json routeToJson(const Route& route) {
 }
 
 Route routeFromJson(const nlohmann::json& j, const std::string& source) {
-  if (!j.is_object() || j.value("schema", "") != "hcpp-route") {
+  // Compared as JSON: value("schema", "") threw a type_error for a non-string schema.
+  if (!j.is_object() || !j.contains("schema") || j.at("schema") != "hcpp-route") {
     throw InputError(source + ": not an hcpp route file (expected \"schema\": \"hcpp-route\")");
   }
-  const int version = j.value("schema_version", 0);
+  int version = 0;  // missing, not a number or out of range: reported as version 0
+  if (j.contains("schema_version")) {
+    try {
+      version = wholeNumber<int>(j.at("schema_version"), "schema_version");
+    } catch (const InputError&) {
+    }
+  }
   if (version != kRouteSchemaVersion) {
     throw InputError(source + ": route schema version " + std::to_string(version) +
                      " is not supported (this hcpp reads " + std::to_string(kRouteSchemaVersion) +
@@ -129,7 +165,7 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
     Route route;
     route.planner = j.at("planner").get<std::string>();
     route.planners = j.at("planners").get<std::vector<std::string>>();
-    route.seed = j.at("seed").get<std::uint64_t>();
+    route.seed = wholeNumber<std::uint64_t>(j.at("seed"), "seed");
     route.map_path = j.at("map").at("path").get<std::string>();
     route.map_checksum = j.at("map").at("checksum").get<std::string>();
     route.start = cellFromJson(j.at("start"));
@@ -148,24 +184,25 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
     route.settings = j.value("settings", nlohmann::json::object());
     const auto& m = j.at("metrics");
     RouteMetrics& metrics = route.metrics;
-    metrics.path_length = m.at("path_length").get<int>();
-    metrics.task_cells = m.at("task_cells").get<int>();
-    metrics.covered = m.at("covered").get<int>();
-    metrics.repeats = m.at("repeats").get<int>();
+    metrics.path_length = wholeNumber<int>(m.at("path_length"), "path_length");
+    metrics.task_cells = wholeNumber<int>(m.at("task_cells"), "task_cells");
+    metrics.covered = wholeNumber<int>(m.at("covered"), "covered");
+    metrics.repeats = wholeNumber<int>(m.at("repeats"), "repeats");
     metrics.coverage_efficiency = m.at("coverage_efficiency").get<double>();
     metrics.redundancy_rate = m.at("redundancy_rate").get<double>();
     metrics.coverage_rate = m.at("coverage_rate").get<double>();
     metrics.energy_used = m.at("energy_used").get<double>();
-    metrics.recharges = m.at("recharges").get<int>();
-    metrics.priority_violations = m.at("priority_violations").get<int>();
-    metrics.obstacle_entries = m.at("obstacle_entries").get<int>();
+    metrics.recharges = wholeNumber<int>(m.at("recharges"), "recharges");
+    metrics.priority_violations =
+        wholeNumber<int>(m.at("priority_violations"), "priority_violations");
+    metrics.obstacle_entries = wholeNumber<int>(m.at("obstacle_entries"), "obstacle_entries");
     metrics.complete = m.at("complete").get<bool>();
     metrics.distance_m = m.at("distance_m").get<double>();
-    metrics.lower_bound_gap = m.at("lower_bound_gap").get<int>();
+    metrics.lower_bound_gap = wholeNumber<int>(m.at("lower_bound_gap"), "lower_bound_gap");
     metrics.flight_time_s = m.at("flight_time_s").get<double>();
     metrics.sprayed_l = m.at("sprayed_l").get<double>();
-    metrics.sorties = m.at("sorties").get<int>();
-    metrics.turns = m.at("turns").get<int>();
+    metrics.sorties = wholeNumber<int>(m.at("sorties"), "sorties");
+    metrics.turns = wholeNumber<int>(m.at("turns"), "turns");
     metrics.turn_angle_deg = m.at("turn_angle_deg").get<double>();
     int index = 0;
     for (const auto& s : j.at("steps")) {
@@ -175,13 +212,13 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
       step.move = *move;
       step.cell = cellFromJson(s.at("cell"));
       step.event = parseStepEvent(s.at("event").get<std::string>());
-      step.level = s.at("level").get<int>();
+      step.level = wholeNumber<int>(s.at("level"), "level");
       step.energy = s.at("energy").get<double>();
       step.battery = s.at("battery").get<double>();
       step.payload = s.at("payload").get<double>();
-      step.segment = s.at("segment").get<int>();
+      step.segment = wholeNumber<int>(s.at("segment"), "segment");
       step.to_station = s.value("to_station", false);
-      step.planner = s.value("planner", 0);
+      step.planner = s.contains("planner") ? wholeNumber<int>(s.at("planner"), "planner") : 0;
       if (step.planner < 0 || step.planner >= static_cast<int>(route.planners.size())) {
         throw InputError("step " + std::to_string(index) + " names planner " +
                          std::to_string(step.planner) + ", which is not listed");

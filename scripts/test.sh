@@ -39,6 +39,10 @@ HCPP_BUILD_DIR="$build_dir" bash "$root/scripts/build.sh" \
   exit 1
 }
 built=$(date +%s)
+# The tests' scratch folders are named after the test (/tmp/hcpp_SUITE_TEST), so a normal suite
+# running beside this one would delete them under it; a temp dir of its own keeps them apart.
+export TMPDIR="$build_dir/tmp" TEST_TMPDIR="$build_dir/tmp"
+rm -rf "$TMPDIR" && mkdir -p "$TMPDIR"
 echo "test.sh: sanitized build done in $(( built - start )) s"
 hcpp_check_sanitizer_logs
 # One test is left out of the sanitized run: Training.TinyMapLearnsACompleteRouteRandomDoesNot

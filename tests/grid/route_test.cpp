@@ -58,6 +58,38 @@ TEST(Route, RejectsOtherJsonAndNewerSchemas) {
   EXPECT_THROW(routeFromJson(j, "r.json"), InputError);
 }
 
+// Fuzzing findings: a cell of 1.2e20 was cast to int (undefined behaviour), 4294967296 wrapped to
+// 0, and a non-string "schema" escaped as a json type_error; each is an InputError naming the key.
+TEST(Route, OutOfRangeNumbersAndWrongTypesAreInputErrors) {
+  const nlohmann::json good = routeToJson(sampleRoute());
+  auto errorOf = [](const nlohmann::json& j) -> std::string {
+    try {
+      routeFromJson(j, "r.json");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  for (const nlohmann::json& bad : {nlohmann::json(1.18e20), nlohmann::json(4294967296LL),
+                                    nlohmann::json(-2147483649LL), nlohmann::json(2.5)}) {
+    nlohmann::json j = good;
+    j["steps"][0]["cell"][0] = bad;
+    EXPECT_NE(errorOf(j).find("'cell' must be a whole number"), std::string::npos) << bad;
+    j = good;
+    j["metrics"]["path_length"] = bad;
+    EXPECT_NE(errorOf(j).find("'path_length' must be a whole number"), std::string::npos) << bad;
+  }
+  nlohmann::json j = good;
+  j["seed"] = -1;
+  EXPECT_NE(errorOf(j).find("'seed' must be a whole number"), std::string::npos);
+  j = good;
+  j["schema"] = 3;
+  EXPECT_NE(errorOf(j).find("not an hcpp route file"), std::string::npos);
+  j = good;
+  j["schema_version"] = 1e300;
+  EXPECT_NE(errorOf(j).find("route schema version 0 is not supported"), std::string::npos);
+}
+
 TEST(Route, ChecksumChangesWithTheMapNotTheFormat) {
   const TaskMap a = parseMap("S11\n.2.\n", "a.map");
   TaskMap b = parseMap("S11\n.2.\n", "b.map");
