@@ -26,7 +26,7 @@ cmake --build "$build_dir" -j "$jobs" --target "${targets[@]/#/hcpp_fuzz_}"
 echo "fuzz.sh: built in $(( $(date +%s) - start )) s"
 
 # shellcheck source=scripts/sanitizer-env.sh
-source "$root/scripts/sanitizer-env.sh"
+source "$root/scripts/sanitizer-env.sh" ""  # "": no log dir (a bare source would pass "$@")
 findings="$build_dir/findings"
 mkdir -p "$findings"
 
