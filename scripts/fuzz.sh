@@ -14,7 +14,7 @@ targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(map route config geotiff)
 case "$seconds" in '' | *[!0-9]*) echo "usage: scripts/fuzz.sh [SECONDS] [TARGET...]" >&2; exit 1 ;; esac
 
-bash "$root/scripts/install-deps.sh"
+bash "$root/scripts/install-deps.sh" --sanitizers
 build_dir="${HCPP_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 jobs="${HCPP_JOBS:-$(nproc)}"
 start=$(date +%s)

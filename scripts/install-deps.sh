@@ -9,6 +9,11 @@ packages=(
   libtorch-dev libopenblas0-pthread
   nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
 )
+# --sanitizers (scripts/test.sh --sanitize, scripts/fuzz.sh): clang and its compiler-rt, which
+# holds the ASan, UBSan and libFuzzer run-times (without recommends, clang alone lacks them).
+if [ "${1:-}" = "--sanitizers" ]; then
+  packages+=(clang libclang-rt-dev)
+fi
 
 missing=()
 for pkg in "${packages[@]}"; do

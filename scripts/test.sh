@@ -14,7 +14,11 @@ for arg in "$@"; do
   esac
 done
 start=$(date +%s)
-bash "$root/scripts/install-deps.sh"
+if [ "$sanitize" -eq 1 ]; then
+  bash "$root/scripts/install-deps.sh" --sanitizers
+else
+  bash "$root/scripts/install-deps.sh"
+fi
 jobs="${HCPP_JOBS:-$(nproc)}"
 
 if [ "$sanitize" -eq 0 ]; then
