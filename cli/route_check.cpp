@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "grid/errors.h"
 #include "grid/settings_registry.h"
 
 namespace hcpp::cli {
@@ -24,7 +25,14 @@ planner::PlannerSettings routePlannerSettings(const grid::Route& route,
 
 planner::ValidationReport validateRouteAsPlanned(const grid::TaskMap& map, const grid::Route& route,
                                                  const std::string& route_source) {
-  return planner::validateRoute(map, route, routePlannerSettings(route, route_source));
+  const planner::PlannerSettings settings = routePlannerSettings(route, route_source);
+  try {
+    return planner::validateRoute(map, route, settings);
+  } catch (const PlanningError& e) {
+    // Recorded settings no flight can have (a dose larger than the tank): the file is unusable,
+    // an input error, not a planning failure (found by fuzzing the route reader).
+    throw InputError(route_source + " (settings): " + e.what());
+  }
 }
 
 }  // namespace hcpp::cli

@@ -13,6 +13,8 @@
 #include <nlohmann/json.hpp>
 
 #include "../geo/route_test_util.h"
+#include "cli/route_check.h"
+#include "grid/errors.h"
 #include "cli_test_util.h"
 #include "grid/map_format.h"
 
@@ -313,6 +315,26 @@ TEST_F(ExportCli, RouteFromTheGeographicSampleRasterLandsOnTheField) {
   GDALClose(route);
   EXPECT_GT(inside, 50);
   EXPECT_EQ(outside, 0);
+}
+
+// Fuzzing finding: a route whose recorded settings have a dose larger than the tank made the
+// replay (info, export) throw a PlanningError, an exit 3 "planning failed" for a bad input file.
+TEST(RouteCheck, RecordedSettingsNoFlightCanHaveAreAnInputError) {
+  const grid::TaskMap map = grid::parseMap("S1\n", "m.map");
+  grid::Route route;
+  route.planner = "tsp";
+  route.planners = {"tsp"};
+  route.energy_units = "cells";
+  route.settings = {{"energy", {{"units", "cells"}, {"dose_per_cell", 5.2},
+                                {"payload_capacity", 0.6}}}};
+  try {
+    cli::validateRouteAsPlanned(map, route, "r.json");
+    FAIL() << "expected InputError";
+  } catch (const hcpp::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("r.json (settings): energy.dose_per_cell (5.2) exceeds"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace
