@@ -1,8 +1,12 @@
 #include "grid/route.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <cstdio>
+#include <limits>
+#include <type_traits>
 
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
@@ -16,7 +20,33 @@ constexpr const char* kStatusNames[] = {"complete", "incomplete", "crashed"};
 
 nlohmann::json cellJson(Cell c) { return nlohmann::json::array({c.row, c.col}); }
 
-Cell cellFromJson(const nlohmann::json& j) { return {j.at(0).get<int>(), j.at(1).get<int>()}; }
+// nlohmann's get<int>() static_casts whatever number it holds, so 1e20 was undefined behaviour
+// and 4294967296 wrapped (found by fuzzing the route reader): whole numbers are checked here.
+template <typename Int>
+Int wholeNumber(const nlohmann::json& j, const char* key) {
+  if (j.is_number_unsigned()) {
+    const std::uint64_t v = j.get<std::uint64_t>();
+    if (v <= static_cast<std::uint64_t>(std::numeric_limits<Int>::max()))
+      return static_cast<Int>(v);
+  } else if (j.is_number_integer()) {
+    const std::int64_t v = j.get<std::int64_t>();
+    if (v >= 0 || std::numeric_limits<Int>::is_signed) {
+      if (v >= static_cast<std::int64_t>(std::numeric_limits<Int>::min()) &&
+          static_cast<std::uint64_t>(std::max<std::int64_t>(v, 0)) <=
+              static_cast<std::uint64_t>(std::numeric_limits<Int>::max())) {
+        return static_cast<Int>(v);
+      }
+    }
+  }
+  throw InputError(std::string("'") + key + "' must be a whole number from " +
+                   std::to_string(std::numeric_limits<Int>::min()) + " to " +
+                   std::to_string(std::numeric_limits<Int>::max()) + ", not " +
+                   j.dump().substr(0, 40));
+}
+
+Cell cellFromJson(const nlohmann::json& j) {
+  return {wholeNumber<int>(j.at(0), "cell"), wholeNumber<int>(j.at(1), "cell")};
+}
 
 RouteStatus parseStatus(const std::string& name, const std::string& source) {
   for (int i = 0; i < 3; ++i) {
@@ -130,6 +160,9 @@ T field(const nlohmann::json& object, const char* key, const std::string& where)
     throw InputError(name + " is missing");
   }
   const nlohmann::json& value = object.at(key);
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    return wholeNumber<T>(value, name.c_str());
+  }
   try {
     return value.get<T>();
   } catch (const nlohmann::json::exception&) {
@@ -145,11 +178,13 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
   if (!j.is_object() || !j.contains("schema") || j.at("schema") != "hcpp-route") {
     throw InputError(source + ": not an hcpp route file (expected \"schema\": \"hcpp-route\")");
   }
-  const auto version_it = j.find("schema_version");
-  const int version = version_it != j.end() && version_it->is_number_integer() &&
-                              std::abs(version_it->get<long long>()) < 1000000
-                          ? static_cast<int>(version_it->get<long long>())
-                          : 0;
+  int version = 0;  // missing, not a number or out of range: reported as version 0
+  if (j.contains("schema_version")) {
+    try {
+      version = wholeNumber<int>(j.at("schema_version"), "schema_version");
+    } catch (const InputError&) {
+    }
+  }
   if (version != kRouteSchemaVersion) {
     throw InputError(source + ": route schema version " + std::to_string(version) +
                      " is not supported (this hcpp reads " + std::to_string(kRouteSchemaVersion) +
@@ -224,7 +259,7 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
       step.payload = field<double>(s, "payload", step_name);
       step.segment = field<int>(s, "segment", step_name);
       step.to_station = s.value("to_station", false);
-      step.planner = s.value("planner", 0);
+      step.planner = s.contains("planner") ? field<int>(s, "planner", step_name) : 0;
       if (step.planner < 0 || step.planner >= static_cast<int>(route.planners.size())) {
         throw InputError("step " + std::to_string(index) + " names planner " +
                          std::to_string(step.planner) + ", which is not listed");

@@ -71,7 +71,8 @@ TEST(Route, WrongTypesNameTheField) {
   };
   nlohmann::json j = routeToJson(sampleRoute());
   j["metrics"]["sorties"] = "x";
-  EXPECT_NE(message(j).find("metrics.sorties has the wrong type"), std::string::npos) << message(j);
+  EXPECT_NE(message(j).find("metrics.sorties' must be a whole number"), std::string::npos)
+      << message(j);
   j = routeToJson(sampleRoute());
   j["steps"][1]["energy"] = nlohmann::json::array({1});
   EXPECT_NE(message(j).find("steps[1].energy has the wrong type"), std::string::npos) << message(j);
@@ -84,6 +85,39 @@ TEST(Route, WrongTypesNameTheField) {
   j = routeToJson(sampleRoute());
   j["schema"] = 7;
   EXPECT_NE(message(j).find("not an hcpp route file"), std::string::npos) << message(j);
+}
+
+// Fuzzing findings: a cell of 1.2e20 was cast to int (undefined behaviour), 4294967296 wrapped to
+// 0, and a non-string "schema" escaped as a json type_error; each is an InputError naming the key.
+TEST(Route, OutOfRangeNumbersAndWrongTypesAreInputErrors) {
+  const nlohmann::json good = routeToJson(sampleRoute());
+  auto errorOf = [](const nlohmann::json& j) -> std::string {
+    try {
+      routeFromJson(j, "r.json");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  for (const nlohmann::json& bad : {nlohmann::json(1.18e20), nlohmann::json(4294967296LL),
+                                    nlohmann::json(-2147483649LL), nlohmann::json(2.5)}) {
+    nlohmann::json j = good;
+    j["steps"][0]["cell"][0] = bad;
+    EXPECT_NE(errorOf(j).find("'cell' must be a whole number"), std::string::npos) << bad;
+    j = good;
+    j["metrics"]["path_length"] = bad;
+    EXPECT_NE(errorOf(j).find("metrics.path_length' must be a whole number"), std::string::npos)
+        << bad;
+  }
+  nlohmann::json j = good;
+  j["seed"] = -1;
+  EXPECT_NE(errorOf(j).find("'seed' must be a whole number"), std::string::npos);
+  j = good;
+  j["schema"] = 3;
+  EXPECT_NE(errorOf(j).find("not an hcpp route file"), std::string::npos);
+  j = good;
+  j["schema_version"] = 1e300;
+  EXPECT_NE(errorOf(j).find("route schema version 0 is not supported"), std::string::npos);
 }
 
 TEST(Route, ChecksumChangesWithTheMapNotTheFormat) {
