@@ -41,20 +41,22 @@ void RouteExecutor::run(const std::function<std::optional<grid::Cell>()>& next) 
   }
 }
 
-PlanResult RouteExecutor::result(const std::string& planner_name) {
+PlanResult planResultOf(const Environment& env, const std::string& planner_name,
+                        const PlanningProblem& problem,
+                        std::chrono::steady_clock::time_point started, bool stopped) {
   PlanResult result;
-  result.route = env_.toRoute(planner_name);
-  result.route.seed = problem_.seed;
-  result.route.map_path = problem_.map_path;
+  result.route = env.toRoute(planner_name);
+  result.route.seed = problem.seed;
+  result.route.map_path = problem.map_path;
   result.route.planning_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   switch (result.route.status) {
     case grid::RouteStatus::Complete:
       result.status = PlanStatus::Complete;
       break;
     case grid::RouteStatus::Incomplete:
       result.status = PlanStatus::Incomplete;
-      if (stopped_) {
+      if (stopped) {
         result.route.status_message =
             "the time limit or Ctrl-C stopped planning: " + result.route.status_message;
       }
@@ -63,7 +65,7 @@ PlanResult RouteExecutor::result(const std::string& planner_name) {
       result.status = PlanStatus::Failed;
       break;
   }
-  if (env_.termination() == Termination::Stranded) {
+  if (env.termination() == Termination::Stranded) {
     result.status = PlanStatus::Failed;
     result.route.status_message =
         "stranded: a full battery cannot reach the remaining cells and return to a station; "
@@ -71,6 +73,10 @@ PlanResult RouteExecutor::result(const std::string& planner_name) {
   }
   result.message = result.route.status_message;
   return result;
+}
+
+PlanResult RouteExecutor::result(const std::string& planner_name) {
+  return planResultOf(env_, planner_name, problem_, started_, stopped_);
 }
 
 }  // namespace hcpp::planner

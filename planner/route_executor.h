@@ -2,6 +2,7 @@
 // Shared by the classical planners: fly an environment to a sequence of target cells along A*
 // paths, letting the environment's auto recharge insert station trips, and turn the flight into
 // a PlanResult. Planners differ only in the order they choose.
+#include <chrono>
 #include <functional>
 #include <optional>
 #include <string>
@@ -11,6 +12,13 @@
 #include "planner/planner.h"
 
 namespace hcpp::planner {
+
+// The route flown in `env` as a planner's result: its status from the route's (Failed when the
+// UAV was stranded), the problem's seed and map, and the planning time since `started`.
+// `stopped`: planning was cut short by the stop condition, which the message then says.
+PlanResult planResultOf(const Environment& env, const std::string& planner_name,
+                        const PlanningProblem& problem,
+                        std::chrono::steady_clock::time_point started, bool stopped);
 
 class RouteExecutor {
  public:

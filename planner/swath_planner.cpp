@@ -14,6 +14,7 @@
 
 #include "grid/errors.h"
 #include "planner/environment.h"
+#include "planner/route_executor.h"
 
 namespace hcpp::planner {
 
@@ -602,37 +603,12 @@ class SwathPlanner : public Planner {
     }
     flight.fly();
 
-    PlanResult result;
-    result.route = env.toRoute("swath");
-    result.route.seed = problem.seed;
-    result.route.map_path = problem.map_path;
-    result.route.planning_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    switch (result.route.status) {
-      case grid::RouteStatus::Complete:
-        result.status = PlanStatus::Complete;
-        break;
-      case grid::RouteStatus::Incomplete:
-        result.status = PlanStatus::Incomplete;
-        if (stop.shouldStop() || flight.stopped()) {
-          result.route.status_message =
-              "the time limit or Ctrl-C stopped planning: " + result.route.status_message;
-        }
-        break;
-      case grid::RouteStatus::Crashed:
-        result.status = PlanStatus::Failed;
-        break;
-    }
+    PlanResult result =
+        planResultOf(env, "swath", problem, started, stop.shouldStop() || flight.stopped());
     if (result.status == PlanStatus::Incomplete && flight.unreachablePasses()) {
       result.route.status_message +=
           " (some passes are beyond what one sortie can fly to, spray and return from; add a "
           "station nearer them or raise the battery)";
-    }
-    if (env.termination() == Termination::Stranded) {
-      result.status = PlanStatus::Failed;
-      result.route.status_message =
-          "stranded: a full battery cannot reach the remaining cells and return to a station; "
-          "raise the battery capacity or add a station";
     }
     result.message = result.route.status_message;
     return result;
