@@ -38,6 +38,7 @@ struct PlanOptions {
   double time_limit_s = 0;
   std::string model;  // learned algorithms
   bool repair = false;
+  std::string search = "greedy";
   bool allow_incomplete = false;
   std::string device = "cpu";
   SettingsOptions settings;
@@ -119,6 +120,10 @@ CommandRunner registerPlanCommand(CLI::App& app) {
                   "moe-d3qn");
   cmd->add_flag("--repair", options->repair,
                 "Learned algorithms: finish an incomplete greedy route with tsp");
+  cmd->add_option("--search", options->search,
+                  "Learned algorithms: greedy, or beam:W, a Q-guided beam search of width W "
+                  "(deterministic; keeps the greedy route when it finds nothing better)")
+      ->capture_default_str();
   cmd->add_flag("--allow-incomplete", options->allow_incomplete,
                 "Exit 0 even when the route leaves task cells uncovered (it is still written)");
   cmd->add_option("--device", options->device, "Learned algorithms: cpu or cuda")
@@ -131,9 +136,15 @@ CommandRunner registerPlanCommand(CLI::App& app) {
       throw CLI::ValidationError("--model", "--algo " + options->algo +
                                                 " needs --model MODEL (train one with hcpp train)");
     }
-    if (!learned && (!options->model.empty() || options->repair)) {
-      throw CLI::ValidationError("--model/--repair",
+    if (!learned && (!options->model.empty() || options->repair || options->search != "greedy")) {
+      throw CLI::ValidationError("--model/--repair/--search",
                                  "only for learned algorithms, not " + options->algo);
+    }
+    int beam_width = 0;
+    try {
+      beam_width = planner::rl::parseSearch(options->search);
+    } catch (const InputError& e) {
+      throw CLI::ValidationError(e.what());
     }
     AllSettings settings;
     grid::SettingsRegistry registry;
@@ -178,6 +189,7 @@ CommandRunner registerPlanCommand(CLI::App& app) {
       planner::rl::LearnedPlanOptions learned_options;
       learned_options.model_path = options->model;
       learned_options.repair = options->repair;
+      learned_options.beam_width = beam_width;
       learned_options.device = options->device;
       chosen = planner::rl::makeLearnedPlanner(options->algo, learned_options);
     } else {

@@ -34,6 +34,8 @@ struct TrainOptions {
   std::uint64_t seed = 0;
   std::string output;
   std::string log;
+  std::string diagnostics;
+  int diagnostics_every = 100;
   std::string resume;
   std::string checkpoint;
   int threads = 1;
@@ -60,6 +62,29 @@ std::string csvText(const std::vector<planner::rl::EpisodeRecord>& history) {
         << r.path_length << "," << r.coverage << "," << r.efficiency << "," << r.redundancy << ","
         << r.epsilon << "," << r.tau << "," << r.loss << "," << r.expert_entropy << ","
         << r.termination << "\n";
+  }
+  return out.str();
+}
+
+// One row per diagnostics window; the gate columns are there for MoE-D3QN only and the gradient
+// columns name the network's parameter groups, so the header follows the first record.
+std::string diagnosticsCsv(const std::vector<planner::rl::DiagnosticRecord>& records) {
+  std::ostringstream out;
+  out << "step,updates,epsilon,tau,loss,td_abs,q_mean,q_abs_max,target_mean,grad_norm,"
+         "gate_entropy,jump_share";
+  const std::size_t experts = records.empty() ? 0 : records.front().usage.size();
+  for (std::size_t e = 0; e < experts; ++e) out << ",usage_" << e;
+  if (!records.empty()) {
+    for (const auto& [group, norm] : records.front().grad_groups) out << ",grad_" << group;
+  }
+  out << "\n" << std::setprecision(6);
+  for (const auto& d : records) {
+    out << d.step << "," << d.updates << "," << d.epsilon << "," << d.tau << "," << d.loss << ","
+        << d.td_abs << "," << d.q_mean << "," << d.q_abs_max << "," << d.target_mean << ","
+        << d.grad_norm << "," << d.gate_entropy << "," << d.jump_share;
+    for (std::size_t e = 0; e < experts; ++e) out << "," << (e < d.usage.size() ? d.usage[e] : 0);
+    for (const auto& [group, norm] : d.grad_groups) out << "," << norm;
+    out << "\n";
   }
   return out.str();
 }
@@ -106,6 +131,14 @@ CommandRunner registerTrainCommand(CLI::App& app) {
   cmd->add_option("-o,--output", options->output, "Model file to write")->required();
   cmd->add_option("--log", options->log,
                   "Per-episode CSV (a reward-curve PNG is written beside it)");
+  cmd->add_option("--diagnostics", options->diagnostics,
+                  "CSV of what learning looks like inside, one row per --diagnostics-every "
+                  "updates: Q scale, TD error, gradient norms per part, gate entropy and expert "
+                  "usage, recharge jumps");
+  cmd->add_option("--diagnostics-every", options->diagnostics_every,
+                  "Gradient updates per --diagnostics row")
+      ->check(positiveNumber())
+      ->capture_default_str();
   cmd->add_option("--resume", options->resume, "Continue from this checkpoint");
   cmd->add_option("--checkpoint", options->checkpoint,
                   "Checkpoint file (default: MODEL.ckpt), written every training.checkpoint_every "
@@ -128,7 +161,8 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
     loadSettings(options->settings, registry);
-    for (const std::string* out : {&options->output, &options->log, &options->checkpoint}) {
+    for (const std::string* out :
+         {&options->output, &options->log, &options->diagnostics, &options->checkpoint}) {
       if (!out->empty() && grid::sameFile(*out, options->map_path)) {
         throw InputError(*out + ": is the input map; choose another output");
       }
@@ -136,6 +170,7 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     // Before training, not after it: a wrong folder must not cost a training run.
     checkOutputPath(options->output, "-o");
     if (!options->log.empty()) checkOutputPath(options->log, "--log");
+    if (!options->diagnostics.empty()) checkOutputPath(options->diagnostics, "--diagnostics");
     checkOutputPath(options->checkpoint.empty() ? options->output + ".ckpt" : options->checkpoint,
                     "--checkpoint");
     const grid::TaskMap map = loadTaskMap(options->map_path);
@@ -150,6 +185,7 @@ CommandRunner registerTrainCommand(CLI::App& app) {
         options->checkpoint.empty() ? options->output + ".ckpt" : options->checkpoint;
     request.resume_path = options->resume;
     request.eval_every = options->eval_every;
+    if (!options->diagnostics.empty()) request.diagnostics_every = options->diagnostics_every;
 
     planner::rl::TrainCallbacks callbacks;
     std::ostream& err = terminal.err;
@@ -177,6 +213,9 @@ CommandRunner registerTrainCommand(CLI::App& app) {
       writeRewardPlot(plotPath(options->log), options->algo + " on " + options->map_path,
                       result.history);
     }
+    if (!options->diagnostics.empty()) {
+      grid::writeTextAtomically(options->diagnostics, diagnosticsCsv(result.diagnostics));
+    }
     terminal.out << options->output << ": " << options->algo << " trained on " << options->map_path
                  << " for " << result.steps << " steps (" << result.episodes << " episodes, "
                  << result.updates << " updates, " << std::fixed << std::setprecision(1)
@@ -190,6 +229,10 @@ CommandRunner registerTrainCommand(CLI::App& app) {
                    << best["coverage_efficiency"].get<double>() << ", redundancy "
                    << 100 * best["redundancy_rate"].get<double>() << " %\n"
                    << std::defaultfloat;
+    }
+    if (result.stopped_at_bound) {
+      terminal.out << "  stopped early at step " << result.steps
+                   << ": the greedy route reached the map's coverage bound (training.stop_at_bound)\n";
     }
     if (result.interrupted) {
       terminal.out << "  interrupted: checkpoint " << request.checkpoint_path

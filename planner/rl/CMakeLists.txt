@@ -3,6 +3,7 @@
 # -Wall -Wextra stays about our code.
 add_library(hcpp_planner_rl STATIC
   agent.cpp
+  beam_search.cpp
   learned_planner.cpp
   model_file.cpp
   replay_buffer.cpp

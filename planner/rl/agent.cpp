@@ -119,14 +119,15 @@ struct QNetImpl : nn::Module {
     moe = spec.algorithm == Algorithm::MoeD3qn;
     frame_skip = moe && n.use_lstm && n.frame_skip;
     const int width = moe ? n.frame_channels : n.conv_channels;
-    grid_encoder = register_module(
-        "grid_encoder",
-        ViewEncoder(s.channels, s.height, s.width, width, moe, n.se_reduction, n.se_first_block));
+    const bool separable = moe && n.separable;
+    grid_encoder = register_module("grid_encoder",
+                                   ViewEncoder(s.channels, s.height, s.width, width, separable,
+                                               n.se_reduction, n.se_first_block));
     int flat = grid_encoder->flat;
     if (s.global_size > 0) {
       global_encoder = register_module(
-          "global_encoder", ViewEncoder(s.channels, s.global_size, s.global_size, width, moe,
-                                        n.se_reduction, n.se_first_block));
+          "global_encoder", ViewEncoder(s.channels, s.global_size, s.global_size, width,
+                                        separable, n.se_reduction, n.se_first_block));
       flat += global_encoder->flat;
     }
     const int features = moe ? n.frame_features : n.hidden;
@@ -444,7 +445,7 @@ std::vector<float> Agent::gateWeights(const StateBatch& states, double tau) cons
   return std::vector<float>(g.data_ptr<float>(), g.data_ptr<float>() + g.numel());
 }
 
-LearnStats Agent::learn(const Batch& batch, double tau) {
+LearnStats Agent::learn(const Batch& batch, double tau, bool diagnostics) {
   Impl& m = *impl_;
   const TrainingSettings& t = spec_.training;
   const int64_t n = batch.state.batch;
@@ -501,10 +502,28 @@ LearnStats Agent::learn(const Batch& batch, double tau) {
     stats.balance_loss = balance.item<double>();
     stats.expert_entropy = -(usage * torch::log(usage + 1e-12)).sum().item<double>();
     if (t.load_balance > 0) loss = loss + t.load_balance * balance;
+    if (diagnostics) {
+      torch::NoGradGuard no_grad;
+      stats.gate_entropy =
+          -(out.gate * torch::log(out.gate + 1e-12)).sum(1).mean().item<double>();
+      const Tensor u = usage.to(torch::kCPU).to(torch::kFloat64).contiguous();
+      stats.usage.assign(u.data_ptr<double>(), u.data_ptr<double>() + u.numel());
+    }
+  }
+  if (diagnostics) {
+    torch::NoGradGuard no_grad;
+    stats.q_mean = q_taken.mean().item<double>();
+    stats.q_abs_max = out.q.abs().max().item<double>();
+    stats.target_mean = target_values.mean().item<double>();
+    stats.td_abs = (target_values - q_taken).abs().mean().item<double>();
   }
   m.flat_weights.grad().zero_();
   loss.backward();
-  if (t.grad_clip > 0) torch::nn::utils::clip_grad_norm_(m.flat_weights, t.grad_clip);
+  if (t.grad_clip > 0) {
+    stats.grad_norm = torch::nn::utils::clip_grad_norm_(m.flat_weights, t.grad_clip);
+  } else if (diagnostics) {
+    stats.grad_norm = m.flat_weights.grad().norm().item<double>();
+  }
   m.optimizer->step();
 
   if (t.polyak > 0) {

@@ -30,6 +30,14 @@ struct LearnStats {
   double loss = 0.0;           // TD (Huber) loss
   double balance_loss = 0.0;   // load-balancing term (MoE only)
   double expert_entropy = 0.0; // entropy of the batch-mean gate weights (MoE only), nats
+  // Filled only when learn() is asked for diagnostics (they cost a few extra reductions).
+  double q_mean = 0.0;        // mean Q(s, a) of the batch's actions
+  double q_abs_max = 0.0;     // largest |Q(s, a')| over the batch and all moves
+  double target_mean = 0.0;   // mean TD target
+  double td_abs = 0.0;        // mean |target - Q(s, a)|
+  double grad_norm = 0.0;     // global gradient norm before clipping
+  double gate_entropy = 0.0;  // mean per-state entropy of the gate (MoE only), nats
+  std::vector<double> usage;  // batch-mean gate weight of each expert (MoE only)
 };
 
 // Named blobs stored beside the networks in a checkpoint (the trainer's replay and counters).
@@ -52,8 +60,8 @@ class Agent {
   // Gate weights (experts per state) of the online network; empty for non-MoE algorithms.
   std::vector<float> gateWeights(const StateBatch& states, double tau) const;
 
-  // One gradient step on the batch.
-  LearnStats learn(const Batch& batch, double tau);
+  // One gradient step on the batch; with `diagnostics` the extra LearnStats fields are filled.
+  LearnStats learn(const Batch& batch, double tau, bool diagnostics = false);
   void copyToTarget();
   // After learn(): the gradient norm of each named parameter group (tests check that every
   // expert, the gate and the LSTM get gradients).

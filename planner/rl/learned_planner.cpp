@@ -5,6 +5,7 @@
 #include "grid/errors.h"
 #include "planner/environment.h"
 #include "planner/observation.h"
+#include "planner/rl/beam_search.h"
 #include "planner/rl/model_file.h"
 #include "planner/rl/rollout.h"
 #include "planner/rl/trainer.h"
@@ -40,8 +41,30 @@ class LearnedPlanner : public Planner {
                        builder.shape().describe() + "; train a model on a map of this size");
     }
 
-    Environment env(map, problem.settings, problem.seed);
-    const RolloutOutcome outcome = greedyRollout(env, builder, *model.agent, model.plan_tau, stop);
+    auto flight = std::make_unique<Environment>(map, problem.settings, problem.seed);
+    RolloutOutcome outcome =
+        greedyRollout(*flight, builder, *model.agent, model.plan_tau, stop);
+    std::string search_note;
+    if (options_.beam_width > 0 && !stop.shouldStop()) {
+      // The greedy flight stays a candidate, so the search never returns a worse route.
+      const Environment start(map, problem.settings, problem.seed);
+      BeamSearchStats stats;
+      Environment found = beamSearch(start, builder, *model.agent, model.plan_tau,
+                                     options_.beam_width, stop, &stats);
+      const std::size_t greedy_steps = flight->trajectory().size();
+      if (betterFlight(found, *flight)) {
+        flight = std::make_unique<Environment>(std::move(found));
+        outcome = RolloutOutcome();
+        outcome.decisions = stats.depth;
+        search_note = "beam search (width " + std::to_string(options_.beam_width) +
+                      ") replaced the greedy flight of " + std::to_string(greedy_steps) +
+                      " moves";
+      } else {
+        search_note = "beam search (width " + std::to_string(options_.beam_width) +
+                      ") found nothing better than the greedy flight";
+      }
+    }
+    Environment& env = *flight;
     const std::size_t learned_steps = env.trajectory().size();
     bool repaired = false;
     if (options_.repair && !env.done() && !stop.shouldStop()) {
@@ -86,6 +109,7 @@ class LearnedPlanner : public Planner {
       note = "repaired: " + name + " flew " + std::to_string(learned_steps) + " steps, tsp " +
              std::to_string(result.route.steps.size() - learned_steps);
     }
+    if (!search_note.empty()) note = note.empty() ? search_note : search_note + "; " + note;
     if (!note.empty()) {
       result.route.status_message =
           result.route.status_message.empty() ? note : note + "; " + result.route.status_message;
@@ -130,6 +154,20 @@ class LearnedPlanner : public Planner {
 };
 
 }  // namespace
+
+int parseSearch(const std::string& text) {
+  if (text == "greedy") return 0;
+  const std::string prefix = "beam:";
+  if (text.rfind(prefix, 0) == 0) {
+    const std::string digits = text.substr(prefix.size());
+    if (!digits.empty() && digits.size() <= 4 &&
+        digits.find_first_not_of("0123456789") == std::string::npos) {
+      const int width = std::stoi(digits);
+      if (width >= 1 && width <= 1024) return width;
+    }
+  }
+  throw InputError("--search " + text + ": expected greedy or beam:W with W from 1 to 1024");
+}
 
 std::unique_ptr<Planner> makeLearnedPlanner(const std::string& algorithm,
                                             const LearnedPlanOptions& options) {

@@ -13,12 +13,16 @@ namespace hcpp::planner::rl {
 struct LearnedPlanOptions {
   std::string model_path;  // "" = train a model on the problem's map first (default settings)
   bool repair = false;     // finish an incomplete rollout with tsp
+  int beam_width = 0;      // > 0: also a Q-guided beam search of this width; the better flight wins
   std::string device = "cpu";
   RlSettings training;     // used only when there is no model
 };
 
 // Throws InputError when the model does not exist, is not a model, was trained for another
 // algorithm, or does not fit the map's observation shape (checked in plan()).
+// "greedy" -> 0, "beam:W" -> W (1..1024); throws InputError naming --search otherwise.
+int parseSearch(const std::string& text);
+
 std::unique_ptr<Planner> makeLearnedPlanner(const std::string& algorithm,
                                             const LearnedPlanOptions& options);
 

@@ -44,6 +44,22 @@ void StateBatch::clear(int frames_per_state) {
   scalars.clear();
 }
 
+void takeReadyTransitions(std::deque<PendingStep>& pending, std::int64_t next_frame, int n,
+                          double gamma, bool episode_over, bool terminal,
+                          std::vector<Transition>& out) {
+  while (!pending.empty() && (static_cast<int>(pending.size()) >= n || episode_over)) {
+    const int k = std::min<int>(n, static_cast<int>(pending.size()));
+    double ret = 0, discount = 1;
+    for (int i = 0; i < k; ++i) {
+      ret += discount * pending[i].reward;
+      discount *= gamma;
+    }
+    out.push_back({pending.front().frame, next_frame, pending.front().action,
+                   static_cast<float>(ret), terminal ? 0.0f : static_cast<float>(discount)});
+    pending.pop_front();
+  }
+}
+
 void quantise(const Observation& obs, std::uint8_t valid_mask, Frame& out) {
   out.grid.resize(obs.grid.size());
   for (std::size_t i = 0; i < obs.grid.size(); ++i) out.grid[i] = toByte(obs.grid[i]);

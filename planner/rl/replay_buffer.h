@@ -4,6 +4,7 @@
 // transitions that refer to frames by id, so a T-frame history costs no copies. Tensors are
 // built from a sampled Batch only at learning time.
 #include <cstdint>
+#include <deque>
 #include <random>
 #include <vector>
 
@@ -38,6 +39,23 @@ struct Transition {
   float ret = 0.0f;
   float discount = 0.0f;
 };
+
+// A step whose n-step transition is not complete yet: the frame it started from, the move, and
+// its (scaled) reward.
+struct PendingStep {
+  std::int64_t frame = 0;
+  int action = 0;
+  double reward = 0;
+};
+
+// After a step that ended on frame `next_frame`: moves the n-step transitions that are ready
+// from the front of `pending` to `out`. A transition is ready once n steps follow its start, or
+// at once when the episode is over (`episode_over`), with as many steps as remain. Its return is
+// sum_i gamma^i r_i over those k steps and its discount gamma^k, or 0 when the episode really
+// ended (`terminal`, not a truncation), so the target does not bootstrap past the end.
+void takeReadyTransitions(std::deque<PendingStep>& pending, std::int64_t next_frame, int n,
+                          double gamma, bool episode_over, bool terminal,
+                          std::vector<Transition>& out);
 
 // One quantised frame, the acting-side twin of a replay frame.
 struct Frame {

@@ -36,8 +36,11 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
   r.addInt("network.conv_channels", &n.conv_channels, 1, 1024,
            "plain CNN (dqn..d3qn): channels of its two 3x3 convolutions");
   r.addInt("network.hidden", &n.hidden, 1, 65536, "plain CNN: fully connected layer width");
+  r.addBool("network.separable", &n.separable,
+            "MoE-D3QN: frame encoder of depthwise-separable blocks with squeeze-excitation (the "
+            "paper's); false: two full 3x3 convolutions like the plain CNN's");
   r.addInt("network.frame_channels", &n.frame_channels, 1, 1024,
-           "MoE-D3QN: channels of the depthwise-separable conv blocks");
+           "MoE-D3QN: channels of the frame encoder's conv layers");
   r.addBool("network.se_first_block", &n.se_first_block,
             "squeeze-excitation in the first separable block as well as the second");
   r.addInt("network.se_reduction", &n.se_reduction, 1, 1024,
@@ -99,6 +102,10 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
   r.addInt("training.n_max", &t.n_max, 0, 2000000000,
            "training episodes are truncated after this many steps without a cover (0: env "
            "N_max)");
+  r.addDouble("training.stop_at_bound", &t.stop_at_bound, 0, 100,
+              "stop training once a greedy evaluation is complete with a path at most this "
+              "times the map's coverage bound (1: at the bound, where no route is shorter; 0: "
+              "never)");
   r.addInt("training.checkpoint_every", &t.checkpoint_every, 0, 2000000000,
            "environment steps between checkpoints (0: only at the end and on Ctrl-C)");
   r.addDouble("training.checkpoint_minutes", &t.checkpoint_minutes, 0, 1e6,

@@ -27,7 +27,10 @@ struct NetworkSettings {
   int conv_channels = 32;
   int hidden = 256;  // the plain CNN's fully connected layer
   // MoE-D3QN (Eq. 10-13).
-  int frame_channels = 16;      // channels of the depthwise-separable blocks
+  // The frame encoder: the paper's depthwise-separable blocks with squeeze-excitation, or
+  // (false) the plain CNN's two full 3x3 convolutions (docs/benchmarks.md, issue 14 diagnosis).
+  bool separable = true;
+  int frame_channels = 16;      // channels of the frame encoder
   bool se_first_block = false;  // squeeze-excitation in the first block too (measured slower)
   int se_reduction = 4;         // squeeze-excitation bottleneck = channels / se_reduction
   int frame_features = 64;      // per-frame linear layer (the scalars join here)
@@ -73,6 +76,9 @@ struct TrainingSettings {
   // loses at most this much to a kill (SIGKILL, power). Checkpoints never change the training.
   double checkpoint_minutes = 10.0;
   bool parallel_target = true;   // target network's forward on a second thread during updates
+  // Training ends early once a greedy evaluation is complete within this factor of the map's
+  // coverage bound (1: at the bound, where no route can be shorter; 0: never).
+  double stop_at_bound = 1.0;
 };
 
 struct RlSettings {

@@ -26,6 +26,10 @@ void FrameHistory::push(const Frame& frame) {
 
 void FrameHistory::toState(StateBatch& out) const {
   out.clear(frames_);
+  appendTo(out);
+}
+
+void FrameHistory::appendTo(StateBatch& out) const {
   std::vector<const Frame*> frames;
   for (const Frame& f : window_) frames.push_back(&f);
   appendState(frames, out);

@@ -22,6 +22,8 @@ class FrameHistory {
   void push(const Frame& frame);
   // The state batch of one state, built from the frames.
   void toState(StateBatch& out) const;
+  // Appends this state to a batch of states with the same number of frames.
+  void appendTo(StateBatch& out) const;
 
  private:
   int frames_;

@@ -9,6 +9,7 @@
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "grid/route.h"
+#include "planner/coverage_bound.h"
 #include "planner/environment.h"
 #include "planner/rl/agent.h"
 #include "planner/rl/model_file.h"
@@ -20,12 +21,6 @@ namespace hcpp::planner::rl {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-struct Pending {
-  std::int64_t frame = 0;
-  int action = 0;
-  double reward = 0;
-};
 
 // Time-limit endings (T_max, N_max) are truncations: the state still has a future, so the
 // n-step target bootstraps from it. Everything else really ends the episode.
@@ -66,6 +61,82 @@ EpisodeRecord recordFromJson(const nlohmann::json& j) {
   r.termination = j.at("termination");
   return r;
 }
+
+nlohmann::json diagnosticJson(const DiagnosticRecord& d) {
+  nlohmann::json groups = nlohmann::json::array();
+  for (const auto& [name, norm] : d.grad_groups) groups.push_back({name, norm});
+  return {{"step", d.step},         {"updates", d.updates},
+          {"epsilon", d.epsilon},   {"tau", d.tau},
+          {"loss", d.loss},         {"td_abs", d.td_abs},
+          {"q_mean", d.q_mean},     {"q_abs_max", d.q_abs_max},
+          {"target_mean", d.target_mean}, {"grad_norm", d.grad_norm},
+          {"gate_entropy", d.gate_entropy}, {"usage", d.usage},
+          {"grad_groups", groups},  {"jump_share", d.jump_share}};
+}
+
+DiagnosticRecord diagnosticFromJson(const nlohmann::json& j) {
+  DiagnosticRecord d;
+  d.step = j.at("step");
+  d.updates = j.at("updates");
+  d.epsilon = j.at("epsilon");
+  d.tau = j.at("tau");
+  d.loss = j.at("loss");
+  d.td_abs = j.at("td_abs");
+  d.q_mean = j.at("q_mean");
+  d.q_abs_max = j.at("q_abs_max");
+  d.target_mean = j.at("target_mean");
+  d.grad_norm = j.at("grad_norm");
+  d.gate_entropy = j.at("gate_entropy");
+  d.usage = j.at("usage").get<std::vector<double>>();
+  for (const auto& g : j.at("grad_groups")) d.grad_groups.emplace_back(g.at(0), g.at(1));
+  d.jump_share = j.at("jump_share");
+  return d;
+}
+
+// Sums of LearnStats over a diagnostics window; record() turns them into means.
+struct DiagnosticWindow {
+  int updates = 0;
+  long steps = 0;
+  long jumps = 0;
+  DiagnosticRecord sum;
+  void add(const LearnStats& s, const std::vector<std::pair<std::string, double>>& groups) {
+    ++updates;
+    sum.loss += s.loss;
+    sum.td_abs += s.td_abs;
+    sum.q_mean += s.q_mean;
+    sum.q_abs_max = std::max(sum.q_abs_max, s.q_abs_max);
+    sum.target_mean += s.target_mean;
+    sum.grad_norm += s.grad_norm;
+    sum.gate_entropy += s.gate_entropy;
+    if (sum.usage.size() < s.usage.size()) sum.usage.resize(s.usage.size(), 0.0);
+    for (std::size_t e = 0; e < s.usage.size(); ++e) sum.usage[e] += s.usage[e];
+    if (sum.grad_groups.empty()) {
+      sum.grad_groups = groups;
+    } else {
+      for (std::size_t g = 0; g < groups.size() && g < sum.grad_groups.size(); ++g) {
+        sum.grad_groups[g].second += groups[g].second;
+      }
+    }
+  }
+  DiagnosticRecord record(long step, long total_updates, double epsilon, double tau) const {
+    DiagnosticRecord d = sum;
+    const double n = updates > 0 ? updates : 1;
+    d.step = step;
+    d.updates = total_updates;
+    d.epsilon = epsilon;
+    d.tau = tau;
+    d.loss /= n;
+    d.td_abs /= n;
+    d.q_mean /= n;
+    d.target_mean /= n;
+    d.grad_norm /= n;
+    d.gate_entropy /= n;
+    for (double& u : d.usage) u /= n;
+    for (auto& g : d.grad_groups) g.second /= n;
+    d.jump_share = steps > 0 ? double(jumps) / steps : 0.0;
+    return d;
+  }
+};
 
 nlohmann::json metricsJson(const grid::Route& route, long step, double tau) {
   const grid::RouteMetrics& m = route.metrics;
@@ -131,6 +202,10 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const long total = t.steps;
   const int reachable = reachableTaskCells(env);
+  // The early stop needs the bound only when it is on; on a large map the bound costs a search.
+  const int bound_moves = t.stop_at_bound > 0 ? coverageBound(map).min_moves : 0;
+  const bool diagnostics = request.diagnostics_every > 0;
+  DiagnosticWindow window;
 
   TrainResult result;
   long step = 0, episode = 0, updates = 0;
@@ -144,7 +219,8 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
   Observation obs;
   Frame frame;
   StateBatch state;
-  std::deque<Pending> pending;
+  std::deque<PendingStep> pending;
+  std::vector<Transition> ready;
   std::vector<int> episode_actions;
   std::int64_t current_frame = 0;
   double episode_reward = 0, episode_loss = 0, episode_entropy = 0;
@@ -181,6 +257,14 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     best_tau = c.value("best_tau", t.tau_min);
     std::istringstream(c.at("rng").get<std::string>()) >> rng;
     for (const auto& r : c.at("history")) result.history.push_back(recordFromJson(r));
+    if (c.contains("diagnostics")) {
+      for (const auto& d : c["diagnostics"]) result.diagnostics.push_back(diagnosticFromJson(d));
+      const nlohmann::json& w = c["diag_window"];
+      window.updates = w.at("updates");
+      window.steps = w.at("steps");
+      window.jumps = w.at("jumps");
+      window.sum = diagnosticFromJson(w.at("sum"));
+    }
     // Re-fly the unfinished episode: the environment is deterministic given seed and moves.
     env.reset(request.seed + static_cast<std::uint64_t>(episode));
     observe();
@@ -222,7 +306,11 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     nlohmann::json records = nlohmann::json::array();
     for (const EpisodeRecord& r : result.history) records.push_back(recordJson(r));
     nlohmann::json pending_json = nlohmann::json::array();
-    for (const Pending& p : pending) pending_json.push_back({p.frame, p.action, p.reward});
+    for (const PendingStep& p : pending) pending_json.push_back({p.frame, p.action, p.reward});
+    nlohmann::json diagnostic_records = nlohmann::json::array();
+    for (const DiagnosticRecord& d : result.diagnostics) {
+      diagnostic_records.push_back(diagnosticJson(d));
+    }
     std::ostringstream rng_text;
     rng_text << rng;
     meta["checkpoint"] = {{"step", step},
@@ -240,7 +328,13 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
                           {"episode_entropy", episode_entropy},
                           {"episode_updates", episode_updates},
                           {"best", best},
-                          {"best_tau", best_tau}};
+                          {"best_tau", best_tau},
+                          {"diagnostics", diagnostic_records},
+                          {"diag_window",
+                           {{"updates", window.updates},
+                            {"steps", window.steps},
+                            {"jumps", window.jumps},
+                            {"sum", diagnosticJson(window.sum)}}}};
     Blobs blobs;
     blobs.emplace_back("replay", replay.serialize());
     blobs.emplace_back("best_weights",
@@ -260,6 +354,10 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       best = metrics;
       best_weights = agent.exportWeights();
       best_tau = tau;
+    }
+    if (bound_moves > 0 && metrics["complete"].get<bool>() &&
+        metrics["path_length"].get<int>() <= t.stop_at_bound * bound_moves) {
+      result.stopped_at_bound = true;
     }
   };
 
@@ -290,7 +388,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     callbacks.progress(p);
   };
 
-  while (step < total) {
+  while (step < total && !result.stopped_at_bound) {
     if (stop.shouldStop()) {
       result.interrupted = true;
       break;
@@ -313,6 +411,8 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     }
     StepResult r = env.step(static_cast<grid::Move>(action));
     ++step;
+    ++window.steps;
+    if (r.moves > 1) ++window.jumps;
     episode_actions.push_back(action);
     // The training-only limits (training.t_max, training.n_max) truncate like T_max / N_max.
     bool cut = false;
@@ -328,24 +428,22 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     history.push(frame);
     pending.push_back({current_frame, action, r.reward * t.reward_scale});
     const bool terminal = r.done && isTerminal(r.termination);
-    while (!pending.empty() && (static_cast<int>(pending.size()) >= t.n_step || r.done)) {
-      const int k = std::min<int>(t.n_step, static_cast<int>(pending.size()));
-      double ret = 0, discount = 1;
-      for (int i = 0; i < k; ++i) {
-        ret += discount * pending[i].reward;
-        discount *= t.gamma;
-      }
-      replay.addTransition({pending.front().frame, next_frame, pending.front().action,
-                            static_cast<float>(ret),
-                            terminal ? 0.0f : static_cast<float>(discount)});
-      pending.pop_front();
-    }
+    ready.clear();
+    takeReadyTransitions(pending, next_frame, t.n_step, t.gamma, r.done, terminal, ready);
+    for (const Transition& ready_one : ready) replay.addTransition(ready_one);
     current_frame = next_frame;
 
     if (step >= t.warmup_steps && step % t.train_every == 0 && replay.size() >= t.batch_size) {
       replay.sample(t.batch_size, rng, batch);
-      const LearnStats stats = agent.learn(batch, tau);
+      const LearnStats stats = agent.learn(batch, tau, diagnostics);
       ++updates;
+      if (diagnostics) {
+        window.add(stats, agent.gradientNorms());
+        if (window.updates >= request.diagnostics_every) {
+          result.diagnostics.push_back(window.record(step, updates, epsilon, tau));
+          window = DiagnosticWindow();
+        }
+      }
       episode_loss += stats.loss;
       episode_entropy += stats.expert_entropy;
       ++episode_updates;
@@ -379,14 +477,16 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
         (t.checkpoint_minutes > 0 &&
          std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
              60.0 * t.checkpoint_minutes);
-    if (checkpoint_due && step < total) {
+    if (checkpoint_due && step < total && !result.stopped_at_bound) {
       writeCheckpoint();
       last_checkpoint = Clock::now();
     }
     reportProgress(false);
   }
   if (result.interrupted) writeCheckpoint();
-  if (request.eval_every > 0 && step % request.eval_every != 0) evaluate();
+  if (request.eval_every > 0 && step % request.eval_every != 0 && !result.stopped_at_bound) {
+    evaluate();
+  }
   reportProgress(true);
 
   result.steps = step;

@@ -31,6 +31,27 @@ struct TrainRequest {
   std::string checkpoint_path;  // "" = no checkpoints
   std::string resume_path;      // "" = start fresh
   int eval_every = 2000;        // env steps between greedy evaluations (0: keep the last policy)
+  int diagnostics_every = 0;    // gradient updates per DiagnosticRecord (0: none)
+};
+
+// What learning looks like inside, averaged over a window of updates (`hcpp train
+// --diagnostics`): the Q scale and TD error, the gate, gradient norms per part of the network,
+// and how often the frames the Bi-LSTM reads jump because an automatic recharge flew to a station.
+struct DiagnosticRecord {
+  long step = 0;     // training step at the end of the window
+  long updates = 0;  // updates so far
+  double epsilon = 0;
+  double tau = 0;
+  double loss = 0;
+  double td_abs = 0;
+  double q_mean = 0;
+  double q_abs_max = 0;  // largest over the window
+  double target_mean = 0;
+  double grad_norm = 0;  // before clipping
+  double gate_entropy = 0;
+  std::vector<double> usage;  // per expert
+  std::vector<std::pair<std::string, double>> grad_groups;  // per parameter group
+  double jump_share = 0;  // env steps in the window in which an automatic recharge flew
 };
 
 struct EpisodeRecord {
@@ -75,7 +96,9 @@ struct TrainResult {
   double seconds = 0;  // wall time of this run (not counting a resumed run's earlier part)
   double total_seconds = 0;
   bool interrupted = false;
+  bool stopped_at_bound = false;  // a greedy evaluation reached training.stop_at_bound
   std::vector<EpisodeRecord> history;  // every episode, including those before a resume
+  std::vector<DiagnosticRecord> diagnostics;  // likewise, when diagnostics_every > 0
   nlohmann::json best_evaluation;      // metrics of the greedy policy saved as the model
 };
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <numeric>
 #include <random>
 
@@ -85,6 +86,41 @@ TEST(Targets, DoubleDqnMatchesHandComputation) {
   const std::vector<std::uint8_t> no_one = {0xfd, 0xff};
   const auto y_masked = tdTargets(online, target, returns, discounts, no_one, true, true);
   EXPECT_NEAR(y_masked[0], 1.0, 1e-6);
+}
+
+// n-step returns by hand: rewards 1, 2, 4 and gamma 0.5 give 1 + 0.5 * 2 + 0.25 * 4 = 3 with
+// discount 0.125 once three steps follow the first; at the episode's end the rest are flushed
+// with fewer steps, and a real end (not a truncation) stops the bootstrap.
+TEST(Targets, NStepReturnsMatchHandComputation) {
+  for (bool terminal : {true, false}) {
+    std::deque<PendingStep> pending;
+    std::vector<Transition> out;
+    pending.push_back({10, 1, 1.0});
+    takeReadyTransitions(pending, 11, 3, 0.5, false, false, out);
+    pending.push_back({11, 2, 2.0});
+    takeReadyTransitions(pending, 12, 3, 0.5, false, false, out);
+    EXPECT_TRUE(out.empty());
+    pending.push_back({12, 3, 4.0});
+    takeReadyTransitions(pending, 13, 3, 0.5, false, false, out);
+    ASSERT_EQ(out.size(), 1u);
+    EXPECT_EQ(out[0].state, 10);
+    EXPECT_EQ(out[0].next, 13);
+    EXPECT_EQ(out[0].action, 1);
+    EXPECT_FLOAT_EQ(out[0].ret, 3.0f);
+    EXPECT_FLOAT_EQ(out[0].discount, 0.125f);
+    // The episode ends on frame 13 with the two steps from frames 11 and 12 still open.
+    out.clear();
+    takeReadyTransitions(pending, 13, 3, 0.5, true, terminal, out);
+    ASSERT_EQ(out.size(), 2u);
+    EXPECT_TRUE(pending.empty());
+    EXPECT_EQ(out[0].state, 11);
+    EXPECT_FLOAT_EQ(out[0].ret, 2.0f + 0.5f * 4.0f);
+    EXPECT_FLOAT_EQ(out[0].discount, terminal ? 0.0f : 0.25f);
+    EXPECT_EQ(out[1].state, 12);
+    EXPECT_EQ(out[1].next, 13);
+    EXPECT_FLOAT_EQ(out[1].ret, 4.0f);
+    EXPECT_FLOAT_EQ(out[1].discount, terminal ? 0.0f : 0.5f);
+  }
 }
 
 TEST(Dueling, MeanAdvantageIsRemoved) {

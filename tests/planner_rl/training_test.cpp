@@ -3,7 +3,9 @@
 // pass the validator (the conformance suite for learned planners).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <random>
 
@@ -39,10 +41,11 @@ TrainRequest tinyRequest(const grid::TaskMap& map, Algorithm algorithm, int step
 }
 
 PlanResult planWith(const std::string& algorithm, const std::string& model,
-                    const grid::TaskMap& map, bool repair = false) {
+                    const grid::TaskMap& map, bool repair = false, int beam_width = 0) {
   LearnedPlanOptions options;
   options.model_path = model;
   options.repair = repair;
+  options.beam_width = beam_width;
   PlanningProblem problem;
   problem.map = &map;
   problem.map_path = "tiny.map";
@@ -58,6 +61,7 @@ TEST(Training, TinyMapLearnsACompleteRouteRandomDoesNot) {
   TrainRequest request = tinyRequest(map, Algorithm::D3qn, 20000, model);
   request.rl.training.batch_size = 64;
   request.rl.training.replay_capacity = 60000;
+  request.rl.training.stop_at_bound = 0;  // the budget this was measured with, whole
   const TrainResult result = train(request, StopCondition());
   // Its wall time (about 16 s on an idle core) is a benchmark figure, not asserted here: a
   // timed unit test fails on a busy machine for reasons that have nothing to do with learning.
@@ -83,6 +87,66 @@ TEST(Training, TinyMapLearnsACompleteRouteRandomDoesNot) {
   }
   EXPECT_LT(coveredCells(env), map.taskCellCount());
   std::remove(model.c_str());
+}
+
+// On a map where the only valid first move covers the only task cell, the first greedy
+// evaluation is at the coverage bound, so training ends there; with the stop off it runs on.
+TEST(Training, StopsEarlyWhenTheGreedyRouteReachesTheBound) {
+  const grid::TaskMap corridor = grid::parseMap("B1\n", "corridor.map");
+  TrainRequest request = tinyRequest(corridor, Algorithm::D3qn, 900, "");
+  request.rl.training.warmup_steps = 100;
+  request.eval_every = 300;
+  const TrainResult stopped = train(request, StopCondition());
+  EXPECT_TRUE(stopped.stopped_at_bound);
+  EXPECT_EQ(stopped.steps, 300);
+  ASSERT_FALSE(stopped.best_evaluation.is_null());
+  EXPECT_EQ(stopped.best_evaluation["path_length"], 1);
+
+  request.rl.training.stop_at_bound = 0;
+  const TrainResult full = train(request, StopCondition());
+  EXPECT_FALSE(full.stopped_at_bound);
+  EXPECT_EQ(full.steps, 900);
+}
+
+// The diagnostics a researcher reads to see why a network learns or not: present for every
+// window of updates, gate statistics only for MoE-D3QN, gradients for every part.
+TEST(Training, DiagnosticsRecordQScaleGateAndGradientsPerPart) {
+  const grid::TaskMap map = tinyMap();
+  for (Algorithm algorithm : {Algorithm::MoeD3qn, Algorithm::D3qn}) {
+    TrainRequest request = tinyRequest(map, algorithm, 600, "");
+    request.eval_every = 0;
+    request.diagnostics_every = 25;
+    const TrainResult result = train(request, StopCondition());
+    // 600 steps, warm-up 200, one update every 4th step from step 200: 101 updates, 4 windows.
+    ASSERT_EQ(result.updates, 101);
+    ASSERT_EQ(result.diagnostics.size(), 4u);
+    long previous_step = 0;
+    for (const DiagnosticRecord& d : result.diagnostics) {
+      EXPECT_GT(d.step, previous_step);
+      previous_step = d.step;
+      EXPECT_TRUE(std::isfinite(d.q_mean));
+      EXPECT_GE(d.q_abs_max, std::abs(d.q_mean));
+      EXPECT_GT(d.td_abs, 0.0);
+      EXPECT_GT(d.grad_norm, 0.0);
+      std::vector<std::string> groups;
+      for (const auto& [group, norm] : d.grad_groups) {
+        groups.push_back(group);
+        EXPECT_GE(norm, 0.0) << group;
+      }
+      EXPECT_NE(std::find(groups.begin(), groups.end(), "grid_encoder"), groups.end());
+      if (algorithm == Algorithm::MoeD3qn) {
+        ASSERT_EQ(d.usage.size(), 3u);  // smallSettings: three experts
+        EXPECT_NEAR(d.usage[0] + d.usage[1] + d.usage[2], 1.0, 1e-4);
+        EXPECT_GT(d.gate_entropy, 0.0);
+        EXPECT_LE(d.gate_entropy, std::log(3.0) + 1e-6);
+        EXPECT_NE(std::find(groups.begin(), groups.end(), "lstm"), groups.end());
+        EXPECT_NE(std::find(groups.begin(), groups.end(), "experts.2"), groups.end());
+      } else {
+        EXPECT_TRUE(d.usage.empty());
+        EXPECT_EQ(d.gate_entropy, 0.0);
+      }
+    }
+  }
 }
 
 TEST(Training, TrainingLimitsTruncateEpisodesOnly) {
@@ -218,6 +282,39 @@ INSTANTIATE_TEST_SUITE_P(Learned, LearnedConformance,
                            }
                            return name;
                          });
+
+// The beam search keeps the greedy flight as a candidate and drops dominated states, so on the
+// same model it is never worse than greedy, and it is deterministic.
+TEST(BeamSearch, NeverWorseThanGreedyOnTheSameModel) {
+  const grid::TaskMap map = tinyMap();
+  const PlannerSettings settings = paperSettings();
+  for (const std::string algo : {"d3qn", "moe-d3qn"}) {
+    const std::string model = testing::tempPath("beam_" + algo + ".pt");
+    train(tinyRequest(map, parseAlgorithm(algo), 1500, model), StopCondition());
+    const PlanResult greedy = planWith(algo, model, map);
+    for (int width : {1, 4, 16}) {
+      const PlanResult beam = planWith(algo, model, map, false, width);
+      SCOPED_TRACE(algo + " beam:" + std::to_string(width));
+      const ValidationReport report = validateRoute(map, beam.route, settings);
+      EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+      EXPECT_GE(beam.route.metrics.covered, greedy.route.metrics.covered);
+      if (greedy.status == PlanStatus::Complete) {
+        EXPECT_EQ(beam.status, PlanStatus::Complete) << beam.message;
+        EXPECT_LE(beam.route.metrics.path_length, greedy.route.metrics.path_length);
+      }
+      EXPECT_EQ(grid::routeToJson(beam.route)["steps"],
+                grid::routeToJson(planWith(algo, model, map, false, width).route)["steps"]);
+    }
+    // Wider search on this 8-cell map finishes it even from a briefly trained model.
+    EXPECT_EQ(planWith(algo, model, map, false, 16).status, PlanStatus::Complete);
+    std::remove(model.c_str());
+  }
+  EXPECT_EQ(parseSearch("greedy"), 0);
+  EXPECT_EQ(parseSearch("beam:8"), 8);
+  for (const char* bad : {"beam:", "beam:0", "beam:x", "beam:2000", "wide"}) {
+    EXPECT_THROW(parseSearch(bad), InputError) << bad;
+  }
+}
 
 TEST(LearnedPlanners, RegisterWithThePlannerRegistry) {
   registerLearnedPlanners();
