@@ -116,6 +116,30 @@ std::string statText(const Stat& s, int precision, double scale = 1.0, const cha
   return out.str();
 }
 
+// "moe-d3qn+beam:8" -> {"moe-d3qn", 8}: a learned algorithm planned with a beam search. It plans
+// with the model of the plain entry's run (listed before it: same map, seed, settings and
+// budget), so one training serves both rows.
+struct AlgoEntry {
+  std::string planner;
+  int beam_width = 0;
+};
+
+AlgoEntry parseAlgoEntry(const std::string& entry) {
+  const std::size_t plus = entry.find('+');
+  if (plus == std::string::npos) return {entry, 0};
+  AlgoEntry parsed{entry.substr(0, plus), 0};
+  if (!planner::rl::isLearnedAlgorithm(parsed.planner)) {
+    throw CLI::ValidationError("--algos", "'" + entry + "': a search (+beam:W) needs a learned "
+                                          "algorithm");
+  }
+  try {
+    parsed.beam_width = planner::rl::parseSearch(entry.substr(plus + 1));
+  } catch (const InputError& e) {
+    throw CLI::ValidationError("--algos", "'" + entry + "': " + e.what());
+  }
+  return parsed;
+}
+
 // The paper's own figures (section 5 and Table 3 prose), on its maps, not ours.
 std::string paperRows(const std::string& map_stem) {
   if (map_stem == "two_level") {
@@ -164,7 +188,7 @@ CommandRunner registerCompareCommand(CLI::App& app) {
         options->algos.empty() ? kDefaultAlgos : splitList(options->algos);
     const std::vector<std::string> known = planner::plannerNames();
     for (const std::string& a : algos) {
-      if (std::find(known.begin(), known.end(), a) == known.end()) {
+      if (std::find(known.begin(), known.end(), parseAlgoEntry(a).planner) == known.end()) {
         throw CLI::ValidationError("--algos", "'" + a + "' is not an algorithm");
       }
     }
@@ -225,26 +249,40 @@ CommandRunner registerCompareCommand(CLI::App& app) {
           problem.seed = static_cast<std::uint64_t>(seed);
           problem.map_path = map_path;
           planner::PlanResult result;
-          if (planner::rl::isLearnedAlgorithm(algo)) {
-            const planner::rl::TrainRequest request = makeTrainRequest(
-                settings, maps[m], map_path, algo, static_cast<std::uint64_t>(seed), options->steps,
-                (out / "models" / (tag + ".pt")).string());
-            planner::rl::TrainCallbacks callbacks;
-            callbacks.progress = tenthsProgress(terminal.err, false);
-            callbacks.episode = [&record](const planner::rl::EpisodeRecord& e) {
-              record.curve_steps.push_back(static_cast<double>(e.end_step));
-              record.curve_rewards.push_back(e.reward);
-            };
-            const planner::rl::TrainResult trained = planner::rl::train(request, stop, callbacks);
-            record.train_seconds = trained.total_seconds;
-            if (trained.interrupted) {
-              interrupted = true;
-              terminal.err << " interrupted\n";
-              break;
+          const AlgoEntry entry = parseAlgoEntry(algo);
+          if (planner::rl::isLearnedAlgorithm(entry.planner)) {
+            const std::string model_path =
+                (out / "models" /
+                 (stem(map_path) + "__" + entry.planner + "__s" + std::to_string(seed) + ".pt"))
+                    .string();
+            if (entry.beam_width == 0) {
+              const planner::rl::TrainRequest request =
+                  makeTrainRequest(settings, maps[m], map_path, entry.planner,
+                                   static_cast<std::uint64_t>(seed), options->steps, model_path);
+              planner::rl::TrainCallbacks callbacks;
+              callbacks.progress = tenthsProgress(terminal.err, false);
+              callbacks.episode = [&record](const planner::rl::EpisodeRecord& e) {
+                record.curve_steps.push_back(static_cast<double>(e.end_step));
+                record.curve_rewards.push_back(e.reward);
+              };
+              const planner::rl::TrainResult trained =
+                  planner::rl::train(request, stop, callbacks);
+              record.train_seconds = trained.total_seconds;
+              if (trained.interrupted) {
+                interrupted = true;
+                terminal.err << " interrupted\n";
+                break;
+              }
+            } else if (!fs::exists(model_path, ec)) {
+              // The plain entry's run of this seed, listed before this one, wrote the model.
+              throw InputError(model_path + ": no model of " + entry.planner + " for " + algo +
+                               "; list " + entry.planner + " before it in --algos");
             }
             planner::rl::LearnedPlanOptions plan_options;
-            plan_options.model_path = request.model_path;
-            result = planner::rl::makeLearnedPlanner(algo, plan_options)->plan(problem, stop);
+            plan_options.model_path = model_path;
+            plan_options.beam_width = entry.beam_width;
+            result =
+                planner::rl::makeLearnedPlanner(entry.planner, plan_options)->plan(problem, stop);
           } else {
             result = planner::makePlanner(algo)->plan(problem, stop);
           }

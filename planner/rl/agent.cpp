@@ -65,8 +65,16 @@ TORCH_MODULE(SeparableBlock);
 // layer has stride 2: it quarters the cost of everything after it.
 struct ViewEncoderImpl : nn::Module {
   ViewEncoderImpl(int channels, int size_h, int size_w, int width, bool separable, int se_reduction,
-                  bool se_first_block) {
-    if (separable) {
+                  bool se_first_block, bool full_first_block) {
+    if (separable && full_first_block) {
+      // MobileNet's layout: a full convolution first, depthwise-separable blocks after it. A
+      // depthwise first layer has one 3x3 filter per input plane, and our planes are one-hot
+      // cell classes, so it can only blur each class before mixing them; a full first layer
+      // sees class patterns (crop edge next to an uncovered cell, ...). docs/benchmarks.md.
+      conv1 =
+          register_module("conv1", nn::Conv2d(nn::Conv2dOptions(channels, width, 3).padding(1)));
+      block2 = register_module("block2", SeparableBlock(width, width, 2, se_reduction));
+    } else if (separable) {
       // Squeeze-excitation on the full-resolution block cost more than both convolutions of the
       // encoder (3.7 ms forward + backward on [256, 32, 12, 12] against 0.7 ms after the stride-2
       // block, measured on the 2-core machine), so by default only the second block has it.
@@ -82,7 +90,14 @@ struct ViewEncoderImpl : nn::Module {
     flat = width * ((size_h + 1) / 2) * ((size_w + 1) / 2);
   }
   Tensor forward(const Tensor& x) {
-    Tensor y = block1 ? block2(block1(x)) : torch::relu(conv2(torch::relu(conv1(x))));
+    Tensor y;
+    if (block1) {
+      y = block2(block1(x));
+    } else if (block2) {
+      y = block2(torch::relu(conv1(x)));
+    } else {
+      y = torch::relu(conv2(torch::relu(conv1(x))));
+    }
     return y.flatten(1);
   }
   SeparableBlock block1{nullptr}, block2{nullptr};
@@ -120,14 +135,15 @@ struct QNetImpl : nn::Module {
     frame_skip = moe && n.use_lstm && n.frame_skip;
     const int width = moe ? n.frame_channels : n.conv_channels;
     const bool separable = moe && n.separable;
-    grid_encoder = register_module("grid_encoder",
-                                   ViewEncoder(s.channels, s.height, s.width, width, separable,
-                                               n.se_reduction, n.se_first_block));
+    grid_encoder = register_module(
+        "grid_encoder", ViewEncoder(s.channels, s.height, s.width, width, separable,
+                                    n.se_reduction, n.se_first_block, n.full_first_block));
     int flat = grid_encoder->flat;
     if (s.global_size > 0) {
       global_encoder = register_module(
           "global_encoder", ViewEncoder(s.channels, s.global_size, s.global_size, width,
-                                        separable, n.se_reduction, n.se_first_block));
+                                        separable, n.se_reduction, n.se_first_block,
+                                        n.full_first_block));
       flat += global_encoder->flat;
     }
     const int features = moe ? n.frame_features : n.hidden;
@@ -159,10 +175,49 @@ struct QNetImpl : nn::Module {
   // once over all N*T frames.
   NetOutput forward(const Tensor& grid, const Tensor& global, const Tensor& scalars, int frames,
                     double tau) {
-    std::vector<Tensor> parts = {grid_encoder(grid)};
-    if (global_encoder) parts.push_back(global_encoder(global));
-    parts.push_back(scalars);
-    Tensor f = torch::relu(frame_fc(torch::cat(parts, 1)));
+    Tensor f;
+    if (frames > 1 && !spec.network.history_gradient && torch::GradMode::is_enabled()) {
+      // Only the current frame's encoding takes gradients; the T-1 earlier frames are encoded
+      // without, which saves their share of the encoder's backward pass (truncating the
+      // gradient through time at the encoder, as truncated BPTT does through an RNN).
+      const int64_t states = grid.size(0) / frames;
+      const auto current = [&](const Tensor& x) {
+        return x.view({states, frames, -1}).select(1, frames - 1);
+      };
+      const auto earlier = [&](const Tensor& x) {
+        return x.view({states, frames, -1}).narrow(1, 0, frames - 1);
+      };
+      const auto encode = [&](const Tensor& g, const Tensor& gl, const Tensor& sc) {
+        std::vector<Tensor> parts = {grid_encoder(g)};
+        if (global_encoder) parts.push_back(global_encoder(gl));
+        parts.push_back(sc);
+        return torch::relu(frame_fc(torch::cat(parts, 1)));
+      };
+      const auto frameRows = [&](const Tensor& x, bool last) {
+        // [N*T, C, H, W] -> the rows of the last frame or of the earlier ones, image-shaped.
+        const Tensor v = x.view({states, frames, x.size(1), x.size(2), x.size(3)});
+        return last ? v.select(1, frames - 1).contiguous(torch::MemoryFormat::ChannelsLast)
+                    : v.narrow(1, 0, frames - 1)
+                          .reshape({states * (frames - 1), x.size(1), x.size(2), x.size(3)})
+                          .contiguous(torch::MemoryFormat::ChannelsLast);
+      };
+      Tensor past;
+      {
+        torch::NoGradGuard no_grad;
+        past = encode(frameRows(grid, false), global.defined() ? frameRows(global, false) : global,
+                      earlier(scalars).reshape({states * (frames - 1), -1}))
+                   .view({states, frames - 1, -1});
+      }
+      const Tensor now = encode(frameRows(grid, true),
+                                global.defined() ? frameRows(global, true) : global,
+                                current(scalars).contiguous());
+      f = torch::cat({past, now.unsqueeze(1)}, 1).view({states * frames, -1});
+    } else {
+      std::vector<Tensor> parts = {grid_encoder(grid)};
+      if (global_encoder) parts.push_back(global_encoder(global));
+      parts.push_back(scalars);
+      f = torch::relu(frame_fc(torch::cat(parts, 1)));
+    }
     NetOutput out;
     if (!moe) {
       if (q_head) {

@@ -39,6 +39,9 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
   r.addBool("network.separable", &n.separable,
             "MoE-D3QN: frame encoder of depthwise-separable blocks with squeeze-excitation (the "
             "paper's); false: two full 3x3 convolutions like the plain CNN's");
+  r.addBool("network.full_first_block", &n.full_first_block,
+            "MoE-D3QN with separable blocks: a full 3x3 convolution as the first layer "
+            "(MobileNet's layout) instead of a separable block");
   r.addInt("network.frame_channels", &n.frame_channels, 1, 1024,
            "MoE-D3QN: channels of the frame encoder's conv layers");
   r.addBool("network.se_first_block", &n.se_first_block,
@@ -50,6 +53,9 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
   r.addInt("network.history", &n.history, 1, 64, "MoE-D3QN: frames T the Bi-LSTM reads");
   r.addBool("network.frame_skip", &n.frame_skip,
             "MoE state = the Bi-LSTM's final states plus the current frame's features");
+  r.addBool("network.history_gradient", &n.history_gradient,
+            "MoE-D3QN: gradients through the encoding of the earlier frames too (false: only "
+            "the current frame's encoding learns; cheaper updates)");
   r.addBool("network.use_lstm", &n.use_lstm,
             "MoE-D3QN: Bi-LSTM over the frames (false: last frame's features, an ablation)");
   r.addInt("network.lstm_hidden", &n.lstm_hidden, 1, 4096, "MoE-D3QN: LSTM width per direction");

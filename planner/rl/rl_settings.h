@@ -30,12 +30,18 @@ struct NetworkSettings {
   // The frame encoder: the paper's depthwise-separable blocks with squeeze-excitation, or
   // (false) the plain CNN's two full 3x3 convolutions (docs/benchmarks.md, issue 14 diagnosis).
   bool separable = true;
+  // ... and with separable blocks, a full 3x3 convolution as the first layer (MobileNet's
+  // layout) instead of a depthwise-separable one (false: every block separable).
+  bool full_first_block = false;
   int frame_channels = 16;      // channels of the frame encoder
   bool se_first_block = false;  // squeeze-excitation in the first block too (measured slower)
   int se_reduction = 4;         // squeeze-excitation bottleneck = channels / se_reduction
   int frame_features = 64;      // per-frame linear layer (the scalars join here)
   int history = 4;              // T: frames the Bi-LSTM reads
   bool use_lstm = true;         // false: the last frame's features only (ablation)
+  // false: the earlier frames are encoded without gradients (cheaper updates; measured in
+  // docs/benchmarks.md), the current frame and everything after the encoder still learn.
+  bool history_gradient = true;
   int lstm_hidden = 64;         // per direction; the state is both final hidden states, 2 x this
   // The current frame's features beside the Bi-LSTM's final states: the experts then see this
   // frame's view without it passing through the LSTM's gates (docs/algorithms.md).
