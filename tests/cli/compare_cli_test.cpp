@@ -53,6 +53,37 @@ TEST_F(CompareCli, ClassicalPlannersTableAndPicturesAndResume) {
   EXPECT_EQ(changed.err.find("kept from an earlier run"), std::string::npos) << changed.err;
 }
 
+// ALGO+beam:W rows plan with the model the plain ALGO row trained (one training for both) and
+// are never worse than it; a search on a classical planner or without the plain row is refused.
+TEST_F(CompareCli, BeamRowsReuseThePlainRowsModel) {
+  const std::string map = std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/two_level.map";
+  const std::string out = path("beam");
+  CommandResult r = runHcppBinary("compare " + map +
+                                  " --preset paper --algos d3qn,d3qn+beam:4 --seeds 1 --steps 1200"
+                                  " -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("[2/2] two_level d3qn+beam:4 seed 0: training"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out + "/models/two_level__d3qn+beam:4__s0.pt"));
+  const std::string csv = readAll(out + "/table.csv");
+  EXPECT_NE(csv.find("two_level.map,d3qn+beam:4,1,"), std::string::npos) << csv;
+  const auto covered = [&](const std::string& algo) {
+    const std::string run = readAll(out + "/runs/two_level__" + algo + "__s0.json");
+    const std::size_t at = run.find("\"covered\":");
+    return std::stoi(run.substr(at + 10));
+  };
+  EXPECT_GE(covered("d3qn+beam:4"), covered("d3qn"));
+
+  CommandResult classical =
+      runHcppBinary("compare " + map + " --algos tsp+beam:4 -o " + path("c2"));
+  EXPECT_EQ(classical.exit_code, 1);
+  EXPECT_NE(classical.err.find("needs a learned algorithm"), std::string::npos) << classical.err;
+  CommandResult alone = runHcppBinary("compare " + map +
+                                      " --preset paper --algos dqn+beam:4 --steps 100 -o " +
+                                      path("c3"));
+  EXPECT_EQ(alone.exit_code, 2);
+  EXPECT_NE(alone.err.find("list dqn before it in --algos"), std::string::npos) << alone.err;
+}
+
 TEST_F(CompareCli, BadArguments) {
   const std::string map = std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/two_level.map";
   CommandResult unknown = runHcppBinary("compare " + map + " --algos astar,nope -o " + path("c"));
