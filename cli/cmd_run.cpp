@@ -142,6 +142,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
     loadSettings(o->settings, registry);
+    o->taskmap.sl2p_setting = settings.sl2p_dir;
     // One swath per cell row: the planner's passes are then the sprayer's.
     if (!o->taskmap.cell_size_given) {
       o->taskmap.cell_size = settings.planner.uav.swath_m;
@@ -167,25 +168,37 @@ CommandRunner registerRunCommand(CLI::App& app) {
     };
 
     // 1. Task map.
-    nlohmann::json taskmap_signature = {{"inputs", inputs},
-                                        {"cell_size", o->taskmap.cell_size},
-                                        {"crs", o->taskmap.crs},
-                                        {"levels", o->taskmap.levels},
-                                        {"thresholds", o->taskmap.thresholds},
-                                        {"quantiles", o->taskmap.quantiles},
-                                        {"floor", o->taskmap.floor},
-                                        {"invert", o->taskmap.invert},
-                                        {"index", o->taskmap.index},
-                                        {"band", o->taskmap.band},
-                                        {"min_valid", o->taskmap.min_valid},
-                                        {"min_patch_cells", o->taskmap.min_patch_cells},
-                                        {"obstacle_buffer", o->taskmap.obstacle_buffer},
-                                        {"stations", o->taskmap.stations},
-                                        {"start", o->taskmap.start},
-                                        {"resampling", o->taskmap.resampling},
-                                        {"nodata", o->taskmap.nodata},
-                                        {"scale", o->taskmap.scale},
-                                        {"offset", o->taskmap.offset}};
+    nlohmann::json taskmap_signature = {
+        {"inputs", inputs},
+        {"cell_size", o->taskmap.cell_size},
+        {"crs", o->taskmap.crs},
+        {"levels", o->taskmap.levels},
+        {"thresholds", o->taskmap.thresholds},
+        {"quantiles", o->taskmap.quantiles},
+        {"floor", o->taskmap.floor},
+        {"invert", o->taskmap.invert},
+        {"index", o->taskmap.index},
+        {"band", o->taskmap.band},
+        {"min_valid", o->taskmap.min_valid},
+        {"min_patch_cells", o->taskmap.min_patch_cells},
+        {"obstacle_buffer", o->taskmap.obstacle_buffer},
+        {"stations", o->taskmap.stations},
+        {"start", o->taskmap.start},
+        {"resampling", o->taskmap.resampling},
+        {"nodata", o->taskmap.nodata},
+        {"scale", o->taskmap.scale},
+        {"offset", o->taskmap.offset},
+        // the files are among the inputs; FILE:BAND
+        // and bare band numbers are here
+        {"band_options",
+         {o->taskmap.b3, o->taskmap.b4, o->taskmap.b5, o->taskmap.b6, o->taskmap.b7, o->taskmap.b8,
+          o->taskmap.b8a, o->taskmap.b11, o->taskmap.b12, o->taskmap.scl}},
+        {"sl2p", sl2pFolder(o->taskmap)},
+        {"satellite", o->taskmap.satellite},
+        {"sun_zenith", o->taskmap.sun_zenith},
+        {"sun_azimuth", o->taskmap.sun_azimuth},
+        {"view_zenith", o->taskmap.view_zenith},
+        {"view_azimuth", o->taskmap.view_azimuth}};
     const std::string taskmap_tif = path("taskmap.tif");
     if (book.upToDate("taskmap", taskmap_signature, inputs, {taskmap_tif})) {
       announce("task map", true);

@@ -7,6 +7,7 @@
 #include "cli/app.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
+#include "cli/settings_tree.h"
 #include "cli/taskmap_stage.h"
 
 namespace hcpp::cli {
@@ -14,6 +15,7 @@ namespace hcpp::cli {
 CommandRunner registerTaskmapCommand(CLI::App& app) {
   auto o = std::make_shared<TaskmapCliOptions>();
   auto out = std::make_shared<TaskmapOutputs>();
+  auto settings_options = std::make_shared<SettingsOptions>();
   CLI::App* cmd = app.add_subcommand(
       "taskmap", "Classify a CCC raster (or Sentinel-2 bands) into a georeferenced task map");
   cmd->add_option("INPUT", o->input,
@@ -25,7 +27,18 @@ CommandRunner registerTaskmapCommand(CLI::App& app) {
       "--no-qml", [out](std::int64_t n) { out->qml = n == 0; },
       "Do not write the QGIS style (.qml) beside the GeoTIFF");
   cmd->add_flag("--progress", out->progress, "Show progress on stderr even when not a terminal");
-  return [o, out](Terminal& terminal) {
+  // For taskmap.sl2p_dir and uav.swath_m (the default cell size), as `hcpp run` reads them.
+  addSettingsOptions(*cmd, *settings_options);
+  return [o, out, settings_options](Terminal& terminal) {
+    AllSettings settings;
+    grid::SettingsRegistry registry;
+    registerAllSettings(registry, settings);
+    loadSettings(*settings_options, registry);
+    o->sl2p_setting = settings.sl2p_dir;
+    if (!o->cell_size_given) {
+      o->cell_size = settings.planner.uav.swath_m;
+      o->cell_size_given = true;
+    }
     InterruptGuard interrupt_guard;  // Ctrl-C: the build stops, nothing is written
     runTaskmapStage(*o, *out, terminal);
     return kExitOk;

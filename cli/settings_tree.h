@@ -22,6 +22,7 @@ struct AllSettings {
   planner::ObservationSettings observation;
   planner::rl::RlSettings rl;  // network.*, training.*
   geo::ExportSettings export_settings;  // export.*
+  std::string sl2p_dir;                 // taskmap.sl2p_dir: the SL2P coefficients for --index ccc
 };
 
 struct SettingsOptions {

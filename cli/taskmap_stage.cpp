@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <memory>
 #include <ostream>
+#include <tuple>
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
@@ -63,6 +64,17 @@ void checkNotAnInput(const std::string& output, const std::vector<std::string>& 
   }
 }
 
+}  // namespace
+
+std::string sl2pFolder(const TaskmapCliOptions& o) {
+  if (!o.sl2p.empty()) return o.sl2p;
+  if (!o.sl2p_setting.empty()) return o.sl2p_setting;
+  const char* env = std::getenv("HCPP_SL2P_DIR");
+  return env ? env : "";
+}
+
+namespace {
+
 geo::TaskMapOptions toLibraryOptions(const TaskmapCliOptions& o) {
   geo::TaskMapOptions options;
   options.input = o.input;
@@ -73,6 +85,20 @@ geo::TaskMapOptions toLibraryOptions(const TaskmapCliOptions& o) {
   options.b6 = bandOption(o.b6, o.input, "--b6");
   options.b8 = bandOption(o.b8, o.input, "--b8");
   options.b8a = bandOption(o.b8a, o.input, "--b8a");
+  options.b3 = bandOption(o.b3, o.input, "--b3");
+  options.b7 = bandOption(o.b7, o.input, "--b7");
+  options.b11 = bandOption(o.b11, o.input, "--b11");
+  options.b12 = bandOption(o.b12, o.input, "--b12");
+  options.scl = bandOption(o.scl, o.input, "--scl");
+  options.sl2p_dir = sl2pFolder(o);
+  if (!o.satellite.empty()) options.satellite = geo::parseSatellite(o.satellite, "--satellite");
+  for (auto [text, field, option] :
+       {std::tuple{&o.sun_zenith, &options.sun_zenith, "--sun-zenith"},
+        std::tuple{&o.sun_azimuth, &options.sun_azimuth, "--sun-azimuth"},
+        std::tuple{&o.view_zenith, &options.view_zenith, "--view-zenith"},
+        std::tuple{&o.view_azimuth, &options.view_azimuth, "--view-azimuth"}}) {
+    if (!text->empty()) *field = parseNumber(*text, option);
+  }
   if (!o.nodata.empty()) options.nodata = parseNumber(o.nodata, "--nodata");
   if (!o.scale.empty()) {
     options.scale = parseNumber(o.scale, "--scale");
@@ -110,13 +136,29 @@ void addTaskmapOptions(CLI::App& cmd_ref, TaskmapCliOptions& o) {
   CLI::App* cmd = &cmd_ref;
   cmd->add_option("--band", o.band, "Band of INPUT holding CCC")->capture_default_str();
   cmd->add_option("--index", o.index,
-                  "Derive a chlorophyll proxy instead of reading CCC: cire (B8A/B5-1), ndre, "
-                  "ndvi, mtci");
+                  "Derive the value instead of reading CCC: cire (B8A/B5-1), ndre, ndvi, mtci, "
+                  "or ccc (canopy chlorophyll, ug/cm^2, by the SL2P network from L2A bands)");
   cmd->add_option("--b4", o.b4, "Sentinel-2 B4: FILE, FILE:BAND, or a band number of INPUT");
   cmd->add_option("--b5", o.b5, "Sentinel-2 B5 (red edge, 20 m)");
   cmd->add_option("--b6", o.b6, "Sentinel-2 B6 (red edge, 20 m)");
   cmd->add_option("--b8", o.b8, "Sentinel-2 B8 (NIR, 10 m)");
   cmd->add_option("--b8a", o.b8a, "Sentinel-2 B8A (narrow NIR, 20 m)");
+  cmd->add_option("--b3", o.b3, "Sentinel-2 B3 (green), for --index ccc");
+  cmd->add_option("--b7", o.b7, "Sentinel-2 B7 (red edge, 20 m), for --index ccc");
+  cmd->add_option("--b11", o.b11, "Sentinel-2 B11 (SWIR, 20 m), for --index ccc");
+  cmd->add_option("--b12", o.b12, "Sentinel-2 B12 (SWIR, 20 m), for --index ccc");
+  cmd->add_option("--scl", o.scl,
+                  "L2A scene classification (SCL): masks clouds, shadows, snow for --index ccc");
+  cmd->add_option("--sl2p", o.sl2p,
+                  "SL2P coefficient folder (S2A/ and S2B/LAI_Cab, e.g. SNAP's auxdata 3_0); "
+                  "default: the taskmap.sl2p_dir setting, else $HCPP_SL2P_DIR");
+  cmd->add_option("--satellite", o.satellite,
+                  "S2A or S2B, for --index ccc (default: the product's metadata or name)");
+  cmd->add_option("--sun-zenith", o.sun_zenith,
+                  "Mean sun zenith angle, degrees (default: MTD_TL.xml)");
+  cmd->add_option("--sun-azimuth", o.sun_azimuth, "Mean sun azimuth angle, degrees");
+  cmd->add_option("--view-zenith", o.view_zenith, "Mean view (incidence) zenith angle, degrees");
+  cmd->add_option("--view-azimuth", o.view_azimuth, "Mean view (incidence) azimuth angle, degrees");
   cmd->add_option("--nodata", o.nodata, "Nodata value overriding the file's (NaN/inf always are)");
   cmd->add_option("--scale", o.scale,
                   "Physical value = stored x SCALE + OFFSET, overriding the band's scale tag "
@@ -154,7 +196,8 @@ std::vector<std::string> taskmapInputFiles(const TaskmapCliOptions& o) {
   const geo::TaskMapOptions options = toLibraryOptions(o);
   std::vector<std::string> inputs = {o.input, o.aoi};
   for (const geo::BandSource* b :
-       {&options.b4, &options.b5, &options.b6, &options.b8, &options.b8a}) {
+       {&options.b4, &options.b5, &options.b6, &options.b8, &options.b8a, &options.b3, &options.b7,
+        &options.b11, &options.b12, &options.scl}) {
     if (!b->path.empty()) inputs.push_back(b->path);
   }
   inputs.insert(inputs.end(), o.obstacles.begin(), o.obstacles.end());
@@ -236,6 +279,27 @@ grid::TaskMap runTaskmapStage(const TaskmapCliOptions& o, const TaskmapOutputs& 
   }
   terminal.out << "; thresholds " << map.metadata().at("thresholds") << "\n";
   terminal.out << "  levels: " << map.metadata()["threshold_method"] << "\n";
+  if (map.metadata().count("ccc_pixels")) {
+    auto& m = map.metadata();
+    const double share = std::stod(m["ccc_invalid_share"]);
+    const long long domain =
+        std::stoll(m["ccc_invalid_out_of_range"]) + std::stoll(m["ccc_invalid_outside_hull"]);
+    const long long extreme =
+        std::stoll(m["ccc_invalid_output_too_low"]) + std::stoll(m["ccc_invalid_output_too_high"]);
+    char percent[32];
+    std::snprintf(percent, sizeof percent, "%.1f", 100.0 * share);
+    terminal.out << "  CCC (SL2P, " << m["satellite"] << "): " << m["ccc_pixels"] << " pixels "
+                 << (m["ccc_pixels_counted"] == "inside the AOI" ? "in the AOI" : "in the bands")
+                 << ", " << percent << " % invalid (" << domain
+                 << " outside the definition domain, " << extreme << " outside the extreme cases, "
+                 << m["ccc_invalid_cloud_shadow"] << " cloud/shadow by SCL, "
+                 << m["ccc_invalid_nodata"] << " no data)";
+    if (m.count("ccc_min")) {
+      terminal.out << "; " << m["ccc_min"] << " to " << m["ccc_max"] << " ug/cm^2, mean "
+                   << m["ccc_mean"];
+    }
+    terminal.out << "\n";
+  }
   if (map.metadata().count("warning")) {
     terminal.err << "hcpp: warning: " << map.metadata()["warning"] << "\n";
   }

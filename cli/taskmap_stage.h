@@ -18,6 +18,13 @@ struct TaskmapCliOptions {
   int band = 1;
   std::string index = "none";
   std::string b4, b5, b6, b8, b8a;
+  // --index ccc: its other bands, the scene classification, the SL2P coefficients (else the
+  // taskmap.sl2p_dir setting, else $HCPP_SL2P_DIR) and what the product metadata would say.
+  std::string b3, b7, b11, b12, scl;
+  std::string sl2p;
+  std::string sl2p_setting;  // taskmap.sl2p_dir from --config/--set
+  std::string satellite;
+  std::string sun_zenith, sun_azimuth, view_zenith, view_azimuth;
   std::string nodata;
   std::string scale, offset;  // physical = stored x scale + offset, overriding the file's tags
   double cell_size = 0.0;
@@ -48,6 +55,9 @@ struct TaskmapOutputs {
 
 // Every option of the task-map stage but INPUT and the outputs.
 void addTaskmapOptions(CLI::App& cmd, TaskmapCliOptions& o);
+
+// The SL2P coefficient folder: --sl2p, else the taskmap.sl2p_dir setting, else $HCPP_SL2P_DIR.
+std::string sl2pFolder(const TaskmapCliOptions& o);
 
 // Every input file the options name (for "is this output also an input" and staleness checks).
 std::vector<std::string> taskmapInputFiles(const TaskmapCliOptions& o);

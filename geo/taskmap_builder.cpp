@@ -20,6 +20,7 @@
 #include <map>
 #include <sstream>
 
+#include "geo/ccc_raster.h"
 #include "geo/export_legs.h"
 #include "geo/gdal_support.h"
 #include "grid/errors.h"
@@ -814,6 +815,8 @@ const char* indexName(ChlorophyllIndex index) {
       return "ndvi";
     case ChlorophyllIndex::MTCI:
       return "mtci";
+    case ChlorophyllIndex::CCC:
+      return "ccc";
   }
   return "none";
 }
@@ -821,10 +824,10 @@ const char* indexName(ChlorophyllIndex index) {
 ChlorophyllIndex parseIndex(const std::string& name) {
   for (ChlorophyllIndex i :
        {ChlorophyllIndex::None, ChlorophyllIndex::CIRedEdge, ChlorophyllIndex::NDRE,
-        ChlorophyllIndex::NDVI, ChlorophyllIndex::MTCI}) {
+        ChlorophyllIndex::NDVI, ChlorophyllIndex::MTCI, ChlorophyllIndex::CCC}) {
     if (name == indexName(i)) return i;
   }
-  throw InputError("--index '" + name + "' is not known; use cire, ndre, ndvi or mtci");
+  throw InputError("--index '" + name + "' is not known; use cire, ndre, ndvi, mtci or ccc");
 }
 
 Resampling parseResampling(const std::string& name) {
@@ -908,8 +911,15 @@ double distanceOutside(const OGREnvelope& e, grid::PointXY p) {
 
 }  // namespace
 
-grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& progress) {
+grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progress) {
   GDALAllRegister();
+  // CCC from the network is in ug/cm^2, not the paper's unknown unit: its levels come from
+  // quantiles (the paper's own method, section 5) unless thresholds are given.
+  const bool ccc_index = given.index == ChlorophyllIndex::CCC;
+  TaskMapOptions options = given;
+  if (ccc_index && options.thresholds.empty()) options.quantiles = true;
+  // A single value per pixel to warp and classify: a CCC product, or CCC computed per pixel.
+  const bool single_value = options.index == ChlorophyllIndex::None || ccc_index;
   auto report = [&](double fraction, const std::string& stage) {
     if (progress && !progress(fraction, stage)) throw InputError("cancelled by the user");
   };
@@ -950,7 +960,10 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
 
   // -- Open the rasters.
   std::vector<std::pair<std::string, BandSource>> wanted;  // option name, source
-  if (options.index == ChlorophyllIndex::None) {
+  if (ccc_index) {
+    // Opened, checked and evaluated at the bands' own resolution below, once the AOI is known.
+    wanted = cccBandSources(options);
+  } else if (options.index == ChlorophyllIndex::None) {
     if (options.input.empty()) throw InputError("INPUT: give the CCC raster to classify");
     wanted.push_back({"INPUT", {options.input, options.band}});
   } else {
@@ -967,6 +980,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
         needed = {{"--b4", &options.b4}, {"--b5", &options.b5}, {"--b6", &options.b6}};
         break;
       case ChlorophyllIndex::None:
+      case ChlorophyllIndex::CCC:
         break;
     }
     for (const auto& [name, source] : needed) {
@@ -981,6 +995,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   }
   std::vector<RasterSource> rasters;
   for (const auto& [name, source] : wanted) {
+    if (ccc_index) break;
     const bool is_input = name == "INPUT";
     rasters.push_back(openRaster(source.path, source.band,
                                  is_input ? source.path : name + " " + source.path,
@@ -999,6 +1014,30 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
                        ": the field boundary has no polygons; give a polygon "
                        "layer (points and lines cannot bound a field)");
     }
+  }
+  // -- CCC per pixel, on the bands' own grid; it then stands for the input raster.
+  CccRaster ccc;
+  if (ccc_index) {
+    ccc = computeCccRaster(options, aoi_wgs84.get(), [&](double done) {
+      return !progress || progress(0.02 + 0.03 * done, "ccc");
+    });
+    RasterSource source;
+    source.what = "--index ccc";
+    source.path = wanted.front().second.path;
+    source.ds = std::move(ccc.ds);
+    const OGRSpatialReference* srs = source.ds->GetSpatialRef();
+    source.srs = *srs;
+    source.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    source.ds->GetGeoTransform(source.transform);
+    source.width = source.ds->GetRasterXSize();
+    source.height = source.ds->GetRasterYSize();
+    if (ccc.counts[Sl2pStatus::Valid] == 0) {
+      throw InputError("--index ccc: no pixel" + std::string(aoi_wgs84 ? " in the AOI" : "") +
+                       " has a valid CCC (" + ccc.metadata["ccc_invalid_pixels"] +
+                       " invalid: outside the network's definition domain, clouds or no "
+                       "data); check the bands, their scaling (--scale/--offset) and the angles");
+    }
+    rasters.push_back(std::move(source));
   }
   std::unique_ptr<OGRGeometry> footprint_wgs84;
   for (const RasterSource& r : rasters) {
@@ -1157,7 +1196,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
   std::vector<std::uint8_t> level_of;
   std::vector<std::uint8_t> valid_percent;
   std::vector<float> value;
-  if (options.index == ChlorophyllIndex::None && !options.quantiles) {
+  if (single_value && !options.quantiles) {
     // Chunks the warper skips (no source pixel in them) are never written: they stay kNoValue.
     level_of.assign(cells, kNoValue);
     const ChunkFn classify_chunk = [&](int x, int y, int w, int h, const float* values) {
@@ -1168,24 +1207,31 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
       }
     };
     const RasterSource& r = rasters.front();
-    valid_percent = warpBand(r, withOverrides(taggedScaling(r.ds->GetRasterBand(r.band)), options),
-                             options.nodata, grid,
-                             options.resampling, progress, 0.05, 0.85, classify_chunk)
-                        .valid_percent;
+    // Computed CCC is already physical, with NaN for invalid pixels: --scale, --offset and
+    // --nodata were the bands'.
+    valid_percent =
+        warpBand(r,
+                 ccc_index ? ValueScaling{}
+                           : withOverrides(taggedScaling(r.ds->GetRasterBand(r.band)), options),
+                 ccc_index ? std::nullopt : options.nodata, grid, options.resampling, progress,
+                 0.05, 0.85, classify_chunk)
+            .valid_percent;
   } else {
     std::vector<WarpedBand> warped;
     for (std::size_t i = 0; i < rasters.size(); ++i) {
       const RasterSource& r = rasters[i];
-      const ValueScaling scaling = withOverrides(
-          options.index == ChlorophyllIndex::None ? taggedScaling(r.ds->GetRasterBand(r.band))
-                                                  : reflectanceScaling(r.ds->GetRasterBand(r.band)),
-          options);
+      const ValueScaling scaling =
+          ccc_index ? ValueScaling{}
+                    : withOverrides(options.index == ChlorophyllIndex::None
+                                        ? taggedScaling(r.ds->GetRasterBand(r.band))
+                                        : reflectanceScaling(r.ds->GetRasterBand(r.band)),
+                                    options);
       const double from = 0.05 + 0.8 * i / rasters.size();
       const double to = 0.05 + 0.8 * (i + 1) / rasters.size();
-      warped.push_back(
-          warpBand(r, scaling, options.nodata, grid, options.resampling, progress, from, to));
+      warped.push_back(warpBand(r, scaling, ccc_index ? std::nullopt : options.nodata, grid,
+                                options.resampling, progress, from, to));
     }
-    if (options.index == ChlorophyllIndex::None) {
+    if (single_value) {
       value = std::move(warped[0].value);
       valid_percent = std::move(warped[0].valid_percent);
     } else {
@@ -1212,6 +1258,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
             v = (band(2) - band(1)) / (band(1) - band(0));
             break;
           case ChlorophyllIndex::None:
+          case ChlorophyllIndex::CCC:
             break;
         }
         value[c] = std::isfinite(v) ? static_cast<float>(v) : kNaN;
@@ -1511,8 +1558,13 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
       recordFile(meta, key, wanted[i].second.path);
       meta[key + "_band"] = std::to_string(wanted[i].second.band);
     }
-    meta["value"] = std::string(indexName(options.index)) +
-                    " from reflectance (integers divided by 10000 unless a scale tag is set)";
+    meta["value"] = ccc_index
+                        ? "CCC in ug/cm^2 from L2A reflectance by the SL2P LAI_Cab network (S2 "
+                          "Toolbox biophysical processor), per band pixel before resampling"
+                        : std::string(indexName(options.index)) +
+                              " from reflectance (integers divided by 10000 unless a scale tag "
+                              "is set)";
+    for (const auto& [key, text] : ccc.metadata) meta[key] = text;
   }
   meta["source_size_px"] =
       std::to_string(rasters.front().width) + "x" + std::to_string(rasters.front().height);

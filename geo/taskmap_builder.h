@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "geo/sl2p.h"
 #include "grid/task_map.h"
 
 namespace hcpp::geo {
@@ -26,6 +27,7 @@ enum class ChlorophyllIndex {
   NDRE,       // (B8A-B5)/(B8A+B5)
   NDVI,       // (B8-B4)/(B8+B4)
   MTCI,       // (B6-B5)/(B5-B4)
+  CCC,        // canopy chlorophyll content, ug/cm^2, by the SL2P network (geo/sl2p.h)
 };
 
 enum class Resampling { Average, Bilinear, Nearest };
@@ -52,6 +54,16 @@ struct TaskMapOptions {
 
   ChlorophyllIndex index = ChlorophyllIndex::None;
   BandSource b4, b5, b6, b8, b8a;  // Sentinel-2 bands for --index (a file or FILE:BAND)
+
+  // --index ccc (geo/ccc_raster.h): B3, B4, B5, B6, B7, B8A, B11, B12 (missing ones come from
+  // INPUT: a SAFE folder's R20m files, or a stack whose band descriptions name them), the L2A
+  // scene classification to mask clouds and shadows, the SL2P coefficient folder, and what the
+  // product's metadata (MTD_MSIL2A.xml, MTD_TL.xml) would otherwise give.
+  BandSource b3, b7, b11, b12;
+  BandSource scl;
+  std::string sl2p_dir;
+  std::optional<Satellite> satellite;
+  std::optional<double> sun_zenith, sun_azimuth, view_zenith, view_azimuth;  // degrees
 
   std::optional<double> nodata;  // overrides the file's nodata (in stored units)
   // Physical value = stored x scale + offset for every input band, overriding its scale/offset

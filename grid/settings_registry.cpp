@@ -93,6 +93,16 @@ void SettingsRegistry::addBool(const std::string& key, bool* value,
        }});
 }
 
+void SettingsRegistry::addString(const std::string& key, std::string* value,
+                                 const std::string& description) {
+  add({key, description, *value, [value] { return nlohmann::json(*value); },
+       [value](const nlohmann::json& j, bool commit) -> std::string {
+         if (!j.is_string()) return "is " + j.dump() + ", must be a string";
+         if (commit) *value = j.get<std::string>();
+         return "";
+       }});
+}
+
 void SettingsRegistry::addChoice(const std::string& key, std::string* value,
                                  std::vector<std::string> choices,
                                  const std::string& description) {

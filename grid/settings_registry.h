@@ -19,6 +19,8 @@ class SettingsRegistry {
   void addInt(const std::string& key, int* value, int min, int max,
               const std::string& description);
   void addBool(const std::string& key, bool* value, const std::string& description);
+  // Any text (a path); "" allowed.
+  void addString(const std::string& key, std::string* value, const std::string& description);
   void addChoice(const std::string& key, std::string* value, std::vector<std::string> choices,
                  const std::string& description);
 

@@ -1,0 +1,39 @@
+#pragma once
+// What a Sentinel-2 L2A product's metadata says about its bands: the satellite, the reflectance
+// scaling (QUANTIFICATION_VALUE and, since processing baseline 04.00, BOA_ADD_OFFSET, from
+// MTD_MSIL2A.xml), the mean sun and view angles (MTD_TL.xml), and where a SAFE folder keeps its
+// 20 m band files. Read with GDAL's XML parser; no other part of the product is needed.
+#include <map>
+#include <optional>
+#include <string>
+
+#include "geo/sl2p.h"
+
+namespace hcpp::geo {
+
+struct S2Metadata {
+  std::string product_xml;  // MTD_MSIL2A.xml, or "" when not found
+  std::string tile_xml;     // MTD_TL.xml, or ""
+  std::optional<Satellite> satellite;
+  std::string baseline;                      // PROCESSING_BASELINE, e.g. "04.00"
+  std::optional<double> quantification;      // BOA_QUANTIFICATION_VALUE (10000)
+  std::map<std::string, double> boa_offset;  // band name ("B03") -> BOA_ADD_OFFSET (-1000)
+  std::optional<ViewSunAngles> angles;       // mean sun angle, view angles averaged over the bands
+};
+
+// Reads the two metadata files (either may be ""). Throws InputError naming a file that is not
+// readable XML; fields the file lacks stay empty.
+S2Metadata readS2Metadata(const std::string& product_xml, const std::string& tile_xml);
+
+// The metadata of the product that `path` belongs to: a SAFE folder, its MTD_MSIL2A.xml, or any
+// file inside it (a band's .jp2 in GRANULE/<tile>/IMG_DATA/R20m/). Looks up the folders above
+// `path` for MTD_MSIL2A.xml and, below or above, for the granule's MTD_TL.xml. Both empty when
+// `path` is not part of a product (a plain GeoTIFF).
+S2Metadata findS2Metadata(const std::string& path);
+
+// The band files of a SAFE folder (or of its MTD_MSIL2A.xml) at 20 m: "B03" ... "B12", "SCL" ->
+// the .jp2 in GRANULE/<tile>/IMG_DATA/R20m/. Empty when `path` is not a SAFE folder; throws
+// InputError when it is one but has no single granule with R20m files.
+std::map<std::string, std::string> safeBandFiles20m(const std::string& path);
+
+}  // namespace hcpp::geo
