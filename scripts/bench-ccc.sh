@@ -9,12 +9,14 @@
 #   2. speed and peak RSS on a synthetic full 20 m tile, 5490 x 5490 pixels x 8 bands (UInt16),
 #      tiled from the five patches' stacks, under /usr/bin/time -v.
 #
-#   scripts/bench-ccc.sh [SL2P_DIR]   (default ../shared/snap-biophysical/3_0; HCPP_BUILD_DIR
-#                                      picks the build, HCPP_BENCH_DIR keeps the work folder)
+#   scripts/bench-ccc.sh [SL2P_DIR] [all|real|speed]
+#     SL2P_DIR default ../shared/snap-biophysical/3_0; HCPP_BUILD_DIR picks the build,
+#     HCPP_BENCH_DIR keeps the work folder.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build_dir="${HCPP_BUILD_DIR:-$root/build}"
 sl2p="${1:-$root/../shared/snap-biophysical/3_0}"
+part="${2:-all}"
 real="$root/../shared/realdata/bigearthnet_s2l2a_farmland"
 hcpp="$build_dir/cli/hcpp"
 [ -x "$hcpp" ] || { echo "bench-ccc: $hcpp not built; run scripts/build.sh" >&2; exit 1; }
@@ -55,6 +57,7 @@ PY
 # Cell codes of a task-map GeoTIFF as text rows (AAIGrid), for the comparison below.
 codes() { gdal_translate -q -of AAIGrid "$1" "$2"; }
 
+if [ "$part" != speed ]; then
 echo "== 1. BigEarthNet L2A patches (20 m cells; view zenith $view_zenith, azimuth $view_azimuth assumed)"
 printf '| patch | sun zenith / azimuth | CCC range, ug/cm^2 (mean) | invalid pixels | CCC levels (1/2/3) | CIre levels | same level | within one level |\n'
 printf '|---|---|---|---|---|---|---|---|\n'
@@ -117,6 +120,8 @@ print(f'  {name}: thresholds {meta["thresholds"]}; invalid: {meta["ccc_invalid_o
 PY
 done
 
+fi
+[ "$part" = real ] && exit 0
 echo
 echo "== 2. Speed: synthetic 5490 x 5490 x 8-band UInt16 tile"
 # 92 x 92 copies of the five patches (60 x 60 pixels each) in one VRT, cut to 5490 x 5490.
