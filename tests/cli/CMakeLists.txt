@@ -8,6 +8,7 @@ add_executable(hcpp_cli_tests
   export_cli_test.cpp
   taskmap_cli_test.cpp
   signal_cli_test.cpp
+  ccc_cli_test.cpp
 )
 target_link_libraries(hcpp_cli_tests PRIVATE hcpp_cli GTest::gtest_main
                       nlohmann_json::nlohmann_json hcpp_warnings)

@@ -405,3 +405,74 @@ TEST_F(CccTaskMap, MissingAnglesBandsAndSatelliteAreNamed) {
 
 }  // namespace
 }  // namespace hcpp::testing
+
+namespace hcpp::testing {
+namespace {
+
+// The five BigEarthNet L2A patches (../shared/realdata): they have no angle metadata, so the
+// sun angles are those bench-ccc.sh computes from each product's time and place, the view
+// angles a near-nadir assumption.
+TEST(CccRealData, BigEarthNetPatchesGiveCccInTheNetworksRangeAndLevelsLikeCiRedEdge) {
+  const std::string sl2p = sl2pDir();
+  SKIP_WITHOUT_SL2P(sl2p);
+  const std::string root = realDataDir();
+  if (root.empty()) GTEST_SKIP() << "real Sentinel-2 data not found at ../shared/realdata/";
+  struct Patch {
+    const char* name;
+    double sun_zenith, sun_azimuth;
+  };
+  const Patch patches[] = {{"S2A_MSIL2A_20170617T113321_36_85", 30.77, 154.92},
+                           {"S2B_MSIL2A_20170914T093029_32_39", 42.98, 158.00},
+                           {"S2B_MSIL2A_20180421T114349_41_4", 42.44, 164.66},
+                           {"S2B_MSIL2A_20180421T114349_47_56", 41.89, 164.61},
+                           {"S2B_MSIL2A_20180502T093039_43_14", 31.64, 151.75}};
+  for (const Patch& p : patches) {
+    const std::string stack =
+        root + "/bigearthnet_s2l2a_farmland/" + p.name + "_DERIVED_stack20m_B02-B12.tif";
+    geo::TaskMapOptions o;
+    o.index = geo::ChlorophyllIndex::CCC;
+    o.input = stack;  // bands by their descriptions
+    o.sl2p_dir = sl2p;
+    o.sun_zenith = p.sun_zenith;
+    o.sun_azimuth = p.sun_azimuth;
+    o.view_zenith = 5;
+    o.view_azimuth = 105;
+    o.cell_size = 20;
+    const grid::TaskMap ccc = geo::buildTaskMap(o);
+    const auto& meta = ccc.metadata();
+    EXPECT_EQ(meta.at("satellite"), std::string(p.name).substr(0, 3)) << p.name;
+    EXPECT_EQ(meta.at("ccc_pixels"), "3600") << p.name;
+    EXPECT_GE(std::stod(meta.at("ccc_min")), 0.0) << p.name;
+    EXPECT_LE(std::stod(meta.at("ccc_max")), 600.0) << p.name;
+    const double invalid = std::stod(meta.at("ccc_invalid_share"));
+    EXPECT_GT(invalid, 0.0) << p.name;  // some pixels leave the domain in every patch
+    EXPECT_LT(invalid, 0.7) << p.name;
+
+    geo::TaskMapOptions c;
+    c.index = geo::ChlorophyllIndex::CIRedEdge;
+    c.b5 = {stack, 4};
+    c.b8a = {stack, 8};
+    c.quantiles = true;
+    c.cell_size = 20;
+    const grid::TaskMap cire = geo::buildTaskMap(c);
+    // Cells where both maps have a level: at most one level apart for most of them (CCC and
+    // CIred-edge both follow canopy chlorophyll; bench-ccc.sh measures 89-100 %).
+    int both = 0, near = 0;
+    for (int r = 0; r < ccc.rows(); ++r) {
+      for (int col = 0; col < ccc.cols(); ++col) {
+        const grid::PointXY xy = ccc.geo().cellCenter({r, col});
+        const grid::Cell other = cire.geo().cellAt(xy);
+        if (!cire.inBounds(other)) continue;
+        const grid::CellClass a = ccc.at({r, col}), b = cire.at(other);
+        if (!a.isTask() || !b.isTask()) continue;
+        ++both;
+        near += std::abs(a.level - b.level) <= 1;
+      }
+    }
+    EXPECT_GT(both, 900) << p.name;
+    EXPECT_GE(near, both * 85 / 100) << p.name << ": " << near << " of " << both;
+  }
+}
+
+}  // namespace
+}  // namespace hcpp::testing
