@@ -195,6 +195,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
           o->taskmap.b8a, o->taskmap.b11, o->taskmap.b12, o->taskmap.scl}},
         {"sl2p", sl2pFolder(o->taskmap)},
         {"satellite", o->taskmap.satellite},
+                                        {"ccc_domain", o->taskmap.ccc_domain},
         {"sun_zenith", o->taskmap.sun_zenith},
         {"sun_azimuth", o->taskmap.sun_azimuth},
         {"view_zenith", o->taskmap.view_zenith},

@@ -91,6 +91,10 @@ geo::TaskMapOptions toLibraryOptions(const TaskmapCliOptions& o) {
   options.b12 = bandOption(o.b12, o.input, "--b12");
   options.scl = bandOption(o.scl, o.input, "--scl");
   options.sl2p_dir = sl2pFolder(o);
+  if (o.ccc_domain != "invalid" && o.ccc_domain != "keep") {
+    throw InputError("--ccc-domain '" + o.ccc_domain + "': give invalid or keep");
+  }
+  options.ccc_keep_out_of_domain = o.ccc_domain == "keep";
   if (!o.satellite.empty()) options.satellite = geo::parseSatellite(o.satellite, "--satellite");
   for (auto [text, field, option] :
        {std::tuple{&o.sun_zenith, &options.sun_zenith, "--sun-zenith"},
@@ -152,6 +156,10 @@ void addTaskmapOptions(CLI::App& cmd_ref, TaskmapCliOptions& o) {
   cmd->add_option("--sl2p", o.sl2p,
                   "SL2P coefficient folder (S2A/ and S2B/LAI_Cab, e.g. SNAP's auxdata 3_0); "
                   "default: the taskmap.sl2p_dir setting, else $HCPP_SL2P_DIR");
+  cmd->add_option("--ccc-domain", o.ccc_domain,
+                  "Pixels outside the SL2P definition domain: invalid (no CCC) or keep (their "
+                  "value, counted, as the S2 Toolbox's output band)")
+      ->capture_default_str();
   cmd->add_option("--satellite", o.satellite,
                   "S2A or S2B, for --index ccc (default: the product's metadata or name)");
   cmd->add_option("--sun-zenith", o.sun_zenith,
@@ -291,7 +299,9 @@ grid::TaskMap runTaskmapStage(const TaskmapCliOptions& o, const TaskmapOutputs& 
     terminal.out << "  CCC (SL2P, " << m["satellite"] << "): " << m["ccc_pixels"] << " pixels "
                  << (m["ccc_pixels_counted"] == "inside the AOI" ? "in the AOI" : "in the bands")
                  << ", " << percent << " % invalid (" << domain
-                 << " outside the definition domain, " << extreme << " outside the extreme cases, "
+                 << " outside the definition domain"
+                 << (m["ccc_kept_out_of_domain"] != "0" ? ", kept (--ccc-domain keep)" : "")
+                 << ", " << extreme << " outside the extreme cases, "
                  << m["ccc_invalid_cloud_shadow"] << " cloud/shadow by SCL, "
                  << m["ccc_invalid_nodata"] << " no data)";
     if (m.count("ccc_min")) {

@@ -25,6 +25,7 @@ struct TaskmapCliOptions {
   std::string sl2p_setting;  // taskmap.sl2p_dir from --config/--set
   std::string satellite;
   std::string sun_zenith, sun_azimuth, view_zenith, view_azimuth;
+  std::string ccc_domain = "invalid";  // or "keep"
   std::string nodata;
   std::string scale, offset;  // physical = stored x scale + offset, overriding the file's tags
   double cell_size = 0.0;

@@ -376,6 +376,9 @@ CccRaster computeCccRaster(const TaskMapOptions& options, const OGRGeometry* aoi
     }
     md["scl"] = s.source.path;
   }
+  const Sl2pNetwork::Checks checks = options.ccc_keep_out_of_domain
+                                         ? Sl2pNetwork::Checks::FlagDomain
+                                         : Sl2pNetwork::Checks::All;
   const int strip_rows = std::max(1, std::min(height, (1 << 20) / std::max(1, width)));
   std::vector<std::vector<float>> strip(Sl2pNetwork::kBands);
   std::vector<float> fine;
@@ -455,19 +458,20 @@ CccRaster computeCccRaster(const TaskMapOptions& options, const OGRGeometry* aoi
     if (n >= 4096) {
       const float* second[Sl2pNetwork::kBands];
       for (int i = 0; i < Sl2pNetwork::kBands; ++i) second[i] = pointers[i] + half;
-      std::thread helper(
-          [&] { net.evaluate(second, n - half, angles, ccc + half, status.data() + half); });
-      net.evaluate(pointers, half, angles, ccc, status.data());
+      std::thread helper([&] {
+        net.evaluate(second, n - half, angles, ccc + half, status.data() + half, nullptr, checks);
+      });
+      net.evaluate(pointers, half, angles, ccc, status.data(), nullptr, checks);
       helper.join();
     } else {
-      net.evaluate(pointers, n, angles, ccc, status.data());
+      net.evaluate(pointers, n, angles, ccc, status.data(), nullptr, checks);
     }
     const std::uint8_t* in = inside.empty() ? nullptr : inside.data() + std::size_t(y0) * width;
     for (std::size_t p = 0; p < n; ++p) {
       if (in && !in[p]) continue;
       ++counts[status[p]];
       if (has_scl && clouded[p]) ++cloud;
-      if (status[p] == Sl2pStatus::Valid) {
+      if (!std::isnan(ccc[p])) {
         const double v = ccc[p];
         sum += v;
         lo = std::min(lo, v);
@@ -488,7 +492,15 @@ CccRaster computeCccRaster(const TaskMapOptions& options, const OGRGeometry* aoi
   }
 
   const long long total = counts.total();
-  const long long invalid = total - counts[Sl2pStatus::Valid];
+  const long long flagged = counts[Sl2pStatus::OutOfRange] + counts[Sl2pStatus::OutsideHull];
+  const long long kept = options.ccc_keep_out_of_domain ? flagged : 0;
+  // Invalid: no CCC value (kept out-of-domain pixels have one).
+  const long long invalid = total - counts[Sl2pStatus::Valid] - kept;
+  md["ccc_domain"] = options.ccc_keep_out_of_domain
+                         ? "keep: pixels outside the definition domain keep their value, counted "
+                           "in ccc_kept_out_of_domain (--ccc-domain keep)"
+                         : "invalid: pixels outside the definition domain get no value";
+  md["ccc_kept_out_of_domain"] = std::to_string(kept);
   md["ccc_pixels"] = std::to_string(total);
   md["ccc_pixels_counted"] = aoi_wgs84 ? "inside the AOI" : "every pixel of the bands";
   md["ccc_valid_pixels"] = std::to_string(counts[Sl2pStatus::Valid]);

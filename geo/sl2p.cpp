@@ -309,9 +309,16 @@ void Sl2pNetwork::evaluate(const float* const bands[kBands], std::size_t count,
       }
       double band[kBands];
       for (int b = 0; b < kBands; ++b) band[b] = x[b][i];
-      Sl2pStatus s = checks == Checks::All ? domainStatus(band) : Sl2pStatus::Valid;
+      Sl2pStatus s = checks == Checks::OutputOnly ? Sl2pStatus::Valid : domainStatus(band);
       double value = std::numeric_limits<double>::quiet_NaN();
-      if (s == Sl2pStatus::Valid) value = clampOutput(out_scale_ * sum[i] + out_shift_, &s);
+      if (s == Sl2pStatus::Valid) {
+        value = clampOutput(out_scale_ * sum[i] + out_shift_, &s);
+      } else if (checks == Checks::FlagDomain) {
+        // The value is kept; the status keeps the domain flag unless the output is extreme.
+        Sl2pStatus extreme;
+        value = clampOutput(out_scale_ * sum[i] + out_shift_, &extreme);
+        if (extreme != Sl2pStatus::Valid) s = extreme;
+      }
       ccc[p] = static_cast<float>(value);
       status[p] = s;
       ++local[s];

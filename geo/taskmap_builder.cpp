@@ -1031,7 +1031,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
     source.ds->GetGeoTransform(source.transform);
     source.width = source.ds->GetRasterXSize();
     source.height = source.ds->GetRasterYSize();
-    if (ccc.counts[Sl2pStatus::Valid] == 0) {
+    if (!ccc.metadata.count("ccc_min")) {  // no pixel with a value
       throw InputError("--index ccc: no pixel" + std::string(aoi_wgs84 ? " in the AOI" : "") +
                        " has a valid CCC (" + ccc.metadata["ccc_invalid_pixels"] +
                        " invalid: outside the network's definition domain, clouds or no "

@@ -64,6 +64,9 @@ struct TaskMapOptions {
   std::string sl2p_dir;
   std::optional<Satellite> satellite;
   std::optional<double> sun_zenith, sun_azimuth, view_zenith, view_azimuth;  // degrees
+  // Pixels outside the network's definition domain: invalid (false), or kept with their value
+  // and only counted, as the S2 Toolbox's output band keeps them (true, --ccc-domain keep).
+  bool ccc_keep_out_of_domain = false;
 
   std::optional<double> nodata;  // overrides the file's nodata (in stored units)
   // Physical value = stored x scale + offset for every input band, overriding its scale/offset

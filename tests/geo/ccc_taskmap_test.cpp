@@ -241,6 +241,49 @@ TEST_F(CccTaskMap, StackPixelsAreTheNetworksOwnAndInvalidOnesAreCounted) {
   EXPECT_LE(ccc.max, 600);
 }
 
+TEST_F(CccTaskMap, KeepModeKeepsOutOfDomainValuesAndStillCountsThem) {
+  const std::string sl2p = sl2pDir();
+  SKIP_WITHOUT_SL2P(sl2p);
+  const Scene scene(sl2p);
+  const std::string stack = writeStack(scene);
+  geo::TaskMapOptions o = cccOptions(scene, stack);
+  const geo::CccRaster strict = geo::computeCccRaster(o, nullptr, {});
+  o.ccc_keep_out_of_domain = true;
+  const geo::CccRaster kept = geo::computeCccRaster(o, nullptr, {});
+  // The same statuses; out-of-domain pixels now have the network's (clamped) output.
+  EXPECT_EQ(kept.counts.by_status, strict.counts.by_status);
+  const geo::Sl2pNetwork net = geo::Sl2pNetwork::load(sl2p, geo::Satellite::S2B);
+  int flagged = 0;
+  for (int p = 0; p < 400; ++p) {
+    if (scene.nodata(p)) {
+      EXPECT_TRUE(std::isnan(kept.values[p])) << p;
+      continue;
+    }
+    double in[11];
+    for (int b = 0; b < 8; ++b) in[b] = scene.reflectance[b][p];
+    in[8] = std::cos(scene.angles.view_zenith * kDeg);
+    in[9] = std::cos(scene.angles.sun_zenith * kDeg);
+    in[10] = std::cos((scene.angles.sun_azimuth - scene.angles.view_azimuth) * kDeg);
+    geo::Sl2pStatus status;
+    net.evaluate(in, &status);
+    const double output = net.evaluate(in, nullptr, geo::Sl2pNetwork::Checks::OutputOnly);
+    if (status == geo::Sl2pStatus::OutOfRange || status == geo::Sl2pStatus::OutsideHull) {
+      ++flagged;
+      EXPECT_TRUE(std::isnan(strict.values[p])) << p;
+      if (std::isnan(output)) {
+        EXPECT_TRUE(std::isnan(kept.values[p])) << p;
+      } else {
+        EXPECT_NEAR(kept.values[p], output, 0.05) << p;
+      }
+    }
+  }
+  EXPECT_GT(flagged, 20);
+  EXPECT_EQ(std::stoll(strict.metadata.at("ccc_invalid_pixels")) -
+                std::stoll(kept.metadata.at("ccc_invalid_pixels")),
+            std::stoll(kept.metadata.at("ccc_kept_out_of_domain")));
+  EXPECT_EQ(strict.metadata.at("ccc_kept_out_of_domain"), "0");
+}
+
 TEST_F(CccTaskMap, TaskMapUsesQuantilesByDefaultAndRecordsTheCounts) {
   const std::string sl2p = sl2pDir();
   SKIP_WITHOUT_SL2P(sl2p);
