@@ -59,8 +59,8 @@ codes() { gdal_translate -q -of AAIGrid "$1" "$2"; }
 
 if [ "$part" != speed ]; then
 echo "== 1. BigEarthNet L2A patches (20 m cells; view zenith $view_zenith, azimuth $view_azimuth assumed)"
-printf '| patch | sun zenith / azimuth | CCC range, ug/cm^2 (mean) | invalid pixels | CCC levels (1/2/3) | CIre levels | same level | within one level |\n'
-printf '|---|---|---|---|---|---|---|---|\n'
+printf '| patch | sun zenith / azimuth | CCC range, ug/cm^2 (mean) | invalid pixels | CCC levels (1/2/3) | CIre levels | same level | within one level | keep: range (mean) | keep: same level | keep: within one |\n'
+printf '|---|---|---|---|---|---|---|---|---|---|---|\n'
 for stack in "$real"/*_DERIVED_stack20m_B02-B12.tif; do
   name=$(basename "$stack" _DERIVED_stack20m_B02-B12.tif)
   when=$(echo "$name" | sed -E 's/^S2[AB]_MSIL2A_([0-9]{8}T[0-9]{6})_.*/\1/')
@@ -72,8 +72,13 @@ print(sum(p[0] for p in c[:4]) / 4, sum(p[1] for p in c[:4]) / 4)')
   "$hcpp" taskmap "$stack" --index ccc --sl2p "$sl2p" --sun-zenith "$sz" --sun-azimuth "$sa" \
     --view-zenith $view_zenith --view-azimuth $view_azimuth --cell-size 20 --no-qml \
     -o "$work/$name-ccc.tif" >"$work/$name-ccc.log"
+  "$hcpp" taskmap "$stack" --index ccc --sl2p "$sl2p" --sun-zenith "$sz" --sun-azimuth "$sa" \
+    --view-zenith $view_zenith --view-azimuth $view_azimuth --cell-size 20 --no-qml \
+    --ccc-domain keep -o "$work/$name-keep.tif" >"$work/$name-keep.log"
   "$hcpp" taskmap "$stack" --index cire --b5 4 --b8a 8 --quantiles --cell-size 20 --no-qml \
     -o "$work/$name-cire.tif" >"$work/$name-cire.log"
+  codes "$work/$name-keep.tif" "$work/$name-keep.asc"
+  gdalinfo -json -mdd HCPP_METADATA "$work/$name-keep.tif" >"$work/$name-keep.json"
   codes "$work/$name-ccc.tif" "$work/$name-ccc.asc"
   codes "$work/$name-cire.tif" "$work/$name-cire.asc"
   gdalinfo -json -mdd HCPP_METADATA "$work/$name-ccc.tif" >"$work/$name-ccc.json"
@@ -93,29 +98,34 @@ def grid(path):
         else:
             rows.append([int(float(v)) for v in parts])
     return head, rows
-ha, a = grid(base + "-ccc.asc")
 hb, b = grid(base + "-cire.asc")
-meta = json.load(open(base + "-ccc.json"))["metadata"]["HCPP_METADATA"]
-# The two maps may be trimmed differently (invalid CCC pixels at an edge): align by origin.
-dx = round((ha["xllcorner"] - hb["xllcorner"]) / ha["cellsize"])
-dy = round((hb["yllcorner"] + hb["nrows"] * hb["cellsize"] - ha["yllcorner"] - ha["nrows"] * ha["cellsize"]) / ha["cellsize"])
 levels = lambda rows: [sum(v == k for r in rows for v in r) for k in (1, 2, 3)]
-same = near = both = 0
-for r, row in enumerate(a):
-    for c, va in enumerate(row):
-        rb, cb = r + dy, c + dx
-        if not (0 <= rb < len(b) and 0 <= cb < len(b[0])):
-            continue
-        vb = b[rb][cb]
-        if 1 <= va <= 3 and 1 <= vb <= 3:
-            both += 1
-            same += va == vb
-            near += abs(va - vb) <= 1
-pct = lambda n: f"{100 * n / both:.1f} %" if both else "-"
+def agreement(which):
+  ha, a = grid(base + "-" + which + ".asc")
+  # The two maps may be trimmed differently (invalid CCC pixels at an edge): align by origin.
+  dx = round((ha["xllcorner"] - hb["xllcorner"]) / ha["cellsize"])
+  dy = round((hb["yllcorner"] + hb["nrows"] * hb["cellsize"] - ha["yllcorner"] - ha["nrows"] * ha["cellsize"]) / ha["cellsize"])
+  same = near = both = 0
+  for r, row in enumerate(a):
+      for c, va in enumerate(row):
+          rb, cb = r + dy, c + dx
+          if not (0 <= rb < len(b) and 0 <= cb < len(b[0])):
+              continue
+          vb = b[rb][cb]
+          if 1 <= va <= 3 and 1 <= vb <= 3:
+              both += 1
+              same += va == vb
+              near += abs(va - vb) <= 1
+  return a, same, near, both
+pct = lambda n, both: f"{100 * n / both:.1f} %" if both else "-"
+a, same, near, both = agreement("ccc")
+k, ksame, knear, kboth = agreement("keep")
+meta = json.load(open(base + "-ccc.json"))["metadata"]["HCPP_METADATA"]
+kmeta = json.load(open(base + "-keep.json"))["metadata"]["HCPP_METADATA"]
 la, lb = levels(a), levels(b)
 inv = f'{meta["ccc_invalid_pixels"]} of {meta["ccc_pixels"]} ({100 * float(meta["ccc_invalid_share"]):.1f} %)'
 name = base.rsplit("/", 1)[1]
-print(f'| {name} | {sz} / {sa} | {float(meta["ccc_min"]):.1f}-{float(meta["ccc_max"]):.1f} ({float(meta["ccc_mean"]):.1f}) | {inv} | {"/".join(map(str, la))} | {"/".join(map(str, lb))} | {pct(same)} | {pct(near)} |')
+print(f'| {name} | {sz} / {sa} | {float(meta["ccc_min"]):.1f}-{float(meta["ccc_max"]):.1f} ({float(meta["ccc_mean"]):.1f}) | {inv} | {"/".join(map(str, la))} | {"/".join(map(str, lb))} | {pct(same, both)} | {pct(near, both)} | {float(kmeta["ccc_min"]):.1f}-{float(kmeta["ccc_max"]):.1f} ({float(kmeta["ccc_mean"]):.1f}) | {pct(ksame, kboth)} | {pct(knear, kboth)} |')
 print(f'  {name}: thresholds {meta["thresholds"]}; invalid: {meta["ccc_invalid_out_of_range"]} out of range, {meta["ccc_invalid_outside_hull"]} outside the hull, {meta["ccc_invalid_output_too_low"]}/{meta["ccc_invalid_output_too_high"]} too low/high, {meta["ccc_invalid_nodata"]} no data', file=sys.stderr)
 PY
 done
