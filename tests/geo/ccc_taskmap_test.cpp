@@ -284,6 +284,27 @@ TEST_F(CccTaskMap, KeepModeKeepsOutOfDomainValuesAndStillCountsThem) {
   EXPECT_EQ(strict.metadata.at("ccc_kept_out_of_domain"), "0");
 }
 
+TEST_F(CccTaskMap, WithAnAoiOnlyTheFieldsPixelsAreCounted) {
+  const std::string sl2p = sl2pDir();
+  SKIP_WITHOUT_SL2P(sl2p);
+  const Scene scene(sl2p);
+  const std::string stack = writeStack(scene);
+  // The left half of the scene: columns 0-9 (pixel centres inside).
+  writeFile(path("aoi.geojson"), geoJson({polygonJson(400000, 5799600, 400200, 5800000)}, 32633));
+  geo::TaskMapOptions o = cccOptions(scene, stack);
+  o.aoi = path("aoi.geojson");
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  const auto& meta = map.metadata();
+  EXPECT_EQ(meta.at("ccc_pixels"), "200");
+  EXPECT_EQ(meta.at("ccc_pixels_counted"), "inside the AOI");
+  const geo::Sl2pNetwork net = geo::Sl2pNetwork::load(sl2p, geo::Satellite::S2B);
+  int invalid = 0;
+  for (int p = 0; p < 400; ++p) {
+    if (p % Scene::kSide < 10) invalid += std::isnan(scene.expected(net, p));
+  }
+  EXPECT_EQ(meta.at("ccc_invalid_pixels"), std::to_string(invalid));
+}
+
 TEST_F(CccTaskMap, TaskMapUsesQuantilesByDefaultAndRecordsTheCounts) {
   const std::string sl2p = sl2pDir();
   SKIP_WITHOUT_SL2P(sl2p);
