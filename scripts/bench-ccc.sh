@@ -181,6 +181,9 @@ ccc_args=(--index ccc --sl2p "$sl2p" --satellite S2A --sun-zenith 35 --sun-azimu
   --view-zenith $view_zenith --view-azimuth $view_azimuth --no-qml)
 measure "ccc taskmap, 20 m cells" "$hcpp" taskmap "$work/tile.tif" "${ccc_args[@]}" \
   --cell-size 20 -o "$work/tile-ccc20.tif"
+# Coarse cells: the warp is cheap, so this is mostly the CCC itself (reading 8 bands, the network).
+measure "ccc taskmap, 100 m cells" "$hcpp" taskmap "$work/tile.tif" "${ccc_args[@]}" \
+  --cell-size 100 -o "$work/tile-ccc100.tif"
 measure "ccc taskmap, 11 m cells" "$hcpp" taskmap "$work/tile.tif" "${ccc_args[@]}" \
   -o "$work/tile-ccc11.tif"
 measure "cire taskmap, 20 m cells" "$hcpp" taskmap "$work/tile.tif" --index cire --b5 3 \
