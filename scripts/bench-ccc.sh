@@ -9,7 +9,7 @@
 #   2. speed and peak RSS on a synthetic full 20 m tile, 5490 x 5490 pixels x 8 bands (UInt16),
 #      tiled from the five patches' stacks, under /usr/bin/time -v.
 #
-#   scripts/bench-ccc.sh [SL2P_DIR] [all|real|speed]
+#   scripts/bench-ccc.sh [SL2P_DIR] [all|real|speed|jp2]
 #     SL2P_DIR default ../shared/snap-biophysical/3_0; HCPP_BUILD_DIR picks the build,
 #     HCPP_BENCH_DIR keeps the work folder.
 set -euo pipefail
@@ -132,6 +132,7 @@ done
 
 fi
 [ "$part" = real ] && exit 0
+if [ "$part" != jp2 ] || [ ! -f "$work/tile.tif" ]; then
 echo
 echo "== 2. Speed: synthetic 5490 x 5490 x 8-band UInt16 tile"
 # 92 x 92 copies of the five patches (60 x 60 pixels each) in one VRT, cut to 5490 x 5490.
@@ -160,6 +161,7 @@ open(out, "w").write("\n".join(x))
 PY
 gdal_translate -q -co TILED=YES -co INTERLEAVE=BAND "$work/tile.vrt" "$work/tile.tif"
 rm -f "$work/tile.vrt"
+fi
 
 measure() {
   local label="$1"
@@ -176,9 +178,10 @@ measure() {
   printf '%-30s wall %7.2f s   user %7.2f s   peak RSS %6s MiB\n' "$label" "$wall" "$user" "$rss"
 }
 sync
-echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 ccc_args=(--index ccc --sl2p "$sl2p" --satellite S2A --sun-zenith 35 --sun-azimuth 160
   --view-zenith $view_zenith --view-azimuth $view_azimuth --no-qml)
+if [ "$part" != jp2 ]; then
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 measure "ccc taskmap, 20 m cells" "$hcpp" taskmap "$work/tile.tif" "${ccc_args[@]}" \
   --cell-size 20 -o "$work/tile-ccc20.tif"
 # Coarse cells: the warp is cheap, so this is mostly the CCC itself (reading 8 bands, the network).
@@ -190,3 +193,24 @@ measure "cire taskmap, 20 m cells" "$hcpp" taskmap "$work/tile.tif" --index cire
   --b8a 6 --quantiles --cell-size 20 --no-qml -o "$work/tile-cire20.tif"
 echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
 sed -n '1,4p' "$work/ccc taskmap, 20 m cells.out"
+fi
+
+# 3. The same tile as eight lossless JPEG2000 band files (what a SAFE's R20m folder holds):
+# the JPEG2000 decoding is then most of the work.
+if [ "$part" = all ] || [ "$part" = jp2 ]; then
+  echo
+  echo "== 3. The tile as eight lossless JPEG2000 files"
+  jp2_args=()
+  i=1
+  for b in B03:b3 B04:b4 B05:b5 B06:b6 B07:b7 B8A:b8a B11:b11 B12:b12; do
+    file="$work/T29XXX_20170617T113321_${b%%:*}_20m.jp2"
+    [ -f "$file" ] || gdal_translate -q -b $i -of JP2OpenJPEG -co REVERSIBLE=YES -co QUALITY=100 \
+      "$work/tile.tif" "$file"
+    jp2_args+=("--${b#*:}" "$file")
+    i=$((i + 1))
+  done
+  echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
+  measure "ccc taskmap, jp2, 20 m cells" "$hcpp" taskmap "${jp2_args[@]}" "${ccc_args[@]}" \
+    --cell-size 20 -o "$work/tile-jp2-ccc20.tif"
+  echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
+fi
