@@ -235,9 +235,9 @@ double Sl2pNetwork::clampOutput(double raw, Sl2pStatus* status) const {
 
 double Sl2pNetwork::evaluate(const double inputs[kInputs], Sl2pStatus* status,
                              Checks checks) const {
-  Sl2pStatus s = checks == Checks::All ? domainStatus(inputs) : Sl2pStatus::Valid;
+  Sl2pStatus s = checks == Checks::OutputOnly ? Sl2pStatus::Valid : domainStatus(inputs);
   double out = std::numeric_limits<double>::quiet_NaN();
-  if (s == Sl2pStatus::Valid) {
+  if (s == Sl2pStatus::Valid || checks == Checks::FlagDomain) {
     double y = b2_;
     for (int j = 0; j < hidden_; ++j) {
       double a = b1_[j];
@@ -246,7 +246,10 @@ double Sl2pNetwork::evaluate(const double inputs[kInputs], Sl2pStatus* status,
       }
       y += w2_[j] * std::tanh(a);
     }
-    out = clampOutput(out_scale_ * y + out_shift_, &s);
+    Sl2pStatus extreme;
+    out = clampOutput(out_scale_ * y + out_shift_, &extreme);
+    // FlagDomain keeps a domain flag unless the output is extreme.
+    if (s == Sl2pStatus::Valid || extreme != Sl2pStatus::Valid) s = extreme;
   }
   if (status) *status = s;
   return out;

@@ -74,8 +74,8 @@ class Sl2pNetwork {
   // Which checks make a pixel invalid: all of them (rasters), or only the extreme cases (the
   // toolbox's LAI_Cab_TestCases hold the network's output for inputs inside and outside the
   // definition domain alike, as the processor outputs a value for both and only flags them).
-  // FlagDomain (scene form only): what the processor's output band holds, a value for pixels
-  // outside the definition domain too, their status still saying so.
+  // FlagDomain: what the processor's output band holds, a value for pixels outside the
+  // definition domain too, their status still saying so.
   enum class Checks { All, OutputOnly, FlagDomain };
 
   // One pixel of all 11 inputs (the angle terms already as cosines, as in LAI_Cab_TestCases):

@@ -166,6 +166,19 @@ TEST(Sl2p, FlagsInputsOutsideTheDefinitionDomain) {
                                                  0.45, 0.45, row[8], row[9], row[10]};
   EXPECT_TRUE(std::isnan(net.evaluate(inside_ranges_outside_hull, &status)));
   EXPECT_EQ(status, geo::Sl2pStatus::OutsideHull);
+  // Flagging only: the network's output is kept, the status still says why.
+  const double output =
+      net.evaluate(inside_ranges_outside_hull, nullptr, geo::Sl2pNetwork::Checks::OutputOnly);
+  const double kept =
+      net.evaluate(inside_ranges_outside_hull, &status, geo::Sl2pNetwork::Checks::FlagDomain);
+  if (std::isfinite(output)) {
+    EXPECT_EQ(kept, output);
+    EXPECT_EQ(status, geo::Sl2pStatus::OutsideHull);
+  } else {
+    EXPECT_TRUE(std::isnan(kept));
+    EXPECT_TRUE(status == geo::Sl2pStatus::OutputTooLow ||
+                status == geo::Sl2pStatus::OutputTooHigh);
+  }
 }
 
 TEST(Sl2p, SceneFormSkipsNoDataAndCountsEveryStatus) {
