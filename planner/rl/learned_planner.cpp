@@ -9,6 +9,7 @@
 #include "planner/rl/model_file.h"
 #include "planner/rl/rollout.h"
 #include "planner/rl/trainer.h"
+#include "planner/route_executor.h"
 
 namespace hcpp::planner::rl {
 
@@ -74,28 +75,14 @@ class LearnedPlanner : public Planner {
       // The environment already ended the stalled episode; no further moves are possible in it.
     }
 
-    PlanResult result;
-    result.route = env.toRoute(name);
-    result.route.seed = problem.seed;
-    result.route.map_path = problem.map_path;
+    // The same route-to-result mapping as every classical planner (status, stranded, seed).
+    PlanResult result = planResultOf(env, name, problem, started, false);
     if (repaired) {
       result.route.planners = {name, "tsp"};
       for (std::size_t i = learned_steps; i < result.route.steps.size(); ++i) {
         result.route.steps[i].planner = 1;
       }
     }
-    switch (result.route.status) {
-      case grid::RouteStatus::Complete:
-        result.status = PlanStatus::Complete;
-        break;
-      case grid::RouteStatus::Incomplete:
-        result.status = PlanStatus::Incomplete;
-        break;
-      case grid::RouteStatus::Crashed:
-        result.status = PlanStatus::Failed;
-        break;
-    }
-    if (env.termination() == Termination::Stranded) result.status = PlanStatus::Failed;
     std::string note;
     if (outcome.looped && !repaired) {
       note = "the greedy " + name + " policy loops after " +
