@@ -41,7 +41,7 @@ CommandRunner registerConfigCommand(CLI::App& app) {
       try {
         const planner::EnergyModel model(settings.planner.energy, settings.planner.uav,
                                          settings.planner.uav.swath_m);
-      } catch (const PlanningError& e) {
+      } catch (const InputError& e) {
         throw InputError(options->check_file + ": " + e.what() + " (at the default cell size, " +
                          "uav.swath_m)");
       }

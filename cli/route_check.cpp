@@ -28,9 +28,11 @@ planner::ValidationReport validateRouteAsPlanned(const grid::TaskMap& map, const
   const planner::PlannerSettings settings = routePlannerSettings(route, route_source);
   try {
     return planner::validateRoute(map, route, settings);
+  } catch (const InputError& e) {
+    // Recorded settings no flight can have (a dose larger than the tank; found by fuzzing the
+    // route reader): the energy model names the setting, this names the file it came from.
+    throw InputError(route_source + " (settings): " + e.what());
   } catch (const PlanningError& e) {
-    // Recorded settings no flight can have (a dose larger than the tank): the file is unusable,
-    // an input error, not a planning failure (found by fuzzing the route reader).
     throw InputError(route_source + " (settings): " + e.what());
   }
 }

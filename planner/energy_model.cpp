@@ -43,8 +43,10 @@ EnergyModel::EnergyModel(const EnergySettings& e, const UavSettings& u, double c
     base_ = e.e_base;
     load_ = e.k_load;
     wind_coef_ = e.k_wind;
+    // Settings no flight can have: a bad input (exit 2), like the power checks below, and
+    // refused before any planning.
     if (dose_ > tank_) {
-      throw PlanningError("energy.dose_per_cell (" + number(dose_) +
+      throw InputError("energy.dose_per_cell (" + number(dose_) +
                           ") exceeds energy.payload_capacity (" + number(tank_) +
                           "): a full tank cannot spray one cell");
     }
@@ -78,7 +80,7 @@ EnergyModel::EnergyModel(const EnergySettings& e, const UavSettings& u, double c
   wind_coef_ = u.headwind_w_per_m_s;
   turn_s_per_deg_ = u.turn_s_per_180 / 180.0;
   if (dose_ > tank_) {
-    throw PlanningError("uav.tank_l (" + number(tank_) + " L) is smaller than one cell's dose (" +
+    throw InputError("uav.tank_l (" + number(tank_) + " L) is smaller than one cell's dose (" +
                         number(dose_) + " L = uav.application_rate_l_ha " +
                         number(u.application_rate_l_ha) + " x " + number(cell_size_m) + " m x " +
                         number(cell_size_m) + " m); lower the rate or the cell size");

@@ -80,7 +80,7 @@ TEST(EnergyModel, ImpossibleUavsAreRefusedWithTheSettingNamed) {
   try {
     EnergyModel(s.energy, s.uav, 20.0);
     FAIL() << "a tank smaller than one cell's dose was accepted";
-  } catch (const PlanningError& e) {
+  } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("uav.tank_l"), std::string::npos) << e.what();
   }
   s = PlannerSettings{};
