@@ -122,10 +122,7 @@ CommandRunner registerExportCommand(CLI::App& app) {
     const planner::ValidationReport report =
         validateRouteAsPlanned(map, route, options->route_path);
     if (!report.ok()) {
-      throw InputError(options->route_path + ": the route does not replay on its map (" +
-                       std::to_string(report.problems.size()) +
-                       (report.problems.size() == 1 ? " problem" : " problems") +
-                       ", first: " + report.problems.front() + "); re-plan it");
+      throw InputError(replayFailureMessage(report, options->route_path));
     }
     if (route.status != grid::RouteStatus::Complete && !options->allow_incomplete) {
       throw PlanningError(options->route_path + ": the route is incomplete: " +

@@ -13,6 +13,8 @@
 #include "cli/route_check.h"
 #include "cli/route_summary.h"
 #include "cli/task_map_loader.h"
+#include "geo/export_legs.h"
+#include "grid/errors.h"
 #include "grid/route.h"
 #include "grid/task_map.h"
 #include "planner/coverage_bound.h"
@@ -64,7 +66,11 @@ int describeRoute(Terminal& terminal, const InfoOptions& options) {
                    << " problems, first: " << report.problems.front() << "\n";
     }
   }
-  return same_map && report.ok() ? kExitOk : kExitIo;
+  // The summary above is for reading; the refusal, like every error, is one line on stderr (and
+  // exit 2), worded as `hcpp export` words it.
+  if (!same_map) geo::checkRouteMatchesMap(map, route, options.path, map_path);
+  if (!report.ok()) throw InputError(replayFailureMessage(report, options.path));
+  return kExitOk;
 }
 
 const char* romanLevel(int level) {

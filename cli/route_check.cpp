@@ -37,4 +37,12 @@ planner::ValidationReport validateRouteAsPlanned(const grid::TaskMap& map, const
   }
 }
 
+std::string replayFailureMessage(const planner::ValidationReport& report,
+                                 const std::string& route_source) {
+  const std::size_t n = report.problems.size();
+  return route_source + ": the route does not replay on its map (" + std::to_string(n) +
+         (n == 1 ? " problem" : " problems") +
+         (n > 0 ? ", first: " + report.problems.front() : std::string()) + "); re-plan it";
+}
+
 }  // namespace hcpp::cli

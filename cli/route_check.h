@@ -22,4 +22,9 @@ planner::PlannerSettings routePlannerSettings(const grid::Route& route,
 planner::ValidationReport validateRouteAsPlanned(const grid::TaskMap& map, const grid::Route& route,
                                                  const std::string& route_source);
 
+// The one-line error for a route whose replay failed (`report` not ok): the file, the number of
+// problems, the first one, and what to do. `hcpp info` and `hcpp export` both give it.
+std::string replayFailureMessage(const planner::ValidationReport& report,
+                                 const std::string& route_source);
+
 }  // namespace hcpp::cli
