@@ -1,5 +1,7 @@
 #include "geo/export_crs.h"
 
+#include <cstdio>
+
 #include <cpl_error.h>
 #include <ogr_spatialref.h>
 
@@ -49,7 +51,10 @@ LonLat Wgs84Transform::toWgs84(grid::PointXY p) const {
   double x = p.x;
   double y = p.y;
   if (!impl_->forward->Transform(1, &x, &y)) {
-    throw InputError("a map point (" + std::to_string(p.x) + ", " + std::to_string(p.y) +
+    // %g: std::to_string prints a point far off the CRS's area with hundreds of digits.
+    char point[64];
+    std::snprintf(point, sizeof point, "%.10g, %.10g", p.x, p.y);
+    throw InputError(std::string("a map point (") + point +
                      ") cannot be transformed to WGS84; check the map's crs and origin");
   }
   return {x, y};

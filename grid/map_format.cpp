@@ -108,8 +108,13 @@ TaskMap parseMap(const std::string& text, const std::string& source) {
         std::optional<double> y = words.size() == 3 ? parseNumber(words[2]) : std::nullopt;
         // Finite: a NaN or infinite origin puts every cell nowhere and does not read back equal
         // (found by fuzzing the parseMap(formatMap(m)) == m round trip).
-        if (!x || !y || !std::isfinite(*x) || !std::isfinite(*y)) {
-          fail(source, line_number, 0, "origin needs two numbers: X Y of the top-left corner");
+        // Bounded: no CRS has coordinates of 1e9 (metres or degrees), and a value like 1e300
+        // only fails later, in a coordinate transform that quotes it with 300 digits.
+        const auto plausible = [](double v) { return std::abs(v) <= 1e9; };
+        if (!x || !y || !std::isfinite(*x) || !std::isfinite(*y) || !plausible(*x) ||
+            !plausible(*y)) {
+          fail(source, line_number, 0,
+               "origin needs two numbers: X Y of the top-left corner, each within +-1e9");
         }
         geo.origin_x = *x;
         geo.origin_y = *y;

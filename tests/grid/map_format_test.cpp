@@ -132,13 +132,15 @@ TEST(MapFormat, HeaderErrors) {
             "t.map:1: cell_size needs one positive number of metres, at most 1000000");
   EXPECT_EQ(errorOf("cell_size inf\nS1\n"),
             "t.map:1: cell_size needs one positive number of metres, at most 1000000");
-  EXPECT_EQ(errorOf("origin 1\nS1\n"), "t.map:1: origin needs two numbers: X Y of the top-left corner");
+  const std::string origin_error =
+      "t.map:1: origin needs two numbers: X Y of the top-left corner, each within +-1e9";
+  EXPECT_EQ(errorOf("origin 1\nS1\n"), origin_error);
   // Fuzzing finding: a NaN origin was accepted, and the map did not read back equal to itself.
-  for (const char* xy : {"6 nan", "nan 6", "inf 0", "0 -inf"}) {
-    EXPECT_EQ(errorOf(std::string("origin ") + xy + "\nS1\n"),
-              "t.map:1: origin needs two numbers: X Y of the top-left corner")
-        << xy;
+  // A huge one (issue 16) was accepted until an export quoted it with 300 digits.
+  for (const char* xy : {"6 nan", "nan 6", "inf 0", "0 -inf", "1e300 0", "0 -1.000001e9"}) {
+    EXPECT_EQ(errorOf(std::string("origin ") + xy + "\nS1\n"), origin_error) << xy;
   }
+  EXPECT_NO_THROW(parseMap("origin -1e9 1e9\nS1\n", "t.map"));
   EXPECT_EQ(errorOf("levels 2\nS13\n"), "t.map:1: levels 2 but the grid uses level 3");
   // Fuzzing finding: a level count beyond int was cast to int before the range check (UB).
   for (const char* k : {"1e300", "-1e300", "nan", "inf", "2.5", "0"}) {
