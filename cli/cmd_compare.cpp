@@ -15,6 +15,7 @@
 
 #include "cli/app.h"
 #include "cli/option_checks.h"
+#include "cli/output_folder.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
 #include "cli/settings_tree.h"
@@ -25,6 +26,7 @@
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "planner/coverage_bound.h"
+#include "planner/energy_model.h"
 #include "planner/planner.h"
 #include "planner/rl/agent.h"
 #include "planner/rl/learned_planner.h"
@@ -176,12 +178,15 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     for (const std::string& path : options->maps) {
       maps.push_back(loadTaskMap(path));
       maps.back().validate(path);
+      // Settings no flight can have on this map (a tank smaller than one cell's dose): refused
+      // before the first run, not in it.
+      [[maybe_unused]] const planner::EnergyModel fits(
+          settings.planner.energy, settings.planner.uav, maps.back().geo().cell_size);
     }
     const fs::path out(options->output_dir);
-    fs::create_directories(out / "runs", ec);
-    fs::create_directories(out / "models", ec);
-    if (ec)
-      throw InputError("-o " + options->output_dir + ": cannot create it (" + ec.message() + ")");
+    const OutputFolder out_folder(options->output_dir);
+    const OutputFolder runs_folder((out / "runs").string());
+    const OutputFolder models_folder((out / "models").string());
     planner::rl::setTorchThreads(options->threads);
 
     InterruptGuard interrupt_guard;
@@ -202,6 +207,7 @@ CommandRunner registerCompareCommand(CLI::App& app) {
           const fs::path run_file = out / "runs" / (tag + ".json");
           terminal.err << "[" << done << "/" << total << "] " << stem(map_path) << " " << algo
                        << " seed " << seed << ": ";
+          const ProgressLineOnError end_line(terminal.err);
           if (fs::exists(run_file, ec)) {
             RunRecord kept = recordFromJson(
                 nlohmann::json::parse(grid::readTextFile(run_file.string())), run_file.string());

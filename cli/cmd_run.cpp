@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <memory>
@@ -14,6 +15,7 @@
 
 #include "cli/app.h"
 #include "cli/option_checks.h"
+#include "cli/output_folder.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
 #include "cli/route_summary.h"
@@ -28,6 +30,7 @@
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "grid/taskmap_geotiff.h"
+#include "planner/energy_model.h"
 #include "planner/metrics.h"
 #include "planner/planner.h"
 #include "planner/rl/agent.h"
@@ -147,13 +150,16 @@ CommandRunner registerRunCommand(CLI::App& app) {
       o->taskmap.cell_size = settings.planner.uav.swath_m;
       o->taskmap.cell_size_given = true;
     }
+    // Settings no flight can have at this cell size (a tank smaller than one cell's dose) are
+    // refused before the task map is built, not after.
+    // (A cell size that is no size at all is the task-map stage's to refuse, as a usage error.)
+    if (o->taskmap.cell_size > 0 && std::isfinite(o->taskmap.cell_size)) {
+      [[maybe_unused]] const planner::EnergyModel fits(settings.planner.energy,
+                                                       settings.planner.uav, o->taskmap.cell_size);
+    }
     std::error_code ec;
     const fs::path out(o->output_dir);
-    if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
-      throw InputError("-o " + o->output_dir + ": is a file; give a folder");
-    }
-    fs::create_directories(out, ec);
-    if (ec) throw InputError("-o " + o->output_dir + ": cannot create it (" + ec.message() + ")");
+    const OutputFolder out_folder(o->output_dir);
     const auto path = [&out](const std::string& name) { return (out / name).string(); };
     const std::vector<std::string> inputs = taskmapInputFiles(o->taskmap);
     for (const std::string& in : inputs) refuseToOverwrite(path("taskmap.tif"), in);

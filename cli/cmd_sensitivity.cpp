@@ -12,6 +12,7 @@
 
 #include "cli/app.h"
 #include "cli/option_checks.h"
+#include "cli/output_folder.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
 #include "cli/settings_tree.h"
@@ -19,6 +20,7 @@
 #include "cli/training_support.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
+#include "planner/energy_model.h"
 #include "planner/rl/agent.h"
 #include "planner/rl/learned_planner.h"
 #include "planner/rl/rl_settings.h"
@@ -116,8 +118,11 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
     }
     const grid::TaskMap map = loadTaskMap(o->map_path);
     map.validate(o->map_path);
-    fs::create_directories(out / "runs", ec);
-    if (ec) throw InputError("-o " + o->output_dir + ": cannot create it (" + ec.message() + ")");
+    // Settings no flight can have on this map: refused before the first variant, not in it.
+    [[maybe_unused]] const planner::EnergyModel fits(base.planner.energy, base.planner.uav,
+                                                     map.geo().cell_size);
+    const OutputFolder out_folder(o->output_dir);
+    const OutputFolder runs_folder((out / "runs").string());
     planner::rl::setTorchThreads(o->threads);
     InterruptGuard interrupt_guard;
     const planner::StopCondition stop(&interruptFlag());
@@ -152,6 +157,7 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
                     (v.value > findSetting(defaults, v.key)->get<double>() ? "_plus" : "_minus");
       const fs::path run_file = out / "runs" / (tag + ".json");
       terminal.err << "[" << index << "/" << variants.size() << "] " << v.name << ": ";
+      const ProgressLineOnError end_line(terminal.err);
       grid::Route route;
       // An earlier run stands in for this one only if it had the same map, settings (the
       // variant, --config, --set, --steps) and seed; otherwise it is run again and replaced.

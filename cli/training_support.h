@@ -2,8 +2,10 @@
 // What `train`, `run`, `compare` and `sensitivity` share about training: the request built from
 // the settings tree, and progress printed a line (or a mark) per tenth of the run.
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <iosfwd>
+#include <ostream>
 #include <string>
 
 #include "cli/settings_tree.h"
@@ -20,5 +22,21 @@ planner::rl::TrainRequest makeTrainRequest(const AllSettings& settings, const gr
 // with steps/s, ETA and the best greedy efficiency so far.
 std::function<void(const planner::rl::TrainProgress&)> tenthsProgress(std::ostream& err,
                                                                       bool lines);
+
+// For a progress line left open ("[3/9] name: ..." while a run works): when an error leaves the
+// scope, the line is ended with "failed", so the error's own line, printed by main, stands alone.
+class ProgressLineOnError {
+ public:
+  explicit ProgressLineOnError(std::ostream& err) : err_(err) {}
+  ProgressLineOnError(const ProgressLineOnError&) = delete;
+  ProgressLineOnError& operator=(const ProgressLineOnError&) = delete;
+  ~ProgressLineOnError() {
+    if (std::uncaught_exceptions() > exceptions_) err_ << "failed\n";
+  }
+
+ private:
+  std::ostream& err_;
+  int exceptions_ = std::uncaught_exceptions();
+};
 
 }  // namespace hcpp::cli
