@@ -10,6 +10,7 @@
 #include "cli/app.h"
 #include "cli/exit_codes.h"
 #include "cli/option_checks.h"
+#include "cli/output_folder.h"
 #include "grid/errors.h"
 #include "grid/map_format.h"
 #include "planner/coverage_bound.h"
@@ -78,11 +79,19 @@ CommandRunner registerGenerateCommand(CLI::App& app) {
     g.max_extra_fields = o->extra_fields;
     g.max_obstacles = o->obstacles;
     g.random_start = o->random_start;
-    std::error_code ec;
-    std::filesystem::create_directories(o->output_dir, ec);
-    if (ec || !std::filesystem::is_directory(o->output_dir)) {
-      throw InputError("-o " + o->output_dir + ": cannot create the folder");
+    // Options that cannot work are a usage error (exit 1), found before the folder is made.
+    try {
+      planner::checkMapGeneratorOptions(g);
+    } catch (const InputError& e) {
+      // "task cells: ..." -> "--task-cells: ...", the option the user typed.
+      std::string message = e.what();
+      const std::size_t colon = message.find(':');
+      if (colon == std::string::npos) throw CLI::ValidationError(message);
+      std::string name = message.substr(0, colon);
+      for (char& c : name) c = c == ' ' ? '-' : c;
+      throw CLI::ValidationError("--" + name + message.substr(colon));
     }
+    const OutputFolder out_folder(o->output_dir);
     for (int i = 0; i < o->count; ++i) {
       const std::uint64_t seed = o->seed + static_cast<std::uint64_t>(i);
       const grid::TaskMap map = planner::generatePaperLikeMap(g, seed);

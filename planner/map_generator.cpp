@@ -26,6 +26,9 @@ int uniform(std::mt19937_64& rng, int low, int high) {
   return low + static_cast<int>(rng() % static_cast<std::uint64_t>(high - low + 1));
 }
 
+// Fields with free margins between them fill at most about 40 % of a grid.
+int capacity(int rows, int cols) { return rows * cols * 2 / 5; }
+
 struct Draft {
   int rows = 0, cols = 0;
   std::vector<int> code;  // 0 free, 1..K level, -1 obstacle, -2 station
@@ -94,7 +97,7 @@ bool allReachable(const Draft& d, grid::Cell from) {
 
 }  // namespace
 
-grid::TaskMap generatePaperLikeMap(const MapGeneratorOptions& o, std::uint64_t seed) {
+void checkMapGeneratorOptions(const MapGeneratorOptions& o) {
   checkRange(o.min_size, o.max_size, 3, "size");
   checkRange(o.min_levels, o.max_levels, 1, "levels");
   if (o.max_levels > 5) throw InputError("levels: at most 5");
@@ -103,13 +106,15 @@ grid::TaskMap generatePaperLikeMap(const MapGeneratorOptions& o, std::uint64_t s
   if (o.max_extra_fields < 0 || o.max_obstacles < 0) {
     throw InputError("fields and obstacles: counts cannot be negative");
   }
-  // Fields with free margins between them fill at most about 40 % of a grid.
-  const auto capacity = [](int rows, int cols) { return rows * cols * 2 / 5; };
   if (o.min_task > capacity(o.min_size, o.min_size)) {
     throw InputError("task cells: at least " + std::to_string(o.min_task) + " do not fit a " +
                      std::to_string(o.min_size) + " x " + std::to_string(o.min_size) +
                      " grid with room to fly; lower them or raise the size");
   }
+}
+
+grid::TaskMap generatePaperLikeMap(const MapGeneratorOptions& o, std::uint64_t seed) {
+  checkMapGeneratorOptions(o);
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
   // A draft that walls something off is drawn again from the same stream: still deterministic.
   for (int attempt = 0;; ++attempt) {

@@ -21,6 +21,10 @@ struct MapGeneratorOptions {
   double cell_size = 20.0;              // metres, as the scenario maps
 };
 
+// Throws InputError naming the option ("size", "levels", "task cells", "stations") when the
+// options are inconsistent; generatePaperLikeMap checks the same first.
+void checkMapGeneratorOptions(const MapGeneratorOptions& options);
+
 // The same options and seed give the same map. Throws InputError naming the option when the
 // options are inconsistent (a range upside down, more task cells than the grid can hold).
 grid::TaskMap generatePaperLikeMap(const MapGeneratorOptions& options, std::uint64_t seed);
