@@ -58,8 +58,11 @@ void checkOutputPath(const std::string& path, const std::string& option) {
                                            : std::filesystem::path(path).parent_path();
   std::error_code ec;
   if (!std::filesystem::is_directory(folder, ec) || ::access(folder.c_str(), W_OK) != 0) {
-    throw InputError(option + " " + path + ": output folder '" + folder.string() +
-                     "' does not exist or is not writable; choose another path");
+    const char* why = !std::filesystem::exists(folder, ec)        ? "' does not exist"
+                      : !std::filesystem::is_directory(folder, ec) ? "' is a file, not a folder"
+                                                                   : "' is not writable";
+    throw InputError(option + " " + path + ": output folder '" + folder.string() + why +
+                     "; choose another path");
   }
   const std::filesystem::file_status status = std::filesystem::status(path, ec);
   if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {

@@ -48,7 +48,9 @@ void writeAtomically(const std::string& path,
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) {
     throw InputError(path + ": output folder '" + folder.string() +
-                     "' does not exist; create it or choose another path");
+                     (fs::exists(folder, ec) ? "' is a file, not a folder"
+                                             : "' does not exist; create it") +
+                     " or choose another path");
   }
   if (fs::is_directory(target, ec)) {
     throw InputError(path + ": is a folder; give a file name for the output");

@@ -178,7 +178,7 @@ TEST_F(TaskmapCli, StationOrStartOutsideTheGridOrOnAnObstacle) {
 TEST_F(TaskmapCli, UnwritableOutputOrOutputEqualToAnInput) {
   const auto size_before = fs::file_size(path("ccc.tif"));
   expectRefused(path("ccc.tif") + " -o " + path("no/such/folder/out.tif"),
-                "does not exist or is not writable");
+                "output folder '" + path("no/such/folder") + "' does not exist");
   expectRefused(path("ccc.tif") + " -o " + path("ccc.tif"), "is also an input");
   EXPECT_EQ(fs::file_size(path("ccc.tif")), size_before);
   write("aoi.geojson", geoJson({polygonJson(500000, 4799800, 500200, 4800000)}, 32651));
