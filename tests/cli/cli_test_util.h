@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../scratch_dir.h"
+
 namespace hcpp::testing {
 
 struct CommandResult {
@@ -43,13 +45,12 @@ inline CommandResult runHcppBinary(const std::string& args) {
   return result;
 }
 
-// A fresh folder per test, removed afterwards.
+// A fresh folder per test (scratch_dir.h: under $TMPDIR, unique to the process), removed
+// afterwards.
 class TempDirTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           (std::string("hcpp_") + info->test_suite_name() + "_" + info->name());
+    dir_ = scratchDirFor("hcpp_");
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

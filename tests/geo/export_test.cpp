@@ -23,6 +23,7 @@
 #include "geo/sorties.h"
 #include "grid/errors.h"
 #include "grid/map_format.h"
+#include "../scratch_dir.h"
 #include "route_test_util.h"
 
 namespace hcpp::geo {
@@ -42,8 +43,7 @@ class ExportTest : public ::testing::Test {
  protected:
   void SetUp() override {
     GDALAllRegister();
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / (std::string("hcpp_export_") + info->name());
+    dir_ = testing::scratchDirFor("hcpp_export_");
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     map_ = grid::parseMap(testing::kFieldMapText, "field.map");

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../scratch_dir.h"
+
 namespace hcpp::testing {
 
 struct RasterSpec {
@@ -111,9 +113,7 @@ inline std::string realDataDir() {
 class GeoTempDir : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = std::filesystem::temp_directory_path() /
-           (std::string("hcpp_geo_") + info->test_suite_name() + "_" + info->name());
+    dir_ = scratchDirFor("hcpp_geo_");
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
   }

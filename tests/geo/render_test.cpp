@@ -7,6 +7,7 @@
 
 #include "grid/errors.h"
 #include "grid/map_format.h"
+#include "../scratch_dir.h"
 #include "route_test_util.h"
 
 namespace hcpp::geo {
@@ -125,7 +126,7 @@ TEST(Render, IsDeterministicAndWritesAReadablePng) {
   const grid::Route route = testing::walkRoute(map, testing::fieldWaypoints());
   const Picture first = renderRoute(map, route, {});
   EXPECT_EQ(first.bgr, renderRoute(map, route, {}).bgr);
-  const auto path = std::filesystem::temp_directory_path() / "hcpp_render_test.png";
+  const auto path = testing::scratchFile("hcpp_render_test.png");
   writePng(path.string(), first);
   const cv::Mat read = cv::imread(path.string(), cv::IMREAD_COLOR);
   std::filesystem::remove(path);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "../scratch_dir.h"
 #include "grid/errors.h"
 
 namespace fs = std::filesystem;
@@ -15,8 +16,7 @@ namespace {
 class AtomicFile : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("hcpp_atomic_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = testing::scratchDirFor("hcpp_atomic_");
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -2,6 +2,7 @@
 // Shared fixtures of the RL tests: a tiny map, small networks, one torch thread.
 #include <string>
 
+#include "../scratch_dir.h"
 #include "grid/map_format.h"
 #include "planner/rl/agent.h"
 #include "planner/rl/trainer.h"
@@ -45,8 +46,9 @@ inline RlSettings smallSettings() {
   return s;
 }
 
+// A file of its own under $TMPDIR (scratch_dir.h), so concurrent suites never share one.
 inline std::string tempPath(const std::string& name) {
-  return std::string(::testing::TempDir()) + "/hcpp_rl_" + name;
+  return hcpp::testing::scratchFile("hcpp_rl_" + name).string();
 }
 
 struct OneThread {
