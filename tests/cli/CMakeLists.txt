@@ -1,5 +1,6 @@
 add_executable(hcpp_cli_tests
   cli_basics_test.cpp
+  bad_input_conformance_test.cpp
   plan_cli_test.cpp
   compare_cli_test.cpp
   run_cli_test.cpp

@@ -71,12 +71,9 @@ TEST_F(CliBasics, ExitCodeContractForOptionsAndFiles) {
   };
   for (const Case& c : cases) {
     const CommandResult r = runHcppBinary(c.args);
-    EXPECT_EQ(r.exit_code, c.code) << c.args << "\n" << r.err;
-    EXPECT_NE(r.err.find(c.names), std::string::npos) << c.args << "\n" << r.err;
-    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
-    EXPECT_LT(r.err.size(), 400u) << r.err;
-    for (unsigned char ch : r.err) EXPECT_TRUE(ch == '\n' || (ch >= 0x20 && ch != 0x7f)) << r.err;
+    SCOPED_TRACE(c.args);
+    EXPECT_EQ(r.exit_code, c.code) << r.err;
+    expectOneErrorLine(r, c.names);
     EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
     EXPECT_FALSE(std::filesystem::exists(path("m.pt"))) << c.args;
   }
