@@ -7,13 +7,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <iostream>
 #include <sstream>
 #include <thread>
 
+#include <gdal_priv.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <ogrsf_frmts.h>
 
 #include "cli_test_util.h"
 
@@ -149,6 +153,159 @@ TEST_F(SignalCli, KilledAtAnyMomentLeavesNoHalfFile) {
     kill(pid, SIGKILL);
     waitExit(pid);
     if (fs::exists(path("out"))) expectWholeOrAbsent(path("out"));
+  }
+}
+
+// Kills `pid` with SIGKILL the first time a file whose name starts with `prefix` is in `dir`
+// (polled every millisecond), or not at all if the process ends first. Returns whether it was
+// seen: a temporary file (".NAME.tmp-PID") being there means the kill lands during that write.
+bool killWhenSeen(pid_t pid, const fs::path& dir, const std::string& prefix) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+  while (std::chrono::steady_clock::now() < until) {
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      if (entry.path().filename().string().rfind(prefix, 0) == 0) {
+        kill(pid, SIGKILL);
+        waitExit(pid);
+        return true;
+      }
+    }
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  kill(pid, SIGKILL);
+  waitExit(pid);
+  return false;
+}
+
+bool endsWith(const std::string& text, const std::string& tail) {
+  return text.size() >= tail.size() && text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// libtorch writes models and checkpoints as zip archives: a whole one ends with the 22-byte
+// end-of-central-directory record (signature PK 5 6, no comment); a cut one does not.
+bool isWholeZip(const std::string& bytes) {
+  return bytes.size() >= 22 && bytes.compare(bytes.size() - 22, 4, "PK\x05\x06") == 0;
+}
+
+// A whole CSV: ends with a newline and every line has the header's number of fields.
+bool isWholeCsv(const std::string& text) {
+  if (text.empty() || text.back() != '\n') return false;
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  const auto commas = std::count(line.begin(), line.end(), ',');
+  while (std::getline(in, line)) {
+    if (std::count(line.begin(), line.end(), ',') != commas) return false;
+  }
+  return true;
+}
+
+// A PNG ends with its IEND chunk (4-byte length 0, "IEND", CRC ae 42 60 82).
+bool isWholePng(const std::string& bytes) { return endsWith(bytes, "IEND\xae\x42\x60\x82"); }
+
+TEST_F(SignalCli, KilledTrainingLeavesNoHalfFile) {
+  const std::string map =
+      std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/two_level.map";
+  // Checkpoints every 100 steps, the model and the log (and its plot) at the end.
+  const std::string args = "train " + map +
+                           " --preset paper --algo d3qn --steps 300 --seed 5 --threads 1 "
+                           "--eval-every 150 -q --set training.checkpoint_every=100 -o " +
+                           path("m.pt") + " --log " + path("m.csv");
+  // While a checkpoint is written, just after one is in place, while the model is written, and
+  // while the log is written (if the poll catches that small file being written at all).
+  for (const std::string moment : {".m.pt.ckpt.tmp-", "m.pt.ckpt", ".m.pt.tmp-", ".m.csv.tmp-"}) {
+    SCOPED_TRACE("killed at the first sight of " + moment);
+    for (const std::string& name : files()) {
+      if (name != "stdout.txt" && name != "stderr.txt") fs::remove(path(name));
+    }
+    const pid_t pid = spawnHcpp(args, dir_);
+    const bool seen = killWhenSeen(pid, dir_, moment);
+    if (!seen) std::cout << "note: " << moment << " not seen before training ended\n";
+    for (const std::string& name : files()) {
+      if (name[0] == '.' || name == "stdout.txt" || name == "stderr.txt") continue;
+      const std::string bytes = readAll(path(name));
+      if (name == "m.pt" || name == "m.pt.ckpt") {
+        EXPECT_TRUE(isWholeZip(bytes)) << name << " is cut (" << bytes.size() << " bytes)";
+      } else if (name == "m.csv") {
+        EXPECT_TRUE(isWholeCsv(bytes)) << name << " is cut:\n" << bytes;
+      } else if (name == "m.png") {
+        EXPECT_TRUE(isWholePng(bytes)) << name << " is cut";
+      } else {
+        ADD_FAILURE() << "unexpected file " << name;
+      }
+    }
+    if (seen && moment == ".m.pt.ckpt.tmp-") {
+      // Killed inside the first checkpoint's write: nothing is at a final path yet.
+      EXPECT_FALSE(fs::exists(path("m.pt.ckpt")));
+      EXPECT_FALSE(fs::exists(path("m.pt")));
+    }
+  }
+  // The model left by the last kill (after it was renamed into place) plans.
+  if (fs::exists(path("m.pt"))) {
+    const CommandResult plan = runHcppBinary("plan " + map + " --preset paper --algo d3qn --model " +
+                                             path("m.pt") + " --allow-incomplete -o " +
+                                             path("r.json"));
+    EXPECT_EQ(plan.exit_code, 0) << plan.err;
+  }
+}
+
+// A field of 90 x 90 task cells: a route of thousands of steps, so that each export takes long
+// enough to be killed while it writes.
+std::string largeFieldMap() {
+  std::string text = "cell_size 11\ncrs EPSG:32651\norigin 500000 4800000\n";
+  for (int r = 0; r < 90; ++r) {
+    std::string row(90, r < 45 ? '1' : '2');
+    if (r == 0) row[0] = 'B';
+    text += row + "\n";
+  }
+  return text;
+}
+
+TEST_F(SignalCli, KilledExportLeavesNoHalfFile) {
+  write("field.map", largeFieldMap());
+  const CommandResult planned =
+      runHcppBinary("plan " + path("field.map") + " --allow-incomplete -o " + path("route.json"));
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;
+  ASSERT_GT(nlohmann::json::parse(readAll(path("route.json")))["steps"].size(), 5000u);
+  fs::create_directory(path("out"));
+  for (const std::string name : {"r.geojson", "r.kml", "r.gpkg", "r.plan"}) {
+    SCOPED_TRACE(name);
+    fs::remove_all(path("out"));
+    fs::create_directory(path("out"));
+    const std::string args = "export " + path("route.json") + " --footprints --allow-incomplete -o " +
+                             (fs::path(path("out")) / name).string();
+    const pid_t pid = spawnHcpp(args, dir_);
+    // While the file is being written; a .plan of a route with recharges is one file per sortie,
+    // r.sortie-NN.plan, each written the same way.
+    const bool seen = killWhenSeen(pid, path("out"), "." + fs::path(name).stem().string());
+    if (!seen) std::cout << "note: no temporary file of " << name << " seen before export ended\n";
+    for (const auto& entry : fs::directory_iterator(path("out"))) {
+      const std::string file = entry.path().filename().string();
+      if (file[0] == '.') continue;  // a temporary file SIGKILL left: never at a final path
+      const std::string bytes = readAll(entry.path());
+      const std::string ext = entry.path().extension().string();
+      if (ext == ".geojson" || ext == ".plan") {
+        EXPECT_TRUE(nlohmann::json::accept(bytes)) << file << " is not whole JSON";
+      } else if (ext == ".kml") {
+        EXPECT_NE(bytes.find("</kml>"), std::string::npos) << file << " is cut";
+      } else if (ext == ".qml") {
+        EXPECT_NE(bytes.find("</qgis>"), std::string::npos) << file << " is cut";
+      } else if (ext == ".gpkg") {
+        // A whole GeoPackage opens and holds the route's features.
+        GDALAllRegister();
+        GDALDataset* gpkg = GDALDataset::FromHandle(GDALOpenEx(
+            entry.path().c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
+        ASSERT_NE(gpkg, nullptr) << file << " does not open";
+        EXPECT_GT(gpkg->GetLayerCount(), 0) << file;
+        if (gpkg->GetLayerCount() > 0) {
+          EXPECT_GT(gpkg->GetLayer(0)->GetFeatureCount(), 0) << file;
+        }
+        GDALClose(gpkg);
+      } else {
+        ADD_FAILURE() << "unexpected file " << file;
+      }
+    }
   }
 }
 
