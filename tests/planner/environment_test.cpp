@@ -283,8 +283,9 @@ TEST(Environment, RefusesADoseLargerThanTheTank) {
   const grid::TaskMap m = map("S1\n");
   PlannerSettings s = quiet();
   s.energy.dose_per_cell = 20;
-  // Not a bad input but an impossible task: a planning failure.
-  EXPECT_THROW(Environment(m, s, 1), PlanningError);
+  // Settings no flight can have, whatever the map holds: a bad input (exit 2), refused before any
+  // planning, as `hcpp config check` refuses the same settings (issue 16).
+  EXPECT_THROW(Environment(m, s, 1), InputError);
 }
 
 TEST(Environment, ResetRestoresTheStart) {
