@@ -1,8 +1,9 @@
 #pragma once
 // The output folder of run, compare, sensitivity and generate: created with its parents, and
 // removed again (with the parents it created) when the command ends in an error (an exception
-// leaves the scope) before anything was written into it, so a refused command leaves no trace. A folder with files in it is never removed:
-// run's finished stages and compare's finished runs are kept for the next call to continue.
+// leaves the scope) before anything was written into it, so a refused command leaves no trace.
+// A folder with files in it is never removed: run's finished stages and compare's finished runs
+// are kept for the next call to continue.
 #include <exception>
 #include <filesystem>
 #include <string>

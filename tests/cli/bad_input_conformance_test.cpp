@@ -35,12 +35,14 @@ struct Command {
   std::string out;  // output name in the test's folder, "" when the command writes nothing
   bool folder_output = false;
   std::vector<std::string> flags;
-  bool progress_lines = false;  // prints `== stage` / `[i/n]` lines on stderr while it works
+  bool progress_lines = false;         // prints `== stage` / `[i/n]` lines on stderr while it works
   std::vector<std::string> skip = {};  // slots whose rows another command already covers
 };
 
 // Test names and failure messages show the command's name, not its bytes.
-void PrintTo(const Command& c, std::ostream* os) { *os << c.name; }
+void PrintTo(const Command& c, std::ostream* os) {
+  *os << c.name;
+}
 
 const std::string kData = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
 
@@ -48,25 +50,47 @@ const std::vector<Command>& commands() {
   static const std::vector<Command> list = {
       {"info_map", "info {map}", "", false, {}},
       {"info_route", "info {route}", "", false, {}},
-      {"plan", "plan {map} --algo tsp -o {out}", "out.json", false,
+      {"plan",
+       "plan {map} --algo tsp -o {out}",
+       "out.json",
+       false,
        {"--set", "--config", "--seed", "--time-limit", "--algo"}},
       {"export", "export {route} -o {out}", "out.plan", false, {"--set", "--config"}},
       {"export_geojson", "export {route} -o {out}", "out.geojson", false, {}},
       {"config_check", "config check {config}", "", false, {}},
       {"taskmap", "taskmap {raster} --cell-size 150 -o {out}", "out.tif", false, {}},
       {"render", "render {map} -o {out}", "out.png", false, {}},
-      {"render_route", "render {map} --route {route} -o {out}", "out.png", false, {}, false,
+      {"render_route",
+       "render {map} --route {route} -o {out}",
+       "out.png",
+       false,
+       {},
+       false,
        {"map"}},
       {"run",
        "run {raster} --cell-size 150 --aoi " + kData + "field_boundary.geojson --stations " +
            kData + "stations.geojson --algo tsp -o {out}",
-       "out", true, {"--set", "--config", "--seed", "--algo"}, true},
-      {"train", "train {map} --algo dqn --steps 20 -q -o {out}", "out.pt", false,
+       "out",
+       true,
+       {"--set", "--config", "--seed", "--algo"},
+       true},
+      {"train",
+       "train {map} --algo dqn --steps 20 -q -o {out}",
+       "out.pt",
+       false,
        {"--set", "--config", "--seed", "--algo", "--threads"}},
-      {"compare", "compare {map} --algos tsp --seeds 1 -o {out}", "out", true,
-       {"--set", "--config", "--algos", "--threads"}, true},
-      {"sensitivity", "sensitivity {map} --algo dqn --steps 20 --param reward.cover -o {out}", "out",
-       true, {"--set", "--config", "--seed", "--algo", "--threads"}, true},
+      {"compare",
+       "compare {map} --algos tsp --seeds 1 -o {out}",
+       "out",
+       true,
+       {"--set", "--config", "--algos", "--threads"},
+       true},
+      {"sensitivity",
+       "sensitivity {map} --algo dqn --steps 20 --param reward.cover -o {out}",
+       "out",
+       true,
+       {"--set", "--config", "--seed", "--algo", "--threads"},
+       true},
       {"generate", "generate --count 1 -o {out}", "out", true, {"--seed", "--size"}},
   };
   return list;
@@ -80,7 +104,7 @@ struct BadInput {
   std::string flag;   // for options: the flag the command must have
   std::string value;  // a file name in the test's folder, or the options appended
   int code;
-  std::string names;  // part of the one-line error
+  std::string names;                     // part of the one-line error
   std::vector<std::string> except = {};  // commands for which the row does not apply
 };
 
@@ -92,17 +116,34 @@ const std::vector<BadInput>& badInputs() {
       {"huge origin", "map", "", "origin.map", 2, "origin.map:3: origin"},
       {"unknown cell character", "map", "", "char.map", 2, "char.map:5:2: unknown character"},
       {"missing map", "map", "", "missing.map", 2, "missing.map: file not found"},
-      {"control byte and invalid UTF-8 in a file name", "map", "", "a\x01" "b\xff.map", 2,
-       "a\\x01b\\xff.map"},
+      {"control byte and invalid UTF-8 in a file name", "map", "",
+       "a\x01"
+       "b\xff.map",
+       2, "a\\x01b\\xff.map"},
       // Routes.
       // render draws what a route file says (once it fits the map); replaying it is the job of
       // info and export, the commands whose answer a UAV relies on.
-      {"route through an obstacle", "route", "", "obstacle.json", 2,
-       "obstacle.json: the route does not replay on its map", {"render_route"}},
-      {"route on a negative battery", "route", "", "battery.json", 2,
-       "battery.json: the route does not replay on its map", {"render_route"}},
-      {"route with lying events", "route", "", "events.json", 2,
-       "events.json: the route does not replay on its map", {"render_route"}},
+      {"route through an obstacle",
+       "route",
+       "",
+       "obstacle.json",
+       2,
+       "obstacle.json: the route does not replay on its map",
+       {"render_route"}},
+      {"route on a negative battery",
+       "route",
+       "",
+       "battery.json",
+       2,
+       "battery.json: the route does not replay on its map",
+       {"render_route"}},
+      {"route with lying events",
+       "route",
+       "",
+       "events.json",
+       2,
+       "events.json: the route does not replay on its map",
+       {"render_route"}},
       {"route field of the wrong type", "route", "", "type.json", 2,
        "type.json: 'metrics.sorties' must be a whole number"},
       {"route number 1e999", "route", "", "huge.json", 2, "huge.json: not valid JSON"},
@@ -120,8 +161,13 @@ const std::vector<BadInput>& badInputs() {
       // The energy model refuses it with the map's cell size (config check: at the default one).
       // export replays a route with the settings recorded in it and reads only export.* from
       // --config, so it has nothing to refuse.
-      {"config dose larger than the tank", "config", "--config", "cdose.json", 2,
-       "energy.dose_per_cell (5) exceeds energy.payload_capacity (1)", {"export"}},
+      {"config dose larger than the tank",
+       "config",
+       "--config",
+       "cdose.json",
+       2,
+       "energy.dose_per_cell (5) exceeds energy.payload_capacity (1)",
+       {"export"}},
       {"missing config", "config", "--config", "cmissing.json", 2, "cmissing.json"},
       // Options.
       {"--set value out of its choices", "", "--set", "--set energy.units=joules", 1,
@@ -138,7 +184,12 @@ const std::vector<BadInput>& badInputs() {
       // Outputs.
       // Output folders are created with their parents, so only a file output has a missing
       // folder; a path below a regular file fails for both.
-      {"-o in a missing folder", "out", "", "no/such/dir/", 2, "no/such/dir",
+      {"-o in a missing folder",
+       "out",
+       "",
+       "no/such/dir/",
+       2,
+       "no/such/dir",
        {"run", "compare", "sensitivity", "generate"}},
       {"-o below a regular file", "out", "", "file.txt/", 2, "file.txt"},
       {"-o a device", "out", "", "/dev/full", 2, "/dev/full"},
@@ -187,8 +238,8 @@ class BadInputConformance : public TempDirTest, public ::testing::WithParamInter
           R"({"energy": {"units": "cells", "dose_per_cell": 5, "payload_capacity": 1}})");
     write("file.txt", "a file where a folder should be\n");
 
-    const CommandResult planned = runHcppInProcess("plan " + path("g.map") + " --algo tsp -o " +
-                                                path("route.json"));
+    const CommandResult planned =
+        runHcppInProcess("plan " + path("g.map") + " --algo tsp -o " + path("route.json"));
     ASSERT_EQ(planned.exit_code, 0) << planned.err;
     const nlohmann::json route = nlohmann::json::parse(readAll(path("route.json")));
     ASSERT_GE(route["steps"].size(), 2u);
@@ -224,8 +275,8 @@ class BadInputConformance : public TempDirTest, public ::testing::WithParamInter
     std::string args = c.args;
     args = replaceAll(args, "{map}", file(slot == "map" ? value : "g.map"));
     args = replaceAll(args, "{route}", file(slot == "route" ? value : "route.json"));
-    args = replaceAll(args, "{raster}",
-                      slot == "raster" ? file(value) : kData + "changchun_ccc.tif");
+    args =
+        replaceAll(args, "{raster}", slot == "raster" ? file(value) : kData + "changchun_ccc.tif");
     args = replaceAll(args, "{config}", file(slot == "config" ? value : "c.json"));
     const std::string out = slot == "out" && value[0] == '/' ? value
                             : slot == "out"                  ? path(value + c.out)

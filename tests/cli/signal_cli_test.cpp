@@ -179,7 +179,8 @@ bool killWhenSeen(pid_t pid, const fs::path& dir, const std::string& prefix) {
 }
 
 bool endsWith(const std::string& text, const std::string& tail) {
-  return text.size() >= tail.size() && text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
+  return text.size() >= tail.size() &&
+         text.compare(text.size() - tail.size(), tail.size(), tail) == 0;
 }
 
 // libtorch writes models and checkpoints as zip archives: a whole one ends with the 22-byte
@@ -202,11 +203,12 @@ bool isWholeCsv(const std::string& text) {
 }
 
 // A PNG ends with its IEND chunk (4-byte length 0, "IEND", CRC ae 42 60 82).
-bool isWholePng(const std::string& bytes) { return endsWith(bytes, "IEND\xae\x42\x60\x82"); }
+bool isWholePng(const std::string& bytes) {
+  return endsWith(bytes, "IEND\xae\x42\x60\x82");
+}
 
 TEST_F(SignalCli, KilledTrainingLeavesNoHalfFile) {
-  const std::string map =
-      std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/two_level.map";
+  const std::string map = std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/two_level.map";
   // Checkpoints every 100 steps, the model and the log (and its plot) at the end.
   const std::string args = "train " + map +
                            " --preset paper --algo d3qn --steps 300 --seed 5 --threads 1 "
@@ -243,9 +245,9 @@ TEST_F(SignalCli, KilledTrainingLeavesNoHalfFile) {
   }
   // The model left by the last kill (after it was renamed into place) plans.
   if (fs::exists(path("m.pt"))) {
-    const CommandResult plan = runHcppBinary("plan " + map + " --preset paper --algo d3qn --model " +
-                                             path("m.pt") + " --allow-incomplete -o " +
-                                             path("r.json"));
+    const CommandResult plan =
+        runHcppBinary("plan " + map + " --preset paper --algo d3qn --model " + path("m.pt") +
+                      " --allow-incomplete -o " + path("r.json"));
     EXPECT_EQ(plan.exit_code, 0) << plan.err;
   }
 }
@@ -273,7 +275,8 @@ TEST_F(SignalCli, KilledExportLeavesNoHalfFile) {
     SCOPED_TRACE(name);
     fs::remove_all(path("out"));
     fs::create_directory(path("out"));
-    const std::string args = "export " + path("route.json") + " --footprints --allow-incomplete -o " +
+    const std::string args = "export " + path("route.json") +
+                             " --footprints --allow-incomplete -o " +
                              (fs::path(path("out")) / name).string();
     const pid_t pid = spawnHcpp(args, dir_);
     // While the file is being written; a .plan of a route with recharges is one file per sortie,
