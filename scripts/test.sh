@@ -43,19 +43,33 @@ HCPP_BUILD_DIR="$build_dir" bash "$root/scripts/build.sh" \
   exit 1
 }
 built=$(date +%s)
-# The tests' scratch folders are named after the test (/tmp/hcpp_SUITE_TEST), so a normal suite
-# running beside this one would delete them under it; a temp dir of its own keeps them apart.
+# The tests' scratch folders are unique to each test process (tests/scratch_dir.h), so a normal
+# suite beside this one cannot touch them; a temp dir of its own still keeps whatever a killed
+# test leaves out of /tmp and in the build folder, where rm -rf above clears it.
 export TMPDIR="$build_dir/tmp" TEST_TMPDIR="$build_dir/tmp"
 rm -rf "$TMPDIR" && mkdir -p "$TMPDIR"
 echo "test.sh: sanitized build done in $(( built - start )) s"
 hcpp_check_sanitizer_logs
-# One test is left out of the sanitized run: Training.TinyMapLearnsACompleteRouteRandomDoesNot
-# trains D3QN for 20 000 steps to check that it *learns* (about 16 s idle in Release, 173 s under
-# ASan), time spent in libtorch, which is not instrumented. The same trainer, replay buffer and
-# environment code runs sanitized in the other Training.* and LearnedConformance tests (shorter
-# trainings), so leaving it out loses little instrumented code, and it still runs in the normal
-# suite. docs/benchmarks.md ("Sanitizers") has the timings.
-sanitize_exclude='^Training\.TinyMapLearnsACompleteRouteRandomDoesNot$'
+# Tests left out of the sanitized run, to keep CI under its 30 minutes on 2 cores
+# (docs/benchmarks.md, "Sanitizers", has the timings). Each spends its time in libtorch, which is
+# not instrumented, or kills processes with SIGKILL, which no sanitizer outlives to report, and
+# the instrumented code it runs also runs sanitized in faster tests. All of them still run in the
+# normal suite.
+# - Training.TinyMapLearnsACompleteRouteRandomDoesNot: 20 000 D3QN steps to check that it
+#   *learns* (173 s sanitized); the trainer, replay buffer and environment run sanitized in the
+#   other Training.* and LearnedConformance tests.
+# - SignalCli.InterruptedTrainingResumesToTheSameRun: three CLI trainings (181 s sanitized);
+#   resuming is Training.ResumeContinuesCountersAndSchedules (in process, sanitized), the signal
+#   handling SignalCli.InterruptedTaskmapWritesNothing.
+# - SensitivityCli.VariantsAroundTheDefaultAndResume: nine trainings (164 s sanitized); the
+#   command's code runs sanitized in BadInputConformance/*.*/sensitivity and
+#   SensitivityCli.BadArguments.
+# - Training.CheckpointsByTimeDoNotChangeTheTraining: two trainings in process (93 s sanitized)
+#   that differ only in when a checkpoint is triggered; writing and reading checkpoints runs
+#   sanitized in Training.ResumeContinuesCountersAndSchedules.
+# - SignalCli.Killed*: SIGKILL tests of atomic writes; a killed child writes no sanitizer
+#   report, and the writes themselves run sanitized in every test that writes a file.
+sanitize_exclude='^(Training\.TinyMapLearnsACompleteRouteRandomDoesNot|SignalCli\.InterruptedTrainingResumesToTheSameRun|SensitivityCli\.VariantsAroundTheDefaultAndResume|Training\.CheckpointsByTimeDoNotChangeTheTraining|SignalCli\.Killed.*)$'
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" -E "$sanitize_exclude" || {
   hcpp_check_sanitizer_logs
   exit 1
