@@ -69,7 +69,14 @@ hcpp_check_sanitizer_logs
 #   sanitized in Training.ResumeContinuesCountersAndSchedules.
 # - SignalCli.Killed*: SIGKILL tests of atomic writes; a killed child writes no sanitizer
 #   report, and the writes themselves run sanitized in every test that writes a file.
-sanitize_exclude='^(Training\.TinyMapLearnsACompleteRouteRandomDoesNot|SignalCli\.InterruptedTrainingResumesToTheSameRun|SensitivityCli\.VariantsAroundTheDefaultAndResume|Training\.CheckpointsByTimeDoNotChangeTheTraining|SignalCli\.Killed.*)$'
+excluded=(
+  'Training\.TinyMapLearnsACompleteRouteRandomDoesNot'
+  'SignalCli\.InterruptedTrainingResumesToTheSameRun'
+  'SensitivityCli\.VariantsAroundTheDefaultAndResume'
+  'Training\.CheckpointsByTimeDoNotChangeTheTraining'
+  'SignalCli\.Killed.*'
+)
+sanitize_exclude="^($(IFS='|'; echo "${excluded[*]}"))\$"
 ctest --test-dir "$build_dir" --output-on-failure -j "$jobs" -E "$sanitize_exclude" || {
   hcpp_check_sanitizer_logs
   exit 1
