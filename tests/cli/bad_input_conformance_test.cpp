@@ -8,10 +8,9 @@
 // holds the same files before and after, hidden temporary files included. The commands run in
 // this process (runHcppInProcess: what the binary prints, at a fraction of the cost of starting
 // it); CliBasics.ExitCodeContractForOptionsAndFiles checks the same contract on the binary.
-#include <sys/stat.h>
-
+#include <algorithm>
 #include <filesystem>
-#include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -100,7 +99,9 @@ const std::vector<Command>& commands() {
 // there, and what the command must answer.
 struct BadInput {
   std::string what;
-  std::string slot;   // "map", "route", "raster", "config", "out", or "" (options, see flag)
+  // "map", "route", "raster", "config", "out" (any output), "file_out" (an output that is a
+  // file, not a folder), or "" (options, see flag)
+  std::string slot;
   std::string flag;   // for options: the flag the command must have
   std::string value;  // a file name in the test's folder, or the options appended
   int code;
@@ -184,13 +185,7 @@ const std::vector<BadInput>& badInputs() {
       // Outputs.
       // Output folders are created with their parents, so only a file output has a missing
       // folder; a path below a regular file fails for both.
-      {"-o in a missing folder",
-       "out",
-       "",
-       "no/such/dir/",
-       2,
-       "no/such/dir",
-       {"run", "compare", "sensitivity", "generate"}},
+      {"-o in a missing folder", "file_out", "", "no/such/dir/", 2, "no/such/dir"},
       {"-o below a regular file", "out", "", "file.txt/", 2, "file.txt"},
       {"-o a device", "out", "", "/dev/full", 2, "/dev/full"},
   };
@@ -304,8 +299,8 @@ TEST_P(BadInputConformance, EveryBadInputIsRefusedByTheContract) {
   for (const BadInput& bad : badInputs()) {
     if (has(bad.except, c.name) || has(c.skip, bad.slot)) continue;
     std::string args;
-    if (bad.slot == "out") {
-      if (c.out.empty()) continue;
+    if (bad.slot == "out" || bad.slot == "file_out") {
+      if (c.out.empty() || (bad.slot == "file_out" && c.folder_output)) continue;
       args = command(c, "out", bad.value);
     } else if (bad.slot.empty()) {
       if (!has(c.flags, bad.flag)) continue;
