@@ -58,11 +58,9 @@ void observe(const ObservationBuilder& builder, const Environment& env, Observat
   quantise(obs, validMoveMask(env), frame);
 }
 
-}  // namespace
-
-bool betterFlight(const Environment& a, const Environment& b) {
-  const grid::RouteMetrics ma = a.toRoute("").metrics;
-  const grid::RouteMetrics mb = b.toRoute("").metrics;
+// betterFlight's order on the flights' metrics, so the search can keep its best flight's metrics
+// instead of rebuilding that route for every comparison.
+bool betterMetrics(const grid::RouteMetrics& ma, const grid::RouteMetrics& mb) {
   if (ma.complete != mb.complete) return ma.complete;
   if (ma.complete) {
     if (ma.path_length != mb.path_length) return ma.path_length < mb.path_length;
@@ -70,6 +68,12 @@ bool betterFlight(const Environment& a, const Environment& b) {
   }
   if (ma.covered != mb.covered) return ma.covered > mb.covered;
   return ma.path_length < mb.path_length;
+}
+
+}  // namespace
+
+bool betterFlight(const Environment& a, const Environment& b) {
+  return betterMetrics(a.toRoute("").metrics, b.toRoute("").metrics);
 }
 
 Environment beamSearch(const Environment& start, const ObservationBuilder& builder,
@@ -88,8 +92,13 @@ Environment beamSearch(const Environment& start, const ObservationBuilder& build
   std::unordered_map<std::string, double> seen;  // state key -> most battery it was reached with
   seen.emplace(stateKey(start, -1), start.battery());
   std::unique_ptr<Environment> best;  // the best finished (or, failing that, abandoned) flight
+  grid::RouteMetrics best_metrics;
   const auto offer = [&](std::unique_ptr<Environment> env) {
-    if (!best || betterFlight(*env, *best)) best = std::move(env);
+    const grid::RouteMetrics metrics = env->toRoute("").metrics;
+    if (!best || betterMetrics(metrics, best_metrics)) {
+      best = std::move(env);
+      best_metrics = metrics;
+    }
   };
   BeamSearchStats local;
   StateBatch batch;
@@ -134,8 +143,8 @@ Environment beamSearch(const Environment& start, const ObservationBuilder& build
       next.push_back(std::move(child));
     }
     // A complete flight is found: partial flights already as long cannot finish shorter.
-    if (best && best->toRoute("").metrics.complete) {
-      const int best_length = best->toRoute("").metrics.path_length;
+    if (best && best_metrics.complete) {
+      const int best_length = best_metrics.path_length;
       next.erase(std::remove_if(next.begin(), next.end(),
                                 [&](const Node& n) {
                                   return static_cast<int>(n.env->trajectory().size()) >=
