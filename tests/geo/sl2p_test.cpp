@@ -11,31 +11,12 @@
 #include "geo/sl2p.h"
 #include "geo_test_util.h"
 #include "grid/errors.h"
+#include "sl2p_test_util.h"
 
 namespace hcpp::testing {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string sl2pDir() {
-  const fs::path dir = fs::path(HCPP_SOURCE_DIR).parent_path() / "shared" / "snap-biophysical";
-  return fs::is_directory(dir / "3_0") ? (dir / "3_0").string() : "";
-}
-
-#define SKIP_WITHOUT_SL2P(dir)                                                               \
-  if ((dir).empty()) {                                                                       \
-    GTEST_SKIP() << "SL2P coefficients not found at ../shared/snap-biophysical/3_0 next to " \
-                    "the project; see docs/geo.md (--index ccc) for where to get them";      \
-  }
-
-std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // Copies one satellite's LAI_Cab folder so a test can damage it.
 fs::path copyLaiCab(const std::string& from, const fs::path& to, const std::string& sat) {
