@@ -326,7 +326,7 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     csv << "map,algorithm,seeds,path_length,path_length_min,path_length_max,coverage_efficiency,"
            "coverage_efficiency_min,coverage_efficiency_max,redundancy_rate,coverage_rate,"
            "recharges,energy,priority_violations,complete_runs,plan_seconds,train_seconds,turns,"
-           "passes,transit_over_sprayed\n";
+           "passes,transit_over_sprayed,manoeuvres\n";
     for (std::size_t m = 0; m < maps.size(); ++m) {
       const std::string map_stem = stem(options->maps[m]);
       const planner::CoverageBound bound = planner::coverageBound(maps[m]);
@@ -337,8 +337,8 @@ CommandRunner registerCompareCommand(CLI::App& app) {
          << " (recharge trips not counted; see `hcpp info`).\n\n"
          << "| algorithm | complete | path length | coverage efficiency | redundancy | coverage "
             "| recharges | energy | priority violations | plan time (s) | training time (s) "
-            "| turns | passes | transit over sprayed |\n"
-         << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+            "| turns (U-turn once) | heading changes | passes | transit over sprayed |\n"
+         << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
       std::vector<geo::PlotSeries> curves;
       for (const std::string& algo : algos) {
         const auto found = records[m].find(algo);
@@ -363,6 +363,8 @@ CommandRunner registerCompareCommand(CLI::App& app) {
         const Stat train_s = collect([](const RunRecord& r) { return r.train_seconds; });
         const Stat turns = collect([](const RunRecord& r) { return r.route.metrics.turns; });
         const Stat passes = collect([](const RunRecord& r) { return r.route.metrics.passes; });
+        const Stat manoeuvres =
+            collect([](const RunRecord& r) { return r.route.metrics.manoeuvres; });
         const Stat over =
             collect([](const RunRecord& r) { return r.route.metrics.transit_over_sprayed; });
         int complete = 0;
@@ -372,14 +374,15 @@ CommandRunner registerCompareCommand(CLI::App& app) {
            << statText(red, 2, 100.0, " %") << " | " << statText(cov, 1, 100.0, " %") << " | "
            << statText(rech, 0) << " | " << statText(energy, 1) << " | " << statText(viol, 0)
            << " | " << statText(plan_s, 3) << " | " << statText(train_s, 1) << " | "
-           << statText(turns, 0) << " | " << statText(passes, 0) << " | "
+           << statText(manoeuvres, 0) << " | " << statText(turns, 0) << " | "
+           << statText(passes, 0) << " | "
            << statText(over, 2, 100.0, " %") << " |\n";
         csv << options->maps[m] << "," << algo << "," << runs.size() << "," << length.median << ","
             << length.low << "," << length.high << "," << eff.median << "," << eff.low << ","
             << eff.high << "," << red.median << "," << cov.median << "," << rech.median << ","
             << energy.median << "," << viol.median << "," << complete << "," << plan_s.median << ","
             << train_s.median << "," << turns.median << "," << passes.median << "," << over.median
-            << "\n";
+            << "," << manoeuvres.median << "\n";
 
         // The picture shows the run whose path length is the median (the first such seed).
         const RunRecord* shown = &runs.front();

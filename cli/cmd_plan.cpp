@@ -59,7 +59,10 @@ void printRouteMetrics(std::ostream& out, const grid::Route& route) {
   out << "  flight time          " << m.flight_time_s / 60.0 << " min\n";
   out << "  sprayed              " << std::setprecision(2) << m.sprayed_l
       << (si ? " L" : " payload units") << "\n";
-  out << "  turns                " << m.turns << " (" << std::setprecision(0) << m.turn_angle_deg
+  out << "  turns                ";
+  if (m.manoeuvres >= 0) out << m.manoeuvres << " (a U-turn counts once; ";
+  else out << "(";
+  out << m.turns << " heading changes, " << std::setprecision(0) << m.turn_angle_deg
       << " degrees in all)\n";
   if (m.passes >= 0) out << "  passes               " << m.passes << " (straight spraying lines)\n";
   out << "  path length          " << m.path_length << " steps";

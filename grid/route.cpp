@@ -125,6 +125,7 @@ nlohmann::json routeToJson(const Route& route) {
                             {"turns", m.turns},
                             {"turn_angle_deg", m.turn_angle_deg},
                             {"passes", m.passes},
+                            {"manoeuvres", m.manoeuvres},
                             {"transit_over_sprayed", m.transit_over_sprayed}};
   nlohmann::json unreachable = nlohmann::json::array();
   for (Cell c : route.unreachable) unreachable.push_back(cellJson(c));
@@ -240,6 +241,8 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
     metrics.turn_angle_deg = field<double>(m, "turn_angle_deg", "metrics");
     // Added after schema 2 was released: older files lack them and still read.
     metrics.passes = m.contains("passes") ? field<int>(m, "passes", "metrics") : -1;
+    metrics.manoeuvres =
+        m.contains("manoeuvres") ? field<int>(m, "manoeuvres", "metrics") : -1;
     metrics.transit_over_sprayed =
         m.contains("transit_over_sprayed") ? field<double>(m, "transit_over_sprayed", "metrics")
                                            : -1.0;

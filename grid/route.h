@@ -62,6 +62,10 @@ struct RouteMetrics {
   int sorties = 0;                  // take-off to landing; each recharge ends one
   int turns = 0;                    // changes of heading within a sortie
   double turn_angle_deg = 0;        // their summed angles
+  // Turns as an operator counts them: heading changes, with the two halves of a U-turn (two
+  // changes to the same side one move apart, 180 degrees at most together) counted once, so a
+  // boustrophedon of P passes has P - 1. -1: not in the file (an older route).
+  int manoeuvres = 0;
   // Straight spraying lines: maximal runs of consecutive covering moves that keep one heading
   // after their first cell (entered from anywhere). -1: not in the file (an older route).
   int passes = 0;

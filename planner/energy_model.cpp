@@ -28,6 +28,13 @@ double turnDegrees(int from, grid::Move to) {
   return 45.0 * std::min(steps, 8 - steps);
 }
 
+int turnSide(int from, grid::Move to) {
+  if (from < 0) return 0;
+  const int steps = (grid::moveIndex(to) - from + 8) % 8;
+  if (steps == 0 || steps == 4) return 0;
+  return steps < 4 ? 1 : -1;
+}
+
 EnergyModel::EnergyModel(const EnergySettings& e, const UavSettings& u, double cell_size_m)
     : physical_(e.units == "si"), cell_m_(cell_size_m) {
   const double from = e.wind_from_deg * kPi / 180.0;

@@ -12,6 +12,8 @@ namespace hcpp::planner {
 // Heading change in degrees (0, 45, ..., 180) from move `from` to move `to`; `from` < 0 (after a
 // take-off) means no turn.
 double turnDegrees(int from, grid::Move to);
+// The side of that change: 1 clockwise (right), -1 anticlockwise, 0 for none or a reversal.
+int turnSide(int from, grid::Move to);
 
 class EnergyModel {
  public:

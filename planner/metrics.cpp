@@ -22,7 +22,12 @@ grid::RouteMetrics computeMetrics(const grid::TaskMap& map,
   int heading = -1;  // no turn on a take-off
   int pass_cells = 0;  // covering moves in the current pass; 0 outside one
   int pass_move = -1;
+  // The last heading change that began a manoeuvre, for merging the second half of a U-turn.
+  int manoeuvre_step = -2, manoeuvre_side = 0, manoeuvre_deg = 0;
+  bool manoeuvre_open = false;
+  int step_index = -1;
   for (const grid::RouteStep& s : steps) {
+    ++step_index;
     if (s.event == grid::StepEvent::Cover) {
       // A pass's first cell may be entered from any side (the turn onto it); the second sets
       // the pass's heading and every later one must keep it.
@@ -41,6 +46,21 @@ grid::RouteMetrics computeMetrics(const grid::TaskMap& map,
     if (turn > 0) {
       ++m.turns;
       m.turn_angle_deg += turn;
+      // An operator counts a headland U-turn (e.g. N then W one cell later) as one turn, not
+      // two: a change on the same side one move after an unmerged one, 180 degrees at most
+      // together, completes it. A staircase (alternate sides) stays one turn per change.
+      const int side = turnSide(heading, s.move);
+      const int deg = static_cast<int>(turn);
+      if (manoeuvre_open && manoeuvre_step == step_index - 1 && side != 0 &&
+          side == manoeuvre_side && manoeuvre_deg + deg <= 180) {
+        manoeuvre_open = false;
+      } else {
+        ++m.manoeuvres;
+        manoeuvre_open = side != 0;
+        manoeuvre_side = side;
+        manoeuvre_deg = deg;
+      }
+      manoeuvre_step = step_index;
     }
     m.flight_time_s += model.moveSeconds(s.move, s.event == grid::StepEvent::Cover, turn);
     heading = s.event == grid::StepEvent::Recharge ? -1 : grid::moveIndex(s.move);

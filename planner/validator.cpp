@@ -196,6 +196,7 @@ ValidationReport validateRoute(const grid::TaskMap& map, const grid::Route& rout
   check("turn_angle_deg", r.turn_angle_deg, m.turn_angle_deg);
   // Routes written before these metrics existed read them as -1: nothing to compare.
   if (r.passes >= 0) check("passes", r.passes, m.passes);
+  if (r.manoeuvres >= 0) check("manoeuvres", r.manoeuvres, m.manoeuvres);
   if (r.transit_over_sprayed >= 0) {
     check("transit_over_sprayed", r.transit_over_sprayed, m.transit_over_sprayed);
   }

@@ -136,6 +136,7 @@ TEST(SwathPlanner, ARectangleIsFlownInStraightSerpentinePasses) {
   const grid::RouteMetrics& m = result.route.metrics;
   EXPECT_EQ(m.passes, 6);
   EXPECT_EQ(m.turns, 2 * (m.passes - 1));
+  EXPECT_EQ(m.manoeuvres, m.passes - 1);  // one headland U-turn per join, as an operator counts
   EXPECT_DOUBLE_EQ(m.turn_angle_deg, 180.0 * (m.passes - 1));
   EXPECT_EQ(m.path_length, 60);
   EXPECT_EQ(m.repeats, 0);
@@ -263,6 +264,7 @@ TEST(RouteMetrics, PassesAndTurnsOfAHandMadeRoute) {
   const grid::RouteMetrics m = computeMetrics(map, steps, {}, model);
   EXPECT_EQ(m.passes, 2);
   EXPECT_EQ(m.turns, 3);
+  EXPECT_EQ(m.manoeuvres, 2);  // the S-W U-turn once, then the reversal
   EXPECT_DOUBLE_EQ(m.turn_angle_deg, 360.0);
   EXPECT_DOUBLE_EQ(m.transit_over_sprayed, 1.0);
   // A zig-zag: every change of heading after a pass's second cell starts a new pass.
@@ -272,6 +274,51 @@ TEST(RouteMetrics, PassesAndTurnsOfAHandMadeRoute) {
   EXPECT_EQ(computeMetrics(map, zigzag, {}, model).passes, 2);
 }
 
+// Which heading changes make one manoeuvre: a U-turn's two halves (same side, one move apart,
+// 180 degrees at most), not a staircase, not two changes with a straight leg between them.
+TEST(RouteMetrics, AUTurnIsOneManoeuvreAStaircaseIsNot) {
+  const grid::TaskMap map = grid::parseMap("S1111\n.1111\n.1111\n", "hand.map");
+  const PlannerSettings settings = paperSettings();
+  const EnergyModel model(settings.energy, settings.uav, map.geo().cell_size);
+  using grid::Move;
+  auto metricsOf = [&](const std::vector<Move>& moves) {
+    std::vector<grid::RouteStep> steps;
+    Cell c{0, 0};
+    for (Move m : moves) {
+      c = grid::step(c, m);
+      grid::RouteStep s;
+      s.move = m;
+      s.cell = c;
+      s.event = grid::StepEvent::Transit;
+      steps.push_back(s);
+    }
+    return computeMetrics(map, steps, {}, model);
+  };
+  // E E, S, W W: a right U-turn through one sidestep.
+  grid::RouteMetrics m = metricsOf({Move::E, Move::E, Move::S, Move::W, Move::W});
+  EXPECT_EQ(m.turns, 2);
+  EXPECT_EQ(m.manoeuvres, 1);
+  // The diagonal U-turn: E, SE (45 right), W (135 right): 180 in all, one manoeuvre.
+  m = metricsOf({Move::E, Move::E, Move::SE, Move::W, Move::W});
+  EXPECT_EQ(m.turns, 2);
+  EXPECT_EQ(m.manoeuvres, 1);
+  // A staircase E S E S: alternate sides, so each of its three changes is its own turn.
+  m = metricsOf({Move::E, Move::S, Move::E, Move::S});
+  EXPECT_EQ(m.turns, 3);
+  EXPECT_EQ(m.manoeuvres, 3);
+  // Two right turns with a two-cell leg between them are two turns.
+  m = metricsOf({Move::E, Move::S, Move::S, Move::W});
+  EXPECT_EQ(m.manoeuvres, 2);
+  // Three right turns one move apart: the first two make a U-turn, the third is its own.
+  m = metricsOf({Move::E, Move::S, Move::W, Move::N});
+  EXPECT_EQ(m.turns, 3);
+  EXPECT_EQ(m.manoeuvres, 2);
+  // Two 135-degree changes to the same side exceed 180 together: two manoeuvres.
+  m = metricsOf({Move::E, Move::SW, Move::N});
+  EXPECT_EQ(m.turns, 2);
+  EXPECT_EQ(m.manoeuvres, 2);
+}
+
 TEST(RouteMetrics, OlderRoutesWithoutPassesStillReadAndValidate) {
   const grid::TaskMap map = grid::parseMap("S11\n", "old.map");
   const PlannerSettings settings = paperSettings();
@@ -279,8 +326,10 @@ TEST(RouteMetrics, OlderRoutesWithoutPassesStillReadAndValidate) {
   nlohmann::json j = grid::routeToJson(route);
   j["metrics"].erase("passes");
   j["metrics"].erase("transit_over_sprayed");
+  j["metrics"].erase("manoeuvres");
   const grid::Route old = grid::routeFromJson(j, "old.json");
   EXPECT_EQ(old.metrics.passes, -1);
+  EXPECT_EQ(old.metrics.manoeuvres, -1);
   EXPECT_TRUE(validateRoute(map, old, settings).ok());
 }
 
