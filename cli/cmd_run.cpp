@@ -48,7 +48,7 @@ namespace {
 struct RunOptions {
   TaskmapCliOptions taskmap;
   std::string output_dir;
-  std::string algo = "moe-d3qn";
+  std::string algo = "swath";  // flyable straight passes without training (docs/usage.md)
   long steps = 0;
   std::uint64_t seed = 0;
   std::string model;

@@ -24,8 +24,6 @@ using grid::Move;
 namespace {
 
 constexpr double kEps = 1e-9;
-// Transit cost of a change of heading, in cells (see TransitFinder::path).
-constexpr double kTurnCost = 0.05;
 
 bool stopped(const std::function<bool()>& stop) {
   return stop && stop();
@@ -437,6 +435,7 @@ class TransitFinder {
         map_(env.map()),
         sprayed_(s.sprayed_detour),
         uncovered_(s.uncovered_detour),
+        turn_cost_(s.transit_turn_cost),
         g_(map_.cellCount(), 0.0),
         parent_(map_.cellCount(), -1),
         stamp_(map_.cellCount(), 0) {}
@@ -482,7 +481,7 @@ class TransitFinder {
         }
         // A small cost per change of heading picks the straightest of near-equal paths (the
         // search keeps one heading per cell, so this is a tie-break, not a turn-exact search).
-        const double turn = parent_[i] >= 0 && parent_[i] != grid::moveIndex(m) ? kTurnCost : 0.0;
+        const double turn = parent_[i] >= 0 && parent_[i] != grid::moveIndex(m) ? turn_cost_ : 0.0;
         const double ng = g + grid::moveLength(m) * factor + turn;
         if (stamp_[ni] != generation_ || ng < g_[ni] - 1e-12) {
           stamp_[ni] = generation_;
@@ -510,7 +509,7 @@ class TransitFinder {
  private:
   const Environment& env_;
   const grid::TaskMap& map_;
-  double sprayed_, uncovered_;
+  double sprayed_, uncovered_, turn_cost_;
   std::vector<double> g_;
   std::vector<int> parent_;
   std::vector<unsigned> stamp_;

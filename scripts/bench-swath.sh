@@ -14,8 +14,8 @@ out="${TMPDIR:-/tmp}/hcpp-bench-swath"
 mkdir -p "$out"
 
 header() {
-  echo "| map | planner | exit | task cells | complete | steps | turns | passes | flight time | sorties | sortie ends mid-pass | repeats (redundancy) | transit over sprayed | priority violations | plan wall | peak RSS |"
-  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+  echo "| map | planner | exit | task cells | complete | steps | turns (U-turn once) | heading changes | passes | flight time | sorties | sortie ends mid-pass | repeats (redundancy) | transit over sprayed | priority violations | plan wall | peak RSS |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 }
 
 plan_row() {  # NAME MAP ALGO [ARGS...]: hcpp plan MAP --algo ALGO ARGS, one markdown row
@@ -32,7 +32,7 @@ route, name, algo, rc, timing = sys.argv[1:]
 wall, rss_kb = open(timing).read().split()[-2:]
 rss = f"{int(rss_kb) / 1024:.0f} MB"
 if not os.path.exists(route):
-    print(f"| {name} | {algo} | {rc} | - | no route | - | - | - | - | - | - | - | - | - | {float(wall):.2f} s | {rss} |")
+    print(f"| {name} | {algo} | {rc} | - | no route | - | - | - | - | - | - | - | - | - | - | {float(wall):.2f} s | {rss} |")
     sys.exit()
 r = json.load(open(route))
 m = r["metrics"]
@@ -52,7 +52,7 @@ for s in r["steps"]:
             resume = False
         last_cover = s
 print(f"| {name} | {algo} | {rc} | {m['task_cells']} | {'yes' if m['complete'] else 'no'} "
-      f"| {m['path_length']} | {m['turns']} | {m['passes']} | {m['flight_time_s'] / 60:.1f} min "
+      f"| {m['path_length']} | {m.get('manoeuvres', '-')} | {m['turns']} | {m['passes']} | {m['flight_time_s'] / 60:.1f} min "
       f"| {m['sorties']} | {mid} | {m['repeats']} ({100 * m['redundancy_rate']:.2f} %) "
       f"| {100 * m['transit_over_sprayed']:.2f} % | {m['priority_violations']} "
       f"| {float(wall):.2f} s | {rss} |")
@@ -106,8 +106,13 @@ for r0 in range(h):
         col_runs = sum((r - 1, c) not in inside for r, c in cells)
         passes += min(row_runs, col_runs)
 m = json.load(open(route))["metrics"]
-print(f"| {name} | {regions} | {passes} | {m['passes']} | {m['turns']} | "
-      f"{m['turns'] / max(passes, 1):.2f} | {m['turns'] / max(2 * passes, 1):.2f} |")
+# What no route flying each region in straight passes can go below: the U-turns inside the
+# regions plus one manoeuvre per link between them (passes - 1 in all), and two per trip home
+# between sorties (off the pass line towards home, onto the next pass after the take-off).
+bound = passes - 1 + 2 * (m["sorties"] - 1)
+turns = m["manoeuvres"]
+print(f"| {name} | {regions} | {passes} | {m['sorties']} | {bound} | {m['passes']} | {turns} | "
+      f"{turns / max(passes, 1):.2f} | {turns / max(bound, 1):.2f} |")
 PY
 }
 
@@ -135,10 +140,11 @@ if [ "$mode" != "--scale-only" ]; then
       --set uav.tank_l=200
   done
   echo
-  echo "Turns against the best single-heading boustrophedon of each region (swath routes):"
+  echo "Turns (a U-turn once) against the best single-heading boustrophedon of each region and"
+  echo "against the bound that adds two per trip home (swath routes):"
   echo
-  echo "| map | regions | boustrophedon passes | route passes | route turns | turns / passes | turns / (2 x passes) |"
-  echo "|---|---|---|---|---|---|---|"
+  echo "| map | regions | boustrophedon passes B | sorties S | bound B - 1 + 2 (S - 1) | route passes | route turns | turns / B | turns / bound |"
+  echo "|---|---|---|---|---|---|---|---|---|"
   for name in "${maps[@]}"; do boustrophedon "$out/$name.tif" "$out/$name.swath.json" "$name"; done
   echo
   echo "### Scenario maps (--preset paper)"

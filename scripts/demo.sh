@@ -15,10 +15,10 @@ start=$(date +%s)
 step() { echo; echo "== $*"; "$@"; }
 
 # What a user runs: the raster and the field boundary, nothing else. Cells are the UAV's swath
-# (11 m), the home base is picked on the field, and each sortie of the physical UAV (a 40 L
-# class sprayer, uav.* settings) gets its own mission.
-step "$hcpp" run "$data/changchun_ccc.tif" --aoi "$data/field_boundary.geojson" --algo tsp \
-  -o "$out/field"
+# (11 m), the home base is picked on the field, the default planner (swath) flies straight passes
+# per field, and each sortie of the physical UAV (a 40 L class sprayer, uav.* settings) gets its
+# own mission.
+step "$hcpp" run "$data/changchun_ccc.tif" --aoi "$data/field_boundary.geojson" -o "$out/field"
 
 # The paper's method on a paper-scale grid (15 x 15 cells of 150 m) with the paper's per-cell
 # energy model (--preset paper): MoE-D3QN trains for a short budget (HCPP_DEMO_STEPS) so the demo
