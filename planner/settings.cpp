@@ -104,8 +104,8 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
   r.addDouble("swath.uncovered_detour", &s.swath.uncovered_detour, 0, 100,
               "transit cost of an unsprayed cell of the current level, on top of its length");
   r.addDouble("swath.transit_turn_cost", &s.swath.transit_turn_cost, 0, 100,
-              "transit cost of a change of heading, in cells (straighter paths home and between "
-              "fields)");
+              "transit cost of a change of heading in cells, on top of the turn's flight time "
+              "(uav.turn_s_per_180): straighter paths home and between fields");
   r.addInt("swath.improvement_rounds", &s.swath.improvement_rounds, 0, 100000,
            "passes of 2-opt and Or-opt over each level's tour of fields");
   r.addInt("swath.variant_limit", &s.swath.variant_limit, 0, 100000000,

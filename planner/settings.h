@@ -90,7 +90,8 @@ struct SwathSettings {
   double sprayed_detour = 0.2;     // transits: extra cost per cell of sprayed ground (x length)
   double uncovered_detour = 0.0;   // transits: extra cost per cell of the current level not yet
                                    // sprayed (crossing it would spray it out of pass order)
-  double transit_turn_cost = 0.05;  // transits: cost of a change of heading, in cells
+  double transit_turn_cost = 0.05;  // transits: cost of a change of heading, in cells, on top
+                                    // of the turn's flight time (uav.turn_s_per_180)
   int improvement_rounds = 20;     // passes of 2-opt and Or-opt over each level's field tour
   int variant_limit = 50000;       // heading auto on maps up to this many task cells: also fly
                                    // all-rows and all-columns and keep the best route

@@ -24,6 +24,7 @@ using grid::Move;
 namespace {
 
 constexpr double kEps = 1e-9;
+constexpr double kUncoveredTieBreak = 0.01;  // see TransitFinder::path
 
 bool stopped(const std::function<bool()>& stop) {
   return stop && stop();
@@ -427,7 +428,13 @@ class FieldTour {
 
 // A* for transits with extra cost on ground that should not be crossed: sprayed cells (every
 // crossing is a repeated visit) and unsprayed cells of the current level (crossing would spray
-// them out of pass order). Costs are >= the move length, so the octile heuristic stays exact.
+// them out of pass order). The search runs over (cell, heading) states so a change of heading
+// costs exactly what the energy model's turn term costs in flight time, in cells of transit,
+// plus swath.transit_turn_cost as a preference for straight lines (and the tie-break in the
+// paper's units, which have no turn term); the turn from the UAV's heading onto the path and
+// from the path onto the next pass count too. Costs are >= the move length, so the octile
+// heuristic stays admissible. Written by hand: no library A* takes a per-state turn cost
+// over a grid this size without copying it into its own graph first.
 class TransitFinder {
  public:
   TransitFinder(const Environment& env, const SwathSettings& s)
@@ -436,84 +443,192 @@ class TransitFinder {
         sprayed_(s.sprayed_detour),
         uncovered_(s.uncovered_detour),
         turn_cost_(s.transit_turn_cost),
-        g_(map_.cellCount(), 0.0),
-        parent_(map_.cellCount(), -1),
-        stamp_(map_.cellCount(), 0) {}
+        turn_cost_per_deg_(turnCellsPerDegree(env.energyModel())),
+        g_(static_cast<std::size_t>(map_.cellCount()) * grid::kMoveCount, 0.0),
+        parent_(static_cast<std::size_t>(map_.cellCount()) * grid::kMoveCount, -1),
+        stamp_(static_cast<std::size_t>(map_.cellCount()) * grid::kMoveCount, 0),
+        back_cost_(map_.cellCount(), 0.0),
+        back_stamp_(map_.cellCount(), 0),
+        back_closed_(map_.cellCount(), 0) {}
 
   enum class Kind { Detours, Shortest, NoSpray };
   // Detours: the settings' costs. Shortest: no detours (when the battery is short). NoSpray:
   // round unsprayed cells of the current level, which a transit would spray at the slower spray
   // speed (at the edge of the battery range that is what makes a pass unreachable).
-  std::vector<Move> path(Cell from, Cell to, Kind kind = Kind::Detours) {
+  // `heading` is the UAV's last move (-1: none, e.g. after a take-off) and `onward` the move
+  // it flies after arriving (-1: none).
+  std::vector<Move> path(Cell from, Cell to, Kind kind = Kind::Detours, int heading = -1,
+                         int onward = -1) {
     if (from == to) return {};
     const double sprayed = kind == Kind::Detours ? sprayed_ : 0.0;
-    const double uncovered = kind == Kind::Detours ? uncovered_ : kind == Kind::NoSpray ? 2.0 : 0.0;
+    // On equal paths, keep off the current level's unsprayed cells (crossing them would spray
+    // them out of pass order and split their pass): a tie-break of 0.01 cell on top.
+    const double uncovered =
+        kind == Kind::Detours ? uncovered_ + kUncoveredTieBreak : kind == Kind::NoSpray ? 2.0 : 0.0;
     if (++generation_ == 0) {
       std::fill(stamp_.begin(), stamp_.end(), 0);
       generation_ = 1;
     }
     const int level = env_.currentLevel();
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
     const int start = map_.index(from), goal = map_.index(to);
-    stamp_[start] = generation_;
-    g_[start] = 0.0;
-    parent_[start] = -1;
-    open.push({octile(from, to), start});
+    // Cost factor of entering cell ni (the goal itself is never a detour).
+    const auto factorOf = [&](int ni) {
+      if (ni == goal || !map_.isTask(map_.cellOf(ni))) return 1.0;
+      const Cell nb = map_.cellOf(ni);
+      if (!env_.isReachable(nb)) return 1.0;
+      if (env_.isCovered(nb)) return 1.0 + sprayed;
+      return map_.level(nb) == level ? 1.0 + uncovered : 1.0;
+    };
+    searchBackwards(start, goal, factorOf);
+    const auto turnCost = [&](int from_heading, int to_heading) {
+      if (from_heading < 0 || to_heading < 0 || from_heading == to_heading) return 0.0;
+      return turn_cost_ + turn_cost_per_deg_ * turnDegrees(from_heading, Move(to_heading));
+    };
+    // Lower bound of the rest from a cell entered with heading h: its turn-free cost to the goal
+    // (exact where the backward search settled it, else the octile distance), plus the cheapest
+    // turn unless the goal lies straight ahead (then some heading change is needed).
+    const double min_turn = turn_cost_ + 45.0 * turn_cost_per_deg_;
+    const auto estimate = [&](Cell c, int h) {
+      const int ci = map_.index(c);
+      // A cell the backward search did not settle has cost-to-goal + octile(cell, start) at
+      // least the start's cost (A* settles in order of that sum).
+      const double d = back_closed_[ci] == back_generation_
+                           ? back_cost_[ci]
+                           : std::max(octile(c, to), back_bound_ - octile(c, from));
+      if (h < 0 || min_turn <= 0) return d;
+      const int dr = to.row - c.row, dc = to.col - c.col;
+      const int k = std::max(std::abs(dr), std::abs(dc));
+      const bool ahead = k > 0 && dr == k * grid::rowDelta(Move(h)) &&
+                         dc == k * grid::colDelta(Move(h));
+      return ahead || k == 0 ? d : d + min_turn;
+    };
+    // States are cell * 8 + the heading the cell was entered with; the start is its own state
+    // (index -1 in `open`), entered with `heading`. Among equal estimates the state farther from
+    // the start goes first: many near-equal paths tie, and this follows one of them to the goal
+    // instead of widening all of them.
+    struct Item {
+      double f, g;
+      long state;
+      bool operator>(const Item& o) const { return f != o.f ? f > o.f : g < o.g; }
+    };
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+    open.push({estimate(from, heading), 0.0, -1});
+    long found = -1;
     while (!open.empty()) {
-      const auto [f, i] = open.top();
+      const Item top = open.top();
+      const double f = top.f;
+      const long state = top.state;
       open.pop();
-      if (i == goal) break;
+      const int i = state < 0 ? start : static_cast<int>(state / grid::kMoveCount);
+      const int in_heading = state < 0 ? heading : static_cast<int>(state % grid::kMoveCount);
+      if (i == goal) {
+        found = state;
+        break;
+      }
       const Cell c = map_.cellOf(i);
-      const double g = g_[i];
-      if (f > g + octile(c, to) + 1e-9) continue;  // stale
+      const double g = state < 0 ? 0.0 : g_[state];
+      if (state >= 0 && f > g + estimate(c, in_heading) + 1e-9) continue;  // stale
       for (Move m : grid::kAllMoves) {
+        // Past the start no leg turns by more than 90 degrees at once: the turn term is linear
+        // in the angle, so a sharper turn costs what two 90-degree ones do, and dropping it
+        // keeps the search small.
+        if (state >= 0 && turnDegrees(in_heading, m) > 90.0) continue;
         const Cell nb = grid::step(c, m);
         if (!map_.isFlyable(nb)) continue;
         const int ni = map_.index(nb);
-        double factor = 1.0;
-        if (ni != goal && map_.isTask(nb) && env_.isReachable(nb)) {
-          if (env_.isCovered(nb)) {
-            factor += sprayed;
-          } else if (map_.level(nb) == level) {
-            factor += uncovered;
-          }
-        }
-        // A small cost per change of heading picks the straightest of near-equal paths (the
-        // search keeps one heading per cell, so this is a tie-break, not a turn-exact search).
-        const double turn = parent_[i] >= 0 && parent_[i] != grid::moveIndex(m) ? turn_cost_ : 0.0;
-        const double ng = g + grid::moveLength(m) * factor + turn;
-        if (stamp_[ni] != generation_ || ng < g_[ni] - 1e-12) {
-          stamp_[ni] = generation_;
-          g_[ni] = ng;
-          parent_[ni] = grid::moveIndex(m);
-          open.push({ng + octile(nb, to), ni});
+        if (ni == start) continue;
+        const int mi = grid::moveIndex(m);
+        double ng = g + grid::moveLength(m) * factorOf(ni) + turnCost(in_heading, mi);
+        if (ni == goal) ng += turnCost(mi, onward);  // so the first goal state popped is best
+        const long ns = static_cast<long>(ni) * grid::kMoveCount + mi;
+        if (stamp_[ns] != generation_ || ng < g_[ns] - 1e-12) {
+          stamp_[ns] = generation_;
+          g_[ns] = ng;
+          parent_[ns] = static_cast<std::int8_t>(state < 0 ? -1 : state % grid::kMoveCount);
+          open.push({ng + (ni == goal ? 0.0 : estimate(nb, mi)), ng, ns});
         }
       }
     }
-    if (stamp_[goal] != generation_) {
+    if (found < 0) {
       throw PlanningError("swath: no flyable path to row " + std::to_string(to.row) + ", col " +
                           std::to_string(to.col));
     }
     std::vector<Move> moves;
-    for (int i = goal; i != start;) {
-      const Move m = static_cast<Move>(parent_[i]);
+    for (long state = found; state >= 0;) {
+      const Move m = static_cast<Move>(state % grid::kMoveCount);
       moves.push_back(m);
-      const Cell c = map_.cellOf(i);
-      i = map_.index({c.row - grid::rowDelta(m), c.col - grid::colDelta(m)});
+      const Cell c = map_.cellOf(static_cast<int>(state / grid::kMoveCount));
+      const int previous = map_.index({c.row - grid::rowDelta(m), c.col - grid::colDelta(m)});
+      if (previous == start) break;
+      state = static_cast<long>(previous) * grid::kMoveCount + parent_[state];
     }
     std::reverse(moves.begin(), moves.end());
     return moves;
   }
 
  private:
+  // Turn-free A* from the goal towards the start over the same costs; the cells it settles get
+  // their exact cost to the goal (back_cost_), which makes the turn-exact search above narrow:
+  // it then expands little beyond the corridor of near-best paths.
+  template <typename Factor>
+  void searchBackwards(int start, int goal, const Factor& factorOf) {
+    if (++back_generation_ == 0) {
+      std::fill(back_stamp_.begin(), back_stamp_.end(), 0);
+      std::fill(back_closed_.begin(), back_closed_.end(), 0);
+      back_generation_ = 1;
+    }
+    const Cell from = map_.cellOf(start);
+    back_bound_ = 0.0;  // stays 0 if the start cannot reach the goal
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+    back_stamp_[goal] = back_generation_;
+    back_cost_[goal] = 0.0;
+    open.push({octile(map_.cellOf(goal), from), goal});
+    while (!open.empty()) {
+      const auto [f, v] = open.top();
+      open.pop();
+      if (back_closed_[v] == back_generation_) continue;
+      const Cell vc = map_.cellOf(v);
+      back_closed_[v] = back_generation_;
+      if (v == start) {  // the start is never entered, so it is never expanded
+        back_bound_ = back_cost_[v];
+        break;
+      }
+      const double entering = factorOf(v);  // a forward move into v pays v's factor
+      for (Move m : grid::kAllMoves) {
+        const Cell u = grid::step(vc, m);
+        if (!map_.isFlyable(u)) continue;
+        const int ui = map_.index(u);
+        if (back_closed_[ui] == back_generation_) continue;
+        const double cost = back_cost_[v] + grid::moveLength(m) * entering;
+        if (back_stamp_[ui] != back_generation_ || cost < back_cost_[ui] - 1e-12) {
+          back_stamp_[ui] = back_generation_;
+          back_cost_[ui] = cost;
+          open.push({cost + octile(u, from), ui});
+        }
+      }
+    }
+  }
+
+  // The energy model's extra flight time per degree of turn, in cells flown at transit speed
+  // (0 in the paper's units, which have no turn term).
+  static double turnCellsPerDegree(const EnergyModel& model) {
+    const double straight = model.moveSeconds(Move::E, false, 0.0);
+    if (straight <= 0) return 0.0;
+    return (model.moveSeconds(Move::E, false, 90.0) - straight) / straight / 90.0;
+  }
+
   const Environment& env_;
   const grid::TaskMap& map_;
-  double sprayed_, uncovered_, turn_cost_;
+  double sprayed_, uncovered_, turn_cost_, turn_cost_per_deg_;
   std::vector<double> g_;
-  std::vector<int> parent_;
+  std::vector<std::int8_t> parent_;  // heading the previous cell was entered with; -1: start
   std::vector<unsigned> stamp_;
   unsigned generation_ = 0;
+  std::vector<double> back_cost_;  // turn-free cost to the goal (searchBackwards)
+  std::vector<unsigned> back_stamp_, back_closed_;
+  unsigned back_generation_ = 0;
+  double back_bound_ = 0;  // the start's cost to the goal: f of the last cell settled
 };
 
 // Progress notes at most once a second, none in the first second (short plans stay quiet).
@@ -988,7 +1103,7 @@ class SwathPlanner : public Planner {
         env_.returnToStation();
         return;
       }
-      flyMoves(transit_.path(env_.position(), station));
+      flyMoves(transit_.path(env_.position(), station, TransitFinder::Kind::Detours, heading()));
       if (!halted() && !env_.map().isStation(env_.position())) env_.returnToStation();
     }
 
@@ -1010,14 +1125,20 @@ class SwathPlanner : public Planner {
       if (next >= last) return false;
       if (env_.currentLevel() != env_.map().level(cells[next])) return false;
       a.rest.assign(cells.begin() + next, cells.begin() + last);
-      a.path = transit_.path(env_.position(), a.rest.front());
+      int onward = -1;
+      if (a.rest.size() >= 2) {
+        if (const auto m = grid::moveBetween(a.rest[0], a.rest[1])) onward = grid::moveIndex(*m);
+      }
+      a.path = transit_.path(env_.position(), a.rest.front(), TransitFinder::Kind::Detours,
+                             heading(), onward);
       a.fit = cellsThatFit(a.path, a.rest);
       a.want = static_cast<int>(a.rest.size());
       // Detours cost energy: near the end of a sortie or of the range, fly straight, or round
       // the cells a transit would spray.
       for (const auto kind : {TransitFinder::Kind::Shortest, TransitFinder::Kind::NoSpray}) {
         if (a.fit >= a.want) break;
-        std::vector<Move> other = transit_.path(env_.position(), a.rest.front(), kind);
+        std::vector<Move> other =
+            transit_.path(env_.position(), a.rest.front(), kind, heading(), onward);
         const int other_fit = cellsThatFit(other, a.rest);
         if (other_fit > a.fit) {
           a.path = std::move(other);

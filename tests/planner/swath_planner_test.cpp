@@ -202,6 +202,47 @@ TEST(SwathPlanner, SortiesEndAtPassEndsOnASmallBattery) {
   EXPECT_EQ(result.route.metrics.passes, 8);
 }
 
+// With the physical UAV a turn costs flight time, and the transits are searched exactly in
+// turns: out to a field across open ground and home again, each transit is an octile leg with
+// at most one change of heading, so the route turns only onto and off its passes.
+TEST(SwathPlanner, TransitsAcrossOpenGroundAreStraightLegs) {
+  std::string text;
+  for (int r = 0; r < 20; ++r) {
+    std::string row(30, '.');
+    if (r == 0) row[0] = 'S';
+    if (r >= 14 && r <= 16) row.replace(22, 6, "111111");
+    text += row + "\n";
+  }
+  grid::TaskMap map = grid::parseMap(text, "open.map");
+  map.geo().cell_size = 11.0;
+  PlannerSettings settings;  // the physical UAV
+  settings.uav.battery_wh = 20000;
+  settings.uav.tank_l = 200;
+  const PlanResult result = planSwath(map, settings);
+  ASSERT_EQ(result.status, PlanStatus::Complete) << result.message;
+  const ValidationReport report = validateRoute(map, result.route, settings);
+  EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+  const grid::RouteMetrics& m = result.route.metrics;
+  EXPECT_EQ(m.sorties, 1);
+  EXPECT_EQ(m.passes, 3);
+  // Heading changes inside each transit (a maximal run of moves that spray nothing).
+  int leg_changes = 0, worst_leg = 0;
+  for (std::size_t i = 0; i < result.route.steps.size(); ++i) {
+    const grid::RouteStep& s = result.route.steps[i];
+    if (s.event == grid::StepEvent::Cover) {
+      leg_changes = 0;
+      continue;
+    }
+    if (i > 0 && result.route.steps[i - 1].event != grid::StepEvent::Cover &&
+        result.route.steps[i - 1].move != s.move) {
+      worst_leg = std::max(worst_leg, ++leg_changes);
+    }
+  }
+  EXPECT_LE(worst_leg, 1);
+  // Two U-turns between the passes, a turn onto the first and off the last, one in each leg.
+  EXPECT_LE(m.manoeuvres, (m.passes - 1) + 4);
+}
+
 TEST(SwathPlanner, PassesLongerThanASortieAreSplitNotStranded) {
   // One row of 80 cells; a tank sprays 50: the pass must be split.
   const grid::TaskMap map =
