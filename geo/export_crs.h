@@ -3,15 +3,11 @@
 #include <memory>
 #include <string>
 
+#include "geo/lon_lat.h"
 #include "grid/geo_ref.h"
 #include "grid/task_map.h"
 
 namespace hcpp::geo {
-
-struct LonLat {
-  double lon = 0;
-  double lat = 0;
-};
 
 // Transforms between a task map's CRS and WGS84 (longitude first, whatever the CRS's axis
 // order). Throws InputError when the map has no CRS or PROJ cannot relate the two.

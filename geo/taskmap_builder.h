@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "geo/lon_lat.h"
 #include "geo/sl2p.h"
 #include "grid/task_map.h"
 
@@ -37,11 +38,6 @@ struct BandSource {
   std::string path;
   int band = 1;
   bool empty() const { return path.empty(); }
-};
-
-struct LonLat {
-  double lon = 0.0;
-  double lat = 0.0;
 };
 
 // The paper's CCC thresholds: below 100000 non-task, then priority III, II and I from 230000 and
