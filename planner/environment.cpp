@@ -269,16 +269,7 @@ StepResult Environment::returnToStation() {
     // fresh from here), so a planned trip that auto recharge has already flown is no move.
     return result;
   }
-  while (!map_.isStation(position_) && !done()) {
-    const int move = return_move_[map_.index(position_)];
-    if (move < 0) {
-      termination_ = Termination::Stranded;
-      break;
-    }
-    result.reward += enter(static_cast<Move>(move), true);
-    ++result.moves;
-    if (battery_ < 0.0) break;
-  }
+  if (!flyWayBack(result, /*final_landing=*/false)) termination_ = Termination::Stranded;
   checkEndOfEpisode(result);
   return result;
 }
@@ -397,12 +388,19 @@ void Environment::flyHome(StepResult& result) {
   // A real sortie ends on the ground: the last one lands at the nearest station, as
   // returnToStation flies it (reserve permitting, which needsStationFirst kept). The landing is
   // no recharge: nothing follows it.
-  while (!map_.isStation(position_) && battery_ >= 0.0) {
+  flyWayBack(result, /*final_landing=*/true);
+}
+
+bool Environment::flyWayBack(StepResult& result, bool final_landing) {
+  // A trip ends at the station, or when the battery is spent (or, before the final landing,
+  // when the episode ended).
+  while (!map_.isStation(position_) && battery_ >= 0.0 && (final_landing || !done())) {
     const int move = return_move_[map_.index(position_)];
-    if (move < 0) break;
-    result.reward += enter(static_cast<Move>(move), true, /*final_landing=*/true);
+    if (move < 0) return false;
+    result.reward += enter(static_cast<Move>(move), true, final_landing);
     ++result.moves;
   }
+  return true;
 }
 
 void Environment::updateCurrentLevel() {

@@ -118,6 +118,9 @@ class Environment {
   bool needsStationFirst(grid::Move m) const;
   void checkEndOfEpisode(StepResult& result);
   void flyHome(StepResult& result);
+  // The way back (returnPath) from here to its station, move by move: returnToStation's trips
+  // and flyHome's final landing. False when a cell on it has no way back.
+  bool flyWayBack(StepResult& result, bool final_landing);
   std::string unreachableReason() const;
 
   const grid::TaskMap& map_;
