@@ -110,18 +110,7 @@ inline std::string realDataDir() {
   return std::filesystem::is_directory(dir) ? dir.string() : "";
 }
 
-class GeoTempDir : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = scratchDirFor("hcpp_geo_");
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!std::getenv("HCPP_KEEP_TEST_FILES")) std::filesystem::remove_all(dir_);
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  std::filesystem::path dir_;
-};
+// A fresh folder per test (scratch_dir.h).
+using GeoTempDir = ScratchDirTest;
 
 }  // namespace hcpp::testing
