@@ -54,6 +54,7 @@ target_compile_options(hcpp_warnings INTERFACE -Wall -Wextra)
 add_subdirectory(grid)
 add_subdirectory(geo)
 add_subdirectory(planner)
+add_subdirectory(solve)
 add_subdirectory(cli)
 
 if(HCPP_FUZZ)

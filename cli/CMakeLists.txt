@@ -15,7 +15,8 @@ add_library(hcpp_cli STATIC
   ${HCPP_CLI_COMMANDS}
 )
 target_include_directories(hcpp_cli PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/include)
-target_link_libraries(hcpp_cli PUBLIC hcpp_grid hcpp_geo hcpp_planner hcpp_planner_rl PRIVATE CLI11::CLI11
+target_link_libraries(hcpp_cli PUBLIC hcpp_grid hcpp_geo hcpp_planner hcpp_planner_rl hcpp_solve
+                      PRIVATE CLI11::CLI11
                       nlohmann_json::nlohmann_json hcpp_warnings)
 
 add_executable(hcpp main.cpp)

@@ -18,11 +18,11 @@ namespace hcpp::cli {
 
 namespace {
 
-// Later commands (taskmap, plan, train, export, render, compare, sensitivity, run, config) add
-// themselves here as they are built.
+// Every subcommand, in the order `hcpp --help` lists them; a new cmd_*.cpp adds its registrar
+// here (and to cli/app.h).
 const CommandRegistrar kCommands[] = {
     &registerInfoCommand,
-    &registerTaskmapCommand,
+    &registerTaskMapCommand,
     &registerPlanCommand,
     &registerTrainCommand,
     &registerConfigCommand,

@@ -24,7 +24,7 @@ using CommandRunner = std::function<int(Terminal&)>;
 using CommandRegistrar = CommandRunner (*)(CLI::App& app);
 
 CommandRunner registerInfoCommand(CLI::App& app);
-CommandRunner registerTaskmapCommand(CLI::App& app);
+CommandRunner registerTaskMapCommand(CLI::App& app);
 CommandRunner registerPlanCommand(CLI::App& app);
 CommandRunner registerTrainCommand(CLI::App& app);
 CommandRunner registerConfigCommand(CLI::App& app);

@@ -1,7 +1,9 @@
 // `hcpp compare MAP... -o DIR`: the paper's Table 5 and Figures 5-8. Every algorithm (classical
 // planners plan; learned ones train, then plan greedily) on every map over N seeds; a table of
 // medians and ranges, one route picture per algorithm and map, one reward-curve plot per map.
-// Each finished run is kept in DIR/runs/, so an interrupted comparison resumes where it stopped.
+// Each finished run is kept in DIR/runs/ and reused by the one resume rule (solve/resume_book.h),
+// so an interrupted comparison resumes where it stopped. Every run is the one solve pipeline
+// (solve/solve.h), after training for a learned algorithm.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -29,10 +31,9 @@
 #include "planner/energy_model.h"
 #include "planner/planner.h"
 #include "planner/rl/agent.h"
-#include "planner/rl/learned_planner.h"
-#include "planner/rl/rl_settings.h"
 #include "planner/rl/trainer.h"
-#include "planner/validator.h"
+#include "solve/resume_book.h"
+#include "solve/solve.h"
 
 namespace fs = std::filesystem;
 
@@ -130,12 +131,12 @@ AlgoEntry parseAlgoEntry(const std::string& entry) {
   const std::size_t plus = entry.find('+');
   if (plus == std::string::npos) return {entry, 0};
   AlgoEntry parsed{entry.substr(0, plus), 0};
-  if (!planner::rl::isLearnedAlgorithm(parsed.planner)) {
+  if (!planner::isLearnedPlanner(parsed.planner)) {
     throw CLI::ValidationError("--algos", "'" + entry + "': a search (+beam:W) needs a learned "
                                           "algorithm");
   }
   try {
-    parsed.beam_width = planner::rl::parseSearch(entry.substr(plus + 1));
+    parsed.beam_width = planner::parseSearch(entry.substr(plus + 1));
   } catch (const InputError& e) {
     throw CLI::ValidationError("--algos", "'" + entry + "': " + e.what());
   }
@@ -181,7 +182,7 @@ CommandRunner registerCompareCommand(CLI::App& app) {
   addSettingsOptions(*cmd, options->settings);
 
   return [options](Terminal& terminal) {
-    planner::rl::registerLearnedPlanners();
+    solve::registerAllPlanners();
     AllSettings settings;
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
@@ -213,6 +214,8 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     const OutputFolder models_folder((out / "models").string());
     planner::rl::setTorchThreads(options->threads);
 
+    // The one resume rule (solve/resume_book.h); processes that share the folder share the book.
+    const solve::ResumeBook book((out / "runs" / "run_state.json").string());
     InterruptGuard interrupt_guard;
     const planner::StopCondition stop(&interruptFlag());
     const int total = static_cast<int>(maps.size() * algos.size()) * options->seeds;
@@ -223,7 +226,6 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     const auto started = std::chrono::steady_clock::now();
     for (std::size_t m = 0; m < maps.size() && !interrupted; ++m) {
       const std::string& map_path = options->maps[m];
-      const std::string checksum = grid::taskMapChecksum(maps[m]);
       for (const std::string& algo : algos) {
         for (int seed = 0; seed < options->seeds && !interrupted; ++seed) {
           ++done;
@@ -232,16 +234,32 @@ CommandRunner registerCompareCommand(CLI::App& app) {
           terminal.err << "[" << done << "/" << total << "] " << stem(map_path) << " " << algo
                        << " seed " << seed << ": ";
           const ProgressLineOnError end_line(terminal.err);
-          if (fs::exists(run_file, ec)) {
+          const AlgoEntry entry = parseAlgoEntry(algo);
+          const std::string model_path =
+              (out / "models" /
+               (stem(map_path) + "__" + entry.planner + "__s" + std::to_string(seed) + ".pt"))
+                  .string();
+          solve::SolveRequest request;
+          request.map = &maps[m];
+          request.map_path = map_path;
+          request.algorithm = entry.planner;
+          request.settings = settings.planner;
+          request.settings_tree = registry.toJson();
+          request.seed = static_cast<std::uint64_t>(seed);
+          if (planner::isLearnedPlanner(entry.planner)) {
+            request.options.model_path = model_path;
+            request.options.beam_width = entry.beam_width;
+          }
+          nlohmann::json signature = solve::solveSignature(request);
+          signature["steps"] = options->steps;  // the training budget of a learned run
+          // Only a run of the same map, settings, seed and budget (and, learned, no newer model)
+          // stands in for this one.
+          if (book.upToDate(tag, signature, {request.options.model_path}, {run_file.string()})) {
             RunRecord kept = recordFromJson(
                 nlohmann::json::parse(grid::readTextFile(run_file.string())), run_file.string());
-            // Only a run of the same map, settings and budget stands in for this one.
-            if (kept.route.map_checksum == checksum && kept.route.settings == registry.toJson() &&
-                kept.steps == options->steps) {
-              terminal.err << "kept from an earlier run\n";
-              records[m][algo].push_back(std::move(kept));
-              continue;
-            }
+            terminal.err << "kept from an earlier run\n";
+            records[m][algo].push_back(std::move(kept));
+            continue;
           }
           if (options->only_finished) {
             terminal.err << "not run (--only-finished)\n";
@@ -249,20 +267,9 @@ CommandRunner registerCompareCommand(CLI::App& app) {
           }
           RunRecord record;
           record.steps = options->steps;
-          planner::PlanningProblem problem;
-          problem.map = &maps[m];
-          problem.settings = settings.planner;
-          problem.seed = static_cast<std::uint64_t>(seed);
-          problem.map_path = map_path;
-          planner::PlanResult result;
-          const AlgoEntry entry = parseAlgoEntry(algo);
-          if (planner::rl::isLearnedAlgorithm(entry.planner)) {
-            const std::string model_path =
-                (out / "models" /
-                 (stem(map_path) + "__" + entry.planner + "__s" + std::to_string(seed) + ".pt"))
-                    .string();
+          if (planner::isLearnedPlanner(entry.planner)) {
             if (entry.beam_width == 0) {
-              const planner::rl::TrainRequest request =
+              const planner::rl::TrainRequest train_request =
                   makeTrainRequest(settings, maps[m], map_path, entry.planner,
                                    static_cast<std::uint64_t>(seed), options->steps, model_path);
               planner::rl::TrainCallbacks callbacks;
@@ -272,7 +279,7 @@ CommandRunner registerCompareCommand(CLI::App& app) {
                 record.curve_rewards.push_back(e.reward);
               };
               const planner::rl::TrainResult trained =
-                  planner::rl::train(request, stop, callbacks);
+                  planner::rl::train(train_request, stop, callbacks);
               record.train_seconds = trained.total_seconds;
               if (trained.interrupted) {
                 interrupted = true;
@@ -284,28 +291,16 @@ CommandRunner registerCompareCommand(CLI::App& app) {
               throw InputError(model_path + ": no model of " + entry.planner + " for " + algo +
                                "; list " + entry.planner + " before it in --algos");
             }
-            planner::rl::LearnedPlanOptions plan_options;
-            plan_options.model_path = model_path;
-            plan_options.beam_width = entry.beam_width;
-            result =
-                planner::rl::makeLearnedPlanner(entry.planner, plan_options)->plan(problem, stop);
-          } else {
-            result = planner::makePlanner(algo)->plan(problem, stop);
           }
-          if (interruptFlag().load()) {
+          solve::SolveResult solved = solve::solve(request, stop);
+          if (solved.interrupted) {
             interrupted = true;
             terminal.err << "interrupted\n";
             break;
           }
-          result.route.settings = registry.toJson();
-          const planner::ValidationReport report =
-              planner::validateRoute(maps[m], result.route, settings.planner);
-          if (!report.ok()) {
-            throw PlanningError(algo + " on " + map_path +
-                                " produced an invalid route: " + report.problems.front());
-          }
-          record.route = std::move(result.route);
+          record.route = std::move(solved.plan.route);
           grid::writeTextAtomically(run_file.string(), recordToJson(record).dump() + "\n");
+          book.done(tag, signature);
           const grid::RouteMetrics& r = record.route.metrics;
           terminal.err << record.route.metrics.path_length << " steps, efficiency "
                        << std::setprecision(4) << r.coverage_efficiency << ", "

@@ -112,8 +112,7 @@ CommandRunner registerExportCommand(CLI::App& app) {
       if (options->footprints) outputs.push_back(geo::qgisFootprintStylePath(options->output));
     }
     for (const std::string& output : outputs) {
-      refuseToOverwrite(output, options->route_path);
-      refuseToOverwrite(output, map_path);
+      refuseToOverwrite(output, {options->route_path, map_path});
     }
     const grid::TaskMap map = loadTaskMap(map_path);
     geo::checkRouteMatchesMap(map, route, options->route_path, map_path);

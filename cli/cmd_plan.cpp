@@ -20,8 +20,7 @@
 #include "grid/route.h"
 #include "planner/planner.h"
 #include "planner/rl/agent.h"
-#include "planner/rl/learned_planner.h"
-#include "planner/validator.h"
+#include "solve/solve.h"
 
 namespace hcpp::cli {
 
@@ -98,7 +97,7 @@ std::string incompleteRouteMessage(const grid::Route& route) {
 
 CommandRunner registerPlanCommand(CLI::App& app) {
   auto options = std::make_shared<PlanOptions>();
-  planner::rl::registerLearnedPlanners();  // before --algo's check lists the planner names
+  solve::registerAllPlanners();  // before --algo's check lists the planner names
   CLI::App* cmd = app.add_subcommand("plan", "Plan a coverage route on a task map");
   cmd->add_option("MAP", options->map_path, "Task map (.map or task-map GeoTIFF)")->required();
   cmd->add_option("--algo", options->algo, "Planner")
@@ -131,7 +130,7 @@ CommandRunner registerPlanCommand(CLI::App& app) {
       ->capture_default_str();
   addSettingsOptions(*cmd, options->settings);
   return [options](Terminal& terminal) -> int {
-    const bool learned = planner::rl::isLearnedAlgorithm(options->algo);
+    const bool learned = planner::isLearnedPlanner(options->algo);
     if (learned && options->model.empty()) {
       throw CLI::ValidationError("--model", "--algo " + options->algo +
                                                 " needs --model MODEL (train one with hcpp train)");
@@ -140,9 +139,13 @@ CommandRunner registerPlanCommand(CLI::App& app) {
       throw CLI::ValidationError("--model/--repair/--search",
                                  "only for learned algorithms, not " + options->algo);
     }
-    int beam_width = 0;
+    solve::SolveRequest request;
+    request.algorithm = options->algo;
+    request.options.model_path = options->model;
+    request.options.repair = options->repair;
+    request.options.device = options->device;
     try {
-      beam_width = planner::rl::parseSearch(options->search);
+      request.options.beam_width = planner::parseSearch(options->search);
     } catch (const InputError& e) {
       throw CLI::ValidationError(e.what());
     }
@@ -150,11 +153,8 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
     loadSettings(options->settings, registry);
-    refuseToOverwrite(options->output, options->map_path);
+    refuseToOverwrite(options->output, {options->map_path, options->settings.config_file});
     checkOutputPath(options->output, "-o");
-    if (!options->settings.config_file.empty()) {
-      refuseToOverwrite(options->output, options->settings.config_file);
-    }
     const grid::TaskMap map = loadTaskMap(options->map_path);
     map.validate(options->map_path);
     if (map.taskCellCount() > kMaxPlanTaskCells) {
@@ -167,12 +167,13 @@ CommandRunner registerPlanCommand(CLI::App& app) {
                        "into blocks (hcpp taskmap --aoi) and plan each");
     }
 
-    planner::PlanningProblem problem;
-    problem.map = &map;
-    problem.settings = settings.planner;
-    problem.seed = options->seed;
-    problem.map_path = options->map_path;
-    problem.progress = [&terminal](const std::string& note) {
+    request.map = &map;
+    request.map_path = options->map_path;
+    request.settings = settings.planner;
+    request.settings_tree = registry.toJson();
+    request.seed = options->seed;
+    request.route_path = options->output;
+    request.progress = [&terminal](const std::string& note) {
       terminal.err << "hcpp plan: " << note << "\n";
     };
     InterruptGuard interrupt_guard;
@@ -183,41 +184,24 @@ CommandRunner registerPlanCommand(CLI::App& app) {
                       std::chrono::duration<double>(options->time_limit_s)),
                   &interruptFlag())
             : planner::StopCondition(&interruptFlag());
-    std::unique_ptr<planner::Planner> chosen;
-    if (learned) {
-      planner::rl::setTorchThreads(1);  // one state per call: a second thread only adds overhead
-      planner::rl::LearnedPlanOptions learned_options;
-      learned_options.model_path = options->model;
-      learned_options.repair = options->repair;
-      learned_options.beam_width = beam_width;
-      learned_options.device = options->device;
-      chosen = planner::rl::makeLearnedPlanner(options->algo, learned_options);
-    } else {
-      chosen = planner::makePlanner(options->algo);
-    }
-    planner::PlanResult result = chosen->plan(problem, stop);
-    if (interruptFlag().load()) {
+    // One state per call: a second torch thread only adds overhead.
+    if (learned) planner::rl::setTorchThreads(1);
+    const solve::SolveResult solved = solve::solve(request, stop);
+    if (solved.interrupted) {
       // A route cut short by Ctrl-C is no plan: nothing is written.
       terminal.err << "hcpp plan: interrupted; no route written\n";
       return interruptExitCode();
     }
-    result.route.settings = registry.toJson();
-
-    const planner::ValidationReport report =
-        planner::validateRoute(map, result.route, settings.planner);
-    if (!report.ok()) {
-      throw PlanningError(options->algo + " produced an invalid route: " + report.problems.front());
-    }
-    grid::writeRouteFile(options->output, result.route);
+    const grid::Route& route = solved.plan.route;
     terminal.out << options->output << ": " << options->algo << " route on " << options->map_path
                  << "\n";
-    printRouteMetrics(terminal.out, result.route);
-    if (result.route.status != grid::RouteStatus::Complete) {
-      terminal.err << "hcpp plan: " << incompleteRouteMessage(result.route)
+    printRouteMetrics(terminal.out, route);
+    if (route.status != grid::RouteStatus::Complete) {
+      terminal.err << "hcpp plan: " << incompleteRouteMessage(route)
                    << (options->allow_incomplete ? " (allowed by --allow-incomplete)" : "")
                    << "\n";
-      if (!options->allow_incomplete) return kExitPlanning;
     }
+    if (!solve::routeAccepted(route, options->allow_incomplete)) return kExitPlanning;
     return kExitOk;
   };
 }

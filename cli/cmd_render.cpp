@@ -47,8 +47,7 @@ CommandRunner registerRenderCommand(CLI::App& app) {
       ->check(CLI::Range(50, 20000));
   cmd->add_flag("--no-legend", options->no_legend, "Leave out the legend");
   return [options](Terminal& terminal) {
-    refuseToOverwrite(options->output, options->map_path);
-    refuseToOverwrite(options->output, options->route_path);
+    refuseToOverwrite(options->output, {options->map_path, options->route_path});
     const grid::TaskMap map = loadTaskMap(options->map_path);
     geo::RenderOptions render_options;
     render_options.max_cell_px = options->max_cell_px;

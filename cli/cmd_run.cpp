@@ -1,8 +1,9 @@
 // `hcpp run INPUT -o OUT_DIR`: the whole job. CCC raster -> task map -> (training, for a learned
 // algorithm without --model) -> route -> GeoJSON, KML and QGroundControl mission -> picture, and
-// a summary.md. A stage is skipped when its outputs exist, are newer than its inputs and were
-// made with the same options (recorded in OUT_DIR/run_state.json), so an interrupted run picks
-// up where it stopped.
+// a summary.md. A stage is skipped by the one resume rule (solve/resume_book.h: its outputs
+// exist, are newer than its inputs and were made with the same signature, recorded in
+// OUT_DIR/run_state.json), so an interrupted run picks up where it stopped. The route stage is
+// the one solve pipeline (solve/solve.h), as in plan, compare and sensitivity.
 #include <CLI/CLI.hpp>
 
 #include <chrono>
@@ -34,10 +35,9 @@
 #include "planner/metrics.h"
 #include "planner/planner.h"
 #include "planner/rl/agent.h"
-#include "planner/rl/learned_planner.h"
-#include "planner/rl/rl_settings.h"
 #include "planner/rl/trainer.h"
-#include "planner/validator.h"
+#include "solve/resume_book.h"
+#include "solve/solve.h"
 
 namespace fs = std::filesystem;
 
@@ -46,7 +46,7 @@ namespace hcpp::cli {
 namespace {
 
 struct RunOptions {
-  TaskmapCliOptions taskmap;
+  TaskMapCliOptions taskmap;
   std::string output_dir;
   std::string algo = "moe-d3qn";
   long steps = 0;
@@ -56,52 +56,6 @@ struct RunOptions {
   bool allow_incomplete = false;
   int threads = 1;  // 2 measured slower: the layers are too small to split (docs/benchmarks.md)
   SettingsOptions settings;
-};
-
-// Newest modification time among `paths` (missing files count as "now", forcing a re-run).
-fs::file_time_type newest(const std::vector<std::string>& paths) {
-  fs::file_time_type t = fs::file_time_type::min();
-  std::error_code ec;
-  for (const std::string& p : paths) {
-    if (p.empty()) continue;
-    const auto w = fs::last_write_time(p, ec);
-    t = ec ? fs::file_time_type::max() : std::max(t, w);
-  }
-  return t;
-}
-
-class StageBook {
- public:
-  explicit StageBook(fs::path dir) : path_(dir / "run_state.json") {
-    std::error_code ec;
-    if (fs::exists(path_, ec)) {
-      try {
-        state_ = nlohmann::json::parse(grid::readTextFile(path_.string()));
-      } catch (const nlohmann::json::exception&) {
-        state_ = nlohmann::json::object();  // unreadable bookkeeping only costs a re-run
-      }
-    }
-  }
-  // Up to date: same options, every output there and newer than every input.
-  bool upToDate(const std::string& stage, const nlohmann::json& signature,
-                const std::vector<std::string>& inputs, const std::vector<std::string>& outputs) {
-    if (!state_.contains(stage) || state_[stage] != signature) return false;
-    std::error_code ec;
-    fs::file_time_type oldest_output = fs::file_time_type::max();
-    for (const std::string& o : outputs) {
-      if (!fs::exists(o, ec)) return false;
-      oldest_output = std::min(oldest_output, fs::last_write_time(o, ec));
-    }
-    return newest(inputs) <= oldest_output;
-  }
-  void done(const std::string& stage, const nlohmann::json& signature) {
-    state_[stage] = signature;
-    grid::writeTextAtomically(path_.string(), state_.dump(2) + "\n");
-  }
-
- private:
-  fs::path path_;
-  nlohmann::json state_ = nlohmann::json::object();
 };
 
 }  // namespace
@@ -115,7 +69,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
   cmd->add_option("INPUT", o->taskmap.input,
                   "CCC raster, any format GDAL reads (optional with --index and --bN FILE)");
   cmd->add_option("-o,--output", o->output_dir, "Output folder (created)")->required();
-  addTaskmapOptions(*cmd, o->taskmap);
+  addTaskMapOptions(*cmd, o->taskmap);
   cmd->add_option("--algo", o->algo, "Planner")->capture_default_str();
   cmd->add_option("--steps", o->steps, "Training steps (learned algorithms)")
       ->check(positiveNumber());
@@ -132,12 +86,12 @@ CommandRunner registerRunCommand(CLI::App& app) {
   addSettingsOptions(*cmd, o->settings);
 
   return [o](Terminal& terminal) -> int {
-    planner::rl::registerLearnedPlanners();
+    solve::registerAllPlanners();
     const std::vector<std::string> known = planner::plannerNames();
     if (std::find(known.begin(), known.end(), o->algo) == known.end()) {
       throw CLI::ValidationError("--algo", "'" + o->algo + "' is not an algorithm");
     }
-    const bool learned = planner::rl::isLearnedAlgorithm(o->algo);
+    const bool learned = planner::isLearnedPlanner(o->algo);
     if (!learned && !o->model.empty()) {
       throw CLI::ValidationError("--model", "--algo " + o->algo + " does not use a model");
     }
@@ -162,9 +116,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
     const fs::path out(o->output_dir);
     const OutputFolder out_folder(o->output_dir);
     const auto path = [&out](const std::string& name) { return (out / name).string(); };
-    const std::vector<std::string> inputs = taskmapInputFiles(o->taskmap);
-    for (const std::string& in : inputs) refuseToOverwrite(path("taskmap.tif"), in);
-    StageBook book(out);
+    const std::vector<std::string> inputs = taskMapInputFiles(o->taskmap);
+    refuseToOverwrite(path("taskmap.tif"), inputs);
+    // The one resume rule (solve/resume_book.h), its book in OUT_DIR/run_state.json.
+    const solve::ResumeBook book(path("run_state.json"));
     InterruptGuard interrupt_guard;
     const planner::StopCondition stop(&interruptFlag());
     const auto started = std::chrono::steady_clock::now();
@@ -211,10 +166,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
       announce("task map", true);
     } else {
       announce("task map", false);
-      TaskmapOutputs outputs;
+      TaskMapOutputs outputs;
       outputs.tif = taskmap_tif;
       outputs.preview = path("taskmap.png");
-      runTaskmapStage(o->taskmap, outputs, terminal);
+      runTaskMapStage(o->taskmap, outputs, terminal);
       book.done("taskmap", taskmap_signature);
     }
     const grid::TaskMap map = loadTaskMap(taskmap_tif);
@@ -266,47 +221,32 @@ CommandRunner registerRunCommand(CLI::App& app) {
 
     // 3. Route.
     const std::string route_path = path("route.json");
-    const nlohmann::json plan_signature = {{"algo", o->algo},
-                                           {"seed", o->seed},
-                                           {"model", model},
-                                           {"repair", !o->no_repair},
-                                           {"settings", registry.toJson()}};
+    solve::SolveRequest request;
+    request.map = &map;
+    request.map_path = "taskmap.tif";  // relative: the route travels with its folder
+    request.algorithm = o->algo;
+    request.options.model_path = model;
+    request.options.repair = learned && !o->no_repair;
+    request.settings = settings.planner;
+    request.settings_tree = registry.toJson();
+    request.seed = o->seed;
+    request.route_path = route_path;
+    const nlohmann::json plan_signature = solve::solveSignature(request);
     if (book.upToDate("plan", plan_signature, {taskmap_tif, model}, {route_path})) {
       announce("route", true);
     } else {
       announce("route (" + o->algo + ")", false);
-      planner::PlanningProblem problem;
-      problem.map = &map;
-      problem.settings = settings.planner;
-      problem.seed = o->seed;
-      problem.map_path = "taskmap.tif";  // relative: the route travels with its folder
-      std::unique_ptr<planner::Planner> chosen;
-      if (learned) {
-        planner::rl::LearnedPlanOptions learned_options;
-        learned_options.model_path = model;
-        learned_options.repair = !o->no_repair;
-        chosen = planner::rl::makeLearnedPlanner(o->algo, learned_options);
-      } else {
-        chosen = planner::makePlanner(o->algo);
-      }
-      planner::PlanResult result = chosen->plan(problem, stop);
-      if (interruptFlag().load()) {
+      const solve::SolveResult solved = solve::solve(request, stop);
+      if (solved.interrupted) {
         // A route cut short by Ctrl-C is no result: nothing is written or marked done.
         terminal.out << "interrupted while planning; run the same command again to plan\n";
         return interruptExitCode();
       }
-      result.route.settings = registry.toJson();
-      const planner::ValidationReport report =
-          planner::validateRoute(map, result.route, settings.planner);
-      if (!report.ok()) {
-        throw PlanningError(o->algo + " produced an invalid route: " + report.problems.front());
-      }
-      grid::writeRouteFile(route_path, result.route);
-      printRouteMetrics(terminal.out, result.route);
+      printRouteMetrics(terminal.out, solved.plan.route);
       book.done("plan", plan_signature);
     }
     const grid::Route route = grid::readRouteFile(route_path);
-    const bool flyable = route.status == grid::RouteStatus::Complete || o->allow_incomplete;
+    const bool flyable = solve::routeAccepted(route, o->allow_incomplete);
 
     // 4. Exports and the picture. Missions, one per sortie, only for a route that covers the
     // field (or with --allow-incomplete): what a UAV flies must be the whole job.

@@ -1,7 +1,9 @@
 // `hcpp sensitivity MAP --param NAME[,NAME...] -o DIR`: the paper's Table 3. One setting at a
 // time is moved by +-delta (relative) around its default and MoE-D3QN is retrained; the table
 // gives coverage efficiency, redundancy and completion of each variant's greedy route beside the
-// default's. Finished variants are kept in DIR/runs/, so an interrupted study resumes.
+// default's. Finished variants are kept in DIR/runs/ and reused by the one resume rule
+// (solve/resume_book.h), so an interrupted study resumes; each variant trains, then runs the one
+// solve pipeline (solve/solve.h).
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
@@ -21,11 +23,11 @@
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "planner/energy_model.h"
+#include "planner/planner.h"
 #include "planner/rl/agent.h"
-#include "planner/rl/learned_planner.h"
-#include "planner/rl/rl_settings.h"
 #include "planner/rl/trainer.h"
-#include "planner/validator.h"
+#include "solve/resume_book.h"
+#include "solve/solve.h"
 
 namespace fs = std::filesystem;
 
@@ -86,7 +88,8 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
   addSettingsOptions(*cmd, o->settings);
 
   return [o](Terminal& terminal) {
-    if (!planner::rl::isLearnedAlgorithm(o->algo)) {
+    solve::registerAllPlanners();
+    if (!planner::isLearnedPlanner(o->algo)) {
       throw CLI::ValidationError("--algo", "'" + o->algo + "' is not a learned algorithm");
     }
     AllSettings base;
@@ -124,6 +127,8 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
     const OutputFolder out_folder(o->output_dir);
     const OutputFolder runs_folder((out / "runs").string());
     planner::rl::setTorchThreads(o->threads);
+    // The one resume rule (solve/resume_book.h).
+    const solve::ResumeBook book((out / "runs" / "run_state.json").string());
     InterruptGuard interrupt_guard;
     const planner::StopCondition stop(&interruptFlag());
 
@@ -158,47 +163,40 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
       const fs::path run_file = out / "runs" / (tag + ".json");
       terminal.err << "[" << index << "/" << variants.size() << "] " << v.name << ": ";
       const ProgressLineOnError end_line(terminal.err);
-      grid::Route route;
+      solve::SolveRequest request;
+      request.map = &map;
+      request.map_path = o->map_path;
+      request.algorithm = o->algo;
+      request.options.model_path = (out / "runs" / (tag + ".pt")).string();
+      request.settings = settings.planner;
+      request.settings_tree = registry.toJson();
+      request.seed = o->seed;
+      request.route_path = run_file.string();
       // An earlier run stands in for this one only if it had the same map, settings (the
       // variant, --config, --set, --steps) and seed; otherwise it is run again and replaced.
-      bool kept = false;
-      if (fs::exists(run_file, ec)) {
-        grid::Route earlier = grid::readRouteFile(run_file.string());
-        if (earlier.map_checksum == grid::taskMapChecksum(map) &&
-            earlier.settings == registry.toJson() && earlier.seed == o->seed) {
-          route = std::move(earlier);
-          kept = true;
-          terminal.err << "kept from an earlier run\n";
-        }
-      }
-      if (!kept) {
-        const planner::rl::TrainRequest request =
+      const nlohmann::json signature = solve::solveSignature(request);
+      grid::Route route;
+      if (book.upToDate(tag, signature, {request.options.model_path}, {request.route_path})) {
+        route = grid::readRouteFile(request.route_path);
+        terminal.err << "kept from an earlier run\n";
+      } else {
+        const planner::rl::TrainRequest train_request =
             makeTrainRequest(settings, map, o->map_path, o->algo, o->seed, o->steps,
-                             (out / "runs" / (tag + ".pt")).string());
+                             request.options.model_path);
         planner::rl::TrainCallbacks callbacks;
         callbacks.progress = tenthsProgress(terminal.err, false);
-        const planner::rl::TrainResult trained = planner::rl::train(request, stop, callbacks);
+        const planner::rl::TrainResult trained = planner::rl::train(train_request, stop, callbacks);
         if (trained.interrupted) {
           terminal.err << " interrupted; run again to resume\n";
           return kExitOk;
         }
-        planner::PlanningProblem problem;
-        problem.map = &map;
-        problem.settings = settings.planner;
-        problem.seed = o->seed;
-        problem.map_path = o->map_path;
-        planner::rl::LearnedPlanOptions plan_options;
-        plan_options.model_path = request.model_path;
-        planner::PlanResult result =
-            planner::rl::makeLearnedPlanner(o->algo, plan_options)->plan(problem, stop);
-        result.route.settings = registry.toJson();
-        const planner::ValidationReport report =
-            planner::validateRoute(map, result.route, settings.planner);
-        if (!report.ok()) {
-          throw PlanningError(v.name + ": invalid route: " + report.problems.front());
+        solve::SolveResult solved = solve::solve(request, stop);
+        if (solved.interrupted) {
+          terminal.err << " interrupted; run again to resume\n";
+          return kExitOk;
         }
-        route = std::move(result.route);
-        grid::writeRouteFile(run_file.string(), route);
+        route = std::move(solved.plan.route);
+        book.done(tag, signature);
         terminal.err << " " << route.metrics.covered << "/" << route.metrics.task_cells
                      << " covered\n";
       }

@@ -12,16 +12,16 @@
 
 namespace hcpp::cli {
 
-CommandRunner registerTaskmapCommand(CLI::App& app) {
-  auto o = std::make_shared<TaskmapCliOptions>();
-  auto out = std::make_shared<TaskmapOutputs>();
+CommandRunner registerTaskMapCommand(CLI::App& app) {
+  auto o = std::make_shared<TaskMapCliOptions>();
+  auto out = std::make_shared<TaskMapOutputs>();
   auto settings_options = std::make_shared<SettingsOptions>();
   CLI::App* cmd = app.add_subcommand(
       "taskmap", "Classify a CCC raster (or Sentinel-2 bands) into a georeferenced task map");
   cmd->add_option("INPUT", o->input,
                   "CCC raster, any format GDAL reads (optional with --index and --bN FILE)");
   cmd->add_option("-o,--output", out->tif, "Task-map GeoTIFF to write (.tif)")->required();
-  addTaskmapOptions(*cmd, *o);
+  addTaskMapOptions(*cmd, *o);
   cmd->add_option("--preview", out->preview, "Also write a PNG picture of the task map");
   cmd->add_flag(
       "--no-qml", [out](std::int64_t n) { out->qml = n == 0; },
@@ -40,7 +40,7 @@ CommandRunner registerTaskmapCommand(CLI::App& app) {
       o->cell_size_given = true;
     }
     InterruptGuard interrupt_guard;  // Ctrl-C: the build stops, nothing is written
-    runTaskmapStage(*o, *out, terminal);
+    runTaskMapStage(*o, *out, terminal);
     return kExitOk;
   };
 }

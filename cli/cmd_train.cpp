@@ -161,11 +161,11 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
     loadSettings(options->settings, registry);
-    for (const std::string* out :
-         {&options->output, &options->log, &options->diagnostics, &options->checkpoint}) {
-      if (!out->empty() && grid::sameFile(*out, options->map_path)) {
-        throw InputError(*out + ": is the input map; choose another output");
-      }
+    for (const auto& [out, option] :
+         {std::pair{&options->output, "-o"}, std::pair{&options->log, "--log"},
+          std::pair{&options->diagnostics, "--diagnostics"},
+          std::pair{&options->checkpoint, "--checkpoint"}}) {
+      refuseToOverwrite(*out, {options->map_path}, option);
     }
     // Before training, not after it: a wrong folder must not cost a training run.
     checkOutputPath(options->output, "-o");

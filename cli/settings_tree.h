@@ -1,7 +1,8 @@
 #pragma once
-// The program-wide settings tree: every module's settings structs bound to one registry, filled
-// from --config FILE and --set KEY=VALUE in that order. Later modules (RL, export) add their
-// sections here.
+// The program-wide settings tree: every module's settings structs (planner, observation,
+// network/training, export, taskmap.sl2p_dir) bound to one registry, filled from the defaults,
+// --preset, --config FILE and --set KEY=VALUE in that order. A module's new section is bound in
+// registerAllSettings.
 #include <string>
 #include <vector>
 

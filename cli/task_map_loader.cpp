@@ -45,10 +45,13 @@ std::string resolveRouteMapPath(const std::string& route_path, const grid::Route
                    "give it with --map");
 }
 
-void refuseToOverwrite(const std::string& output, const std::string& input) {
-  if (grid::sameFile(output, input)) {
-    throw InputError("-o " + output + ": would overwrite the input " + input +
-                     "; choose another output path");
+void refuseToOverwrite(const std::string& output, const std::vector<std::string>& inputs,
+                       const std::string& option) {
+  for (const std::string& in : inputs) {
+    if (!in.empty() && grid::sameFile(output, in)) {
+      throw InputError(option + " " + output + ": is also an input (" + in +
+                       "); choose another output path");
+    }
   }
 }
 

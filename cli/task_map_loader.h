@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <vector>
 
 #include "grid/route.h"
 #include "grid/task_map.h"
@@ -18,8 +19,10 @@ std::string taskMapFormatName(const std::string& path);
 std::string resolveRouteMapPath(const std::string& route_path, const grid::Route& route,
                                 const std::string& override_path);
 
-// Throws InputError when writing `output` would overwrite the input `input`.
-void refuseToOverwrite(const std::string& output, const std::string& input);
+// The one "output is also an input" check, before any work is done: throws InputError naming
+// `option` and `output` when writing it would overwrite one of `inputs` (empty ones are skipped).
+void refuseToOverwrite(const std::string& output, const std::vector<std::string>& inputs,
+                       const std::string& option = "-o");
 
 // Outputs are checked before the work starts, so a failure cannot come at its end: the folder
 // must exist and be writable, and whatever stands at the path must be a regular file (writing by

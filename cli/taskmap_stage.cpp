@@ -2,7 +2,6 @@
 #include "cli/taskmap_stage.h"
 
 #include <gdal.h>
-#include <malloc.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
@@ -24,6 +23,7 @@
 #include "geo/taskmap_preview.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
+#include "grid/process_memory.h"
 #include "grid/taskmap_geotiff.h"
 #include "planner/settings.h"
 
@@ -53,20 +53,9 @@ geo::BandSource bandOption(const std::string& text, const std::string& input,
   return geo::parseBandSource(text, option);
 }
 
-// Refuses an output that is also an input, before any work is done.
-void checkNotAnInput(const std::string& output, const std::vector<std::string>& inputs,
-                     const std::string& option) {
-  for (const std::string& in : inputs) {
-    if (!in.empty() && grid::sameFile(output, in)) {
-      throw InputError(option + " " + output + ": is also an input (" + in +
-                       "); choose another output path");
-    }
-  }
-}
-
 }  // namespace
 
-std::string sl2pFolder(const TaskmapCliOptions& o) {
+std::string sl2pFolder(const TaskMapCliOptions& o) {
   if (!o.sl2p.empty()) return o.sl2p;
   if (!o.sl2p_setting.empty()) return o.sl2p_setting;
   const char* env = std::getenv("HCPP_SL2P_DIR");
@@ -75,7 +64,7 @@ std::string sl2pFolder(const TaskmapCliOptions& o) {
 
 namespace {
 
-geo::TaskMapOptions toLibraryOptions(const TaskmapCliOptions& o) {
+geo::TaskMapOptions toLibraryOptions(const TaskMapCliOptions& o) {
   geo::TaskMapOptions options;
   options.input = o.input;
   options.band = o.band;
@@ -136,7 +125,7 @@ geo::TaskMapOptions toLibraryOptions(const TaskmapCliOptions& o) {
 
 }  // namespace
 
-void addTaskmapOptions(CLI::App& cmd_ref, TaskmapCliOptions& o) {
+void addTaskMapOptions(CLI::App& cmd_ref, TaskMapCliOptions& o) {
   CLI::App* cmd = &cmd_ref;
   cmd->add_option("--band", o.band, "Band of INPUT holding CCC")->capture_default_str();
   cmd->add_option("--index", o.index,
@@ -200,7 +189,7 @@ void addTaskmapOptions(CLI::App& cmd_ref, TaskmapCliOptions& o) {
   cmd->add_option("--start", o.start, "Start LON,LAT in WGS84 (default: the first station)");
 }
 
-std::vector<std::string> taskmapInputFiles(const TaskmapCliOptions& o) {
+std::vector<std::string> taskMapInputFiles(const TaskMapCliOptions& o) {
   const geo::TaskMapOptions options = toLibraryOptions(o);
   std::vector<std::string> inputs = {o.input, o.aoi};
   for (const geo::BandSource* b :
@@ -214,19 +203,19 @@ std::vector<std::string> taskmapInputFiles(const TaskmapCliOptions& o) {
   return inputs;
 }
 
-grid::TaskMap runTaskmapStage(const TaskmapCliOptions& o, const TaskmapOutputs& out,
+grid::TaskMap runTaskMapStage(const TaskMapCliOptions& o, const TaskMapOutputs& out,
                               Terminal& terminal) {
   const geo::TaskMapOptions options = toLibraryOptions(o);
-  const std::vector<std::string> inputs = taskmapInputFiles(o);
+  const std::vector<std::string> inputs = taskMapInputFiles(o);
   if (!grid::isGeoTiffPath(out.tif)) {
     throw InputError("--output " + out.tif + ": the task map is a GeoTIFF; give a .tif path");
   }
   const std::string qml = grid::qmlPathFor(out.tif);
-  checkNotAnInput(out.tif, inputs, "--output");
+  refuseToOverwrite(out.tif, inputs, "--output");
   checkOutputPath(out.tif, "--output");
-  if (out.qml) checkNotAnInput(qml, inputs, "--output (its .qml)");
+  if (out.qml) refuseToOverwrite(qml, inputs, "--output (its .qml)");
   if (!out.preview.empty()) {
-    checkNotAnInput(out.preview, inputs, "--preview");
+    refuseToOverwrite(out.preview, inputs, "--preview");
     checkOutputPath(out.preview, "--preview");
   }
 
@@ -252,10 +241,8 @@ grid::TaskMap runTaskmapStage(const TaskmapCliOptions& o, const TaskmapOutputs& 
   // GDAL's block cache defaults to 5% of RAM; the warper streams the source through it once,
   // so a small cache costs no time and keeps the peak memory down. GDAL_CACHEMAX still wins.
   if (!std::getenv("GDAL_CACHEMAX")) GDALSetCacheMax64(std::int64_t{192} << 20);
-  // The warper and the block cache allocate and free buffers of a few MB again and again; from
-  // glibc's heap they are reused instead of being mapped and faulted in afresh each time.
-  mallopt(M_MMAP_THRESHOLD, 512 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1024 << 20);
+  // The warper and the block cache allocate and free buffers of a few MB again and again.
+  grid::keepFreedMemoryInHeap();
   grid::TaskMap map = [&] {
     try {
       return geo::buildTaskMap(options, progress);

@@ -13,7 +13,7 @@ class App;
 
 namespace hcpp::cli {
 
-struct TaskmapCliOptions {
+struct TaskMapCliOptions {
   std::string input;
   int band = 1;
   std::string index = "none";
@@ -47,7 +47,7 @@ struct TaskmapCliOptions {
   std::string start;
 };
 
-struct TaskmapOutputs {
+struct TaskMapOutputs {
   std::string tif;        // the task-map GeoTIFF
   std::string preview;    // "" = no preview picture
   bool qml = true;        // write the QGIS style beside the GeoTIFF
@@ -55,16 +55,16 @@ struct TaskmapOutputs {
 };
 
 // Every option of the task-map stage but INPUT and the outputs.
-void addTaskmapOptions(CLI::App& cmd, TaskmapCliOptions& o);
+void addTaskMapOptions(CLI::App& cmd, TaskMapCliOptions& o);
 
 // The SL2P coefficient folder: --sl2p, else the taskmap.sl2p_dir setting, else $HCPP_SL2P_DIR.
-std::string sl2pFolder(const TaskmapCliOptions& o);
+std::string sl2pFolder(const TaskMapCliOptions& o);
 
 // Every input file the options name (for "is this output also an input" and staleness checks).
-std::vector<std::string> taskmapInputFiles(const TaskmapCliOptions& o);
+std::vector<std::string> taskMapInputFiles(const TaskMapCliOptions& o);
 
 // Builds and writes the task map, prints a one-line summary; throws InputError.
-grid::TaskMap runTaskmapStage(const TaskmapCliOptions& o, const TaskmapOutputs& out,
+grid::TaskMap runTaskMapStage(const TaskMapCliOptions& o, const TaskMapOutputs& out,
                               Terminal& terminal);
 
 }  // namespace hcpp::cli

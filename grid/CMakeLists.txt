@@ -4,6 +4,7 @@ add_library(hcpp_grid STATIC
   geo_ref.cpp
   map_format.cpp
   move.cpp
+  process_memory.cpp
   route.cpp
   settings_registry.cpp
   task_map.cpp

@@ -280,41 +280,79 @@ class GaPlanner : public Planner {
 
 namespace {
 
-std::vector<std::pair<std::string, PlannerFactory>>& registry() {
-  static std::vector<std::pair<std::string, PlannerFactory>> planners = {
-      {"astar", [] { return std::make_unique<AStarPlanner>(); }},
-      {"ga", [] { return std::make_unique<GaPlanner>(); }},
-      {"tsp", [] { return std::make_unique<TspPlanner>(); }},
-      {"swath", [] { return makeSwathPlanner(); }},
+struct RegisteredPlanner {
+  std::string name;
+  PlannerFactory factory;
+  bool learned = false;
+};
+
+std::vector<RegisteredPlanner>& registry() {
+  static std::vector<RegisteredPlanner> planners = {
+      {"astar", [](const PlannerOptions&) { return std::make_unique<AStarPlanner>(); }},
+      {"ga", [](const PlannerOptions&) { return std::make_unique<GaPlanner>(); }},
+      {"tsp", [](const PlannerOptions&) { return std::make_unique<TspPlanner>(); }},
+      {"swath", [](const PlannerOptions&) { return makeSwathPlanner(); }},
   };
   return planners;
 }
 
+const RegisteredPlanner* findPlanner(const std::string& name) {
+  for (const RegisteredPlanner& entry : registry()) {
+    if (entry.name == name) return &entry;
+  }
+  return nullptr;
+}
+
 }  // namespace
 
-void registerPlanner(const std::string& name, PlannerFactory factory) {
-  for (auto& [existing, f] : registry()) {
-    if (existing == name) {
-      f = std::move(factory);
+int parseSearch(const std::string& text) {
+  if (text == "greedy") return 0;
+  const std::string prefix = "beam:";
+  if (text.rfind(prefix, 0) == 0) {
+    const std::string digits = text.substr(prefix.size());
+    if (!digits.empty() && digits.size() <= 4 &&
+        digits.find_first_not_of("0123456789") == std::string::npos) {
+      const int width = std::stoi(digits);
+      if (width >= 1 && width <= 1024) return width;
+    }
+  }
+  throw InputError("--search " + text + ": expected greedy or beam:W with W from 1 to 1024");
+}
+
+void registerPlanner(const std::string& name, PlannerFactory factory, bool learned) {
+  for (RegisteredPlanner& entry : registry()) {
+    if (entry.name == name) {
+      entry.factory = std::move(factory);
+      entry.learned = learned;
       return;
     }
   }
-  registry().emplace_back(name, std::move(factory));
+  registry().push_back({name, std::move(factory), learned});
 }
 
 std::vector<std::string> plannerNames() {
   std::vector<std::string> names;
-  for (const auto& entry : registry()) names.push_back(entry.first);
+  for (const RegisteredPlanner& entry : registry()) names.push_back(entry.name);
   return names;
 }
 
-std::unique_ptr<Planner> makePlanner(const std::string& name) {
-  for (const auto& [existing, factory] : registry()) {
-    if (existing == name) return factory();
+bool isLearnedPlanner(const std::string& name) {
+  const RegisteredPlanner* entry = findPlanner(name);
+  return entry && entry->learned;
+}
+
+std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerOptions& options) {
+  const RegisteredPlanner* entry = findPlanner(name);
+  if (!entry) {
+    std::string known;
+    for (const std::string& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
+    throw InputError("--algo '" + name + "' is not a planner; choose one of " + known);
   }
-  std::string known;
-  for (const std::string& n : plannerNames()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError("--algo '" + name + "' is not a planner; choose one of " + known);
+  if (!entry->learned && options.learnedOnly()) {
+    throw InputError("--algo " + name +
+                     ": a model, --search or --repair is only for learned planners");
+  }
+  return entry->factory(options);
 }
 
 }  // namespace hcpp::planner

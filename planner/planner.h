@@ -33,6 +33,8 @@ class StopCondition {
                          const std::atomic<bool>* cancel = nullptr)
       : deadline_(std::chrono::steady_clock::now() + budget), has_deadline_(true), cancel_(cancel) {}
   explicit StopCondition(const std::atomic<bool>* cancel) : cancel_(cancel) {}
+  // The flag was raised (Ctrl-C), as opposed to the deadline passing.
+  bool cancelled() const { return cancel_ && cancel_->load(); }
   bool shouldStop() const {
     return (cancel_ && cancel_->load()) ||
            (has_deadline_ && std::chrono::steady_clock::now() >= deadline_);
@@ -63,14 +65,32 @@ class Planner {
   virtual PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) = 0;
 };
 
-// The planner registry. The classical planners ("astar", "ga", "tsp", "swath") are always there;
-// other libraries (planner/rl/) add theirs with registerPlanner, so this module needs no link to
-// them.
-using PlannerFactory = std::function<std::unique_ptr<Planner>()>;
-void registerPlanner(const std::string& name, PlannerFactory factory);  // replaces a same name
+// How a planner is built: the settings of the learned planners (the classical ones take none).
+// Planning settings proper (env, energy, uav, ...) travel with the problem.
+struct PlannerOptions {
+  std::string model_path;  // learned planners: the trained model (hcpp train); required
+  int beam_width = 0;      // learned: > 0 adds a Q-guided beam search of this width
+  bool repair = false;     // learned: finish an incomplete greedy route with tsp
+  std::string device = "cpu";
+  bool learnedOnly() const { return !model_path.empty() || beam_width > 0 || repair; }
+};
+
+// "greedy" -> 0, "beam:W" -> W (1..1024): PlannerOptions::beam_width from --search. Throws
+// InputError naming --search otherwise.
+int parseSearch(const std::string& text);
+
+// The planner registry, the one way to build a planner. The classical planners ("astar", "ga",
+// "tsp", "swath") are always there; other libraries (planner/rl/) add theirs with
+// registerPlanner, so this module needs no link to them.
+using PlannerFactory = std::function<std::unique_ptr<Planner>(const PlannerOptions&)>;
+// Replaces a same name. `learned`: the planner plans with a trained model (PlannerOptions).
+void registerPlanner(const std::string& name, PlannerFactory factory, bool learned = false);
 // Registered names in registration order, the classical planners first.
 std::vector<std::string> plannerNames();
-// Throws InputError naming the algorithm when it is unknown.
-std::unique_ptr<Planner> makePlanner(const std::string& name);
+// A registered planner that plans with a trained model (false for unknown names).
+bool isLearnedPlanner(const std::string& name);
+// Throws InputError naming the algorithm when it is unknown, when a classical planner is given a
+// learned planner's options, or (from the learned factories) when the model is missing.
+std::unique_ptr<Planner> makePlanner(const std::string& name, const PlannerOptions& options = {});
 
 }  // namespace hcpp::planner

@@ -4,6 +4,7 @@ if(HCPP_BUILD_TESTS)
   add_subdirectory(geo)
   add_subdirectory(planner)
   add_subdirectory(planner_rl)
+  add_subdirectory(solve)
   add_subdirectory(cli)
 endif()
 # Benchmarks (Google Benchmark) are programs, not tests: -DHCPP_BUILD_BENCHMARKS=ON builds them;

@@ -5,7 +5,6 @@
 #include <torch/torch.h>
 
 #include <dlfcn.h>
-#include <malloc.h>
 
 #include <ATen/Parallel.h>
 
@@ -19,6 +18,7 @@
 #include <thread>
 
 #include "grid/errors.h"
+#include "grid/process_memory.h"
 
 namespace hcpp::planner::rl {
 
@@ -321,19 +321,6 @@ auto wrapTorch(const std::string& path, F&& f) -> decltype(f()) {
   }
 }
 
-// glibc hands every block over 128 KiB back to the kernel on free and maps fresh zero pages on
-// the next allocation; torch's CPU allocator and oneDNN allocate and free multi-megabyte
-// activations on every layer, so each update paid for page faults again. Measured on the 2-core
-// machine: a 3x3 depthwise convolution over [256, 32, 12, 12] forward + backward took 15.8 ms,
-// 3.7 ms with freed memory kept in the heap. Process-wide, so it is set once, when the first
-// agent is made.
-void keepFreedMemoryInHeap() {
-  static std::once_flag once;
-  std::call_once(once, [] {
-    mallopt(M_MMAP_THRESHOLD, 1 << 30);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  });
-}
 
 // One long-lived thread that runs torch jobs beside the caller's (the target network's forward
 // during an update). A pool thread of torch's would do, but libtorch 1.13's C++ API exposes only
@@ -468,7 +455,7 @@ struct Agent::Impl {
 };
 
 Agent::Agent(const AgentSpec& spec, std::uint64_t seed) : spec_(spec) {
-  keepFreedMemoryInHeap();
+  grid::keepFreedMemoryInHeap();
   torch::manual_seed(seed);
   impl_ = std::make_unique<Impl>(spec_);
   copyToTarget();

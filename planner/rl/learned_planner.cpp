@@ -1,14 +1,15 @@
 #include "planner/rl/learned_planner.h"
 
 #include <chrono>
+#include <memory>
 
 #include "grid/errors.h"
 #include "planner/environment.h"
 #include "planner/observation.h"
 #include "planner/rl/beam_search.h"
 #include "planner/rl/model_file.h"
+#include "planner/rl/rl_settings.h"
 #include "planner/rl/rollout.h"
-#include "planner/rl/trainer.h"
 #include "planner/route_executor.h"
 
 namespace hcpp::planner::rl {
@@ -17,20 +18,15 @@ namespace {
 
 class LearnedPlanner : public Planner {
  public:
-  LearnedPlanner(Algorithm algorithm, LearnedPlanOptions options)
+  LearnedPlanner(Algorithm algorithm, PlannerOptions options)
       : algorithm_(algorithm), options_(std::move(options)) {}
 
   PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) override {
     const auto started = std::chrono::steady_clock::now();
     const grid::TaskMap& map = *problem.map;
     const std::string name = algorithmName(algorithm_);
-    LoadedModel model;
-    if (options_.model_path.empty()) {
-      model = trainInMemory(problem, stop);
-    } else {
-      model = loadModel(options_.model_path, options_.device);
-    }
-    const std::string source = options_.model_path.empty() ? "trained model" : options_.model_path;
+    const LoadedModel model = loadModel(options_.model_path, options_.device);
+    const std::string& source = options_.model_path;
     if (model.spec.algorithm != algorithm_) {
       throw InputError(source + ": the model was trained with " +
                        algorithmName(model.spec.algorithm) + ", not " + name);
@@ -101,9 +97,8 @@ class LearnedPlanner : public Planner {
       result.route.status_message =
           result.route.status_message.empty() ? note : note + "; " + result.route.status_message;
     }
-    if (result.status == PlanStatus::Complete && !repaired && outcome.looped) {
-      result.status = PlanStatus::Incomplete;
-    }
+    // The status stays planResultOf's: a looped rollout ended before the environment did, so its
+    // route is already incomplete.
     result.message = result.route.status_message;
     result.route.planning_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -111,59 +106,25 @@ class LearnedPlanner : public Planner {
   }
 
  private:
-  LoadedModel trainInMemory(const PlanningProblem& problem, const StopCondition& stop) {
-    TrainRequest request;
-    request.map = problem.map;
-    request.map_path = problem.map_path;
-    request.planner = problem.settings;
-    request.rl = options_.training;
-    request.algorithm = algorithm_;
-    request.seed = problem.seed;
-    request.device = options_.device;
-    const std::string path = temporaryModelPath();
-    request.model_path = path;
-    train(request, stop);
-    LoadedModel model = loadModel(path, options_.device);
-    std::remove(path.c_str());
-    return model;
-  }
-
-  static std::string temporaryModelPath() {
-    static int counter = 0;
-    const char* dir = std::getenv("TMPDIR");
-    return std::string(dir ? dir : "/tmp") + "/hcpp-model-" +
-           std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()) + "-" +
-           std::to_string(counter++) + ".pt";
-  }
-
   Algorithm algorithm_;
-  LearnedPlanOptions options_;
+  PlannerOptions options_;
 };
 
 }  // namespace
 
-int parseSearch(const std::string& text) {
-  if (text == "greedy") return 0;
-  const std::string prefix = "beam:";
-  if (text.rfind(prefix, 0) == 0) {
-    const std::string digits = text.substr(prefix.size());
-    if (!digits.empty() && digits.size() <= 4 &&
-        digits.find_first_not_of("0123456789") == std::string::npos) {
-      const int width = std::stoi(digits);
-      if (width >= 1 && width <= 1024) return width;
-    }
-  }
-  throw InputError("--search " + text + ": expected greedy or beam:W with W from 1 to 1024");
-}
-
-std::unique_ptr<Planner> makeLearnedPlanner(const std::string& algorithm,
-                                            const LearnedPlanOptions& options) {
-  return std::make_unique<LearnedPlanner>(parseAlgorithm(algorithm), options);
-}
-
 void registerLearnedPlanners() {
   for (const std::string& name : algorithmNames()) {
-    registerPlanner(name, [name] { return makeLearnedPlanner(name, LearnedPlanOptions{}); });
+    const Algorithm algorithm = parseAlgorithm(name);
+    registerPlanner(
+        name,
+        [algorithm, name](const PlannerOptions& options) -> std::unique_ptr<Planner> {
+          if (options.model_path.empty()) {
+            throw InputError("--algo " + name +
+                             " needs a trained model (train one with hcpp train)");
+          }
+          return std::make_unique<LearnedPlanner>(algorithm, options);
+        },
+        /*learned=*/true);
   }
 }
 

@@ -12,11 +12,6 @@ const std::vector<std::string>& algorithmNames() {
   return kNames;
 }
 
-bool isLearnedAlgorithm(const std::string& name) {
-  const auto& names = algorithmNames();
-  return std::find(names.begin(), names.end(), name) != names.end();
-}
-
 Algorithm parseAlgorithm(const std::string& name) {
   const auto& names = algorithmNames();
   const auto it = std::find(names.begin(), names.end(), name);

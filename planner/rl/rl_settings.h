@@ -12,7 +12,6 @@ namespace hcpp::planner::rl {
 // The five deep-RL algorithms; one implementation, these select its parts.
 enum class Algorithm { Dqn, Ddqn, Dueling, D3qn, MoeD3qn };
 const std::vector<std::string>& algorithmNames();  // "dqn", "ddqn", "dueling", "d3qn", "moe-d3qn"
-bool isLearnedAlgorithm(const std::string& name);
 Algorithm parseAlgorithm(const std::string& name);  // throws InputError
 const char* algorithmName(Algorithm a);
 inline bool usesDoubleTarget(Algorithm a) {

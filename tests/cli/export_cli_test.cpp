@@ -261,7 +261,7 @@ TEST_F(ExportCli, UnknownFormatAndUnwritableOutputAreRefused) {
                 "does not exist");
   const std::string route_text = readAll(path("route.json"));
   expectFailure("export " + path("route.json") + " -o " + path("route.json") + " --format geojson",
-                "overwrite");
+                "is also an input");
   EXPECT_EQ(readAll(path("route.json")), route_text);
   expectFailure("export " + path("route.json") + " -o " + path("r.plan") + " --altitude -3",
                 "altitude_m");

@@ -171,7 +171,7 @@ TEST_F(PlanCli, BadInputsExitWithOneLineAndWriteNothing) {
            Case{"plan " + scenario("two_level.map") + " -o " + path("no/such/dir/r.json"), 2,
                 "does not exist"},
            Case{"plan " + scenario("two_level.map") + " -o " + scenario("two_level.map"), 2,
-                "would overwrite the input"},
+                "is also an input"},
        }) {
     CommandResult r = runHcppBinary(c.args);
     EXPECT_EQ(r.exit_code, c.code) << c.args << ": " << r.err;

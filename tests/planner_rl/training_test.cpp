@@ -13,6 +13,7 @@
 #include "../planner/paper_settings.h"
 #include "planner/rl/learned_planner.h"
 #include "planner/rl/model_file.h"
+#include "planner/rl/rl_settings.h"
 #include "planner/rl/rollout.h"
 #include "planner/validator.h"
 #include "rl_test_support.h"
@@ -42,7 +43,8 @@ TrainRequest tinyRequest(const grid::TaskMap& map, Algorithm algorithm, int step
 
 PlanResult planWith(const std::string& algorithm, const std::string& model,
                     const grid::TaskMap& map, bool repair = false, int beam_width = 0) {
-  LearnedPlanOptions options;
+  registerLearnedPlanners();
+  PlannerOptions options;
   options.model_path = model;
   options.repair = repair;
   options.beam_width = beam_width;
@@ -50,7 +52,7 @@ PlanResult planWith(const std::string& algorithm, const std::string& model,
   problem.map = &map;
   problem.map_path = "tiny.map";
   problem.settings = paperSettings();
-  return makeLearnedPlanner(algorithm, options)->plan(problem, StopCondition());
+  return makePlanner(algorithm, options)->plan(problem, StopCondition());
 }
 
 TEST(Training, TinyMapLearnsACompleteRouteRandomDoesNot) {
@@ -321,7 +323,34 @@ TEST(LearnedPlanners, RegisterWithThePlannerRegistry) {
   const std::vector<std::string> names = plannerNames();
   for (const std::string& algo : algorithmNames()) {
     EXPECT_NE(std::find(names.begin(), names.end(), algo), names.end()) << algo;
+    EXPECT_TRUE(isLearnedPlanner(algo)) << algo;
   }
+  EXPECT_FALSE(isLearnedPlanner("tsp"));
+  EXPECT_FALSE(isLearnedPlanner("nope"));
+}
+
+// Issue 17: a learned planner built through the registry without a model trained one from
+// scratch, silently, through a file in $TMPDIR. It is refused instead: the model is an option of
+// the one factory, and training is hcpp train's (or run's and compare's training stage).
+TEST(LearnedPlanners, TheRegistryRefusesALearnedPlannerWithoutAModel) {
+  registerLearnedPlanners();
+  for (const std::string& algo : algorithmNames()) {
+    try {
+      const grid::TaskMap map = tinyMap();
+      PlanningProblem problem;
+      problem.map = &map;
+      problem.settings = paperSettings();
+      makePlanner(algo)->plan(problem, StopCondition());
+      ADD_FAILURE() << algo << " planned without a model";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("needs a trained model"), std::string::npos)
+          << e.what();
+    }
+  }
+  // A classical planner is given none of a learned planner's options.
+  PlannerOptions with_model;
+  with_model.model_path = "m.pt";
+  EXPECT_THROW(makePlanner("tsp", with_model), InputError);
 }
 
 }  // namespace

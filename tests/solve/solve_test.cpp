@@ -1,0 +1,149 @@
+// The one solve pipeline (planner from the registry -> plan -> validate -> route.json) and the
+// one resume rule of run, compare and sensitivity.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <thread>
+
+#include "../planner/paper_settings.h"
+#include "../scratch_dir.h"
+#include "grid/errors.h"
+#include "grid/map_format.h"
+#include "grid/route.h"
+#include "solve/resume_book.h"
+#include "solve/solve.h"
+
+namespace hcpp::solve {
+namespace {
+
+using hcpp::testing::ScratchDirTest;
+
+const char* kMap =
+    "B..11\n"
+    "..1..\n"
+    ".#...\n"
+    "22..1\n"
+    "2...2\n";
+
+class Solve : public ScratchDirTest {
+ protected:
+  SolveRequest request(const std::string& algorithm) const {
+    SolveRequest r;
+    r.map = &map_;
+    r.map_path = "tiny.map";
+    r.algorithm = algorithm;
+    r.settings = planner::paperSettings();
+    r.settings_tree = {{"note", "recorded"}};
+    return r;
+  }
+  const grid::TaskMap map_ = grid::parseMap(kMap, "tiny.map");
+};
+
+TEST_F(Solve, PlansValidatesRecordsTheSettingsAndWritesTheRoute) {
+  SolveRequest r = request("tsp");
+  r.route_path = path("route.json");
+  const SolveResult solved = solve(r, planner::StopCondition());
+  EXPECT_FALSE(solved.interrupted);
+  EXPECT_EQ(solved.plan.status, planner::PlanStatus::Complete) << solved.plan.message;
+  EXPECT_EQ(solved.plan.route.settings, r.settings_tree);
+  const grid::Route written = grid::readRouteFile(r.route_path);
+  EXPECT_EQ(grid::routeToJson(written), grid::routeToJson(solved.plan.route));
+  EXPECT_EQ(written.map_path, "tiny.map");
+  EXPECT_TRUE(routeAccepted(written, false));
+
+  // Without a route path the caller keeps the route; nothing is written.
+  SolveRequest kept = request("tsp");
+  EXPECT_EQ(solve(kept, planner::StopCondition()).plan.status, planner::PlanStatus::Complete);
+  EXPECT_EQ(files(), std::vector<std::string>{"route.json"});
+}
+
+// The learned planners are in the same registry: without a model they are refused, not trained.
+TEST_F(Solve, OnePlannerFactoryForEveryAlgorithm) {
+  registerAllPlanners();
+  EXPECT_TRUE(planner::isLearnedPlanner("moe-d3qn"));
+  EXPECT_THROW(solve(request("moe-d3qn"), planner::StopCondition()), InputError);
+  SolveRequest classical = request("astar");
+  classical.options.repair = true;
+  EXPECT_THROW(solve(classical, planner::StopCondition()), InputError);
+  EXPECT_THROW(solve(request("dijkstra"), planner::StopCondition()), InputError);
+  SolveRequest missing_model = request("dqn");
+  missing_model.options.model_path = path("none.pt");
+  EXPECT_THROW(solve(missing_model, planner::StopCondition()), InputError);
+}
+
+// A route cut short by Ctrl-C is no result: nothing is written, so no later run can keep it (hcpp
+// sensitivity wrote and later kept the route of a variant whose planning Ctrl-C had cut short).
+TEST_F(Solve, AnInterruptWritesNothing) {
+  const std::atomic<bool> cancel{true};
+  SolveRequest r = request("ga");
+  r.route_path = path("route.json");
+  const SolveResult solved = solve(r, planner::StopCondition(&cancel));
+  EXPECT_TRUE(solved.interrupted);
+  EXPECT_TRUE(solved.plan.route.steps.empty());
+  EXPECT_TRUE(files().empty());
+
+  // A deadline is not an interrupt: the route planned so far is the result, written.
+  const SolveResult timed = solve(r, planner::StopCondition(std::chrono::seconds(0)));
+  EXPECT_FALSE(timed.interrupted);
+  EXPECT_EQ(timed.plan.status, planner::PlanStatus::Incomplete);
+  EXPECT_TRUE(std::filesystem::exists(r.route_path));
+  EXPECT_FALSE(routeAccepted(timed.plan.route, false));
+  EXPECT_TRUE(routeAccepted(timed.plan.route, true));
+}
+
+TEST_F(Solve, TheSignatureNamesEverythingTheRouteDependsOn) {
+  const SolveRequest base = request("tsp");
+  const nlohmann::json signature = solveSignature(base);
+  EXPECT_EQ(solveSignature(base), signature);
+  SolveRequest seed = base;
+  seed.seed = 4;
+  SolveRequest algorithm = base;
+  algorithm.algorithm = "astar";
+  SolveRequest settings = base;
+  settings.settings_tree["training"] = {{"steps", 160}};
+  SolveRequest model = base;
+  model.options.model_path = "other.pt";
+  SolveRequest search = base;
+  search.options.beam_width = 4;
+  const grid::TaskMap other = grid::parseMap("B.1\n.22\n...\n", "tiny.map");
+  SolveRequest map = base;
+  map.map = &other;
+  for (const SolveRequest* changed : {&seed, &algorithm, &settings, &model, &search, &map}) {
+    EXPECT_NE(solveSignature(*changed), signature) << solveSignature(*changed).dump();
+  }
+}
+
+TEST_F(Solve, OneResumeRule) {
+  const ResumeBook book(path("state.json"));
+  const std::string input = write("input.txt", "in");
+  const nlohmann::json signature = {{"seed", 0}};
+  EXPECT_FALSE(book.upToDate("stage", signature, {input}, {path("out.txt")}));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const std::string output = write("out.txt", "out");
+  book.done("stage", signature);
+  EXPECT_TRUE(book.upToDate("stage", signature, {input}, {output}));
+  EXPECT_FALSE(book.upToDate("stage", {{"seed", 1}}, {input}, {output}));  // other options
+  EXPECT_FALSE(book.upToDate("other", signature, {input}, {output}));      // never recorded
+  EXPECT_FALSE(book.upToDate("stage", signature, {path("gone")}, {output}));  // missing input
+  EXPECT_FALSE(book.upToDate("stage", signature, {input}, {output, path("gone")}));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  write("input.txt", "changed");  // an input newer than the output
+  EXPECT_FALSE(book.upToDate("stage", signature, {input}, {output}));
+
+  // Two processes sharing one book (compare in parts) keep each other's entries.
+  const ResumeBook second(path("state.json"));
+  second.done("another", signature);
+  EXPECT_TRUE(book.upToDate("another", signature, {}, {output}));
+  EXPECT_TRUE(book.upToDate("stage", signature, {}, {output}));
+
+  // An unreadable book only costs a re-run.
+  write("state.json", "{not json");
+  EXPECT_FALSE(book.upToDate("stage", signature, {}, {output}));
+  book.done("stage", signature);
+  EXPECT_TRUE(book.upToDate("stage", signature, {}, {output}));
+}
+
+}  // namespace
+}  // namespace hcpp::solve
