@@ -160,6 +160,12 @@ TEST_F(RunCli, ATinyBatteryExitsThreeWithTheReasonAndWritesNoMission) {
     EXPECT_NE(entry.path().extension(), ".plan") << entry.path();
   }
   EXPECT_NE(readAll(out + "/summary.md").find("No mission was written"), std::string::npos);
+  // A rerun reuses the route (the one resume rule) and decides on it the same way: exit 3.
+  const CommandResult again = runHcppBinary("run " + sampleArgs() +
+                                            " --algo tsp --set uav.battery_wh=20 -o " + out);
+  EXPECT_EQ(again.exit_code, 3) << again.err;
+  EXPECT_NE(again.err.find("== route: up to date, skipped"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("no mission written"), std::string::npos) << again.err;
 
   // The operator may still want the partial route: then it is flown as asked.
   const CommandResult allowed = runHcppBinary(

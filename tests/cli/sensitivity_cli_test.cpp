@@ -39,6 +39,14 @@ TEST_F(SensitivityCli, VariantsAroundTheDefaultAndResume) {
     EXPECT_EQ(changed.err.find("kept from an earlier run"), std::string::npos)
         << change << "\n" << changed.err;
   }
+  // Another config file is another study too (here: the same budget, another reward).
+  const std::string config = write("other.json", "{\"reward\": {\"repeat\": -3}}");
+  const CommandResult other_config = runHcppBinary(
+      "sensitivity " + map + " --param reward.cover --delta 0.5 --steps 160 --config " + config +
+      " --set training.warmup_steps=50 -o " + out);
+  ASSERT_EQ(other_config.exit_code, 0) << other_config.err;
+  EXPECT_EQ(other_config.err.find("kept from an earlier run"), std::string::npos)
+      << other_config.err;
   write("tiny.map", "B.1\n.22\n...\n");
   const CommandResult other_map = runHcppBinary(
       "sensitivity " + map + " --param reward.cover --delta 0.5 --steps 160 "
