@@ -57,8 +57,7 @@ struct CompareOptions {
 
 // One (map, algorithm, seed) run, as stored in DIR/runs/.
 struct RunRecord {
-  grid::Route route;
-  long steps = 0;  // --steps it was trained with (0: the settings' training.steps)
+  grid::Route route;  // its settings hold the training budget (training.steps) too
   double train_seconds = 0;
   std::vector<double> curve_steps;    // training step at the end of each episode
   std::vector<double> curve_rewards;  // that episode's reward
@@ -79,7 +78,6 @@ std::vector<std::string> splitList(const std::string& text) {
 
 nlohmann::json recordToJson(const RunRecord& r) {
   return {{"route", grid::routeToJson(r.route)},
-          {"steps", r.steps},
           {"train_seconds", r.train_seconds},
           {"curve_steps", r.curve_steps},
           {"curve_rewards", r.curve_rewards}};
@@ -88,7 +86,6 @@ nlohmann::json recordToJson(const RunRecord& r) {
 RunRecord recordFromJson(const nlohmann::json& j, const std::string& source) {
   RunRecord r;
   r.route = grid::routeFromJson(j.at("route"), source);
-  r.steps = j.value("steps", 0L);
   r.train_seconds = j.value("train_seconds", 0.0);
   r.curve_steps = j.value("curve_steps", std::vector<double>{});
   r.curve_rewards = j.value("curve_rewards", std::vector<double>{});
@@ -187,6 +184,7 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
     loadSettings(options->settings, registry);
+    applyStepsOption(options->steps, registry);
     const std::vector<std::string> algos =
         options->algos.empty() ? kDefaultAlgos : splitList(options->algos);
     const std::vector<std::string> known = planner::plannerNames();
@@ -250,10 +248,9 @@ CommandRunner registerCompareCommand(CLI::App& app) {
             request.options.model_path = model_path;
             request.options.beam_width = entry.beam_width;
           }
-          nlohmann::json signature = solve::solveSignature(request);
-          signature["steps"] = options->steps;  // the training budget of a learned run
-          // Only a run of the same map, settings, seed and budget (and, learned, no newer model)
-          // stands in for this one.
+          // Only a run of the same map, settings (the budget, training.steps, among them) and
+          // seed, and for a learned one with no newer model, stands in for this one.
+          const nlohmann::json signature = solve::solveSignature(request);
           if (book.upToDate(tag, signature, {request.options.model_path}, {run_file.string()})) {
             RunRecord kept = recordFromJson(
                 nlohmann::json::parse(grid::readTextFile(run_file.string())), run_file.string());
@@ -266,12 +263,11 @@ CommandRunner registerCompareCommand(CLI::App& app) {
             continue;
           }
           RunRecord record;
-          record.steps = options->steps;
           if (planner::isLearnedPlanner(entry.planner)) {
             if (entry.beam_width == 0) {
               const planner::rl::TrainRequest train_request =
                   makeTrainRequest(settings, maps[m], map_path, entry.planner,
-                                   static_cast<std::uint64_t>(seed), options->steps, model_path);
+                                   static_cast<std::uint64_t>(seed), 0, model_path);
               planner::rl::TrainCallbacks callbacks;
               callbacks.progress = tenthsProgress(terminal.err, false);
               callbacks.episode = [&record](const planner::rl::EpisodeRecord& e) {
@@ -316,7 +312,7 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     md << "# hcpp compare\n\n"
        << "Median [range] over the seeds run of 0.." << options->seeds - 1
        << " (the complete column counts them) per algorithm; learned algorithms trained for "
-       << (options->steps > 0 ? options->steps : settings.rl.training.steps)
+       << settings.rl.training.steps
        << " steps each. Rows marked (paper) are the paper's figures on its own maps.\n";
     csv << "map,algorithm,seeds,path_length,path_length_min,path_length_max,coverage_efficiency,"
            "coverage_efficiency_min,coverage_efficiency_max,redundancy_rate,coverage_rate,"

@@ -51,17 +51,8 @@ struct Variant {
   std::string name;  // "default", "reward.cover +30%"
   std::string key;   // "" for the default
   double value = 0;
+  const char* tag = "default";  // its files in DIR/runs/: default, KEY_plus, KEY_minus
 };
-
-const nlohmann::json* findSetting(const nlohmann::json& tree, const std::string& key) {
-  const nlohmann::json* node = &tree;
-  std::stringstream in(key);
-  for (std::string part; std::getline(in, part, '.');) {
-    if (!node->is_object() || !node->contains(part)) return nullptr;
-    node = &(*node)[part];
-  }
-  return node;
-}
 
 }  // namespace
 
@@ -96,24 +87,25 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
     grid::SettingsRegistry base_registry;
     registerAllSettings(base_registry, base);
     loadSettings(o->settings, base_registry);
-    const nlohmann::json defaults = base_registry.toJson();
     std::vector<Variant> variants{{"default", "", 0}};
     std::stringstream list(o->params);
     for (std::string key; std::getline(list, key, ',');) {
       if (key.empty()) continue;
-      const nlohmann::json* value = findSetting(defaults, key);
-      if (!value || !value->is_number()) {
+      const nlohmann::json value = base_registry.value(key);
+      if (!value.is_number()) {
         throw InputError("--param " + key +
                          ": not a numeric setting; `hcpp config dump` lists them");
       }
-      const double v = value->get<double>();
+      const double v = value.get<double>();
       for (int sign : {+1, -1}) {
         std::ostringstream name;
         name << key << " " << (sign > 0 ? "+" : "-") << std::fixed << std::setprecision(0)
              << 100 * o->delta << " %";
-        variants.push_back({name.str(), key, v * (1.0 + sign * o->delta)});
+        const double moved = v * (1.0 + sign * o->delta);
+        variants.push_back({name.str(), key, moved, moved > v ? "_plus" : "_minus"});
       }
     }
+    applyStepsOption(o->steps, base_registry);  // after: a variant moves the configured value
     std::error_code ec;
     const fs::path out(o->output_dir);
     if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
@@ -135,7 +127,7 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
     std::ostringstream md;
     md << "# hcpp sensitivity: " << o->algo << " on " << o->map_path << "\n\n"
        << "One setting at a time moved by +-" << 100 * o->delta << " %; seed " << o->seed << ", "
-       << (o->steps > 0 ? o->steps : base.rl.training.steps)
+       << base.rl.training.steps
        << " training steps per variant; greedy routes, no repair.\n\n"
        << "| variant | value | complete | covered | coverage efficiency | redundancy | path length "
           "|\n|---|---|---|---|---|---|---|\n";
@@ -151,15 +143,8 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
         assignment << v.key << "=" << std::setprecision(10) << v.value;
         registry.applyOverride(assignment.str(), "--param " + v.key);
       }
-      // --steps goes into the settings too, so the route records everything its run depended on.
-      if (o->steps > 0) {
-        registry.applyOverride("training.steps=" + std::to_string(o->steps), "--steps");
-      }
-      std::string tag =
-          v.key.empty()
-              ? "default"
-              : v.key +
-                    (v.value > findSetting(defaults, v.key)->get<double>() ? "_plus" : "_minus");
+      applyStepsOption(o->steps, registry);
+      const std::string tag = v.key.empty() ? std::string(v.tag) : v.key + v.tag;
       const fs::path run_file = out / "runs" / (tag + ".json");
       terminal.err << "[" << index << "/" << variants.size() << "] " << v.name << ": ";
       const ProgressLineOnError end_line(terminal.err);
@@ -181,7 +166,7 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
         terminal.err << "kept from an earlier run\n";
       } else {
         const planner::rl::TrainRequest train_request =
-            makeTrainRequest(settings, map, o->map_path, o->algo, o->seed, o->steps,
+            makeTrainRequest(settings, map, o->map_path, o->algo, o->seed, 0,
                              request.options.model_path);
         planner::rl::TrainCallbacks callbacks;
         callbacks.progress = tenthsProgress(terminal.err, false);

@@ -40,4 +40,8 @@ void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& regist
   }
 }
 
+void applyStepsOption(long steps, grid::SettingsRegistry& registry) {
+  if (steps > 0) registry.applyOverride("training.steps=" + std::to_string(steps), "--steps");
+}
+
 }  // namespace hcpp::cli

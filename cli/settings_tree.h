@@ -42,4 +42,8 @@ void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings
 // file or option.
 void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& registry);
 
+// `--steps N` of train, run, compare and sensitivity is training.steps=N in the tree (after
+// loadSettings; 0 = not given), so what a run records is what it trained with.
+void applyStepsOption(long steps, grid::SettingsRegistry& registry);
+
 }  // namespace hcpp::cli

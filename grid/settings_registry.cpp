@@ -201,6 +201,11 @@ nlohmann::json SettingsRegistry::toJson() const {
   return root;
 }
 
+nlohmann::json SettingsRegistry::value(const std::string& key) const {
+  const Entry* e = find(key);
+  return e ? e->get() : nlohmann::json();
+}
+
 nlohmann::json SettingsRegistry::dump() const {
   nlohmann::json root = toJson();
   for (const Entry& e : entries_) {

@@ -33,6 +33,8 @@ class SettingsRegistry {
 
   // The current values as a nested JSON object.
   nlohmann::json toJson() const;
+  // The current value of one setting ("reward.cover"); null when no setting has that key.
+  nlohmann::json value(const std::string& key) const;
   // A config file with every setting's current value; each section also gets a "_doc" object with
   // one line per setting (description and default), which applyJson skips.
   nlohmann::json dump() const;

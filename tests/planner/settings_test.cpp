@@ -24,6 +24,16 @@ TEST_F(SettingsTree, JsonAndOverridesSetFields) {
   EXPECT_EQ(settings_.env.recharge, "agent");
 }
 
+// One setting read by its key from the registry (hcpp sensitivity's --param), not by walking the
+// JSON tree by hand.
+TEST_F(SettingsTree, OneValueByItsKey) {
+  registry_.applyOverride("reward.cover=12.5", "--set");
+  EXPECT_EQ(registry_.value("reward.cover"), nlohmann::json(12.5));
+  EXPECT_EQ(registry_.value("env.distance"), nlohmann::json(settings_.env.distance));
+  EXPECT_TRUE(registry_.value("reward").is_null());  // a section is no setting
+  EXPECT_TRUE(registry_.value("reward.cuver").is_null());
+}
+
 TEST_F(SettingsTree, UnknownKeysAndBadValuesAreNamed) {
   auto message = [&](const nlohmann::json& j) {
     try {
