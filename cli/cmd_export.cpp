@@ -30,7 +30,7 @@ struct ExportCommandOptions {
   bool simplify = false;
   bool footprints = false;
   bool allow_incomplete = false;
-  geo::ExportSettings settings;
+  geo::ExportSettings settings;  // the flags, typed for CLI11 and --help; they go into the tree
   SettingsOptions tree;
 };
 
@@ -69,19 +69,23 @@ CommandRunner registerExportCommand(CLI::App& app) {
                 "Export a route that does not cover every task cell");
   addSettingsOptions(*cmd, options->tree);
   return [options, cmd](Terminal& terminal) {
-    // The settings tree (--config, --set export.*) first; flags given on this command win.
+    // The settings tree (--config, --set export.*) first; a flag given on this command is its
+    // export.* setting set last, checked by the registry like any other.
     AllSettings tree;
     grid::SettingsRegistry registry;
     registerAllSettings(registry, tree);
     loadSettings(options->tree, registry);
-    geo::ExportSettings settings = tree.export_settings;
-    if (cmd->count("--altitude")) settings.altitude_m = options->settings.altitude_m;
-    if (cmd->count("--speed")) settings.speed_m_s = options->settings.speed_m_s;
-    if (cmd->count("--spray-command")) settings.spray_command = options->settings.spray_command;
-    if (cmd->count("--servo-channel")) settings.servo_channel = options->settings.servo_channel;
-    if (cmd->count("--max-items")) {
-      settings.max_mission_items = options->settings.max_mission_items;
+    for (const auto& [flag, key] : {std::pair{"--altitude", "export.altitude_m"},
+                                    std::pair{"--speed", "export.speed_m_s"},
+                                    std::pair{"--spray-command", "export.spray_command"},
+                                    std::pair{"--servo-channel", "export.servo_channel"},
+                                    std::pair{"--max-items", "export.max_mission_items"}}) {
+      if (cmd->count(flag)) {
+        registry.applyOverride(std::string(key) + "=" + cmd->get_option(flag)->as<std::string>(),
+                               flag);
+      }
     }
+    const geo::ExportSettings& settings = tree.export_settings;
     geo::ExportOptions export_options;
     export_options.format = options->format.empty()
                                 ? geo::exportFormatFromPath(options->output)

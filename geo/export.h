@@ -14,7 +14,7 @@
 namespace hcpp::geo {
 
 // Everything an export needs beyond the route. One struct so the project-wide settings tree can
-// hold it under "export"; to_json/from_json below give its JSON form.
+// hold it under "export".
 struct ExportSettings {
   double altitude_m = 3.0;  // flight altitude above home; spray UAVs work 2-4 m over the crop
   double speed_m_s = 4.0;   // cruise speed, for the mission and the legs' estimated times
@@ -33,15 +33,13 @@ struct ExportSettings {
   int max_mission_items = 700;
 };
 
-void to_json(nlohmann::json& json, const ExportSettings& settings);
-// Throws InputError naming an unknown key or a bad value ("export.altitude_m: ..."); on error
-// `settings` is unchanged.
-void from_json(const nlohmann::json& json, ExportSettings& settings);
-// Throws InputError (prefixed with `source`) when a value is out of range.
-void validateExportSettings(const ExportSettings& settings, const std::string& source);
-// Binds the fields to the project-wide settings tree as "export.<key>", with the same ranges
-// validateExportSettings enforces, so `--config` and `--set export.altitude_m=4` reach them.
+// Binds the fields to the project-wide settings tree as "export.<key>" with their ranges, so
+// `--config` and `--set export.altitude_m=4` reach them; the tree is their one JSON form.
 void registerExportSettings(grid::SettingsRegistry& registry, ExportSettings& settings);
+// Throws InputError (prefixed with `source`, naming the setting) when a value breaks the ranges
+// registerExportSettings binds, or transit_speed_m_s is neither 0 nor a speed. For settings that
+// did not come through the tree (exportRoute checks its options with it).
+void validateExportSettings(const ExportSettings& settings, const std::string& source);
 
 enum class ExportFormat { GeoJson, Kml, Gpkg, Plan, Waypoints };
 

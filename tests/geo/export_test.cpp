@@ -1126,23 +1126,48 @@ TEST_F(ExportTest, BadInputsThrowAndWriteNothing) {
   EXPECT_TRUE(filesInDir().empty());
 }
 
+// The settings tree is the export settings' one JSON form and their one set of rules.
 TEST_F(ExportTest, SettingsRoundTripAndRejectUnknownKeysByName) {
   ExportSettings settings;
+  grid::SettingsRegistry registry;
+  registerExportSettings(registry, settings);
   settings.altitude_m = 5.5;
   settings.spray_command = "sprayer";
-  const nlohmann::json json = settings;
-  const ExportSettings back = json.get<ExportSettings>();
+  const nlohmann::json json = registry.toJson();
+  ExportSettings back;
+  grid::SettingsRegistry back_registry;
+  registerExportSettings(back_registry, back);
+  back_registry.applyJson(json, "c.json");
   EXPECT_EQ(back.altitude_m, 5.5);
   EXPECT_EQ(back.spray_command, "sprayer");
   EXPECT_EQ(back.max_mission_items, 700);
   try {
-    nlohmann::json({{"altitude_m", 4}, {"altitud", 3}}).get<ExportSettings>();
+    back_registry.applyJson({{"export", {{"altitude_m", 4}, {"altitud", 3}}}}, "c.json");
     FAIL() << "unknown key accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("export.altitud"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(nlohmann::json({{"spray_command", "pump"}}).get<ExportSettings>(), InputError);
-  EXPECT_THROW(nlohmann::json({{"speed_m_s", "fast"}}).get<ExportSettings>(), InputError);
+  EXPECT_THROW(back_registry.applyJson({{"export", {{"spray_command", "pump"}}}}, "c.json"),
+               InputError);
+  EXPECT_THROW(back_registry.applyJson({{"export", {{"speed_m_s", "fast"}}}}, "c.json"),
+               InputError);
+
+  // Settings made in code are checked by the same ranges, plus the rule a range cannot say.
+  ExportSettings low;
+  low.altitude_m = -1;
+  try {
+    validateExportSettings(low, "export");
+    FAIL() << "altitude -1 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("export.altitude_m"), std::string::npos) << e.what();
+  }
+  ExportSettings transit;
+  transit.transit_speed_m_s = 0.05;  // within 0..50, but neither 0 nor a speed
+  EXPECT_THROW(validateExportSettings(transit, "export"), InputError);
+  transit.transit_speed_m_s = 0;
+  EXPECT_NO_THROW(validateExportSettings(transit, "export"));
+  transit.speed_m_s = std::nan("");
+  EXPECT_THROW(validateExportSettings(transit, "export"), InputError);
 }
 
 TEST_F(ExportTest, SettingsJoinTheProjectSettingsTree) {
@@ -1154,7 +1179,8 @@ TEST_F(ExportTest, SettingsJoinTheProjectSettingsTree) {
   EXPECT_EQ(settings.altitude_m, 5.0);
   EXPECT_EQ(settings.spray_command, "sprayer");
   EXPECT_THROW(registry.applyOverride("export.altitude_m=0", "--set"), InputError);
-  EXPECT_EQ(registry.toJson().at("export"), nlohmann::json(settings));
+  EXPECT_EQ(registry.toJson().at("export").at("altitude_m"), 5.0);
+  EXPECT_EQ(registry.toJson().at("export").at("spray_command"), "sprayer");
 }
 
 TEST_F(ExportTest, FormatComesFromTheExtensionOrTheOption) {
