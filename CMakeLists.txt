@@ -50,7 +50,7 @@ endif()
 add_library(hcpp_warnings INTERFACE)
 target_compile_options(hcpp_warnings INTERFACE -Wall -Wextra)
 
-# Modules, in dependency order: grid <- geo, grid <- planner, all <- cli.
+# Modules, in dependency order: grid <- geo, grid <- planner <- planner/rl <- solve, all <- cli.
 add_subdirectory(grid)
 add_subdirectory(geo)
 add_subdirectory(planner)

@@ -75,11 +75,11 @@ CommandRunner registerExportCommand(CLI::App& app) {
     grid::SettingsRegistry registry;
     registerAllSettings(registry, tree);
     loadSettings(options->tree, registry);
-    for (const auto& [flag, key] : {std::pair{"--altitude", "export.altitude_m"},
-                                    std::pair{"--speed", "export.speed_m_s"},
-                                    std::pair{"--spray-command", "export.spray_command"},
-                                    std::pair{"--servo-channel", "export.servo_channel"},
-                                    std::pair{"--max-items", "export.max_mission_items"}}) {
+    for (const auto& [flag, key] :
+         {std::pair{"--altitude", "export.altitude_m"}, std::pair{"--speed", "export.speed_m_s"},
+          std::pair{"--spray-command", "export.spray_command"},
+          std::pair{"--servo-channel", "export.servo_channel"},
+          std::pair{"--max-items", "export.max_mission_items"}}) {
       if (cmd->count(flag)) {
         registry.applyOverride(std::string(key) + "=" + cmd->get_option(flag)->as<std::string>(),
                                flag);

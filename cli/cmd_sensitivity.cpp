@@ -127,8 +127,7 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
     std::ostringstream md;
     md << "# hcpp sensitivity: " << o->algo << " on " << o->map_path << "\n\n"
        << "One setting at a time moved by +-" << 100 * o->delta << " %; seed " << o->seed << ", "
-       << base.rl.training.steps
-       << " training steps per variant; greedy routes, no repair.\n\n"
+       << base.rl.training.steps << " training steps per variant; greedy routes, no repair.\n\n"
        << "| variant | value | complete | covered | coverage efficiency | redundancy | path length "
           "|\n|---|---|---|---|---|---|---|\n";
     int index = 0;
@@ -165,9 +164,8 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
         route = grid::readRouteFile(request.route_path);
         terminal.err << "kept from an earlier run\n";
       } else {
-        const planner::rl::TrainRequest train_request =
-            makeTrainRequest(settings, map, o->map_path, o->algo, o->seed, 0,
-                             request.options.model_path);
+        const planner::rl::TrainRequest train_request = makeTrainRequest(
+            settings, map, o->map_path, o->algo, o->seed, 0, request.options.model_path);
         planner::rl::TrainCallbacks callbacks;
         callbacks.progress = tenthsProgress(terminal.err, false);
         const planner::rl::TrainResult trained = planner::rl::train(train_request, stop, callbacks);

@@ -8,7 +8,9 @@
 
 namespace hcpp::solve {
 
-void registerAllPlanners() { planner::rl::registerLearnedPlanners(); }
+void registerAllPlanners() {
+  planner::rl::registerLearnedPlanners();
+}
 
 SolveResult solve(const SolveRequest& request, const planner::StopCondition& stop) {
   registerAllPlanners();

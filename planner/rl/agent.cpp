@@ -321,7 +321,6 @@ auto wrapTorch(const std::string& path, F&& f) -> decltype(f()) {
   }
 }
 
-
 // One long-lived thread that runs torch jobs beside the caller's (the target network's forward
 // during an update). A pool thread of torch's would do, but libtorch 1.13's C++ API exposes only
 // at::launch, whose inter-op pool may also run other work; this keeps the job on its own core.

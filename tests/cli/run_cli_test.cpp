@@ -161,8 +161,8 @@ TEST_F(RunCli, ATinyBatteryExitsThreeWithTheReasonAndWritesNoMission) {
   }
   EXPECT_NE(readAll(out + "/summary.md").find("No mission was written"), std::string::npos);
   // A rerun reuses the route (the one resume rule) and decides on it the same way: exit 3.
-  const CommandResult again = runHcppBinary("run " + sampleArgs() +
-                                            " --algo tsp --set uav.battery_wh=20 -o " + out);
+  const CommandResult again =
+      runHcppBinary("run " + sampleArgs() + " --algo tsp --set uav.battery_wh=20 -o " + out);
   EXPECT_EQ(again.exit_code, 3) << again.err;
   EXPECT_NE(again.err.find("== route: up to date, skipped"), std::string::npos) << again.err;
   EXPECT_NE(again.err.find("no mission written"), std::string::npos) << again.err;

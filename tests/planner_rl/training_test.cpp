@@ -343,8 +343,7 @@ TEST(LearnedPlanners, TheRegistryRefusesALearnedPlannerWithoutAModel) {
       makePlanner(algo)->plan(problem, StopCondition());
       ADD_FAILURE() << algo << " planned without a model";
     } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("needs a trained model"), std::string::npos)
-          << e.what();
+      EXPECT_NE(std::string(e.what()).find("needs a trained model"), std::string::npos) << e.what();
     }
   }
   // A classical planner is given none of a learned planner's options.

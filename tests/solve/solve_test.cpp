@@ -124,8 +124,8 @@ TEST_F(Solve, OneResumeRule) {
   const std::string output = write("out.txt", "out");
   book.done("stage", signature);
   EXPECT_TRUE(book.upToDate("stage", signature, {input}, {output}));
-  EXPECT_FALSE(book.upToDate("stage", {{"seed", 1}}, {input}, {output}));  // other options
-  EXPECT_FALSE(book.upToDate("other", signature, {input}, {output}));      // never recorded
+  EXPECT_FALSE(book.upToDate("stage", {{"seed", 1}}, {input}, {output}));     // other options
+  EXPECT_FALSE(book.upToDate("other", signature, {input}, {output}));         // never recorded
   EXPECT_FALSE(book.upToDate("stage", signature, {path("gone")}, {output}));  // missing input
   EXPECT_FALSE(book.upToDate("stage", signature, {input}, {output, path("gone")}));
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
