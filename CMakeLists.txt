@@ -50,10 +50,11 @@ endif()
 add_library(hcpp_warnings INTERFACE)
 target_compile_options(hcpp_warnings INTERFACE -Wall -Wextra)
 
-# Modules, in dependency order: grid <- geo, grid <- planner, all <- cli.
+# Modules, in dependency order: grid <- geo, grid <- planner <- planner/rl <- solve, all <- cli.
 add_subdirectory(grid)
 add_subdirectory(geo)
 add_subdirectory(planner)
+add_subdirectory(solve)
 add_subdirectory(cli)
 
 if(HCPP_FUZZ)

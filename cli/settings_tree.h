@@ -1,7 +1,8 @@
 #pragma once
-// The program-wide settings tree: every module's settings structs bound to one registry, filled
-// from --config FILE and --set KEY=VALUE in that order. Later modules (RL, export) add their
-// sections here.
+// The program-wide settings tree: every module's settings structs (planner, observation,
+// network/training, export, taskmap.sl2p_dir) bound to one registry, filled from the defaults,
+// --preset, --config FILE and --set KEY=VALUE in that order. A module's new section is bound in
+// registerAllSettings.
 #include <string>
 #include <vector>
 
@@ -40,5 +41,9 @@ void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings
 // Defaults, then the preset, then the config file, then each --set; throws InputError naming the
 // file or option.
 void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& registry);
+
+// `--steps N` of train, run, compare and sensitivity is training.steps=N in the tree (after
+// loadSettings; 0 = not given), so what a run records is what it trained with.
+void applyStepsOption(long steps, grid::SettingsRegistry& registry);
 
 }  // namespace hcpp::cli
