@@ -8,6 +8,7 @@ add_library(hcpp_cli STATIC
   app.cpp
   interrupt.cpp
   route_check.cpp
+  route_summary.cpp
   settings_tree.cpp
   task_map_loader.cpp
   taskmap_stage.cpp
