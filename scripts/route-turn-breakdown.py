@@ -74,6 +74,14 @@ def main(path):
         before = (p["cells"][0][0] - dr, p["cells"][0][1] - dc)
         split += level.get(before) == p["level"] and when[before] < p["first"]
     m = route["metrics"]
+    # This script repeats planner/metrics.cpp's rules to split the counts; refuse to report if
+    # the two disagree on the totals.
+    if m.get("manoeuvres", -1) >= 0 and spraying + away != m["manoeuvres"]:
+        sys.exit(f"{path}: counted {spraying + away} turns, route.json says {m['manoeuvres']}; "
+                 "this script no longer matches planner/metrics.cpp")
+    if m.get("passes", -1) >= 0 and len(passes) != m["passes"]:
+        sys.exit(f"{path}: counted {len(passes)} passes, route.json says {m['passes']}; "
+                 "this script no longer matches planner/metrics.cpp")
     sorties = m.get("sorties", 0)
     print(f"{path}: {m.get('manoeuvres')} turns ({spraying} while spraying, {away} on the ways "
           f"out and home: {away / max(sorties, 1):.1f} per sortie over {sorties} sorties); "
