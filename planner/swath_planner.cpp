@@ -473,9 +473,9 @@ class TransitFinder {
     const int start = map_.index(from), goal = map_.index(to);
     // Cost factor of entering cell ni (the goal itself is never a detour).
     const auto factorOf = [&](int ni) {
-      if (ni == goal || !map_.isTask(map_.cellOf(ni))) return 1.0;
+      if (ni == goal) return 1.0;
       const Cell nb = map_.cellOf(ni);
-      if (!env_.isReachable(nb)) return 1.0;
+      if (!map_.isTask(nb) || !env_.isReachable(nb)) return 1.0;
       if (env_.isCovered(nb)) return 1.0 + sprayed;
       return map_.level(nb) == level ? 1.0 + uncovered : 1.0;
     };
