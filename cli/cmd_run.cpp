@@ -52,6 +52,7 @@ struct RunOptions {
   long steps = 0;
   std::uint64_t seed = 0;
   std::string model;
+  std::string search = "greedy";
   bool no_repair = false;
   bool allow_incomplete = false;
   int threads = 1;  // 2 measured slower: the layers are too small to split (docs/benchmarks.md)
@@ -77,6 +78,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
       ->check(nonNegativeNumber())  // "-1" would wrap to 2^64-1 silently
       ->capture_default_str();
   cmd->add_option("--model", o->model, "Trained model to plan with (skips training)");
+  cmd->add_option("--search", o->search,
+                  "Learned algorithms: greedy, or beam:W, a Q-guided beam search of width W")
+      ->capture_default_str();
   cmd->add_flag("--no-repair", o->no_repair, "Do not finish an incomplete learned route with tsp");
   cmd->add_flag("--allow-incomplete", o->allow_incomplete,
                 "Write missions and exit 0 even when the route leaves task cells uncovered");
@@ -94,6 +98,15 @@ CommandRunner registerRunCommand(CLI::App& app) {
     const bool learned = planner::isLearnedPlanner(o->algo);
     if (!learned && !o->model.empty()) {
       throw CLI::ValidationError("--model", "--algo " + o->algo + " does not use a model");
+    }
+    if (!learned && o->search != "greedy") {
+      throw CLI::ValidationError("--search", "--algo " + o->algo + " is not a learned planner");
+    }
+    int beam_width = 0;
+    try {
+      beam_width = planner::parseSearch(o->search);
+    } catch (const InputError& e) {
+      throw CLI::ValidationError(e.what());
     }
     AllSettings settings;
     grid::SettingsRegistry registry;
@@ -227,6 +240,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     request.algorithm = o->algo;
     request.options.model_path = model;
     request.options.repair = learned && !o->no_repair;
+    request.options.beam_width = beam_width;
     request.settings = settings.planner;
     request.settings_tree = registry.toJson();
     request.seed = o->seed;

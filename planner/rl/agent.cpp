@@ -106,17 +106,13 @@ struct ViewEncoderImpl : nn::Module {
 };
 TORCH_MODULE(ViewEncoder);
 
-// One expert of Eq. 11: a feature transform with its own value and advantage heads.
+// The parameters of one expert of Eq. 11: a feature transform with its own value and advantage
+// heads. QNet::expertQValues runs all experts at once.
 struct ExpertImpl : nn::Module {
   ExpertImpl(int in, int hidden) {
     transform = register_module("transform", nn::Linear(in, hidden));
     value = register_module("value", nn::Linear(hidden, 1));
     advantage = register_module("advantage", nn::Linear(hidden, kActions));
-  }
-  Tensor forward(const Tensor& h) {
-    const Tensor t = torch::relu(transform(h));
-    const Tensor a = advantage(t);
-    return value(t) + a - a.mean(1, true);  // Eq. 9 per expert
   }
   nn::Linear transform{nullptr}, value{nullptr}, advantage{nullptr};
 };
@@ -166,6 +162,9 @@ struct QNetImpl : nn::Module {
     }
     experts = register_module("experts", nn::ModuleList());
     for (int e = 0; e < n.experts; ++e) experts->push_back(Expert(state_width, n.expert_hidden));
+    if (n.shared_expert) {
+      shared_expert = register_module("shared_expert", Expert(state_width, n.expert_hidden));
+    }
     gate_down = register_module(
         "gate_down", nn::Linear(nn::LinearOptions(state_width, n.gate_rank).bias(false)));
     gate_up = register_module("gate_up", nn::Linear(n.gate_rank, n.experts));
@@ -240,12 +239,40 @@ struct QNetImpl : nn::Module {
     } else {
       h = f.select(1, frames - 1);
     }
-    std::vector<Tensor> qs;
-    for (const auto& module : *experts) qs.push_back(module->as<Expert>()->forward(h));
-    const Tensor q_experts = torch::stack(qs, 1);               // [N, E, A]
+    const Tensor q_experts = expertQValues(h);                  // [N, E (+1 shared), A]
     out.gate = torch::softmax(gate_up(gate_down(h)) / tau, 1);  // Eq. 12-13
-    out.q = (out.gate.unsqueeze(-1) * q_experts).sum(1);        // Eq. 11
+    const int64_t gated = out.gate.size(1);
+    out.q = (out.gate.unsqueeze(-1) * q_experts.narrow(1, 0, gated)).sum(1);  // Eq. 11
+    if (shared_expert) out.q = out.q + q_experts.select(1, gated);
     return out;
+  }
+
+  // Every expert's Q-values (Eq. 9 per expert) as two batched products instead of three small
+  // products per expert: one over the experts' transforms laid side by side and one over their
+  // value and advantage heads. The parameters stay per expert (what model files hold); only
+  // their views are joined here. The same values as one expert at a time up to float rounding
+  // (the summation order differs), in fewer ops.
+  // The shared expert, if any, comes last.
+  Tensor expertQValues(const Tensor& h) {
+    std::vector<Tensor> w1, b1, w2, b2;
+    const auto add = [&](const ExpertImpl& e) {
+      w1.push_back(e.transform->weight);
+      b1.push_back(e.transform->bias);
+      w2.push_back(torch::cat({e.value->weight, e.advantage->weight}, 0));  // [1+A, hidden]
+      b2.push_back(torch::cat({e.value->bias, e.advantage->bias}, 0));
+    };
+    for (const auto& module : *experts) add(*module->as<Expert>());
+    if (shared_expert) add(*shared_expert);
+    const int64_t count = static_cast<int64_t>(w1.size());
+    const Tensor t = torch::relu(torch::nn::functional::linear(h, torch::cat(w1, 0), torch::cat(b1, 0)))
+                         .view({h.size(0), count, -1});                       // [N, E, hidden]
+    const Tensor heads = torch::stack(w2, 0);                                 // [E, 1+A, hidden]
+    const Tensor out = torch::matmul(t.transpose(0, 1), heads.transpose(1, 2))  // [E, N, 1+A]
+                           .transpose(0, 1) +
+                       torch::stack(b2, 0);                                   // [N, E, 1+A]
+    const Tensor v = out.narrow(2, 0, 1);
+    const Tensor a = out.narrow(2, 1, kActions);
+    return v + a - a.mean(2, true);
   }
 
   AgentSpec spec;
@@ -255,6 +282,7 @@ struct QNetImpl : nn::Module {
   nn::Linear frame_fc{nullptr}, q_head{nullptr}, value{nullptr}, advantage{nullptr};
   nn::LSTM lstm{nullptr};
   nn::ModuleList experts{nullptr};
+  Expert shared_expert{nullptr};
   nn::Linear gate_down{nullptr}, gate_up{nullptr};
 };
 TORCH_MODULE(QNet);

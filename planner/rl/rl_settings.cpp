@@ -55,6 +55,9 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
             "MoE-D3QN: Bi-LSTM over the frames (false: last frame's features, an ablation)");
   r.addInt("network.lstm_hidden", &n.lstm_hidden, 1, 4096, "MoE-D3QN: LSTM width per direction");
   r.addInt("network.experts", &n.experts, 1, 64, "MoE-D3QN: number of experts E");
+  r.addBool("network.shared_expert", &n.shared_expert,
+            "MoE-D3QN: one more expert at full weight for every state beside the gated ones, "
+            "Q = Q_shared + sum_e g_e Q_e (it learns from every update's whole error)");
   r.addInt("network.expert_hidden", &n.expert_hidden, 1, 65536,
            "MoE-D3QN: each expert's feature transform width");
   r.addInt("network.gate_rank", &n.gate_rank, 1, 4096, "MoE-D3QN: rank r of the low-rank gate");

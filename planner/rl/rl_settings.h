@@ -46,6 +46,11 @@ struct NetworkSettings {
   // frame's view without it passing through the LSTM's gates (docs/algorithms.md).
   bool frame_skip = true;
   int experts = 4;  // E
+  // One more expert beside the gated ones that every state uses at full weight, Q = Q_shared +
+  // sum_e g_e Q_e (shared-expert isolation, DeepSeekMoE, Dai et al. 2024). A gated expert
+  // learns from its gate's share of each state's error only, so with four experts the value
+  // function learns about four times slower than a plain head; the shared one gets it all.
+  bool shared_expert = false;
   int expert_hidden = 128;
   int gate_rank = 8;  // r of the low-rank gate h -> r -> E
 };

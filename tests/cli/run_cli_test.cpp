@@ -184,6 +184,14 @@ TEST_F(RunCli, BadArguments) {
                                       path("o"));
   EXPECT_EQ(model.exit_code, 1);
   EXPECT_NE(model.err.find("does not use a model"), std::string::npos) << model.err;
+  CommandResult search = runHcppBinary("run " + sampleArgs() + " --algo tsp --search beam:4 -o " +
+                                       path("o"));
+  EXPECT_EQ(search.exit_code, 1);
+  EXPECT_NE(search.err.find("--search"), std::string::npos) << search.err;
+  CommandResult width = runHcppBinary("run " + sampleArgs() + " --algo moe-d3qn --search beam:x -o " +
+                                      path("o"));
+  EXPECT_EQ(width.exit_code, 1);
+  EXPECT_FALSE(std::filesystem::exists(path("o") + "/taskmap.tif"));
   CommandResult missing = runHcppBinary("run " + path("none.tif") + " --algo tsp -o " + path("o2"));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(path("o2") + "/taskmap.tif"));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <map>
 #include <numeric>
 #include <random>
 
@@ -220,6 +221,29 @@ TEST(Gradients, ReachEveryExpertTheGateAndTheLstm) {
   for (const char* group : {"grid_encoder", "frame_fc", "lstm", "experts.0", "experts.1",
                             "experts.2", "gate_down", "gate_up"}) {
     EXPECT_NE(std::find(seen.begin(), seen.end(), group), seen.end()) << group;
+  }
+}
+
+// The shared expert (network.shared_expert) learns beside the gated ones, which still learn,
+// and the gate still mixes only the gated experts.
+TEST(Gradients, ReachTheSharedExpertAndEveryGatedOne) {
+  Fixture f;
+  AgentSpec spec = f.spec(Algorithm::MoeD3qn);
+  spec.network.shared_expert = true;
+  Agent agent(spec, 4);
+  const std::vector<float> gate = agent.gateWeights(f.states(3, 2, 1), 1.0);
+  EXPECT_EQ(gate.size(), std::size_t(2 * spec.network.experts));
+  ReplayBuffer replay = f.randomWalkReplay(3, 100, 2);
+  std::mt19937_64 rng(2);
+  Batch batch;
+  replay.sample(32, rng, batch);
+  agent.learn(batch, 1.0);
+  std::map<std::string, double> norms;
+  for (const auto& [group, norm] : agent.gradientNorms()) norms[group] = norm;
+  ASSERT_TRUE(norms.count("shared_expert"));
+  EXPECT_GT(norms["shared_expert"], 0.0);
+  for (int e = 0; e < spec.network.experts; ++e) {
+    EXPECT_GT(norms["experts." + std::to_string(e)], 0.0) << e;
   }
 }
 
