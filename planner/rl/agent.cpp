@@ -564,6 +564,19 @@ LearnStats Agent::learn(const Batch& batch, double tau, bool diagnostics) {
       q_taken, target_values, torch::nn::functional::HuberLossFuncOptions().delta(t.huber_delta));
   LearnStats stats;
   stats.loss = loss.item<double>();
+  const int64_t demonstrated = std::min<int64_t>(batch.demonstrations, n);
+  if (demonstrated > 0 && t.demo_weight > 0) {
+    // DQfD's large-margin loss on the demonstrated transitions: zero once the demonstrated
+    // move's Q exceeds every other move's by the margin.
+    const Tensor q_demo = out.q.narrow(0, 0, demonstrated);
+    const Tensor taken = actions.narrow(0, 0, demonstrated);
+    const Tensor margins =
+        torch::full_like(q_demo, t.demo_margin).scatter(1, taken, 0.0);
+    const Tensor margin_loss =
+        (std::get<0>((q_demo + margins).max(1)) - q_demo.gather(1, taken).squeeze(1)).mean();
+    stats.margin_loss = margin_loss.item<double>();
+    loss = loss + t.demo_weight * margin_loss;
+  }
   if (out.gate.defined()) {
     // Load balancing: E * sum_e (mean usage_e)^2 - 1, 0 when the batch uses experts evenly.
     const Tensor usage = out.gate.mean(0);

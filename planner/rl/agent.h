@@ -29,6 +29,7 @@ struct AgentSpec {
 struct LearnStats {
   double loss = 0.0;           // TD (Huber) loss
   double balance_loss = 0.0;   // load-balancing term (MoE only)
+  double margin_loss = 0.0;    // DQfD margin loss on the batch's demonstrations (0 without)
   double expert_entropy = 0.0; // entropy of the batch-mean gate weights (MoE only), nats
   // Filled only when learn() is asked for diagnostics (they cost a few extra reductions).
   double q_mean = 0.0;        // mean Q(s, a) of the batch's actions

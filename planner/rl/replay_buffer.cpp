@@ -124,13 +124,15 @@ void ReplayBuffer::appendHistory(std::int64_t frame_id, StateBatch& out) const {
   ++out.batch;
 }
 
-void ReplayBuffer::sample(int batch_size, std::mt19937_64& rng, Batch& out) const {
-  out.state.clear(history_);
-  out.next.clear(history_);
-  out.actions.clear();
-  out.returns.clear();
-  out.discounts.clear();
-  out.next_masks.clear();
+void ReplayBuffer::sample(int batch_size, std::mt19937_64& rng, Batch& out, bool append) const {
+  if (!append) {
+    out.state.clear(history_);
+    out.next.clear(history_);
+    out.actions.clear();
+    out.returns.clear();
+    out.discounts.clear();
+    out.next_masks.clear();
+  }
   std::uniform_int_distribution<std::int64_t> pick(0, count_ - 1);
   for (int i = 0; i < batch_size; ++i) {
     const Transition& t = transitions_[pick(rng)];

@@ -30,6 +30,7 @@ struct Batch {
   std::vector<float> returns;    // n-step discounted reward sum
   std::vector<float> discounts;  // gamma^k, 0 when the episode really ended inside the n steps
   std::vector<std::uint8_t> next_masks;  // bit a set: move a is valid in the next state
+  int demonstrations = 0;  // the first this many transitions are demonstrated (margin loss)
 };
 
 struct Transition {
@@ -77,8 +78,9 @@ class ReplayBuffer {
   std::int64_t addFrame(const Frame& frame, bool episode_start);
   void addTransition(const Transition& t);
   int size() const { return static_cast<int>(count_); }
-  // Uniform sample with replacement.
-  void sample(int batch_size, std::mt19937_64& rng, Batch& out) const;
+  // Uniform sample with replacement; `append` adds to `out` instead of replacing it (a batch
+  // drawn from two buffers). Neither touches out.demonstrations.
+  void sample(int batch_size, std::mt19937_64& rng, Batch& out, bool append = false) const;
 
   // Everything as bytes (for checkpoints) and back; throws InputError on a mismatch.
   std::vector<std::uint8_t> serialize() const;

@@ -110,6 +110,15 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
               "stop training once a greedy evaluation is complete with a path at most this "
               "times the map's coverage bound (1: at the bound, where no route is shorter; 0: "
               "never)");
+  r.addDouble("training.demo_share", &t.demo_share, 0, 1,
+              "share of each batch drawn from a tsp demonstration of the map, with DQfD's "
+              "large-margin loss on it (0: no demonstrations)");
+  r.addDouble("training.demo_margin", &t.demo_margin, 0, 1e6,
+              "DQfD margin: how far the demonstrated move's Q must lie above the others'");
+  r.addDouble("training.demo_weight", &t.demo_weight, 0, 1e6,
+              "weight of DQfD's margin loss beside the TD loss");
+  r.addInt("training.demo_pretrain", &t.demo_pretrain, 0, 100000000,
+           "with demonstrations: updates on them alone before the first environment step");
   r.addInt("training.checkpoint_every", &t.checkpoint_every, 0, 2000000000,
            "environment steps between checkpoints (0: only at the end and on Ctrl-C)");
   r.addDouble("training.checkpoint_minutes", &t.checkpoint_minutes, 0, 1e6,

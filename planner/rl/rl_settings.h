@@ -89,6 +89,14 @@ struct TrainingSettings {
   // Training ends early once a greedy evaluation is complete within this factor of the map's
   // coverage bound (1: at the bound, where no route can be shorter; 0: never).
   double stop_at_bound = 1.0;
+  // Demonstrations from the tsp planner (DQfD, Hester et al. 2018), off at 0: the tsp route on
+  // the training map is flown once into a replay of its own, which is never overwritten; this
+  // share of every batch is drawn from it, and on those transitions a large-margin loss
+  // max_a [Q(s,a) + margin (a != a_E)] - Q(s,a_E) pushes the demonstrated move above the rest.
+  double demo_share = 0.0;
+  double demo_margin = 0.8;   // l(a_E, a) of the margin loss
+  double demo_weight = 1.0;   // lambda of the margin loss beside the TD loss
+  int demo_pretrain = 1000;   // updates on demonstrations alone before the first step
 };
 
 struct RlSettings {

@@ -85,13 +85,15 @@ RolloutOutcome greedyRollout(Environment& env, const ObservationBuilder& builder
 namespace {
 
 // RouteExecutor::flyTo on an environment we already have: A* legs, re-planned after a trip.
-bool flyTo(Environment& env, PathFinder& paths, grid::Cell target, const StopCondition& stop) {
+bool flyTo(Environment& env, PathFinder& paths, grid::Cell target, const StopCondition& stop,
+           std::vector<grid::Move>* issued) {
   while (!env.done() && env.position() != target) {
     if (stop.shouldStop()) return false;
     if (env.isCovered(target)) return true;
     const std::vector<grid::Move> path = paths.shortestPath(env.position(), target);
     for (grid::Move m : path) {
       const grid::Cell expected = grid::step(env.position(), m);
+      if (issued) issued->push_back(m);
       env.step(m);
       if (env.done()) return false;
       if (env.position() != expected) break;
@@ -103,7 +105,8 @@ bool flyTo(Environment& env, PathFinder& paths, grid::Cell target, const StopCon
 
 }  // namespace
 
-void repairWithTsp(Environment& env, const StopCondition& stop) {
+void repairWithTsp(Environment& env, const StopCondition& stop,
+                   std::vector<grid::Move>* issued) {
   const grid::TaskMap& map = env.map();
   const TspSettings& tsp = env.settings().tsp;
   PathFinder paths(map);
@@ -120,7 +123,7 @@ void repairWithTsp(Environment& env, const StopCondition& stop) {
     improveOpenPath(order, distances, tsp.neighbours, tsp.improvement_rounds,
                     [&] { return stop.shouldStop(); });
     for (std::size_t i = 1; i < order.size(); ++i) {
-      if (!flyTo(env, paths, cells[order[i]], stop)) break;
+      if (!flyTo(env, paths, cells[order[i]], stop, issued)) break;
     }
     if (env.currentLevel() == level) break;  // no progress possible
   }

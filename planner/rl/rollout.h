@@ -2,6 +2,7 @@
 // Greedy rollouts of a trained agent (planning and the trainer's evaluations), and finishing an
 // unfinished flight with the tsp tour (--repair). No torch here.
 #include <deque>
+#include <vector>
 
 #include "planner/environment.h"
 #include "planner/observation.h"
@@ -46,6 +47,9 @@ RolloutOutcome greedyRollout(Environment& env, const ObservationBuilder& builder
 
 // Covers what is left with the tsp planner's tour (per level in priority order, nearest
 // neighbour + 2-opt/Or-opt over geodesic distances) from the UAV's current state.
-void repairWithTsp(Environment& env, const StopCondition& stop);
+// `issued`, when given, receives every move handed to env.step (not the station trips the
+// environment flies by itself), so the flight can be replayed in a fresh environment.
+void repairWithTsp(Environment& env, const StopCondition& stop,
+                   std::vector<grid::Move>* issued = nullptr);
 
 }  // namespace hcpp::planner::rl

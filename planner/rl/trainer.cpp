@@ -1,6 +1,8 @@
 #include "planner/rl/trainer.h"
 
+#include <algorithm>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <deque>
 #include <random>
@@ -151,6 +153,49 @@ nlohmann::json metricsJson(const grid::Route& route, long step, double tau) {
           {"recharges", m.recharges}};
 }
 
+// DQfD's demonstrations: the tsp tour of `map` from episode 0's start, flown once in a fresh
+// environment into a replay of its own with the trainer's n-step returns and reward scale.
+std::unique_ptr<ReplayBuffer> tspDemonstrations(const grid::TaskMap& map,
+                                                const PlannerSettings& planner_settings,
+                                                std::uint64_t seed, const AgentSpec& spec,
+                                                const ObservationBuilder& builder) {
+  const TrainingSettings& t = spec.training;
+  Environment tour(map, planner_settings, seed);
+  tour.reset(seed);
+  std::vector<grid::Move> moves;
+  repairWithTsp(tour, StopCondition(), &moves);
+  auto demos = std::make_unique<ReplayBuffer>(spec.shape, static_cast<int>(moves.size()) + 1,
+                                              spec.frames());
+  Environment env(map, planner_settings, seed);
+  env.reset(seed);
+  Observation obs;
+  Frame frame;
+  const auto observe = [&] {
+    builder.build(env, obs);
+    quantise(obs, validMoveMask(env), frame);
+  };
+  observe();
+  std::int64_t current = demos->addFrame(frame, true);
+  std::deque<PendingStep> pending;
+  std::vector<Transition> ready;
+  for (std::size_t i = 0; i < moves.size() && !env.done(); ++i) {
+    const StepResult r = env.step(moves[i]);
+    observe();
+    const std::int64_t next = demos->addFrame(frame, false);
+    pending.push_back({current, static_cast<int>(moves[i]), r.reward * t.reward_scale});
+    ready.clear();
+    takeReadyTransitions(pending, next, t.n_step, t.gamma, r.done,
+                         r.done && isTerminal(r.termination), ready);
+    for (const Transition& one : ready) demos->addTransition(one);
+    current = next;
+  }
+  if (demos->size() == 0) {
+    throw PlanningError("training.demo_share: the tsp planner found no move to demonstrate on "
+                        "this map");
+  }
+  return demos;
+}
+
 // Complete beats incomplete, then more coverage, then higher efficiency.
 bool better(const nlohmann::json& a, const nlohmann::json& b) {
   if (b.is_null()) return true;
@@ -198,6 +243,13 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
   Environment env(map, request.planner, request.seed);
   Agent agent(spec, request.seed);
   ReplayBuffer replay(spec.shape, t.replay_capacity, spec.frames());
+  const std::unique_ptr<ReplayBuffer> demos =
+      t.demo_share > 0 ? tspDemonstrations(map, request.planner, request.seed, spec, builder)
+                       : nullptr;
+  const int demo_count =
+      demos ? std::clamp(static_cast<int>(std::lround(t.demo_share * t.batch_size)), 1,
+                         t.batch_size)
+            : 0;
   std::mt19937_64 rng(request.seed * 0x9E3779B97F4A7C15ull + 1);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const long total = t.steps;
@@ -388,6 +440,20 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     callbacks.progress(p);
   };
 
+  if (demos && step == 0 && updates == 0) {
+    // DQfD's pre-training: the demonstrations alone, the target copied as often per update as
+    // during training, so the first episodes already follow the tour.
+    const int copy_every = std::max(1, t.target_update / t.train_every);
+    for (int i = 0; i < t.demo_pretrain && !stop.shouldStop(); ++i) {
+      demos->sample(t.batch_size, rng, batch);
+      batch.demonstrations = t.batch_size;
+      agent.learn(batch, tauAt(t, 0));
+      ++updates;
+      if (updates % copy_every == 0) agent.copyToTarget();
+    }
+    agent.copyToTarget();
+  }
+
   while (step < total && !result.stopped_at_bound) {
     if (stop.shouldStop()) {
       result.interrupted = true;
@@ -434,7 +500,13 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     current_frame = next_frame;
 
     if (step >= t.warmup_steps && step % t.train_every == 0 && replay.size() >= t.batch_size) {
-      replay.sample(t.batch_size, rng, batch);
+      if (demo_count > 0) {
+        demos->sample(demo_count, rng, batch);  // first: Batch::demonstrations counts from 0
+        replay.sample(t.batch_size - demo_count, rng, batch, /*append=*/true);
+      } else {
+        replay.sample(t.batch_size, rng, batch);
+      }
+      batch.demonstrations = demo_count;
       const LearnStats stats = agent.learn(batch, tau, diagnostics);
       ++updates;
       if (diagnostics) {

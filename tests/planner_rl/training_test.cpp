@@ -93,6 +93,40 @@ TEST(Training, TinyMapLearnsACompleteRouteRandomDoesNot) {
 
 // On a map where the only valid first move covers the only task cell, the first greedy
 // evaluation is at the coverage bound, so training ends there; with the stop off it runs on.
+// DQfD (training.demo_share): the tsp tour flown into its own replay, pre-training on it and a
+// margin loss that ranks the demonstrated move first. After the pre-training and one step, the
+// greedy D3QN route is complete; plain D3QN needs about 20 000 steps on this map (above).
+// MoE-D3QN imitates far more slowly (its margin loss stays near the margin after 500 updates,
+// where D3QN's falls to 0.03; docs/benchmarks.md), so it gets the shared expert, three times the
+// pre-training, 500 steps and a fixed gate temperature: a Q learned at one temperature is not the
+// Q at another, and Eq. 13's schedule would fall from 2 to 0.5 within this short run.
+TEST(Training, TspDemonstrationsGiveACompleteRouteBeforeTraining) {
+  const grid::TaskMap map = tinyMap();
+  for (Algorithm algorithm : {Algorithm::D3qn, Algorithm::MoeD3qn}) {
+    const std::string model = testing::tempPath("tiny_demo.pt");
+    const bool moe = algorithm == Algorithm::MoeD3qn;
+    const int steps = moe ? 500 : 1;
+    TrainRequest request = tinyRequest(map, algorithm, steps, model);
+    request.eval_every = steps;
+    request.rl.training.demo_share = 0.25;
+    request.rl.training.demo_pretrain = moe ? 1500 : 500;
+    request.rl.training.stop_at_bound = 0;
+    if (moe) {
+      request.rl.network.shared_expert = true;
+      request.rl.training.tau_start = request.rl.training.tau_min = 1.0;
+    }
+    const TrainResult result = train(request, StopCondition());
+    EXPECT_EQ(result.steps, steps);
+    EXPECT_GE(result.updates, request.rl.training.demo_pretrain);
+    const PlanResult learned = planWith(algorithmName(algorithm), model, map);
+    EXPECT_EQ(learned.status, PlanStatus::Complete) << algorithmName(algorithm) << ": "
+                                                   << learned.message;
+    const ValidationReport report = validateRoute(map, learned.route, paperSettings());
+    EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+    std::remove(model.c_str());
+  }
+}
+
 TEST(Training, StopsEarlyWhenTheGreedyRouteReachesTheBound) {
   const grid::TaskMap corridor = grid::parseMap("B1\n", "corridor.map");
   TrainRequest request = tinyRequest(corridor, Algorithm::D3qn, 900, "");
