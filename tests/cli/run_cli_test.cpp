@@ -67,9 +67,10 @@ TEST_F(RunCli, FieldBoundaryOnlyGivesOneMissionPerSortieAndAnOperatorsSummary) {
   const int sorties = route["metrics"]["sorties"];
   ASSERT_GT(sorties, 1);  // 0.36 ha cells at 15 L/ha: 7 cells per 40 L tank
   for (int i = 1; i <= sorties; ++i) {
-    char name[32];
-    const int width = std::max(2, static_cast<int>(std::to_string(sorties).size()));
-    std::snprintf(name, sizeof name, "/route.sortie-%0*d.plan", width, i);
+    const std::size_t width = std::max<std::size_t>(2, std::to_string(sorties).size());
+    std::string number = std::to_string(i);
+    number.insert(0, width - number.size(), '0');
+    const std::string name = "/route.sortie-" + number + ".plan";
     ASSERT_TRUE(std::filesystem::exists(out + name)) << name;
     const nlohmann::json plan = nlohmann::json::parse(readAll(out + name));
     const auto& items = plan["mission"]["items"];
