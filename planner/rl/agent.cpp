@@ -264,12 +264,13 @@ struct QNetImpl : nn::Module {
     for (const auto& module : *experts) add(*module->as<Expert>());
     if (shared_expert) add(*shared_expert);
     const int64_t count = static_cast<int64_t>(w1.size());
-    const Tensor t = torch::relu(torch::nn::functional::linear(h, torch::cat(w1, 0), torch::cat(b1, 0)))
-                         .view({h.size(0), count, -1});                       // [N, E, hidden]
-    const Tensor heads = torch::stack(w2, 0);                                 // [E, 1+A, hidden]
+    const Tensor t =
+        torch::relu(torch::nn::functional::linear(h, torch::cat(w1, 0), torch::cat(b1, 0)))
+            .view({h.size(0), count, -1});                                      // [N, E, hidden]
+    const Tensor heads = torch::stack(w2, 0);                                   // [E, 1+A, hidden]
     const Tensor out = torch::matmul(t.transpose(0, 1), heads.transpose(1, 2))  // [E, N, 1+A]
                            .transpose(0, 1) +
-                       torch::stack(b2, 0);                                   // [N, E, 1+A]
+                       torch::stack(b2, 0);                                     // [N, E, 1+A]
     const Tensor v = out.narrow(2, 0, 1);
     const Tensor a = out.narrow(2, 1, kActions);
     return v + a - a.mean(2, true);
@@ -570,8 +571,7 @@ LearnStats Agent::learn(const Batch& batch, double tau, bool diagnostics) {
     // move's Q exceeds every other move's by the margin.
     const Tensor q_demo = out.q.narrow(0, 0, demonstrated);
     const Tensor taken = actions.narrow(0, 0, demonstrated);
-    const Tensor margins =
-        torch::full_like(q_demo, t.demo_margin).scatter(1, taken, 0.0);
+    const Tensor margins = torch::full_like(q_demo, t.demo_margin).scatter(1, taken, 0.0);
     const Tensor margin_loss =
         (std::get<0>((q_demo + margins).max(1)) - q_demo.gather(1, taken).squeeze(1)).mean();
     stats.margin_loss = margin_loss.item<double>();

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <memory>
 #include <cmath>
 #include <deque>
+#include <memory>
 #include <random>
 #include <sstream>
 

@@ -189,8 +189,8 @@ TEST_F(RunCli, BadArguments) {
                                        path("o"));
   EXPECT_EQ(search.exit_code, 1);
   EXPECT_NE(search.err.find("--search"), std::string::npos) << search.err;
-  CommandResult width = runHcppBinary("run " + sampleArgs() + " --algo moe-d3qn --search beam:x -o " +
-                                      path("o"));
+  CommandResult width =
+      runHcppBinary("run " + sampleArgs() + " --algo moe-d3qn --search beam:x -o " + path("o"));
   EXPECT_EQ(width.exit_code, 1);
   EXPECT_FALSE(std::filesystem::exists(path("o") + "/taskmap.tif"));
   CommandResult missing = runHcppBinary("run " + path("none.tif") + " --algo tsp -o " + path("o2"));
