@@ -6,6 +6,7 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/cli/version.h @O
 file(GLOB HCPP_CLI_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_library(hcpp_cli STATIC
   app.cpp
+  generator_options.cpp
   interrupt.cpp
   route_check.cpp
   route_summary.cpp

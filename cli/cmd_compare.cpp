@@ -266,7 +266,7 @@ CommandRunner registerCompareCommand(CLI::App& app) {
           if (planner::isLearnedPlanner(entry.planner)) {
             if (entry.beam_width == 0) {
               const planner::rl::TrainRequest train_request =
-                  makeTrainRequest(settings, maps[m], map_path, entry.planner,
+                  makeTrainRequest(settings, &maps[m], map_path, entry.planner,
                                    static_cast<std::uint64_t>(seed), 0, model_path);
               planner::rl::TrainCallbacks callbacks;
               callbacks.progress = tenthsProgress(terminal.err, false);

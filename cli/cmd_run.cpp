@@ -203,7 +203,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
         announce("training " + o->algo, false);
         planner::rl::setTorchThreads(o->threads);
         planner::rl::TrainRequest request =
-            makeTrainRequest(settings, map, taskmap_tif, o->algo, o->seed, o->steps, model);
+            makeTrainRequest(settings, &map, taskmap_tif, o->algo, o->seed, o->steps, model);
         request.checkpoint_path = model + ".ckpt";
         std::error_code exists_ec;
         if (fs::exists(request.checkpoint_path, exists_ec))

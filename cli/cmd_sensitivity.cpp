@@ -165,7 +165,7 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
         terminal.err << "kept from an earlier run\n";
       } else {
         const planner::rl::TrainRequest train_request = makeTrainRequest(
-            settings, map, o->map_path, o->algo, o->seed, 0, request.options.model_path);
+            settings, &map, o->map_path, o->algo, o->seed, 0, request.options.model_path);
         planner::rl::TrainCallbacks callbacks;
         callbacks.progress = tenthsProgress(terminal.err, false);
         const planner::rl::TrainResult trained = planner::rl::train(train_request, stop, callbacks);

@@ -12,6 +12,7 @@
 #include "cli/app.h"
 #include "cli/option_checks.h"
 #include "cli/exit_codes.h"
+#include "cli/generator_options.h"
 #include "cli/interrupt.h"
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
@@ -20,6 +21,7 @@
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "planner/rl/agent.h"
+#include "planner/rl/model_file.h"
 #include "planner/rl/rl_settings.h"
 #include "planner/rl/trainer.h"
 
@@ -29,6 +31,10 @@ namespace {
 
 struct TrainOptions {
   std::string map_path;
+  bool generated = false;
+  GeneratorCliOptions generator;
+  int validation_maps = 16;
+  int demo_maps = 200;
   std::string algo = "moe-d3qn";
   long steps = 0;
   std::uint64_t seed = 0;
@@ -37,6 +43,7 @@ struct TrainOptions {
   std::string diagnostics;
   int diagnostics_every = 100;
   std::string resume;
+  std::string init;
   std::string checkpoint;
   int threads = 1;
   std::string device = "cpu";
@@ -117,7 +124,22 @@ void writeRewardPlot(const std::string& path, const std::string& title,
 CommandRunner registerTrainCommand(CLI::App& app) {
   auto options = std::make_shared<TrainOptions>();
   CLI::App* cmd = app.add_subcommand("train", "Train a learned planner (MoE-D3QN, DQN family)");
-  cmd->add_option("MAP", options->map_path, "Task map (.map or task-map GeoTIFF)")->required();
+  cmd->add_option("MAP", options->map_path,
+                  "Task map (.map or task-map GeoTIFF); or --generated for a general model");
+  cmd->add_flag("--generated", options->generated,
+                "Train one general model on a stream of generated paper-like maps (episode e "
+                "flies the map of seed 1000000 + e; the map options are generate's), evaluated "
+                "on --validation-maps others; needs --set observation.mode=general");
+  addGeneratorOptions(*cmd, options->generator);
+  cmd->add_option("--validation-maps", options->validation_maps,
+                  "--generated: maps (seeds 500000...) every greedy evaluation flies")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--demo-maps", options->demo_maps,
+                  "--generated with training.demo_share > 0: maps whose tsp tours are the "
+                  "demonstrations")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   cmd->add_option("--algo", options->algo, "Algorithm")
       ->check(CLI::IsMember(planner::rl::algorithmNames()))
       ->capture_default_str();
@@ -140,6 +162,9 @@ CommandRunner registerTrainCommand(CLI::App& app) {
       ->check(positiveNumber())
       ->capture_default_str();
   cmd->add_option("--resume", options->resume, "Continue from this checkpoint");
+  cmd->add_option("--init", options->init,
+                  "Start from this model's weights instead of fresh ones (fine-tuning); "
+                  "'general' is the shipped general model (models/moe-d3qn-general.pt)");
   cmd->add_option("--checkpoint", options->checkpoint,
                   "Checkpoint file (default: MODEL.ckpt), written every training.checkpoint_every "
                   "steps and on Ctrl-C");
@@ -156,7 +181,25 @@ CommandRunner registerTrainCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", options->quiet, "No progress bar");
   addSettingsOptions(*cmd, options->settings);
-  return [options](Terminal& terminal) {
+  return [options, cmd](Terminal& terminal) {
+    if (options->generated == !options->map_path.empty()) {
+      throw CLI::ValidationError("MAP", "give a task map or --generated, not both or neither");
+    }
+    if (!options->generated) {
+      for (const char* name : {"--size", "--levels", "--task-cells", "--stations",
+                               "--extra-fields", "--obstacles", "--random-start",
+                               "--validation-maps", "--demo-maps"}) {
+        if (cmd->count(name) > 0) {
+          throw CLI::ValidationError(name, "only applies with --generated");
+        }
+      }
+    }
+    planner::rl::MapStream stream;
+    if (options->generated) {
+      stream.generator = generatorOptions(options->generator);
+      stream.validation_maps = options->validation_maps;
+      stream.demo_maps = options->demo_maps;
+    }
     AllSettings settings;
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
@@ -165,7 +208,7 @@ CommandRunner registerTrainCommand(CLI::App& app) {
          {std::pair{&options->output, "-o"}, std::pair{&options->log, "--log"},
           std::pair{&options->diagnostics, "--diagnostics"},
           std::pair{&options->checkpoint, "--checkpoint"}}) {
-      refuseToOverwrite(*out, {options->map_path}, option);
+      refuseToOverwrite(*out, {options->map_path, options->init}, option);
     }
     // Before training, not after it: a wrong folder must not cost a training run.
     checkOutputPath(options->output, "-o");
@@ -173,17 +216,34 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     if (!options->diagnostics.empty()) checkOutputPath(options->diagnostics, "--diagnostics");
     checkOutputPath(options->checkpoint.empty() ? options->output + ".ckpt" : options->checkpoint,
                     "--checkpoint");
-    const grid::TaskMap map = loadTaskMap(options->map_path);
-    map.validate(options->map_path);
+    std::unique_ptr<grid::TaskMap> map;
+    if (!options->generated) {
+      map = std::make_unique<grid::TaskMap>(loadTaskMap(options->map_path));
+      map->validate(options->map_path);
+    }
     planner::rl::setTorchThreads(options->threads);
 
     planner::rl::TrainRequest request =
-        makeTrainRequest(settings, map, options->map_path, options->algo, options->seed,
+        makeTrainRequest(settings, map.get(), options->map_path, options->algo, options->seed,
                          options->steps, options->output);
+    if (options->generated) request.stream = &stream;
+    const std::string trained_on = options->generated ? "generated maps" : options->map_path;
     request.device = options->device;
     request.checkpoint_path =
         options->checkpoint.empty() ? options->output + ".ckpt" : options->checkpoint;
     request.resume_path = options->resume;
+    if (!options->init.empty() && !options->resume.empty()) {
+      throw CLI::ValidationError("--init", "a resumed training keeps its own weights; drop --init");
+    }
+    request.init_path = options->init;
+    if (options->init == "general") {
+      request.init_path = planner::rl::shippedModelPath(request.algorithm);
+      if (request.init_path.empty()) {
+        throw CLI::ValidationError("--init", "no general model is shipped for --algo " +
+                                                 options->algo + " (there is one for moe-d3qn)");
+      }
+      refuseToOverwrite(options->output, {request.init_path}, "-o");
+    }
     request.eval_every = options->eval_every;
     if (!options->diagnostics.empty()) request.diagnostics_every = options->diagnostics_every;
 
@@ -199,7 +259,11 @@ CommandRunner registerTrainCommand(CLI::App& app) {
             << " reward " << std::setprecision(1) << p.mean_reward << " cover "
             << std::setprecision(0) << 100 * p.coverage << "% eps " << std::setprecision(3)
             << p.epsilon << " tau " << std::setprecision(2) << p.tau << " best eff "
-            << std::setprecision(3) << p.best_efficiency << "   " << std::defaultfloat
+            << std::setprecision(3) << p.best_efficiency;
+        if (p.validation_complete >= 0) {
+          err << " valid " << p.validation_complete << "/" << p.validation_maps;
+        }
+        err << "   " << std::defaultfloat
             << std::flush;
       };
     }
@@ -210,19 +274,25 @@ CommandRunner registerTrainCommand(CLI::App& app) {
 
     if (!options->log.empty()) {
       grid::writeTextAtomically(options->log, csvText(result.history));
-      writeRewardPlot(plotPath(options->log), options->algo + " on " + options->map_path,
+      writeRewardPlot(plotPath(options->log), options->algo + " on " + trained_on,
                       result.history);
     }
     if (!options->diagnostics.empty()) {
       grid::writeTextAtomically(options->diagnostics, diagnosticsCsv(result.diagnostics));
     }
-    terminal.out << options->output << ": " << options->algo << " trained on " << options->map_path
+    terminal.out << options->output << ": " << options->algo << " trained on " << trained_on
                  << " for " << result.steps << " steps (" << result.episodes << " episodes, "
                  << result.updates << " updates, " << std::fixed << std::setprecision(1)
                  << result.total_seconds << " s)\n"
                  << std::defaultfloat;
     const nlohmann::json& best = result.best_evaluation;
-    if (!best.is_null()) {
+    if (!best.is_null() && best.contains("complete_maps")) {
+      terminal.out << "  best greedy evaluation at step " << best["step"] << ": "
+                   << best["complete_maps"] << " of " << best["maps"]
+                   << " validation maps complete, path length " << std::setprecision(3)
+                   << best["length_ratio"].get<double>() << " x tsp's on those\n"
+                   << std::defaultfloat;
+    } else if (!best.is_null()) {
       terminal.out << "  best greedy evaluation at step " << best["step"] << ": "
                    << (best["complete"].get<bool>() ? "complete" : "incomplete") << ", "
                    << best["path_length"] << " steps, coverage efficiency " << std::setprecision(4)

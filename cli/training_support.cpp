@@ -6,12 +6,12 @@
 
 namespace hcpp::cli {
 
-planner::rl::TrainRequest makeTrainRequest(const AllSettings& settings, const grid::TaskMap& map,
+planner::rl::TrainRequest makeTrainRequest(const AllSettings& settings, const grid::TaskMap* map,
                                            const std::string& map_path, const std::string& algo,
                                            std::uint64_t seed, long steps,
                                            const std::string& model_path) {
   planner::rl::TrainRequest request;
-  request.map = &map;
+  request.map = map;
   request.map_path = map_path;
   request.planner = settings.planner;
   request.observation = settings.observation;

@@ -13,7 +13,7 @@
 
 namespace hcpp::cli {
 
-planner::rl::TrainRequest makeTrainRequest(const AllSettings& settings, const grid::TaskMap& map,
+planner::rl::TrainRequest makeTrainRequest(const AllSettings& settings, const grid::TaskMap* map,
                                            const std::string& map_path, const std::string& algo,
                                            std::uint64_t seed, long steps,
                                            const std::string& model_path);

@@ -9,17 +9,21 @@
 namespace hcpp::planner {
 
 void registerObservationSettings(grid::SettingsRegistry& r, ObservationSettings& s) {
-  r.addChoice("observation.mode", &s.mode, {"auto", "full", "local_full", "local_global"},
-              "what the network sees: the whole map; a local crop plus the whole map; or a "
-              "local crop plus a pooled global view (auto: local_full up to full_map_max a side, "
-              "else local_global)");
+  r.addChoice("observation.mode", &s.mode, {"auto", "full", "local_full", "local_global", "general"},
+              "what the network sees: the whole map; a local crop plus the whole map; a local "
+              "crop plus a pooled global view (auto: local_full up to full_map_max a side, else "
+              "local_global); or general: the same inputs on every map (channels relative to "
+              "the current level, an egocentric pooled view), for a model that serves any map");
   r.addInt("observation.full_map_max", &s.full_map_max, 1, 4096,
            "auto mode: maps up to this many cells a side get local_full");
   r.addInt("observation.small_local_size", &s.small_local_size, 3, 255,
            "local_full: side of the egocentric crop beside the whole map (odd)");
   r.addInt("observation.local_size", &s.local_size, 3, 255,
            "side of the egocentric local crop (odd)");
-  r.addInt("observation.global_size", &s.global_size, 1, 255, "side of the pooled global view");
+  r.addInt("observation.global_size", &s.global_size, 1, 255,
+           "side of the pooled global view, in blocks (odd in mode general)");
+  r.addInt("observation.global_block", &s.global_block, 1, 63,
+           "general: cells per side of one block of the egocentric global view (odd)");
 }
 
 std::string ObservationShape::describe() const {
@@ -45,8 +49,30 @@ ObservationBuilder::ObservationBuilder(const grid::TaskMap& map, const Observati
     }
   }
   const int local = mode == "local_full" ? s.small_local_size : s.local_size;
+  general_ = mode == "general";
+  if (general_) {
+    for (const auto& [name, size] : {std::pair<const char*, int>{"global_size", s.global_size},
+                                     {"global_block", s.global_block}}) {
+      if (size % 2 == 0) {
+        throw InputError(std::string("observation.") + name + " " + std::to_string(size) +
+                         " must be odd in mode general so the UAV's block sits in the centre");
+      }
+    }
+    shape_.channels = kGeneralChannels;
+    shape_.scalars = kGeneralScalars;
+    shape_.height = shape_.width = local;
+    shape_.global_size = s.global_size;
+    global_block_ = s.global_block;
+    obstacle_channel_ = 4;
+    station_channel_ = 5;
+    uav_channel_ = 6;
+    return;
+  }
   shape_.channels = levels_ + 6;
   shape_.scalars = 4 + 2 * levels_ + 5;
+  obstacle_channel_ = levels_ + 2;
+  station_channel_ = levels_ + 3;
+  uav_channel_ = levels_ + 4;
   if (mode == "full") {
     shape_.height = map.rows();
     shape_.width = map.cols();
@@ -82,6 +108,18 @@ void ObservationBuilder::cellChannels(const Environment& env, int index, int& pr
   const std::uint8_t code = map.codes()[index];
   const grid::Cell c = map.cellOf(index);
   current = -1;
+  if (general_) {
+    if (code == grid::TaskMap::kObstacleCode) {
+      primary = 4;
+    } else if (code == 0 || !env.isReachable(c)) {
+      primary = 3;
+    } else if (env.isCovered(c)) {
+      primary = 2;
+    } else {
+      primary = code == env.currentLevel() ? 0 : 1;
+    }
+    return;
+  }
   if (code == grid::TaskMap::kObstacleCode) {
     primary = levels_ + 2;
   } else if (code == 0 || !env.isReachable(c)) {
@@ -104,11 +142,11 @@ void ObservationBuilder::fillMapChannels(const Environment& env, std::vector<flo
     planes[primary * plane + i] = 1.0f;
     if (current >= 0) planes[current * plane + i] = 1.0f;
   }
-  for (grid::Cell s : map.stations()) planes[(levels_ + 3) * plane + map.index(s)] = 1.0f;
-  planes[(levels_ + 4) * plane + map.index(env.position())] = 1.0f;
+  for (grid::Cell s : map.stations()) planes[station_channel_ * plane + map.index(s)] = 1.0f;
+  planes[uav_channel_ * plane + map.index(env.position())] = 1.0f;
 }
 
-void ObservationBuilder::build(const Environment& env, Observation& out) const {
+void ObservationBuilder::buildScalars(const Environment& env, Observation& out) const {
   const EnergyModel& e = env.energyModel();
   out.scalars.assign(shape_.scalars, 0.0f);
   out.scalars[0] = static_cast<float>(std::max(0.0, env.battery()) / e.batteryCapacity());
@@ -136,7 +174,85 @@ void ObservationBuilder::build(const Environment& env, Observation& out) const {
     out.scalars[base + 4] =
         static_cast<float>(env.nearestTaskDistance() / std::hypot(double(rows_), double(cols_)));
   }
+}
 
+void ObservationBuilder::buildGeneralScalars(const Environment& env, Observation& out) const {
+  const EnergyModel& e = env.energyModel();
+  out.scalars.assign(shape_.scalars, 0.0f);
+  out.scalars[0] = static_cast<float>(std::max(0.0, env.battery()) / e.batteryCapacity());
+  out.scalars[1] =
+      e.tankCapacity() > 0 ? static_cast<float>(env.payload() / e.tankCapacity()) : 0.0f;
+  out.scalars[2] = static_cast<float>(std::min(1.0, double(env.steps()) / env.tMax()));
+  out.scalars[3] = static_cast<float>(std::min(1.0, double(env.stepsSinceCover()) / env.nMax()));
+  const int level = env.currentLevel();
+  int left = 0, total = 0;
+  for (int k = 1; k <= levels_; ++k) {
+    left += env.remaining(k);
+    total += env.reachableTaskCells(k);
+  }
+  if (level > 0) {
+    const int level_total = env.reachableTaskCells(level);
+    out.scalars[4] = level_total > 0 ? static_cast<float>(double(env.remaining(level)) /
+                                                          level_total)
+                                     : 0.0f;
+  }
+  out.scalars[5] = total > 0 ? static_cast<float>(double(left) / total) : 0.0f;
+  out.scalars[6] = level == levels_ ? 1.0f : 0.0f;  // the last level: no later fields to reach
+  // The way to the nearest cell to spray next as a unit direction, so a neighbour reads as
+  // strongly as a far cell on every map, and its distance in units of the global view's side.
+  if (env.nearestTargetIndex() >= 0) {
+    const grid::Cell at = env.position();
+    const grid::Cell target = env.map().cellOf(env.nearestTargetIndex());
+    const double dr = target.row - at.row, dc = target.col - at.col;
+    const double length = std::hypot(dr, dc);
+    if (length > 0) {
+      out.scalars[7] = static_cast<float>(dr / length);
+      out.scalars[8] = static_cast<float>(dc / length);
+    }
+    const double span = double(shape_.global_size) * global_block_;
+    out.scalars[9] = static_cast<float>(std::min(1.0, env.nearestTaskDistance() / span));
+  }
+}
+
+void ObservationBuilder::buildGeneralGlobal(const Environment& env, Observation& out) const {
+  // Block (i, j) is the mean over the cells at offsets ((i - g/2) * b + d, (j - g/2) * b + e)
+  // from the UAV, |d|, |e| <= b/2: an egocentric view, the same for every map size.
+  const grid::TaskMap& map = env.map();
+  const int g = shape_.global_size;
+  const int b = global_block_;
+  const int blocks = g * g;
+  const float weight = 1.0f / static_cast<float>(b * b);
+  const grid::Cell at = env.position();
+  out.global.assign(static_cast<std::size_t>(shape_.channels) * blocks, 0.0f);
+  for (int i = 0; i < g; ++i) {
+    for (int j = 0; j < g; ++j) {
+      const int block = i * g + j;
+      const int row0 = at.row + (i - g / 2) * b - b / 2;
+      const int col0 = at.col + (j - g / 2) * b - b / 2;
+      for (int r = row0; r < row0 + b; ++r) {
+        for (int c = col0; c < col0 + b; ++c) {
+          const grid::Cell cell{r, c};
+          if (!map.inBounds(cell)) {
+            out.global[obstacle_channel_ * blocks + block] += weight;
+            continue;
+          }
+          int primary = 0, current = -1;
+          cellChannels(env, map.index(cell), primary, current);
+          out.global[primary * blocks + block] += weight;
+          if (map.isStation(cell)) out.global[station_channel_ * blocks + block] += weight;
+        }
+      }
+    }
+  }
+  out.global[uav_channel_ * blocks + (g / 2) * g + g / 2] += weight;
+}
+
+void ObservationBuilder::build(const Environment& env, Observation& out) const {
+  if (general_) {
+    buildGeneralScalars(env, out);
+  } else {
+    buildScalars(env, out);
+  }
   if (fullMap()) {
     fillMapChannels(env, out.grid);
     out.global.clear();
@@ -156,17 +272,21 @@ void ObservationBuilder::build(const Environment& env, Observation& out) const {
       const grid::Cell cell{at.row - half + dr, at.col - half + dc};
       const int o = dr * size + dc;
       if (!map.inBounds(cell)) {
-        out.grid[(levels_ + 2) * area + o] = 1.0f;  // off the map reads as an obstacle wall
+        out.grid[obstacle_channel_ * area + o] = 1.0f;  // off the map reads as an obstacle wall
         continue;
       }
       int primary = 0, current = -1;
       cellChannels(env, map.index(cell), primary, current);
       out.grid[primary * area + o] = 1.0f;
       if (current >= 0) out.grid[current * area + o] = 1.0f;
-      if (map.isStation(cell)) out.grid[(levels_ + 3) * area + o] = 1.0f;
+      if (map.isStation(cell)) out.grid[station_channel_ * area + o] = 1.0f;
     }
   }
-  out.grid[(levels_ + 4) * area + half * size + half] = 1.0f;
+  out.grid[uav_channel_ * area + half * size + half] = 1.0f;
+  if (general_) {
+    buildGeneralGlobal(env, out);
+    return;
+  }
 
   const int g = shape_.global_size;
   const int blocks = g * g;
@@ -181,10 +301,10 @@ void ObservationBuilder::build(const Environment& env, Observation& out) const {
   }
   for (grid::Cell st : map.stations()) {
     const int block = block_of_cell_[map.index(st)];
-    out.global[(levels_ + 3) * blocks + block] += block_weight_[block];
+    out.global[station_channel_ * blocks + block] += block_weight_[block];
   }
   const int uav_block = block_of_cell_[map.index(at)];
-  out.global[(levels_ + 4) * blocks + uav_block] += block_weight_[uav_block];
+  out.global[uav_channel_ * blocks + uav_block] += block_weight_[uav_block];
 }
 
 }  // namespace hcpp::planner

@@ -18,6 +18,12 @@
 // sees far more easily than the UAV's plane in a map-fixed view (on two_level.map D3QN's first
 // complete greedy route came at 28 000 steps instead of 60 000: docs/benchmarks.md). Mode "full"
 // is the map alone (H x W = rows x cols).
+// Mode "general" is for one model that serves every map (the shipped general model): the same
+// inputs whatever the map's size and number of levels. Its channels are relative to the current
+// level, not one per level (see kGeneral* below), its global view is egocentric too (global_size
+// x global_size blocks of global_block x global_block cells, centred on the UAV, off-map cells
+// reading as obstacles), and its scalars hold no per-level entries and measure offsets in cells of
+// that view instead of shares of the map.
 // Scalars: battery share, payload share, step share of T_max, share of N_max since the last
 // cover, then per level the share still uncovered, then per level a one-hot of k*, then the UAV's
 // row and column as shares of the map's, and the offset (rows, cols, as shares of the map's) and
@@ -36,7 +42,13 @@ struct ObservationSettings {
   int local_size = 17;        // local_global's crop; odd: the UAV sits in the centre cell
   int small_local_size = 9;   // local_full's crop
   int global_size = 16;
+  int global_block = 5;  // general: cells per side of one block of the egocentric global view
 };
+
+// Channels of mode "general".
+inline constexpr int kGeneralChannels = 7;  // k* uncovered, later levels uncovered, covered,
+                                            // non-task, obstacle / off map, station, UAV
+inline constexpr int kGeneralScalars = 10;
 
 void registerObservationSettings(grid::SettingsRegistry& registry, ObservationSettings& settings);
 
@@ -73,7 +85,16 @@ class ObservationBuilder {
   // The channels a cell lights up: its class channel, and the current-level channel for an
   // uncovered k* cell (-1 when none). Stations and the UAV are added separately.
   void cellChannels(const Environment& env, int index, int& primary, int& current) const;
+  void buildScalars(const Environment& env, Observation& out) const;
+  void buildGeneralScalars(const Environment& env, Observation& out) const;
+  void buildGeneralGlobal(const Environment& env, Observation& out) const;
   ObservationShape shape_;
+  bool general_ = false;
+  int global_block_ = 1;
+  // Channel indices that differ between the per-level modes and "general".
+  int obstacle_channel_ = 0;
+  int station_channel_ = 0;
+  int uav_channel_ = 0;
   int levels_ = 0;
   int rows_ = 0;
   int cols_ = 0;

@@ -31,6 +31,7 @@ class LearnedPlanner : public Planner {
       throw InputError(source + ": the model was trained with " +
                        algorithmName(model.spec.algorithm) + ", not " + name);
     }
+    checkModelServesMap(model.meta, source, map.rows(), map.cols());
     const ObservationBuilder builder(map, model.observation);
     if (!(builder.shape() == model.spec.shape)) {
       throw InputError(source + ": the model expects observations " +
@@ -118,11 +119,14 @@ void registerLearnedPlanners() {
     registerPlanner(
         name,
         [algorithm, name](const PlannerOptions& options) -> std::unique_ptr<Planner> {
-          if (options.model_path.empty()) {
+          PlannerOptions chosen = options;
+          // Without --model, the shipped general model, where there is one.
+          if (chosen.model_path.empty()) chosen.model_path = shippedModelPath(algorithm);
+          if (chosen.model_path.empty()) {
             throw InputError("--algo " + name +
                              " needs a trained model (train one with hcpp train)");
           }
-          return std::make_unique<LearnedPlanner>(algorithm, options);
+          return std::make_unique<LearnedPlanner>(algorithm, chosen);
         },
         /*learned=*/true);
   }

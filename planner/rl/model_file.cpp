@@ -1,5 +1,10 @@
 #include "planner/rl/model_file.h"
 
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <system_error>
+
 #include "grid/errors.h"
 
 namespace hcpp::planner::rl {
@@ -52,6 +57,27 @@ void specFromMeta(const nlohmann::json& meta, const std::string& source, AgentSp
     spec.shape.scalars = s.at("scalars");
   } catch (const nlohmann::json::exception& e) {
     throw InputError(source + ": damaged model metadata (" + e.what() + ")");
+  }
+}
+
+std::string shippedModelPath(Algorithm algorithm) {
+  if (algorithm != Algorithm::MoeD3qn) return "";
+  const char* override_dir = std::getenv("HCPP_MODELS_DIR");
+  const std::filesystem::path dir = override_dir && *override_dir ? override_dir : HCPP_MODELS_DIR;
+  const std::filesystem::path file = dir / (std::string(algorithmName(algorithm)) + "-general.pt");
+  std::error_code ec;
+  return std::filesystem::is_regular_file(file, ec) ? file.string() : std::string();
+}
+
+void checkModelServesMap(const nlohmann::json& meta, const std::string& source, int rows,
+                         int cols) {
+  if (!meta.contains("trained_for")) return;
+  const int max_side = meta["trained_for"].value("max_side", 0);
+  if (max_side > 0 && std::max(rows, cols) > max_side) {
+    throw InputError(source + ": this general model was trained on maps of up to " +
+                     std::to_string(max_side) + " cells a side and this map is " +
+                     std::to_string(rows) + " x " + std::to_string(cols) +
+                     "; plan it with --algo swath or tsp, or train a model on it with hcpp train");
   }
 }
 

@@ -27,6 +27,17 @@ struct LoadedModel {
 // Reads a model file; throws InputError naming the file when it is not an hcpp model.
 LoadedModel loadModel(const std::string& path, const std::string& device = "cpu");
 
+// The model shipped in the repository's models/ folder for this algorithm (today only
+// moe-d3qn: models/moe-d3qn-general.pt, a general model that plans maps it never saw), or ""
+// when there is none. $HCPP_MODELS_DIR, when set, is searched instead of the built-in folder.
+std::string shippedModelPath(Algorithm algorithm);
+
+// Refuses (InputError naming `source`) a map the model cannot serve: a general model states in
+// its "trained_for" the largest map side it was trained on; a one-map model's observation shape
+// is checked by the caller.
+void checkModelServesMap(const nlohmann::json& meta, const std::string& source, int rows,
+                         int cols);
+
 // Rebuilds spec and observation settings from meta (throws InputError naming `source`).
 void specFromMeta(const nlohmann::json& meta, const std::string& source, AgentSpec& spec,
                   ObservationSettings& observation);

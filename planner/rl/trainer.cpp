@@ -153,47 +153,105 @@ nlohmann::json metricsJson(const grid::Route& route, long step, double tau) {
           {"recharges", m.recharges}};
 }
 
-// DQfD's demonstrations: the tsp tour of `map` from episode 0's start, flown once in a fresh
-// environment into a replay of its own with the trainer's n-step returns and reward scale.
-std::unique_ptr<ReplayBuffer> tspDemonstrations(const grid::TaskMap& map,
+// One map DQfD demonstrates on, and the seed its episode resets with.
+struct DemoSource {
+  const grid::TaskMap* map = nullptr;
+  std::uint64_t seed = 0;
+};
+
+// DQfD's demonstrations: the tsp tour of each source map from its episode's start, flown once in
+// a fresh environment into a replay of its own with the trainer's n-step returns and reward scale.
+std::unique_ptr<ReplayBuffer> tspDemonstrations(const std::vector<DemoSource>& sources,
                                                 const PlannerSettings& planner_settings,
-                                                std::uint64_t seed, const AgentSpec& spec,
-                                                const ObservationBuilder& builder) {
+                                                const AgentSpec& spec,
+                                                const ObservationSettings& observation,
+                                                const StopCondition& stop) {
   const TrainingSettings& t = spec.training;
-  Environment tour(map, planner_settings, seed);
-  tour.reset(seed);
-  std::vector<grid::Move> moves;
-  repairWithTsp(tour, StopCondition(), &moves);
-  auto demos = std::make_unique<ReplayBuffer>(spec.shape, static_cast<int>(moves.size()) + 1,
-                                              spec.frames());
-  Environment env(map, planner_settings, seed);
-  env.reset(seed);
+  std::vector<std::vector<grid::Move>> tours(sources.size());
+  int frames = 0;
+  for (std::size_t s = 0; s < sources.size() && !stop.shouldStop(); ++s) {
+    Environment tour(*sources[s].map, planner_settings, sources[s].seed);
+    tour.reset(sources[s].seed);
+    repairWithTsp(tour, StopCondition(), &tours[s]);
+    frames += static_cast<int>(tours[s].size()) + 1;
+  }
+  auto demos = std::make_unique<ReplayBuffer>(spec.shape, std::max(1, frames), spec.frames());
   Observation obs;
   Frame frame;
-  const auto observe = [&] {
-    builder.build(env, obs);
-    quantise(obs, validMoveMask(env), frame);
-  };
-  observe();
-  std::int64_t current = demos->addFrame(frame, true);
   std::deque<PendingStep> pending;
   std::vector<Transition> ready;
-  for (std::size_t i = 0; i < moves.size() && !env.done(); ++i) {
-    const StepResult r = env.step(moves[i]);
+  for (std::size_t s = 0; s < sources.size() && !stop.shouldStop(); ++s) {
+    const ObservationBuilder builder(*sources[s].map, observation);
+    Environment env(*sources[s].map, planner_settings, sources[s].seed);
+    env.reset(sources[s].seed);
+    const auto observe = [&] {
+      builder.build(env, obs);
+      quantise(obs, validMoveMask(env), frame);
+    };
     observe();
-    const std::int64_t next = demos->addFrame(frame, false);
-    pending.push_back({current, static_cast<int>(moves[i]), r.reward * t.reward_scale});
-    ready.clear();
-    takeReadyTransitions(pending, next, t.n_step, t.gamma, r.done,
-                         r.done && isTerminal(r.termination), ready);
-    for (const Transition& one : ready) demos->addTransition(one);
-    current = next;
+    std::int64_t current = demos->addFrame(frame, true);
+    pending.clear();
+    const std::vector<grid::Move>& moves = tours[s];
+    for (std::size_t i = 0; i < moves.size() && !env.done(); ++i) {
+      const StepResult r = env.step(moves[i]);
+      observe();
+      const std::int64_t next = demos->addFrame(frame, false);
+      pending.push_back({current, static_cast<int>(moves[i]), r.reward * t.reward_scale});
+      ready.clear();
+      takeReadyTransitions(pending, next, t.n_step, t.gamma, r.done,
+                           r.done && isTerminal(r.termination), ready);
+      for (const Transition& one : ready) demos->addTransition(one);
+      current = next;
+    }
   }
-  if (demos->size() == 0) {
+  if (demos->size() == 0 && !stop.shouldStop()) {
     throw PlanningError("training.demo_share: the tsp planner found no move to demonstrate on "
                         "this map");
   }
   return demos;
+}
+
+// What identifies a stream of training maps (its checkpoint must resume on the same one).
+std::string streamSignature(const MapStream& m) {
+  const MapGeneratorOptions& g = m.generator;
+  const nlohmann::json j = {
+      {"size", {g.min_size, g.max_size}},         {"levels", {g.min_levels, g.max_levels}},
+      {"task_cells", {g.min_task, g.max_task}},   {"extra_fields", g.max_extra_fields},
+      {"obstacles", g.max_obstacles},             {"stations", {g.min_stations, g.max_stations}},
+      {"station_in_corner", g.station_in_corner}, {"random_start", g.random_start},
+      {"cell_size", g.cell_size},                 {"first_seed", m.first_seed},
+      {"validation_maps", m.validation_maps},     {"validation_seed", m.validation_seed},
+      {"demo_maps", m.demo_maps}};
+  return j.dump();
+}
+
+// The map stream's greedy evaluation, summed over the validation maps: how many the policy
+// completes, cells covered, and the mean of its path length over tsp's on the completed ones.
+struct ValidationMap {
+  grid::TaskMap map;
+  int tsp_length = 0;
+};
+
+nlohmann::json validationJson(long step, double tau, int complete, int maps, int covered,
+                              double length_ratio, double efficiency) {
+  return {{"step", step},
+          {"tau", tau},
+          {"complete", complete == maps},
+          {"complete_maps", complete},
+          {"maps", maps},
+          {"covered", covered},
+          {"length_ratio", length_ratio},
+          {"coverage_efficiency", efficiency}};
+}
+
+// More maps completed, then more cells covered, then shorter routes against tsp.
+bool betterValidation(const nlohmann::json& a, const nlohmann::json& b) {
+  if (b.is_null()) return true;
+  if (a["complete_maps"] != b["complete_maps"]) {
+    return a["complete_maps"].get<int>() > b["complete_maps"].get<int>();
+  }
+  if (a["covered"] != b["covered"]) return a["covered"].get<int>() > b["covered"].get<int>();
+  return a["length_ratio"].get<double>() <= b["length_ratio"].get<double>();
 }
 
 // Complete beats incomplete, then more coverage, then higher efficiency.
@@ -208,9 +266,19 @@ bool better(const nlohmann::json& a, const nlohmann::json& b) {
 
 TrainResult train(const TrainRequest& request, const StopCondition& stop,
                   const TrainCallbacks& callbacks) {
-  if (!request.map) throw InputError("train: no map");
-  const grid::TaskMap& map = *request.map;
+  if (!request.map && !request.stream) throw InputError("train: no map");
+  const MapStream* stream = request.stream;
   const Clock::time_point started = Clock::now();
+  // What the checkpoint must match: the training map, or the stream's signature.
+  const std::string training_checksum =
+      stream ? "stream " + streamSignature(*stream) : grid::taskMapChecksum(*request.map);
+  // The current episode's map: the one training map, or the stream's map of this episode.
+  std::unique_ptr<grid::TaskMap> generated;
+  const auto streamMap = [&](long e) {
+    return generatePaperLikeMap(stream->generator, stream->first_seed + static_cast<std::uint64_t>(e));
+  };
+  if (stream) generated = std::make_unique<grid::TaskMap>(streamMap(0));
+  const grid::TaskMap* map = stream ? generated.get() : request.map;
 
   AgentSpec spec;
   ObservationSettings observation = request.observation;
@@ -221,31 +289,82 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       throw InputError("--resume " + request.resume_path + ": not an hcpp training checkpoint");
     }
     specFromMeta(resume_meta, request.resume_path, spec, observation);
-    if (resume_meta["checkpoint"].value("map_checksum", "") != grid::taskMapChecksum(map)) {
+    if (resume_meta["checkpoint"].value("map_checksum", "") != training_checksum) {
       throw InputError("--resume " + request.resume_path +
-                       ": the checkpoint was trained on another map");
+                       (stream ? ": the checkpoint was trained on another map stream"
+                               : ": the checkpoint was trained on another map"));
     }
   } else {
     spec.algorithm = request.algorithm;
     spec.network = request.rl.network;
     spec.training = request.rl.training;
+    if (!request.init_path.empty()) {
+      const nlohmann::json init_meta =
+          nlohmann::json::parse(Agent::readMeta(request.init_path), nullptr, false);
+      if (init_meta.is_discarded()) {
+        throw InputError("--init " + request.init_path + ": not an hcpp model");
+      }
+      AgentSpec init_spec;
+      specFromMeta(init_meta, "--init " + request.init_path, init_spec, observation);
+      if (init_spec.algorithm != request.algorithm) {
+        throw InputError("--init " + request.init_path + ": the model was trained with " +
+                         algorithmName(init_spec.algorithm) + ", not " +
+                         algorithmName(request.algorithm));
+      }
+      if (request.map) {
+        checkModelServesMap(init_meta, "--init " + request.init_path, request.map->rows(),
+                            request.map->cols());
+      }
+      spec.network = init_spec.network;
+    }
   }
   if (request.steps > 0) spec.training.steps = static_cast<int>(request.steps);
   spec.device = request.device;
   const TrainingSettings& t = spec.training;
-  const ObservationBuilder builder(map, observation);
-  spec.shape = builder.shape();
+  if (stream && observation.mode != "general") {
+    throw InputError("training on generated maps needs observation.mode=general (the same "
+                     "inputs on every map); set it with --set observation.mode=general");
+  }
+  auto builder = std::make_unique<ObservationBuilder>(*map, observation);
+  spec.shape = builder->shape();
   if (t.batch_size > t.replay_capacity) {
     throw InputError("training.batch_size " + std::to_string(t.batch_size) +
                      " is larger than training.replay_capacity");
   }
 
-  Environment env(map, request.planner, request.seed);
+  auto env = std::make_unique<Environment>(*map, request.planner, request.seed);
   Agent agent(spec, request.seed);
+  if (resume_meta.is_null() && !request.init_path.empty()) agent.loadModelWeights(request.init_path);
   ReplayBuffer replay(spec.shape, t.replay_capacity, spec.frames());
-  const std::unique_ptr<ReplayBuffer> demos =
-      t.demo_share > 0 ? tspDemonstrations(map, request.planner, request.seed, spec, builder)
-                       : nullptr;
+  std::unique_ptr<ReplayBuffer> demos;
+  if (t.demo_share > 0) {
+    std::vector<DemoSource> sources;
+    std::vector<grid::TaskMap> demo_maps;
+    if (stream) {
+      demo_maps.reserve(std::max(1, stream->demo_maps));
+      for (int e = 0; e < std::max(1, stream->demo_maps); ++e) demo_maps.push_back(streamMap(e));
+      for (std::size_t e = 0; e < demo_maps.size(); ++e) {
+        sources.push_back({&demo_maps[e], request.seed + e});
+      }
+    } else {
+      sources.push_back({map, request.seed});
+    }
+    demos = tspDemonstrations(sources, request.planner, spec, observation, stop);
+  }
+  // The stream's validation maps with their tsp lengths, made once.
+  std::vector<ValidationMap> validation;
+  if (stream) {
+    for (int i = 0; i < stream->validation_maps && !stop.shouldStop(); ++i) {
+      ValidationMap v{generatePaperLikeMap(stream->generator,
+                                           stream->validation_seed + static_cast<std::uint64_t>(i)),
+                      0};
+      Environment tour(v.map, request.planner, request.seed);
+      tour.reset(request.seed);
+      repairWithTsp(tour, StopCondition());
+      v.tsp_length = tour.toRoute("tsp").metrics.path_length;
+      validation.push_back(std::move(v));
+    }
+  }
   const int demo_count =
       demos ? std::clamp(static_cast<int>(std::lround(t.demo_share * t.batch_size)), 1,
                          t.batch_size)
@@ -253,9 +372,10 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
   std::mt19937_64 rng(request.seed * 0x9E3779B97F4A7C15ull + 1);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   const long total = t.steps;
-  const int reachable = reachableTaskCells(env);
+  int reachable = reachableTaskCells(*env);
   // The early stop needs the bound only when it is on; on a large map the bound costs a search.
-  const int bound_moves = t.stop_at_bound > 0 ? coverageBound(map).min_moves : 0;
+  // A stream has no one bound: it trains its steps.
+  const int bound_moves = t.stop_at_bound > 0 && !stream ? coverageBound(*map).min_moves : 0;
   const bool diagnostics = request.diagnostics_every > 0;
   DiagnosticWindow window;
 
@@ -279,11 +399,21 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
   int episode_updates = 0;
 
   const auto observe = [&] {
-    builder.build(env, obs);
-    quantise(obs, validMoveMask(env), frame);
+    builder->build(*env, obs);
+    quantise(obs, validMoveMask(*env), frame);
+  };
+  // A stream's episode flies a map of its own.
+  const auto loadEpisodeMap = [&] {
+    if (!stream) return;
+    generated = std::make_unique<grid::TaskMap>(streamMap(episode));
+    map = generated.get();
+    builder = std::make_unique<ObservationBuilder>(*map, observation);
+    env = std::make_unique<Environment>(*map, request.planner, request.seed);
+    reachable = reachableTaskCells(*env);
   };
   const auto beginEpisode = [&] {
-    env.reset(request.seed + static_cast<std::uint64_t>(episode));
+    loadEpisodeMap();
+    env->reset(request.seed + static_cast<std::uint64_t>(episode));
     observe();
     current_frame = replay.addFrame(frame, true);
     history.reset(frame);
@@ -318,11 +448,12 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       window.sum = diagnosticFromJson(w.at("sum"));
     }
     // Re-fly the unfinished episode: the environment is deterministic given seed and moves.
-    env.reset(request.seed + static_cast<std::uint64_t>(episode));
+    loadEpisodeMap();
+    env->reset(request.seed + static_cast<std::uint64_t>(episode));
     observe();
     history.reset(frame);
     for (int a : c.at("episode_actions")) {
-      env.step(static_cast<grid::Move>(a));
+      env->step(static_cast<grid::Move>(a));
       observe();
       history.push(frame);
       episode_actions.push_back(a);
@@ -343,11 +474,21 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
   };
   const auto baseMeta = [&] {
     nlohmann::json meta = modelMeta(spec, observation);
-    meta["map"] = {{"path", request.map_path},
-                   {"checksum", grid::taskMapChecksum(map)},
-                   {"rows", map.rows()},
-                   {"cols", map.cols()},
-                   {"levels", map.levels()}};
+    if (stream) {
+      // What a general model was trained for: plan-time checks read "trained_for".
+      const MapGeneratorOptions& g = stream->generator;
+      meta["map_stream"] = nlohmann::json::parse(streamSignature(*stream));
+      meta["trained_for"] = {{"max_side", g.max_size},
+                             {"levels", {g.min_levels, g.max_levels}},
+                             {"stations", {g.min_stations, g.max_stations}},
+                             {"task_cells", {g.min_task, g.max_task}}};
+    } else {
+      meta["map"] = {{"path", request.map_path},
+                     {"checksum", training_checksum},
+                     {"rows", map->rows()},
+                     {"cols", map->cols()},
+                     {"levels", map->levels()}};
+    }
     meta["seed"] = request.seed;
     return meta;
   };
@@ -369,7 +510,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
                           {"episode", episode},
                           {"updates", updates},
                           {"seconds", earlier_seconds + elapsed()},
-                          {"map_checksum", grid::taskMapChecksum(map)},
+                          {"map_checksum", training_checksum},
                           {"rng", rng_text.str()},
                           {"history", records},
                           {"episode_actions", episode_actions},
@@ -396,10 +537,40 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     });
     if (callbacks.checkpoint) callbacks.checkpoint(request.checkpoint_path);
   };
-  const auto evaluate = [&] {
-    Environment eval_env(map, request.planner, request.seed);
+  const auto evaluateStream = [&] {
     const double tau = tauAt(t, step);
-    greedyRollout(eval_env, builder, agent, tau, StopCondition());
+    int complete = 0, covered = 0;
+    double ratio_sum = 0, efficiency_sum = 0;
+    for (const ValidationMap& v : validation) {
+      const ObservationBuilder eval_builder(v.map, observation);
+      Environment eval_env(v.map, request.planner, request.seed);
+      greedyRollout(eval_env, eval_builder, agent, tau, StopCondition());
+      const grid::Route route = eval_env.toRoute(algorithmName(spec.algorithm));
+      covered += route.metrics.covered;
+      efficiency_sum += route.metrics.coverage_efficiency;
+      if (route.status == grid::RouteStatus::Complete) {
+        ++complete;
+        ratio_sum += double(route.metrics.path_length) / std::max(1, v.tsp_length);
+      }
+    }
+    const int maps = static_cast<int>(validation.size());
+    const nlohmann::json metrics =
+        validationJson(step, tau, complete, maps, covered, complete > 0 ? ratio_sum / complete : 0,
+                       maps > 0 ? efficiency_sum / maps : 0);
+    if (betterValidation(metrics, best)) {
+      best = metrics;
+      best_weights = agent.exportWeights();
+      best_tau = tau;
+    }
+  };
+  const auto evaluate = [&] {
+    if (stream) {
+      evaluateStream();
+      return;
+    }
+    Environment eval_env(*map, request.planner, request.seed);
+    const double tau = tauAt(t, step);
+    greedyRollout(eval_env, *builder, agent, tau, StopCondition());
     const nlohmann::json metrics =
         metricsJson(eval_env.toRoute(algorithmName(spec.algorithm)), step, tau);
     if (better(metrics, best)) {
@@ -437,6 +608,10 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     p.best_efficiency = best.is_null() || !best["complete"].get<bool>()
                             ? 0
                             : best["coverage_efficiency"].get<double>();
+    if (stream) {
+      p.validation_maps = static_cast<int>(validation.size());
+      p.validation_complete = best.is_null() ? -1 : best["complete_maps"].get<int>();
+    }
     callbacks.progress(p);
   };
 
@@ -475,7 +650,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       history.toState(state);
       action = agent.greedyAction(state, t.mask_invalid ? frame.valid_mask : 0, tau);
     }
-    StepResult r = env.step(static_cast<grid::Move>(action));
+    StepResult r = env->step(static_cast<grid::Move>(action));
     ++step;
     ++window.steps;
     if (r.moves > 1) ++window.jumps;
@@ -483,7 +658,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     // The training-only limits (training.t_max, training.n_max) truncate like T_max / N_max.
     bool cut = false;
     if (!r.done && ((t.t_max > 0 && static_cast<int>(episode_actions.size()) >= t.t_max) ||
-                    (t.n_max > 0 && env.stepsSinceCover() >= t.n_max))) {
+                    (t.n_max > 0 && env->stepsSinceCover() >= t.n_max))) {
       r.done = true;
       r.termination = Termination::StepLimit;
       cut = true;
@@ -523,14 +698,14 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     if (t.polyak <= 0 && step % t.target_update == 0) agent.copyToTarget();
 
     if (r.done) {
-      const grid::Route route = env.toRoute(algorithmName(spec.algorithm));
+      const grid::Route route = env->toRoute(algorithmName(spec.algorithm));
       EpisodeRecord rec;
       rec.episode = episode;
       rec.end_step = step;
       rec.reward = episode_reward;
       rec.steps = static_cast<int>(episode_actions.size());
       rec.path_length = route.metrics.path_length;
-      rec.coverage = reachable > 0 ? double(coveredCells(env)) / reachable : 1.0;
+      rec.coverage = reachable > 0 ? double(coveredCells(*env)) / reachable : 1.0;
       rec.efficiency = route.metrics.coverage_efficiency;
       rec.redundancy = route.metrics.redundancy_rate;
       rec.epsilon = epsilon;

@@ -11,14 +11,29 @@
 #include <nlohmann/json.hpp>
 
 #include "grid/task_map.h"
+#include "planner/map_generator.h"
 #include "planner/observation.h"
 #include "planner/planner.h"
 #include "planner/rl/rl_settings.h"
 
 namespace hcpp::planner::rl {
 
+// Training on a stream of generated maps instead of one map (the general model that plans maps
+// it never saw): episode e flies generatePaperLikeMap(generator, first_seed + e), the greedy
+// evaluations fly a fixed set of other generated maps, and with training.demo_share > 0 the
+// demonstrations are the tsp tours of the stream's first demo_maps maps. Needs
+// observation.mode=general, whose inputs are the same on every map.
+struct MapStream {
+  MapGeneratorOptions generator;
+  std::uint64_t first_seed = 1000000;       // disjoint from the suite's (1000...) and the tests'
+  int validation_maps = 16;                 // flown by every greedy evaluation
+  std::uint64_t validation_seed = 500000;   // validation map i has this seed + i
+  int demo_maps = 200;
+};
+
 struct TrainRequest {
-  const grid::TaskMap* map = nullptr;
+  const grid::TaskMap* map = nullptr;  // one training map, or nullptr with `stream`
+  const MapStream* stream = nullptr;
   std::string map_path;
   PlannerSettings planner;
   ObservationSettings observation;
@@ -30,6 +45,10 @@ struct TrainRequest {
   std::string model_path;       // written at the end (and on Ctrl-C): the best evaluated policy
   std::string checkpoint_path;  // "" = no checkpoints
   std::string resume_path;      // "" = start fresh
+  // "" = fresh weights; else a model file (the shipped general model: hcpp train --init general)
+  // whose weights training starts from. Its network and observation settings replace the
+  // request's, as its weights only fit them; the training settings stay the request's.
+  std::string init_path;
   int eval_every = 2000;        // env steps between greedy evaluations (0: keep the last policy)
   int diagnostics_every = 0;    // gradient updates per DiagnosticRecord (0: none)
 };
@@ -81,6 +100,8 @@ struct TrainProgress {
   double epsilon = 0;
   double tau = 0;
   double best_efficiency = 0;  // best greedy evaluation so far (0 until one is complete)
+  int validation_complete = -1;  // map stream: validation maps the best policy completes
+  int validation_maps = 0;
 };
 
 struct TrainCallbacks {

@@ -177,6 +177,79 @@ TEST(Observation, SmallMapsGetALocalCropAndTheWholeMapCellForCell) {
   }
 }
 
+ObservationSettings generalSettings() {
+  ObservationSettings settings;
+  settings.mode = "general";
+  settings.local_size = 5;
+  settings.global_size = 3;
+  settings.global_block = 3;
+  return settings;
+}
+
+// One network serves every map: the same shape whatever the map's size and number of levels.
+TEST(Observation, GeneralModeHasOneShapeForEveryMap) {
+  const grid::TaskMap small = grid::parseMap("S1.\n...\n", "s.map");
+  const grid::TaskMap three_levels = grid::parseMap("S123\n....\n3.21\n", "t.map");
+  const grid::TaskMap big = scatteredMap();
+  const ObservationShape first = ObservationBuilder(small, generalSettings()).shape();
+  EXPECT_EQ(first.channels, kGeneralChannels);
+  EXPECT_EQ(first.scalars, kGeneralScalars);
+  EXPECT_EQ(first.height, 5);
+  EXPECT_EQ(first.global_size, 3);
+  for (const grid::TaskMap* map : {&three_levels, &big}) {
+    const ObservationBuilder builder(*map, generalSettings());
+    EXPECT_TRUE(builder.shape() == first) << builder.shape().describe();
+    Environment env(*map, paperSettings(), 1);
+    Observation o;
+    builder.build(env, o);
+    EXPECT_EQ(o.grid.size(), std::size_t(kGeneralChannels * 25));
+    EXPECT_EQ(o.global.size(), std::size_t(kGeneralChannels * 9));
+    EXPECT_EQ(o.scalars.size(), std::size_t(kGeneralScalars));
+  }
+}
+
+// Channels relative to the current level: k*'s cells, later levels' cells, covered; the
+// egocentric global view pools blocks around the UAV; the way to the next cell is a unit vector.
+TEST(Observation, GeneralModeChannelsFollowTheCurrentLevel) {
+  // Row 0: station/start, level 1, level 2, level 3; the UAV flies east over level 1.
+  const grid::TaskMap map = grid::parseMap("S123\n....\n....\n", "g.map");
+  Environment env(map, paperSettings(), 1);
+  const ObservationBuilder builder(map, generalSettings());
+  const ObservationShape s = builder.shape();
+  Observation o;
+  builder.build(env, o);
+  // The crop is centred on the UAV at (0, 0): crop cell (2, 3) is map cell (0, 1).
+  EXPECT_EQ(at(o, s, 0, 2, 3), 1.0f);  // level 1 = k*: the current level's plane
+  EXPECT_EQ(at(o, s, 1, 2, 4), 1.0f);  // level 2: a later level
+  EXPECT_EQ(at(o, s, 4, 0, 0), 1.0f);  // off the map reads as an obstacle
+  EXPECT_EQ(at(o, s, 5, 2, 2), 1.0f);  // station under the UAV
+  EXPECT_EQ(at(o, s, 6, 2, 2), 1.0f);  // UAV in the centre
+  EXPECT_FLOAT_EQ(o.scalars[4], 1.0f);  // all of k* left
+  EXPECT_FLOAT_EQ(o.scalars[5], 1.0f);  // all task cells left
+  EXPECT_FLOAT_EQ(o.scalars[6], 0.0f);  // level 1 of 3 is not the last
+  EXPECT_FLOAT_EQ(o.scalars[7], 0.0f);  // next cell straight east: unit vector (0, 1)
+  EXPECT_FLOAT_EQ(o.scalars[8], 1.0f);
+  EXPECT_FLOAT_EQ(o.scalars[9], 1.0f / 9.0f);  // one cell of the 9-cell-wide view
+  // The centre block (offsets -1..1) holds the UAV's 3 x 3: 4 off-map cells of 9, the station
+  // and the level-1 cell (0, 1).
+  const int blocks = 9;
+  const int centre = 4;
+  EXPECT_FLOAT_EQ(o.global[4 * blocks + centre], 5.0f / 9.0f);
+  EXPECT_FLOAT_EQ(o.global[0 * blocks + centre], 1.0f / 9.0f);
+  EXPECT_FLOAT_EQ(o.global[5 * blocks + centre], 1.0f / 9.0f);
+
+  env.step(grid::Move::E);  // covers level 1: level 2 becomes k*
+  builder.build(env, o);
+  EXPECT_EQ(at(o, s, 2, 2, 2), 1.0f);  // the covered cell under the UAV
+  EXPECT_EQ(at(o, s, 0, 2, 3), 1.0f);  // level 2 is now the current level's plane
+  EXPECT_EQ(at(o, s, 1, 2, 4), 1.0f);  // level 3 the later one
+  EXPECT_FLOAT_EQ(o.scalars[5], 2.0f / 3.0f);
+
+  ObservationSettings even = generalSettings();
+  even.global_block = 4;
+  EXPECT_THROW(ObservationBuilder(map, even), InputError);
+}
+
 TEST(Observation, EvenLocalSizeIsRefused) {
   ObservationSettings settings;
   settings.local_size = 6;
