@@ -251,6 +251,11 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     std::ostream& err = terminal.err;
     if (!options->quiet) {
       callbacks.progress = [&err](const planner::rl::TrainProgress& p) {
+        if (p.pretrain_total > 0) {
+          err << "\rpre-training on the tsp demonstrations: " << p.pretrain_updates << "/"
+              << p.pretrain_total << " updates   " << std::flush;
+          return;
+        }
         const int width = 24;
         const int filled = p.total > 0 ? int(width * double(p.step) / p.total) : 0;
         err << "\r[" << std::string(filled, '#') << std::string(width - filled, '.') << "] "

@@ -103,7 +103,7 @@ ObservationBuilder::ObservationBuilder(const grid::TaskMap& map, const Observati
 }
 
 void ObservationBuilder::cellChannels(const Environment& env, int index, int& primary,
-                                      int& current) const {
+                                      int& current, const ObservationFocus* focus) const {
   const grid::TaskMap& map = env.map();
   const std::uint8_t code = map.codes()[index];
   const grid::Cell c = map.cellOf(index);
@@ -116,7 +116,8 @@ void ObservationBuilder::cellChannels(const Environment& env, int index, int& pr
     } else if (env.isCovered(c)) {
       primary = 2;
     } else {
-      primary = code == env.currentLevel() ? 0 : 1;
+      const bool in_focus = !focus || (*focus->cells)[index] != 0;
+      primary = code == env.currentLevel() && in_focus ? 0 : 1;
     }
     return;
   }
@@ -176,7 +177,8 @@ void ObservationBuilder::buildScalars(const Environment& env, Observation& out) 
   }
 }
 
-void ObservationBuilder::buildGeneralScalars(const Environment& env, Observation& out) const {
+void ObservationBuilder::buildGeneralScalars(const Environment& env, Observation& out,
+                                             const ObservationFocus* focus) const {
   const EnergyModel& e = env.energyModel();
   out.scalars.assign(shape_.scalars, 0.0f);
   out.scalars[0] = static_cast<float>(std::max(0.0, env.battery()) / e.batteryCapacity());
@@ -190,7 +192,10 @@ void ObservationBuilder::buildGeneralScalars(const Environment& env, Observation
     left += env.remaining(k);
     total += env.reachableTaskCells(k);
   }
-  if (level > 0) {
+  if (focus) {
+    out.scalars[4] =
+        focus->total > 0 ? static_cast<float>(double(focus->remaining) / focus->total) : 0.0f;
+  } else if (level > 0) {
     const int level_total = env.reachableTaskCells(level);
     out.scalars[4] = level_total > 0 ? static_cast<float>(double(env.remaining(level)) /
                                                           level_total)
@@ -200,9 +205,10 @@ void ObservationBuilder::buildGeneralScalars(const Environment& env, Observation
   out.scalars[6] = level == levels_ ? 1.0f : 0.0f;  // the last level: no later fields to reach
   // The way to the nearest cell to spray next as a unit direction, so a neighbour reads as
   // strongly as a far cell on every map, and its distance in units of the global view's side.
-  if (env.nearestTargetIndex() >= 0) {
+  const int target_index = focus ? focus->target : env.nearestTargetIndex();
+  if (target_index >= 0) {
     const grid::Cell at = env.position();
-    const grid::Cell target = env.map().cellOf(env.nearestTargetIndex());
+    const grid::Cell target = env.map().cellOf(target_index);
     const double dr = target.row - at.row, dc = target.col - at.col;
     const double length = std::hypot(dr, dc);
     if (length > 0) {
@@ -210,11 +216,13 @@ void ObservationBuilder::buildGeneralScalars(const Environment& env, Observation
       out.scalars[8] = static_cast<float>(dc / length);
     }
     const double span = double(shape_.global_size) * global_block_;
-    out.scalars[9] = static_cast<float>(std::min(1.0, env.nearestTaskDistance() / span));
+    const double distance = focus ? focus->target_distance : env.nearestTaskDistance();
+    out.scalars[9] = static_cast<float>(std::min(1.0, distance / span));
   }
 }
 
-void ObservationBuilder::buildGeneralGlobal(const Environment& env, Observation& out) const {
+void ObservationBuilder::buildGeneralGlobal(const Environment& env, Observation& out,
+                                            const ObservationFocus* focus) const {
   // Block (i, j) is the mean over the cells at offsets ((i - g/2) * b + d, (j - g/2) * b + e)
   // from the UAV, |d|, |e| <= b/2: an egocentric view, the same for every map size.
   const grid::TaskMap& map = env.map();
@@ -237,7 +245,7 @@ void ObservationBuilder::buildGeneralGlobal(const Environment& env, Observation&
             continue;
           }
           int primary = 0, current = -1;
-          cellChannels(env, map.index(cell), primary, current);
+          cellChannels(env, map.index(cell), primary, current, focus);
           out.global[primary * blocks + block] += weight;
           if (map.isStation(cell)) out.global[station_channel_ * blocks + block] += weight;
         }
@@ -247,9 +255,13 @@ void ObservationBuilder::buildGeneralGlobal(const Environment& env, Observation&
   out.global[uav_channel_ * blocks + (g / 2) * g + g / 2] += weight;
 }
 
-void ObservationBuilder::build(const Environment& env, Observation& out) const {
+void ObservationBuilder::build(const Environment& env, Observation& out,
+                               const ObservationFocus* focus) const {
+  if (focus && !general_) {
+    throw InputError("a focus (hierarchical planning) needs observation.mode general");
+  }
   if (general_) {
-    buildGeneralScalars(env, out);
+    buildGeneralScalars(env, out, focus);
   } else {
     buildScalars(env, out);
   }
@@ -276,7 +288,7 @@ void ObservationBuilder::build(const Environment& env, Observation& out) const {
         continue;
       }
       int primary = 0, current = -1;
-      cellChannels(env, map.index(cell), primary, current);
+      cellChannels(env, map.index(cell), primary, current, focus);
       out.grid[primary * area + o] = 1.0f;
       if (current >= 0) out.grid[current * area + o] = 1.0f;
       if (map.isStation(cell)) out.grid[station_channel_ * area + o] = 1.0f;
@@ -284,7 +296,7 @@ void ObservationBuilder::build(const Environment& env, Observation& out) const {
   }
   out.grid[uav_channel_ * area + half * size + half] = 1.0f;
   if (general_) {
-    buildGeneralGlobal(env, out);
+    buildGeneralGlobal(env, out, focus);
     return;
   }
 

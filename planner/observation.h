@@ -65,6 +65,17 @@ struct ObservationShape {
   std::string describe() const;
 };
 
+// Mode general only: the part of the current level the policy should cover now (a window of
+// hierarchical planning). Uncovered cells of k* outside it read as later levels' cells, and the
+// scalars' share left and way to the next cell are the focus's.
+struct ObservationFocus {
+  const std::vector<std::uint8_t>* cells = nullptr;  // per map cell, 1 = in the focus
+  int remaining = 0;                                 // uncovered cells of the focus
+  int total = 0;                                     // cells of the focus
+  int target = -1;                                   // nearest uncovered focus cell (map index)
+  double target_distance = 0;                        // in cells
+};
+
 struct Observation {
   std::vector<float> grid;    // channels x height x width, row-major
   std::vector<float> global;  // channels x global_size x global_size, empty in full-map mode
@@ -77,17 +88,22 @@ class ObservationBuilder {
   ObservationBuilder(const grid::TaskMap& map, const ObservationSettings& settings);
   const ObservationShape& shape() const { return shape_; }
   bool fullMap() const { return shape_.global_size == 0; }
-  // Fills `out` (buffers are resized once and then reused).
-  void build(const Environment& env, Observation& out) const;
+  // Fills `out` (buffers are resized once and then reused). A focus needs mode general
+  // (InputError otherwise).
+  void build(const Environment& env, Observation& out,
+             const ObservationFocus* focus = nullptr) const;
 
  private:
   void fillMapChannels(const Environment& env, std::vector<float>& planes) const;
   // The channels a cell lights up: its class channel, and the current-level channel for an
   // uncovered k* cell (-1 when none). Stations and the UAV are added separately.
-  void cellChannels(const Environment& env, int index, int& primary, int& current) const;
+  void cellChannels(const Environment& env, int index, int& primary, int& current,
+                    const ObservationFocus* focus = nullptr) const;
   void buildScalars(const Environment& env, Observation& out) const;
-  void buildGeneralScalars(const Environment& env, Observation& out) const;
-  void buildGeneralGlobal(const Environment& env, Observation& out) const;
+  void buildGeneralScalars(const Environment& env, Observation& out,
+                           const ObservationFocus* focus) const;
+  void buildGeneralGlobal(const Environment& env, Observation& out,
+                          const ObservationFocus* focus) const;
   ObservationShape shape_;
   bool general_ = false;
   int global_block_ = 1;

@@ -92,6 +92,13 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
            "maps with more task cells than this skip the second recharge strategy (re-touring "
            "from the station), which doubles the planning time");
 
+  r.addInt("hierarchy.window", &s.hierarchy.window, 3, 255,
+           "general learned model on a map larger than it was trained for: side of the windows "
+           "(cells) it covers one at a time, in a classical tour order per level");
+  r.addInt("hierarchy.stall_steps", &s.hierarchy.stall_steps, 0, 100000,
+           "policy moves without a cover in its window before tsp finishes the window (0: 2 x "
+           "hierarchy.window)");
+
   r.addChoice("swath.heading", &s.swath.heading, {"auto", "rows", "columns"},
               "pass heading: auto picks, per connected region of a level, the one with fewer "
               "passes; rows: east-west passes; columns: north-south passes");

@@ -97,6 +97,15 @@ struct SwathSettings {
                                    // all-rows and all-columns and keep the best route
 };
 
+// A general learned model on a map larger than it was trained for (docs/algorithms.md,
+// "Hierarchical planning"): per level, windows of the level's cells in a classical tour order;
+// the policy covers each window, A* flies between them, tsp finishes a window where it stalls.
+struct HierarchySettings {
+  int window = 12;        // side of a window, in cells
+  int stall_steps = 0;    // policy moves without a cover in its window before tsp takes over;
+                          // 0 = 2 x window
+};
+
 struct PlannerSettings {
   EnvSettings env;
   EnergySettings energy;
@@ -105,10 +114,11 @@ struct PlannerSettings {
   GaSettings ga;
   TspSettings tsp;
   SwathSettings swath;
+  HierarchySettings hierarchy;
 };
 
 // Binds every field of `settings` to the tree (keys env.*, energy.*, uav.*, reward.*, ga.*, tsp.*,
-// swath.*).
+// swath.*, hierarchy.*).
 // `settings` must outlive the registry.
 void registerPlannerSettings(grid::SettingsRegistry& registry, PlannerSettings& settings);
 

@@ -1,5 +1,6 @@
 #include "planner/rl/learned_planner.h"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 
@@ -7,6 +8,7 @@
 #include "planner/environment.h"
 #include "planner/observation.h"
 #include "planner/rl/beam_search.h"
+#include "planner/rl/hierarchical.h"
 #include "planner/rl/model_file.h"
 #include "planner/rl/rl_settings.h"
 #include "planner/rl/rollout.h"
@@ -31,7 +33,6 @@ class LearnedPlanner : public Planner {
       throw InputError(source + ": the model was trained with " +
                        algorithmName(model.spec.algorithm) + ", not " + name);
     }
-    checkModelServesMap(model.meta, source, map.rows(), map.cols());
     const ObservationBuilder builder(map, model.observation);
     if (!(builder.shape() == model.spec.shape)) {
       throw InputError(source + ": the model expects observations " +
@@ -39,6 +40,11 @@ class LearnedPlanner : public Planner {
                        builder.shape().describe() + "; train a model on a map of this size");
     }
 
+    // A general model on a map larger than it was trained for: window by window.
+    const int max_side = generalModelMaxSide(model.meta);
+    if (max_side > 0 && std::max(map.rows(), map.cols()) > max_side) {
+      return planHierarchically(problem, builder, model, stop, started);
+    }
     auto flight = std::make_unique<Environment>(map, problem.settings, problem.seed);
     RolloutOutcome outcome =
         greedyRollout(*flight, builder, *model.agent, model.plan_tau, stop);
@@ -107,6 +113,41 @@ class LearnedPlanner : public Planner {
   }
 
  private:
+  PlanResult planHierarchically(const PlanningProblem& problem, const ObservationBuilder& builder,
+                                const LoadedModel& model, const StopCondition& stop,
+                                std::chrono::steady_clock::time_point started) const {
+    const std::string name = algorithmName(algorithm_);
+    Environment env(*problem.map, problem.settings, problem.seed);
+    const HierarchicalOutcome outcome = flyHierarchically(
+        env, builder, *model.agent, model.plan_tau, problem.settings.hierarchy, stop);
+    std::vector<StepSource> sources = outcome.sources;
+    const std::size_t hierarchical_steps = env.trajectory().size();
+    if (options_.repair && !env.done() && !stop.shouldStop()) repairWithTsp(env, stop);
+    sources.resize(env.trajectory().size(), StepSource::Fallback);
+
+    PlanResult result = planResultOf(env, name, problem, started, false);
+    result.route.planners = {name, "a*", "tsp"};
+    int count[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < result.route.steps.size() && i < sources.size(); ++i) {
+      result.route.steps[i].planner = static_cast<int>(sources[i]);
+      ++count[static_cast<int>(sources[i])];
+    }
+    std::string note = "hierarchical (" + std::to_string(outcome.windows) + " windows of " +
+                       std::to_string(problem.settings.hierarchy.window) + " cells): " + name +
+                       " flew " + std::to_string(count[0]) + " steps, a* " +
+                       std::to_string(count[1]) + ", tsp " + std::to_string(count[2]) + " (" +
+                       std::to_string(outcome.fallback_windows) + " windows finished by tsp";
+    if (env.trajectory().size() > hierarchical_steps) note += ", then repaired";
+    note += ")";
+    if (outcome.stopped) note += "; stopped before finishing";
+    result.route.status_message =
+        result.route.status_message.empty() ? note : note + "; " + result.route.status_message;
+    result.message = result.route.status_message;
+    result.route.planning_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return result;
+  }
+
   Algorithm algorithm_;
   PlannerOptions options_;
 };

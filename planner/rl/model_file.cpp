@@ -1,6 +1,5 @@
 #include "planner/rl/model_file.h"
 
-#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <system_error>
@@ -69,16 +68,9 @@ std::string shippedModelPath(Algorithm algorithm) {
   return std::filesystem::is_regular_file(file, ec) ? file.string() : std::string();
 }
 
-void checkModelServesMap(const nlohmann::json& meta, const std::string& source, int rows,
-                         int cols) {
-  if (!meta.contains("trained_for")) return;
-  const int max_side = meta["trained_for"].value("max_side", 0);
-  if (max_side > 0 && std::max(rows, cols) > max_side) {
-    throw InputError(source + ": this general model was trained on maps of up to " +
-                     std::to_string(max_side) + " cells a side and this map is " +
-                     std::to_string(rows) + " x " + std::to_string(cols) +
-                     "; plan it with --algo swath or tsp, or train a model on it with hcpp train");
-  }
+int generalModelMaxSide(const nlohmann::json& meta) {
+  if (!meta.contains("trained_for") || !meta["trained_for"].is_object()) return 0;
+  return meta["trained_for"].value("max_side", 0);
 }
 
 LoadedModel loadModel(const std::string& path, const std::string& device) {

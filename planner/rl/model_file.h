@@ -32,11 +32,10 @@ LoadedModel loadModel(const std::string& path, const std::string& device = "cpu"
 // when there is none. $HCPP_MODELS_DIR, when set, is searched instead of the built-in folder.
 std::string shippedModelPath(Algorithm algorithm);
 
-// Refuses (InputError naming `source`) a map the model cannot serve: a general model states in
-// its "trained_for" the largest map side it was trained on; a one-map model's observation shape
-// is checked by the caller.
-void checkModelServesMap(const nlohmann::json& meta, const std::string& source, int rows,
-                         int cols);
+// The largest map side a general model (trained on generated maps, observation.mode general)
+// was trained on, from its "trained_for"; 0 for a model trained on one map. Larger maps are
+// planned hierarchically (hierarchical.h).
+int generalModelMaxSide(const nlohmann::json& meta);
 
 // Rebuilds spec and observation settings from meta (throws InputError naming `source`).
 void specFromMeta(const nlohmann::json& meta, const std::string& source, AgentSpec& spec,

@@ -82,15 +82,14 @@ RolloutOutcome greedyRollout(Environment& env, const ObservationBuilder& builder
   return outcome;
 }
 
-namespace {
-
-// RouteExecutor::flyTo on an environment we already have: A* legs, re-planned after a trip.
-bool flyTo(Environment& env, PathFinder& paths, grid::Cell target, const StopCondition& stop,
-           std::vector<grid::Move>* issued) {
+bool flyToCell(Environment& env, PathFinder& paths, grid::Cell target, const StopCondition& stop,
+               std::vector<grid::Move>* issued) {
+  // RouteExecutor::flyTo on an environment we already have: A* legs, re-planned after a trip.
   while (!env.done() && env.position() != target) {
     if (stop.shouldStop()) return false;
     if (env.isCovered(target)) return true;
     const std::vector<grid::Move> path = paths.shortestPath(env.position(), target);
+    if (path.empty()) return false;
     for (grid::Move m : path) {
       const grid::Cell expected = grid::step(env.position(), m);
       if (issued) issued->push_back(m);
@@ -103,28 +102,33 @@ bool flyTo(Environment& env, PathFinder& paths, grid::Cell target, const StopCon
   return !env.done();
 }
 
-}  // namespace
+void flyTspTour(Environment& env, PathFinder& paths, const std::vector<grid::Cell>& targets,
+                const StopCondition& stop, std::vector<grid::Move>* issued, bool exact_allowed) {
+  const TspSettings& tsp = env.settings().tsp;
+  std::vector<grid::Cell> cells{env.position()};
+  cells.insert(cells.end(), targets.begin(), targets.end());
+  const bool exact = exact_allowed && static_cast<int>(cells.size()) <= tsp.exact_distance_limit;
+  const CellDistances distances(env.map(), cells, exact);
+  std::vector<int> order = nearestNeighbourPath(distances, 0, [&] { return stop.shouldStop(); });
+  improveOpenPath(order, distances, tsp.neighbours, tsp.improvement_rounds,
+                  [&] { return stop.shouldStop(); });
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    if (!flyToCell(env, paths, cells[order[i]], stop, issued)) break;
+  }
+}
 
 void repairWithTsp(Environment& env, const StopCondition& stop,
                    std::vector<grid::Move>* issued) {
   const grid::TaskMap& map = env.map();
-  const TspSettings& tsp = env.settings().tsp;
   PathFinder paths(map);
   while (!env.done() && env.currentLevel() > 0 && !stop.shouldStop()) {
     const int level = env.currentLevel();
-    std::vector<grid::Cell> cells{env.position()};
+    std::vector<grid::Cell> cells;
     for (int i = 0; i < map.cellCount(); ++i) {
       const grid::Cell c = map.cellOf(i);
       if (map.level(c) == level && env.isReachable(c) && !env.isCovered(c)) cells.push_back(c);
     }
-    const bool exact = static_cast<int>(cells.size()) <= tsp.exact_distance_limit;
-    const CellDistances distances(map, cells, exact);
-    std::vector<int> order = nearestNeighbourPath(distances, 0, [&] { return stop.shouldStop(); });
-    improveOpenPath(order, distances, tsp.neighbours, tsp.improvement_rounds,
-                    [&] { return stop.shouldStop(); });
-    for (std::size_t i = 1; i < order.size(); ++i) {
-      if (!flyTo(env, paths, cells[order[i]], stop, issued)) break;
-    }
+    flyTspTour(env, paths, cells, stop, issued);
     if (env.currentLevel() == level) break;  // no progress possible
   }
 }

@@ -311,10 +311,6 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
                          algorithmName(init_spec.algorithm) + ", not " +
                          algorithmName(request.algorithm));
       }
-      if (request.map) {
-        checkModelServesMap(init_meta, "--init " + request.init_path, request.map->rows(),
-                            request.map->cols());
-      }
       spec.network = init_spec.network;
     }
   }
@@ -586,6 +582,8 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
 
   Batch batch;
   Clock::time_point last_progress = Clock::now() - std::chrono::seconds(1);
+  int pretrain_updates = 0, pretrain_total = 0;
+  Clock::time_point steps_started = Clock::now();
   const auto reportProgress = [&](bool force) {
     if (!callbacks.progress) return;
     const Clock::time_point now = Clock::now();
@@ -595,7 +593,8 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     p.step = step;
     p.total = total;
     p.episode = episode;
-    const double seconds = elapsed();
+    // The rate of environment steps, so not counting the pre-training before the first one.
+    const double seconds = std::chrono::duration<double>(now - steps_started).count();
     p.steps_per_second = seconds > 0 ? (step - first_step) / seconds : 0;
     p.eta_seconds = p.steps_per_second > 0 ? (total - step) / p.steps_per_second : 0;
     const std::size_t n = std::min<std::size_t>(20, result.history.size());
@@ -605,6 +604,8 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     p.coverage = result.history.empty() ? 0 : result.history.back().coverage;
     p.epsilon = epsilonAt(t, episode, step);
     p.tau = tauAt(t, step);
+    p.pretrain_updates = pretrain_updates;
+    p.pretrain_total = pretrain_total;
     p.best_efficiency = best.is_null() || !best["complete"].get<bool>()
                             ? 0
                             : best["coverage_efficiency"].get<double>();
@@ -619,14 +620,19 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     // DQfD's pre-training: the demonstrations alone, the target copied as often per update as
     // during training, so the first episodes already follow the tour.
     const int copy_every = std::max(1, t.target_update / t.train_every);
+    pretrain_total = t.demo_pretrain;
     for (int i = 0; i < t.demo_pretrain && !stop.shouldStop(); ++i) {
       demos->sample(t.batch_size, rng, batch);
       batch.demonstrations = t.batch_size;
       agent.learn(batch, tauAt(t, 0));
       ++updates;
       if (updates % copy_every == 0) agent.copyToTarget();
+      pretrain_updates = i + 1;
+      reportProgress(false);
     }
+    pretrain_total = 0;
     agent.copyToTarget();
+    steps_started = Clock::now();
   }
 
   while (step < total && !result.stopped_at_bound) {

@@ -102,6 +102,8 @@ struct TrainProgress {
   double best_efficiency = 0;  // best greedy evaluation so far (0 until one is complete)
   int validation_complete = -1;  // map stream: validation maps the best policy completes
   int validation_maps = 0;
+  int pretrain_updates = 0;  // DQfD pre-training on the demonstrations: updates done so far
+  int pretrain_total = 0;    // ... of this many (0: no pre-training in this run)
 };
 
 struct TrainCallbacks {

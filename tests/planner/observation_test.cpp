@@ -250,6 +250,37 @@ TEST(Observation, GeneralModeChannelsFollowTheCurrentLevel) {
   EXPECT_THROW(ObservationBuilder(map, even), InputError);
 }
 
+// Hierarchical planning's focus: k* cells outside the window read as later levels' cells, and
+// the share left and the way to the next cell are the window's.
+TEST(Observation, GeneralModeFocusNarrowsTheCurrentLevelToAWindow) {
+  const grid::TaskMap map = grid::parseMap("S1.1\n....\n...1\n", "f.map");
+  Environment env(map, paperSettings(), 1);
+  const ObservationBuilder builder(map, generalSettings());
+  const ObservationShape s = builder.shape();
+  std::vector<std::uint8_t> cells(map.cellCount(), 0);
+  cells[map.index({2, 3})] = 1;  // the window: the far level-1 cell only
+  ObservationFocus focus;
+  focus.cells = &cells;
+  focus.remaining = 1;
+  focus.total = 2;
+  focus.target = map.index({2, 3});
+  focus.target_distance = 3.5;  // the builder only scales what it is given
+  Observation o;
+  builder.build(env, o, &focus);
+  EXPECT_EQ(at(o, s, 0, 2, 3), 0.0f);  // (0, 1): level 1, outside the window
+  EXPECT_EQ(at(o, s, 1, 2, 3), 1.0f);  // ... reads as a later level's cell
+  EXPECT_FLOAT_EQ(o.scalars[4], 0.5f);
+  EXPECT_FLOAT_EQ(o.scalars[7], static_cast<float>(2 / std::sqrt(13.0)));  // towards (2, 3)
+  EXPECT_FLOAT_EQ(o.scalars[8], static_cast<float>(3 / std::sqrt(13.0)));
+  EXPECT_FLOAT_EQ(o.scalars[9], static_cast<float>(focus.target_distance / 9.0));
+  builder.build(env, o);  // without the focus, the near cell is k*'s again
+  EXPECT_EQ(at(o, s, 0, 2, 3), 1.0f);
+
+  ObservationSettings per_level;
+  const ObservationBuilder other(map, per_level);
+  EXPECT_THROW(other.build(env, o, &focus), InputError);
+}
+
 TEST(Observation, EvenLocalSizeIsRefused) {
   ObservationSettings settings;
   settings.local_size = 6;

@@ -1,5 +1,6 @@
 add_executable(hcpp_planner_rl_tests
   agent_test.cpp
+  general_model_test.cpp
   training_test.cpp
 )
 target_link_libraries(hcpp_planner_rl_tests PRIVATE hcpp_planner_rl hcpp_planner GTest::gtest_main

@@ -7,6 +7,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <random>
 
 #include "grid/errors.h"
@@ -368,6 +370,10 @@ TEST(LearnedPlanners, RegisterWithThePlannerRegistry) {
 // the one factory, and training is hcpp train's (or run's and compare's training stage).
 TEST(LearnedPlanners, TheRegistryRefusesALearnedPlannerWithoutAModel) {
   registerLearnedPlanners();
+  // With no shipped model either (an empty models folder): moe-d3qn has one in models/.
+  const std::filesystem::path empty = testing::tempPath("no_models");
+  std::filesystem::create_directories(empty);
+  ::setenv("HCPP_MODELS_DIR", empty.c_str(), 1);
   for (const std::string& algo : algorithmNames()) {
     try {
       const grid::TaskMap map = tinyMap();
@@ -380,6 +386,8 @@ TEST(LearnedPlanners, TheRegistryRefusesALearnedPlannerWithoutAModel) {
       EXPECT_NE(std::string(e.what()).find("needs a trained model"), std::string::npos) << e.what();
     }
   }
+  ::unsetenv("HCPP_MODELS_DIR");
+  std::filesystem::remove(empty);
   // A classical planner is given none of a learned planner's options.
   PlannerOptions with_model;
   with_model.model_path = "m.pt";

@@ -1,0 +1,236 @@
+#include "planner/rl/hierarchical.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_map>
+
+#include "planner/grid_paths.h"
+#include "planner/rl/replay_buffer.h"
+#include "planner/rl/rollout.h"
+#include "planner/visit_order.h"
+
+namespace hcpp::planner::rl {
+
+namespace {
+
+struct Window {
+  std::vector<int> cells;  // map indices of the level's uncovered cells in this tile
+  grid::Cell anchor;       // the cell nearest the tile's centre of mass: the tour's node
+};
+
+// The level's uncovered reachable cells, grouped by tiles of `side` x `side` cells.
+std::vector<Window> levelWindows(const Environment& env, int level, int side) {
+  const grid::TaskMap& map = env.map();
+  std::map<std::pair<int, int>, Window> tiles;  // ordered: the same map gives the same windows
+  for (int i = 0; i < map.cellCount(); ++i) {
+    const grid::Cell c = map.cellOf(i);
+    if (map.level(c) != level || !env.isReachable(c) || env.isCovered(c)) continue;
+    tiles[{c.row / side, c.col / side}].cells.push_back(i);
+  }
+  std::vector<Window> windows;
+  windows.reserve(tiles.size());
+  for (auto& [key, window] : tiles) {
+    double mean_row = 0, mean_col = 0;
+    for (int i : window.cells) {
+      mean_row += map.cellOf(i).row;
+      mean_col += map.cellOf(i).col;
+    }
+    mean_row /= window.cells.size();
+    mean_col /= window.cells.size();
+    double best = 1e300;
+    for (int i : window.cells) {
+      const grid::Cell c = map.cellOf(i);
+      const double d = std::hypot(c.row - mean_row, c.col - mean_col);
+      if (d < best) {
+        best = d;
+        window.anchor = c;
+      }
+    }
+    windows.push_back(std::move(window));
+  }
+  return windows;
+}
+
+// The order to visit the windows in: an open tour over their anchors from `from`.
+std::vector<int> windowOrder(const Environment& env, const std::vector<Window>& windows,
+                             grid::Cell from, const StopCondition& stop) {
+  std::vector<grid::Cell> nodes{from};
+  for (const Window& w : windows) nodes.push_back(w.anchor);
+  const TspSettings& tsp = env.settings().tsp;
+  // Exact distances cost a search per node; a few hundred windows keep that to a second.
+  const bool exact = nodes.size() <= 400;
+  const CellDistances distances(env.map(), nodes, exact);
+  std::vector<int> order = nearestNeighbourPath(distances, 0, [&] { return stop.shouldStop(); });
+  improveOpenPath(order, distances, tsp.neighbours, tsp.improvement_rounds,
+                  [&] { return stop.shouldStop(); });
+  std::vector<int> windows_in_order;
+  for (std::size_t i = 1; i < order.size(); ++i) windows_in_order.push_back(order[i] - 1);
+  return windows_in_order;
+}
+
+// Labels the steps env took since `from` (an automatic station trip is a transit whatever
+// asked for the move).
+void label(const Environment& env, std::size_t from, StepSource source, bool trip,
+           std::vector<StepSource>& sources) {
+  const std::size_t now = env.trajectory().size();
+  for (std::size_t i = from; i < now; ++i) {
+    sources.push_back(trip ? StepSource::Transit : source);
+  }
+}
+
+class WindowFlight {
+ public:
+  WindowFlight(Environment& env, const ObservationBuilder& builder, const Agent& agent,
+               double tau, const HierarchySettings& settings, const StopCondition& stop,
+               HierarchicalOutcome& outcome)
+      : env_(env),
+        builder_(builder),
+        agent_(agent),
+        tau_(tau),
+        stall_limit_(settings.stall_steps > 0 ? settings.stall_steps : 2 * settings.window),
+        stop_(stop),
+        outcome_(outcome),
+        paths_(env.map()),
+        focus_cells_(static_cast<std::size_t>(env.map().cellCount()), 0),
+        history_(agent.spec().frames()) {}
+
+  // Covers the window's cells that are still uncovered.
+  void cover(const Window& window) {
+    const grid::TaskMap& map = env_.map();
+    for (int i : window.cells) focus_cells_[i] = 1;
+    ObservationFocus focus;
+    focus.cells = &focus_cells_;
+    focus.total = static_cast<int>(window.cells.size());
+    ++outcome_.windows;
+
+    // A* flies to the window whenever its nearest open cell is beyond the policy's crop: on
+    // arrival, and after an automatic station trip left the UAV at the station.
+    const int reach = builder_.shape().height / 2;
+    bool stalled = false;
+    bool fresh = true;  // the frame history restarts after each transit
+    int since_cover = 0;
+    std::unordered_map<long long, int> visits;
+    while (!env_.done() && !stop_.shouldStop() && nearest(window, focus)) {
+      if (focus.target_distance > reach) {
+        const std::size_t before = env_.trajectory().size();
+        const bool arrived = flyToCell(env_, paths_, map.cellOf(focus.target), stop_);
+        label(env_, before, StepSource::Transit, false, outcome_.sources);
+        if (!arrived) break;
+        fresh = true;
+        since_cover = 0;
+        continue;
+      }
+      const long long key = map.index(env_.position()) +
+                            static_cast<long long>(map.cellCount()) * focus.remaining;
+      if (++visits[key] > 2 || since_cover > stall_limit_) {
+        stalled = true;
+        break;
+      }
+      builder_.build(env_, obs_, &focus);
+      quantise(obs_, validMoveMask(env_), frame_);
+      if (fresh) {
+        history_.reset(frame_);
+        fresh = false;
+      } else {
+        history_.push(frame_);
+      }
+      history_.toState(state_);
+      const int action = agent_.greedyAction(state_, frame_.valid_mask, tau_);
+      const int remaining_before = focus.remaining;
+      const std::size_t before = env_.trajectory().size();
+      const StepResult r = env_.step(static_cast<grid::Move>(action));
+      label(env_, before, StepSource::Policy, r.moves > 1, outcome_.sources);
+      nearest(window, focus);
+      since_cover = focus.remaining < remaining_before ? 0 : since_cover + 1;
+    }
+    if (stop_.shouldStop()) outcome_.stopped = true;
+    if (stalled && !env_.done() && !stop_.shouldStop()) {
+      ++outcome_.fallback_windows;
+      std::vector<grid::Cell> left;
+      for (int i : window.cells) {
+        if (!env_.isCovered(map.cellOf(i))) left.push_back(map.cellOf(i));
+      }
+      const std::size_t before = env_.trajectory().size();
+      // A window is compact: octile distances order it as well as geodesic ones would, and
+      // the geodesic ones cost a search of the whole field per cell.
+      flyTspTour(env_, paths_, left, stop_, nullptr, /*exact_allowed=*/false);
+      label(env_, before, StepSource::Fallback, false, outcome_.sources);
+    }
+    for (int i : window.cells) focus_cells_[i] = 0;
+  }
+
+ private:
+  // Updates the focus's uncovered count and nearest uncovered cell; false when none is left.
+  bool nearest(const Window& window, ObservationFocus& focus) const {
+    const grid::TaskMap& map = env_.map();
+    const grid::Cell at = env_.position();
+    focus.remaining = 0;
+    focus.target = -1;
+    double best = 1e300;
+    for (int i : window.cells) {
+      const grid::Cell c = map.cellOf(i);
+      if (env_.isCovered(c)) continue;
+      ++focus.remaining;
+      const double d = octileDistance(at, c);
+      if (d < best) {
+        best = d;
+        focus.target = i;
+      }
+    }
+    focus.target_distance = focus.target >= 0 ? best : 0;
+    return focus.remaining > 0;
+  }
+
+  Environment& env_;
+  const ObservationBuilder& builder_;
+  const Agent& agent_;
+  double tau_;
+  int stall_limit_;
+  const StopCondition& stop_;
+  HierarchicalOutcome& outcome_;
+  PathFinder paths_;
+  std::vector<std::uint8_t> focus_cells_;
+  FrameHistory history_;
+  Observation obs_;
+  Frame frame_;
+  StateBatch state_;
+};
+
+}  // namespace
+
+HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder& builder,
+                                      const Agent& agent, double tau,
+                                      const HierarchySettings& settings,
+                                      const StopCondition& stop) {
+  HierarchicalOutcome outcome;
+  outcome.sources.assign(env.trajectory().size(), StepSource::Policy);
+  WindowFlight flight(env, builder, agent, tau, settings, stop, outcome);
+  PathFinder paths(env.map());
+  while (!env.done() && env.currentLevel() > 0 && !stop.shouldStop()) {
+    const int level = env.currentLevel();
+    const std::vector<Window> windows = levelWindows(env, level, settings.window);
+    for (int w : windowOrder(env, windows, env.position(), stop)) {
+      if (env.done() || stop.shouldStop() || env.currentLevel() != level) break;
+      flight.cover(windows[w]);
+    }
+    if (env.currentLevel() == level && !env.done() && !stop.shouldStop()) {
+      // Cells no window flight reached (a window tsp could not finish): the level's tour.
+      std::vector<grid::Cell> left;
+      for (int i = 0; i < env.map().cellCount(); ++i) {
+        const grid::Cell c = env.map().cellOf(i);
+        if (env.map().level(c) == level && env.isReachable(c) && !env.isCovered(c)) {
+          left.push_back(c);
+        }
+      }
+      const std::size_t before = env.trajectory().size();
+      flyTspTour(env, paths, left, stop);
+      label(env, before, StepSource::Fallback, false, outcome.sources);
+      if (env.currentLevel() == level) break;  // no progress possible
+    }
+  }
+  if (stop.shouldStop()) outcome.stopped = true;
+  return outcome;
+}
+
+}  // namespace hcpp::planner::rl

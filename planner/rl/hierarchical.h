@@ -1,0 +1,36 @@
+#pragma once
+// Hierarchical planning with a general model: the paper's framework (Fu et al. 2025) at field
+// scale. Per priority level, the level's cells are cut into windows of hierarchy.window cells a
+// side, the windows are ordered by a classical tour over them (nearest neighbour + 2-opt/Or-opt
+// from where the UAV is), A* flies to each window, the learned policy covers it (its observation
+// focused on the window, observation.h's ObservationFocus), and tsp finishes a window where the
+// policy stalls or circles. No torch here.
+#include <cstdint>
+#include <vector>
+
+#include "planner/environment.h"
+#include "planner/observation.h"
+#include "planner/planner.h"
+#include "planner/rl/agent.h"
+
+namespace hcpp::planner::rl {
+
+// Which part of the planner flew a step; the values index Route::planners of the result
+// (learned planner, "a*", "tsp").
+enum class StepSource : std::uint8_t { Policy = 0, Transit = 1, Fallback = 2 };
+
+struct HierarchicalOutcome {
+  int windows = 0;
+  int fallback_windows = 0;  // windows tsp finished after the policy stalled in them
+  bool stopped = false;      // the stop condition fired
+  std::vector<StepSource> sources;  // per step of env.trajectory()
+};
+
+// Flies `env` from its current state until every reachable task cell is covered, the episode
+// ends, or `stop` fires. `builder` must be in mode general.
+HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder& builder,
+                                      const Agent& agent, double tau,
+                                      const HierarchySettings& settings,
+                                      const StopCondition& stop);
+
+}  // namespace hcpp::planner::rl

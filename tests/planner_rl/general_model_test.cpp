@@ -1,0 +1,184 @@
+// The general model (issue 15): training on a stream of generated maps, a model that plans maps
+// of other sizes (hierarchically beyond what it was trained on), fine-tuning from a model's
+// weights, and the shipped model in models/.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+
+#include "../planner/paper_settings.h"
+#include "grid/errors.h"
+#include "planner/map_generator.h"
+#include "planner/rl/learned_planner.h"
+#include "planner/rl/model_file.h"
+#include "planner/validator.h"
+#include "rl_test_support.h"
+
+namespace hcpp::planner::rl {
+namespace {
+
+using testing::smallSettings;
+using testing::tinyMap;
+
+const testing::OneThread kOneThread;
+
+ObservationSettings generalObservation() {
+  ObservationSettings o;
+  o.mode = "general";
+  o.local_size = 5;
+  o.global_size = 5;
+  o.global_block = 3;
+  return o;
+}
+
+MapStream smallStream() {
+  MapStream stream;
+  stream.generator.min_size = 6;
+  stream.generator.max_size = 8;
+  stream.generator.min_task = 8;
+  stream.generator.max_task = 14;
+  stream.generator.max_obstacles = 1;
+  stream.validation_maps = 2;
+  stream.demo_maps = 4;
+  return stream;
+}
+
+TrainRequest streamRequest(const MapStream& stream, int steps, const std::string& model) {
+  TrainRequest request;
+  request.stream = &stream;
+  request.planner = paperSettings();
+  request.observation = generalObservation();
+  request.rl = smallSettings();
+  request.rl.training.steps = steps;
+  request.rl.training.demo_share = 0.25;
+  request.rl.training.demo_pretrain = 200;
+  request.rl.training.t_max = 80;  // short episodes: a short run flies several maps
+  request.rl.training.n_max = 15;
+  request.algorithm = Algorithm::MoeD3qn;
+  request.model_path = model;
+  request.eval_every = steps;
+  return request;
+}
+
+PlanResult planWith(const std::string& model, const grid::TaskMap& map,
+                    const PlannerSettings& settings = paperSettings()) {
+  registerLearnedPlanners();
+  PlannerOptions options;
+  options.model_path = model;
+  PlanningProblem problem;
+  problem.map = &map;
+  problem.map_path = "m.map";
+  problem.settings = settings;
+  return makePlanner("moe-d3qn", options)->plan(problem, StopCondition());
+}
+
+TEST(GeneralModel, StreamTrainingNeedsTheGeneralObservation) {
+  const MapStream stream = smallStream();
+  TrainRequest request = streamRequest(stream, 10, testing::tempPath("no_general.pt"));
+  request.observation = ObservationSettings();
+  EXPECT_THROW(train(request, StopCondition()), InputError);
+}
+
+// A model trained on 6-8 cell maps plans a 5 x 5 map directly and a 30 x 30 one window by
+// window: complete (tsp finishes what the young policy cannot), validator-clean, every step
+// labelled with the part of the planner that flew it.
+TEST(GeneralModel, StreamModelPlansSmallerAndLargerMaps) {
+  const MapStream stream = smallStream();
+  const std::string model = testing::tempPath("stream.pt");
+  const TrainResult result = train(streamRequest(stream, 300, model), StopCondition());
+  EXPECT_EQ(result.steps, 300);
+  EXPECT_GT(result.episodes, 1);
+  ASSERT_FALSE(result.best_evaluation.is_null());
+  EXPECT_EQ(result.best_evaluation["maps"], 2);
+  const LoadedModel loaded = loadModel(model);
+  EXPECT_EQ(generalModelMaxSide(loaded.meta), 8);
+
+  const grid::TaskMap small = tinyMap();
+  const PlanResult direct = planWith(model, small);
+  EXPECT_TRUE(validateRoute(small, direct.route, paperSettings()).ok());
+  EXPECT_EQ(direct.route.status_message.find("hierarchical"), std::string::npos);
+
+  MapGeneratorOptions big;
+  big.min_size = big.max_size = 30;
+  big.min_task = big.max_task = 120;
+  const grid::TaskMap large = generatePaperLikeMap(big, 7);
+  PlannerSettings long_range = paperSettings();
+  long_range.energy.battery_capacity *= 4;  // every cell of the 30 x 30 map within range
+  const PlanResult windows = planWith(model, large, long_range);
+  EXPECT_EQ(windows.status, PlanStatus::Complete) << windows.message;
+  const ValidationReport report = validateRoute(large, windows.route, long_range);
+  EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+  EXPECT_NE(windows.route.status_message.find("hierarchical"), std::string::npos)
+      << windows.route.status_message;
+  ASSERT_EQ(windows.route.planners, (std::vector<std::string>{"moe-d3qn", "a*", "tsp"}));
+  std::set<int> used;
+  for (const grid::RouteStep& s : windows.route.steps) {
+    ASSERT_GE(s.planner, 0);
+    ASSERT_LE(s.planner, 2);
+    used.insert(s.planner);
+  }
+  EXPECT_TRUE(used.count(0)) << "the policy flew no step";
+  EXPECT_TRUE(used.count(1)) << "no transit between windows";
+  std::remove(model.c_str());
+}
+
+TEST(GeneralModel, ResumeRefusesAnotherStream) {
+  const MapStream stream = smallStream();
+  TrainRequest first = streamRequest(stream, 400, testing::tempPath("part_stream.pt"));
+  first.checkpoint_path = testing::tempPath("part_stream.ckpt");
+  std::atomic<bool> cancel{false};
+  TrainCallbacks callbacks;
+  callbacks.episode = [&](const EpisodeRecord&) { cancel = true; };
+  const TrainResult part = train(first, StopCondition(&cancel), callbacks);
+  ASSERT_TRUE(part.interrupted);
+
+  MapStream other = smallStream();
+  other.first_seed += 1;
+  TrainRequest wrong = streamRequest(other, 400, testing::tempPath("wrong_stream.pt"));
+  wrong.resume_path = first.checkpoint_path;
+  EXPECT_THROW(train(wrong, StopCondition()), InputError);
+  TrainRequest same = streamRequest(stream, 400, testing::tempPath("resumed_stream.pt"));
+  same.resume_path = first.checkpoint_path;
+  EXPECT_EQ(train(same, StopCondition()).steps, 400);
+  for (const std::string& p : {first.model_path, first.checkpoint_path, same.model_path}) {
+    std::remove(p.c_str());
+  }
+}
+
+// --init: training starts from the model's weights and takes its network settings; with no
+// update in the run the model written plans exactly as the one it started from.
+TEST(GeneralModel, InitStartsFromTheModelsWeights) {
+  const MapStream stream = smallStream();
+  const std::string base = testing::tempPath("init_base.pt");
+  train(streamRequest(stream, 200, base), StopCondition());
+
+  const grid::TaskMap map = tinyMap();
+  TrainRequest tune;
+  tune.map = &map;
+  tune.planner = paperSettings();
+  tune.rl = smallSettings();
+  tune.rl.network.expert_hidden = 48;  // replaced by the model's, or its weights could not load
+  tune.rl.training.steps = 5;
+  tune.rl.training.warmup_steps = 1000;  // no update: the weights stay the model's
+  tune.algorithm = Algorithm::MoeD3qn;
+  tune.init_path = base;
+  tune.eval_every = 0;
+  tune.model_path = testing::tempPath("init_tuned.pt");
+  train(tune, StopCondition());
+  const PlanResult before = planWith(base, map);
+  const PlanResult after = planWith(tune.model_path, map);
+  ASSERT_EQ(before.route.steps.size(), after.route.steps.size());
+  for (std::size_t i = 0; i < before.route.steps.size(); ++i) {
+    EXPECT_EQ(before.route.steps[i].cell, after.route.steps[i].cell) << i;
+  }
+  tune.algorithm = Algorithm::D3qn;
+  EXPECT_THROW(train(tune, StopCondition()), InputError);
+  std::remove(base.c_str());
+  std::remove(tune.model_path.c_str());
+}
+
+}  // namespace
+}  // namespace hcpp::planner::rl
