@@ -35,6 +35,7 @@
 #include "planner/metrics.h"
 #include "planner/planner.h"
 #include "planner/rl/agent.h"
+#include "planner/rl/model_file.h"
 #include "planner/rl/trainer.h"
 #include "solve/resume_book.h"
 #include "solve/solve.h"
@@ -54,6 +55,7 @@ struct RunOptions {
   std::string model;
   std::string search = "greedy";
   bool no_repair = false;
+  bool train = false;
   bool allow_incomplete = false;
   int threads = 1;  // 2 measured slower: the layers are too small to split (docs/benchmarks.md)
   SettingsOptions settings;
@@ -72,7 +74,11 @@ CommandRunner registerRunCommand(CLI::App& app) {
   cmd->add_option("-o,--output", o->output_dir, "Output folder (created)")->required();
   addTaskMapOptions(*cmd, o->taskmap);
   cmd->add_option("--algo", o->algo, "Planner")->capture_default_str();
-  cmd->add_option("--steps", o->steps, "Training steps (learned algorithms)")
+  cmd->add_flag("--train", o->train,
+                "Learned algorithms: train a model on this field first, even where a general "
+                "model is shipped (models/moe-d3qn-general.pt, used otherwise)");
+  cmd->add_option("--steps", o->steps,
+                  "Training steps (learned algorithms; implies --train)")
       ->check(positiveNumber());
   cmd->add_option("--seed", o->seed, "Random seed")
       ->check(nonNegativeNumber())  // "-1" would wrap to 2^64-1 silently
@@ -98,6 +104,12 @@ CommandRunner registerRunCommand(CLI::App& app) {
     const bool learned = planner::isLearnedPlanner(o->algo);
     if (!learned && !o->model.empty()) {
       throw CLI::ValidationError("--model", "--algo " + o->algo + " does not use a model");
+    }
+    if (!learned && o->train) {
+      throw CLI::ValidationError("--train", "--algo " + o->algo + " does not train");
+    }
+    if (o->train && !o->model.empty()) {
+      throw CLI::ValidationError("--train", "--model gives the model; drop one of them");
     }
     if (!learned && o->search != "greedy") {
       throw CLI::ValidationError("--search", "--algo " + o->algo + " is not a learned planner");
@@ -191,6 +203,12 @@ CommandRunner registerRunCommand(CLI::App& app) {
     // 2. Training.
     std::string model = o->model;
     double train_seconds = 0;
+    // The shipped general model plans any field without a training run (hierarchically beyond
+    // the map size it was trained on); --train or --steps asks for a model of this field.
+    if (learned && model.empty() && !o->train && o->steps == 0) {
+      model = planner::rl::shippedModelPath(planner::rl::parseAlgorithm(o->algo));
+      if (!model.empty()) err << "== training: none, planning with the shipped general model\n";
+    }
     if (learned && model.empty()) {
       model = path("model.pt");
       const nlohmann::json signature = {{"algo", o->algo},

@@ -21,12 +21,15 @@ step() { echo; echo "== $*"; "$@"; }
 step "$hcpp" run "$data/changchun_ccc.tif" --aoi "$data/field_boundary.geojson" -o "$out/field"
 
 # The paper's method on a paper-scale grid (15 x 15 cells of 150 m) with the paper's per-cell
-# energy model (--preset paper): MoE-D3QN trains for a short budget (HCPP_DEMO_STEPS) so the demo
-# stays within minutes, and whatever its greedy route leaves is finished by tsp (the route says
-# which steps are whose).
+# energy model (--preset paper): the shipped general MoE-D3QN model (models/, trained once on
+# generated maps: docs/benchmarks.md) plans it without a training run, and whatever its greedy
+# route leaves is finished by tsp (the route says which steps are whose). HCPP_DEMO_STEPS=N
+# trains a model of this field for N steps instead.
+train_args=()
+[ -n "${HCPP_DEMO_STEPS:-}" ] && train_args=(--steps "$HCPP_DEMO_STEPS")
 step "$hcpp" run "$data/changchun_ccc.tif" --cell-size 150 --preset paper \
   --aoi "$data/field_boundary.geojson" --obstacles "$data/obstacles.geojson" \
-  --stations "$data/stations.geojson" --algo moe-d3qn --steps "${HCPP_DEMO_STEPS:-4000}" \
+  --stations "$data/stations.geojson" --algo moe-d3qn "${train_args[@]}" \
   -o "$out"
 step "$hcpp" info "$out/route.json"
 for map in "$data"/scenarios/*.map; do

@@ -55,6 +55,14 @@ TEST_F(CliBasics, ExitCodeContractForOptionsAndFiles) {
       // A range error quotes the value, not the largest double (309 digits).
       {"plan " + map + " --time-limit 1e400 -o " + out, 1, "'1e400' is not a non-negative"},
       {"train " + map + " --steps -5 -o " + path("m.pt"), 1, "--steps"},
+      // A general model trains on generated maps, not on a map; map options need --generated.
+      {"train " + map + " --generated -o " + path("m.pt"), 1, "MAP"},
+      {"train -o " + path("m.pt"), 1, "MAP"},
+      {"train " + map + " --size 10-20 -o " + path("m.pt"), 1, "--size"},
+      {"train --generated --size 20-10 -o " + path("m.pt"), 1, "--size"},
+      {"train --generated --steps 10 -o " + path("m.pt"), 2, "observation.mode=general"},
+      {"train " + map + " --init " + path("none.pt") + " -o " + path("m.pt"), 2, "none.pt"},
+      {"train " + map + " --algo d3qn --init general -o " + path("m.pt"), 1, "--init"},
       // Bytes that would drive the terminal are shown escaped.
       {"info '" + path("a\x01" "b\xff.map") + "'", 2, "a\\x01b\\xff.map"},
       {"plan " + map + " --config " + path("huge.json") + " -o " + out, 2, "huge.json"},

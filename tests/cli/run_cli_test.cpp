@@ -193,6 +193,13 @@ TEST_F(RunCli, BadArguments) {
       runHcppBinary("run " + sampleArgs() + " --algo moe-d3qn --search beam:x -o " + path("o"));
   EXPECT_EQ(width.exit_code, 1);
   EXPECT_FALSE(std::filesystem::exists(path("o") + "/taskmap.tif"));
+  CommandResult train = runHcppBinary("run " + sampleArgs() + " --algo tsp --train -o " + path("o"));
+  EXPECT_EQ(train.exit_code, 1);
+  EXPECT_NE(train.err.find("--train"), std::string::npos) << train.err;
+  CommandResult both = runHcppBinary("run " + sampleArgs() +
+                                     " --algo moe-d3qn --train --model m.pt -o " + path("o"));
+  EXPECT_EQ(both.exit_code, 1);
+  EXPECT_NE(both.err.find("--train"), std::string::npos) << both.err;
   CommandResult missing = runHcppBinary("run " + path("none.tif") + " --algo tsp -o " + path("o2"));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(path("o2") + "/taskmap.tif"));
