@@ -19,6 +19,8 @@
 #include "grid/route.h"
 #include "planner/planner.h"
 #include "planner/rl/agent.h"
+#include "planner/rl/model_file.h"
+#include "planner/rl/rl_settings.h"
 #include "solve/solve.h"
 
 namespace hcpp::cli {
@@ -80,7 +82,12 @@ CommandRunner registerPlanCommand(CLI::App& app) {
   addSettingsOptions(*cmd, options->settings);
   return [options](Terminal& terminal) -> int {
     const bool learned = planner::isLearnedPlanner(options->algo);
-    if (learned && options->model.empty()) {
+    // Without --model, the shipped general model where there is one (moe-d3qn).
+    std::string model = options->model;
+    if (learned && model.empty()) {
+      model = planner::rl::shippedModelPath(planner::rl::parseAlgorithm(options->algo));
+    }
+    if (learned && model.empty()) {
       throw CLI::ValidationError("--model", "--algo " + options->algo +
                                                 " needs --model MODEL (train one with hcpp train)");
     }
@@ -90,7 +97,7 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     }
     solve::SolveRequest request;
     request.algorithm = options->algo;
-    request.options.model_path = options->model;
+    request.options.model_path = model;
     request.options.repair = options->repair;
     request.options.device = options->device;
     try {

@@ -35,6 +35,7 @@ struct TrainOptions {
   GeneratorCliOptions generator;
   int validation_maps = 16;
   int demo_maps = 200;
+  bool field_like = false;
   std::string algo = "moe-d3qn";
   long steps = 0;
   std::uint64_t seed = 0;
@@ -131,6 +132,10 @@ CommandRunner registerTrainCommand(CLI::App& app) {
                 "flies the map of seed 1000000 + e; the map options are generate's), evaluated "
                 "on --validation-maps others; needs --set observation.mode=general");
   addGeneratorOptions(*cmd, options->generator);
+  cmd->add_flag("--field-like", options->field_like,
+                "--generated: every other map is a dense field-like one (16-24 cells a side, "
+                "100-400 task cells, cells of uav.swath_m) flown with the physical UAV "
+                "(energy.units si), so the model also serves the windows of a real field");
   cmd->add_option("--validation-maps", options->validation_maps,
                   "--generated: maps (seeds 500000...) every greedy evaluation flies")
       ->check(CLI::Range(1, 1000))
@@ -188,7 +193,7 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     if (!options->generated) {
       for (const char* name : {"--size", "--levels", "--task-cells", "--stations",
                                "--extra-fields", "--obstacles", "--random-start",
-                               "--validation-maps", "--demo-maps"}) {
+                               "--validation-maps", "--demo-maps", "--field-like"}) {
         if (cmd->count(name) > 0) {
           throw CLI::ValidationError(name, "only applies with --generated");
         }
@@ -204,6 +209,20 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
     loadSettings(options->settings, registry);
+    if (options->field_like) {
+      // Dense blocks like a real field's windows, in its units: the swath's cell size.
+      planner::MapGeneratorOptions& f = stream.alternate_generator;
+      f.min_size = 16;
+      f.max_size = 24;
+      f.min_task = 100;  // the most a 16 x 16 grid holds with room to fly
+      f.max_task = 400;
+      f.max_extra_fields = 3;
+      f.max_obstacles = 3;
+      f.random_start = true;
+      f.cell_size = settings.planner.uav.swath_m;
+      stream.alternate = true;
+      stream.alternate_units = "si";
+    }
     for (const auto& [out, option] :
          {std::pair{&options->output, "-o"}, std::pair{&options->log, "--log"},
           std::pair{&options->diagnostics, "--diagnostics"},

@@ -110,6 +110,7 @@ class WindowFlight {
     bool stalled = false;
     bool fresh = true;  // the frame history restarts after each transit
     int since_cover = 0;
+    int nudges = 0;
     std::unordered_map<long long, int> visits;
     while (!env_.done() && !stop_.shouldStop() && nearest(window, focus)) {
       if (focus.target_distance > reach) {
@@ -124,8 +125,21 @@ class WindowFlight {
       const long long key = map.index(env_.position()) +
                             static_cast<long long>(map.cellCount()) * focus.remaining;
       if (++visits[key] > 2 || since_cover > stall_limit_) {
-        stalled = true;
-        break;
+        // The policy circles or wanders: A* takes it to the window's nearest open cell and it
+        // goes on from there, up to a nudge per few cells of the window; beyond that, tsp.
+        if (++nudges > std::max(1, focus.total / 4)) {
+          stalled = true;
+          break;
+        }
+        ++outcome_.nudges;
+        const std::size_t before = env_.trajectory().size();
+        const bool arrived = flyToCell(env_, paths_, map.cellOf(focus.target), stop_);
+        label(env_, before, StepSource::Transit, false, outcome_.sources);
+        if (!arrived) break;
+        visits.clear();
+        fresh = true;
+        since_cover = 0;
+        continue;
       }
       builder_.build(env_, obs_, &focus);
       quantise(obs_, validMoveMask(env_), frame_);

@@ -3,8 +3,9 @@
 // scale. Per priority level, the level's cells are cut into windows of hierarchy.window cells a
 // side, the windows are ordered by a classical tour over them (nearest neighbour + 2-opt/Or-opt
 // from where the UAV is), A* flies to each window, the learned policy covers it (its observation
-// focused on the window, observation.h's ObservationFocus), and tsp finishes a window where the
-// policy stalls or circles. No torch here.
+// focused on the window, observation.h's ObservationFocus). Where the policy circles or goes
+// too long without spraying, A* takes it to the window's nearest open cell (a nudge) and it goes
+// on; a window that needs too many nudges is finished by tsp. No torch here.
 #include <cstdint>
 #include <vector>
 
@@ -22,6 +23,7 @@ enum class StepSource : std::uint8_t { Policy = 0, Transit = 1, Fallback = 2 };
 struct HierarchicalOutcome {
   int windows = 0;
   int fallback_windows = 0;  // windows tsp finished after the policy stalled in them
+  int nudges = 0;            // A* hops to a window's nearest open cell when the policy stalled
   bool stopped = false;      // the stop condition fired
   std::vector<StepSource> sources;  // per step of env.trajectory()
 };

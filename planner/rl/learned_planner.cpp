@@ -136,6 +136,7 @@ class LearnedPlanner : public Planner {
                        std::to_string(problem.settings.hierarchy.window) + " cells): " + name +
                        " flew " + std::to_string(count[0]) + " steps, a* " +
                        std::to_string(count[1]) + ", tsp " + std::to_string(count[2]) + " (" +
+                       std::to_string(outcome.nudges) + " a* nudges, " +
                        std::to_string(outcome.fallback_windows) + " windows finished by tsp";
     if (env.trajectory().size() > hierarchical_steps) note += ", then repaired";
     note += ")";

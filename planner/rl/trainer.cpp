@@ -157,12 +157,12 @@ nlohmann::json metricsJson(const grid::Route& route, long step, double tau) {
 struct DemoSource {
   const grid::TaskMap* map = nullptr;
   std::uint64_t seed = 0;
+  PlannerSettings settings;
 };
 
 // DQfD's demonstrations: the tsp tour of each source map from its episode's start, flown once in
 // a fresh environment into a replay of its own with the trainer's n-step returns and reward scale.
 std::unique_ptr<ReplayBuffer> tspDemonstrations(const std::vector<DemoSource>& sources,
-                                                const PlannerSettings& planner_settings,
                                                 const AgentSpec& spec,
                                                 const ObservationSettings& observation,
                                                 const StopCondition& stop) {
@@ -170,7 +170,7 @@ std::unique_ptr<ReplayBuffer> tspDemonstrations(const std::vector<DemoSource>& s
   std::vector<std::vector<grid::Move>> tours(sources.size());
   int frames = 0;
   for (std::size_t s = 0; s < sources.size() && !stop.shouldStop(); ++s) {
-    Environment tour(*sources[s].map, planner_settings, sources[s].seed);
+    Environment tour(*sources[s].map, sources[s].settings, sources[s].seed);
     tour.reset(sources[s].seed);
     repairWithTsp(tour, StopCondition(), &tours[s]);
     frames += static_cast<int>(tours[s].size()) + 1;
@@ -182,7 +182,7 @@ std::unique_ptr<ReplayBuffer> tspDemonstrations(const std::vector<DemoSource>& s
   std::vector<Transition> ready;
   for (std::size_t s = 0; s < sources.size() && !stop.shouldStop(); ++s) {
     const ObservationBuilder builder(*sources[s].map, observation);
-    Environment env(*sources[s].map, planner_settings, sources[s].seed);
+    Environment env(*sources[s].map, sources[s].settings, sources[s].seed);
     env.reset(sources[s].seed);
     const auto observe = [&] {
       builder.build(env, obs);
@@ -212,9 +212,17 @@ std::unique_ptr<ReplayBuffer> tspDemonstrations(const std::vector<DemoSource>& s
 }
 
 // What identifies a stream of training maps (its checkpoint must resume on the same one).
+nlohmann::json generatorJson(const MapGeneratorOptions& g) {
+  return {{"size", {g.min_size, g.max_size}},         {"levels", {g.min_levels, g.max_levels}},
+          {"task_cells", {g.min_task, g.max_task}},   {"extra_fields", g.max_extra_fields},
+          {"obstacles", g.max_obstacles},             {"stations", {g.min_stations, g.max_stations}},
+          {"station_in_corner", g.station_in_corner}, {"random_start", g.random_start},
+          {"cell_size", g.cell_size}};
+}
+
 std::string streamSignature(const MapStream& m) {
   const MapGeneratorOptions& g = m.generator;
-  const nlohmann::json j = {
+  nlohmann::json j = {
       {"size", {g.min_size, g.max_size}},         {"levels", {g.min_levels, g.max_levels}},
       {"task_cells", {g.min_task, g.max_task}},   {"extra_fields", g.max_extra_fields},
       {"obstacles", g.max_obstacles},             {"stations", {g.min_stations, g.max_stations}},
@@ -222,6 +230,10 @@ std::string streamSignature(const MapStream& m) {
       {"cell_size", g.cell_size},                 {"first_seed", m.first_seed},
       {"validation_maps", m.validation_maps},     {"validation_seed", m.validation_seed},
       {"demo_maps", m.demo_maps}};
+  if (m.alternate) {
+    j["alternate"] = {{"generator", generatorJson(m.alternate_generator)},
+                      {"units", m.alternate_units}};
+  }
   return j.dump();
 }
 
@@ -229,6 +241,7 @@ std::string streamSignature(const MapStream& m) {
 // completes, cells covered, and the mean of its path length over tsp's on the completed ones.
 struct ValidationMap {
   grid::TaskMap map;
+  PlannerSettings settings;
   int tsp_length = 0;
 };
 
@@ -274,8 +287,20 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       stream ? "stream " + streamSignature(*stream) : grid::taskMapChecksum(*request.map);
   // The current episode's map: the one training map, or the stream's map of this episode.
   std::unique_ptr<grid::TaskMap> generated;
+  // Stream map i (episode, validation or demonstration index i) is of the alternate kind when
+  // i is odd and the stream alternates.
+  const auto alternateKind = [&](long i) { return stream && stream->alternate && i % 2 == 1; };
+  const auto kindGenerator = [&](long i) -> const MapGeneratorOptions& {
+    return alternateKind(i) ? stream->alternate_generator : stream->generator;
+  };
+  const auto kindSettings = [&](long i) {
+    PlannerSettings settings = request.planner;
+    if (alternateKind(i)) settings.energy.units = stream->alternate_units;
+    return settings;
+  };
   const auto streamMap = [&](long e) {
-    return generatePaperLikeMap(stream->generator, stream->first_seed + static_cast<std::uint64_t>(e));
+    return generatePaperLikeMap(kindGenerator(e),
+                                stream->first_seed + static_cast<std::uint64_t>(e));
   };
   if (stream) generated = std::make_unique<grid::TaskMap>(streamMap(0));
   const grid::TaskMap* map = stream ? generated.get() : request.map;
@@ -328,7 +353,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
                      " is larger than training.replay_capacity");
   }
 
-  auto env = std::make_unique<Environment>(*map, request.planner, request.seed);
+  auto env = std::make_unique<Environment>(*map, kindSettings(0), request.seed);
   Agent agent(spec, request.seed);
   if (resume_meta.is_null() && !request.init_path.empty()) agent.loadModelWeights(request.init_path);
   ReplayBuffer replay(spec.shape, t.replay_capacity, spec.frames());
@@ -340,21 +365,21 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       demo_maps.reserve(std::max(1, stream->demo_maps));
       for (int e = 0; e < std::max(1, stream->demo_maps); ++e) demo_maps.push_back(streamMap(e));
       for (std::size_t e = 0; e < demo_maps.size(); ++e) {
-        sources.push_back({&demo_maps[e], request.seed + e});
+        sources.push_back({&demo_maps[e], request.seed + e, kindSettings(static_cast<long>(e))});
       }
     } else {
-      sources.push_back({map, request.seed});
+      sources.push_back({map, request.seed, request.planner});
     }
-    demos = tspDemonstrations(sources, request.planner, spec, observation, stop);
+    demos = tspDemonstrations(sources, spec, observation, stop);
   }
   // The stream's validation maps with their tsp lengths, made once.
   std::vector<ValidationMap> validation;
   if (stream) {
     for (int i = 0; i < stream->validation_maps && !stop.shouldStop(); ++i) {
-      ValidationMap v{generatePaperLikeMap(stream->generator,
-                                           stream->validation_seed + static_cast<std::uint64_t>(i)),
-                      0};
-      Environment tour(v.map, request.planner, request.seed);
+      ValidationMap v{generatePaperLikeMap(kindGenerator(i), stream->validation_seed +
+                                                                 static_cast<std::uint64_t>(i)),
+                      kindSettings(i), 0};
+      Environment tour(v.map, v.settings, request.seed);
       tour.reset(request.seed);
       repairWithTsp(tour, StopCondition());
       v.tsp_length = tour.toRoute("tsp").metrics.path_length;
@@ -404,7 +429,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     generated = std::make_unique<grid::TaskMap>(streamMap(episode));
     map = generated.get();
     builder = std::make_unique<ObservationBuilder>(*map, observation);
-    env = std::make_unique<Environment>(*map, request.planner, request.seed);
+    env = std::make_unique<Environment>(*map, kindSettings(episode), request.seed);
     reachable = reachableTaskCells(*env);
   };
   const auto beginEpisode = [&] {
@@ -474,7 +499,10 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       // What a general model was trained for: plan-time checks read "trained_for".
       const MapGeneratorOptions& g = stream->generator;
       meta["map_stream"] = nlohmann::json::parse(streamSignature(*stream));
-      meta["trained_for"] = {{"max_side", g.max_size},
+      const int max_side =
+          stream->alternate ? std::max(g.max_size, stream->alternate_generator.max_size)
+                            : g.max_size;
+      meta["trained_for"] = {{"max_side", max_side},
                              {"levels", {g.min_levels, g.max_levels}},
                              {"stations", {g.min_stations, g.max_stations}},
                              {"task_cells", {g.min_task, g.max_task}}};
@@ -539,7 +567,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     double ratio_sum = 0, efficiency_sum = 0;
     for (const ValidationMap& v : validation) {
       const ObservationBuilder eval_builder(v.map, observation);
-      Environment eval_env(v.map, request.planner, request.seed);
+      Environment eval_env(v.map, v.settings, request.seed);
       greedyRollout(eval_env, eval_builder, agent, tau, StopCondition());
       const grid::Route route = eval_env.toRoute(algorithmName(spec.algorithm));
       covered += route.metrics.covered;

@@ -29,6 +29,12 @@ struct MapStream {
   int validation_maps = 16;                 // flown by every greedy evaluation
   std::uint64_t validation_seed = 500000;   // validation map i has this seed + i
   int demo_maps = 200;
+  // A second kind of map, flown by every odd episode (and every odd validation and demonstration
+  // map) with its own energy units: e.g. dense field-like maps with the physical UAV, so one
+  // model serves the paper's grids and the windows of a real field.
+  bool alternate = false;
+  MapGeneratorOptions alternate_generator;
+  std::string alternate_units = "si";
 };
 
 struct TrainRequest {

@@ -125,6 +125,26 @@ TEST(GeneralModel, StreamModelPlansSmallerAndLargerMaps) {
   std::remove(model.c_str());
 }
 
+// An alternating stream: odd maps of the second kind in their own units (here the physical UAV
+// on denser maps); the model records both kinds and the larger side.
+TEST(GeneralModel, AlternatingStreamRecordsBothKinds) {
+  MapStream stream = smallStream();
+  stream.alternate = true;
+  stream.alternate_generator = stream.generator;
+  stream.alternate_generator.min_size = stream.alternate_generator.max_size = 9;
+  stream.alternate_generator.min_task = 20;
+  stream.alternate_generator.max_task = 30;
+  stream.alternate_generator.cell_size = 11;
+  stream.alternate_units = "si";
+  const std::string model = testing::tempPath("alternate.pt");
+  const TrainResult result = train(streamRequest(stream, 200, model), StopCondition());
+  EXPECT_GT(result.episodes, 1);
+  const LoadedModel loaded = loadModel(model);
+  EXPECT_EQ(generalModelMaxSide(loaded.meta), 9);
+  EXPECT_EQ(loaded.meta["map_stream"]["alternate"]["units"], "si");
+  std::remove(model.c_str());
+}
+
 TEST(GeneralModel, ResumeRefusesAnotherStream) {
   const MapStream stream = smallStream();
   TrainRequest first = streamRequest(stream, 400, testing::tempPath("part_stream.pt"));
