@@ -69,26 +69,27 @@ std::vector<int> windowOrder(const Environment& env, const std::vector<Window>& 
   return windows_in_order;
 }
 
-// Labels the steps env took since `from` (an automatic station trip is a transit whatever
-// asked for the move).
-void label(const Environment& env, std::size_t from, StepSource source, bool trip,
+// Labels the steps env took since `from`; the legs of an automatic station trip are the
+// environment's, whatever asked for the move.
+void label(const Environment& env, std::size_t from, StepSource source,
            std::vector<StepSource>& sources) {
-  const std::size_t now = env.trajectory().size();
-  for (std::size_t i = from; i < now; ++i) {
-    sources.push_back(trip ? StepSource::Transit : source);
+  const std::vector<grid::RouteStep>& steps = env.trajectory();
+  for (std::size_t i = from; i < steps.size(); ++i) {
+    sources.push_back(steps[i].to_station ? StepSource::Station : source);
   }
 }
 
 class WindowFlight {
  public:
   WindowFlight(Environment& env, const ObservationBuilder& builder, const Agent& agent,
-               double tau, const HierarchySettings& settings, const StopCondition& stop,
-               HierarchicalOutcome& outcome)
+               double tau, const HierarchySettings& settings, bool transits,
+               const StopCondition& stop, HierarchicalOutcome& outcome)
       : env_(env),
         builder_(builder),
         agent_(agent),
         tau_(tau),
         stall_limit_(settings.stall_steps > 0 ? settings.stall_steps : 2 * settings.window),
+        transits_(transits),
         stop_(stop),
         outcome_(outcome),
         paths_(env.map()),
@@ -113,10 +114,10 @@ class WindowFlight {
     int nudges = 0;
     std::unordered_map<long long, int> visits;
     while (!env_.done() && !stop_.shouldStop() && nearest(window, focus)) {
-      if (focus.target_distance > reach) {
+      if (transits_ && focus.target_distance > reach) {
         const std::size_t before = env_.trajectory().size();
         const bool arrived = flyToCell(env_, paths_, map.cellOf(focus.target), stop_);
-        label(env_, before, StepSource::Transit, false, outcome_.sources);
+        label(env_, before, StepSource::Transit, outcome_.sources);
         if (!arrived) break;
         fresh = true;
         since_cover = 0;
@@ -134,7 +135,7 @@ class WindowFlight {
         ++outcome_.nudges;
         const std::size_t before = env_.trajectory().size();
         const bool arrived = flyToCell(env_, paths_, map.cellOf(focus.target), stop_);
-        label(env_, before, StepSource::Transit, false, outcome_.sources);
+        label(env_, before, StepSource::Transit, outcome_.sources);
         if (!arrived) break;
         visits.clear();
         fresh = true;
@@ -153,8 +154,8 @@ class WindowFlight {
       const int action = agent_.greedyAction(state_, frame_.valid_mask, tau_);
       const int remaining_before = focus.remaining;
       const std::size_t before = env_.trajectory().size();
-      const StepResult r = env_.step(static_cast<grid::Move>(action));
-      label(env_, before, StepSource::Policy, r.moves > 1, outcome_.sources);
+      env_.step(static_cast<grid::Move>(action));
+      label(env_, before, StepSource::Policy, outcome_.sources);
       nearest(window, focus);
       since_cover = focus.remaining < remaining_before ? 0 : since_cover + 1;
     }
@@ -169,7 +170,7 @@ class WindowFlight {
       // A window is compact: octile distances order it as well as geodesic ones would, and
       // the geodesic ones cost a search of the whole field per cell.
       flyTspTour(env_, paths_, left, stop_, nullptr, /*exact_allowed=*/false);
-      label(env_, before, StepSource::Fallback, false, outcome_.sources);
+      label(env_, before, StepSource::Fallback, outcome_.sources);
     }
     for (int i : window.cells) focus_cells_[i] = 0;
   }
@@ -201,6 +202,7 @@ class WindowFlight {
   const Agent& agent_;
   double tau_;
   int stall_limit_;
+  bool transits_;
   const StopCondition& stop_;
   HierarchicalOutcome& outcome_;
   PathFinder paths_;
@@ -215,11 +217,11 @@ class WindowFlight {
 
 HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder& builder,
                                       const Agent& agent, double tau,
-                                      const HierarchySettings& settings,
+                                      const HierarchySettings& settings, bool transits,
                                       const StopCondition& stop) {
   HierarchicalOutcome outcome;
   outcome.sources.assign(env.trajectory().size(), StepSource::Policy);
-  WindowFlight flight(env, builder, agent, tau, settings, stop, outcome);
+  WindowFlight flight(env, builder, agent, tau, settings, transits, stop, outcome);
   PathFinder paths(env.map());
   while (!env.done() && env.currentLevel() > 0 && !stop.shouldStop()) {
     const int level = env.currentLevel();
@@ -239,7 +241,7 @@ HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder
       }
       const std::size_t before = env.trajectory().size();
       flyTspTour(env, paths, left, stop);
-      label(env, before, StepSource::Fallback, false, outcome.sources);
+      label(env, before, StepSource::Fallback, outcome.sources);
       if (env.currentLevel() == level) break;  // no progress possible
     }
   }

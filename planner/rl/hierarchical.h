@@ -16,9 +16,11 @@
 
 namespace hcpp::planner::rl {
 
-// Which part of the planner flew a step; the values index Route::planners of the result
-// (learned planner, "a*", "tsp").
-enum class StepSource : std::uint8_t { Policy = 0, Transit = 1, Fallback = 2 };
+// Which part of the planner flew a step: the policy, A* (transits to windows and nudges), tsp
+// (windows the policy could not finish), or the environment's automatic flight to a station
+// when the battery or tank ran low (every planner's route has those).
+enum class StepSource : std::uint8_t { Policy = 0, Transit = 1, Fallback = 2, Station = 3 };
+inline constexpr int kStepSources = 4;
 
 struct HierarchicalOutcome {
   int windows = 0;
@@ -29,10 +31,13 @@ struct HierarchicalOutcome {
 };
 
 // Flies `env` from its current state until every reachable task cell is covered, the episode
-// ends, or `stop` fires. `builder` must be in mode general.
+// ends, or `stop` fires. `builder` must be in mode general. With `transits`, A* flies to a
+// window whenever its nearest open cell is beyond the policy's crop; without (a map the model
+// was trained for, one window per level), the policy flies there itself, as in training, and A*
+// only nudges it where it stalls.
 HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder& builder,
                                       const Agent& agent, double tau,
-                                      const HierarchySettings& settings,
+                                      const HierarchySettings& settings, bool transits,
                                       const StopCondition& stop);
 
 }  // namespace hcpp::planner::rl

@@ -40,10 +40,15 @@ class LearnedPlanner : public Planner {
                        builder.shape().describe() + "; train a model on a map of this size");
     }
 
-    // A general model on a map larger than it was trained for: window by window.
+    // A general model flies window by window: on a map larger than it was trained for, windows
+    // of hierarchy.window cells; on one it was trained for, the whole level is the window, as in
+    // training, and what the windows add is the A* nudge where the policy would loop.
     const int max_side = generalModelMaxSide(model.meta);
-    if (max_side > 0 && std::max(map.rows(), map.cols()) > max_side) {
-      return planHierarchically(problem, builder, model, stop, started);
+    const int longest = std::max(map.rows(), map.cols());
+    if (max_side > 0 && (longest > max_side || options_.beam_width == 0)) {
+      HierarchySettings hierarchy = problem.settings.hierarchy;
+      if (longest <= max_side) hierarchy.window = longest;
+      return planHierarchically(problem, builder, model, hierarchy, stop, started);
     }
     auto flight = std::make_unique<Environment>(map, problem.settings, problem.seed);
     RolloutOutcome outcome =
@@ -114,35 +119,53 @@ class LearnedPlanner : public Planner {
 
  private:
   PlanResult planHierarchically(const PlanningProblem& problem, const ObservationBuilder& builder,
-                                const LoadedModel& model, const StopCondition& stop,
+                                const LoadedModel& model, const HierarchySettings& hierarchy,
+                                const StopCondition& stop,
                                 std::chrono::steady_clock::time_point started) const {
     const std::string name = algorithmName(algorithm_);
     Environment env(*problem.map, problem.settings, problem.seed);
+    const bool windows = hierarchy.window < std::max(problem.map->rows(), problem.map->cols());
     const HierarchicalOutcome outcome = flyHierarchically(
-        env, builder, *model.agent, model.plan_tau, problem.settings.hierarchy, stop);
+        env, builder, *model.agent, model.plan_tau, hierarchy, windows, stop);
     std::vector<StepSource> sources = outcome.sources;
     const std::size_t hierarchical_steps = env.trajectory().size();
     if (options_.repair && !env.done() && !stop.shouldStop()) repairWithTsp(env, stop);
     sources.resize(env.trajectory().size(), StepSource::Fallback);
 
     PlanResult result = planResultOf(env, name, problem, started, false);
-    result.route.planners = {name, "a*", "tsp"};
-    int count[3] = {0, 0, 0};
-    for (std::size_t i = 0; i < result.route.steps.size() && i < sources.size(); ++i) {
-      result.route.steps[i].planner = static_cast<int>(sources[i]);
-      ++count[static_cast<int>(sources[i])];
+    int count[kStepSources] = {0, 0, 0, 0};
+    for (StepSource source : sources) ++count[static_cast<int>(source)];
+    // Route::planners names the parts that flew steps, the policy first.
+    const char* part_names[kStepSources] = {nullptr, "a*", "tsp", "station"};
+    int part_index[kStepSources] = {0, 0, 0, 0};
+    result.route.planners = {name};
+    for (int part = 1; part < kStepSources; ++part) {
+      if (count[part] == 0) continue;
+      part_index[part] = static_cast<int>(result.route.planners.size());
+      result.route.planners.push_back(part_names[part]);
     }
-    std::string note = "hierarchical (" + std::to_string(outcome.windows) + " windows of " +
-                       std::to_string(problem.settings.hierarchy.window) + " cells): " + name +
-                       " flew " + std::to_string(count[0]) + " steps, a* " +
-                       std::to_string(count[1]) + ", tsp " + std::to_string(count[2]) + " (" +
-                       std::to_string(outcome.nudges) + " a* nudges, " +
-                       std::to_string(outcome.fallback_windows) + " windows finished by tsp";
-    if (env.trajectory().size() > hierarchical_steps) note += ", then repaired";
-    note += ")";
-    if (outcome.stopped) note += "; stopped before finishing";
-    result.route.status_message =
-        result.route.status_message.empty() ? note : note + "; " + result.route.status_message;
+    for (std::size_t i = 0; i < result.route.steps.size() && i < sources.size(); ++i) {
+      result.route.steps[i].planner = part_index[static_cast<int>(sources[i])];
+    }
+    std::string note;
+    if (windows || count[1] + count[2] > 0) {
+      const int chosen = count[0] + count[1] + count[2];  // the steps not flown to a station
+      note = (windows ? "hierarchical (" + std::to_string(outcome.windows) + " windows of " +
+                            std::to_string(hierarchy.window) + " cells): "
+                      : std::string()) +
+             name + " flew " + std::to_string(count[0]) + " steps (" +
+             std::to_string(chosen > 0 ? (100 * count[0] + chosen / 2) / chosen : 0) +
+             " % of those not flown to a station), a* " + std::to_string(count[1]) + " (" +
+             std::to_string(outcome.nudges) + " nudges where the policy stalled), tsp " +
+             std::to_string(count[2]) + " (" + std::to_string(outcome.fallback_windows) +
+             " windows), station trips " + std::to_string(count[3]);
+      if (env.trajectory().size() > hierarchical_steps) note += "; then repaired by tsp";
+    }
+    if (outcome.stopped) note += note.empty() ? "stopped before finishing" : "; stopped before finishing";
+    if (!note.empty()) {
+      result.route.status_message =
+          result.route.status_message.empty() ? note : note + "; " + result.route.status_message;
+    }
     result.message = result.route.status_message;
     result.route.planning_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

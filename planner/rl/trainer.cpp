@@ -257,14 +257,17 @@ nlohmann::json validationJson(long step, double tau, int complete, int maps, int
           {"coverage_efficiency", efficiency}};
 }
 
-// More maps completed, then more cells covered, then shorter routes against tsp.
+// More maps completed, then shorter routes against tsp on them, then more cells covered. (Cells
+// covered before length: a generated map can have cells no route reaches, and what a policy
+// covers of it says little, so run 1 kept its step-40 000 policy for 853 cells against 1.07 x.)
 bool betterValidation(const nlohmann::json& a, const nlohmann::json& b) {
   if (b.is_null()) return true;
   if (a["complete_maps"] != b["complete_maps"]) {
     return a["complete_maps"].get<int>() > b["complete_maps"].get<int>();
   }
-  if (a["covered"] != b["covered"]) return a["covered"].get<int>() > b["covered"].get<int>();
-  return a["length_ratio"].get<double>() <= b["length_ratio"].get<double>();
+  const double ra = a["length_ratio"].get<double>(), rb = b["length_ratio"].get<double>();
+  if (std::abs(ra - rb) > 1e-9) return ra < rb;
+  return a["covered"].get<int>() >= b["covered"].get<int>();
 }
 
 // Complete beats incomplete, then more coverage, then higher efficiency.
@@ -308,12 +311,18 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
   AgentSpec spec;
   ObservationSettings observation = request.observation;
   nlohmann::json resume_meta;
+  // A model fine-tuned from a general one still serves other maps: it keeps what that one was
+  // trained for (and so plans larger maps window by window).
+  nlohmann::json inherited_trained_for;
   if (!request.resume_path.empty()) {
     resume_meta = nlohmann::json::parse(Agent::readMeta(request.resume_path), nullptr, false);
     if (resume_meta.is_discarded() || !resume_meta.contains("checkpoint")) {
       throw InputError("--resume " + request.resume_path + ": not an hcpp training checkpoint");
     }
     specFromMeta(resume_meta, request.resume_path, spec, observation);
+    if (resume_meta.contains("trained_for") && !stream) {
+      inherited_trained_for = resume_meta["trained_for"];
+    }
     if (resume_meta["checkpoint"].value("map_checksum", "") != training_checksum) {
       throw InputError("--resume " + request.resume_path +
                        (stream ? ": the checkpoint was trained on another map stream"
@@ -337,6 +346,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
                          algorithmName(request.algorithm));
       }
       spec.network = init_spec.network;
+      if (init_meta.contains("trained_for")) inherited_trained_for = init_meta["trained_for"];
     }
   }
   if (request.steps > 0) spec.training.steps = static_cast<int>(request.steps);
@@ -512,6 +522,7 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
                      {"rows", map->rows()},
                      {"cols", map->cols()},
                      {"levels", map->levels()}};
+      if (!inherited_trained_for.is_null()) meta["trained_for"] = inherited_trained_for;
     }
     meta["seed"] = request.seed;
     return meta;

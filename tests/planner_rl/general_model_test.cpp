@@ -3,6 +3,7 @@
 // weights, and the shipped model in models/.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 
 #include "../planner/paper_settings.h"
 #include "grid/errors.h"
+#include "grid/map_format.h"
 #include "planner/map_generator.h"
 #include "planner/rl/learned_planner.h"
 #include "planner/rl/model_file.h"
@@ -113,15 +115,18 @@ TEST(GeneralModel, StreamModelPlansSmallerAndLargerMaps) {
   EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
   EXPECT_NE(windows.route.status_message.find("hierarchical"), std::string::npos)
       << windows.route.status_message;
-  ASSERT_EQ(windows.route.planners, (std::vector<std::string>{"moe-d3qn", "a*", "tsp"}));
+  // The parts that flew steps, the policy first; each named part flew some.
+  const std::vector<std::string>& parts = windows.route.planners;
+  ASSERT_FALSE(parts.empty());
+  EXPECT_EQ(parts.front(), "moe-d3qn");
+  EXPECT_NE(std::find(parts.begin(), parts.end(), "a*"), parts.end()) << "no transit";
   std::set<int> used;
   for (const grid::RouteStep& s : windows.route.steps) {
     ASSERT_GE(s.planner, 0);
-    ASSERT_LE(s.planner, 2);
+    ASSERT_LT(s.planner, static_cast<int>(parts.size()));
     used.insert(s.planner);
   }
-  EXPECT_TRUE(used.count(0)) << "the policy flew no step";
-  EXPECT_TRUE(used.count(1)) << "no transit between windows";
+  EXPECT_EQ(used.size(), parts.size());
   std::remove(model.c_str());
 }
 
@@ -198,6 +203,33 @@ TEST(GeneralModel, InitStartsFromTheModelsWeights) {
   EXPECT_THROW(train(tune, StopCondition()), InputError);
   std::remove(base.c_str());
   std::remove(tune.model_path.c_str());
+}
+
+// The model shipped in models/ loads with this build and plans a scenario map it never saw,
+// without training: complete and validator-clean. CI fails here when a change leaves the code
+// unable to read it (retrain it with scripts/train-general.sh).
+TEST(ShippedModel, PlansAnUnseenScenarioMapCompleteAndValid) {
+  ::unsetenv("HCPP_MODELS_DIR");
+  const std::string shipped = shippedModelPath(Algorithm::MoeD3qn);
+  ASSERT_FALSE(shipped.empty()) << "models/moe-d3qn-general.pt is missing";
+  const LoadedModel model = loadModel(shipped);
+  EXPECT_GE(generalModelMaxSide(model.meta), 24);
+  const grid::TaskMap map =
+      grid::readMapFile(std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/two_level.map");
+  registerLearnedPlanners();
+  PlanningProblem problem;
+  problem.map = &map;
+  problem.map_path = "two_level.map";
+  problem.settings = paperSettings();
+  // No model option: the registry's factory takes the shipped one.
+  const PlanResult result = makePlanner("moe-d3qn")->plan(problem, StopCondition());
+  EXPECT_EQ(result.status, PlanStatus::Complete) << result.message;
+  const ValidationReport report = validateRoute(map, result.route, paperSettings());
+  EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+  // The policy flew every step but the environment's automatic station trips.
+  for (const std::string& part : result.route.planners) {
+    EXPECT_TRUE(part == "moe-d3qn" || part == "station") << part;
+  }
 }
 
 }  // namespace
