@@ -674,6 +674,10 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
     steps_started = Clock::now();
   }
 
+  // Fine-tuning: the model it starts from is the first candidate, so the result is never a
+  // policy that evaluates worse than it.
+  if (!request.init_path.empty() && resume_meta.is_null() && request.eval_every > 0) evaluate();
+
   while (step < total && !result.stopped_at_bound) {
     if (stop.shouldStop()) {
       result.interrupted = true;
