@@ -133,9 +133,10 @@ CommandRunner registerTrainCommand(CLI::App& app) {
                 "on --validation-maps others; needs --set observation.mode=general");
   addGeneratorOptions(*cmd, options->generator);
   cmd->add_flag("--field-like", options->field_like,
-                "--generated: every other map is a dense field-like one (16-24 cells a side, "
-                "100-400 task cells, cells of uav.swath_m) flown with the physical UAV "
-                "(energy.units si), so the model also serves the windows of a real field");
+                "--generated: every other map is a patch of a field (8-24 cells a side, every "
+                "cell a task cell but a headland strip; generate --solid) in cells of "
+                "uav.swath_m, flown with the physical UAV (energy.units si), so the model also "
+                "serves the windows of a real field");
   cmd->add_option("--validation-maps", options->validation_maps,
                   "--generated: maps (seeds 500000...) every greedy evaluation flies")
       ->check(CLI::Range(1, 1000))
@@ -212,13 +213,11 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     if (options->field_like) {
       // Dense blocks like a real field's windows, in its units: the swath's cell size.
       planner::MapGeneratorOptions& f = stream.alternate_generator;
-      f.min_size = 16;
+      f.min_size = 8;
       f.max_size = 24;
-      f.min_task = 100;  // the most a 16 x 16 grid holds with room to fly
-      f.max_task = 400;
-      f.max_extra_fields = 3;
+      f.solid = true;
       f.max_obstacles = 3;
-      f.random_start = true;
+      f.min_stations = f.max_stations = 1;
       f.cell_size = settings.planner.uav.swath_m;
       stream.alternate = true;
       stream.alternate_units = "si";

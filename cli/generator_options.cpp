@@ -39,6 +39,10 @@ void addGeneratorOptions(CLI::App& cmd, GeneratorCliOptions& o) {
       ->capture_default_str();
   cmd.add_flag("--random-start", o.random_start,
                "Start on a random free cell instead of the first station");
+  cmd.add_flag("--solid", o.solid,
+               "Patches of a real field instead of the paper's blobs: every cell a task cell "
+               "(levels in smooth patches) but a headland strip with the station and a few "
+               "obstacles; --task-cells and --extra-fields do not apply");
 }
 
 planner::MapGeneratorOptions generatorOptions(const GeneratorCliOptions& o) {
@@ -50,6 +54,7 @@ planner::MapGeneratorOptions generatorOptions(const GeneratorCliOptions& o) {
   g.max_extra_fields = o.extra_fields;
   g.max_obstacles = o.obstacles;
   g.random_start = o.random_start;
+  g.solid = o.solid;
   // Options that cannot work are a usage error (exit 1), found before anything is written.
   try {
     planner::checkMapGeneratorOptions(g);

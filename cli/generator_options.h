@@ -18,9 +18,11 @@ struct GeneratorCliOptions {
   int extra_fields = 2;
   int obstacles = 3;
   bool random_start = false;
+  bool solid = false;
 };
 
-// Adds --size, --levels, --task-cells, --stations, --extra-fields, --obstacles, --random-start.
+// Adds --size, --levels, --task-cells, --stations, --extra-fields, --obstacles, --random-start,
+// --solid.
 void addGeneratorOptions(CLI::App& command, GeneratorCliOptions& options);
 
 // The generator's options; throws CLI::ValidationError naming the option the user typed when a

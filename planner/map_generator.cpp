@@ -1,6 +1,7 @@
 #include "planner/map_generator.h"
 
 #include <algorithm>
+#include <cmath>
 #include <queue>
 #include <random>
 #include <string>
@@ -106,15 +107,130 @@ void checkMapGeneratorOptions(const MapGeneratorOptions& o) {
   if (o.max_extra_fields < 0 || o.max_obstacles < 0) {
     throw InputError("fields and obstacles: counts cannot be negative");
   }
-  if (o.min_task > capacity(o.min_size, o.min_size)) {
+  if (!o.solid && o.min_task > capacity(o.min_size, o.min_size)) {
     throw InputError("task cells: at least " + std::to_string(o.min_task) + " do not fit a " +
                      std::to_string(o.min_size) + " x " + std::to_string(o.min_size) +
                      " grid with room to fly; lower them or raise the size");
   }
 }
 
+namespace {
+
+// Levels of a field patch: a smooth random surface (a few Gaussian bumps, as chlorophyll varies
+// across a field) cut into `levels` bands of random shares.
+void fillSmoothLevels(Draft& d, const std::vector<grid::Cell>& cells, int levels,
+                      std::mt19937_64& rng) {
+  const int bumps = uniform(rng, 3, 8);
+  std::vector<double> value(cells.size(), 0.0);
+  for (int b = 0; b < bumps; ++b) {
+    const double row = uniform(rng, 0, d.rows - 1), col = uniform(rng, 0, d.cols - 1);
+    const double width = uniform(rng, 2, std::max(3, std::max(d.rows, d.cols) / 2));
+    const double height = uniform(rng, -100, 100) / 100.0;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const double dr = cells[i].row - row, dc = cells[i].col - col;
+      value[i] += height * std::exp(-(dr * dr + dc * dc) / (2 * width * width));
+    }
+  }
+  std::vector<std::size_t> order(cells.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return value[a] != value[b] ? value[a] > value[b] : a < b;
+  });
+  // Shares of the levels: each at least a tenth of the cells.
+  std::vector<int> weight(levels);
+  int total = 0;
+  for (int& w : weight) total += (w = uniform(rng, 1, 6));
+  std::size_t next = 0;
+  for (int k = 0; k < levels; ++k) {
+    const double share = 0.1 + (1.0 - 0.1 * levels) * weight[k] / total;
+    std::size_t count = k == levels - 1 ? order.size() - next
+                                        : static_cast<std::size_t>(share * order.size());
+    count = std::min(count, order.size() - next);
+    for (std::size_t j = 0; j < count; ++j) d.at(cells[order[next + j]]) = k + 1;
+    next += count;
+  }
+}
+
+grid::TaskMap generateFieldPatch(const MapGeneratorOptions& o, std::uint64_t seed) {
+  std::mt19937_64 rng(seed ^ 0x5851f42d4c957f2dULL);
+  for (int attempt = 0;; ++attempt) {
+    if (attempt == 1000) throw PlanningError("map generator: no valid field patch in 1000 draws");
+    Draft d;
+    d.rows = uniform(rng, o.min_size, o.max_size);
+    d.cols = uniform(rng, o.min_size, o.max_size);
+    d.code.assign(static_cast<std::size_t>(d.rows) * d.cols, 0);
+    const int levels = uniform(rng, o.min_levels, o.max_levels);
+    // Headland: one or two strips of free ground along the edges, 1-2 cells wide.
+    const int first_side = uniform(rng, 0, 3);
+    const int sides = uniform(rng, 1, 2);
+    std::vector<char> headland(d.code.size(), 0);
+    for (int s = 0; s < sides; ++s) {
+      const int side = (first_side + s) % 4;
+      const int width = uniform(rng, 1, 2);
+      for (int r = 0; r < d.rows; ++r) {
+        for (int c = 0; c < d.cols; ++c) {
+          const bool in = side == 0 ? r < width : side == 1 ? c >= d.cols - width
+                        : side == 2 ? r >= d.rows - width : c < width;
+          if (in) headland[static_cast<std::size_t>(r) * d.cols + c] = 1;
+        }
+      }
+    }
+    std::vector<grid::Cell> field, free;
+    for (int r = 0; r < d.rows; ++r) {
+      for (int c = 0; c < d.cols; ++c) {
+        (headland[static_cast<std::size_t>(r) * d.cols + c] ? free : field).push_back({r, c});
+      }
+    }
+    if (field.empty() || free.empty()) continue;
+    fillSmoothLevels(d, field, levels, rng);
+    // Obstacles inside the field (a pylon, a tree line): walls of 1-3 cells.
+    const int walls = uniform(rng, 0, o.max_obstacles);
+    for (int w = 0; w < walls; ++w) {
+      const grid::Cell c = field[rng() % field.size()];
+      const bool down = rng() % 2;
+      const int length = uniform(rng, 1, 3);
+      for (int k = 0; k < length; ++k) {
+        const grid::Cell cell{c.row + (down ? k : 0), c.col + (down ? 0 : k)};
+        if (d.inside(cell) && d.at(cell) > 0) d.at(cell) = -1;
+      }
+    }
+    // Stations on the headland.
+    std::vector<grid::Cell> stations;
+    const int station_count = std::max(1, uniform(rng, o.min_stations, o.max_stations));
+    for (int s = 0; s < station_count; ++s) {
+      const grid::Cell c = free[rng() % free.size()];
+      if (d.at(c) != 0) continue;
+      d.at(c) = -2;
+      stations.push_back(c);
+    }
+    grid::Cell start = stations.front();
+    if (o.random_start) start = free[rng() % free.size()];
+    bool every_level = true;
+    for (int k = 1; k <= levels; ++k) {
+      every_level = every_level && std::count(d.code.begin(), d.code.end(), k) > 0;
+    }
+    if (!every_level || !allReachable(d, start)) continue;
+    grid::TaskMap map(d.rows, d.cols, levels);
+    map.geo().cell_size = o.cell_size;
+    for (int r = 0; r < d.rows; ++r) {
+      for (int c = 0; c < d.cols; ++c) {
+        const int v = d.at({r, c});
+        if (v > 0) map.set({r, c}, grid::CellClass::priority(v));
+        if (v == -1) map.set({r, c}, grid::CellClass::obstacle());
+      }
+    }
+    for (grid::Cell s : stations) map.addStation(s);
+    map.setStart(start);
+    map.metadata()["generator"] = "hcpp field patch, seed " + std::to_string(seed);
+    return map;
+  }
+}
+
+}  // namespace
+
 grid::TaskMap generatePaperLikeMap(const MapGeneratorOptions& o, std::uint64_t seed) {
   checkMapGeneratorOptions(o);
+  if (o.solid) return generateFieldPatch(o, seed);
   std::mt19937_64 rng(seed ^ 0x9e3779b97f4a7c15ULL);
   // A draft that walls something off is drawn again from the same stream: still deterministic.
   for (int attempt = 0;; ++attempt) {

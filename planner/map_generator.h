@@ -19,6 +19,10 @@ struct MapGeneratorOptions {
   bool station_in_corner = true;        // the first station in a grid corner, as in the paper
   bool random_start = false;            // false: the start is the first station
   double cell_size = 20.0;              // metres, as the scenario maps
+  // A patch of a real field instead of the paper's blobs: every cell a task cell except a strip
+  // of headland on one or two sides (where the station stands) and the obstacle walls, the
+  // levels in smooth patches as a CCC raster gives them. The task-cell range does not apply.
+  bool solid = false;
 };
 
 // Throws InputError naming the option ("size", "levels", "task cells", "stations") when the

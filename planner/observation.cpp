@@ -116,8 +116,16 @@ void ObservationBuilder::cellChannels(const Environment& env, int index, int& pr
     } else if (env.isCovered(c)) {
       primary = 2;
     } else {
-      const bool in_focus = !focus || (*focus->cells)[index] != 0;
-      primary = code == env.currentLevel() && in_focus ? 0 : 1;
+      if (code != env.currentLevel()) {
+        primary = 1;
+      } else if (!focus || (*focus->cells)[index] != 0) {
+        primary = 0;
+      } else {
+        // k*'s cells outside the window read as ground with nothing to do: shown as later
+        // levels' cells, a field's worth of them drew the policy out of its window (measured on
+        // a real patch, docs/benchmarks.md).
+        primary = 3;
+      }
     }
     return;
   }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <queue>
 #include <set>
 
@@ -92,6 +93,37 @@ TEST(MapGenerator, WiderOptionsForTrainingStreams) {
     EXPECT_LE(map.stations().size(), 2u);
     EXPECT_FALSE(map.isTask(map.start()));
     EXPECT_EQ(coverageBound(map).task_cells, map.taskCellCount()) << seed;
+  }
+}
+
+// Patches of a real field: task cells everywhere but the headland (one or two edge strips,
+// where the station stands) and the obstacle walls; every level present, all reachable.
+TEST(MapGenerator, SolidFieldPatches) {
+  MapGeneratorOptions options;
+  options.solid = true;
+  options.min_size = 8;
+  options.max_size = 24;
+  EXPECT_EQ(grid::formatMap(generatePaperLikeMap(options, 3)),
+            grid::formatMap(generatePaperLikeMap(options, 3)));
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const grid::TaskMap map = generatePaperLikeMap(options, seed);
+    const grid::ClassCounts counts = map.counts();
+    for (int k = 0; k < map.levels(); ++k) EXPECT_GT(counts.per_level[k], 0) << "level " << k + 1;
+    // Free ground only on the edges: every non-task, non-obstacle cell lies within two cells of
+    // the map's border.
+    int free_cells = 0;
+    for (int i = 0; i < map.cellCount(); ++i) {
+      const grid::Cell c = map.cellOf(i);
+      if (map.isTask(c) || map.isObstacle(c)) continue;
+      ++free_cells;
+      const int border = std::min({c.row, c.col, map.rows() - 1 - c.row, map.cols() - 1 - c.col});
+      EXPECT_LE(border, 1) << c.row << "," << c.col;
+    }
+    EXPECT_GT(map.taskCellCount(), free_cells);
+    ASSERT_EQ(map.stations().size(), 1u);
+    EXPECT_FALSE(map.isTask(map.stations().front()));
+    EXPECT_EQ(coverageBound(map).task_cells, map.taskCellCount());
   }
 }
 
