@@ -8,9 +8,9 @@
 #include <ostream>
 
 #include "cli/app.h"
-#include "cli/option_checks.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
+#include "cli/option_checks.h"
 #include "cli/route_summary.h"
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"

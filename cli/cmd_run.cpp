@@ -15,10 +15,10 @@
 #include <sstream>
 
 #include "cli/app.h"
-#include "cli/option_checks.h"
-#include "cli/output_folder.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
+#include "cli/option_checks.h"
+#include "cli/output_folder.h"
 #include "cli/route_summary.h"
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
@@ -77,8 +77,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
   cmd->add_flag("--train", o->train,
                 "Learned algorithms: train a model on this field first, even where a general "
                 "model is shipped (models/moe-d3qn-general.pt, used otherwise)");
-  cmd->add_option("--steps", o->steps,
-                  "Training steps (learned algorithms; implies --train)")
+  cmd->add_option("--steps", o->steps, "Training steps (learned algorithms; implies --train)")
       ->check(positiveNumber());
   cmd->add_option("--seed", o->seed, "Random seed")
       ->check(nonNegativeNumber())  // "-1" would wrap to 2^64-1 silently

@@ -10,10 +10,10 @@
 #include <sstream>
 
 #include "cli/app.h"
-#include "cli/option_checks.h"
 #include "cli/exit_codes.h"
 #include "cli/generator_options.h"
 #include "cli/interrupt.h"
+#include "cli/option_checks.h"
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
 #include "cli/training_support.h"
@@ -192,9 +192,9 @@ CommandRunner registerTrainCommand(CLI::App& app) {
       throw CLI::ValidationError("MAP", "give a task map or --generated, not both or neither");
     }
     if (!options->generated) {
-      for (const char* name : {"--size", "--levels", "--task-cells", "--stations",
-                               "--extra-fields", "--obstacles", "--random-start",
-                               "--validation-maps", "--demo-maps", "--field-like"}) {
+      for (const char* name :
+           {"--size", "--levels", "--task-cells", "--stations", "--extra-fields", "--obstacles",
+            "--random-start", "--validation-maps", "--demo-maps", "--field-like"}) {
         if (cmd->count(name) > 0) {
           throw CLI::ValidationError(name, "only applies with --generated");
         }
@@ -286,8 +286,7 @@ CommandRunner registerTrainCommand(CLI::App& app) {
         if (p.validation_complete >= 0) {
           err << " valid " << p.validation_complete << "/" << p.validation_maps;
         }
-        err << "   " << std::defaultfloat
-            << std::flush;
+        err << "   " << std::defaultfloat << std::flush;
       };
     }
     InterruptGuard interrupt_guard;
@@ -297,8 +296,7 @@ CommandRunner registerTrainCommand(CLI::App& app) {
 
     if (!options->log.empty()) {
       grid::writeTextAtomically(options->log, csvText(result.history));
-      writeRewardPlot(plotPath(options->log), options->algo + " on " + trained_on,
-                      result.history);
+      writeRewardPlot(plotPath(options->log), options->algo + " on " + trained_on, result.history);
     }
     if (!options->diagnostics.empty()) {
       grid::writeTextAtomically(options->diagnostics, diagnosticsCsv(result.diagnostics));

@@ -143,8 +143,8 @@ void fillSmoothLevels(Draft& d, const std::vector<grid::Cell>& cells, int levels
   std::size_t next = 0;
   for (int k = 0; k < levels; ++k) {
     const double share = 0.1 + (1.0 - 0.1 * levels) * weight[k] / total;
-    std::size_t count = k == levels - 1 ? order.size() - next
-                                        : static_cast<std::size_t>(share * order.size());
+    std::size_t count =
+        k == levels - 1 ? order.size() - next : static_cast<std::size_t>(share * order.size());
     count = std::min(count, order.size() - next);
     for (std::size_t j = 0; j < count; ++j) d.at(cells[order[next + j]]) = k + 1;
     next += count;
@@ -169,8 +169,10 @@ grid::TaskMap generateFieldPatch(const MapGeneratorOptions& o, std::uint64_t see
       const int width = uniform(rng, 1, 2);
       for (int r = 0; r < d.rows; ++r) {
         for (int c = 0; c < d.cols; ++c) {
-          const bool in = side == 0 ? r < width : side == 1 ? c >= d.cols - width
-                        : side == 2 ? r >= d.rows - width : c < width;
+          const bool in = side == 0   ? r < width
+                          : side == 1 ? c >= d.cols - width
+                          : side == 2 ? r >= d.rows - width
+                                      : c < width;
           if (in) headland[static_cast<std::size_t>(r) * d.cols + c] = 1;
         }
       }

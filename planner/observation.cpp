@@ -9,7 +9,8 @@
 namespace hcpp::planner {
 
 void registerObservationSettings(grid::SettingsRegistry& r, ObservationSettings& s) {
-  r.addChoice("observation.mode", &s.mode, {"auto", "full", "local_full", "local_global", "general"},
+  r.addChoice("observation.mode", &s.mode,
+              {"auto", "full", "local_full", "local_global", "general"},
               "what the network sees: the whole map; a local crop plus the whole map; a local "
               "crop plus a pooled global view (auto: local_full up to full_map_max a side, else "
               "local_global); or general: the same inputs on every map (channels relative to "
@@ -102,8 +103,8 @@ ObservationBuilder::ObservationBuilder(const grid::TaskMap& map, const Observati
   }
 }
 
-void ObservationBuilder::cellChannels(const Environment& env, int index, int& primary,
-                                      int& current, const ObservationFocus* focus) const {
+void ObservationBuilder::cellChannels(const Environment& env, int index, int& primary, int& current,
+                                      const ObservationFocus* focus) const {
   const grid::TaskMap& map = env.map();
   const std::uint8_t code = map.codes()[index];
   const grid::Cell c = map.cellOf(index);
@@ -205,9 +206,8 @@ void ObservationBuilder::buildGeneralScalars(const Environment& env, Observation
         focus->total > 0 ? static_cast<float>(double(focus->remaining) / focus->total) : 0.0f;
   } else if (level > 0) {
     const int level_total = env.reachableTaskCells(level);
-    out.scalars[4] = level_total > 0 ? static_cast<float>(double(env.remaining(level)) /
-                                                          level_total)
-                                     : 0.0f;
+    out.scalars[4] =
+        level_total > 0 ? static_cast<float>(double(env.remaining(level)) / level_total) : 0.0f;
   }
   out.scalars[5] = total > 0 ? static_cast<float>(double(left) / total) : 0.0f;
   out.scalars[6] = level == levels_ ? 1.0f : 0.0f;  // the last level: no later fields to reach

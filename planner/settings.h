@@ -101,9 +101,9 @@ struct SwathSettings {
 // "Hierarchical planning"): per level, windows of the level's cells in a classical tour order;
 // the policy covers each window, A* flies between them, tsp finishes a window where it stalls.
 struct HierarchySettings {
-  int window = 12;        // side of a window, in cells
-  int stall_steps = 0;    // policy moves without a cover in its window before tsp takes over;
-                          // 0 = 2 x window
+  int window = 12;      // side of a window, in cells
+  int stall_steps = 0;  // policy moves without a cover in its window before tsp takes over;
+                        // 0 = 2 x window
 };
 
 struct PlannerSettings {

@@ -81,9 +81,9 @@ void label(const Environment& env, std::size_t from, StepSource source,
 
 class WindowFlight {
  public:
-  WindowFlight(Environment& env, const ObservationBuilder& builder, const Agent& agent,
-               double tau, const HierarchySettings& settings, bool transits,
-               const StopCondition& stop, HierarchicalOutcome& outcome)
+  WindowFlight(Environment& env, const ObservationBuilder& builder, const Agent& agent, double tau,
+               const HierarchySettings& settings, bool transits, const StopCondition& stop,
+               HierarchicalOutcome& outcome)
       : env_(env),
         builder_(builder),
         agent_(agent),
@@ -123,8 +123,8 @@ class WindowFlight {
         since_cover = 0;
         continue;
       }
-      const long long key = map.index(env_.position()) +
-                            static_cast<long long>(map.cellCount()) * focus.remaining;
+      const long long key =
+          map.index(env_.position()) + static_cast<long long>(map.cellCount()) * focus.remaining;
       if (++visits[key] > 2 || since_cover > stall_limit_) {
         // The policy circles or wanders: A* takes it to the window's nearest open cell and it
         // goes on from there, up to a nudge per few cells of the window; beyond that, tsp.

@@ -125,8 +125,8 @@ class LearnedPlanner : public Planner {
     const std::string name = algorithmName(algorithm_);
     Environment env(*problem.map, problem.settings, problem.seed);
     const bool windows = hierarchy.window < std::max(problem.map->rows(), problem.map->cols());
-    const HierarchicalOutcome outcome = flyHierarchically(
-        env, builder, *model.agent, model.plan_tau, hierarchy, windows, stop);
+    const HierarchicalOutcome outcome =
+        flyHierarchically(env, builder, *model.agent, model.plan_tau, hierarchy, windows, stop);
     std::vector<StepSource> sources = outcome.sources;
     const std::size_t hierarchical_steps = env.trajectory().size();
     if (options_.repair && !env.done() && !stop.shouldStop()) repairWithTsp(env, stop);
@@ -161,7 +161,8 @@ class LearnedPlanner : public Planner {
              " windows), station trips " + std::to_string(count[3]);
       if (env.trajectory().size() > hierarchical_steps) note += "; then repaired by tsp";
     }
-    if (outcome.stopped) note += note.empty() ? "stopped before finishing" : "; stopped before finishing";
+    if (outcome.stopped)
+      note += note.empty() ? "stopped before finishing" : "; stopped before finishing";
     if (!note.empty()) {
       result.route.status_message =
           result.route.status_message.empty() ? note : note + "; " + result.route.status_message;

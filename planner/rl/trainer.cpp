@@ -213,23 +213,32 @@ std::unique_ptr<ReplayBuffer> tspDemonstrations(const std::vector<DemoSource>& s
 
 // What identifies a stream of training maps (its checkpoint must resume on the same one).
 nlohmann::json generatorJson(const MapGeneratorOptions& g) {
-  return {{"size", {g.min_size, g.max_size}},         {"levels", {g.min_levels, g.max_levels}},
-          {"task_cells", {g.min_task, g.max_task}},   {"extra_fields", g.max_extra_fields},
-          {"obstacles", g.max_obstacles},             {"stations", {g.min_stations, g.max_stations}},
-          {"station_in_corner", g.station_in_corner}, {"random_start", g.random_start},
+  return {{"size", {g.min_size, g.max_size}},
+          {"levels", {g.min_levels, g.max_levels}},
+          {"task_cells", {g.min_task, g.max_task}},
+          {"extra_fields", g.max_extra_fields},
+          {"obstacles", g.max_obstacles},
+          {"stations", {g.min_stations, g.max_stations}},
+          {"station_in_corner", g.station_in_corner},
+          {"random_start", g.random_start},
           {"cell_size", g.cell_size}};
 }
 
 std::string streamSignature(const MapStream& m) {
   const MapGeneratorOptions& g = m.generator;
-  nlohmann::json j = {
-      {"size", {g.min_size, g.max_size}},         {"levels", {g.min_levels, g.max_levels}},
-      {"task_cells", {g.min_task, g.max_task}},   {"extra_fields", g.max_extra_fields},
-      {"obstacles", g.max_obstacles},             {"stations", {g.min_stations, g.max_stations}},
-      {"station_in_corner", g.station_in_corner}, {"random_start", g.random_start},
-      {"cell_size", g.cell_size},                 {"first_seed", m.first_seed},
-      {"validation_maps", m.validation_maps},     {"validation_seed", m.validation_seed},
-      {"demo_maps", m.demo_maps}};
+  nlohmann::json j = {{"size", {g.min_size, g.max_size}},
+                      {"levels", {g.min_levels, g.max_levels}},
+                      {"task_cells", {g.min_task, g.max_task}},
+                      {"extra_fields", g.max_extra_fields},
+                      {"obstacles", g.max_obstacles},
+                      {"stations", {g.min_stations, g.max_stations}},
+                      {"station_in_corner", g.station_in_corner},
+                      {"random_start", g.random_start},
+                      {"cell_size", g.cell_size},
+                      {"first_seed", m.first_seed},
+                      {"validation_maps", m.validation_maps},
+                      {"validation_seed", m.validation_seed},
+                      {"demo_maps", m.demo_maps}};
   if (m.alternate) {
     j["alternate"] = {{"generator", generatorJson(m.alternate_generator)},
                       {"units", m.alternate_units}};
@@ -353,8 +362,9 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
   spec.device = request.device;
   const TrainingSettings& t = spec.training;
   if (stream && observation.mode != "general") {
-    throw InputError("training on generated maps needs observation.mode=general (the same "
-                     "inputs on every map); set it with --set observation.mode=general");
+    throw InputError(
+        "training on generated maps needs observation.mode=general (the same "
+        "inputs on every map); set it with --set observation.mode=general");
   }
   auto builder = std::make_unique<ObservationBuilder>(*map, observation);
   spec.shape = builder->shape();
@@ -365,7 +375,8 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
 
   auto env = std::make_unique<Environment>(*map, kindSettings(0), request.seed);
   Agent agent(spec, request.seed);
-  if (resume_meta.is_null() && !request.init_path.empty()) agent.loadModelWeights(request.init_path);
+  if (resume_meta.is_null() && !request.init_path.empty())
+    agent.loadModelWeights(request.init_path);
   ReplayBuffer replay(spec.shape, t.replay_capacity, spec.frames());
   std::unique_ptr<ReplayBuffer> demos;
   if (t.demo_share > 0) {
@@ -386,8 +397,8 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
   std::vector<ValidationMap> validation;
   if (stream) {
     for (int i = 0; i < stream->validation_maps && !stop.shouldStop(); ++i) {
-      ValidationMap v{generatePaperLikeMap(kindGenerator(i), stream->validation_seed +
-                                                                 static_cast<std::uint64_t>(i)),
+      ValidationMap v{generatePaperLikeMap(kindGenerator(i),
+                                           stream->validation_seed + static_cast<std::uint64_t>(i)),
                       kindSettings(i), 0};
       Environment tour(v.map, v.settings, request.seed);
       tour.reset(request.seed);
@@ -509,9 +520,9 @@ TrainResult train(const TrainRequest& request, const StopCondition& stop,
       // What a general model was trained for: plan-time checks read "trained_for".
       const MapGeneratorOptions& g = stream->generator;
       meta["map_stream"] = nlohmann::json::parse(streamSignature(*stream));
-      const int max_side =
-          stream->alternate ? std::max(g.max_size, stream->alternate_generator.max_size)
-                            : g.max_size;
+      const int max_side = stream->alternate
+                               ? std::max(g.max_size, stream->alternate_generator.max_size)
+                               : g.max_size;
       meta["trained_for"] = {{"max_side", max_side},
                              {"levels", {g.min_levels, g.max_levels}},
                              {"stations", {g.min_stations, g.max_stations}},

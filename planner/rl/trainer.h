@@ -25,9 +25,9 @@ namespace hcpp::planner::rl {
 // observation.mode=general, whose inputs are the same on every map.
 struct MapStream {
   MapGeneratorOptions generator;
-  std::uint64_t first_seed = 1000000;       // disjoint from the suite's (1000...) and the tests'
-  int validation_maps = 16;                 // flown by every greedy evaluation
-  std::uint64_t validation_seed = 500000;   // validation map i has this seed + i
+  std::uint64_t first_seed = 1000000;      // disjoint from the suite's (1000...) and the tests'
+  int validation_maps = 16;                // flown by every greedy evaluation
+  std::uint64_t validation_seed = 500000;  // validation map i has this seed + i
   int demo_maps = 200;
   // A second kind of map, flown by every odd episode (and every odd validation and demonstration
   // map) with its own energy units: e.g. dense field-like maps with the physical UAV, so one

@@ -64,15 +64,18 @@ TEST_F(CliBasics, ExitCodeContractForOptionsAndFiles) {
       {"train " + map + " --init " + path("none.pt") + " -o " + path("m.pt"), 2, "none.pt"},
       {"train " + map + " --algo d3qn --init general -o " + path("m.pt"), 1, "--init"},
       // Bytes that would drive the terminal are shown escaped.
-      {"info '" + path("a\x01" "b\xff.map") + "'", 2, "a\\x01b\\xff.map"},
+      {"info '" +
+           path("a\x01"
+                "b\xff.map") +
+           "'",
+       2, "a\\x01b\\xff.map"},
       {"plan " + map + " --config " + path("huge.json") + " -o " + out, 2, "huge.json"},
       {"plan " + path("inf.map") + " -o " + out, 2, "cell_size"},
       {"plan " + path("big.map") + " -o " + out, 2, "cell_size"},
       // Outputs are checked before the work: a device stays a device, a missing folder costs no
       // training run.
       {"plan " + map + " -o /dev/full", 2, "not a regular file"},
-      {"train " + map + " --algo dqn --steps 50000 -o " + path("no/dir/m.pt"), 2,
-       "does not exist"},
+      {"train " + map + " --algo dqn --steps 50000 -o " + path("no/dir/m.pt"), 2, "does not exist"},
       {"train " + map + " --algo dqn --steps 50000 --log " + path("no/dir/log.csv") + " -o " +
            path("m.pt"),
        2, "--log"},

@@ -193,7 +193,8 @@ TEST_F(RunCli, BadArguments) {
       runHcppBinary("run " + sampleArgs() + " --algo moe-d3qn --search beam:x -o " + path("o"));
   EXPECT_EQ(width.exit_code, 1);
   EXPECT_FALSE(std::filesystem::exists(path("o") + "/taskmap.tif"));
-  CommandResult train = runHcppBinary("run " + sampleArgs() + " --algo tsp --train -o " + path("o"));
+  CommandResult train =
+      runHcppBinary("run " + sampleArgs() + " --algo tsp --train -o " + path("o"));
   EXPECT_EQ(train.exit_code, 1);
   EXPECT_NE(train.err.find("--train"), std::string::npos) << train.err;
   CommandResult both = runHcppBinary("run " + sampleArgs() +

@@ -219,11 +219,11 @@ TEST(Observation, GeneralModeChannelsFollowTheCurrentLevel) {
   Observation o;
   builder.build(env, o);
   // The crop is centred on the UAV at (0, 0): crop cell (2, 3) is map cell (0, 1).
-  EXPECT_EQ(at(o, s, 0, 2, 3), 1.0f);  // level 1 = k*: the current level's plane
-  EXPECT_EQ(at(o, s, 1, 2, 4), 1.0f);  // level 2: a later level
-  EXPECT_EQ(at(o, s, 4, 0, 0), 1.0f);  // off the map reads as an obstacle
-  EXPECT_EQ(at(o, s, 5, 2, 2), 1.0f);  // station under the UAV
-  EXPECT_EQ(at(o, s, 6, 2, 2), 1.0f);  // UAV in the centre
+  EXPECT_EQ(at(o, s, 0, 2, 3), 1.0f);   // level 1 = k*: the current level's plane
+  EXPECT_EQ(at(o, s, 1, 2, 4), 1.0f);   // level 2: a later level
+  EXPECT_EQ(at(o, s, 4, 0, 0), 1.0f);   // off the map reads as an obstacle
+  EXPECT_EQ(at(o, s, 5, 2, 2), 1.0f);   // station under the UAV
+  EXPECT_EQ(at(o, s, 6, 2, 2), 1.0f);   // UAV in the centre
   EXPECT_FLOAT_EQ(o.scalars[4], 1.0f);  // all of k* left
   EXPECT_FLOAT_EQ(o.scalars[5], 1.0f);  // all task cells left
   EXPECT_FLOAT_EQ(o.scalars[6], 0.0f);  // level 1 of 3 is not the last
