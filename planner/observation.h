@@ -66,7 +66,7 @@ struct ObservationShape {
 };
 
 // Mode general only: the part of the current level the policy should cover now (a window of
-// hierarchical planning). Uncovered cells of k* outside it read as later levels' cells, and the
+// hierarchical planning). Uncovered cells of k* outside it read as non-task ground, and the
 // scalars' share left and way to the next cell are the focus's.
 struct ObservationFocus {
   const std::vector<std::uint8_t>* cells = nullptr;  // per map cell, 1 = in the focus

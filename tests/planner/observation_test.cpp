@@ -250,7 +250,7 @@ TEST(Observation, GeneralModeChannelsFollowTheCurrentLevel) {
   EXPECT_THROW(ObservationBuilder(map, even), InputError);
 }
 
-// Hierarchical planning's focus: k* cells outside the window read as later levels' cells, and
+// Hierarchical planning's focus: k* cells outside the window read as non-task ground, and
 // the share left and the way to the next cell are the window's.
 TEST(Observation, GeneralModeFocusNarrowsTheCurrentLevelToAWindow) {
   const grid::TaskMap map = grid::parseMap("S1.1\n....\n...1\n", "f.map");
@@ -268,7 +268,8 @@ TEST(Observation, GeneralModeFocusNarrowsTheCurrentLevelToAWindow) {
   Observation o;
   builder.build(env, o, &focus);
   EXPECT_EQ(at(o, s, 0, 2, 3), 0.0f);  // (0, 1): level 1, outside the window
-  EXPECT_EQ(at(o, s, 1, 2, 3), 1.0f);  // ... reads as a later level's cell
+  EXPECT_EQ(at(o, s, 1, 2, 3), 0.0f);  // ... not as a later level's cell
+  EXPECT_EQ(at(o, s, 3, 2, 3), 1.0f);  // ... but as ground with nothing to do
   EXPECT_FLOAT_EQ(o.scalars[4], 0.5f);
   EXPECT_FLOAT_EQ(o.scalars[7], static_cast<float>(2 / std::sqrt(13.0)));  // towards (2, 3)
   EXPECT_FLOAT_EQ(o.scalars[8], static_cast<float>(3 / std::sqrt(13.0)));

@@ -63,7 +63,9 @@ TEST_F(Solve, PlansValidatesRecordsTheSettingsAndWritesTheRoute) {
 TEST_F(Solve, OnePlannerFactoryForEveryAlgorithm) {
   registerAllPlanners();
   EXPECT_TRUE(planner::isLearnedPlanner("moe-d3qn"));
-  EXPECT_THROW(solve(request("moe-d3qn"), planner::StopCondition()), InputError);
+  // A learned planner without a model is refused (moe-d3qn has the shipped general model; the
+  // others have none).
+  EXPECT_THROW(solve(request("d3qn"), planner::StopCondition()), InputError);
   SolveRequest classical = request("astar");
   classical.options.repair = true;
   EXPECT_THROW(solve(classical, planner::StopCondition()), InputError);
