@@ -8,17 +8,22 @@
 #            from them. Its tau and epsilon schedules are those of a 300 000-step run (the run
 #            the shipped policy comes from was stopped after its step-40 000 evaluation, which
 #            stayed the best), and it is evaluated once, at the end, so the file is that policy.
-#   Stage 2 (STAGES=2): from stage 1, every other map a dense field-like one flown with the
-#            physical UAV (--field-like), 200 000 steps, the best of 20 evaluations kept.
+#   Stage 2, the shipped model: from stage 1, every other map a patch of a field (generate
+#            --solid: every cell a task cell but a headland strip) flown with the physical UAV
+#            (--field-like); 92 600 steps with the tau schedule of a 200 000-step run, and the
+#            *last* policy is the model (--eval-every 0): the validation metric mixes both kinds of
+#            map and never rated a later policy above stage 1's, while the last one plans the
+#            field patches far better at the same length on the paper-like maps
+#            (docs/benchmarks.md, "General model").
 #
 # Usage: scripts/train-general.sh [OUT_DIR]   (default build/train-general; resumable: run the
 # same command again after an interruption and each stage continues from its checkpoint)
-# Environment: HCPP (default build/cli/hcpp), STAGES (1 or 2, default 1).
+# Environment: HCPP (default build/cli/hcpp), STAGES (1 or 2, default 2).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 hcpp="${HCPP:-$root/build/cli/hcpp}"
 out="${1:-$root/build/train-general}"
-stages="${STAGES:-1}"
+stages="${STAGES:-2}"
 mkdir -p "$out"
 
 maps=(--generated --size 10-24 --levels 2-3 --task-cells 25-100 --stations 1-2 --random-start
@@ -45,9 +50,9 @@ stage stage1 "${maps[@]}" --algo moe-d3qn --seed 0 --steps 40000 --eval-every 40
 if [ "$stages" -ge 2 ]; then
   init=()
   [ -f "$out/stage2.ckpt" ] || init=(--init "$out/stage1.pt")
-  stage stage2 "${maps[@]}" --field-like --algo moe-d3qn --seed 1 --steps 200000 \
-    --eval-every 10000 "${init[@]}" \
+  stage stage2 "${maps[@]}" --field-like --algo moe-d3qn --seed 2 --steps 92600 \
+    --eval-every 0 "${init[@]}" \
     --set "${network[@]}" training.demo_pretrain=5000 training.learning_rate=3e-4 \
-    training.eps_max=0.3
+    training.eps_max=0.3 training.tau_anneal_steps=160000
 fi
-echo "train-general.sh: models in $out (copy the last stage's .pt to models/moe-d3qn-general.pt)"
+echo "train-general.sh: models in $out (the last stage's .pt is models/moe-d3qn-general.pt)"
