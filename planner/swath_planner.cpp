@@ -14,6 +14,7 @@
 
 #include "grid/errors.h"
 #include "planner/environment.h"
+#include "planner/progress_note.h"
 #include "planner/route_executor.h"
 
 namespace hcpp::planner {
@@ -631,24 +632,6 @@ class TransitFinder {
   double back_bound_ = 0;  // the start's cost to the goal: f of the last cell settled
 };
 
-// Progress notes at most once a second, none in the first second (short plans stay quiet).
-class Progress {
- public:
-  explicit Progress(const std::function<void(const std::string&)>& sink)
-      : sink_(sink), started_(std::chrono::steady_clock::now()), last_(started_) {}
-  void note(const std::function<std::string()>& text) {
-    if (!sink_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - started_ < std::chrono::seconds(1) || now - last_ < std::chrono::seconds(1)) return;
-    last_ = now;
-    sink_(text());
-  }
-
- private:
-  const std::function<void(const std::string&)>& sink_;
-  std::chrono::steady_clock::time_point started_, last_;
-};
-
 class SwathPlanner : public Planner {
  public:
   PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) override {
@@ -693,7 +676,7 @@ class SwathPlanner : public Planner {
     const std::function<bool()> should_stop = [&] { return stop.shouldStop(); };
     Environment env(*problem.map, problem.settings, problem.seed);
     const SwathSettings& s = problem.settings.swath;
-    Progress progress(problem.progress);
+    ProgressNote progress(problem.progress);
     Flight flight(env, s, stop, progress);
     std::vector<std::uint8_t> mask(problem.map->cellCount());
     for (int i = 0; i < problem.map->cellCount(); ++i) {
@@ -731,7 +714,7 @@ class SwathPlanner : public Planner {
   // Flies the planned passes through the environment.
   class Flight {
    public:
-    Flight(Environment& env, const SwathSettings& s, const StopCondition& stop, Progress& progress)
+    Flight(Environment& env, const SwathSettings& s, const StopCondition& stop, ProgressNote& progress)
         : env_(env),
           model_(env.energyModel()),
           stop_(stop),
@@ -1207,7 +1190,7 @@ class SwathPlanner : public Planner {
     Environment& env_;
     const EnergyModel& model_;
     const StopCondition& stop_;
-    Progress& progress_;
+    ProgressNote& progress_;
     TransitFinder transit_;
     double split_cells_;
     std::vector<PlannedLevel> levels_;

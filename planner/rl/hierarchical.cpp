@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "planner/grid_paths.h"
+#include "planner/progress_note.h"
 #include "planner/rl/replay_buffer.h"
 #include "planner/rl/rollout.h"
 #include "planner/visit_order.h"
@@ -218,7 +219,9 @@ class WindowFlight {
 HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder& builder,
                                       const Agent& agent, double tau,
                                       const HierarchySettings& settings, bool transits,
-                                      const StopCondition& stop) {
+                                      const StopCondition& stop,
+                                      const std::function<void(const std::string&)>& progress) {
+  ProgressNote note(progress);
   HierarchicalOutcome outcome;
   outcome.sources.assign(env.trajectory().size(), StepSource::Policy);
   WindowFlight flight(env, builder, agent, tau, settings, transits, stop, outcome);
@@ -226,9 +229,15 @@ HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder
   while (!env.done() && env.currentLevel() > 0 && !stop.shouldStop()) {
     const int level = env.currentLevel();
     const std::vector<Window> windows = levelWindows(env, level, settings.window);
-    for (int w : windowOrder(env, windows, env.position(), stop)) {
+    const std::vector<int> order = windowOrder(env, windows, env.position(), stop);
+    for (std::size_t i = 0; i < order.size(); ++i) {
       if (env.done() || stop.shouldStop() || env.currentLevel() != level) break;
-      flight.cover(windows[w]);
+      flight.cover(windows[order[i]]);
+      note.note([&] {
+        return "level " + std::to_string(level) + ": window " + std::to_string(i + 1) + " of " +
+               std::to_string(order.size()) + ", " + std::to_string(env.trajectory().size()) +
+               " steps so far";
+      });
     }
     if (env.currentLevel() == level && !env.done() && !stop.shouldStop()) {
       // Cells no window flight reached (a window tsp could not finish): the level's tour.

@@ -7,6 +7,8 @@
 // too long without spraying, A* takes it to the window's nearest open cell (a nudge) and it goes
 // on; a window that needs too many nudges is finished by tsp. No torch here.
 #include <cstdint>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "planner/environment.h"
@@ -38,6 +40,7 @@ struct HierarchicalOutcome {
 HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder& builder,
                                       const Agent& agent, double tau,
                                       const HierarchySettings& settings, bool transits,
-                                      const StopCondition& stop);
+                                      const StopCondition& stop,
+                                      const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace hcpp::planner::rl

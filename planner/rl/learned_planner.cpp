@@ -126,7 +126,8 @@ class LearnedPlanner : public Planner {
     Environment env(*problem.map, problem.settings, problem.seed);
     const bool windows = hierarchy.window < std::max(problem.map->rows(), problem.map->cols());
     const HierarchicalOutcome outcome =
-        flyHierarchically(env, builder, *model.agent, model.plan_tau, hierarchy, windows, stop);
+        flyHierarchically(env, builder, *model.agent, model.plan_tau, hierarchy, windows, stop,
+                          problem.progress);
     std::vector<StepSource> sources = outcome.sources;
     const std::size_t hierarchical_steps = env.trajectory().size();
     if (options_.repair && !env.done() && !stop.shouldStop()) repairWithTsp(env, stop);
