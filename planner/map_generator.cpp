@@ -96,6 +96,32 @@ bool allReachable(const Draft& d, grid::Cell from) {
   return true;
 }
 
+// True when every level 1..levels has a cell in the draft.
+bool hasEveryLevel(const Draft& d, int levels) {
+  for (int k = 1; k <= levels; ++k) {
+    if (std::count(d.code.begin(), d.code.end(), k) == 0) return false;
+  }
+  return true;
+}
+
+// The finished draft as a task map, labelled with what made it.
+grid::TaskMap toTaskMap(const Draft& d, int levels, const std::vector<grid::Cell>& stations,
+                        grid::Cell start, double cell_size, const std::string& label) {
+  grid::TaskMap map(d.rows, d.cols, levels);
+  map.geo().cell_size = cell_size;
+  for (int r = 0; r < d.rows; ++r) {
+    for (int c = 0; c < d.cols; ++c) {
+      const int v = d.code[static_cast<std::size_t>(r) * d.cols + c];
+      if (v > 0) map.set({r, c}, grid::CellClass::priority(v));
+      if (v == -1) map.set({r, c}, grid::CellClass::obstacle());
+    }
+  }
+  for (grid::Cell s : stations) map.addStation(s);
+  map.setStart(start);
+  map.metadata()["generator"] = label;
+  return map;
+}
+
 }  // namespace
 
 void checkMapGeneratorOptions(const MapGeneratorOptions& o) {
@@ -207,24 +233,9 @@ grid::TaskMap generateFieldPatch(const MapGeneratorOptions& o, std::uint64_t see
     }
     grid::Cell start = stations.front();
     if (o.random_start) start = free[rng() % free.size()];
-    bool every_level = true;
-    for (int k = 1; k <= levels; ++k) {
-      every_level = every_level && std::count(d.code.begin(), d.code.end(), k) > 0;
-    }
-    if (!every_level || !allReachable(d, start)) continue;
-    grid::TaskMap map(d.rows, d.cols, levels);
-    map.geo().cell_size = o.cell_size;
-    for (int r = 0; r < d.rows; ++r) {
-      for (int c = 0; c < d.cols; ++c) {
-        const int v = d.at({r, c});
-        if (v > 0) map.set({r, c}, grid::CellClass::priority(v));
-        if (v == -1) map.set({r, c}, grid::CellClass::obstacle());
-      }
-    }
-    for (grid::Cell s : stations) map.addStation(s);
-    map.setStart(start);
-    map.metadata()["generator"] = "hcpp field patch, seed " + std::to_string(seed);
-    return map;
+    if (!hasEveryLevel(d, levels) || !allReachable(d, start)) continue;
+    return toTaskMap(d, levels, stations, start, o.cell_size,
+                     "hcpp field patch, seed " + std::to_string(seed));
   }
 }
 
@@ -309,25 +320,9 @@ grid::TaskMap generatePaperLikeMap(const MapGeneratorOptions& o, std::uint64_t s
       if (free.empty()) continue;
       start = free[rng() % free.size()];
     }
-    bool every_level = true;
-    for (int k = 1; k <= levels; ++k) {
-      every_level = every_level && std::count(d.code.begin(), d.code.end(), k) > 0;
-    }
-    if (placed < o.min_task || !every_level || !allReachable(d, start)) continue;
-
-    grid::TaskMap map(d.rows, d.cols, levels);
-    map.geo().cell_size = o.cell_size;
-    for (int r = 0; r < d.rows; ++r) {
-      for (int c = 0; c < d.cols; ++c) {
-        const int v = d.at({r, c});
-        if (v > 0) map.set({r, c}, grid::CellClass::priority(v));
-        if (v == -1) map.set({r, c}, grid::CellClass::obstacle());
-      }
-    }
-    for (grid::Cell s : stations) map.addStation(s);
-    map.setStart(start);
-    map.metadata()["generator"] = "hcpp paper-like map, seed " + std::to_string(seed);
-    return map;
+    if (placed < o.min_task || !hasEveryLevel(d, levels) || !allReachable(d, start)) continue;
+    return toTaskMap(d, levels, stations, start, o.cell_size,
+                     "hcpp paper-like map, seed " + std::to_string(seed));
   }
 }
 

@@ -156,14 +156,24 @@ void ObservationBuilder::fillMapChannels(const Environment& env, std::vector<flo
   planes[uav_channel_ * plane + map.index(env.position())] = 1.0f;
 }
 
-void ObservationBuilder::buildScalars(const Environment& env, Observation& out) const {
+namespace {
+
+// The first four scalars of every mode: battery and payload shares, the step share of T_max and
+// the share of N_max since the last cover; the rest start at 0.
+void flightScalars(const Environment& env, int count, Observation& out) {
   const EnergyModel& e = env.energyModel();
-  out.scalars.assign(shape_.scalars, 0.0f);
+  out.scalars.assign(count, 0.0f);
   out.scalars[0] = static_cast<float>(std::max(0.0, env.battery()) / e.batteryCapacity());
   out.scalars[1] =
       e.tankCapacity() > 0 ? static_cast<float>(env.payload() / e.tankCapacity()) : 0.0f;
   out.scalars[2] = static_cast<float>(std::min(1.0, double(env.steps()) / env.tMax()));
   out.scalars[3] = static_cast<float>(std::min(1.0, double(env.stepsSinceCover()) / env.nMax()));
+}
+
+}  // namespace
+
+void ObservationBuilder::buildScalars(const Environment& env, Observation& out) const {
+  flightScalars(env, shape_.scalars, out);
   for (int k = 1; k <= levels_; ++k) {
     const int total = env.reachableTaskCells(k);
     out.scalars[3 + k] = total > 0 ? static_cast<float>(double(env.remaining(k)) / total) : 0.0f;
@@ -188,13 +198,7 @@ void ObservationBuilder::buildScalars(const Environment& env, Observation& out) 
 
 void ObservationBuilder::buildGeneralScalars(const Environment& env, Observation& out,
                                              const ObservationFocus* focus) const {
-  const EnergyModel& e = env.energyModel();
-  out.scalars.assign(shape_.scalars, 0.0f);
-  out.scalars[0] = static_cast<float>(std::max(0.0, env.battery()) / e.batteryCapacity());
-  out.scalars[1] =
-      e.tankCapacity() > 0 ? static_cast<float>(env.payload() / e.tankCapacity()) : 0.0f;
-  out.scalars[2] = static_cast<float>(std::min(1.0, double(env.steps()) / env.tMax()));
-  out.scalars[3] = static_cast<float>(std::min(1.0, double(env.stepsSinceCover()) / env.nMax()));
+  flightScalars(env, shape_.scalars, out);
   const int level = env.currentLevel();
   int left = 0, total = 0;
   for (int k = 1; k <= levels_; ++k) {

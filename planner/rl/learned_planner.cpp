@@ -18,6 +18,18 @@ namespace hcpp::planner::rl {
 
 namespace {
 
+// Puts the planner's note in front of the route's status, and the timing in.
+void finishResult(PlanResult& result, const std::string& note,
+                  std::chrono::steady_clock::time_point started) {
+  if (!note.empty()) {
+    result.route.status_message =
+        result.route.status_message.empty() ? note : note + "; " + result.route.status_message;
+  }
+  result.message = result.route.status_message;
+  result.route.planning_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+}
+
 class LearnedPlanner : public Planner {
  public:
   LearnedPlanner(Algorithm algorithm, PlannerOptions options)
@@ -105,15 +117,9 @@ class LearnedPlanner : public Planner {
              std::to_string(result.route.steps.size() - learned_steps);
     }
     if (!search_note.empty()) note = note.empty() ? search_note : search_note + "; " + note;
-    if (!note.empty()) {
-      result.route.status_message =
-          result.route.status_message.empty() ? note : note + "; " + result.route.status_message;
-    }
     // The status stays planResultOf's: a looped rollout ended before the environment did, so its
     // route is already incomplete.
-    result.message = result.route.status_message;
-    result.route.planning_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    finishResult(result, note, started);
     return result;
   }
 
@@ -164,13 +170,7 @@ class LearnedPlanner : public Planner {
     }
     if (outcome.stopped)
       note += note.empty() ? "stopped before finishing" : "; stopped before finishing";
-    if (!note.empty()) {
-      result.route.status_message =
-          result.route.status_message.empty() ? note : note + "; " + result.route.status_message;
-    }
-    result.message = result.route.status_message;
-    result.route.planning_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    finishResult(result, note, started);
     return result;
   }
 

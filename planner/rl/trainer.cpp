@@ -225,20 +225,12 @@ nlohmann::json generatorJson(const MapGeneratorOptions& g) {
 }
 
 std::string streamSignature(const MapStream& m) {
-  const MapGeneratorOptions& g = m.generator;
-  nlohmann::json j = {{"size", {g.min_size, g.max_size}},
-                      {"levels", {g.min_levels, g.max_levels}},
-                      {"task_cells", {g.min_task, g.max_task}},
-                      {"extra_fields", g.max_extra_fields},
-                      {"obstacles", g.max_obstacles},
-                      {"stations", {g.min_stations, g.max_stations}},
-                      {"station_in_corner", g.station_in_corner},
-                      {"random_start", g.random_start},
-                      {"cell_size", g.cell_size},
-                      {"first_seed", m.first_seed},
-                      {"validation_maps", m.validation_maps},
-                      {"validation_seed", m.validation_seed},
-                      {"demo_maps", m.demo_maps}};
+  // The generator's keys and the stream's side by side (one flat object, as checkpoints hold it).
+  nlohmann::json j = generatorJson(m.generator);
+  j["first_seed"] = m.first_seed;
+  j["validation_maps"] = m.validation_maps;
+  j["validation_seed"] = m.validation_seed;
+  j["demo_maps"] = m.demo_maps;
   if (m.alternate) {
     j["alternate"] = {{"generator", generatorJson(m.alternate_generator)},
                       {"units", m.alternate_units}};
