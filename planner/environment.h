@@ -64,6 +64,8 @@ class Environment {
   bool isReachable(grid::Cell c) const { return reachable_[map_.index(c)] != 0; }
   // k*: the highest-priority level with uncovered reachable cells; 0 when all are covered.
   int currentLevel() const { return current_level_; }
+  // The last move flown (grid::moveIndex); -1 after a take-off.
+  int heading() const { return heading_; }
   int remaining(int level) const { return remaining_[level]; }
   int reachableTaskCells(int level) const { return level_total_[level]; }
   int steps() const { return steps_; }

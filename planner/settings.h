@@ -104,6 +104,10 @@ struct HierarchySettings {
   int window = 12;      // side of a window, in cells
   int stall_steps = 0;  // policy moves without a cover in its window before tsp takes over;
                         // 0 = 2 x window
+  bool split_pieces = true;  // a window per connected piece of each tile (maps larger than
+                             // the model's, where A* flies between windows)
+  double turn_penalty = 1.0;  // the policy's move: argmax of Q minus this per 180 degrees of
+                              // heading change (0: plain greedy); straighter passes, fewer turns
 };
 
 struct PlannerSettings {

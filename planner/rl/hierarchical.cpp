@@ -5,6 +5,7 @@
 #include <map>
 #include <unordered_map>
 
+#include "planner/energy_model.h"
 #include "planner/grid_paths.h"
 #include "planner/progress_note.h"
 #include "planner/rl/replay_buffer.h"
@@ -20,8 +21,38 @@ struct Window {
   grid::Cell anchor;       // the cell nearest the tile's centre of mass: the tour's node
 };
 
-// The level's uncovered reachable cells, grouped by tiles of `side` x `side` cells.
-std::vector<Window> levelWindows(const Environment& env, int level, int side) {
+// Splits each tile into its 8-connected pieces, so that the policy never has to find a second
+// patch of the window beyond ground it has no reason to cross; the tour orders the pieces.
+std::vector<Window> connectedPieces(const grid::TaskMap& map, std::vector<Window> tiles) {
+  std::vector<int> piece_of(static_cast<std::size_t>(map.cellCount()), -1);
+  std::vector<Window> pieces;
+  for (std::size_t t = 0; t < tiles.size(); ++t) {
+    const int tile_mark = -2 - static_cast<int>(t);
+    for (int i : tiles[t].cells) piece_of[i] = tile_mark;
+    for (int seed : tiles[t].cells) {
+      if (piece_of[seed] != tile_mark) continue;
+      Window piece;
+      piece_of[seed] = static_cast<int>(pieces.size());
+      piece.cells.push_back(seed);
+      for (std::size_t k = 0; k < piece.cells.size(); ++k) {
+        const grid::Cell c = map.cellOf(piece.cells[k]);
+        for (grid::Move m : grid::kAllMoves) {
+          const grid::Cell n = grid::step(c, m);
+          if (!map.inBounds(n) || piece_of[map.index(n)] != tile_mark) continue;
+          piece_of[map.index(n)] = static_cast<int>(pieces.size());
+          piece.cells.push_back(map.index(n));
+        }
+      }
+      std::sort(piece.cells.begin(), piece.cells.end());
+      pieces.push_back(std::move(piece));
+    }
+  }
+  return pieces;
+}
+
+// The level's uncovered reachable cells, grouped by tiles of `side` x `side` cells (with
+// `split`, by the connected pieces of each tile).
+std::vector<Window> levelWindows(const Environment& env, int level, int side, bool split) {
   const grid::TaskMap& map = env.map();
   std::map<std::pair<int, int>, Window> tiles;  // ordered: the same map gives the same windows
   for (int i = 0; i < map.cellCount(); ++i) {
@@ -31,7 +62,9 @@ std::vector<Window> levelWindows(const Environment& env, int level, int side) {
   }
   std::vector<Window> windows;
   windows.reserve(tiles.size());
-  for (auto& [key, window] : tiles) {
+  for (auto& [key, window] : tiles) windows.push_back(std::move(window));
+  if (split) windows = connectedPieces(map, std::move(windows));
+  for (Window& window : windows) {
     double mean_row = 0, mean_col = 0;
     for (int i : window.cells) {
       mean_row += map.cellOf(i).row;
@@ -48,7 +81,6 @@ std::vector<Window> levelWindows(const Environment& env, int level, int side) {
         window.anchor = c;
       }
     }
-    windows.push_back(std::move(window));
   }
   return windows;
 }
@@ -80,6 +112,26 @@ void label(const Environment& env, std::size_t from, StepSource source,
   }
 }
 
+}  // namespace
+
+int turnAwareMove(const std::vector<float>& q, std::uint8_t valid_mask, int heading,
+                  double turn_penalty) {
+  int best = -1;
+  double best_score = 0;
+  for (int a = 0; a < kActions; ++a) {
+    if (valid_mask != 0 && !((valid_mask >> a) & 1)) continue;
+    const double score =
+        q[a] - turn_penalty * turnDegrees(heading, static_cast<grid::Move>(a)) / 180.0;
+    if (best < 0 || score > best_score) {
+      best = a;
+      best_score = score;
+    }
+  }
+  return best < 0 ? 0 : best;
+}
+
+namespace {
+
 class WindowFlight {
  public:
   WindowFlight(Environment& env, const ObservationBuilder& builder, const Agent& agent, double tau,
@@ -90,6 +142,7 @@ class WindowFlight {
         agent_(agent),
         tau_(tau),
         stall_limit_(settings.stall_steps > 0 ? settings.stall_steps : 2 * settings.window),
+        turn_penalty_(settings.turn_penalty),
         transits_(transits),
         stop_(stop),
         outcome_(outcome),
@@ -116,9 +169,13 @@ class WindowFlight {
     std::unordered_map<long long, int> visits;
     while (!env_.done() && !stop_.shouldStop() && nearest(window, focus)) {
       if (transits_ && focus.target_distance > reach) {
+        const bool from_station = map.isStation(env_.position());
         const std::size_t before = env_.trajectory().size();
         const bool arrived = flyToCell(env_, paths_, map.cellOf(focus.target), stop_);
         label(env_, before, StepSource::Transit, outcome_.sources);
+        if (from_station) {
+          outcome_.station_returns += static_cast<int>(env_.trajectory().size() - before);
+        }
         if (!arrived) break;
         fresh = true;
         since_cover = 0;
@@ -152,7 +209,7 @@ class WindowFlight {
         history_.push(frame_);
       }
       history_.toState(state_);
-      const int action = agent_.greedyAction(state_, frame_.valid_mask, tau_);
+      const int action = chooseMove();
       const int remaining_before = focus.remaining;
       const std::size_t before = env_.trajectory().size();
       env_.step(static_cast<grid::Move>(action));
@@ -177,6 +234,12 @@ class WindowFlight {
   }
 
  private:
+  int chooseMove() const {
+    if (turn_penalty_ <= 0) return agent_.greedyAction(state_, frame_.valid_mask, tau_);
+    return turnAwareMove(agent_.qValues(state_, tau_), frame_.valid_mask, env_.heading(),
+                         turn_penalty_);
+  }
+
   // Updates the focus's uncovered count and nearest uncovered cell; false when none is left.
   bool nearest(const Window& window, ObservationFocus& focus) const {
     const grid::TaskMap& map = env_.map();
@@ -203,6 +266,7 @@ class WindowFlight {
   const Agent& agent_;
   double tau_;
   int stall_limit_;
+  double turn_penalty_;
   bool transits_;
   const StopCondition& stop_;
   HierarchicalOutcome& outcome_;
@@ -228,7 +292,8 @@ HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder
   PathFinder paths(env.map());
   while (!env.done() && env.currentLevel() > 0 && !stop.shouldStop()) {
     const int level = env.currentLevel();
-    const std::vector<Window> windows = levelWindows(env, level, settings.window);
+    const std::vector<Window> windows = levelWindows(env, level, settings.window,
+                                                    transits && settings.split_pieces);
     const std::vector<int> order = windowOrder(env, windows, env.position(), stop);
     for (std::size_t i = 0; i < order.size(); ++i) {
       if (env.done() || stop.shouldStop() || env.currentLevel() != level) break;

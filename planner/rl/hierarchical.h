@@ -28,9 +28,17 @@ struct HierarchicalOutcome {
   int windows = 0;
   int fallback_windows = 0;  // windows tsp finished after the policy stalled in them
   int nudges = 0;            // A* hops to a window's nearest open cell when the policy stalled
+  int station_returns = 0;   // A* steps from a station back to work: the second leg of a sortie
+                             // break (and the first take-off), which no coverage policy flies
   bool stopped = false;      // the stop condition fired
   std::vector<StepSource> sources;  // per step of env.trajectory()
 };
+
+// The move of highest q[a] - turn_penalty * (heading change of a from `heading`) / 180 degrees
+// among those set in `valid_mask` (all when 0); heading -1 (after a take-off) turns for free.
+// The paper's reward does not price turns, but a UAV pays for them in time and energy.
+int turnAwareMove(const std::vector<float>& q, std::uint8_t valid_mask, int heading,
+                  double turn_penalty);
 
 // Flies `env` from its current state until every reachable task cell is covered, the episode
 // ends, or `stop` fires. `builder` must be in mode general. With `transits`, A* flies to a

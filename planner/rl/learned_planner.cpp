@@ -156,13 +156,17 @@ class LearnedPlanner : public Planner {
     }
     std::string note;
     if (windows || count[1] + count[2] > 0) {
+      const auto percent = [&](int of) {
+        return std::to_string(of > 0 ? (100 * count[0] + of / 2) / of : 0) + " %";
+      };
       const int chosen = count[0] + count[1] + count[2];  // the steps not flown to a station
       note = (windows ? "hierarchical (" + std::to_string(outcome.windows) + " windows of " +
                             std::to_string(hierarchy.window) + " cells): "
                       : std::string()) +
-             name + " flew " + std::to_string(count[0]) + " steps (" +
-             std::to_string(chosen > 0 ? (100 * count[0] + chosen / 2) / chosen : 0) +
-             " % of those not flown to a station), a* " + std::to_string(count[1]) + " (" +
+             name + " flew " + std::to_string(count[0]) + " steps (" + percent(chosen) +
+             " of those not flown to a station, " + percent(chosen - outcome.station_returns) +
+             " of those not flown to or from one), a* " + std::to_string(count[1]) + " (" +
+             std::to_string(outcome.station_returns) + " back from a station, " +
              std::to_string(outcome.nudges) + " nudges where the policy stalled), tsp " +
              std::to_string(count[2]) + " (" + std::to_string(outcome.fallback_windows) +
              " windows), station trips " + std::to_string(count[3]);

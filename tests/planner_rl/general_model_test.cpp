@@ -14,6 +14,7 @@
 #include "grid/errors.h"
 #include "grid/map_format.h"
 #include "planner/map_generator.h"
+#include "planner/rl/hierarchical.h"
 #include "planner/rl/learned_planner.h"
 #include "planner/rl/model_file.h"
 #include "planner/validator.h"
@@ -203,6 +204,114 @@ TEST(GeneralModel, InitStartsFromTheModelsWeights) {
   EXPECT_THROW(train(tune, StopCondition()), InputError);
   std::remove(base.c_str());
   std::remove(tune.model_path.c_str());
+}
+
+// The policy's move with hierarchy.turn_penalty: Q traded against the heading change.
+TEST(Hierarchy, TurnAwareMoveTradesQAgainstTheTurn) {
+  const int north = grid::moveIndex(grid::Move::N);
+  const int east = grid::moveIndex(grid::Move::E);
+  const int south = grid::moveIndex(grid::Move::S);
+  std::vector<float> q(kActions, 0.0f);
+  q[north] = 1.0f;
+  q[east] = 1.4f;
+  EXPECT_EQ(turnAwareMove(q, 0, north, 0.0), east);  // no penalty: the greedy move
+  EXPECT_EQ(turnAwareMove(q, 0, north, 1.0), north);  // turning east costs 0.5 > 0.4
+  EXPECT_EQ(turnAwareMove(q, 0, north, 0.5), east);   // costs 0.25 < 0.4
+  EXPECT_EQ(turnAwareMove(q, 0, -1, 1.0), east);      // just took off: no heading to keep
+  EXPECT_EQ(turnAwareMove(q, 0, south, 1.0), east);   // reversing north costs 1.0
+  const std::uint8_t no_north = static_cast<std::uint8_t>(0xff & ~(1 << north));
+  EXPECT_EQ(turnAwareMove(q, no_north, north, 1.0), east);
+}
+
+// A 30 x 30 map, larger than the shipped model's 24: three blocks of level 1, two of them in the
+// same 12 x 12 tile, and `far` cells of level 2 in the far corner from the station.
+grid::TaskMap threeBlocksMap() {
+  std::vector<std::string> rows(30, std::string(30, '.'));
+  rows[15][15] = 'B';
+  for (int r = 1; r <= 3; ++r) {
+    for (int c = 1; c <= 3; ++c) rows[r][c] = '1';
+    for (int c = 7; c <= 9; ++c) rows[r][c] = '1';
+  }
+  for (int r = 20; r <= 22; ++r) {
+    for (int c = 20; c <= 22; ++c) rows[r][c] = '1';
+  }
+  for (int r = 24; r <= 28; ++r) {
+    for (int c = 24; c <= 28; ++c) rows[r][c] = '2';
+  }
+  std::string text;
+  for (const std::string& row : rows) text += row + "\n";
+  return grid::parseMap(text, "three_blocks.map");
+}
+
+HierarchicalOutcome flyShipped(const grid::TaskMap& map, const PlannerSettings& settings,
+                               Environment& env) {
+  const LoadedModel model = loadModel(shippedModelPath(Algorithm::MoeD3qn));
+  const ObservationBuilder builder(map, model.observation);
+  return flyHierarchically(env, builder, *model.agent, model.plan_tau, settings.hierarchy,
+                           /*transits=*/true, StopCondition());
+}
+
+// With hierarchy.split_pieces a tile's two blocks are two windows, flown one after the other.
+TEST(Hierarchy, SplitPiecesGivesAWindowPerConnectedPiece) {
+  ::unsetenv("HCPP_MODELS_DIR");
+  const grid::TaskMap map = threeBlocksMap();
+  PlannerSettings settings = paperSettings();
+  settings.energy.battery_capacity *= 10;  // no station trips: the windows alone
+  for (const bool split : {false, true}) {
+    settings.hierarchy.split_pieces = split;
+    Environment env(map, settings, 0);
+    const HierarchicalOutcome outcome = flyShipped(map, settings, env);
+    EXPECT_TRUE(env.done());
+    // Level 1: the shared tile and the middle one (three pieces when split); level 2: one.
+    EXPECT_EQ(outcome.windows, split ? 4 : 3);
+    // The one leg from a station is the take-off: A* flies from the start to the first window.
+    ASSERT_EQ(outcome.sources.size(), env.trajectory().size());
+    const auto first_leg = std::find_if(outcome.sources.begin(), outcome.sources.end(),
+                                        [](StepSource s) { return s != StepSource::Transit; });
+    EXPECT_GT(outcome.station_returns, 0);
+    EXPECT_EQ(outcome.station_returns, first_leg - outcome.sources.begin());
+  }
+}
+
+// The paper's battery cannot reach the far corner and back in one go: A* flies back from the
+// station after each trip, and those steps are counted apart from the windows' transits.
+TEST(Hierarchy, CountsTheLegsBackFromAStation) {
+  ::unsetenv("HCPP_MODELS_DIR");
+  const grid::TaskMap map = threeBlocksMap();
+  const PlannerSettings settings = paperSettings();
+  Environment env(map, settings, 0);
+  const HierarchicalOutcome outcome = flyShipped(map, settings, env);
+  EXPECT_TRUE(env.done());
+  const auto count = [&](StepSource source) {
+    return std::count(outcome.sources.begin(), outcome.sources.end(), source);
+  };
+  EXPECT_GT(count(StepSource::Station), 0);
+  EXPECT_GT(outcome.station_returns, 0);
+  EXPECT_LE(outcome.station_returns, count(StepSource::Transit));
+}
+
+// A large turn penalty reaches the policy's choice: it flies fewer turns than the plain greedy
+// policy on the same map.
+TEST(Hierarchy, TurnPenaltyStraightensThePolicy) {
+  ::unsetenv("HCPP_MODELS_DIR");
+  const grid::TaskMap map = threeBlocksMap();
+  PlannerSettings settings = paperSettings();
+  settings.energy.battery_capacity *= 10;
+  int turns[2] = {0, 0};
+  for (const int penalised : {0, 1}) {
+    settings.hierarchy.turn_penalty = penalised ? 50.0 : 0.0;
+    Environment env(map, settings, 0);
+    const HierarchicalOutcome outcome = flyShipped(map, settings, env);
+    EXPECT_TRUE(env.done());
+    const std::vector<grid::RouteStep>& steps = env.trajectory();
+    for (std::size_t i = 1; i < steps.size(); ++i) {
+      if (outcome.sources[i] == StepSource::Policy && outcome.sources[i - 1] == StepSource::Policy &&
+          steps[i].move != steps[i - 1].move) {
+        ++turns[penalised];
+      }
+    }
+  }
+  EXPECT_LT(turns[1], turns[0]);
 }
 
 // The model shipped in models/ loads with this build and plans a scenario map it never saw,
