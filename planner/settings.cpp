@@ -98,12 +98,19 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
   r.addInt("hierarchy.stall_steps", &s.hierarchy.stall_steps, 0, 100000,
            "policy moves without a cover in its window before tsp finishes the window (0: 2 x "
            "hierarchy.window)");
+  r.addDouble("hierarchy.policy_reach", &s.hierarchy.policy_reach, 0, 1000,
+              "general learned model on a larger map: A* flies to the window's next open cell "
+              "when it is farther than this many radii of the policy's crop (the policy flies "
+              "nearer ones itself, the way to the cell among its inputs)");
   r.addBool("hierarchy.split_pieces", &s.hierarchy.split_pieces,
             "general learned model on a larger map: one window per connected piece of each "
             "tile, not one per tile");
   r.addDouble("hierarchy.turn_penalty", &s.hierarchy.turn_penalty, 0, 1000,
               "general learned model: the policy picks the move of highest Q minus this per 180 "
               "degrees of heading change (0: plain greedy)");
+  r.addDouble("hierarchy.repeat_penalty", &s.hierarchy.repeat_penalty, 0, 1000,
+              "general learned model: what the policy's move is charged, on top of its Q-value, "
+              "for entering a cell already sprayed (0: nothing)");
 
   r.addChoice("swath.heading", &s.swath.heading, {"auto", "rows", "columns"},
               "pass heading: auto picks, per connected region of a level, the one with fewer "

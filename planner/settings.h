@@ -104,10 +104,13 @@ struct HierarchySettings {
   int window = 12;      // side of a window, in cells
   int stall_steps = 0;  // policy moves without a cover in its window before tsp takes over;
                         // 0 = 2 x window
+  double policy_reach = 2.0;  // A* flies to the window's next open cell when it is farther than
+                              // this many radii of the policy's crop; nearer, the policy flies
   bool split_pieces = true;  // a window per connected piece of each tile (maps larger than
                              // the model's, where A* flies between windows)
-  double turn_penalty = 1.0;  // the policy's move: argmax of Q minus this per 180 degrees of
-                              // heading change (0: plain greedy); straighter passes, fewer turns
+  // The policy's move is the argmax of Q minus these (both 0: the plain greedy move).
+  double turn_penalty = 1.0;    // per 180 degrees of heading change: fewer turns
+  double repeat_penalty = 2.0;  // for a move into a sprayed cell: fewer overflights
 };
 
 struct PlannerSettings {

@@ -114,14 +114,15 @@ void label(const Environment& env, std::size_t from, StepSource source,
 
 }  // namespace
 
-int turnAwareMove(const std::vector<float>& q, std::uint8_t valid_mask, int heading,
-                  double turn_penalty) {
+int penalisedMove(const std::vector<float>& q, std::uint8_t valid_mask, int heading,
+                   std::uint8_t sprayed_mask, const MovePenalties& penalties) {
   int best = -1;
   double best_score = 0;
   for (int a = 0; a < kActions; ++a) {
     if (valid_mask != 0 && !((valid_mask >> a) & 1)) continue;
-    const double score =
-        q[a] - turn_penalty * turnDegrees(heading, static_cast<grid::Move>(a)) / 180.0;
+    double score =
+        q[a] - penalties.turn * turnDegrees(heading, static_cast<grid::Move>(a)) / 180.0;
+    if ((sprayed_mask >> a) & 1) score -= penalties.repeat;
     if (best < 0 || score > best_score) {
       best = a;
       best_score = score;
@@ -142,7 +143,8 @@ class WindowFlight {
         agent_(agent),
         tau_(tau),
         stall_limit_(settings.stall_steps > 0 ? settings.stall_steps : 2 * settings.window),
-        turn_penalty_(settings.turn_penalty),
+        penalties_{settings.turn_penalty, settings.repeat_penalty},
+        policy_reach_(settings.policy_reach),
         transits_(transits),
         stop_(stop),
         outcome_(outcome),
@@ -159,9 +161,11 @@ class WindowFlight {
     focus.total = static_cast<int>(window.cells.size());
     ++outcome_.windows;
 
-    // A* flies to the window whenever its nearest open cell is beyond the policy's crop: on
-    // arrival, and after an automatic station trip left the UAV at the station.
-    const int reach = builder_.shape().height / 2;
+    // A* flies to the window whenever its nearest open cell is beyond hierarchy.policy_reach
+    // radii of the policy's crop (nearer, the policy flies there itself, guided by the way to the
+    // cell among its inputs): on arrival, and after an automatic station trip left the UAV at
+    // the station.
+    const double reach = policy_reach_ * (builder_.shape().height / 2);
     bool stalled = false;
     bool fresh = true;  // the frame history restarts after each transit
     int since_cover = 0;
@@ -235,9 +239,17 @@ class WindowFlight {
 
  private:
   int chooseMove() const {
-    if (turn_penalty_ <= 0) return agent_.greedyAction(state_, frame_.valid_mask, tau_);
-    return turnAwareMove(agent_.qValues(state_, tau_), frame_.valid_mask, env_.heading(),
-                         turn_penalty_);
+    if (penalties_.turn <= 0 && penalties_.repeat <= 0) {
+      return agent_.greedyAction(state_, frame_.valid_mask, tau_);
+    }
+    std::uint8_t sprayed = 0;
+    const grid::TaskMap& map = env_.map();
+    for (int a = 0; a < kActions; ++a) {
+      const grid::Cell to = grid::step(env_.position(), static_cast<grid::Move>(a));
+      if (map.inBounds(to) && map.isTask(to) && env_.isCovered(to)) sprayed |= 1 << a;
+    }
+    return penalisedMove(agent_.qValues(state_, tau_), frame_.valid_mask, env_.heading(), sprayed,
+                         penalties_);
   }
 
   // Updates the focus's uncovered count and nearest uncovered cell; false when none is left.
@@ -266,7 +278,8 @@ class WindowFlight {
   const Agent& agent_;
   double tau_;
   int stall_limit_;
-  double turn_penalty_;
+  MovePenalties penalties_;
+  double policy_reach_;
   bool transits_;
   const StopCondition& stop_;
   HierarchicalOutcome& outcome_;

@@ -34,17 +34,25 @@ struct HierarchicalOutcome {
   std::vector<StepSource> sources;  // per step of env.trajectory()
 };
 
-// The move of highest q[a] - turn_penalty * (heading change of a from `heading`) / 180 degrees
-// among those set in `valid_mask` (all when 0); heading -1 (after a take-off) turns for free.
-// The paper's reward does not price turns, but a UAV pays for them in time and energy.
-int turnAwareMove(const std::vector<float>& q, std::uint8_t valid_mask, int heading,
-                  double turn_penalty);
+// Plan-time costs the policy's move is charged on top of its Q-values (hierarchy.turn_penalty,
+// hierarchy.repeat_penalty). The paper's reward does not price turns, and a young policy
+// underrates what a move over sprayed crop costs; a UAV pays for both in time and energy.
+struct MovePenalties {
+  double turn = 0;    // per 180 degrees of heading change
+  double repeat = 0;  // for entering a cell already sprayed
+};
+
+// The move of highest q[a] - turn cost - repeat cost among those set in `valid_mask` (all when
+// 0). `heading` is the last move flown (-1 after a take-off: no turn to pay); bit a of
+// `sprayed_mask` says move a enters a sprayed cell.
+int penalisedMove(const std::vector<float>& q, std::uint8_t valid_mask, int heading,
+                  std::uint8_t sprayed_mask, const MovePenalties& penalties);
 
 // Flies `env` from its current state until every reachable task cell is covered, the episode
 // ends, or `stop` fires. `builder` must be in mode general. With `transits`, A* flies to a
-// window whenever its nearest open cell is beyond the policy's crop; without (a map the model
-// was trained for, one window per level), the policy flies there itself, as in training, and A*
-// only nudges it where it stalls.
+// window whenever its nearest open cell is beyond settings.policy_reach radii of the policy's
+// crop; without (a map the model was trained for, one window per level), the policy flies there
+// itself, as in training, and A* only nudges it where it stalls.
 HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder& builder,
                                       const Agent& agent, double tau,
                                       const HierarchySettings& settings, bool transits,

@@ -206,21 +206,30 @@ TEST(GeneralModel, InitStartsFromTheModelsWeights) {
   std::remove(tune.model_path.c_str());
 }
 
-// The policy's move with hierarchy.turn_penalty: Q traded against the heading change.
-TEST(Hierarchy, TurnAwareMoveTradesQAgainstTheTurn) {
+// The policy's move with hierarchy.turn_penalty and repeat_penalty: Q traded against the turn
+// and against entering a sprayed cell.
+TEST(Hierarchy, PenalisedMoveTradesQAgainstTurnsAndRepeats) {
   const int north = grid::moveIndex(grid::Move::N);
   const int east = grid::moveIndex(grid::Move::E);
   const int south = grid::moveIndex(grid::Move::S);
   std::vector<float> q(kActions, 0.0f);
   q[north] = 1.0f;
   q[east] = 1.4f;
-  EXPECT_EQ(turnAwareMove(q, 0, north, 0.0), east);  // no penalty: the greedy move
-  EXPECT_EQ(turnAwareMove(q, 0, north, 1.0), north);  // turning east costs 0.5 > 0.4
-  EXPECT_EQ(turnAwareMove(q, 0, north, 0.5), east);   // costs 0.25 < 0.4
-  EXPECT_EQ(turnAwareMove(q, 0, -1, 1.0), east);      // just took off: no heading to keep
-  EXPECT_EQ(turnAwareMove(q, 0, south, 1.0), east);   // reversing north costs 1.0
+  const auto turn = [](double t) { return MovePenalties{t, 0.0}; };
+  EXPECT_EQ(penalisedMove(q, 0, north, 0, turn(0.0)), east);  // no penalty: the greedy move
+  EXPECT_EQ(penalisedMove(q, 0, north, 0, turn(1.0)), north);  // turning east costs 0.5 > 0.4
+  EXPECT_EQ(penalisedMove(q, 0, north, 0, turn(0.5)), east);   // costs 0.25 < 0.4
+  EXPECT_EQ(penalisedMove(q, 0, -1, 0, turn(1.0)), east);      // just took off: no heading
+  EXPECT_EQ(penalisedMove(q, 0, south, 0, turn(1.0)), east);   // reversing north costs 1.0
   const std::uint8_t no_north = static_cast<std::uint8_t>(0xff & ~(1 << north));
-  EXPECT_EQ(turnAwareMove(q, no_north, north, 1.0), east);
+  EXPECT_EQ(penalisedMove(q, no_north, north, 0, turn(1.0)), east);
+  // East enters a sprayed cell: charged 0.5 it scores 0.9 and north (1.0) wins; charged 0.3 it
+  // scores 1.1 and wins.
+  const std::uint8_t east_sprayed = static_cast<std::uint8_t>(1 << east);
+  EXPECT_EQ(penalisedMove(q, 0, -1, east_sprayed, MovePenalties{0.0, 0.5}), north);
+  EXPECT_EQ(penalisedMove(q, 0, -1, east_sprayed, MovePenalties{0.0, 0.3}), east);
+  // Both: heading east, north costs a 90-degree turn (0.5) and east is sprayed (1.0).
+  EXPECT_EQ(penalisedMove(q, 0, east, east_sprayed, MovePenalties{1.0, 1.0}), north);
 }
 
 // A 30 x 30 map, larger than the shipped model's 24: three blocks of level 1, two of them in the
@@ -264,11 +273,10 @@ TEST(Hierarchy, SplitPiecesGivesAWindowPerConnectedPiece) {
     EXPECT_TRUE(env.done());
     // Level 1: the shared tile and the middle one (three pieces when split); level 2: one.
     EXPECT_EQ(outcome.windows, split ? 4 : 3);
-    // The one leg from a station is the take-off: A* flies from the start to the first window.
+    // The one leg from a station is the take-off, A*'s flight (if any) from the start.
     ASSERT_EQ(outcome.sources.size(), env.trajectory().size());
     const auto first_leg = std::find_if(outcome.sources.begin(), outcome.sources.end(),
                                         [](StepSource s) { return s != StepSource::Transit; });
-    EXPECT_GT(outcome.station_returns, 0);
     EXPECT_EQ(outcome.station_returns, first_leg - outcome.sources.begin());
   }
 }
@@ -290,28 +298,58 @@ TEST(Hierarchy, CountsTheLegsBackFromAStation) {
   EXPECT_LE(outcome.station_returns, count(StepSource::Transit));
 }
 
-// A large turn penalty reaches the policy's choice: it flies fewer turns than the plain greedy
-// policy on the same map.
-TEST(Hierarchy, TurnPenaltyStraightensThePolicy) {
+// hierarchy.policy_reach: how far a window's next open cell may be for the policy to fly there
+// itself. Close to 0, A* flies every take-off; very large, the policy flies even the first one.
+TEST(Hierarchy, PolicyReachDecidesWhoFliesToAWindow) {
   ::unsetenv("HCPP_MODELS_DIR");
   const grid::TaskMap map = threeBlocksMap();
   PlannerSettings settings = paperSettings();
   settings.energy.battery_capacity *= 10;
-  int turns[2] = {0, 0};
-  for (const int penalised : {0, 1}) {
-    settings.hierarchy.turn_penalty = penalised ? 50.0 : 0.0;
+  settings.hierarchy.policy_reach = 0.1;
+  Environment near(map, settings, 0);
+  EXPECT_GT(flyShipped(map, settings, near).station_returns, 0);
+  settings.hierarchy.policy_reach = 1000;
+  Environment far(map, settings, 0);
+  const HierarchicalOutcome outcome = flyShipped(map, settings, far);
+  EXPECT_EQ(outcome.station_returns, 0);
+  EXPECT_TRUE(far.done());
+}
+
+// Large penalties reach the policy's choice: with a turn penalty it flies fewer turns, with a
+// repeat penalty fewer moves into sprayed cells, than the plain greedy policy on the same map.
+TEST(Hierarchy, PenaltiesStraightenThePolicyAndKeepItOffSprayedCells) {
+  ::unsetenv("HCPP_MODELS_DIR");
+  // A 20 x 20 patch of a solid field, where the plain policy re-enters sprayed cells.
+  MapGeneratorOptions patch;
+  patch.min_size = patch.max_size = 20;
+  patch.solid = true;
+  const grid::TaskMap map = generatePaperLikeMap(patch, 3);
+  PlannerSettings settings = paperSettings();
+  settings.energy.battery_capacity *= 10;
+  const auto fly = [&](double turn, double repeat, int& turns, int& repeats) {
+    settings.hierarchy.turn_penalty = turn;
+    settings.hierarchy.repeat_penalty = repeat;
     Environment env(map, settings, 0);
     const HierarchicalOutcome outcome = flyShipped(map, settings, env);
     EXPECT_TRUE(env.done());
     const std::vector<grid::RouteStep>& steps = env.trajectory();
-    for (std::size_t i = 1; i < steps.size(); ++i) {
-      if (outcome.sources[i] == StepSource::Policy && outcome.sources[i - 1] == StepSource::Policy &&
+    turns = repeats = 0;
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      if (outcome.sources[i] != StepSource::Policy) continue;
+      if (steps[i].event == grid::StepEvent::Repeat) ++repeats;
+      if (i > 0 && outcome.sources[i - 1] == StepSource::Policy &&
           steps[i].move != steps[i - 1].move) {
-        ++turns[penalised];
+        ++turns;
       }
     }
-  }
-  EXPECT_LT(turns[1], turns[0]);
+  };
+  int plain_turns = 0, plain_repeats = 0, turns = 0, repeats = 0;
+  fly(0.0, 0.0, plain_turns, plain_repeats);
+  fly(50.0, 0.0, turns, repeats);
+  EXPECT_LT(turns, plain_turns);
+  ASSERT_GT(plain_repeats, 0) << "the map no longer makes the plain policy repeat";
+  fly(0.0, 50.0, turns, repeats);
+  EXPECT_LT(repeats, plain_repeats);
 }
 
 // The model shipped in models/ loads with this build and plans a scenario map it never saw,
