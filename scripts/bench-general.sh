@@ -7,13 +7,18 @@
 # Usage: scripts/bench-general.sh [MODEL] [OUT_DIR]
 #   MODEL    default models/moe-d3qn-general.pt
 #   OUT_DIR  default build/bench-general (maps, routes, table.csv)
-# Environment: HCPP (default build/cli/hcpp), BEAM (default 8).
+# Environment: HCPP (default build/cli/hcpp), BEAM (default 8), SET (settings for the learned
+# plans, e.g. SET="hierarchy.turn_penalty=0 hierarchy.repeat_penalty=0" for the plain greedy
+# policy).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 hcpp="${HCPP:-$root/build/cli/hcpp}"
 model="${1:-$root/models/moe-d3qn-general.pt}"
 out="${2:-$root/build/bench-general}"
 beam="${BEAM:-8}"
+read -r -a settings <<<"${SET:-}"
+set_args=()
+[ ${#settings[@]} -gt 0 ] && set_args=(--set "${settings[@]}")
 mkdir -p "$out/unseen" "$out/routes"
 
 # The stream's generator options (scripts/train-general.sh): unseen maps come from the same
@@ -48,10 +53,10 @@ for map in "${maps[@]}"; do
   rm -f "$out/routes/$name".*.json
   case "$map" in */unseen/*) set=unseen ;; */suite/*) set=suite ;; *) set=scenario ;; esac
   "$hcpp" plan "$map" --preset paper --algo tsp -o "$out/routes/$name.tsp.json" >/dev/null
-  "$hcpp" plan "$map" --preset paper --algo moe-d3qn --model "$model" \
+  "$hcpp" plan "$map" --preset paper --algo moe-d3qn --model "$model" "${set_args[@]}" \
     -o "$out/routes/$name.greedy.json" >/dev/null 2>&1 || true
   "$hcpp" plan "$map" --preset paper --algo moe-d3qn --model "$model" --search "beam:$beam" \
-    -o "$out/routes/$name.beam.json" >/dev/null 2>&1 || true
+    "${set_args[@]}" -o "$out/routes/$name.beam.json" >/dev/null 2>&1 || true
   read -r _ tsp _ < <(metric "$out/routes/$name.tsp.json")
   read -r gc gl gs < <(metric "$out/routes/$name.greedy.json")
   read -r bc bl bs < <(metric "$out/routes/$name.beam.json")
