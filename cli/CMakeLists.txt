@@ -12,6 +12,7 @@ add_library(hcpp_cli STATIC
   route_summary.cpp
   settings_tree.cpp
   task_map_loader.cpp
+  taskmap_settings.cpp
   taskmap_stage.cpp
   training_support.cpp
   ${HCPP_CLI_COMMANDS}

@@ -123,18 +123,15 @@ CommandRunner registerRunCommand(CLI::App& app) {
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
     loadSettings(o->settings, registry);
-    o->taskmap.sl2p_setting = settings.sl2p_dir;
-    // One swath per cell row: the planner's passes are then the sprayer's.
-    if (!o->taskmap.cell_size_given) {
-      o->taskmap.cell_size = settings.planner.uav.swath_m;
-      o->taskmap.cell_size_given = true;
-    }
+    // One swath per cell row by default: the planner's passes are then the sprayer's.
+    resolveTaskMapSettings(o->taskmap, settings.taskmap, settings.planner.uav.swath_m);
+    const double cell_size = o->taskmap.settings.cell_size;
     // Settings no flight can have at this cell size (a tank smaller than one cell's dose) are
     // refused before the task map is built, not after.
     // (A cell size that is no size at all is the task-map stage's to refuse, as a usage error.)
-    if (o->taskmap.cell_size > 0 && std::isfinite(o->taskmap.cell_size)) {
+    if (cell_size > 0 && std::isfinite(cell_size)) {
       [[maybe_unused]] const planner::EnergyModel fits(settings.planner.energy,
-                                                       settings.planner.uav, o->taskmap.cell_size);
+                                                       settings.planner.uav, cell_size);
     }
     std::error_code ec;
     const fs::path out(o->output_dir);
@@ -153,38 +150,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
     };
 
     // 1. Task map.
-    nlohmann::json taskmap_signature = {
-        {"inputs", inputs},
-        {"cell_size", o->taskmap.cell_size},
-        {"crs", o->taskmap.crs},
-        {"levels", o->taskmap.levels},
-        {"thresholds", o->taskmap.thresholds},
-        {"quantiles", o->taskmap.quantiles},
-        {"floor", o->taskmap.floor},
-        {"invert", o->taskmap.invert},
-        {"index", o->taskmap.index},
-        {"band", o->taskmap.band},
-        {"min_valid", o->taskmap.min_valid},
-        {"min_patch_cells", o->taskmap.min_patch_cells},
-        {"obstacle_buffer", o->taskmap.obstacle_buffer},
-        {"stations", o->taskmap.stations},
-        {"start", o->taskmap.start},
-        {"resampling", o->taskmap.resampling},
-        {"nodata", o->taskmap.nodata},
-        {"scale", o->taskmap.scale},
-        {"offset", o->taskmap.offset},
-        // the files are among the inputs; FILE:BAND
-        // and bare band numbers are here
-        {"band_options",
-         {o->taskmap.b3, o->taskmap.b4, o->taskmap.b5, o->taskmap.b6, o->taskmap.b7, o->taskmap.b8,
-          o->taskmap.b8a, o->taskmap.b11, o->taskmap.b12, o->taskmap.scl}},
-        {"sl2p", sl2pFolder(o->taskmap)},
-        {"satellite", o->taskmap.satellite},
-                                        {"ccc_domain", o->taskmap.ccc_domain},
-        {"sun_zenith", o->taskmap.sun_zenith},
-        {"sun_azimuth", o->taskmap.sun_azimuth},
-        {"view_zenith", o->taskmap.view_zenith},
-        {"view_azimuth", o->taskmap.view_azimuth}};
+    // Derived from the options themselves, so no option can be left out of it.
+    const nlohmann::json taskmap_signature =
+        taskMapSignature(o->taskmap, registry.toJson()["taskmap"]);
     const std::string taskmap_tif = path("taskmap.tif");
     if (book.upToDate("taskmap", taskmap_signature, inputs, {taskmap_tif})) {
       announce("task map", true);

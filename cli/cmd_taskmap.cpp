@@ -27,18 +27,14 @@ CommandRunner registerTaskMapCommand(CLI::App& app) {
       "--no-qml", [out](std::int64_t n) { out->qml = n == 0; },
       "Do not write the QGIS style (.qml) beside the GeoTIFF");
   cmd->add_flag("--progress", out->progress, "Show progress on stderr even when not a terminal");
-  // For taskmap.sl2p_dir and uav.swath_m (the default cell size), as `hcpp run` reads them.
+  // For taskmap.* and uav.swath_m (the default cell size), as `hcpp run` reads them.
   addSettingsOptions(*cmd, *settings_options);
   return [o, out, settings_options](Terminal& terminal) {
     AllSettings settings;
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
     loadSettings(*settings_options, registry);
-    o->sl2p_setting = settings.sl2p_dir;
-    if (!o->cell_size_given) {
-      o->cell_size = settings.planner.uav.swath_m;
-      o->cell_size_given = true;
-    }
+    resolveTaskMapSettings(*o, settings.taskmap, settings.planner.uav.swath_m);
     InterruptGuard interrupt_guard;  // Ctrl-C: the build stops, nothing is written
     runTaskMapStage(*o, *out, terminal);
     return kExitOk;

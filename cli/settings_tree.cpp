@@ -22,9 +22,7 @@ void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings
   planner::registerObservationSettings(registry, settings.observation);
   geo::registerExportSettings(registry, settings.export_settings);
   planner::rl::registerRlSettings(registry, settings.rl);
-  registry.addString("taskmap.sl2p_dir", &settings.sl2p_dir,
-                     "SL2P coefficient folder for --index ccc (S2A/ and S2B/LAI_Cab, e.g. SNAP's "
-                     "auxdata 3_0); --sl2p wins, \"\" falls back to $HCPP_SL2P_DIR");
+  registerTaskMapSettings(registry, settings.taskmap);
 }
 
 void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& registry) {

@@ -1,11 +1,12 @@
 #pragma once
 // The program-wide settings tree: every module's settings structs (planner, observation,
-// network/training, export, taskmap.sl2p_dir) bound to one registry, filled from the defaults,
+// network/training, export, taskmap) bound to one registry, filled from the defaults,
 // --preset, --config FILE and --set KEY=VALUE in that order. A module's new section is bound in
 // registerAllSettings.
 #include <string>
 #include <vector>
 
+#include "cli/taskmap_settings.h"
 #include "geo/export.h"
 #include "grid/settings_registry.h"
 #include "planner/observation.h"
@@ -21,9 +22,9 @@ namespace hcpp::cli {
 struct AllSettings {
   planner::PlannerSettings planner;
   planner::ObservationSettings observation;
-  planner::rl::RlSettings rl;  // network.*, training.*
+  planner::rl::RlSettings rl;           // network.*, training.*
   geo::ExportSettings export_settings;  // export.*
-  std::string sl2p_dir;                 // taskmap.sl2p_dir: the SL2P coefficients for --index ccc
+  TaskMapSettings taskmap;              // taskmap.*: the task-map options of taskmap and run
 };
 
 struct SettingsOptions {

@@ -13,6 +13,7 @@
 #include <memory>
 #include <ostream>
 #include <tuple>
+#include <type_traits>
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
@@ -56,19 +57,17 @@ geo::BandSource bandOption(const std::string& text, const std::string& input,
 }  // namespace
 
 std::string sl2pFolder(const TaskMapCliOptions& o) {
-  if (!o.sl2p.empty()) return o.sl2p;
-  if (!o.sl2p_setting.empty()) return o.sl2p_setting;
+  if (!o.settings.sl2p_dir.empty()) return o.settings.sl2p_dir;
   const char* env = std::getenv("HCPP_SL2P_DIR");
   return env ? env : "";
 }
 
-namespace {
-
-geo::TaskMapOptions toLibraryOptions(const TaskMapCliOptions& o) {
+geo::TaskMapOptions taskMapOptions(const TaskMapCliOptions& o) {
+  const TaskMapSettings& s = o.settings;
   geo::TaskMapOptions options;
   options.input = o.input;
-  options.band = o.band;
-  options.index = geo::parseIndex(o.index);
+  options.band = s.band;
+  options.index = geo::parseIndex(s.index);
   options.b4 = bandOption(o.b4, o.input, "--b4");
   options.b5 = bandOption(o.b5, o.input, "--b5");
   options.b6 = bandOption(o.b6, o.input, "--b6");
@@ -80,41 +79,43 @@ geo::TaskMapOptions toLibraryOptions(const TaskMapCliOptions& o) {
   options.b12 = bandOption(o.b12, o.input, "--b12");
   options.scl = bandOption(o.scl, o.input, "--scl");
   options.sl2p_dir = sl2pFolder(o);
-  if (o.ccc_domain != "invalid" && o.ccc_domain != "keep") {
-    throw InputError("--ccc-domain '" + o.ccc_domain + "': give invalid or keep");
+  if (s.ccc_domain != "invalid" && s.ccc_domain != "keep") {
+    throw InputError("--ccc-domain '" + s.ccc_domain + "': give invalid or keep");
   }
-  options.ccc_keep_out_of_domain = o.ccc_domain == "keep";
-  if (!o.satellite.empty()) options.satellite = geo::parseSatellite(o.satellite, "--satellite");
+  options.ccc_keep_out_of_domain = s.ccc_domain == "keep";
+  if (!s.satellite.empty()) options.satellite = geo::parseSatellite(s.satellite, "--satellite");
   for (auto [text, field, option] :
-       {std::tuple{&o.sun_zenith, &options.sun_zenith, "--sun-zenith"},
-        std::tuple{&o.sun_azimuth, &options.sun_azimuth, "--sun-azimuth"},
-        std::tuple{&o.view_zenith, &options.view_zenith, "--view-zenith"},
-        std::tuple{&o.view_azimuth, &options.view_azimuth, "--view-azimuth"}}) {
+       {std::tuple{&s.sun_zenith, &options.sun_zenith, "--sun-zenith"},
+        std::tuple{&s.sun_azimuth, &options.sun_azimuth, "--sun-azimuth"},
+        std::tuple{&s.view_zenith, &options.view_zenith, "--view-zenith"},
+        std::tuple{&s.view_azimuth, &options.view_azimuth, "--view-azimuth"}}) {
     if (!text->empty()) *field = parseNumber(*text, option);
   }
-  if (!o.nodata.empty()) options.nodata = parseNumber(o.nodata, "--nodata");
-  if (!o.scale.empty()) {
-    options.scale = parseNumber(o.scale, "--scale");
+  if (!s.nodata.empty()) options.nodata = parseNumber(s.nodata, "--nodata");
+  if (!s.scale.empty()) {
+    options.scale = parseNumber(s.scale, "--scale");
     if (*options.scale == 0 || !std::isfinite(*options.scale)) {
-      throw InputError("--scale " + o.scale + ": must be a finite, non-zero factor (e.g. 0.004)");
+      throw InputError("--scale " + s.scale + ": must be a finite, non-zero factor (e.g. 0.004)");
     }
   }
-  if (!o.offset.empty()) options.offset = parseNumber(o.offset, "--offset");
-  options.cell_size = o.cell_size_given ? o.cell_size : planner::UavSettings{}.swath_m;
-  options.crs = o.crs;
-  options.resampling = geo::parseResampling(o.resampling);
+  if (!s.offset.empty()) options.offset = parseNumber(s.offset, "--offset");
+  // Not resolved (a caller that skipped resolveTaskMapSettings): the default UAV's swath.
+  options.cell_size =
+      s.cell_size == 0 && !o.cell_size_given ? planner::UavSettings{}.swath_m : s.cell_size;
+  options.crs = s.crs;
+  options.resampling = geo::parseResampling(s.resampling);
   options.aoi = o.aoi;
-  options.levels = o.levels;
-  if (!o.thresholds.empty()) {
-    options.thresholds = geo::parseThresholds(o.thresholds, "--thresholds");
+  options.levels = s.levels;
+  if (!s.thresholds.empty()) {
+    options.thresholds = geo::parseThresholds(s.thresholds, "--thresholds");
   }
-  options.quantiles = o.quantiles;
-  if (!o.floor.empty()) options.floor = parseNumber(o.floor, "--floor");
-  options.invert = o.invert;
-  options.min_valid = o.min_valid;
-  options.min_patch_cells = o.min_patch_cells;
+  options.quantiles = s.quantiles;
+  if (!s.floor.empty()) options.floor = parseNumber(s.floor, "--floor");
+  options.invert = s.invert;
+  options.min_valid = s.min_valid;
+  options.min_patch_cells = s.min_patch_cells;
   options.obstacles = o.obstacles;
-  options.obstacle_buffer = o.obstacle_buffer;
+  options.obstacle_buffer = s.obstacle_buffer;
   options.station_files = o.station_files;
   for (const std::string& s : o.stations)
     options.stations.push_back(geo::parseLonLat(s, "--station"));
@@ -123,14 +124,50 @@ geo::TaskMapOptions toLibraryOptions(const TaskMapCliOptions& o) {
   return options;
 }
 
+namespace {
+
+// A flag that is also the setting taskmap.<field>: parsed into o.settings, and copied over the
+// tree's value by resolveTaskMapSettings only when given.
+template <class T>
+CLI::Option* addSetting(CLI::App& cmd, TaskMapCliOptions& o, const std::string& name,
+                        T TaskMapSettings::*field, const std::string& description) {
+  CLI::Option* option = nullptr;
+  if constexpr (std::is_same_v<T, bool>) {
+    option = cmd.add_flag(name, o.settings.*field, description);
+  } else {
+    option = cmd.add_option(name, o.settings.*field, description);
+  }
+  o.flags_over_tree.push_back([option, field](const TaskMapSettings& flags, TaskMapSettings& tree) {
+    if (option->count() > 0) tree.*field = flags.*field;
+  });
+  return option;
+}
+
 }  // namespace
+
+void resolveTaskMapSettings(TaskMapCliOptions& o, TaskMapSettings& tree, double swath_m) {
+  for (const auto& copy : o.flags_over_tree) copy(o.settings, tree);
+  if (tree.cell_size == 0 && !o.cell_size_given) tree.cell_size = swath_m;
+  o.settings = tree;
+}
+
+nlohmann::json taskMapSignature(const TaskMapCliOptions& o, const nlohmann::json& settings) {
+  return {{"settings", settings},
+          {"inputs", taskMapInputFiles(o)},
+          // the files are among the inputs; FILE:BAND and bare band numbers are here
+          {"band_options", {o.b3, o.b4, o.b5, o.b6, o.b7, o.b8, o.b8a, o.b11, o.b12, o.scl}},
+          {"stations", o.stations},
+          {"start", o.start},
+          {"sl2p", sl2pFolder(o)}};  // $HCPP_SL2P_DIR may decide it
+}
 
 void addTaskMapOptions(CLI::App& cmd_ref, TaskMapCliOptions& o) {
   CLI::App* cmd = &cmd_ref;
-  cmd->add_option("--band", o.band, "Band of INPUT holding CCC")->capture_default_str();
-  cmd->add_option("--index", o.index,
-                  "Derive the value instead of reading CCC: cire (B8A/B5-1), ndre, ndvi, mtci, "
-                  "or ccc (canopy chlorophyll, ug/cm^2, by the SL2P network from L2A bands)");
+  using S = TaskMapSettings;
+  addSetting(*cmd, o, "--band", &S::band, "Band of INPUT holding CCC")->capture_default_str();
+  addSetting(*cmd, o, "--index", &S::index,
+             "Derive the value instead of reading CCC: cire (B8A/B5-1), ndre, ndvi, mtci, "
+             "or ccc (canopy chlorophyll, ug/cm^2, by the SL2P network from L2A bands)");
   cmd->add_option("--b4", o.b4, "Sentinel-2 B4: FILE, FILE:BAND, or a band number of INPUT");
   cmd->add_option("--b5", o.b5, "Sentinel-2 B5 (red edge, 20 m)");
   cmd->add_option("--b6", o.b6, "Sentinel-2 B6 (red edge, 20 m)");
@@ -142,47 +179,51 @@ void addTaskMapOptions(CLI::App& cmd_ref, TaskMapCliOptions& o) {
   cmd->add_option("--b12", o.b12, "Sentinel-2 B12 (SWIR, 20 m), for --index ccc");
   cmd->add_option("--scl", o.scl,
                   "L2A scene classification (SCL): masks clouds, shadows, snow for --index ccc");
-  cmd->add_option("--sl2p", o.sl2p,
-                  "SL2P coefficient folder (S2A/ and S2B/LAI_Cab, e.g. SNAP's auxdata 3_0); "
-                  "default: the taskmap.sl2p_dir setting, else $HCPP_SL2P_DIR");
-  cmd->add_option("--ccc-domain", o.ccc_domain,
-                  "Pixels outside the SL2P definition domain: invalid (no CCC) or keep (their "
-                  "value, counted, as the S2 Toolbox's output band)")
+  addSetting(*cmd, o, "--sl2p", &S::sl2p_dir,
+             "SL2P coefficient folder (S2A/ and S2B/LAI_Cab, e.g. SNAP's auxdata 3_0); "
+             "default: the taskmap.sl2p_dir setting, else $HCPP_SL2P_DIR");
+  addSetting(*cmd, o, "--ccc-domain", &S::ccc_domain,
+             "Pixels outside the SL2P definition domain: invalid (no CCC) or keep (their "
+             "value, counted, as the S2 Toolbox's output band)")
       ->capture_default_str();
-  cmd->add_option("--satellite", o.satellite,
-                  "S2A or S2B, for --index ccc (default: the product's metadata or name)");
-  cmd->add_option("--sun-zenith", o.sun_zenith,
-                  "Mean sun zenith angle, degrees (default: MTD_TL.xml)");
-  cmd->add_option("--sun-azimuth", o.sun_azimuth, "Mean sun azimuth angle, degrees");
-  cmd->add_option("--view-zenith", o.view_zenith, "Mean view (incidence) zenith angle, degrees");
-  cmd->add_option("--view-azimuth", o.view_azimuth, "Mean view (incidence) azimuth angle, degrees");
-  cmd->add_option("--nodata", o.nodata, "Nodata value overriding the file's (NaN/inf always are)");
-  cmd->add_option("--scale", o.scale,
-                  "Physical value = stored x SCALE + OFFSET, overriding the band's scale tag "
-                  "(e.g. 0.004 for NDVI stored x250; 0.0001 for reflectance x10000)");
-  cmd->add_option("--offset", o.offset, "Offset added after --scale (the band's offset tag)");
-  cmd->add_option("--cell-size", o.cell_size,
-                  "Cell side in metres (default: the UAV's swath width uav.swath_m, 11 m)")
+  addSetting(*cmd, o, "--satellite", &S::satellite,
+             "S2A or S2B, for --index ccc (default: the product's metadata or name)");
+  addSetting(*cmd, o, "--sun-zenith", &S::sun_zenith,
+             "Mean sun zenith angle, degrees (default: MTD_TL.xml)");
+  addSetting(*cmd, o, "--sun-azimuth", &S::sun_azimuth, "Mean sun azimuth angle, degrees");
+  addSetting(*cmd, o, "--view-zenith", &S::view_zenith,
+             "Mean view (incidence) zenith angle, degrees");
+  addSetting(*cmd, o, "--view-azimuth", &S::view_azimuth,
+             "Mean view (incidence) azimuth angle, degrees");
+  addSetting(*cmd, o, "--nodata", &S::nodata,
+             "Nodata value overriding the file's (NaN/inf always are)");
+  addSetting(*cmd, o, "--scale", &S::scale,
+             "Physical value = stored x SCALE + OFFSET, overriding the band's scale tag "
+             "(e.g. 0.004 for NDVI stored x250; 0.0001 for reflectance x10000)");
+  addSetting(*cmd, o, "--offset", &S::offset, "Offset added after --scale (the band's offset tag)");
+  addSetting(*cmd, o, "--cell-size", &S::cell_size,
+             "Cell side in metres (default: the UAV's swath width uav.swath_m, 11 m)")
       ->each([&o](const std::string&) { o.cell_size_given = true; });
-  cmd->add_option("--crs", o.crs, "Task-map CRS: auto (UTM zone of the area) or EPSG:N")
+  addSetting(*cmd, o, "--crs", &S::crs, "Task-map CRS: auto (UTM zone of the area) or EPSG:N")
       ->capture_default_str();
-  cmd->add_option("--resampling", o.resampling, "average, bilinear or nearest")
+  addSetting(*cmd, o, "--resampling", &S::resampling, "average, bilinear or nearest")
       ->capture_default_str();
   cmd->add_option("--aoi", o.aoi, "Field boundary polygons (GeoJSON, shapefile, GPKG, KML)");
-  cmd->add_option("--levels", o.levels, "Number of priority levels K (1-5)")->capture_default_str();
-  cmd->add_option("--thresholds", o.thresholds,
-                  "K+1 increasing values t0..tK: non-task floor, boundaries, cap (inf for none); "
-                  "default the paper's 100000,230000,410000,inf");
-  cmd->add_flag("--quantiles", o.quantiles,
-                "Levels from equal-count quantiles of the cells above the floor");
-  cmd->add_option("--floor", o.floor, "Non-task floor for --quantiles");
-  cmd->add_flag("--invert", o.invert, "Lowest values are level 1 (stressed crop first)");
-  cmd->add_option("--min-valid", o.min_valid, "Share of valid pixels a cell needs")
+  addSetting(*cmd, o, "--levels", &S::levels, "Number of priority levels K (1-5)")
       ->capture_default_str();
-  cmd->add_option("--min-patch-cells", o.min_patch_cells,
-                  "Merge priority patches smaller than this (8-connected)");
+  addSetting(*cmd, o, "--thresholds", &S::thresholds,
+             "K+1 increasing values t0..tK: non-task floor, boundaries, cap (inf for none); "
+             "default the paper's 100000,230000,410000,inf");
+  addSetting(*cmd, o, "--quantiles", &S::quantiles,
+             "Levels from equal-count quantiles of the cells above the floor");
+  addSetting(*cmd, o, "--floor", &S::floor, "Non-task floor for --quantiles");
+  addSetting(*cmd, o, "--invert", &S::invert, "Lowest values are level 1 (stressed crop first)");
+  addSetting(*cmd, o, "--min-valid", &S::min_valid, "Share of valid pixels a cell needs")
+      ->capture_default_str();
+  addSetting(*cmd, o, "--min-patch-cells", &S::min_patch_cells,
+             "Merge priority patches smaller than this (8-connected)");
   cmd->add_option("--obstacles", o.obstacles, "Obstacle vector file (repeatable)");
-  cmd->add_option("--obstacle-buffer", o.obstacle_buffer, "Safety margin around obstacles, m")
+  addSetting(*cmd, o, "--obstacle-buffer", &S::obstacle_buffer, "Safety margin around obstacles, m")
       ->capture_default_str();
   cmd->add_option("--stations", o.station_files, "Charging-station points file (repeatable)");
   cmd->add_option("--station", o.stations, "Charging station LON,LAT in WGS84 (repeatable)");
@@ -190,7 +231,7 @@ void addTaskMapOptions(CLI::App& cmd_ref, TaskMapCliOptions& o) {
 }
 
 std::vector<std::string> taskMapInputFiles(const TaskMapCliOptions& o) {
-  const geo::TaskMapOptions options = toLibraryOptions(o);
+  const geo::TaskMapOptions options = taskMapOptions(o);
   std::vector<std::string> inputs = {o.input, o.aoi};
   for (const geo::BandSource* b :
        {&options.b4, &options.b5, &options.b6, &options.b8, &options.b8a, &options.b3, &options.b7,
@@ -205,7 +246,7 @@ std::vector<std::string> taskMapInputFiles(const TaskMapCliOptions& o) {
 
 grid::TaskMap runTaskMapStage(const TaskMapCliOptions& o, const TaskMapOutputs& out,
                               Terminal& terminal) {
-  const geo::TaskMapOptions options = toLibraryOptions(o);
+  const geo::TaskMapOptions options = taskMapOptions(o);
   const std::vector<std::string> inputs = taskMapInputFiles(o);
   if (!grid::isGeoTiffPath(out.tif)) {
     throw InputError("--output " + out.tif + ": the task map is a GeoTIFF; give a .tif path");
@@ -285,12 +326,10 @@ grid::TaskMap runTaskMapStage(const TaskMapCliOptions& o, const TaskMapOutputs& 
     std::snprintf(percent, sizeof percent, "%.1f", 100.0 * share);
     terminal.out << "  CCC (SL2P, " << m["satellite"] << "): " << m["ccc_pixels"] << " pixels "
                  << (m["ccc_pixels_counted"] == "inside the AOI" ? "in the AOI" : "in the bands")
-                 << ", " << percent << " % invalid (" << domain
-                 << " outside the definition domain"
-                 << (m["ccc_kept_out_of_domain"] != "0" ? ", kept (--ccc-domain keep)" : "")
-                 << ", " << extreme << " outside the extreme cases, "
-                 << m["ccc_invalid_cloud_shadow"] << " cloud/shadow by SCL, "
-                 << m["ccc_invalid_nodata"] << " no data)";
+                 << ", " << percent << " % invalid (" << domain << " outside the definition domain"
+                 << (m["ccc_kept_out_of_domain"] != "0" ? ", kept (--ccc-domain keep)" : "") << ", "
+                 << extreme << " outside the extreme cases, " << m["ccc_invalid_cloud_shadow"]
+                 << " cloud/shadow by SCL, " << m["ccc_invalid_nodata"] << " no data)";
     if (m.count("ccc_min")) {
       terminal.out << "; " << m["ccc_min"] << " to " << m["ccc_max"] << " ug/cm^2, mean "
                    << m["ccc_mean"];

@@ -1,10 +1,15 @@
 #pragma once
 // The task-map stage shared by `hcpp taskmap` and `hcpp run`: its command-line options and the
 // work (check the outputs, build the map, write the GeoTIFF, its QGIS style and a preview).
+#include <functional>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "cli/app.h"
+#include "cli/taskmap_settings.h"
+#include "geo/taskmap_builder.h"
 #include "grid/task_map.h"
 
 namespace CLI {
@@ -14,34 +19,21 @@ class App;
 namespace hcpp::cli {
 
 struct TaskMapCliOptions {
+  // The taskmap.* settings. addTaskMapOptions binds the flags to it; after
+  // resolveTaskMapSettings it holds what the map is built with.
+  TaskMapSettings settings;
+  bool cell_size_given = false;  // --cell-size given (then 0 is refused, not uav.swath_m)
+  // For each flag addTaskMapOptions adds for a setting: copies it into the tree when given.
+  std::vector<std::function<void(const TaskMapSettings& flags, TaskMapSettings& tree)>>
+      flags_over_tree;
+
+  // Command line only (see cli/taskmap_settings.h).
   std::string input;
-  int band = 1;
-  std::string index = "none";
   std::string b4, b5, b6, b8, b8a;
-  // --index ccc: its other bands, the scene classification, the SL2P coefficients (else the
-  // taskmap.sl2p_dir setting, else $HCPP_SL2P_DIR) and what the product metadata would say.
+  // --index ccc: its other bands and the scene classification.
   std::string b3, b7, b11, b12, scl;
-  std::string sl2p;
-  std::string sl2p_setting;  // taskmap.sl2p_dir from --config/--set
-  std::string satellite;
-  std::string sun_zenith, sun_azimuth, view_zenith, view_azimuth;
-  std::string ccc_domain = "invalid";  // or "keep"
-  std::string nodata;
-  std::string scale, offset;  // physical = stored x scale + offset, overriding the file's tags
-  double cell_size = 0.0;
-  bool cell_size_given = false;  // without --cell-size: the UAV's swath width (uav.swath_m)
-  std::string crs = "auto";
-  std::string resampling = "average";
   std::string aoi;
-  int levels = 3;
-  std::string thresholds;
-  bool quantiles = false;
-  std::string floor;
-  bool invert = false;
-  double min_valid = 0.5;
-  int min_patch_cells = 0;
   std::vector<std::string> obstacles;
-  double obstacle_buffer = 0.0;
   std::vector<std::string> station_files;
   std::vector<std::string> stations;
   std::string start;
@@ -56,6 +48,20 @@ struct TaskMapOutputs {
 
 // Every option of the task-map stage but INPUT and the outputs.
 void addTaskMapOptions(CLI::App& cmd, TaskMapCliOptions& o);
+
+// The settings the map is built with: `tree` (defaults, --preset, --config, --set) with every
+// flag the command line gave on top (flags win, as --steps does over training.steps), and a cell
+// size of 0 made `swath_m` (uav.swath_m). Writes them into `tree` too, so the registry records
+// what is built; o.settings is then the same.
+void resolveTaskMapSettings(TaskMapCliOptions& o, TaskMapSettings& tree, double swath_m);
+
+// The builder's options: the one conversion from the command line's form; throws InputError
+// naming the option.
+geo::TaskMapOptions taskMapOptions(const TaskMapCliOptions& o);
+
+// What `hcpp run` compares to decide whether the task map is up to date: the registry's
+// taskmap.* tree (`settings`, after resolveTaskMapSettings) and every command-line-only option.
+nlohmann::json taskMapSignature(const TaskMapCliOptions& o, const nlohmann::json& settings);
 
 // The SL2P coefficient folder: --sl2p, else the taskmap.sl2p_dir setting, else $HCPP_SL2P_DIR.
 std::string sl2pFolder(const TaskMapCliOptions& o);

@@ -106,6 +106,7 @@ std::vector<double> parseThresholds(const std::string& text, const std::string& 
 ChlorophyllIndex parseIndex(const std::string& name);
 Resampling parseResampling(const std::string& name);
 const char* indexName(ChlorophyllIndex index);
+const char* resamplingName(Resampling resampling);  // what parseResampling reads
 
 // The EPSG code of the WGS84 UTM zone containing (lon, lat): 326zz north, 327zz south.
 int utmEpsgFor(double lon, double lat);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <set>
 #include <sstream>
 
@@ -99,6 +100,29 @@ void SettingsRegistry::addString(const std::string& key, std::string* value,
        [value](const nlohmann::json& j, bool commit) -> std::string {
          if (!j.is_string()) return "is " + j.dump() + ", must be a string";
          if (commit) *value = j.get<std::string>();
+         return "";
+       }});
+}
+
+void SettingsRegistry::addNumberText(const std::string& key, std::string* value,
+                                     const std::string& description) {
+  add({key, description, *value, [value] { return nlohmann::json(*value); },
+       [value](const nlohmann::json& j, bool commit) -> std::string {
+         std::string text;
+         if (j.is_number()) {
+           if (!std::isfinite(j.get<double>())) return "is " + j.dump() + ", must be finite";
+           text = j.dump();
+         } else if (j.is_string()) {
+           text = j.get<std::string>();
+           char* end = nullptr;
+           const double v = std::strtod(text.c_str(), &end);
+           if (!text.empty() && (*end != '\0' || !std::isfinite(v))) {
+             return "is " + j.dump() + ", must be a number or \"\" (none)";
+           }
+         } else {
+           return "is " + j.dump() + ", must be a number or \"\" (none)";
+         }
+         if (commit) *value = text;
          return "";
        }});
 }

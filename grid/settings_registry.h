@@ -21,6 +21,9 @@ class SettingsRegistry {
   void addBool(const std::string& key, bool* value, const std::string& description);
   // Any text (a path); "" allowed.
   void addString(const std::string& key, std::string* value, const std::string& description);
+  // A number kept as text, "" for none (an optional value): accepts a JSON number (stored as
+  // its JSON text) or a string that is "" or one finite number, so `--set K=-9999` works.
+  void addNumberText(const std::string& key, std::string* value, const std::string& description);
   void addChoice(const std::string& key, std::string* value, std::vector<std::string> choices,
                  const std::string& description);
 

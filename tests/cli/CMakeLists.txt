@@ -8,10 +8,11 @@ add_executable(hcpp_cli_tests
   render_cli_test.cpp
   export_cli_test.cpp
   taskmap_cli_test.cpp
+  taskmap_settings_test.cpp
   signal_cli_test.cpp
   ccc_cli_test.cpp
 )
-target_link_libraries(hcpp_cli_tests PRIVATE hcpp_cli GTest::gtest_main
+target_link_libraries(hcpp_cli_tests PRIVATE hcpp_cli GTest::gtest_main CLI11::CLI11
                       nlohmann_json::nlohmann_json hcpp_warnings)
 target_compile_definitions(hcpp_cli_tests PRIVATE
   HCPP_EXE="$<TARGET_FILE:hcpp>"
