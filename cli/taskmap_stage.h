@@ -23,7 +23,8 @@ struct TaskMapCliOptions {
   // resolveTaskMapSettings it holds what the map is built with.
   TaskMapSettings settings;
   bool cell_size_given = false;  // --cell-size given (then 0 is refused, not uav.swath_m)
-  // For each flag addTaskMapOptions adds for a setting: copies it into the tree when given.
+  // For each flag addTaskMapOptions adds for a setting: copies it into the tree when given (they
+  // ask the CLI::App whether it was, so they live as long as the command does).
   std::vector<std::function<void(const TaskMapSettings& flags, TaskMapSettings& tree)>>
       flags_over_tree;
 

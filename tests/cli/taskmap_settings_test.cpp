@@ -9,8 +9,8 @@
 #include <string>
 
 #include "cli/settings_tree.h"
-#include "cli_test_util.h"
 #include "cli/taskmap_stage.h"
+#include "cli_test_util.h"
 #include "grid/errors.h"
 #include "planner/settings.h"
 
