@@ -44,22 +44,8 @@ double distanceOutside(const OGREnvelope& e, grid::PointXY p) {
   return std::hypot(dx, dy);
 }
 
-}  // namespace
-
-grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progress) {
-  GDALAllRegister();
-  // CCC from the network is in ug/cm^2, not the paper's unknown unit: its levels come from
-  // quantiles (the paper's own method, section 5) unless thresholds are given.
-  const bool ccc_index = given.index == ChlorophyllIndex::CCC;
-  TaskMapOptions options = given;
-  if (ccc_index && options.thresholds.empty()) options.quantiles = true;
-  // A single value per pixel to warp and classify: a CCC product, or CCC computed per pixel.
-  const bool single_value = options.index == ChlorophyllIndex::None || ccc_index;
-  auto report = [&](double fraction, const std::string& stage) {
-    if (progress && !progress(fraction, stage)) throw InputError("cancelled by the user");
-  };
-
-  // -- Plain option checks first: they are cheap and need no file.
+// The option checks that need no file, made before any is opened because they are cheap.
+void checkPlainOptions(const TaskMapOptions& options) {
   if (!(options.cell_size > 0) || !std::isfinite(options.cell_size)) {
     throw InputError("--cell-size " + number(options.cell_size) +
                      ": the cell size must be a positive number of metres, e.g. 20");
@@ -92,6 +78,25 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
                        std::to_string(options.levels + 1) + " values");
     }
   }
+}
+
+}  // namespace
+
+grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progress) {
+  GDALAllRegister();
+  // CCC from the network is in ug/cm^2, not the paper's unknown unit: its levels come from
+  // quantiles (the paper's own method, section 5) unless thresholds are given.
+  const bool ccc_index = given.index == ChlorophyllIndex::CCC;
+  TaskMapOptions options = given;
+  if (ccc_index && options.thresholds.empty()) options.quantiles = true;
+  // A single value per pixel to warp and classify: a CCC product, or CCC computed per pixel.
+  const bool single_value = options.index == ChlorophyllIndex::None || ccc_index;
+  auto report = [&](double fraction, const std::string& stage) {
+    if (progress && !progress(fraction, stage)) throw InputError("cancelled by the user");
+  };
+
+  // -- Plain option checks first: they are cheap and need no file.
+  checkPlainOptions(options);
 
   // -- Open the rasters.
   std::vector<std::pair<std::string, BandSource>> wanted;  // option name, source
