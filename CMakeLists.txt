@@ -50,11 +50,13 @@ endif()
 add_library(hcpp_warnings INTERFACE)
 target_compile_options(hcpp_warnings INTERFACE -Wall -Wextra)
 
-# Modules, in dependency order: grid <- geo, grid <- planner <- planner/rl <- solve, all <- cli.
+# Modules, in dependency order: grid <- geo, grid <- planner <- planner/rl <- solve <- experiment,
+# all <- cli.
 add_subdirectory(grid)
 add_subdirectory(geo)
 add_subdirectory(planner)
 add_subdirectory(solve)
+add_subdirectory(experiment)
 add_subdirectory(cli)
 
 if(HCPP_FUZZ)

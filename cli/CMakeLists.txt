@@ -18,6 +18,7 @@ add_library(hcpp_cli STATIC
 )
 target_include_directories(hcpp_cli PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(hcpp_cli PUBLIC hcpp_grid hcpp_geo hcpp_planner hcpp_planner_rl hcpp_solve
+                      hcpp_experiment
                       PRIVATE CLI11::CLI11
                       nlohmann_json::nlohmann_json hcpp_warnings)
 

@@ -3,7 +3,7 @@
 // gives coverage efficiency, redundancy and completion of each variant's greedy route beside the
 // default's. Finished variants are kept in DIR/runs/ and reused by the one resume rule
 // (solve/resume_book.h), so an interrupted study resumes; each variant trains, then runs the one
-// solve pipeline (solve/solve.h).
+// solve pipeline (solve/solve.h). The variants and the table's text are experiment/sensitivity.h.
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
@@ -20,6 +20,7 @@
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
 #include "cli/training_support.h"
+#include "experiment/sensitivity.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "planner/energy_model.h"
@@ -45,13 +46,6 @@ struct SensitivityOptions {
   int threads = 1;
   std::string output_dir;
   SettingsOptions settings;
-};
-
-struct Variant {
-  std::string name;  // "default", "reward.cover +30%"
-  std::string key;   // "" for the default
-  double value = 0;
-  const char* tag = "default";  // its files in DIR/runs/: default, KEY_plus, KEY_minus
 };
 
 }  // namespace
@@ -87,24 +81,8 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
     grid::SettingsRegistry base_registry;
     registerAllSettings(base_registry, base);
     loadSettings(o->settings, base_registry);
-    std::vector<Variant> variants{{"default", "", 0}};
-    std::stringstream list(o->params);
-    for (std::string key; std::getline(list, key, ',');) {
-      if (key.empty()) continue;
-      const nlohmann::json value = base_registry.value(key);
-      if (!value.is_number()) {
-        throw InputError("--param " + key +
-                         ": not a numeric setting; `hcpp config dump` lists them");
-      }
-      const double v = value.get<double>();
-      for (int sign : {+1, -1}) {
-        std::ostringstream name;
-        name << key << " " << (sign > 0 ? "+" : "-") << std::fixed << std::setprecision(0)
-             << 100 * o->delta << " %";
-        const double moved = v * (1.0 + sign * o->delta);
-        variants.push_back({name.str(), key, moved, moved > v ? "_plus" : "_minus"});
-      }
-    }
+    const std::vector<experiment::SensitivityVariant> variants =
+        experiment::sensitivityVariants(base_registry, o->params, o->delta);
     applyStepsOption(o->steps, base_registry);  // after: a variant moves the configured value
     std::error_code ec;
     const fs::path out(o->output_dir);
@@ -124,14 +102,10 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
     InterruptGuard interrupt_guard;
     const planner::StopCondition stop(&interruptFlag());
 
-    std::ostringstream md;
-    md << "# hcpp sensitivity: " << o->algo << " on " << o->map_path << "\n\n"
-       << "One setting at a time moved by +-" << 100 * o->delta << " %; seed " << o->seed << ", "
-       << base.rl.training.steps << " training steps per variant; greedy routes, no repair.\n\n"
-       << "| variant | value | complete | covered | coverage efficiency | redundancy | path length "
-          "|\n|---|---|---|---|---|---|---|\n";
+    std::string md = experiment::sensitivityTableHead(o->algo, o->map_path, o->delta, o->seed,
+                                                      base.rl.training.steps);
     int index = 0;
-    for (const Variant& v : variants) {
+    for (const experiment::SensitivityVariant& v : variants) {
       ++index;
       AllSettings settings;
       grid::SettingsRegistry registry;
@@ -143,7 +117,7 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
         registry.applyOverride(assignment.str(), "--param " + v.key);
       }
       applyStepsOption(o->steps, registry);
-      const std::string tag = v.key.empty() ? std::string(v.tag) : v.key + v.tag;
+      const std::string& tag = v.tag;
       const fs::path run_file = out / "runs" / (tag + ".json");
       terminal.err << "[" << index << "/" << variants.size() << "] " << v.name << ": ";
       const ProgressLineOnError end_line(terminal.err);
@@ -183,20 +157,9 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
         terminal.err << " " << route.metrics.covered << "/" << route.metrics.task_cells
                      << " covered\n";
       }
-      const grid::RouteMetrics& m = route.metrics;
-      md << "| " << v.name << " | ";
-      if (v.key.empty()) {
-        md << "-";
-      } else {
-        md << std::setprecision(6) << v.value;
-      }
-      md << " | " << (route.status == grid::RouteStatus::Complete ? "yes" : "no") << " | "
-         << m.covered << "/" << m.task_cells << " | " << std::fixed << std::setprecision(4)
-         << m.coverage_efficiency << " | " << std::setprecision(2) << 100 * m.redundancy_rate
-         << " % | " << m.path_length << " |\n"
-         << std::defaultfloat;
+      md += experiment::sensitivityTableRow(v, route);
     }
-    grid::writeTextAtomically((out / "table.md").string(), md.str());
+    grid::writeTextAtomically((out / "table.md").string(), md);
     terminal.out << (out / "table.md").string() << ": " << variants.size() << " variants\n";
     return kExitOk;
   };

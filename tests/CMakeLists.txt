@@ -5,6 +5,7 @@ if(HCPP_BUILD_TESTS)
   add_subdirectory(planner)
   add_subdirectory(planner_rl)
   add_subdirectory(solve)
+  add_subdirectory(experiment)
   add_subdirectory(cli)
 endif()
 # Benchmarks (Google Benchmark) are programs, not tests: -DHCPP_BUILD_BENCHMARKS=ON builds them;
