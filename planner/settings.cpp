@@ -106,11 +106,11 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
             "general learned model on a larger map: one window per connected piece of each "
             "tile, not one per tile");
   r.addDouble("hierarchy.turn_penalty", &s.hierarchy.turn_penalty, 0, 1000,
-              "general learned model: the policy picks the move of highest Q minus this per 180 "
-              "degrees of heading change (0: plain greedy)");
+              "general learned model on a larger map: the policy picks the move of highest Q "
+              "minus this per 180 degrees of heading change (0: plain greedy)");
   r.addDouble("hierarchy.repeat_penalty", &s.hierarchy.repeat_penalty, 0, 1000,
-              "general learned model: what the policy's move is charged, on top of its Q-value, "
-              "for entering a cell already sprayed (0: nothing)");
+              "general learned model on a larger map: what the policy's move is charged, on top "
+              "of its Q-value, for entering a cell already sprayed (0: nothing)");
 
   r.addChoice("swath.heading", &s.swath.heading, {"auto", "rows", "columns"},
               "pass heading: auto picks, per connected region of a level, the one with fewer "

@@ -108,7 +108,8 @@ struct HierarchySettings {
                               // this many radii of the policy's crop; nearer, the policy flies
   bool split_pieces = true;  // a window per connected piece of each tile (maps larger than
                              // the model's, where A* flies between windows)
-  // The policy's move is the argmax of Q minus these (both 0: the plain greedy move).
+  // On a map larger than the model was trained for, the policy's move is the argmax of Q minus
+  // these (both 0: the plain greedy move, as on the maps it was trained for).
   double turn_penalty = 1.0;    // per 180 degrees of heading change: fewer turns
   double repeat_penalty = 2.0;  // for a move into a sprayed cell: fewer overflights
 };

@@ -143,7 +143,10 @@ class WindowFlight {
         agent_(agent),
         tau_(tau),
         stall_limit_(settings.stall_steps > 0 ? settings.stall_steps : 2 * settings.window),
-        penalties_{settings.turn_penalty, settings.repeat_penalty},
+        // On a map the model was trained for (no transits) the policy flies as its training
+        // evaluated it, plain greedy; the costs are for fields larger than that.
+        penalties_{transits ? settings.turn_penalty : 0.0,
+                   transits ? settings.repeat_penalty : 0.0},
         policy_reach_(settings.policy_reach),
         transits_(transits),
         stop_(stop),
