@@ -43,8 +43,10 @@ void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings
 // file or option.
 void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& registry);
 
-// `--steps N` of train, run, compare and sensitivity is training.steps=N in the tree (after
-// loadSettings; 0 = not given), so what a run records is what it trained with.
+// `--steps N` of compare and sensitivity is training.steps=N in the tree (after loadSettings;
+// 0 = not given), so what a run records is what it trained with. train and run pass theirs as
+// TrainRequest::steps instead, because it must also override the budget of a resumed
+// checkpoint, whose own settings otherwise win over the tree.
 void applyStepsOption(long steps, grid::SettingsRegistry& registry);
 
 }  // namespace hcpp::cli
