@@ -9,6 +9,7 @@
 
 #include "../planner/paper_settings.h"
 #include "../scratch_dir.h"
+#include "../tiny_map.h"
 #include "experiment/comparison.h"
 #include "grid/errors.h"
 #include "grid/map_format.h"
@@ -19,12 +20,7 @@ namespace {
 
 using hcpp::testing::ScratchDirTest;
 
-const char* kMap =
-    "B..11\n"
-    "..1..\n"
-    ".#...\n"
-    "22..1\n"
-    "2...2\n";
+const char* const kMap = hcpp::testing::kTinyMapText;
 
 // What the callbacks said, one line per event: "started 1/4 tiny tsp 0", "kept ...", ...
 struct Log {

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "../scratch_dir.h"
+#include "../tiny_map.h"
 #include "grid/map_format.h"
 #include "planner/rl/agent.h"
 #include "planner/rl/trainer.h"
@@ -11,13 +12,7 @@ namespace hcpp::planner::rl::testing {
 
 // 5x5, 8 task cells in two levels, one obstacle; no recharge needed.
 inline grid::TaskMap tinyMap() {
-  return grid::parseMap(
-      "B..11\n"
-      "..1..\n"
-      ".#...\n"
-      "22..1\n"
-      "2...2\n",
-      "tiny.map");
+  return grid::parseMap(hcpp::testing::kTinyMapText, "tiny.map");
 }
 
 // Networks small enough that a test trains in seconds.

@@ -9,6 +9,7 @@
 
 #include "../planner/paper_settings.h"
 #include "../scratch_dir.h"
+#include "../tiny_map.h"
 #include "grid/errors.h"
 #include "grid/map_format.h"
 #include "grid/route.h"
@@ -20,12 +21,7 @@ namespace {
 
 using hcpp::testing::ScratchDirTest;
 
-const char* kMap =
-    "B..11\n"
-    "..1..\n"
-    ".#...\n"
-    "22..1\n"
-    "2...2\n";
+const char* const kMap = hcpp::testing::kTinyMapText;
 
 class Solve : public ScratchDirTest {
  protected:
