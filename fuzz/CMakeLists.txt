@@ -19,8 +19,10 @@ target_compile_definitions(hcpp_fuzz_route PRIVATE
 # the RL and export libraries.
 hcpp_fuzz_target(hcpp_fuzz_config fuzz_config.cpp
   ${PROJECT_SOURCE_DIR}/cli/settings_tree.cpp
+  ${PROJECT_SOURCE_DIR}/cli/taskmap_settings.cpp
   ${PROJECT_SOURCE_DIR}/planner/rl/rl_settings.cpp
-  ${PROJECT_SOURCE_DIR}/geo/export_settings.cpp)
+  ${PROJECT_SOURCE_DIR}/geo/export_settings.cpp
+  ${PROJECT_SOURCE_DIR}/geo/taskmap_options.cpp)
 target_link_libraries(hcpp_fuzz_config PRIVATE hcpp_planner CLI11::CLI11)
 
 hcpp_fuzz_target(hcpp_fuzz_geotiff fuzz_geotiff.cpp)
