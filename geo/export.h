@@ -31,6 +31,9 @@ struct ExportSettings {
   int servo_pwm_off = 1100;
   // Warn when a mission has more items than this (a common autopilot limit).
   int max_mission_items = 700;
+  // Missions fly the sprayer-off parts as straight lines where the line crosses no obstacle
+  // (geo/straight_transits.h) instead of the route's corners; false flies every corner.
+  bool straight_transits = true;
 };
 
 // Binds the fields to the project-wide settings tree as "export.<key>" with their ranges, so

@@ -16,6 +16,7 @@
 #include "geo/export_legs.h"
 #include "geo/export_writers.h"
 #include "geo/sorties.h"
+#include "geo/straight_transits.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 
@@ -121,7 +122,9 @@ enum class SortieEnd { ReturnToLaunch, OverLastCell };
 
 // Takes off at the sortie's take-off cell, sets the speed and flies its simplified legs. A DO_
 // command runs when the NAV item before it is reached, and every leg ends at a waypoint on the
-// cell edge where the spray state changes, so each switch sits right after that waypoint. A
+// cell edge where the spray state changes, so each switch sits right after that waypoint. The
+// stretches between a switch off and the next switch on (or the landing) keep their two ends
+// and, with export.straight_transits, fly straight where no obstacle is in the way. A
 // sortie ending on a station lands there; one ending in the field returns to launch (per-sortie
 // missions) or stays over its last cell (the whole-route mission, as it always did).
 void appendSortie(std::vector<MissionItem>& items, const grid::TaskMap& map,
@@ -134,20 +137,38 @@ void appendSortie(std::vector<MissionItem>& items, const grid::TaskMap& map,
       settings.transit_speed_m_s > 0 && settings.transit_speed_m_s != settings.speed_m_s;
   items.push_back(navItem(kNavTakeoff, wgs84.cellCentre(sortie.takeoff), settings.altitude_m));
   items.push_back(speedItem(two_speeds ? settings.transit_speed_m_s : settings.speed_m_s));
+  // The sprayer-off stretch flown so far (from the point where it began), held back until it
+  // ends so that it can be flown as straight lines.
+  std::vector<GridPoint> off_stretch;
+  const auto flyOffStretch = [&]() {
+    const std::vector<GridPoint> path =
+        settings.straight_transits ? straightenTransit(map, off_stretch) : off_stretch;
+    for (std::size_t v = 1; v < path.size(); ++v) {
+      items.push_back(navItem(kNavWaypoint, at(path[v]), settings.altitude_m));
+    }
+    off_stretch.clear();
+  };
   bool spraying = false;
   for (std::size_t i = sortie.first; i < sortie.last; ++i) {
     const RouteLeg& leg = legs[i];
     if (leg.spray != spraying) {
+      if (leg.spray) flyOffStretch();
       items.push_back(sprayItem(settings, leg.spray));
       if (two_speeds) {
         items.push_back(speedItem(leg.spray ? settings.speed_m_s : settings.transit_speed_m_s));
       }
       spraying = leg.spray;
     }
-    for (std::size_t v = 1; v < leg.vertices.size(); ++v) {
-      items.push_back(navItem(kNavWaypoint, at(leg.vertices[v]), settings.altitude_m));
+    if (leg.spray) {
+      for (std::size_t v = 1; v < leg.vertices.size(); ++v) {
+        items.push_back(navItem(kNavWaypoint, at(leg.vertices[v]), settings.altitude_m));
+      }
+    } else if (!leg.vertices.empty()) {
+      const auto from = off_stretch.empty() ? leg.vertices.begin() : leg.vertices.begin() + 1;
+      off_stretch.insert(off_stretch.end(), from, leg.vertices.end());
     }
   }
+  flyOffStretch();
   if (spraying) items.push_back(sprayItem(settings, false));
   if (sortie.landing) {
     items.push_back(navItem(kNavLand, wgs84.cellCentre(*sortie.landing), 0));

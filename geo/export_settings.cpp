@@ -44,6 +44,9 @@ void registerExportSettings(grid::SettingsRegistry& r, ExportSettings& s) {
   r.addInt("export.servo_pwm_off", &s.servo_pwm_off, 800, 2200, "PWM for spraying off, us");
   r.addInt("export.max_mission_items", &s.max_mission_items, 1, 1000000,
            "warn when a mission has more items than this");
+  r.addBool("export.straight_transits", &s.straight_transits,
+            "missions fly sprayer-off stretches as straight lines where no obstacle is in the "
+            "way (false: through every corner of the route)");
 }
 
 const char* exportFormatName(ExportFormat format) {

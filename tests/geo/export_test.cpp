@@ -1099,6 +1099,68 @@ TEST_F(ExportTest, TooManyMissionItemsIsAWarningNotAnError) {
   EXPECT_TRUE(exportRoute(map_, route_, path("route.waypoints"), options).warnings.empty());
 }
 
+// A wall of obstacles (column 5, rows 2-4) between level 1 and the station; the route goes round
+// its top with corners at (1, 8) and (4, 8) that a straight line to the station can skip.
+const char* kWallMapText =
+    "cell_size 20\n"
+    "crs EPSG:32651\n"
+    "origin 500000 4800000\n"
+    "S.........\n"
+    ".11.......\n"
+    ".11..#....\n"
+    ".....#....\n"
+    ".....#...C\n"
+    "..........\n";
+
+TEST_F(ExportTest, MissionsFlyTransitsStraightButNeverThroughAnObstacle) {
+  const grid::TaskMap map = grid::parseMap(kWallMapText, "wall.map");
+  const grid::Route route = testing::walkRoute(
+      map, {{1, 1}, {1, 2}, {2, 2}, {2, 1}, {1, 4}, {1, 6}, {1, 8}, {4, 8}, {4, 9}});
+  ASSERT_TRUE(route.metrics.complete);
+  std::map<bool, MissionRead> missions;
+  for (bool straight : {false, true}) {
+    ExportOptions options;
+    options.format = ExportFormat::Plan;
+    options.settings.straight_transits = straight;
+    const std::string name = straight ? "straight.plan" : "corners.plan";
+    exportRoute(map, route, path(name), options);
+    missions[straight] = readMission(map, path(name), ExportFormat::Plan);
+    // Spraying is untouched: exactly over the sprayed cells, switched on their edges.
+    expectSprayingExactlyOverCells(missions[straight], sprayedCells(route));
+  }
+  const auto waypoints = [](const MissionRead& m) {
+    std::vector<GridPoint> points;
+    for (const MissionItemRead& item : m.items) {
+      if (item.has_position) points.push_back(item.at);
+    }
+    return points;
+  };
+  const std::vector<GridPoint> corners = waypoints(missions[false]);
+  const std::vector<GridPoint> straight = waypoints(missions[true]);
+  // The sprayer goes off at the corner (1.5, 1.5) as the flight leaves (2, 1). With corners it
+  // flies by (1, 2), the edge (1, 2.5) where the repeat over (1, 2) ends, (1, 8) and (4, 8) to the
+  // station; straight, by (1, 8) only: the line from (1.5, 1.5) to (4, 8) would cross the wall.
+  EXPECT_EQ(straight.size() + 3, corners.size());
+  EXPECT_EQ(missions[true].items.size() + 3, missions[false].items.size());
+  EXPECT_LT(segmentLength(straight.at(straight.size() - 3), {1, 8}), 1e-4);
+  double corners_m = 0, straight_m = 0;
+  for (std::size_t i = 1; i < corners.size(); ++i) corners_m += segmentLength(corners[i - 1], corners[i]);
+  for (std::size_t i = 1; i < straight.size(); ++i) {
+    straight_m += segmentLength(straight[i - 1], straight[i]);
+    // No segment enters an obstacle (the square shrunk by the PROJ round trip's error).
+    for (int r = 0; r < map.rows(); ++r) {
+      for (int c = 0; c < map.cols(); ++c) {
+        if (!map.isObstacle({r, c})) continue;
+        EXPECT_FALSE(testing::segmentMeetsCell(straight[i - 1].row, straight[i - 1].col,
+                                               straight[i].row, straight[i].col, {r, c}, -1e-4))
+            << "segment " << i << " enters obstacle " << r << "," << c;
+      }
+    }
+  }
+  EXPECT_LT(straight_m, corners_m - 0.5);
+  EXPECT_LT(segmentLength(straight.back(), {4, 9}), 1e-4);
+}
+
 TEST_F(ExportTest, BadInputsThrowAndWriteNothing) {
   grid::TaskMap no_crs = map_;
   no_crs.geo().crs_wkt.clear();

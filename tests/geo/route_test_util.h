@@ -1,6 +1,7 @@
 #pragma once
 // Hand-made routes for export and render tests, until planners exist: walk a list of waypoints
 // on a task map and fill in what a planner would record (events, segments, energy, metrics).
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -133,6 +134,31 @@ inline std::vector<grid::Cell> fieldWaypoints() {
 inline std::vector<grid::Cell> twoRechargeWaypoints() {
   return {{1, 1}, {1, 3}, {2, 3}, {2, 1}, {3, 1}, {3, 5}, {4, 6}, {5, 9},
           {4, 8}, {4, 2}, {5, 2}, {6, 3}, {6, 8}, {5, 9}, {5, 3}};
+}
+
+// Whether the segment from (row0, col0) to (row1, col1), in grid coordinates (cell centres on
+// integers), meets cell c's square grown by `margin` on every side (negative: shrunk), by clipping
+// the segment against the square's two slabs (Liang-Barsky). An exact test, unlike sampling
+// points along the segment, so it also sees a segment that only crosses a corner.
+inline bool segmentMeetsCell(double row0, double col0, double row1, double col1, grid::Cell c,
+                             double margin = 0) {
+  double t_in = 0, t_out = 1;
+  const double start[2] = {row0, col0}, delta[2] = {row1 - row0, col1 - col0};
+  const double lo[2] = {c.row - 0.5 - margin, c.col - 0.5 - margin};
+  const double hi[2] = {c.row + 0.5 + margin, c.col + 0.5 + margin};
+  for (int axis = 0; axis < 2; ++axis) {
+    if (delta[axis] == 0) {
+      if (start[axis] < lo[axis] || start[axis] > hi[axis]) return false;
+      continue;
+    }
+    double t0 = (lo[axis] - start[axis]) / delta[axis];
+    double t1 = (hi[axis] - start[axis]) / delta[axis];
+    if (t0 > t1) std::swap(t0, t1);
+    t_in = std::max(t_in, t0);
+    t_out = std::min(t_out, t1);
+    if (t_in > t_out) return false;
+  }
+  return true;
 }
 
 }  // namespace hcpp::testing

@@ -1,0 +1,63 @@
+#include "geo/straight_transits.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace hcpp::geo {
+
+namespace {
+
+// Slack that makes the cell test err towards "touched": leg vertices sit on multiples of half a
+// cell, where rounding could otherwise drop a cell the segment runs along.
+constexpr double kSlack = 1e-9;
+
+}  // namespace
+
+// Written by hand: GDAL's rasterizer and OpenCV's line iterator both pick one cell per step
+// (Bresenham), and a line that crosses a cell's corner or clips its side would miss the cell,
+// which is exactly the case that matters next to an obstacle.
+bool segmentIsClear(const grid::TaskMap& map, GridPoint a, GridPoint b) {
+  // Cell (r, c) is the square [r - 0.5, r + 0.5] x [c - 0.5, c + 0.5]. Row by row, the segment's
+  // part inside the row's band spans a column interval; every cell meeting it is touched.
+  const double row_lo = std::min(a.row, b.row), row_hi = std::max(a.row, b.row);
+  const int first_row = static_cast<int>(std::ceil(row_lo - 0.5 - kSlack));
+  const int last_row = static_cast<int>(std::floor(row_hi + 0.5 + kSlack));
+  const double d_row = b.row - a.row, d_col = b.col - a.col;
+  for (int r = first_row; r <= last_row; ++r) {
+    double col_lo, col_hi;
+    if (std::abs(d_row) < kSlack) {
+      col_lo = std::min(a.col, b.col);
+      col_hi = std::max(a.col, b.col);
+    } else {
+      // The parameters where the segment enters and leaves the band, clamped to the segment.
+      const double t0 = std::clamp((r - 0.5 - a.row) / d_row, 0.0, 1.0);
+      const double t1 = std::clamp((r + 0.5 - a.row) / d_row, 0.0, 1.0);
+      const double c0 = a.col + t0 * d_col, c1 = a.col + t1 * d_col;
+      col_lo = std::min(c0, c1);
+      col_hi = std::max(c0, c1);
+    }
+    const int first_col = static_cast<int>(std::ceil(col_lo - 0.5 - kSlack));
+    const int last_col = static_cast<int>(std::floor(col_hi + 0.5 + kSlack));
+    for (int c = first_col; c <= last_col; ++c) {
+      if (!map.isFlyable({r, c})) return false;
+    }
+  }
+  return true;
+}
+
+std::vector<GridPoint> straightenTransit(const grid::TaskMap& map,
+                                         const std::vector<GridPoint>& path) {
+  if (path.size() <= 2) return path;
+  std::vector<GridPoint> kept = {path.front()};
+  std::size_t anchor = 0;
+  for (std::size_t next = 2; next < path.size(); ++next) {
+    if (!segmentIsClear(map, path[anchor], path[next])) {
+      anchor = next - 1;
+      kept.push_back(path[anchor]);
+    }
+  }
+  kept.push_back(path.back());
+  return kept;
+}
+
+}  // namespace hcpp::geo

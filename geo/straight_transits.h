@@ -1,0 +1,26 @@
+#pragma once
+// Straight lines for the sprayer-off parts of a mission. A route moves cell to cell in eight
+// directions, so a transit to a station or to the next field is a staircase of corners, each a
+// mission waypoint. An autopilot flies a straight line between two waypoints as well as it flies
+// the staircase, and a shorter one, so where the straight line crosses only flyable cells the
+// corners in between are not needed.
+#include <vector>
+
+#include "geo/export_legs.h"
+#include "grid/task_map.h"
+
+namespace hcpp::geo {
+
+// True when every cell whose closed square the segment a-b touches (a corner counts) is in the
+// map and not an obstacle. Conservative on purpose: a line that grazes an obstacle's corner is
+// not clear, though a grid route may move diagonally past it.
+bool segmentIsClear(const grid::TaskMap& map, GridPoint a, GridPoint b);
+
+// The polyline `path` (grid coordinates, sprayer off) with the corners dropped that a clear
+// straight line can skip: from each kept point, the farthest later point in sight is kept next.
+// The first and last points stay, every new segment is clear (segmentIsClear), and the result is
+// never longer than `path` (each new segment replaces a polyline between the same two points).
+std::vector<GridPoint> straightenTransit(const grid::TaskMap& map,
+                                         const std::vector<GridPoint>& path);
+
+}  // namespace hcpp::geo

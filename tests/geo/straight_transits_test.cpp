@@ -1,0 +1,133 @@
+#include "geo/straight_transits.h"
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "grid/map_format.h"
+#include "route_test_util.h"
+
+namespace hcpp::geo {
+namespace {
+
+using grid::Cell;
+
+// Cell (2, 2) is the only obstacle.
+const char* kOneObstacle =
+    "cell_size 10\n"
+    "S...1\n"
+    ".....\n"
+    "..#..\n"
+    ".....\n"
+    ".....\n";
+
+// The same question answered cell by cell with the exact segment-square test.
+bool clearByBruteForce(const grid::TaskMap& map, GridPoint a, GridPoint b) {
+  for (int r = -1; r <= map.rows(); ++r) {
+    for (int c = -1; c <= map.cols(); ++c) {
+      if (map.isFlyable({r, c})) continue;
+      if (testing::segmentMeetsCell(a.row, a.col, b.row, b.col, {r, c})) return false;
+    }
+  }
+  return true;
+}
+
+TEST(StraightTransits, ALineIsBlockedByAnObstacleItCrossesGrazesOrRunsAlong) {
+  const grid::TaskMap map = grid::parseMap(kOneObstacle, "one.map");
+  EXPECT_FALSE(segmentIsClear(map, {0, 0}, {4, 4}));      // through its centre
+  EXPECT_FALSE(segmentIsClear(map, {0, 3}, {3, 0}));      // through its corner (1.5, 1.5) only
+  EXPECT_FALSE(segmentIsClear(map, {0, 2.5}, {4, 2.5}));  // along its east side
+  EXPECT_FALSE(segmentIsClear(map, {2, 0}, {2, 1.5}));    // ends on its west side
+  EXPECT_FALSE(segmentIsClear(map, {0, 0}, {0, 5}));      // leaves the map
+  EXPECT_TRUE(segmentIsClear(map, {0, 2.6}, {4, 2.6}));   // beside it
+  EXPECT_TRUE(segmentIsClear(map, {0, 0}, {1, 4}));       // above it
+  EXPECT_TRUE(segmentIsClear(map, {4, 0}, {4, 4}));       // a row below it
+  EXPECT_TRUE(segmentIsClear(map, {3, 3}, {3, 3}));       // a point
+}
+
+TEST(StraightTransits, AgreesWithTheExactTestOnRandomSegments) {
+  std::mt19937 rng(7);
+  std::string text = "cell_size 10\n";
+  const int rows = 12, cols = 15;
+  std::bernoulli_distribution obstacle(0.12);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) text += r == 0 && c < 2 ? "S1"[c] : obstacle(rng) ? '#' : '.';
+    text += '\n';
+  }
+  const grid::TaskMap map = grid::parseMap(text, "random.map");
+  // Leg vertices lie on multiples of half a cell (centres, edge middles and corners); a few
+  // points just outside the map test the edge.
+  std::uniform_int_distribution<int> half_row(-1, 2 * rows - 1), half_col(-1, 2 * cols - 1);
+  int clear = 0, blocked = 0;
+  for (int i = 0; i < 4000; ++i) {
+    const GridPoint a{half_row(rng) / 2.0, half_col(rng) / 2.0};
+    const GridPoint b{half_row(rng) / 2.0, half_col(rng) / 2.0};
+    const bool expected = clearByBruteForce(map, a, b);
+    ASSERT_EQ(segmentIsClear(map, a, b), expected)
+        << "(" << a.row << ", " << a.col << ") - (" << b.row << ", " << b.col << ")";
+    (expected ? clear : blocked) += 1;
+  }
+  // Both answers are exercised.
+  EXPECT_GT(clear, 200);
+  EXPECT_GT(blocked, 200);
+}
+
+double polylineLength(const std::vector<GridPoint>& path) {
+  double length = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    length += std::hypot(path[i].row - path[i - 1].row, path[i].col - path[i - 1].col);
+  }
+  return length;
+}
+
+TEST(StraightTransits, StraightenedWalksKeepTheirEndsStayClearAndGetNoLonger) {
+  std::mt19937 rng(11);
+  std::string text = "cell_size 10\n";
+  const int rows = 20, cols = 20;
+  std::bernoulli_distribution obstacle(0.15);
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) text += r == 0 && c < 2 ? "S1"[c] : obstacle(rng) ? '#' : '.';
+    text += '\n';
+  }
+  const grid::TaskMap map = grid::parseMap(text, "walks.map");
+  std::uniform_int_distribution<int> direction(0, 7);
+  const int kDr[8] = {-1, -1, 0, 1, 1, 1, 0, -1}, kDc[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+  int shortened = 0;
+  for (int walk = 0; walk < 200; ++walk) {
+    // A random walk of king moves over flyable cells, as a route's transit is.
+    Cell at{0, 0};
+    std::vector<GridPoint> path = {centreOf(at)};
+    for (int step = 0; step < 40; ++step) {
+      const int d = direction(rng);
+      const Cell next{at.row + kDr[d], at.col + kDc[d]};
+      if (!map.isFlyable(next)) continue;
+      at = next;
+      path.push_back(centreOf(at));
+    }
+    const std::vector<GridPoint> straight = straightenTransit(map, path);
+    ASSERT_GE(straight.size(), std::min<std::size_t>(path.size(), 2));
+    EXPECT_EQ(straight.front(), path.front());
+    EXPECT_EQ(straight.back(), path.back());
+    EXPECT_LE(polylineLength(straight), polylineLength(path) + 1e-9);
+    // Every kept point is one of the walk's, in the walk's order.
+    std::size_t from = 0;
+    for (GridPoint p : straight) {
+      while (from < path.size() && path[from] != p) ++from;
+      ASSERT_LT(from, path.size()) << "a point that is not on the walk, or out of order";
+    }
+    // New segments are clear; a kept segment of the walk itself is one move (which may pass an
+    // obstacle's corner diagonally, as a route may).
+    for (std::size_t i = 1; i < straight.size(); ++i) {
+      const GridPoint a = straight[i - 1], b = straight[i];
+      const bool one_move = std::abs(a.row - b.row) <= 1 && std::abs(a.col - b.col) <= 1;
+      EXPECT_TRUE(one_move || clearByBruteForce(map, a, b));
+    }
+    if (straight.size() < path.size()) shortened += 1;
+  }
+  EXPECT_GT(shortened, 100);
+}
+
+}  // namespace
+}  // namespace hcpp::geo
