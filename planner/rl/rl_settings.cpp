@@ -90,6 +90,9 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
            "Eq. 2: 0 = n counts episodes; > 0 = n = environment steps / this");
   r.addDouble("training.tau_start", &t.tau_start, 1e-6, 1e6, "Eq. 13: initial gate temperature");
   r.addDouble("training.tau_min", &t.tau_min, 1e-6, 1e6, "Eq. 13: gate temperature floor");
+  r.addBool("training.tau_from_init", &t.tau_from_init,
+            "with --init, hold the gate temperature at the starting model's planning temperature "
+            "(false: anneal from tau_start as a fresh training does)");
   r.addInt("training.tau_anneal_steps", &t.tau_anneal_steps, 0, 2000000000,
            "Eq. 13: steps over which tau falls to tau_min; 0 = 80 % of training.steps");
   r.addDouble("training.load_balance", &t.load_balance, 0, 1e6,

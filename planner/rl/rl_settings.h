@@ -76,6 +76,10 @@ struct TrainingSettings {
   double tau_start = 2.0;  // Eq. 13 gate temperature
   double tau_min = 0.5;
   int tau_anneal_steps = 0;      // 0 = 80 % of `steps`
+  // A fine-tune (TrainRequest::init_path) holds the gate at the temperature its starting model
+  // plans with: its experts were trained to that gate, and annealing afresh from tau_start would
+  // first blur a gate the model has already sharpened.
+  bool tau_from_init = true;
   double load_balance = 0.01;    // weight of the expert load-balancing loss
   bool mask_invalid = true;      // never choose moves off the map or into obstacles
   int t_max = 0;                 // training episodes are cut (truncated) after this many steps;

@@ -486,6 +486,11 @@ void Trainer::resolveSpec() {
       }
       spec_.network = init_spec.network;
       if (init_meta.contains("trained_for")) inherited_trained_for_ = init_meta["trained_for"];
+      if (spec_.training.tau_from_init && init_meta.contains("plan_tau")) {
+        const double tau = init_meta["plan_tau"].get<double>();
+        spec_.training.tau_start = tau;
+        spec_.training.tau_min = tau;
+      }
     }
   }
   if (request_.steps > 0) spec_.training.steps = static_cast<int>(request_.steps);

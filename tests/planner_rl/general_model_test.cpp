@@ -16,6 +16,7 @@
 #include "planner/map_generator.h"
 #include "planner/rl/hierarchical.h"
 #include "planner/rl/learned_planner.h"
+#include "planner/rl/agent.h"
 #include "planner/rl/model_file.h"
 #include "planner/validator.h"
 #include "rl_test_support.h"
@@ -200,6 +201,21 @@ TEST(GeneralModel, InitStartsFromTheModelsWeights) {
   for (std::size_t i = 0; i < before.route.steps.size(); ++i) {
     EXPECT_EQ(before.route.steps[i].cell, after.route.steps[i].cell) << i;
   }
+  // The fine-tune plans (and trained) at the starting model's gate temperature, not at its own
+  // schedule's (here 2.5 throughout), unless told to anneal afresh.
+  const auto planTau = [](const std::string& path) {
+    return nlohmann::json::parse(Agent::readMeta(path)).at("plan_tau").get<double>();
+  };
+  const double base_tau = planTau(base);
+  ASSERT_LT(base_tau, 2.0);
+  tune.rl.training.tau_start = 3.0;
+  tune.rl.training.tau_min = 2.5;
+  train(tune, StopCondition());
+  EXPECT_DOUBLE_EQ(planTau(tune.model_path), base_tau);
+  tune.rl.training.tau_from_init = false;
+  train(tune, StopCondition());
+  EXPECT_DOUBLE_EQ(planTau(tune.model_path), 2.5);
+
   tune.algorithm = Algorithm::D3qn;
   EXPECT_THROW(train(tune, StopCondition()), InputError);
   std::remove(base.c_str());
