@@ -213,15 +213,18 @@ std::unique_ptr<ReplayBuffer> tspDemonstrations(const std::vector<DemoSource>& s
 
 // What identifies a stream of training maps (its checkpoint must resume on the same one).
 nlohmann::json generatorJson(const MapGeneratorOptions& g) {
-  return {{"size", {g.min_size, g.max_size}},
-          {"levels", {g.min_levels, g.max_levels}},
-          {"task_cells", {g.min_task, g.max_task}},
-          {"extra_fields", g.max_extra_fields},
-          {"obstacles", g.max_obstacles},
-          {"stations", {g.min_stations, g.max_stations}},
-          {"station_in_corner", g.station_in_corner},
-          {"random_start", g.random_start},
-          {"cell_size", g.cell_size}};
+  nlohmann::json j = {{"size", {g.min_size, g.max_size}},
+                      {"levels", {g.min_levels, g.max_levels}},
+                      {"task_cells", {g.min_task, g.max_task}},
+                      {"extra_fields", g.max_extra_fields},
+                      {"obstacles", g.max_obstacles},
+                      {"stations", {g.min_stations, g.max_stations}},
+                      {"station_in_corner", g.station_in_corner},
+                      {"random_start", g.random_start},
+                      {"cell_size", g.cell_size}};
+  // Written only when set, so blob streams keep the signature their checkpoints hold.
+  if (g.solid) j["solid"] = true;
+  return j;
 }
 
 std::string streamSignature(const MapStream& m) {

@@ -167,6 +167,17 @@ TEST(GeneralModel, ResumeRefusesAnotherStream) {
   TrainRequest wrong = streamRequest(other, 400, testing::tempPath("wrong_stream.pt"));
   wrong.resume_path = first.checkpoint_path;
   EXPECT_THROW(train(wrong, StopCondition()), InputError);
+  // Field-like patches instead of blobs are another stream too.
+  MapStream solid = smallStream();
+  solid.generator.solid = true;
+  TrainRequest patches = streamRequest(solid, 400, testing::tempPath("solid_stream.pt"));
+  patches.resume_path = first.checkpoint_path;
+  try {
+    train(patches, StopCondition());
+    ADD_FAILURE() << "resumed a blob stream's checkpoint on patches";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("another map stream"), std::string::npos) << e.what();
+  }
   TrainRequest same = streamRequest(stream, 400, testing::tempPath("resumed_stream.pt"));
   same.resume_path = first.checkpoint_path;
   EXPECT_EQ(train(same, StopCondition()).steps, 400);
