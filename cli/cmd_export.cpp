@@ -154,6 +154,12 @@ CommandRunner registerExportCommand(CLI::App& app) {
     } else if (mission) {
       terminal.out << options->output << ": " << format << ", " << result.mission_items
                    << " mission items\n";
+    }
+    if (mission) {
+      terminal.out << "turns flown: " << result.mission_manoeuvres << ", "
+                   << std::lround(result.mission_turn_deg)
+                   << " degrees in all (the route: " << route.metrics.manoeuvres << ", "
+                   << std::lround(route.metrics.turn_angle_deg) << "; a U-turn counts once)\n";
     } else {
       terminal.out << options->output << ": " << format << ", " << result.features << " features\n";
       const char* kStyleNames[] = {"QGIS style, route lines", "QGIS style, points",

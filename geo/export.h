@@ -75,6 +75,10 @@ struct ExportResult {
   int features = 0;                   // vector formats: features written, all layers
   int mission_items = 0;              // mission files: items, not counting home, in all files
   std::vector<int> sortie_items;      // per_sortie missions: items of each file, as in `files`
+  // Mission files: the turns they fly, counted as RouteMetrics::manoeuvres counts a route's (a
+  // headland U-turn once). Below the route's own count where transits fly straight.
+  int mission_manoeuvres = 0;
+  double mission_turn_deg = 0;  // and their heading changes, summed (RouteMetrics::turn_angle_deg)
 };
 
 // Writes `route` (planned on `map`) to `output` (or, per sortie, to the files named in

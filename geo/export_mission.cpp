@@ -49,6 +49,7 @@ struct MissionItem {
 struct Mission {
   LonLat home;
   std::vector<MissionItem> items;
+  FlownTurns turns;  // flownTurns, summed a sortie at a time
 };
 
 MissionItem navItem(int command, LonLat at, double altitude) {
@@ -127,10 +128,17 @@ enum class SortieEnd { ReturnToLaunch, OverLastCell };
 // and, with export.straight_transits, fly straight where no obstacle is in the way. A
 // sortie ending on a station lands there; one ending in the field returns to launch (per-sortie
 // missions) or stays over its last cell (the whole-route mission, as it always did).
-void appendSortie(std::vector<MissionItem>& items, const grid::TaskMap& map,
-                  const Wgs84Transform& wgs84, const std::vector<RouteLeg>& legs,
-                  const SortieLegs& sortie, const ExportSettings& settings, SortieEnd field_end) {
-  const auto at = [&](GridPoint p) { return wgs84.toWgs84(mapPoint(map.geo(), p)); };
+// Returns the flown polyline in grid coordinates, take-off first (for flownTurns).
+std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items, const grid::TaskMap& map,
+                                    const Wgs84Transform& wgs84, const std::vector<RouteLeg>& legs,
+                                    const SortieLegs& sortie, const ExportSettings& settings,
+                                    SortieEnd field_end) {
+  std::vector<GridPoint> flown = {centreOf(sortie.takeoff)};
+  const auto waypoint = [&](GridPoint p) {
+    items.push_back(
+        navItem(kNavWaypoint, wgs84.toWgs84(mapPoint(map.geo(), p)), settings.altitude_m));
+    flown.push_back(p);
+  };
   // With a transit speed the UAV flies it between spray legs and slows to the spraying speed
   // (the dose per hectare depends on it) as the sprayer opens.
   const bool two_speeds =
@@ -143,9 +151,7 @@ void appendSortie(std::vector<MissionItem>& items, const grid::TaskMap& map,
   const auto flyOffStretch = [&]() {
     const std::vector<GridPoint> path =
         settings.straight_transits ? straightenTransit(map, off_stretch) : off_stretch;
-    for (std::size_t v = 1; v < path.size(); ++v) {
-      items.push_back(navItem(kNavWaypoint, at(path[v]), settings.altitude_m));
-    }
+    for (std::size_t v = 1; v < path.size(); ++v) waypoint(path[v]);
     off_stretch.clear();
   };
   bool spraying = false;
@@ -160,9 +166,7 @@ void appendSortie(std::vector<MissionItem>& items, const grid::TaskMap& map,
       spraying = leg.spray;
     }
     if (leg.spray) {
-      for (std::size_t v = 1; v < leg.vertices.size(); ++v) {
-        items.push_back(navItem(kNavWaypoint, at(leg.vertices[v]), settings.altitude_m));
-      }
+      for (std::size_t v = 1; v < leg.vertices.size(); ++v) waypoint(leg.vertices[v]);
     } else if (!leg.vertices.empty()) {
       const auto from = off_stretch.empty() ? leg.vertices.begin() : leg.vertices.begin() + 1;
       off_stretch.insert(off_stretch.end(), from, leg.vertices.end());
@@ -172,9 +176,11 @@ void appendSortie(std::vector<MissionItem>& items, const grid::TaskMap& map,
   if (spraying) items.push_back(sprayItem(settings, false));
   if (sortie.landing) {
     items.push_back(navItem(kNavLand, wgs84.cellCentre(*sortie.landing), 0));
+    flown.push_back(centreOf(*sortie.landing));
   } else if (field_end == SortieEnd::ReturnToLaunch) {
     items.push_back(returnToLaunchItem());
   }
+  return flown;
 }
 
 // The whole route as one mission: the sorties one after the other, each landing followed by the
@@ -191,7 +197,10 @@ Mission wholeRouteMission(const grid::TaskMap& map, const grid::Route& route,
     mission.items.push_back(speedItem(settings.speed_m_s));
   }
   for (const SortieLegs& sortie : sorties) {
-    appendSortie(mission.items, map, wgs84, legs, sortie, settings, SortieEnd::OverLastCell);
+    const FlownTurns turns = flownTurns(
+        appendSortie(mission.items, map, wgs84, legs, sortie, settings, SortieEnd::OverLastCell));
+    mission.turns.manoeuvres += turns.manoeuvres;
+    mission.turns.degrees += turns.degrees;
   }
   return mission;
 }
@@ -205,7 +214,8 @@ std::vector<Mission> sortieMissions(const grid::TaskMap& map, const grid::Route&
   for (const SortieLegs& sortie : sortieLegs(map, route, legs)) {
     Mission mission;
     mission.home = wgs84.cellCentre(sortie.takeoff);
-    appendSortie(mission.items, map, wgs84, legs, sortie, settings, SortieEnd::ReturnToLaunch);
+    mission.turns = flownTurns(
+        appendSortie(mission.items, map, wgs84, legs, sortie, settings, SortieEnd::ReturnToLaunch));
     missions.push_back(std::move(mission));
   }
   if (missions.empty()) {
@@ -314,6 +324,8 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
   for (std::size_t i = 0; i < missions.size(); ++i) {
     const int items = static_cast<int>(missions[i].items.size());
     result.mission_items += items;
+    result.mission_manoeuvres += missions[i].turns.manoeuvres;
+    result.mission_turn_deg += missions[i].turns.degrees;
     if (options.per_sortie) result.sortie_items.push_back(items);
     if (items > settings.max_mission_items) {
       result.warnings.push_back(paths[i] + ": the mission has " + std::to_string(items) +

@@ -60,4 +60,56 @@ std::vector<GridPoint> straightenTransit(const grid::TaskMap& map,
   return kept;
 }
 
+FlownTurns flownTurns(const std::vector<GridPoint>& path) {
+  // The corners: the points where the heading changes (repeated and straight-through points
+  // dropped).
+  std::vector<GridPoint> corners;
+  for (GridPoint p : path) {
+    if (!corners.empty() && corners.back() == p) continue;
+    if (corners.size() >= 2) {
+      const GridPoint a = corners[corners.size() - 2], b = corners.back();
+      const double u_row = b.row - a.row, u_col = b.col - a.col;
+      const double v_row = p.row - b.row, v_col = p.col - b.col;
+      const double cross = u_row * v_col - u_col * v_row;
+      const double dot = u_row * v_row + u_col * v_col;
+      const double scale = std::hypot(u_row, u_col) * std::hypot(v_row, v_col);
+      if (std::abs(cross) <= kSlack * scale && dot > 0) {
+        corners.back() = p;  // straight on
+      } else {
+        corners.push_back(p);
+      }
+      continue;
+    }
+    corners.push_back(p);
+  }
+  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kOneMove = 1.41421356237309515 + 1e-6;  // a diagonal move, in cells
+  FlownTurns turns;
+  bool open = false;  // the last turn may still be completed into a U-turn
+  int open_side = 0;
+  double open_deg = 0;
+  for (std::size_t k = 1; k + 1 < corners.size(); ++k) {
+    const GridPoint a = corners[k - 1], b = corners[k], c = corners[k + 1];
+    const double u_row = b.row - a.row, u_col = b.col - a.col;
+    const double v_row = c.row - b.row, v_col = c.col - b.col;
+    const double cross = u_row * v_col - u_col * v_row;
+    const double dot = u_row * v_row + u_col * v_col;
+    const double deg = std::atan2(std::abs(cross), dot) * 180 / kPi;
+    const double scale = std::hypot(u_row, u_col) * std::hypot(v_row, v_col);
+    const int side = std::abs(cross) <= kSlack * scale ? 0 : (cross > 0 ? 1 : -1);
+    // Only the turn at the previous corner, one move back, can be the first half.
+    const bool one_move_on = std::hypot(u_row, u_col) <= kOneMove;
+    turns.degrees += deg;
+    if (open && one_move_on && side != 0 && side == open_side && open_deg + deg <= 180 + 1e-6) {
+      open = false;
+    } else {
+      ++turns.manoeuvres;
+      open = side != 0;
+      open_side = side;
+      open_deg = deg;
+    }
+  }
+  return turns;
+}
+
 }  // namespace hcpp::geo

@@ -23,4 +23,18 @@ bool segmentIsClear(const grid::TaskMap& map, GridPoint a, GridPoint b);
 std::vector<GridPoint> straightenTransit(const grid::TaskMap& map,
                                          const std::vector<GridPoint>& path);
 
+// The turns a UAV flies along `path` (one sortie's polyline, take-off first), counted as
+// RouteMetrics::manoeuvres counts a route's: every change of heading is a turn, except that a
+// change one move (at most sqrt 2 cells) after an uncounted-as-merged one, on the same side and
+// 180 degrees at most together, completes a headland U-turn and is not counted again. Points on a
+// straight line (spray switches on cell edges) are no turn. On the polyline of a route's own
+// cell-to-cell moves it gives the route's manoeuvres; on a mission with straight transits, the
+// turns the mission flies. With the total of the heading changes, which a straight transit's
+// slight bends add little to.
+struct FlownTurns {
+  int manoeuvres = 0;
+  double degrees = 0;  // every heading change, summed
+};
+FlownTurns flownTurns(const std::vector<GridPoint>& path);
+
 }  // namespace hcpp::geo

@@ -127,7 +127,7 @@ TEST_F(ExportCli, RouteOfOneSortieIsExactlyTheOutputFile) {
       nlohmann::json::parse(readAll(path("mission.plan")))["mission"]["items"];
   EXPECT_EQ(items.front()["command"], 22);
   EXPECT_EQ(items.back()["command"], 21);  // a physical route ends with the landing at home
-  EXPECT_EQ(result.out,
+  EXPECT_EQ(result.out.substr(0, result.out.find('\n') + 1),
             path("mission.plan") + ": plan, " + std::to_string(items.size()) + " mission items\n");
 }
 
@@ -179,8 +179,32 @@ TEST_F(ExportCli, RouteWithRechargesBecomesOneMissionPerSortie) {
                           std::to_string(sorties) + ", " + std::to_string(items) +
                           " mission items");
     }
+    ASSERT_TRUE(std::getline(out, line));
+    EXPECT_EQ(line.rfind("turns flown: ", 0), 0u) << line;
     EXPECT_FALSE(std::getline(out, line)) << line;
   }
+}
+
+// The turns the missions fly, counted as the route's are: with every corner of the route flown,
+// exactly the route's count and angle.
+TEST_F(ExportCli, MissionsCountTheTurnsTheyFly) {
+  write("big.map", bigFieldMapText());
+  const grid::Route route = plan("big.map", "big.json");
+  ASSERT_GE(route.metrics.recharges, 2);
+  const auto turnsLine = [&](const std::string& set) {
+    const CommandResult result =
+        runHcppBinary("export " + path("big.json") + " -o " + path("m.plan") + set);
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    const std::size_t at = result.out.find("turns flown: ");
+    EXPECT_NE(at, std::string::npos) << result.out;
+    return at == std::string::npos ? std::string() : result.out.substr(at);
+  };
+  const std::string route_part = std::to_string(route.metrics.manoeuvres) + ", " +
+                                 std::to_string(std::lround(route.metrics.turn_angle_deg));
+  EXPECT_EQ(turnsLine(" --set export.straight_transits=false"),
+            "turns flown: " + route_part + " degrees in all (the route: " + route_part +
+                "; a U-turn counts once)\n");
+  EXPECT_NE(turnsLine("").find("(the route: " + route_part + ";"), std::string::npos);
 }
 
 TEST_F(ExportCli, RouteThroughAnObstacleIsRefused) {

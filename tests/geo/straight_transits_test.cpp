@@ -129,5 +129,26 @@ TEST(StraightTransits, StraightenedWalksKeepTheirEndsStayClearAndGetNoLonger) {
   EXPECT_GT(shortened, 100);
 }
 
+TEST(StraightTransits, FlownTurnsCountAHeadlandUTurnOnce) {
+  // Two passes joined by a U-turn one cell wide, with spray switches on cell edges on the way.
+  EXPECT_EQ(flownTurns({{0, 0}, {0, 1.5}, {0, 4}, {1, 4}, {1, 2.5}, {1, 0}}).manoeuvres, 1);
+  // The same with a diagonal: east, south-west, west (135 + 45 degrees).
+  EXPECT_EQ(flownTurns({{0, 0}, {0, 4}, {1, 3}, {1, 0}}).manoeuvres, 1);
+  // A wider U-turn (two cells across) is two turns, and so is a staircase (alternate sides).
+  EXPECT_EQ(flownTurns({{0, 0}, {0, 4}, {2, 4}, {2, 0}}).manoeuvres, 2);
+  EXPECT_EQ(flownTurns({{0, 0}, {0, 1}, {1, 1}, {1, 2}, {2, 2}}).manoeuvres, 3);
+  // Three quarter-turns on one side: the first two make the U-turn, the third is its own.
+  EXPECT_EQ(flownTurns({{0, 0}, {0, 3}, {1, 3}, {1, 2}, {0, 2}}).manoeuvres, 2);
+  // Turning back on the spot is one turn; a straight line, a point or nothing is none.
+  EXPECT_EQ(flownTurns({{0, 0}, {0, 3}, {0, 1}}).manoeuvres, 1);
+  EXPECT_EQ(flownTurns({{0, 0}, {0.5, 0.5}, {3, 3}, {3, 3}}).manoeuvres, 0);
+  EXPECT_EQ(flownTurns({{2, 2}}).manoeuvres, 0);
+  EXPECT_EQ(flownTurns({}).manoeuvres, 0);
+  // A straight transit's slight bend is a turn too.
+  EXPECT_EQ(flownTurns({{0, 0}, {0, 10}, {1, 20}}).manoeuvres, 1);
+  EXPECT_NEAR(flownTurns({{0, 0}, {0, 10}, {1, 20}}).degrees, 5.7106, 1e-3);
+  EXPECT_DOUBLE_EQ(flownTurns({{0, 0}, {0, 4}, {1, 3}, {1, 0}}).degrees, 180);
+}
+
 }  // namespace
 }  // namespace hcpp::geo
