@@ -28,9 +28,9 @@ namespace {
 // A station or start given by the user, in the grid's CRS.
 struct Place {
   grid::PointXY xy;
-  std::string what;              // how the message names it
-  std::optional<LonLat> given;   // the coordinates as typed, for the LAT,LON hint
-  bool station = true;           // false: the start
+  std::string what;             // how the message names it
+  std::optional<LonLat> given;  // the coordinates as typed, for the LAT,LON hint
+  bool station = true;          // false: the start
 };
 
 // How far outside the area a station or start may be and still grow the grid to hold it.
@@ -80,105 +80,109 @@ void checkPlainOptions(const TaskMapOptions& options) {
   }
 }
 
-}  // namespace
-
-grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progress) {
-  GDALAllRegister();
-  // CCC from the network is in ug/cm^2, not the paper's unknown unit: its levels come from
-  // quantiles (the paper's own method, section 5) unless thresholds are given.
-  const bool ccc_index = given.index == ChlorophyllIndex::CCC;
+// Options as the build uses them: CCC from the network is in ug/cm^2, not the paper's unknown
+// unit, so its levels come from quantiles (the paper's own method, section 5) unless thresholds
+// are given.
+TaskMapOptions withIndexDefaults(const TaskMapOptions& given) {
   TaskMapOptions options = given;
-  if (ccc_index && options.thresholds.empty()) options.quantiles = true;
-  // A single value per pixel to warp and classify: a CCC product, or CCC computed per pixel.
-  const bool single_value = options.index == ChlorophyllIndex::None || ccc_index;
-  auto report = [&](double fraction, const std::string& stage) {
-    if (progress && !progress(fraction, stage)) throw InputError("cancelled by the user");
-  };
+  if (given.index == ChlorophyllIndex::CCC && options.thresholds.empty()) options.quantiles = true;
+  return options;
+}
 
-  // -- Plain option checks first: they are cheap and need no file.
-  checkPlainOptions(options);
+using NamedBands = std::vector<std::pair<std::string, BandSource>>;  // option name, source
 
-  // -- Open the rasters.
-  std::vector<std::pair<std::string, BandSource>> wanted;  // option name, source
-  if (ccc_index) {
-    // Opened, checked and evaluated at the bands' own resolution below, once the AOI is known.
-    wanted = cccBandSources(options);
-  } else if (options.index == ChlorophyllIndex::None) {
+// The bands the value is made from, named by their option: the messages and the source_* keys
+// of the provenance name them so.
+NamedBands wantedBands(const TaskMapOptions& options) {
+  NamedBands wanted;
+  if (options.index == ChlorophyllIndex::CCC) {
+    // Opened, checked and evaluated at the bands' own resolution, once the AOI is known.
+    return cccBandSources(options);
+  }
+  if (options.index == ChlorophyllIndex::None) {
     if (options.input.empty()) throw InputError("INPUT: give the CCC raster to classify");
     wanted.push_back({"INPUT", {options.input, options.band}});
-  } else {
-    std::vector<std::pair<std::string, const BandSource*>> needed;
-    switch (options.index) {
-      case ChlorophyllIndex::CIRedEdge:
-      case ChlorophyllIndex::NDRE:
-        needed = {{"--b5", &options.b5}, {"--b8a", &options.b8a}};
-        break;
-      case ChlorophyllIndex::NDVI:
-        needed = {{"--b4", &options.b4}, {"--b8", &options.b8}};
-        break;
-      case ChlorophyllIndex::MTCI:
-        needed = {{"--b4", &options.b4}, {"--b5", &options.b5}, {"--b6", &options.b6}};
-        break;
-      case ChlorophyllIndex::None:
-      case ChlorophyllIndex::CCC:
-        break;
-    }
-    for (const auto& [name, source] : needed) {
-      if (source->empty()) {
-        std::string list;
-        for (const auto& n : needed) list += (list.empty() ? "" : " ") + n.first;
-        throw InputError(std::string("--index ") + indexName(options.index) + " needs " + list +
-                         "; " + name + " is missing (a file, or FILE:BAND of a stack)");
-      }
-      wanted.push_back({name, *source});
-    }
+    return wanted;
   }
+  std::vector<std::pair<std::string, const BandSource*>> needed;
+  switch (options.index) {
+    case ChlorophyllIndex::CIRedEdge:
+    case ChlorophyllIndex::NDRE:
+      needed = {{"--b5", &options.b5}, {"--b8a", &options.b8a}};
+      break;
+    case ChlorophyllIndex::NDVI:
+      needed = {{"--b4", &options.b4}, {"--b8", &options.b8}};
+      break;
+    case ChlorophyllIndex::MTCI:
+      needed = {{"--b4", &options.b4}, {"--b5", &options.b5}, {"--b6", &options.b6}};
+      break;
+    case ChlorophyllIndex::None:
+    case ChlorophyllIndex::CCC:
+      break;
+  }
+  for (const auto& [name, source] : needed) {
+    if (source->empty()) {
+      std::string list;
+      for (const auto& n : needed) list += (list.empty() ? "" : " ") + n.first;
+      throw InputError(std::string("--index ") + indexName(options.index) + " needs " + list +
+                       "; " + name + " is missing (a file, or FILE:BAND of a stack)");
+    }
+    wanted.push_back({name, *source});
+  }
+  return wanted;
+}
+
+std::vector<RasterSource> openRasters(const NamedBands& wanted) {
   std::vector<RasterSource> rasters;
   for (const auto& [name, source] : wanted) {
-    if (ccc_index) break;
     const bool is_input = name == "INPUT";
     rasters.push_back(openRaster(source.path, source.band,
                                  is_input ? source.path : name + " " + source.path,
                                  is_input ? "--band" : name + " FILE:"));
   }
-  report(0.02, "open");
+  return rasters;
+}
 
-  // -- The area: the AOI or the raster footprint(s), in WGS84 to choose the CRS.
-  const OGRSpatialReference wgs84 = detail::wgs84LonLat();
-  std::unique_ptr<OGRGeometry> aoi_wgs84;
-  if (!options.aoi.empty()) {
-    Geometries geometries = readGeometries(options.aoi, options.aoi, wgs84);
-    aoi_wgs84 = polygonUnion(geometries);
-    if (!aoi_wgs84) {
-      throw InputError(options.aoi +
-                       ": the field boundary has no polygons; give a polygon "
-                       "layer (points and lines cannot bound a field)");
-    }
+// The field boundary in WGS84, where the CRS is chosen; null without --aoi.
+std::unique_ptr<OGRGeometry> readAoiWgs84(const TaskMapOptions& options,
+                                          const OGRSpatialReference& wgs84) {
+  if (options.aoi.empty()) return nullptr;
+  Geometries geometries = readGeometries(options.aoi, options.aoi, wgs84);
+  std::unique_ptr<OGRGeometry> aoi_wgs84 = polygonUnion(geometries);
+  if (!aoi_wgs84) {
+    throw InputError(options.aoi +
+                     ": the field boundary has no polygons; give a polygon "
+                     "layer (points and lines cannot bound a field)");
   }
-  // -- CCC per pixel, on the bands' own grid; it then stands for the input raster.
-  CccRaster ccc;
-  if (ccc_index) {
-    ccc = computeCccRaster(options, aoi_wgs84.get(), [&](double done) {
-      return !progress || progress(0.02 + 0.03 * done, "ccc");
-    });
-    RasterSource source;
-    source.what = "--index ccc";
-    source.path = wanted.front().second.path;
-    source.ds = std::move(ccc.ds);
-    const OGRSpatialReference* srs = source.ds->GetSpatialRef();
-    source.srs = *srs;
-    source.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-    source.ds->GetGeoTransform(source.transform);
-    source.width = source.ds->GetRasterXSize();
-    source.height = source.ds->GetRasterYSize();
-    if (!ccc.metadata.count("ccc_min")) {  // no pixel with a value
-      throw InputError("--index ccc: no pixel" + std::string(aoi_wgs84 ? " in the AOI" : "") +
-                       " has a valid CCC (" + ccc.metadata["ccc_invalid_pixels"] +
-                       " invalid: outside the network's definition domain, clouds or no "
-                       "data); check the bands, their scaling (--scale/--offset) and the angles");
-    }
-    rasters.push_back(std::move(source));
+  return aoi_wgs84;
+}
+
+// Computed CCC standing in for the input raster. The dataset stays over `ccc.values`, so `ccc`
+// must outlive the returned source.
+RasterSource cccAsRaster(CccRaster& ccc, const std::string& path, bool has_aoi) {
+  RasterSource source;
+  source.what = "--index ccc";
+  source.path = path;
+  source.ds = std::move(ccc.ds);
+  const OGRSpatialReference* srs = source.ds->GetSpatialRef();
+  source.srs = *srs;
+  source.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  source.ds->GetGeoTransform(source.transform);
+  source.width = source.ds->GetRasterXSize();
+  source.height = source.ds->GetRasterYSize();
+  if (!ccc.metadata.count("ccc_min")) {  // no pixel with a value
+    throw InputError("--index ccc: no pixel" + std::string(has_aoi ? " in the AOI" : "") +
+                     " has a valid CCC (" + ccc.metadata["ccc_invalid_pixels"] +
+                     " invalid: outside the network's definition domain, clouds or no "
+                     "data); check the bands, their scaling (--scale/--offset) and the angles");
   }
+  return source;
+}
+
+// The envelope, in WGS84, of the AOI or else of the rasters' common footprint. The footprints
+// are transformed even with an AOI, so that a raster whose CRS cannot reach WGS84 is refused.
+OGREnvelope areaEnvelopeWgs84(const std::vector<RasterSource>& rasters,
+                              const OGRGeometry* aoi_wgs84, const OGRSpatialReference& wgs84) {
   std::unique_ptr<OGRGeometry> footprint_wgs84;
   for (const RasterSource& r : rasters) {
     TransformPtr to_wgs84 = makeTransform(r.srs, wgs84);
@@ -191,8 +195,11 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
   const OGRGeometry& area_wgs84 = aoi_wgs84 ? *aoi_wgs84 : *footprint_wgs84;
   OGREnvelope area_envelope;
   area_wgs84.getEnvelope(&area_envelope);
+  return area_envelope;
+}
 
-  // -- The target CRS.
+// The grid's CRS and cell size; its extent is set once the area and the places are known.
+TargetGrid metricGridCrs(const TaskMapOptions& options, const OGREnvelope& area_envelope) {
   TargetGrid grid;
   grid.cell = options.cell_size;
   if (options.crs == "auto") {
@@ -209,27 +216,37 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
     throw InputError("--crs " + grid.definition +
                      ": the task map needs a projected CRS in metres (a UTM zone); use auto");
   }
-  // A UTM zone far from the area distorts distances and areas (a 125 E field in zone 1 comes out
-  // at twice its width): accepted, since it may be the farm's convention, but said.
-  std::vector<std::string> warnings;
-  {
-    int north = 0;
-    const int zone = grid.srs.GetUTMZone(&north);
-    const double lon = (area_envelope.MinX + area_envelope.MaxX) / 2;
-    const int area_zone = utmEpsgFor(lon, 0.0) - 32600;
-    const int apart = std::min(std::abs(zone - area_zone), 60 - std::abs(zone - area_zone));
-    if (zone != 0 && apart > 2) {
-      warnings.push_back("--crs " + grid.definition + " is UTM zone " + std::to_string(zone) +
-                         ", " + std::to_string(apart) + " zones from the area's zone " +
-                         std::to_string(area_zone) +
-                         "; distances and areas will be distorted (use --crs auto)");
-    }
-  }
+  return grid;
+}
 
-  // -- The grid's extent, snapped to the cell size.
-  TransformPtr wgs84_to_grid = makeTransform(wgs84, grid.srs);
-  std::unique_ptr<OGRGeometry> aoi;
-  if (aoi_wgs84) aoi = transformed(*aoi_wgs84, wgs84_to_grid.get(), options.aoi);
+// A UTM zone far from the area distorts distances and areas (a 125 E field in zone 1 comes out
+// at twice its width): accepted, since it may be the farm's convention, but said.
+std::optional<std::string> distantZoneWarning(const TargetGrid& grid,
+                                              const OGREnvelope& area_envelope) {
+  int north = 0;
+  const int zone = grid.srs.GetUTMZone(&north);
+  const double lon = (area_envelope.MinX + area_envelope.MaxX) / 2;
+  const int area_zone = utmEpsgFor(lon, 0.0) - 32600;
+  const int apart = std::min(std::abs(zone - area_zone), 60 - std::abs(zone - area_zone));
+  if (zone != 0 && apart > 2) {
+    return "--crs " + grid.definition + " is UTM zone " + std::to_string(zone) + ", " +
+           std::to_string(apart) + " zones from the area's zone " + std::to_string(area_zone) +
+           "; distances and areas will be distorted (use --crs auto)";
+  }
+  return std::nullopt;
+}
+
+// The area in the grid's CRS.
+struct AreaInGrid {
+  std::unique_ptr<OGRGeometry> aoi;  // null without --aoi
+  OGREnvelope extent;                // of the AOI, or else of the rasters' common footprint
+};
+
+AreaInGrid areaInGrid(const TaskMapOptions& options, const std::vector<RasterSource>& rasters,
+                      const OGRGeometry* aoi_wgs84, OGRCoordinateTransformation* wgs84_to_grid,
+                      const TargetGrid& grid) {
+  AreaInGrid area;
+  if (aoi_wgs84) area.aoi = transformed(*aoi_wgs84, wgs84_to_grid, options.aoi);
   std::unique_ptr<OGRGeometry> raster_area;
   for (const RasterSource& r : rasters) {
     TransformPtr to_grid = makeTransform(r.srs, grid.srs);
@@ -238,27 +255,35 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
                       ? std::unique_ptr<OGRGeometry>(raster_area->Intersection(outline.get()))
                       : std::move(outline);
   }
-  if (aoi && !aoi->Intersects(raster_area.get())) {
+  if (area.aoi && !area.aoi->Intersects(raster_area.get())) {
     throw InputError(options.aoi + ": the field boundary does not overlap the raster " +
                      rasters.front().what + "; check that they cover the same place");
   }
-  OGREnvelope extent;
-  (aoi ? aoi.get() : raster_area.get())->getEnvelope(&extent);
-  const double width_m = extent.MaxX - extent.MinX;
-  const double height_m = extent.MaxY - extent.MinY;
+  (area.aoi ? area.aoi.get() : raster_area.get())->getEnvelope(&area.extent);
+  const double width_m = area.extent.MaxX - area.extent.MinX;
+  const double height_m = area.extent.MaxY - area.extent.MinY;
   if (grid.cell > width_m || grid.cell > height_m) {
     throw InputError("--cell-size " + number(grid.cell) + ": larger than the area (" +
                      number(std::round(width_m)) + " m x " + number(std::round(height_m)) +
                      " m); choose a smaller cell size");
   }
+  return area;
+}
 
-  // -- Stations and start, in the grid's CRS. One a little outside the area (a farm track beside
-  // the field, a yard across the road) grows the grid to hold it, with non-task cells between;
-  // farther away it is refused below, as a likely mistake (a swapped LAT,LON, another field).
+// NaN when the point cannot be transformed, which every later check takes as far away.
+grid::PointXY projectedPoint(OGRCoordinateTransformation* wgs84_to_grid, LonLat p) {
+  double x = p.lon, y = p.lat;
+  if (!wgs84_to_grid->Transform(1, &x, &y)) return grid::PointXY{NAN, NAN};
+  return grid::PointXY{x, y};
+}
+
+// Stations (from the files, then --station) and the start, in the grid's CRS.
+std::vector<Place> readPlaces(const TaskMapOptions& options, const OGRSpatialReference& grid_srs,
+                              OGRCoordinateTransformation* wgs84_to_grid) {
   std::vector<Place> places;
   for (const std::string& path : options.station_files) {
     int points = 0;
-    for (const auto& g : readGeometries(path, path, grid.srs)) {
+    for (const auto& g : readGeometries(path, path, grid_srs)) {
       std::vector<const OGRPoint*> found;
       if (wkbFlatten(g->getGeometryType()) == wkbPoint) {
         found.push_back(g->toPoint());
@@ -268,34 +293,42 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
       for (const OGRPoint* point : found) {
         ++points;
         places.push_back({{point->getX(), point->getY()},
-                          path + ": station " + std::to_string(points), std::nullopt, true});
+                          path + ": station " + std::to_string(points),
+                          std::nullopt,
+                          true});
       }
     }
     if (points == 0) {
       throw InputError(path + ": no points in the charging-station file; give a point layer");
     }
   }
-  auto projected = [&](LonLat p) {
-    double x = p.lon, y = p.lat;
-    if (!wgs84_to_grid->Transform(1, &x, &y)) return grid::PointXY{NAN, NAN};
-    return grid::PointXY{x, y};
-  };
   for (LonLat p : options.stations) {
-    places.push_back({projected(p), "--station " + lonLatText(p), p, true});
+    places.push_back({projectedPoint(wgs84_to_grid, p), "--station " + lonLatText(p), p, true});
   }
   if (options.start) {
-    places.push_back(
-        {projected(*options.start), "--start " + lonLatText(*options.start), *options.start, false});
+    places.push_back({projectedPoint(wgs84_to_grid, *options.start),
+                      "--start " + lonLatText(*options.start), *options.start, false});
   }
-  const OGREnvelope area_extent = extent;
+  return places;
+}
+
+// A station or start a little outside the area (a farm track beside the field, a yard across
+// the road) grows the grid to hold it, with non-task cells between; one farther away is refused
+// later, as a likely mistake (a swapped LAT,LON, another field).
+OGREnvelope extentHoldingPlaces(const OGREnvelope& area_extent, const std::vector<Place>& places) {
+  OGREnvelope extent = area_extent;
   for (const Place& place : places) {
     if (distanceOutside(area_extent, place.xy) <= kMaxPlaceDistanceM) {
       extent.Merge(place.xy.x, place.xy.y);
     }
   }
+  return extent;
+}
 
-  // Snapped outwards to whole cells. The tolerance keeps an edge that lies on a cell multiple
-  // (an AOI drawn on the grid) from gaining an empty row through rounding in the reprojection.
+// Snaps the extent outwards to whole cells. The tolerance keeps an edge that lies on a cell
+// multiple (an AOI drawn on the grid) from gaining an empty row through rounding in the
+// reprojection.
+void snapToCells(TargetGrid& grid, const OGREnvelope& extent) {
   const double snap = 1e-6;
   grid.min_x = std::floor(extent.MinX / grid.cell + snap) * grid.cell;
   grid.max_y = std::ceil(extent.MaxY / grid.cell - snap) * grid.cell;
@@ -308,184 +341,243 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
                      std::to_string(grid.rows) + " x " + std::to_string(grid.cols) +
                      " cells; choose a larger cell size or a smaller --aoi");
   }
+}
 
-  // -- Thresholds, when the data does not decide them: then a single band can be classified
-  // chunk by chunk as the warper writes it, and no whole-grid float raster is ever kept.
+std::size_t cellCount(const TargetGrid& grid) {
+  return static_cast<std::size_t>(grid.rows) * grid.cols;
+}
+
+// The thresholds when the data does not decide them (empty with --quantiles): known before the
+// warp, they let a single band be classified chunk by chunk as the warper writes it, so that no
+// whole-grid float raster is ever kept.
+Thresholds fixedThresholds(const TaskMapOptions& options) {
   Thresholds thresholds;
-  if (options.quantiles) {
-    // Computed from the values below.
-  } else if (!options.thresholds.empty()) {
+  if (options.quantiles) return thresholds;
+  if (!options.thresholds.empty()) {
     thresholds.values = options.thresholds;
     thresholds.method = "given (--thresholds)";
   } else {
     thresholds.values = paperThresholds();
     thresholds.method = "paper CCC thresholds (Fu et al. 2025, section 2.1)";
   }
-  // Each cell's level (0 for non-task) by its value alone, or kNoValue where the value is NaN
-  // (no valid pixel, or an index that is undefined there); the valid share and the AOI are
-  // applied afterwards.
-  constexpr std::uint8_t kNoValue = 0xff;
-  auto levelOfValue = [&](float v) {
-    return std::isfinite(v)
-               ? static_cast<std::uint8_t>(classify(v, thresholds.values, options.invert))
-               : kNoValue;
-  };
+  return thresholds;
+}
 
-  // -- Warp every band onto the grid and compute the value to classify.
-  const std::size_t cells = static_cast<std::size_t>(grid.rows) * grid.cols;
+// Each cell's level (0 for non-task) by its value alone, or kNoValue where the value is NaN
+// (no valid pixel, or an index that is undefined there); the valid share and the AOI are
+// applied afterwards.
+constexpr std::uint8_t kNoValue = 0xff;
+
+std::uint8_t levelOfValue(float v, const Thresholds& thresholds, bool invert) {
+  return std::isfinite(v) ? static_cast<std::uint8_t>(classify(v, thresholds.values, invert))
+                          : kNoValue;
+}
+
+// The grid's cells after the warp: either their levels already (classified chunk by chunk) or
+// their values, with the valid share of each.
+struct CellValues {
   std::vector<std::uint8_t> level_of;
   std::vector<std::uint8_t> valid_percent;
   std::vector<float> value;
-  if (single_value && !options.quantiles) {
-    // Chunks the warper skips (no source pixel in them) are never written: they stay kNoValue.
-    level_of.assign(cells, kNoValue);
-    const ChunkFn classify_chunk = [&](int x, int y, int w, int h, const float* values) {
-      for (int r = 0; r < h; ++r) {
-        std::uint8_t* out = level_of.data() + static_cast<std::size_t>(y + r) * grid.cols + x;
-        const float* in = values + static_cast<std::size_t>(r) * w;
-        for (int c = 0; c < w; ++c) out[c] = levelOfValue(in[c]);
-      }
-    };
-    const RasterSource& r = rasters.front();
-    // Computed CCC is already physical, with NaN for invalid pixels: --scale, --offset and
-    // --nodata were the bands'.
-    valid_percent =
-        warpBand(r,
-                 ccc_index ? ValueScaling{}
-                           : withOverrides(taggedScaling(r.ds->GetRasterBand(r.band)), options),
-                 ccc_index ? std::nullopt : options.nodata, grid, options.resampling, progress,
-                 0.05, 0.85, classify_chunk)
-            .valid_percent;
-  } else {
-    std::vector<WarpedBand> warped;
-    for (std::size_t i = 0; i < rasters.size(); ++i) {
-      const RasterSource& r = rasters[i];
-      const ValueScaling scaling =
-          ccc_index ? ValueScaling{}
-                    : withOverrides(options.index == ChlorophyllIndex::None
-                                        ? taggedScaling(r.ds->GetRasterBand(r.band))
-                                        : reflectanceScaling(r.ds->GetRasterBand(r.band)),
-                                    options);
-      const double from = 0.05 + 0.8 * i / rasters.size();
-      const double to = 0.05 + 0.8 * (i + 1) / rasters.size();
-      warped.push_back(warpBand(r, scaling, ccc_index ? std::nullopt : options.nodata, grid,
-                                options.resampling, progress, from, to));
-    }
-    if (single_value) {
-      value = std::move(warped[0].value);
-      valid_percent = std::move(warped[0].valid_percent);
-    } else {
-      value.assign(cells, kNaN);
-      valid_percent.assign(cells, 0);
-      for (std::size_t c = 0; c < cells; ++c) {
-        std::uint8_t share = 255;
-        for (const WarpedBand& w : warped) share = std::min(share, w.valid_percent[c]);
-        valid_percent[c] = share;
-        auto band = [&](std::size_t k) { return static_cast<double>(warped[k].value[c]); };
-        double v = NAN;
-        // Band order is that of `needed` above.
-        switch (options.index) {
-          case ChlorophyllIndex::CIRedEdge:
-            v = band(1) / band(0) - 1.0;
-            break;
-          case ChlorophyllIndex::NDRE:
-            v = (band(1) - band(0)) / (band(1) + band(0));
-            break;
-          case ChlorophyllIndex::NDVI:
-            v = (band(1) - band(0)) / (band(1) + band(0));
-            break;
-          case ChlorophyllIndex::MTCI:
-            v = (band(2) - band(1)) / (band(1) - band(0));
-            break;
-          case ChlorophyllIndex::None:
-          case ChlorophyllIndex::CCC:
-            break;
-        }
-        value[c] = std::isfinite(v) ? static_cast<float>(v) : kNaN;
-      }
-    }
-  }
-  report(0.86, "classify");
+};
 
-  // -- Which cells may be classified: enough valid pixels, and inside the AOI.
-  std::vector<std::uint8_t> inside;
-  if (aoi) {
-    // Cell centres decide, not all-touched: a cell mostly outside the boundary is not sprayed.
-    inside = rasterize({aoi.get()}, grid, false, options.aoi);
-  }
-  const double min_percent = options.min_valid * 100.0 - 1e-9;
-  auto usable = [&](std::size_t c) {
-    return std::isfinite(value[c]) && valid_percent[c] >= min_percent && (!aoi || inside[c]);
+CellValues classifiedWhileWarping(const TaskMapOptions& options, const RasterSource& r,
+                                  const TargetGrid& grid, const Thresholds& thresholds,
+                                  const ProgressFn& progress) {
+  const bool ccc_index = options.index == ChlorophyllIndex::CCC;
+  CellValues cells;
+  // Chunks the warper skips (no source pixel in them) are never written: they stay kNoValue.
+  cells.level_of.assign(cellCount(grid), kNoValue);
+  const ChunkFn classify_chunk = [&](int x, int y, int w, int h, const float* values) {
+    for (int row = 0; row < h; ++row) {
+      std::uint8_t* out = cells.level_of.data() + static_cast<std::size_t>(y + row) * grid.cols + x;
+      const float* in = values + static_cast<std::size_t>(row) * w;
+      for (int c = 0; c < w; ++c) out[c] = levelOfValue(in[c], thresholds, options.invert);
+    }
   };
+  // Computed CCC is already physical, with NaN for invalid pixels: --scale, --offset and
+  // --nodata were the bands'.
+  cells.valid_percent =
+      warpBand(r,
+               ccc_index ? ValueScaling{}
+                         : withOverrides(taggedScaling(r.ds->GetRasterBand(r.band)), options),
+               ccc_index ? std::nullopt : options.nodata, grid, options.resampling, progress, 0.05,
+               0.85, classify_chunk)
+          .valid_percent;
+  return cells;
+}
 
-  // -- Thresholds from the data. The cells cropped away below are all NaN or outside the AOI,
-  // so they would not count here either.
-  std::string quantile_warning;
-  if (options.quantiles) {
-    // No --floor means no floor: every valid cell is a task cell. The paper's CCC floor would
-    // be in another unit than an index or a rescaled band, and naming a floor the user never
-    // gave in an error helps nobody.
-    const double floor = options.floor                 ? *options.floor
-                         : !options.thresholds.empty() ? options.thresholds.front()
-                                                       : -kInf;
-    const double cap = options.thresholds.empty() ? kInf : options.thresholds.back();
-    std::vector<float> above;
-    for (std::size_t c = 0; c < cells; ++c) {
-      if (usable(c) && value[c] >= floor && value[c] <= cap) above.push_back(value[c]);
-    }
-    if (above.empty()) {
-      throw InputError(std::isfinite(floor) ? "--floor " + number(floor) +
-                                                  ": no cell reaches the non-task floor; lower "
-                                                  "--floor or check the input"
-                                            : rasters.front().what +
-                                                  ": no valid cell to classify; check the input "
-                                                  "and --nodata");
-    }
-    thresholds.values.push_back(floor);
-    for (int k = 1; k < options.levels; ++k) {
-      const std::size_t at = above.size() * k / options.levels;
-      std::nth_element(above.begin(), above.begin() + at, above.end());
-      thresholds.values.push_back(above[at]);
-    }
-    thresholds.values.push_back(cap);
-    // Heavily tied data can repeat a quantile; nudge it up so the bins stay well-formed.
-    for (std::size_t i = 1; i + 1 < thresholds.values.size(); ++i) {
-      if (!(thresholds.values[i] > thresholds.values[i - 1])) {
-        thresholds.values[i] = std::nextafter(static_cast<float>(thresholds.values[i - 1]), kInf);
-      }
-    }
-    thresholds.method =
-        "equal-count quantiles of " + std::to_string(above.size()) +
-        (std::isfinite(floor) ? " cells at or above the floor"
-                              : " valid cells (no --floor: every valid cell is a task cell)");
-    // Classes whose boundaries lie closer than a few percent of the values' spread are noise,
-    // not crop: say so rather than plan priorities on them.
-    const auto [lowest, highest] = std::minmax_element(above.begin(), above.end());
-    const double spread = static_cast<double>(*highest) - *lowest;
-    for (std::size_t i = 1; i + 2 < thresholds.values.size(); ++i) {
-      const double gap = thresholds.values[i + 1] - thresholds.values[i];
-      if (spread > 0 && gap < 0.02 * spread) {
-        quantile_warning = "levels " + std::to_string(i) + " and " + std::to_string(i + 1) +
-                           " are split by only " + number(gap) + " (" +
-                           number(100.0 * gap / spread) +
-                           " % of the value range): the classes may be noise; use fewer "
-                           "--levels or fixed --thresholds";
-        break;
-      }
+// The index from the warped bands of one cell, in the order wantedBands() lists them.
+double indexValue(ChlorophyllIndex index, const std::vector<WarpedBand>& warped, std::size_t c) {
+  auto band = [&](std::size_t k) { return static_cast<double>(warped[k].value[c]); };
+  switch (index) {
+    case ChlorophyllIndex::CIRedEdge:
+      return band(1) / band(0) - 1.0;
+    case ChlorophyllIndex::NDRE:
+      return (band(1) - band(0)) / (band(1) + band(0));
+    case ChlorophyllIndex::NDVI:
+      return (band(1) - band(0)) / (band(1) + band(0));
+    case ChlorophyllIndex::MTCI:
+      return (band(2) - band(1)) / (band(1) - band(0));
+    case ChlorophyllIndex::None:
+    case ChlorophyllIndex::CCC:
+      break;
+  }
+  return NAN;
+}
+
+// Every band warped onto the grid, then one value per cell; a cell is as valid as its least
+// valid band.
+CellValues warpedValues(const TaskMapOptions& options, const std::vector<RasterSource>& rasters,
+                        const TargetGrid& grid, const ProgressFn& progress) {
+  const bool ccc_index = options.index == ChlorophyllIndex::CCC;
+  const bool single_value = options.index == ChlorophyllIndex::None || ccc_index;
+  std::vector<WarpedBand> warped;
+  for (std::size_t i = 0; i < rasters.size(); ++i) {
+    const RasterSource& r = rasters[i];
+    const ValueScaling scaling =
+        ccc_index ? ValueScaling{}
+                  : withOverrides(options.index == ChlorophyllIndex::None
+                                      ? taggedScaling(r.ds->GetRasterBand(r.band))
+                                      : reflectanceScaling(r.ds->GetRasterBand(r.band)),
+                                  options);
+    const double from = 0.05 + 0.8 * i / rasters.size();
+    const double to = 0.05 + 0.8 * (i + 1) / rasters.size();
+    warped.push_back(warpBand(r, scaling, ccc_index ? std::nullopt : options.nodata, grid,
+                              options.resampling, progress, from, to));
+  }
+  CellValues cells;
+  if (single_value) {
+    cells.value = std::move(warped[0].value);
+    cells.valid_percent = std::move(warped[0].valid_percent);
+    return cells;
+  }
+  const std::size_t count = cellCount(grid);
+  cells.value.assign(count, kNaN);
+  cells.valid_percent.assign(count, 0);
+  for (std::size_t c = 0; c < count; ++c) {
+    std::uint8_t share = 255;
+    for (const WarpedBand& w : warped) share = std::min(share, w.valid_percent[c]);
+    cells.valid_percent[c] = share;
+    const double v = indexValue(options.index, warped, c);
+    cells.value[c] = std::isfinite(v) ? static_cast<float>(v) : kNaN;
+  }
+  return cells;
+}
+
+// A single value with known thresholds is classified as it is warped; anything else (several
+// bands, or quantiles that need every value first) is kept as values.
+CellValues warpOntoGrid(const TaskMapOptions& options, const std::vector<RasterSource>& rasters,
+                        const TargetGrid& grid, const Thresholds& thresholds,
+                        const ProgressFn& progress) {
+  const bool single_value =
+      options.index == ChlorophyllIndex::None || options.index == ChlorophyllIndex::CCC;
+  if (single_value && !options.quantiles) {
+    return classifiedWhileWarping(options, rasters.front(), grid, thresholds, progress);
+  }
+  return warpedValues(options, rasters, grid, progress);
+}
+
+double minValidPercent(const TaskMapOptions& options) {
+  return options.min_valid * 100.0 - 1e-9;
+}
+
+struct DataThresholds {
+  Thresholds thresholds;
+  std::string warning;  // empty unless the classes look like noise
+};
+
+// Equal-count quantiles of the usable cells (enough valid pixels, inside the AOI when `inside`
+// is not empty). The cells cropped away later are all NaN or outside the AOI, so they would not
+// count here either.
+DataThresholds quantileThresholds(const TaskMapOptions& options, const CellValues& cells,
+                                  const std::vector<std::uint8_t>& inside, const TargetGrid& grid,
+                                  const std::string& source_what) {
+  const std::vector<float>& value = cells.value;
+  const double min_percent = minValidPercent(options);
+  auto usable = [&](std::size_t c) {
+    return std::isfinite(value[c]) && cells.valid_percent[c] >= min_percent &&
+           (inside.empty() || inside[c]);
+  };
+  DataThresholds result;
+  Thresholds& thresholds = result.thresholds;
+  // No --floor means no floor: every valid cell is a task cell. The paper's CCC floor would
+  // be in another unit than an index or a rescaled band, and naming a floor the user never
+  // gave in an error helps nobody.
+  const double floor = options.floor                 ? *options.floor
+                       : !options.thresholds.empty() ? options.thresholds.front()
+                                                     : -kInf;
+  const double cap = options.thresholds.empty() ? kInf : options.thresholds.back();
+  std::vector<float> above;
+  for (std::size_t c = 0; c < cellCount(grid); ++c) {
+    if (usable(c) && value[c] >= floor && value[c] <= cap) above.push_back(value[c]);
+  }
+  if (above.empty()) {
+    throw InputError(std::isfinite(floor) ? "--floor " + number(floor) +
+                                                ": no cell reaches the non-task floor; lower "
+                                                "--floor or check the input"
+                                          : source_what +
+                                                ": no valid cell to classify; check the input "
+                                                "and --nodata");
+  }
+  thresholds.values.push_back(floor);
+  for (int k = 1; k < options.levels; ++k) {
+    const std::size_t at = above.size() * k / options.levels;
+    std::nth_element(above.begin(), above.begin() + at, above.end());
+    thresholds.values.push_back(above[at]);
+  }
+  thresholds.values.push_back(cap);
+  // Heavily tied data can repeat a quantile; nudge it up so the bins stay well-formed.
+  for (std::size_t i = 1; i + 1 < thresholds.values.size(); ++i) {
+    if (!(thresholds.values[i] > thresholds.values[i - 1])) {
+      thresholds.values[i] = std::nextafter(static_cast<float>(thresholds.values[i - 1]), kInf);
     }
   }
-  if (level_of.empty()) {
-    level_of.resize(cells);
-    for (std::size_t c = 0; c < cells; ++c) level_of[c] = levelOfValue(value[c]);
-    value = {};
+  thresholds.method =
+      "equal-count quantiles of " + std::to_string(above.size()) +
+      (std::isfinite(floor) ? " cells at or above the floor"
+                            : " valid cells (no --floor: every valid cell is a task cell)");
+  // Classes whose boundaries lie closer than a few percent of the values' spread are noise,
+  // not crop: say so rather than plan priorities on them.
+  const auto [lowest, highest] = std::minmax_element(above.begin(), above.end());
+  const double spread = static_cast<double>(*highest) - *lowest;
+  for (std::size_t i = 1; i + 2 < thresholds.values.size(); ++i) {
+    const double gap = thresholds.values[i + 1] - thresholds.values[i];
+    if (spread > 0 && gap < 0.02 * spread) {
+      result.warning = "levels " + std::to_string(i) + " and " + std::to_string(i + 1) +
+                       " are split by only " + number(gap) + " (" + number(100.0 * gap / spread) +
+                       " % of the value range): the classes may be noise; use fewer "
+                       "--levels or fixed --thresholds";
+      break;
+    }
   }
+  return result;
+}
 
-  // Without an AOI the extent is that of the valid data: trim empty rows and columns.
+std::vector<std::uint8_t> levelsOfValues(const std::vector<float>& value,
+                                         const Thresholds& thresholds, bool invert) {
+  std::vector<std::uint8_t> level_of(value.size());
+  for (std::size_t c = 0; c < value.size(); ++c) {
+    level_of[c] = levelOfValue(value[c], thresholds, invert);
+  }
+  return level_of;
+}
+
+// Rows and columns to keep, inclusive.
+struct CellBounds {
+  int top = 0, bottom = 0, left = 0, right = 0;
+};
+
+// Without an AOI the extent is that of the valid data, so the rows and columns with no value
+// are trimmed; the stations and the start that grew the grid stay in it.
+CellBounds boundsToKeep(const std::vector<std::uint8_t>& level_of,
+                        const std::vector<std::uint8_t>& inside, const TargetGrid& grid,
+                        const std::vector<Place>& places, const std::string& source_what) {
   int top = grid.rows, bottom = -1, left = grid.cols, right = -1;
   for (int r = 0; r < grid.rows; ++r) {
     const std::uint8_t* row = level_of.data() + static_cast<std::size_t>(r) * grid.cols;
     const std::uint8_t* row_inside =
-        aoi ? inside.data() + static_cast<std::size_t>(r) * grid.cols : nullptr;
+        inside.empty() ? nullptr : inside.data() + static_cast<std::size_t>(r) * grid.cols;
     int first = -1, last = -1;
     for (int c = 0; c < grid.cols; ++c) {
       if (row[c] == kNoValue || (row_inside && !row_inside[c])) continue;
@@ -497,11 +589,10 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
     left = std::min(left, first), right = std::max(right, last);
   }
   if (bottom < 0) {
-    throw InputError(rasters.front().what +
+    throw InputError(source_what +
                      ": every pixel in the area is nodata (nodata value, "
                      "NaN or inf); check --band, --nodata and --aoi");
   }
-  // The trim keeps the stations and the start that grew the grid.
   for (const Place& place : places) {
     const double col = std::floor((place.xy.x - grid.min_x) / grid.cell);
     const double row = std::floor((grid.max_y - place.xy.y) / grid.cell);
@@ -509,49 +600,90 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
     top = std::min(top, int(row)), bottom = std::max(bottom, int(row));
     left = std::min(left, int(col)), right = std::max(right, int(col));
   }
+  return {top, bottom, left, right};
+}
 
-  // -- Classify: a level only where the share of valid pixels is enough, inside the AOI.
-  for (std::size_t c = 0; c < cells; ++c) {
+// A level only where the share of valid pixels is enough, inside the AOI; non-task elsewhere.
+void keepUsableLevels(std::vector<std::uint8_t>& level_of,
+                      const std::vector<std::uint8_t>& valid_percent,
+                      const std::vector<std::uint8_t>& inside, const TaskMapOptions& options) {
+  const double min_percent = minValidPercent(options);
+  for (std::size_t c = 0; c < level_of.size(); ++c) {
     const std::uint8_t level = level_of[c];
-    level_of[c] = level != kNoValue && valid_percent[c] >= min_percent && (!aoi || inside[c])
-                      ? level
-                      : std::uint8_t{0};
+    level_of[c] =
+        level != kNoValue && valid_percent[c] >= min_percent && (inside.empty() || inside[c])
+            ? level
+            : std::uint8_t{0};
   }
-  valid_percent = {};
-  inside = {};
-  if (!aoi && (top > 0 || left > 0 || bottom < grid.rows - 1 || right < grid.cols - 1)) {
-    const int rows = bottom - top + 1, cols = right - left + 1;
-    // In place: every row moves to an earlier (or the same) position.
-    for (int r = 0; r < rows; ++r) {
-      std::memmove(level_of.data() + static_cast<std::size_t>(r) * cols,
-                   level_of.data() + static_cast<std::size_t>(r + top) * grid.cols + left, cols);
-    }
-    level_of.resize(static_cast<std::size_t>(rows) * cols);
-    level_of.shrink_to_fit();
-    grid.min_x += left * grid.cell;
-    grid.max_y -= top * grid.cell;
-    grid.rows = rows;
-    grid.cols = cols;
-  }
-  const std::size_t grid_cells = static_cast<std::size_t>(grid.rows) * grid.cols;
-  int merged_patches = 0;
-  if (options.min_patch_cells > 1) {
-    merged_patches =
-        mergeSmallPatches(level_of, grid.rows, grid.cols, options.levels, options.min_patch_cells);
-  }
-  report(0.9, "obstacles");
+}
 
-  grid::TaskMap map(grid.rows, grid.cols, options.levels);
+void cropToBounds(std::vector<std::uint8_t>& level_of, TargetGrid& grid, const CellBounds& b) {
+  if (!(b.top > 0 || b.left > 0 || b.bottom < grid.rows - 1 || b.right < grid.cols - 1)) return;
+  const int rows = b.bottom - b.top + 1, cols = b.right - b.left + 1;
+  // In place: every row moves to an earlier (or the same) position.
+  for (int r = 0; r < rows; ++r) {
+    std::memmove(level_of.data() + static_cast<std::size_t>(r) * cols,
+                 level_of.data() + static_cast<std::size_t>(r + b.top) * grid.cols + b.left, cols);
+  }
+  level_of.resize(static_cast<std::size_t>(rows) * cols);
+  level_of.shrink_to_fit();
+  grid.min_x += b.left * grid.cell;
+  grid.max_y -= b.top * grid.cell;
+  grid.rows = rows;
+  grid.cols = cols;
+}
+
+// The cells' levels.
+struct Levels {
+  std::vector<std::uint8_t> code;  // per cell: its level, 0 for non-task
+  Thresholds thresholds;
+  std::string quantile_warning;  // empty unless the quantile classes look like noise
+  int merged_patches = 0;
+};
+
+// Without an AOI, `grid` is cropped to the valid data (and the places that grew it).
+Levels classifyCells(const TaskMapOptions& options, CellValues cells, Thresholds thresholds,
+                     OGRGeometry* aoi, TargetGrid& grid, const std::vector<Place>& places,
+                     const std::string& source_what) {
+  Levels levels;
+  std::vector<std::uint8_t> inside;  // empty without an AOI
+  // Cell centres decide, not all-touched: a cell mostly outside the boundary is not sprayed.
+  if (aoi) inside = rasterize({aoi}, grid, false, options.aoi);
+  if (options.quantiles) {
+    DataThresholds from_data = quantileThresholds(options, cells, inside, grid, source_what);
+    thresholds = std::move(from_data.thresholds);
+    levels.quantile_warning = std::move(from_data.warning);
+  }
+  if (cells.level_of.empty()) {
+    cells.level_of = levelsOfValues(cells.value, thresholds, options.invert);
+    cells.value = {};
+  }
+  const CellBounds bounds = boundsToKeep(cells.level_of, inside, grid, places, source_what);
+  keepUsableLevels(cells.level_of, cells.valid_percent, inside, options);
+  cells.valid_percent = {};
+  inside = {};
+  if (!aoi) cropToBounds(cells.level_of, grid, bounds);
+  if (options.min_patch_cells > 1) {
+    levels.merged_patches = mergeSmallPatches(cells.level_of, grid.rows, grid.cols, options.levels,
+                                              options.min_patch_cells);
+  }
+  levels.code = std::move(cells.level_of);
+  levels.thresholds = std::move(thresholds);
+  return levels;
+}
+
+grid::TaskMap emptyTaskMap(const TargetGrid& grid, int levels) {
+  grid::TaskMap map(grid.rows, grid.cols, levels);
   map.geo().crs_wkt = grid.wkt;
   map.geo().crs_definition = grid.definition;
   map.geo().origin_x = grid.min_x;
   map.geo().origin_y = grid.max_y;
   map.geo().cell_size = grid.cell;
-  // Final codes are settled here first (in the levels' buffer), and copied into the map only
-  // once the start and the stations are known (the map refuses a task cell under its start).
-  std::vector<std::uint8_t>& code = level_of;
+  return map;
+}
 
-  // -- Obstacles.
+void burnObstacles(std::vector<std::uint8_t>& code, const TaskMapOptions& options,
+                   const TargetGrid& grid) {
   for (const std::string& path : options.obstacles) {
     Geometries geometries = readGeometries(path, path, grid.srs);
     std::vector<std::unique_ptr<OGRGeometry>> buffered;
@@ -565,114 +697,150 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
       }
     }
     const std::vector<std::uint8_t> mask = rasterize(burn, grid, true, path);
-    for (std::size_t c = 0; c < grid_cells; ++c) {
+    for (std::size_t c = 0; c < cellCount(grid); ++c) {
       if (mask[c]) code[c] = grid::TaskMap::kObstacleCode;
     }
   }
+}
 
-  // -- Stations and start. They take their cell out of the task area.
-  auto placeLonLat = [&](LonLat p) { return map.geo().cellAt(projected(p)); };
-  auto checkPlace = [&](grid::Cell cell, const std::string& what, const std::string& hint = "") {
-    if (!map.inBounds(cell)) {
-      throw InputError(what + ": outside the task-map grid (" + std::to_string(map.rows()) + " x " +
-                       std::to_string(map.cols()) + " cells) and more than " +
-                       number(kMaxPlaceDistanceM) + " m from the area; place it nearer" + hint);
+// A station or the start takes its cell out of the task area.
+void claimPlaceCell(const grid::TaskMap& map, std::vector<std::uint8_t>& code, grid::Cell cell,
+                    const std::string& what, const std::string& hint) {
+  if (!map.inBounds(cell)) {
+    throw InputError(what + ": outside the task-map grid (" + std::to_string(map.rows()) + " x " +
+                     std::to_string(map.cols()) + " cells) and more than " +
+                     number(kMaxPlaceDistanceM) + " m from the area; place it nearer" + hint);
+  }
+  if (code[map.index(cell)] == grid::TaskMap::kObstacleCode) {
+    throw InputError(what + ": on an obstacle cell (row " + std::to_string(cell.row) + ", col " +
+                     std::to_string(cell.col) + "); move it off the obstacle");
+  }
+  code[map.index(cell)] = 0;
+}
+
+// A point given as LAT,LON lands far away; when the swapped pair falls on the grid, say so.
+std::string swappedLonLatHint(const grid::TaskMap& map, OGRCoordinateTransformation* wgs84_to_grid,
+                              const std::optional<LonLat>& given) {
+  if (!given || !(std::abs(given->lon) <= 90.0)) return std::string();
+  const LonLat p = *given;
+  return map.inBounds(map.geo().cellAt(projectedPoint(wgs84_to_grid, {p.lat, p.lon})))
+             ? std::string("; swapped, ") + lonLatText({p.lat, p.lon}) +
+                   " is on the grid: give LONGITUDE,LATITUDE"
+             : std::string();
+}
+
+struct StartCell {
+  grid::Cell cell;
+  std::string source;  // for the start_source metadata
+};
+
+// The cell nearest the centre for which `eligible(index, cell)` holds; ties go to the first
+// cell in row order.
+template <typename Eligible>
+std::optional<grid::Cell> nearestCell(const grid::TaskMap& map, std::size_t cells,
+                                      double centre_row, double centre_col, Eligible&& eligible) {
+  std::optional<grid::Cell> best;
+  double best_d2 = 0;
+  for (std::size_t c = 0; c < cells; ++c) {
+    const grid::Cell cell = map.cellOf(static_cast<int>(c));
+    if (!eligible(c, cell)) continue;
+    const double d2 = (cell.row - centre_row) * (cell.row - centre_row) +
+                      (cell.col - centre_col) * (cell.col - centre_col);
+    if (!best || d2 < best_d2 - 1e-9) {
+      best = cell;
+      best_d2 = d2;
     }
-    if (code[map.index(cell)] == grid::TaskMap::kObstacleCode) {
-      throw InputError(what + ": on an obstacle cell (row " + std::to_string(cell.row) + ", col " +
-                       std::to_string(cell.col) + "); move it off the obstacle");
+  }
+  return best;
+}
+
+// No station and no start: the home base is the free (non-task, non-obstacle) cell nearest the
+// centre of the task cells (a track or a gap in the crop), so that every sortie starts close to
+// its work and a full battery reaches the whole field from it; in a grid of task cells only, the
+// grid-edge cell nearest that centre, taken out of the task area (as --start would).
+StartCell homeBase(const grid::TaskMap& map, std::vector<std::uint8_t>& code,
+                   const TargetGrid& grid) {
+  const std::size_t grid_cells = cellCount(grid);
+  double sum_row = 0, sum_col = 0, task_cells = 0;
+  for (std::size_t c = 0; c < grid_cells; ++c) {
+    if (code[c] != 0 && code[c] != grid::TaskMap::kObstacleCode) {
+      sum_row += static_cast<double>(c / grid.cols);
+      sum_col += static_cast<double>(c % grid.cols);
+      ++task_cells;
     }
-    code[map.index(cell)] = 0;
+  }
+  const double centre_row = task_cells > 0 ? sum_row / task_cells : 0.0;
+  const double centre_col = task_cells > 0 ? sum_col / task_cells : 0.0;
+  auto on_edge = [&](grid::Cell cell) {
+    return cell.row == 0 || cell.col == 0 || cell.row == grid.rows - 1 || cell.col == grid.cols - 1;
   };
-  // A point given as LAT,LON lands far away; when the swapped pair falls on the grid, say so.
-  auto lonLatHint = [&](const std::optional<LonLat>& given) {
-    if (!given || !(std::abs(given->lon) <= 90.0)) return std::string();
-    const LonLat p = *given;
-    return map.inBounds(placeLonLat({p.lat, p.lon}))
-               ? std::string("; swapped, ") + lonLatText({p.lat, p.lon}) +
-                     " is on the grid: give LONGITUDE,LATITUDE"
-               : std::string();
-  };
+  std::optional<grid::Cell> start =
+      nearestCell(map, grid_cells, centre_row, centre_col,
+                  [&](std::size_t c, grid::Cell) { return code[c] == 0; });
+  std::string source =
+      "home base: the free cell nearest the field's centre (no --start or station)";
+  if (!start) {
+    start =
+        nearestCell(map, grid_cells, centre_row, centre_col, [&](std::size_t c, grid::Cell cell) {
+          return on_edge(cell) && code[c] != grid::TaskMap::kObstacleCode;
+        });
+    source =
+        "home base: the grid-edge cell nearest the field's centre, taken out of the task (no "
+        "--start or station, and no free cell)";
+  }
+  if (!start) {
+    throw InputError("--obstacles: every cell is an obstacle; there is nothing to plan");
+  }
+  code[map.index(*start)] = 0;
+  return {*start, source};
+}
+
+struct PlacedCells {
+  StartCell start;
+  std::vector<grid::Cell> stations;  // two stations in one cell count once
+};
+
+// The stations are checked before the start, each with its LAT,LON hint.
+PlacedCells placeStationsAndStart(const grid::TaskMap& map, std::vector<std::uint8_t>& code,
+                                  const std::vector<Place>& places, const TaskMapOptions& options,
+                                  const TargetGrid& grid,
+                                  OGRCoordinateTransformation* wgs84_to_grid) {
   std::vector<std::pair<grid::Cell, std::string>> stations;
   std::vector<std::string> hints;  // per station: the LAT,LON hint of a --station
   for (const Place& place : places) {
     if (!place.station) continue;
     stations.push_back({map.geo().cellAt(place.xy), place.what});
-    hints.push_back(lonLatHint(place.given));
+    hints.push_back(swappedLonLatHint(map, wgs84_to_grid, place.given));
   }
-  std::vector<grid::Cell> station_cells;
+  PlacedCells placed;
   for (std::size_t i = 0; i < stations.size(); ++i) {
     const auto& [cell, what] = stations[i];
-    checkPlace(cell, what, hints[i]);
-    // Two stations in one cell count once.
-    if (std::find(station_cells.begin(), station_cells.end(), cell) == station_cells.end()) {
-      station_cells.push_back(cell);
+    claimPlaceCell(map, code, cell, what, hints[i]);
+    if (std::find(placed.stations.begin(), placed.stations.end(), cell) == placed.stations.end()) {
+      placed.stations.push_back(cell);
     }
   }
-  std::string start_source;
-  std::optional<grid::Cell> start;
   if (options.start) {
     const std::string what = "--start " + lonLatText(*options.start);
-    start = placeLonLat(*options.start);
-    checkPlace(*start, what, lonLatHint(options.start));
-    start_source = what;
-  } else if (!station_cells.empty()) {
-    start = station_cells.front();
-    start_source = "first charging station";
+    const grid::Cell start = map.geo().cellAt(projectedPoint(wgs84_to_grid, *options.start));
+    claimPlaceCell(map, code, start, what, swappedLonLatHint(map, wgs84_to_grid, options.start));
+    placed.start = {start, what};
+  } else if (!placed.stations.empty()) {
+    placed.start = {placed.stations.front(), "first charging station"};
   } else {
-    // No station and no start: the home base is the free (non-task, non-obstacle) cell nearest
-    // the centre of the task cells (a track or a gap in the crop), so that every sortie starts
-    // close to its work and a full battery reaches the whole field from it; in a grid of task
-    // cells only, the grid-edge cell nearest that centre, taken out of the task area (as --start
-    // would). Ties go to the first cell in row order.
-    double sum_row = 0, sum_col = 0, task_cells = 0;
-    for (std::size_t c = 0; c < grid_cells; ++c) {
-      if (code[c] != 0 && code[c] != grid::TaskMap::kObstacleCode) {
-        sum_row += static_cast<double>(c / grid.cols);
-        sum_col += static_cast<double>(c % grid.cols);
-        ++task_cells;
-      }
-    }
-    const double centre_row = task_cells > 0 ? sum_row / task_cells : 0.0;
-    const double centre_col = task_cells > 0 ? sum_col / task_cells : 0.0;
-    auto nearest = [&](auto&& eligible) {
-      std::optional<grid::Cell> best;
-      double best_d2 = 0;
-      for (std::size_t c = 0; c < grid_cells; ++c) {
-        const grid::Cell cell = map.cellOf(static_cast<int>(c));
-        if (!eligible(c, cell)) continue;
-        const double d2 = (cell.row - centre_row) * (cell.row - centre_row) +
-                          (cell.col - centre_col) * (cell.col - centre_col);
-        if (!best || d2 < best_d2 - 1e-9) {
-          best = cell;
-          best_d2 = d2;
-        }
-      }
-      return best;
-    };
-    auto on_edge = [&](grid::Cell cell) {
-      return cell.row == 0 || cell.col == 0 || cell.row == grid.rows - 1 ||
-             cell.col == grid.cols - 1;
-    };
-    start = nearest([&](std::size_t c, grid::Cell) { return code[c] == 0; });
-    start_source = "home base: the free cell nearest the field's centre (no --start or station)";
-    if (!start) {
-      start = nearest([&](std::size_t c, grid::Cell cell) {
-        return on_edge(cell) && code[c] != grid::TaskMap::kObstacleCode;
-      });
-      start_source =
-          "home base: the grid-edge cell nearest the field's centre, taken out of the task (no "
-          "--start or station, and no free cell)";
-    }
-    if (!start) {
-      throw InputError("--obstacles: every cell is an obstacle; there is nothing to plan");
-    }
-    code[map.index(*start)] = 0;
+    placed.start = homeBase(map, code, grid);
   }
-  map.setStart(*start);
-  for (grid::Cell s : station_cells) map.addStation(s);
-  std::vector<grid::CellClass> classes(options.levels + 1);
-  for (int k = 1; k <= options.levels; ++k) classes[k] = grid::CellClass::priority(k);
+  return placed;
+}
+
+// The codes go into the map only now, after the start and the stations: the map refuses a task
+// cell under its start.
+void fillTaskMap(grid::TaskMap& map, const std::vector<std::uint8_t>& code,
+                 const PlacedCells& placed, const TargetGrid& grid, int levels) {
+  map.setStart(placed.start.cell);
+  for (grid::Cell s : placed.stations) map.addStation(s);
+  std::vector<grid::CellClass> classes(levels + 1);
+  for (int k = 1; k <= levels; ++k) classes[k] = grid::CellClass::priority(k);
   for (int r = 0; r < grid.rows; ++r) {
     const std::uint8_t* row = code.data() + static_cast<std::size_t>(r) * grid.cols;
     for (int c = 0; c < grid.cols; ++c) {
@@ -681,13 +849,13 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
                                                              : classes[row[c]]);
     }
   }
-  if (map.taskCellCount() == 0) {
-    throw InputError(rasters.front().what + ": no cell is a task cell under thresholds " +
-                     joinNumbers(thresholds.values) + "; lower the thresholds or --floor");
-  }
+}
 
-  // -- Provenance: everything a later reader needs to trust or redo the map.
-  auto& meta = map.metadata();
+using Metadata = std::map<std::string, std::string>;
+
+// Provenance, part one: the files read and how their values were taken.
+void recordSources(Metadata& meta, const TaskMapOptions& options, const NamedBands& wanted,
+                   const Metadata& ccc_metadata, const RasterSource& first_raster) {
   if (options.index == ChlorophyllIndex::None) {
     recordFile(meta, "source", options.input);
     meta["source_band"] = std::to_string(options.band);
@@ -698,19 +866,25 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
       recordFile(meta, key, wanted[i].second.path);
       meta[key + "_band"] = std::to_string(wanted[i].second.band);
     }
-    meta["value"] = ccc_index
+    meta["value"] = options.index == ChlorophyllIndex::CCC
                         ? "CCC in ug/cm^2 from L2A reflectance by the SL2P LAI_Cab network (S2 "
                           "Toolbox biophysical processor), per band pixel before resampling"
                         : std::string(indexName(options.index)) +
                               " from reflectance (integers divided by 10000 unless a scale tag "
                               "is set)";
-    for (const auto& [key, text] : ccc.metadata) meta[key] = text;
+    for (const auto& [key, text] : ccc_metadata) meta[key] = text;
   }
   meta["source_size_px"] =
-      std::to_string(rasters.front().width) + "x" + std::to_string(rasters.front().height);
+      std::to_string(first_raster.width) + "x" + std::to_string(first_raster.height);
   if (options.nodata) meta["nodata_override"] = number(*options.nodata);
   if (options.scale) meta["scale_override"] = number(*options.scale);
   if (options.offset) meta["offset_override"] = number(*options.offset);
+}
+
+// Provenance, part two: every choice that shaped the grid and its levels.
+void recordChoices(Metadata& meta, const TaskMapOptions& options, const TargetGrid& grid,
+                   const Thresholds& thresholds, const std::vector<std::string>& warnings,
+                   int merged_patches, const OGRGeometry* aoi, const std::string& start_source) {
   meta["crs"] = grid.definition + (options.crs == "auto" ? " (auto: UTM zone of the area)" : "");
   meta["cell_size_m"] = number(grid.cell);
   meta["resampling"] = options.resampling == Resampling::Average    ? "average"
@@ -719,7 +893,6 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
   meta["levels"] = std::to_string(options.levels);
   meta["thresholds"] = joinNumbers(thresholds.values);
   meta["threshold_method"] = thresholds.method;
-  if (!quantile_warning.empty()) warnings.push_back(quantile_warning);
   std::string warning_text;
   for (const std::string& w : warnings) warning_text += (warning_text.empty() ? "" : "; ") + w;
   if (!warning_text.empty()) meta["warning"] = warning_text;
@@ -738,14 +911,83 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
   if (!obstacle_files.empty()) meta["obstacles"] = obstacle_files;
   meta["obstacle_buffer_m"] = number(options.obstacle_buffer);
   meta["start_source"] = start_source;
+}
+
+// Provenance, part three: what came out, per level.
+void recordCounts(grid::TaskMap& map, int levels) {
+  auto& meta = map.metadata();
   const grid::ClassCounts counts = map.counts();
-  for (int k = 1; k <= options.levels; ++k) {
+  for (int k = 1; k <= levels; ++k) {
     meta["cells_level_" + std::to_string(k)] = std::to_string(counts.per_level[k - 1]);
     meta["hectares_level_" + std::to_string(k)] = number(map.hectares(counts.per_level[k - 1]));
   }
   meta["cells_non_task"] = std::to_string(counts.non_task);
   meta["cells_obstacle"] = std::to_string(counts.obstacle);
   meta["hectares_task"] = number(map.hectares(counts.task()));
+}
+
+}  // namespace
+
+grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progress) {
+  GDALAllRegister();
+  const TaskMapOptions options = withIndexDefaults(given);
+  const bool ccc_index = options.index == ChlorophyllIndex::CCC;
+  auto report = [&](double fraction, const std::string& stage) {
+    if (progress && !progress(fraction, stage)) throw InputError("cancelled by the user");
+  };
+
+  // Cheap checks first, before any file is opened.
+  checkPlainOptions(options);
+  const NamedBands wanted = wantedBands(options);
+  std::vector<RasterSource> rasters;
+  if (!ccc_index) rasters = openRasters(wanted);
+  report(0.02, "open");
+
+  // The area in WGS84 chooses the CRS. CCC is computed on the bands' own grid, inside the AOI,
+  // and then stands for the input raster.
+  const OGRSpatialReference wgs84 = detail::wgs84LonLat();
+  const std::unique_ptr<OGRGeometry> aoi_wgs84 = readAoiWgs84(options, wgs84);
+  CccRaster ccc;  // owns the pixels under the CCC raster's dataset
+  if (ccc_index) {
+    ccc = computeCccRaster(options, aoi_wgs84.get(), [&](double done) {
+      return !progress || progress(0.02 + 0.03 * done, "ccc");
+    });
+    rasters.push_back(cccAsRaster(ccc, wanted.front().second.path, aoi_wgs84 != nullptr));
+  }
+  const OGREnvelope area_envelope = areaEnvelopeWgs84(rasters, aoi_wgs84.get(), wgs84);
+  TargetGrid grid = metricGridCrs(options, area_envelope);
+  std::vector<std::string> warnings;
+  if (auto warning = distantZoneWarning(grid, area_envelope)) warnings.push_back(*warning);
+
+  const TransformPtr wgs84_to_grid = makeTransform(wgs84, grid.srs);
+  const AreaInGrid area = areaInGrid(options, rasters, aoi_wgs84.get(), wgs84_to_grid.get(), grid);
+  const std::vector<Place> places = readPlaces(options, grid.srs, wgs84_to_grid.get());
+  snapToCells(grid, extentHoldingPlaces(area.extent, places));
+
+  const Thresholds fixed_thresholds = fixedThresholds(options);
+  CellValues cells = warpOntoGrid(options, rasters, grid, fixed_thresholds, progress);
+  report(0.86, "classify");
+  Levels levels = classifyCells(options, std::move(cells), fixed_thresholds, area.aoi.get(), grid,
+                                places, rasters.front().what);
+  if (!levels.quantile_warning.empty()) warnings.push_back(levels.quantile_warning);
+  report(0.9, "obstacles");
+
+  grid::TaskMap map = emptyTaskMap(grid, options.levels);
+  // The levels' buffer becomes the final codes, settled before any goes into the map.
+  std::vector<std::uint8_t>& code = levels.code;
+  burnObstacles(code, options, grid);
+  const PlacedCells placed =
+      placeStationsAndStart(map, code, places, options, grid, wgs84_to_grid.get());
+  fillTaskMap(map, code, placed, grid, options.levels);
+  if (map.taskCellCount() == 0) {
+    throw InputError(rasters.front().what + ": no cell is a task cell under thresholds " +
+                     joinNumbers(levels.thresholds.values) + "; lower the thresholds or --floor");
+  }
+
+  recordSources(map.metadata(), options, wanted, ccc.metadata, rasters.front());
+  recordChoices(map.metadata(), options, grid, levels.thresholds, warnings, levels.merged_patches,
+                area.aoi.get(), placed.start.source);
+  recordCounts(map, options.levels);
   report(1.0, "done");
   return map;
 }
