@@ -148,9 +148,21 @@ std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items, const grid:
   // The sprayer-off stretch flown so far (from the point where it began), held back until it
   // ends so that it can be flown as straight lines.
   std::vector<GridPoint> off_stretch;
-  const auto flyOffStretch = [&]() {
-    const std::vector<GridPoint> path =
-        settings.straight_transits ? straightenTransit(map, off_stretch) : off_stretch;
+  // `next`: the spraying leg that follows, nullptr at the sortie's end.
+  const auto flyOffStretch = [&](const RouteLeg* next) {
+    std::vector<GridPoint> path = off_stretch;
+    if (settings.straight_transits && off_stretch.size() > 2) {
+      // Two points each side are enough to see a U-turn made around the stretch's ends.
+      const std::size_t flown_before = flown.size() - 1;  // flown.back() is the stretch's start
+      const std::vector<GridPoint> before(
+          flown.begin() + flown_before - std::min<std::size_t>(2, flown_before),
+          flown.begin() + flown_before);
+      std::vector<GridPoint> after;
+      for (std::size_t v = 1; next && v < next->vertices.size() && v <= 2; ++v) {
+        after.push_back(next->vertices[v]);
+      }
+      path = flyableTransit(map, off_stretch, before, after);
+    }
     for (std::size_t v = 1; v < path.size(); ++v) waypoint(path[v]);
     off_stretch.clear();
   };
@@ -158,7 +170,7 @@ std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items, const grid:
   for (std::size_t i = sortie.first; i < sortie.last; ++i) {
     const RouteLeg& leg = legs[i];
     if (leg.spray != spraying) {
-      if (leg.spray) flyOffStretch();
+      if (leg.spray) flyOffStretch(&leg);
       items.push_back(sprayItem(settings, leg.spray));
       if (two_speeds) {
         items.push_back(speedItem(leg.spray ? settings.speed_m_s : settings.transit_speed_m_s));
@@ -172,7 +184,7 @@ std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items, const grid:
       off_stretch.insert(off_stretch.end(), from, leg.vertices.end());
     }
   }
-  flyOffStretch();
+  flyOffStretch(nullptr);
   if (spraying) items.push_back(sprayItem(settings, false));
   if (sortie.landing) {
     items.push_back(navItem(kNavLand, wgs84.cellCentre(*sortie.landing), 0));

@@ -60,6 +60,37 @@ std::vector<GridPoint> straightenTransit(const grid::TaskMap& map,
   return kept;
 }
 
+std::vector<GridPoint> flyableTransit(const grid::TaskMap& map, const std::vector<GridPoint>& path,
+                                      const std::vector<GridPoint>& before,
+                                      const std::vector<GridPoint>& after) {
+  std::vector<std::vector<GridPoint>> candidates = {path, straightenTransit(map, path)};
+  if (path.size() >= 4) {
+    // The ends' moves kept, the middle straightened.
+    std::vector<GridPoint> middle(path.begin() + 1, path.end() - 1);
+    std::vector<GridPoint> kept = {path.front()};
+    for (GridPoint p : straightenTransit(map, middle)) kept.push_back(p);
+    kept.push_back(path.back());
+    candidates.push_back(std::move(kept));
+  }
+  const auto turnsInContext = [&](const std::vector<GridPoint>& stretch) {
+    std::vector<GridPoint> flight = before;
+    flight.insert(flight.end(), stretch.begin(), stretch.end());
+    flight.insert(flight.end(), after.begin(), after.end());
+    return flownTurns(flight).manoeuvres;
+  };
+  std::size_t best = 0;
+  int best_turns = turnsInContext(candidates[0]);
+  for (std::size_t i = 1; i < candidates.size(); ++i) {
+    const int turns = turnsInContext(candidates[i]);
+    if (turns < best_turns ||
+        (turns == best_turns && candidates[i].size() < candidates[best].size())) {
+      best = i;
+      best_turns = turns;
+    }
+  }
+  return candidates[best];
+}
+
 FlownTurns flownTurns(const std::vector<GridPoint>& path) {
   // The corners: the points where the heading changes (repeated and straight-through points
   // dropped).

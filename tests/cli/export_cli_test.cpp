@@ -186,7 +186,7 @@ TEST_F(ExportCli, RouteWithRechargesBecomesOneMissionPerSortie) {
 }
 
 // The turns the missions fly, counted as the route's are: with every corner of the route flown,
-// exactly the route's count and angle.
+// exactly the route's count and angle; with straight transits no more turns.
 TEST_F(ExportCli, MissionsCountTheTurnsTheyFly) {
   write("big.map", bigFieldMapText());
   const grid::Route route = plan("big.map", "big.json");
@@ -204,7 +204,10 @@ TEST_F(ExportCli, MissionsCountTheTurnsTheyFly) {
   EXPECT_EQ(turnsLine(" --set export.straight_transits=false"),
             "turns flown: " + route_part + " degrees in all (the route: " + route_part +
                 "; a U-turn counts once)\n");
-  EXPECT_NE(turnsLine("").find("(the route: " + route_part + ";"), std::string::npos);
+  // Flown straight where it does not add a turn: never more turns than the route's.
+  const std::string straight = turnsLine("");
+  EXPECT_NE(straight.find("(the route: " + route_part + ";"), std::string::npos);
+  EXPECT_LE(std::stoi(straight.substr(13)), route.metrics.manoeuvres) << straight;
 }
 
 TEST_F(ExportCli, RouteThroughAnObstacleIsRefused) {

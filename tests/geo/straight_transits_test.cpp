@@ -47,16 +47,22 @@ TEST(StraightTransits, ALineIsBlockedByAnObstacleItCrossesGrazesOrRunsAlong) {
   EXPECT_TRUE(segmentIsClear(map, {3, 3}, {3, 3}));       // a point
 }
 
-TEST(StraightTransits, AgreesWithTheExactTestOnRandomSegments) {
-  std::mt19937 rng(7);
+// A map with obstacles scattered at random over `share` of it, the start and one task cell in
+// the top-left corner.
+grid::TaskMap randomObstacles(int rows, int cols, double share, std::mt19937& rng) {
   std::string text = "cell_size 10\n";
-  const int rows = 12, cols = 15;
-  std::bernoulli_distribution obstacle(0.12);
+  std::bernoulli_distribution obstacle(share);
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) text += r == 0 && c < 2 ? "S1"[c] : obstacle(rng) ? '#' : '.';
     text += '\n';
   }
-  const grid::TaskMap map = grid::parseMap(text, "random.map");
+  return grid::parseMap(text, "random.map");
+}
+
+TEST(StraightTransits, AgreesWithTheExactTestOnRandomSegments) {
+  std::mt19937 rng(7);
+  const int rows = 12, cols = 15;
+  const grid::TaskMap map = randomObstacles(rows, cols, 0.12, rng);
   // Leg vertices lie on multiples of half a cell (centres, edge middles and corners); a few
   // points just outside the map test the edge.
   std::uniform_int_distribution<int> half_row(-1, 2 * rows - 1), half_col(-1, 2 * cols - 1);
@@ -84,14 +90,7 @@ double polylineLength(const std::vector<GridPoint>& path) {
 
 TEST(StraightTransits, StraightenedWalksKeepTheirEndsStayClearAndGetNoLonger) {
   std::mt19937 rng(11);
-  std::string text = "cell_size 10\n";
-  const int rows = 20, cols = 20;
-  std::bernoulli_distribution obstacle(0.15);
-  for (int r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) text += r == 0 && c < 2 ? "S1"[c] : obstacle(rng) ? '#' : '.';
-    text += '\n';
-  }
-  const grid::TaskMap map = grid::parseMap(text, "walks.map");
+  const grid::TaskMap map = randomObstacles(20, 20, 0.15, rng);
   std::uniform_int_distribution<int> direction(0, 7);
   const int kDr[8] = {-1, -1, 0, 1, 1, 1, 0, -1}, kDc[8] = {0, 1, 1, 1, 0, -1, -1, -1};
   int shortened = 0;
@@ -148,6 +147,32 @@ TEST(StraightTransits, FlownTurnsCountAHeadlandUTurnOnce) {
   EXPECT_EQ(flownTurns({{0, 0}, {0, 10}, {1, 20}}).manoeuvres, 1);
   EXPECT_NEAR(flownTurns({{0, 0}, {0, 10}, {1, 20}}).degrees, 5.7106, 1e-3);
   EXPECT_DOUBLE_EQ(flownTurns({{0, 0}, {0, 4}, {1, 3}, {1, 0}}).degrees, 180);
+}
+
+TEST(StraightTransits, TheFlownTransitIsTheOneThatTurnsLeastWhereItJoinsThePasses) {
+  const grid::TaskMap map = grid::parseMap("cell_size 10\nS..1\n....\n....\n....\n", "open.map");
+  // A headland U-turn over a cell off the field: the pass east along row 1 switches off on the
+  // edge (1, 2.5), turns at (1, 3) and switches on at the corner (1.5, 2.5) on the way to the
+  // next pass west along row 2. Cut straight, the U-turn becomes three bends: kept as it is.
+  const std::vector<GridPoint> u_turn = {{1, 2.5}, {1, 3}, {1.5, 2.5}};
+  EXPECT_EQ(flyableTransit(map, u_turn, {{1, 0}}, {{2, 2}, {2, 0}}), u_turn);
+  EXPECT_EQ(flownTurns({{1, 0}, {1, 2.5}, {1, 3}, {1.5, 2.5}, {2, 2}, {2, 0}}).manoeuvres, 1);
+  EXPECT_EQ(flownTurns({{1, 0}, {1, 2.5}, {1.5, 2.5}, {2, 2}, {2, 0}}).manoeuvres, 2);
+  // A staircase to a landing flies straight.
+  const std::vector<GridPoint> stairs = {{0, 0}, {0, 1}, {1, 1}, {1, 2}, {2, 2}, {3, 3}};
+  EXPECT_EQ(flyableTransit(map, stairs, {}, {}), (std::vector<GridPoint>{{0, 0}, {3, 3}}));
+  // Between a pass east along row 0 and one west along row 3: fewer points, no more turns.
+  const std::vector<GridPoint> hop = {{0, 2.5}, {0, 3}, {1, 3}, {2, 3}, {3, 2}, {3, 1.5}};
+  const std::vector<GridPoint> flown = flyableTransit(map, hop, {{0, 0}}, {{3, 0}});
+  const auto inContext = [](std::vector<GridPoint> stretch) {
+    stretch.insert(stretch.begin(), GridPoint{0, 0});
+    stretch.push_back({3, 0});
+    return flownTurns(stretch).manoeuvres;
+  };
+  EXPECT_LE(inContext(flown), inContext(hop));
+  EXPECT_LT(flown.size(), hop.size());
+  EXPECT_EQ(flown.front(), hop.front());
+  EXPECT_EQ(flown.back(), hop.back());
 }
 
 }  // namespace
