@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
@@ -256,9 +257,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
         geo::summarizeSorties(route, map.geo().cell_size);
     // A route of one sortie would be written to the -o path itself: name it as a sortie too.
     const int sortie_count = static_cast<int>(sorties.size());
-    const std::string mission_output = sortie_count == 1
-                                           ? geo::sortieMissionPath(path("route.plan"), 1, 1)
-                                           : path("route.plan");
+    const std::string mission_output =
+        sortie_count == 1 ? geo::sortieMissionPath(path("route.plan"), 1, 1) : path("route.plan");
     std::vector<std::string> exports = {path("route.geojson"), path("route.kml"),
                                         path("route.png")};
     std::vector<std::string> missions;
@@ -275,6 +275,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     export_outputs.insert(export_outputs.end(), missions.begin(), missions.end());
     std::vector<std::string> warnings;
     std::vector<int> sortie_items;
+    std::optional<int> mission_turns;  // known when this run wrote the missions
     // Missions fly the speeds the route was planned with.
     if (route.energy_units == "si") {
       settings.export_settings.speed_m_s = settings.planner.uav.spray_speed_m_s;
@@ -303,6 +304,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
             geo::exportRoute(map, route, mission_output, export_options);
         warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
         sortie_items = result.sortie_items;
+        mission_turns = result.mission_manoeuvres;
       }
       geo::RenderOptions render;
       render.title = "hcpp run: " + route.planner;
@@ -348,8 +350,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
          << "Each sortie takes off, sprays and lands; batteries are swapped and the tank refilled "
             "between them.\n\n"
          << "| sortie | take-off (row, col) | lands | moves | sprayed cells | "
-         << (si ? "litres" : "payload") << " | flight time (min) | energy"
-         << (si ? " (Wh)" : "") << " | mission |\n|---|---|---|---|---|---|---|---|---|\n";
+         << (si ? "litres" : "payload") << " | flight time (min) | energy" << (si ? " (Wh)" : "")
+         << " | mission |\n|---|---|---|---|---|---|---|---|---|\n";
       for (std::size_t i = 0; i < sorties.size(); ++i) {
         const geo::SortieSummary& sortie = sorties[i];
         const std::vector<grid::RouteStep> steps(route.steps.begin() + sortie.first_step,
@@ -358,8 +360,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
         md << "| " << sortie.index << " | " << sortie.takeoff.row << ", " << sortie.takeoff.col
            << " | " << (sortie.landing ? "station" : "in the field") << " | " << sortie.moves
            << " | " << sortie.sprayed_cells << " | " << std::fixed << std::setprecision(1)
-           << m.sprayed_l
-           << " | " << m.flight_time_s / 60.0 << " | " << sortie.energy << " | ";
+           << m.sprayed_l << " | " << m.flight_time_s / 60.0 << " | " << sortie.energy << " | ";
         if (i < missions.size()) {
           md << "`" << fs::path(missions[i]).filename().string() << "`";
           if (i < sortie_items.size()) md << " (" << sortie_items[i] << " items)";
@@ -368,10 +369,17 @@ CommandRunner registerRunCommand(CLI::App& app) {
         }
         md << " |\n";
       }
-      md << std::fixed << std::setprecision(1) << "\nIn all: " << route.metrics.sorties << " sorties, flight time "
-         << route.metrics.flight_time_s / 60.0 << " min, " << route.metrics.sprayed_l
-         << (si ? " litres" : " payload units") << " sprayed on "
-         << std::setprecision(2) << map.hectares(route.metrics.covered) << " ha.\n\n";
+      md << std::fixed << std::setprecision(1) << "\nIn all: " << route.metrics.sorties
+         << " sorties, flight time " << route.metrics.flight_time_s / 60.0 << " min, "
+         << route.metrics.sprayed_l << (si ? " litres" : " payload units") << " sprayed on "
+         << std::setprecision(2) << map.hectares(route.metrics.covered) << " ha.";
+      if (mission_turns) {
+        md << " The missions fly " << *mission_turns << " turns (the route "
+           << route.metrics.manoeuvres
+           << "; a U-turn counts once): their sprayer-off stretches fly straight where that "
+              "turns less.";
+      }
+      md << "\n\n";
     }
     if (!flyable) {
       md << "**No mission was written: " << incompleteRouteMessage(route)
@@ -391,8 +399,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
                  << o->output_dir << "\n";
     if (route.status != grid::RouteStatus::Complete) {
       err << "hcpp run: " << incompleteRouteMessage(route)
-          << (flyable ? " (missions written: --allow-incomplete)" : "; no mission written")
-          << "\n";
+          << (flyable ? " (missions written: --allow-incomplete)" : "; no mission written") << "\n";
       if (!flyable) return kExitPlanning;
     }
     return kExitOk;

@@ -94,6 +94,7 @@ TEST_F(RunCli, FieldBoundaryOnlyGivesOneMissionPerSortieAndAnOperatorsSummary) {
   EXPECT_NE(summary.find("flight time"), std::string::npos);
   EXPECT_NE(summary.find("litres sprayed"), std::string::npos);
   EXPECT_NE(summary.find("| " + std::to_string(sorties) + " | "), std::string::npos);
+  EXPECT_NE(summary.find("The missions fly "), std::string::npos) << summary;
 }
 
 // Metres of `layer`'s sprayed lines (spray = 1) outside `boundary`, both in UTM 51N.
