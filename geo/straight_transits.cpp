@@ -65,7 +65,7 @@ std::vector<GridPoint> flyableTransit(const grid::TaskMap& map, const std::vecto
                                       const std::vector<GridPoint>& after) {
   std::vector<std::vector<GridPoint>> candidates = {path, straightenTransit(map, path)};
   if (path.size() >= 4) {
-    // The ends' moves kept, the middle straightened.
+    // The first and last straight runs kept, the middle straightened.
     std::vector<GridPoint> middle(path.begin() + 1, path.end() - 1);
     std::vector<GridPoint> kept = {path.front()};
     for (GridPoint p : straightenTransit(map, middle)) kept.push_back(p);
