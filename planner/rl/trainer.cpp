@@ -13,6 +13,7 @@
 #include "grid/route.h"
 #include "planner/coverage_bound.h"
 #include "planner/environment.h"
+#include "planner/rl/hierarchical.h"
 #include "planner/rl/agent.h"
 #include "planner/rl/model_file.h"
 #include "planner/rl/replay_buffer.h"
@@ -764,7 +765,19 @@ void Trainer::evaluate() {
   }
   Environment eval_env(*map_, request_.planner, request_.seed);
   const double tau = tauAt(t_, step_);
-  greedyRollout(eval_env, *builder_, *agent_, tau, StopCondition());
+  const int max_side = generalModelMaxSide({{"trained_for", inherited_trained_for_}});
+  if (max_side > 0) {
+    // A general model's fine-tune keeps trained_for, so `hcpp plan` flies it window by window
+    // (learned_planner.cpp); judged the same way, the model kept is the one that plans best, and
+    // never one that plans worse than the model it started from.
+    const int longest = std::max(map_->rows(), map_->cols());
+    HierarchySettings hierarchy = request_.planner.hierarchy;
+    if (longest <= max_side) hierarchy.window = longest;
+    flyHierarchically(eval_env, *builder_, *agent_, tau, hierarchy, hierarchy.window < longest,
+                      StopCondition());
+  } else {
+    greedyRollout(eval_env, *builder_, *agent_, tau, StopCondition());
+  }
   const nlohmann::json metrics =
       metricsJson(eval_env.toRoute(algorithmName(spec_.algorithm)), step_, tau);
   if (better(metrics, best_)) {

@@ -233,6 +233,39 @@ TEST(GeneralModel, InitStartsFromTheModelsWeights) {
   std::remove(tune.model_path.c_str());
 }
 
+// A fine-tune of a general model is judged as `hcpp plan` flies it (window by window, with A*'s
+// nudges where the policy stalls), so the evaluation it keeps is the route the tuned model plans,
+// and the model it started from is the first candidate.
+TEST(GeneralModel, FineTuneKeepsThePolicyThatPlansBest) {
+  const MapStream stream = smallStream();
+  const std::string base = testing::tempPath("judged_base.pt");
+  train(streamRequest(stream, 200, base), StopCondition());
+  const grid::TaskMap map = tinyMap();
+  const PlanResult before = planWith(base, map);
+  TrainRequest tune;
+  tune.map = &map;
+  tune.planner = paperSettings();
+  tune.rl = smallSettings();
+  tune.rl.training.steps = 300;
+  tune.rl.training.stop_at_bound = 0;
+  tune.algorithm = Algorithm::MoeD3qn;
+  tune.init_path = base;
+  tune.eval_every = 100;
+  tune.model_path = testing::tempPath("judged_tuned.pt");
+  const TrainResult tuned = train(tune, StopCondition());
+  const PlanResult after = planWith(tune.model_path, map);
+  EXPECT_EQ(tuned.best_evaluation.at("path_length").get<int>(), after.route.metrics.path_length);
+  EXPECT_EQ(tuned.best_evaluation.at("complete").get<bool>(),
+            after.route.status == grid::RouteStatus::Complete);
+  // Never worse than the start: complete if it was, and no longer.
+  if (before.route.status == grid::RouteStatus::Complete) {
+    EXPECT_EQ(after.route.status, grid::RouteStatus::Complete);
+    EXPECT_LE(after.route.metrics.path_length, before.route.metrics.path_length);
+  }
+  std::remove(base.c_str());
+  std::remove(tune.model_path.c_str());
+}
+
 // The policy's move with hierarchy.turn_penalty and repeat_penalty: Q traded against the turn
 // and against entering a sprayed cell.
 TEST(Hierarchy, PenalisedMoveTradesQAgainstTurnsAndRepeats) {
