@@ -604,13 +604,12 @@ TrainResult Trainer::run() {
   last_checkpoint_ = Clock::now();
   last_progress_ = Clock::now() - std::chrono::seconds(1);
   steps_started_ = Clock::now();
-  if (demos_ && step_ == 0 && updates_ == 0) pretrainOnDemonstrations();
-
   // Fine-tuning: the model it starts from is the first candidate, so the result is never a
-  // policy that evaluates worse than it.
+  // policy that evaluates worse than it. Before any update, demonstrations' included.
   if (!request_.init_path.empty() && resume_meta_.is_null() && request_.eval_every > 0) {
     evaluate();
   }
+  if (demos_ && step_ == 0 && updates_ == 0) pretrainOnDemonstrations();
 
   while (step_ < total_ && !result_.stopped_at_bound) {
     if (stop_.shouldStop()) {

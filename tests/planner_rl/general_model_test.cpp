@@ -262,6 +262,22 @@ TEST(GeneralModel, FineTuneKeepsThePolicyThatPlansBest) {
     EXPECT_EQ(after.route.status, grid::RouteStatus::Complete);
     EXPECT_LE(after.route.metrics.path_length, before.route.metrics.path_length);
   }
+  // The start is a candidate before any update, demonstrations' pretraining included: the
+  // evaluation at step 0 is of the starting weights, so a model kept from step 0 plans as the
+  // start did, and one kept from later plans no worse.
+  tune.rl.training.steps = 1;
+  tune.rl.training.demo_share = 0.25;
+  tune.rl.training.demo_pretrain = 200;
+  tune.rl.training.learning_rate = 1;
+  const TrainResult pretrained = train(tune, StopCondition());
+  const PlanResult kept = planWith(tune.model_path, map);
+  if (pretrained.best_evaluation.at("step").get<long>() == 0) {
+    EXPECT_EQ(kept.route.status, before.route.status);
+    EXPECT_EQ(kept.route.metrics.path_length, before.route.metrics.path_length);
+  } else if (before.route.status == grid::RouteStatus::Complete) {
+    EXPECT_EQ(kept.route.status, grid::RouteStatus::Complete);
+    EXPECT_LE(kept.route.metrics.path_length, before.route.metrics.path_length);
+  }
   std::remove(base.c_str());
   std::remove(tune.model_path.c_str());
 }
