@@ -7,7 +7,8 @@
 #   default maps: both scenario maps and suite maps 1001, 1003, 1004 (ALL=1: the whole suite)
 # Environment: HCPP (default build/cli/hcpp), SEEDS (default "0").
 # Prints one line per run and writes OUT_DIR/finetune.csv. A run whose tuned route is already in
-# OUT_DIR is not trained again, so an interrupted sweep picks up where it stopped.
+# OUT_DIR is not trained again, so an interrupted sweep picks up where it stopped; REPORT=1 trains
+# nothing and reports the runs that are there.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 hcpp="${HCPP:-$root/build/cli/hcpp}"
@@ -33,7 +34,9 @@ for map in "${maps[@]}"; do
     2>&1 | summary)
   for seed in "${seeds[@]}"; do
     run="$out/$name.seed$seed"
-    if [ ! -s "$run.tuned.txt" ]; then
+    if [ ! -s "$run.tuned.txt" ] && [ "${REPORT:-0}" = 1 ]; then
+      continue
+    elif [ ! -s "$run.tuned.txt" ]; then
       start=$(date +%s)
       "$hcpp" train "$map" --init general --steps 10000 --preset paper --seed "$seed" -q \
         --set training.eps_max=0.2 training.demo_share=0.25 training.demo_pretrain=500 \
