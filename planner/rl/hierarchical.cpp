@@ -296,6 +296,15 @@ class WindowFlight {
 
 }  // namespace
 
+HierarchyPlan hierarchyPlanFor(const grid::TaskMap& map, int max_side,
+                               const HierarchySettings& settings) {
+  HierarchyPlan plan{settings, false};
+  const int longest = std::max(map.rows(), map.cols());
+  if (longest <= max_side) plan.settings.window = longest;
+  plan.transits = plan.settings.window < longest;
+  return plan;
+}
+
 HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder& builder,
                                       const Agent& agent, double tau,
                                       const HierarchySettings& settings, bool transits,

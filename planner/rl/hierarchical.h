@@ -48,6 +48,17 @@ struct MovePenalties {
 int penalisedMove(const std::vector<float>& q, std::uint8_t valid_mask, int heading,
                   std::uint8_t sprayed_mask, const MovePenalties& penalties);
 
+// How a general model trained for maps up to `max_side` cells a side flies `map`: on a larger
+// map, windows of settings.window cells with A* transits; on one it was trained for, the whole
+// level is the window, as in training, and A* only nudges. The one rule for `hcpp plan` and for
+// a fine-tune's evaluations, so the two fly the same route.
+struct HierarchyPlan {
+  HierarchySettings settings;
+  bool transits = false;
+};
+HierarchyPlan hierarchyPlanFor(const grid::TaskMap& map, int max_side,
+                               const HierarchySettings& settings);
+
 // Flies `env` from its current state until every reachable task cell is covered, the episode
 // ends, or `stop` fires. `builder` must be in mode general. With `transits`, A* flies to a
 // window whenever its nearest open cell is beyond settings.policy_reach radii of the policy's

@@ -58,9 +58,9 @@ class LearnedPlanner : public Planner {
     const int max_side = generalModelMaxSide(model.meta);
     const int longest = std::max(map.rows(), map.cols());
     if (max_side > 0 && (longest > max_side || options_.beam_width == 0)) {
-      HierarchySettings hierarchy = problem.settings.hierarchy;
-      if (longest <= max_side) hierarchy.window = longest;
-      return planHierarchically(problem, builder, model, hierarchy, stop, started);
+      return planHierarchically(problem, builder, model,
+                                hierarchyPlanFor(map, max_side, problem.settings.hierarchy), stop,
+                                started);
     }
     auto flight = std::make_unique<Environment>(map, problem.settings, problem.seed);
     RolloutOutcome outcome =
@@ -125,15 +125,15 @@ class LearnedPlanner : public Planner {
 
  private:
   PlanResult planHierarchically(const PlanningProblem& problem, const ObservationBuilder& builder,
-                                const LoadedModel& model, const HierarchySettings& hierarchy,
+                                const LoadedModel& model, const HierarchyPlan& plan,
                                 const StopCondition& stop,
                                 std::chrono::steady_clock::time_point started) const {
     const std::string name = algorithmName(algorithm_);
+    const HierarchySettings& hierarchy = plan.settings;
     Environment env(*problem.map, problem.settings, problem.seed);
-    const bool windows = hierarchy.window < std::max(problem.map->rows(), problem.map->cols());
     const HierarchicalOutcome outcome =
-        flyHierarchically(env, builder, *model.agent, model.plan_tau, hierarchy, windows, stop,
-                          problem.progress);
+        flyHierarchically(env, builder, *model.agent, model.plan_tau, hierarchy, plan.transits,
+                          stop, problem.progress);
     std::vector<StepSource> sources = outcome.sources;
     const std::size_t hierarchical_steps = env.trajectory().size();
     if (options_.repair && !env.done() && !stop.shouldStop()) repairWithTsp(env, stop);
@@ -155,14 +155,14 @@ class LearnedPlanner : public Planner {
       result.route.steps[i].planner = part_index[static_cast<int>(sources[i])];
     }
     std::string note;
-    if (windows || count[1] + count[2] > 0) {
+    if (plan.transits || count[1] + count[2] > 0) {
       const auto percent = [&](int of) {
         return std::to_string(of > 0 ? (100 * count[0] + of / 2) / of : 0) + " %";
       };
       const int chosen = count[0] + count[1] + count[2];  // the steps not flown to a station
-      note = (windows ? "hierarchical (" + std::to_string(outcome.windows) + " windows of " +
-                            std::to_string(hierarchy.window) + " cells): "
-                      : std::string()) +
+      note = (plan.transits ? "hierarchical (" + std::to_string(outcome.windows) +
+                                  " windows of " + std::to_string(hierarchy.window) + " cells): "
+                            : std::string()) +
              name + " flew " + std::to_string(count[0]) + " steps (" + percent(chosen) +
              " of those not flown to a station, " + percent(chosen - outcome.station_returns) +
              " of those not flown to or from one), a* " + std::to_string(count[1]) + " (" +

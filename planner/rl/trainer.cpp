@@ -769,10 +769,8 @@ void Trainer::evaluate() {
     // A general model's fine-tune keeps trained_for, so `hcpp plan` flies it window by window
     // (learned_planner.cpp); judged the same way, the model kept is the one that plans best, and
     // never one that plans worse than the model it started from.
-    const int longest = std::max(map_->rows(), map_->cols());
-    HierarchySettings hierarchy = request_.planner.hierarchy;
-    if (longest <= max_side) hierarchy.window = longest;
-    flyHierarchically(eval_env, *builder_, *agent_, tau, hierarchy, hierarchy.window < longest,
+    const HierarchyPlan plan = hierarchyPlanFor(*map_, max_side, request_.planner.hierarchy);
+    flyHierarchically(eval_env, *builder_, *agent_, tau, plan.settings, plan.transits,
                       StopCondition());
   } else {
     greedyRollout(eval_env, *builder_, *agent_, tau, StopCondition());
