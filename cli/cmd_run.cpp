@@ -54,6 +54,7 @@ struct RunOptions {
   long steps = 0;
   std::uint64_t seed = 0;
   std::string model;
+  std::string init;
   std::string search = "greedy";
   bool no_repair = false;
   bool train = false;
@@ -84,6 +85,11 @@ CommandRunner registerRunCommand(CLI::App& app) {
       ->check(nonNegativeNumber())  // "-1" would wrap to 2^64-1 silently
       ->capture_default_str();
   cmd->add_option("--model", o->model, "Trained model to plan with (skips training)");
+  cmd->add_option("--init", o->init,
+                  "Learned algorithms: fine-tune this model on the field first, 'general' for "
+                  "the shipped one (implies --train). Fine-tuning defaults, before --config and "
+                  "--set: " +
+                      fineTuneDefaultsText());
   cmd->add_option("--search", o->search,
                   "Learned algorithms: greedy, or beam:W, a Q-guided beam search of width W")
       ->capture_default_str();
@@ -111,6 +117,14 @@ CommandRunner registerRunCommand(CLI::App& app) {
     if (o->train && !o->model.empty()) {
       throw CLI::ValidationError("--train", "--model gives the model; drop one of them");
     }
+    if (!learned && !o->init.empty()) {
+      throw CLI::ValidationError("--init", "--algo " + o->algo + " does not train");
+    }
+    if (!o->init.empty() && !o->model.empty()) {
+      throw CLI::ValidationError("--init",
+                                 "--model gives the model to plan with; drop one of them");
+    }
+    const std::string init_model = o->init.empty() ? "" : initModelPath(o->init, o->algo);
     if (!learned && o->search != "greedy") {
       throw CLI::ValidationError("--search", "--algo " + o->algo + " is not a learned planner");
     }
@@ -123,7 +137,12 @@ CommandRunner registerRunCommand(CLI::App& app) {
     AllSettings settings;
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
-    loadSettings(o->settings, registry);
+    SettingsOptions settings_options = o->settings;
+    if (!init_model.empty()) {
+      settings_options.command_defaults = fineTuneDefaults();
+      settings_options.defaults_source = "--init";
+    }
+    loadSettings(settings_options, registry);
     // One swath per cell row by default: the planner's passes are then the sprayer's.
     resolveTaskMapSettings(o->taskmap, settings.taskmap, settings.planner.uav.swath_m);
     const double cell_size = o->taskmap.settings.cell_size;
@@ -140,6 +159,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     const auto path = [&out](const std::string& name) { return (out / name).string(); };
     const std::vector<std::string> inputs = taskMapInputFiles(o->taskmap);
     refuseToOverwrite(path("taskmap.tif"), inputs);
+    if (!init_model.empty()) refuseToOverwrite(path("model.pt"), {init_model}, "--init");
     // The one resume rule (solve/resume_book.h), its book in OUT_DIR/run_state.json.
     const solve::ResumeBook book(path("run_state.json"));
     InterruptGuard interrupt_guard;
@@ -171,25 +191,38 @@ CommandRunner registerRunCommand(CLI::App& app) {
     // 2. Training.
     std::string model = o->model;
     double train_seconds = 0;
+    std::string model_origin = o->model.empty() ? "" : "given, `" + o->model + "`";
     // The shipped general model plans any field without a training run (hierarchically beyond
     // the map size it was trained on); --train or --steps asks for a model of this field.
-    if (learned && model.empty() && !o->train && o->steps == 0) {
+    if (learned && model.empty() && !o->train && o->steps == 0 && init_model.empty()) {
       model = planner::rl::shippedModelPath(planner::rl::parseAlgorithm(o->algo));
       if (!model.empty()) err << "== training: none, planning with the shipped general model\n";
+      model_origin = "the shipped general model, `" + model + "`, no training";
     }
     if (learned && model.empty()) {
       model = path("model.pt");
+      const long steps = o->steps > 0 ? o->steps : settings.rl.training.steps;
+      model_origin = "`model.pt`, " +
+                     std::string(init_model.empty() ? "trained on this field"
+                                                    : "fine-tuned on this field "
+                                                      "from `" +
+                                                          init_model + "`") +
+                     " for " + std::to_string(steps) + " steps";
       const nlohmann::json signature = {{"algo", o->algo},
                                         {"steps", o->steps},
                                         {"seed", o->seed},
+                                        {"init", init_model},
                                         {"settings", registry.toJson()}};
-      if (book.upToDate("train", signature, {taskmap_tif}, {model})) {
+      std::vector<std::string> train_inputs = {taskmap_tif};
+      if (!init_model.empty()) train_inputs.push_back(init_model);
+      if (book.upToDate("train", signature, train_inputs, {model})) {
         announce("training", true);
       } else {
         announce("training " + o->algo, false);
         planner::rl::setTorchThreads(o->threads);
         planner::rl::TrainRequest request =
             makeTrainRequest(settings, &map, taskmap_tif, o->algo, o->seed, o->steps, model);
+        request.init_path = init_model;
         request.checkpoint_path = model + ".ckpt";
         std::error_code exists_ec;
         if (fs::exists(request.checkpoint_path, exists_ec))
@@ -323,9 +356,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
        << "- input: `" << o->taskmap.input << "`\n"
        << "- task map: `taskmap.tif`, " << map.rows() << " x " << map.cols() << " cells of "
        << map.geo().cell_size << " m in " << grid::crsShortName(map.geo().crs_wkt) << "\n"
-       << "- algorithm: " << o->algo;
-    if (route.planners.size() > 1) md << " (finished by " << route.planners.back() << ")";
-    md << ", seed " << o->seed << "\n\n"
+       << "- algorithm: " << o->algo << ", seed " << o->seed << "\n";
+    if (!model_origin.empty()) md << "- model: " << model_origin << "\n";
+    md << "\n"
        << "| class | cells | hectares |\n|---|---|---|\n";
     for (int k = 1; k <= map.levels(); ++k) {
       md << "| priority " << k << " | " << counts.per_level[k - 1] << " | " << std::fixed
@@ -337,10 +370,20 @@ CommandRunner registerRunCommand(CLI::App& app) {
     printRouteMetrics(md, route);
     md << "```\n\n";
     if (route.planners.size() > 1) {
-      int by_first = 0;
-      for (const grid::RouteStep& s : route.steps) by_first += s.planner == 0;
-      md << by_first << " of " << route.steps.size() << " steps came from " << route.planners[0]
-         << ", the rest from " << route.planners.back() << ".\n\n";
+      // "station" is the environment's own flight to a station when the battery or tank runs
+      // low, in every planner's route; the others are the planner's helpers (a*, tsp).
+      std::vector<int> by_planner(route.planners.size(), 0);
+      for (const grid::RouteStep& s : route.steps) {
+        if (s.planner >= 0 && s.planner < int(by_planner.size())) ++by_planner[s.planner];
+      }
+      md << "Of the " << route.steps.size() << " steps, ";
+      for (std::size_t i = 0; i < by_planner.size(); ++i) {
+        md << (i == 0                       ? ""
+               : i + 1 == by_planner.size() ? " and "
+                                            : ", ")
+           << by_planner[i] << " came from " << route.planners[i];
+      }
+      md << ".\n\n";
     }
     if (!sorties.empty()) {
       const planner::EnergyModel model(settings.planner.energy, settings.planner.uav,

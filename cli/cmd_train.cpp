@@ -150,8 +150,8 @@ CommandRunner registerTrainCommand(CLI::App& app) {
       ->check(CLI::IsMember(planner::rl::algorithmNames()))
       ->capture_default_str();
   cmd->add_option("--steps", options->steps,
-                  "Environment steps (default: training.steps, 60000; of the checkpoint when "
-                  "resuming)")
+                  "Environment steps (default: training.steps, 60000, or 10000 with --init; of "
+                  "the checkpoint when resuming)")
       ->check(positiveNumber());
   cmd->add_option("--seed", options->seed, "Random seed")
       ->check(nonNegativeNumber())  // "-1" would wrap to 2^64-1 silently
@@ -170,7 +170,9 @@ CommandRunner registerTrainCommand(CLI::App& app) {
   cmd->add_option("--resume", options->resume, "Continue from this checkpoint");
   cmd->add_option("--init", options->init,
                   "Start from this model's weights instead of fresh ones (fine-tuning); "
-                  "'general' is the shipped general model (models/moe-d3qn-general.pt)");
+                  "'general' is the shipped general model (models/moe-d3qn-general.pt). "
+                  "Fine-tuning defaults, before --config and --set: " +
+                      fineTuneDefaultsText());
   cmd->add_option("--checkpoint", options->checkpoint,
                   "Checkpoint file (default: MODEL.ckpt), written every training.checkpoint_every "
                   "steps and on Ctrl-C");
@@ -209,7 +211,12 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     AllSettings settings;
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
-    loadSettings(options->settings, registry);
+    SettingsOptions settings_options = options->settings;
+    if (!options->init.empty()) {
+      settings_options.command_defaults = fineTuneDefaults();
+      settings_options.defaults_source = "--init";
+    }
+    loadSettings(settings_options, registry);
     if (options->field_like) {
       // Dense blocks like a real field's windows, in its units: the swath's cell size.
       planner::MapGeneratorOptions& f = stream.alternate_generator;
@@ -253,15 +260,8 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     if (!options->init.empty() && !options->resume.empty()) {
       throw CLI::ValidationError("--init", "a resumed training keeps its own weights; drop --init");
     }
-    request.init_path = options->init;
-    if (options->init == "general") {
-      request.init_path = planner::rl::shippedModelPath(request.algorithm);
-      if (request.init_path.empty()) {
-        throw CLI::ValidationError("--init", "no general model is shipped for --algo " +
-                                                 options->algo + " (there is one for moe-d3qn)");
-      }
-      refuseToOverwrite(options->output, {request.init_path}, "-o");
-    }
+    request.init_path = initModelPath(options->init, options->algo);
+    if (options->init == "general") refuseToOverwrite(options->output, {request.init_path}, "-o");
     request.eval_every = options->eval_every;
     if (!options->diagnostics.empty()) request.diagnostics_every = options->diagnostics_every;
 
@@ -322,8 +322,9 @@ CommandRunner registerTrainCommand(CLI::App& app) {
                    << std::defaultfloat;
     }
     if (result.stopped_at_bound) {
-      terminal.out << "  stopped early at step " << result.steps
-                   << ": the greedy route reached the map's coverage bound (training.stop_at_bound)\n";
+      terminal.out
+          << "  stopped early at step " << result.steps
+          << ": the greedy route reached the map's coverage bound (training.stop_at_bound)\n";
     }
     if (result.interrupted) {
       terminal.out << "  interrupted: checkpoint " << request.checkpoint_path

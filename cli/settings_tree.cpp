@@ -7,9 +7,10 @@
 namespace hcpp::cli {
 
 void addSettingsOptions(CLI::App& command, SettingsOptions& options) {
-  command.add_option("--preset", options.preset,
-                     "paper: the paper's per-cell energy model (energy.units=cells), to reproduce "
-                     "its experiments; default: the physical UAV of uav.*")
+  command
+      .add_option("--preset", options.preset,
+                  "paper: the paper's per-cell energy model (energy.units=cells), to reproduce "
+                  "its experiments; default: the physical UAV of uav.*")
       ->check(CLI::IsMember({"paper"}));
   command.add_option("--config", options.config_file,
                      "JSON settings file (see `hcpp config dump`)");
@@ -27,6 +28,9 @@ void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings
 
 void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& registry) {
   if (options.preset == "paper") registry.applyOverride("energy.units=cells", "--preset paper");
+  for (const std::string& assignment : options.command_defaults) {
+    registry.applyOverride(assignment, options.defaults_source);
+  }
   if (!options.config_file.empty()) registry.applyFile(options.config_file);
   // A bad --set is a command-line mistake (exit 1); a bad config file is a bad input (exit 2).
   for (const std::string& assignment : options.overrides) {

@@ -31,6 +31,11 @@ struct SettingsOptions {
   std::string preset;  // "" or "paper" (energy.units=cells), applied before the config file
   std::string config_file;
   std::vector<std::string> overrides;
+  // A command's own defaults for this run (KEY=VALUE), applied after the preset and before the
+  // config file, so either of those still overrides them; `defaults_source` names the option
+  // that brought them in for an error message (e.g. the fine-tune settings of --init).
+  std::vector<std::string> command_defaults;
+  std::string defaults_source;
 };
 
 // Adds --preset, --config and --set to a subcommand.
@@ -39,8 +44,8 @@ void addSettingsOptions(CLI::App& command, SettingsOptions& options);
 // Binds every section of `settings` to `registry`.
 void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings);
 
-// Defaults, then the preset, then the config file, then each --set; throws InputError naming the
-// file or option.
+// Defaults, then the preset, then the command's defaults, then the config file, then each --set;
+// throws InputError naming the file or option.
 void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& registry);
 
 // `--steps N` of compare and sensitivity is training.steps=N in the tree (after loadSettings;

@@ -1,8 +1,11 @@
 #include "cli/training_support.h"
 
+#include <CLI/CLI.hpp>
 #include <iomanip>
 #include <memory>
 #include <ostream>
+
+#include "planner/rl/model_file.h"
 
 namespace hcpp::cli {
 
@@ -21,6 +24,31 @@ planner::rl::TrainRequest makeTrainRequest(const AllSettings& settings, const gr
   request.steps = steps;
   request.model_path = model_path;
   return request;
+}
+
+const std::vector<std::string>& fineTuneDefaults() {
+  static const std::vector<std::string> kDefaults = {
+      "training.steps=10000", "training.eps_max=0.2", "training.demo_share=0.25",
+      "training.demo_pretrain=500", "training.learning_rate=3e-4"};
+  return kDefaults;
+}
+
+std::string fineTuneDefaultsText() {
+  std::string text;
+  for (const std::string& assignment : fineTuneDefaults()) {
+    text += (text.empty() ? "" : ", ") + assignment;
+  }
+  return text;
+}
+
+std::string initModelPath(const std::string& init, const std::string& algo) {
+  if (init != "general") return init;
+  const std::string shipped = planner::rl::shippedModelPath(planner::rl::parseAlgorithm(algo));
+  if (shipped.empty()) {
+    throw CLI::ValidationError("--init", "no general model is shipped for --algo " + algo +
+                                             " (there is one for moe-d3qn)");
+  }
+  return shipped;
 }
 
 std::function<void(const planner::rl::TrainProgress&)> tenthsProgress(std::ostream& err,

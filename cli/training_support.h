@@ -7,6 +7,7 @@
 #include <iosfwd>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "cli/settings_tree.h"
 #include "planner/rl/trainer.h"
@@ -17,6 +18,18 @@ planner::rl::TrainRequest makeTrainRequest(const AllSettings& settings, const gr
                                            const std::string& map_path, const std::string& algo,
                                            std::uint64_t seed, long steps,
                                            const std::string& model_path);
+
+// What a fine-tune (--init of train and run) trains with unless --config or --set say otherwise:
+// the settings docs/benchmarks.md measured ("Fine-tuning"). The training defaults are for a
+// model that starts from nothing: 60 000 steps, epsilon from 1 and a learning rate of 1e-3 would
+// spend most of the run walking the starting policy off what it already does well.
+const std::vector<std::string>& fineTuneDefaults();
+// The same as one line for --help: "training.steps=10000, training.eps_max=0.2, ...".
+std::string fineTuneDefaultsText();
+
+// `--init` as given, "general" or a model file, as the model file to start from: "general" is
+// the shipped model of `algo`; throws CLI::ValidationError when none is shipped.
+std::string initModelPath(const std::string& init, const std::string& algo);
 
 // Progress for logs as well as terminals: "0%..10%.." marks, or with `lines` one line per tenth
 // with steps/s, ETA and the best greedy efficiency so far.

@@ -49,8 +49,8 @@ TEST_F(PlanCli, SwathIsTheDefaultAndPassesAreReported) {
   EXPECT_EQ(info.exit_code, 0) << info.err;
   EXPECT_NE(info.out.find("validation           ok"), std::string::npos) << info.out;
   // The paper's preset: within 10 % of tsp's 47 moves on this map.
-  CommandResult paper = runHcppBinary("plan " + scenario("two_level.map") + " --preset paper -o " +
-                                      route);
+  CommandResult paper =
+      runHcppBinary("plan " + scenario("two_level.map") + " --preset paper -o " + route);
   ASSERT_EQ(paper.exit_code, 0) << paper.err;
   EXPECT_LE(nlohmann::json::parse(readAll(route))["metrics"]["path_length"].get<int>(), 51);
 }
@@ -71,8 +71,9 @@ TEST_F(PlanCli, MapsAboveThePlanLimitAreRefusedWithTheReason) {
 TEST_F(PlanCli, SettingsFromConfigAndSetReachTheRoute) {
   const std::string config = write("c.json", R"({"energy": {"battery_capacity": 200}})");
   const std::string route = path("route.json");
-  CommandResult r = runHcppBinary("plan " + scenario("two_level.map") + " --preset paper --config " + config +
-                                  " --set reward.cover=11 -o " + route);
+  CommandResult r =
+      runHcppBinary("plan " + scenario("two_level.map") + " --preset paper --config " + config +
+                    " --set reward.cover=11 -o " + route);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(readAll(route));
   EXPECT_EQ(j["settings"]["energy"]["battery_capacity"], 200.0);
@@ -105,8 +106,8 @@ TEST_F(PlanCli, PhysicalUnitsByDefaultAndThePaperPresetOnRequest) {
   EXPECT_NE(si.out.find(" Wh"), std::string::npos) << si.out;
   EXPECT_NE(si.out.find("flight time"), std::string::npos) << si.out;
   EXPECT_EQ(nlohmann::json::parse(readAll(route))["energy_units"], "si");
-  CommandResult paper = runHcppBinary("plan " + scenario("two_level.map") +
-                                      " --preset paper --algo tsp -o " + route);
+  CommandResult paper =
+      runHcppBinary("plan " + scenario("two_level.map") + " --preset paper --algo tsp -o " + route);
   ASSERT_EQ(paper.exit_code, 0) << paper.err;
   const nlohmann::json j = nlohmann::json::parse(readAll(route));
   EXPECT_EQ(j["energy_units"], "cells");
@@ -119,9 +120,9 @@ TEST_F(PlanCli, SameCommandTwiceGivesTheSameRouteButForTiming) {
     nlohmann::json routes[2];
     for (int run = 0; run < 2; ++run) {
       const std::string route = path(algo + std::to_string(run) + ".json");
-      const CommandResult r = runHcppBinary("plan " + scenario("three_level.map") + " --algo " +
-                                            algo + " --seed 3 --set energy.noise_sigma=0.05 -o " +
-                                            route);
+      const CommandResult r =
+          runHcppBinary("plan " + scenario("three_level.map") + " --algo " + algo +
+                        " --seed 3 --set energy.noise_sigma=0.05 -o " + route);
       ASSERT_EQ(r.exit_code, 0) << r.err;
       routes[run] = nlohmann::json::parse(readAll(route));
       ASSERT_TRUE(routes[run].contains("timing")) << algo;
@@ -138,9 +139,9 @@ TEST_F(PlanCli, TrainThenPlanTwiceGivesTheSameRoute) {
   for (int run = 0; run < 2; ++run) {
     const std::string model = path("m" + std::to_string(run) + ".pt");
     const std::string route = path("r" + std::to_string(run) + ".json");
-    const CommandResult trained =
-        runHcppBinary("train " + scenario("two_level.map") +
-                      " --preset paper --algo d3qn --steps 800 --seed 2 --threads 1 -q -o " + model);
+    const CommandResult trained = runHcppBinary(
+        "train " + scenario("two_level.map") +
+        " --preset paper --algo d3qn --steps 800 --seed 2 --threads 1 -q -o " + model);
     ASSERT_EQ(trained.exit_code, 0) << trained.err;
     const CommandResult planned =
         runHcppBinary("plan " + scenario("two_level.map") + " --preset paper --algo d3qn --model " +
@@ -150,6 +151,25 @@ TEST_F(PlanCli, TrainThenPlanTwiceGivesTheSameRoute) {
     routes[run].erase("timing");
   }
   EXPECT_EQ(routes[0], routes[1]);
+}
+
+// --init brings the fine-tune's own defaults (cli/training_support.h), and --set still beats
+// them: a quarter of every batch from tsp's tour is on (training.demo_share=0.25, where a
+// training from scratch has none), so the 7 pre-training updates asked for are run and counted,
+// all there are in a run of 50 steps (learning starts after 1000).
+TEST_F(PlanCli, FineTuneDefaultsApplyUnderTheCommandLine) {
+  const std::string model = path("tuned.pt");
+  const CommandResult tuned = runHcppBinary(
+      "train " + scenario("two_level.map") +
+      " --preset paper --init general --steps 50 --set training.demo_pretrain=7 -q -o " + model);
+  ASSERT_EQ(tuned.exit_code, 0) << tuned.err;
+  EXPECT_NE(tuned.out.find("for 50 steps"), std::string::npos) << tuned.out;
+  EXPECT_NE(tuned.out.find(", 7 updates"), std::string::npos) << tuned.out;
+  const CommandResult scratch = runHcppBinary(
+      "train " + scenario("two_level.map") +
+      " --preset paper --steps 50 --set training.demo_pretrain=7 -q -o " + path("scratch.pt"));
+  ASSERT_EQ(scratch.exit_code, 0) << scratch.err;
+  EXPECT_NE(scratch.out.find(", 0 updates"), std::string::npos) << scratch.out;
 }
 
 TEST_F(PlanCli, BadInputsExitWithOneLineAndWriteNothing) {

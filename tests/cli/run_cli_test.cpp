@@ -30,11 +30,10 @@ TEST_F(RunCli, WholeJobThenEveryStageSkippedOnARerun) {
   const int sorties = nlohmann::json::parse(readAll(out + "/route.json"))["metrics"]["sorties"];
   const std::string first_mission =
       sorties < 100 ? "route.sortie-01.plan" : "route.sortie-001.plan";  // as many digits as needed
-  for (const std::string& file : {std::string("taskmap.tif"), std::string("taskmap.qml"),
-                                 std::string("taskmap.png"), std::string("route.json"),
-                                 std::string("route.geojson"), std::string("route.kml"),
-                                 first_mission, std::string("route.png"),
-                                 std::string("summary.md")}) {
+  for (const std::string& file :
+       {std::string("taskmap.tif"), std::string("taskmap.qml"), std::string("taskmap.png"),
+        std::string("route.json"), std::string("route.geojson"), std::string("route.kml"),
+        first_mission, std::string("route.png"), std::string("summary.md")}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
   }
   const std::string summary = readAll(out + "/summary.md");
@@ -153,8 +152,8 @@ TEST_F(RunCli, NothingIsSprayedOutsideTheFieldBoundary) {
 
 TEST_F(RunCli, ATinyBatteryExitsThreeWithTheReasonAndWritesNoMission) {
   const std::string out = path("out");
-  const CommandResult r = runHcppBinary("run " + sampleArgs() +
-                                        " --algo tsp --set uav.battery_wh=20 -o " + out);
+  const CommandResult r =
+      runHcppBinary("run " + sampleArgs() + " --algo tsp --set uav.battery_wh=20 -o " + out);
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("beyond battery range"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("no mission written"), std::string::npos) << r.err;
@@ -182,12 +181,12 @@ TEST_F(RunCli, BadArguments) {
   EXPECT_NE(is_file.err.find("is a file; give a folder"), std::string::npos) << is_file.err;
   CommandResult unknown = runHcppBinary("run " + sampleArgs() + " --algo nope -o " + path("o"));
   EXPECT_EQ(unknown.exit_code, 1);
-  CommandResult model = runHcppBinary("run " + sampleArgs() + " --algo tsp --model m.pt -o " +
-                                      path("o"));
+  CommandResult model =
+      runHcppBinary("run " + sampleArgs() + " --algo tsp --model m.pt -o " + path("o"));
   EXPECT_EQ(model.exit_code, 1);
   EXPECT_NE(model.err.find("does not use a model"), std::string::npos) << model.err;
-  CommandResult search = runHcppBinary("run " + sampleArgs() + " --algo tsp --search beam:4 -o " +
-                                       path("o"));
+  CommandResult search =
+      runHcppBinary("run " + sampleArgs() + " --algo tsp --search beam:4 -o " + path("o"));
   EXPECT_EQ(search.exit_code, 1);
   EXPECT_NE(search.err.find("--search"), std::string::npos) << search.err;
   CommandResult width =
@@ -202,6 +201,15 @@ TEST_F(RunCli, BadArguments) {
                                      " --algo moe-d3qn --train --model m.pt -o " + path("o"));
   EXPECT_EQ(both.exit_code, 1);
   EXPECT_NE(both.err.find("--train"), std::string::npos) << both.err;
+  // --init fine-tunes a model of a learned planner; a classical one, --model beside it, or an
+  // algorithm with no shipped model is a usage error, before the task map is built.
+  for (const char* init : {" --algo tsp --init general", " --algo d3qn --init general",
+                           " --algo moe-d3qn --init general --model m.pt"}) {
+    CommandResult r = runHcppBinary("run " + sampleArgs() + init + " -o " + path("o3"));
+    EXPECT_EQ(r.exit_code, 1) << init;
+    EXPECT_NE(r.err.find("--init"), std::string::npos) << init << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(path("o3") + "/taskmap.tif")) << init;
+  }
   CommandResult missing = runHcppBinary("run " + path("none.tif") + " --algo tsp -o " + path("o2"));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(path("o2") + "/taskmap.tif"));
