@@ -52,6 +52,34 @@ TEST_F(RunCli, WholeJobThenEveryStageSkippedOnARerun) {
   EXPECT_NE(changed.err.find("== route (astar)"), std::string::npos) << changed.err;
 }
 
+// summary.md says which model planned: the shipped one with no training, or one fine-tuned from
+// it (--init general), and how many of the route's steps each part flew.
+TEST_F(RunCli, LearnedRunSaysWhichModelPlanned) {
+  const std::string out = path("out");
+  CommandResult shipped =
+      runHcppBinary("run " + sampleArgs() + " --preset paper --algo moe-d3qn -o " + out);
+  ASSERT_EQ(shipped.exit_code, 0) << shipped.err;
+  EXPECT_NE(shipped.err.find("== training: none"), std::string::npos) << shipped.err;
+  std::string summary = readAll(out + "/summary.md");
+  EXPECT_NE(summary.find("- model: the shipped general model"), std::string::npos) << summary;
+  EXPECT_NE(summary.find(" came from moe-d3qn"), std::string::npos) << summary;
+  EXPECT_EQ(summary.find("finished by"), std::string::npos) << summary;
+
+  CommandResult tuned =
+      runHcppBinary("run " + sampleArgs() +
+                    " --preset paper --algo moe-d3qn --init general --steps 20 --set "
+                    "training.demo_pretrain=3 -o " +
+                    out);
+  ASSERT_EQ(tuned.exit_code, 0) << tuned.err;
+  EXPECT_NE(tuned.err.find("== task map: up to date, skipped"), std::string::npos) << tuned.err;
+  EXPECT_NE(tuned.err.find("== training moe-d3qn"), std::string::npos) << tuned.err;
+  EXPECT_TRUE(std::filesystem::exists(out + "/model.pt"));
+  summary = readAll(out + "/summary.md");
+  EXPECT_NE(summary.find("- model: `model.pt`, fine-tuned on this field from"), std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("for 20 steps"), std::string::npos) << summary;
+}
+
 // What a user has: a raster and a field boundary, nothing else. The take-off point becomes the
 // home base, and every sortie gets its own mission.
 TEST_F(RunCli, FieldBoundaryOnlyGivesOneMissionPerSortieAndAnOperatorsSummary) {
