@@ -268,10 +268,12 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     planner::rl::TrainCallbacks callbacks;
     std::ostream& err = terminal.err;
     if (!options->quiet) {
-      callbacks.progress = [&err](const planner::rl::TrainProgress& p) {
+      callbacks.progress = [&err, demo_planner = settings.rl.training.demo_planner](
+                               const planner::rl::TrainProgress& p) {
         if (p.pretrain_total > 0) {
-          err << "\rpre-training on the tsp demonstrations: " << p.pretrain_updates << "/"
-              << p.pretrain_total << " updates   " << std::flush;
+          err << "\rpre-training on the " << demo_planner
+              << " demonstrations: " << p.pretrain_updates << "/" << p.pretrain_total
+              << " updates   " << std::flush;
           return;
         }
         const int width = 24;

@@ -4,6 +4,7 @@
 add_library(hcpp_planner_rl STATIC
   agent.cpp
   beam_search.cpp
+  demonstrations.cpp
   hierarchical.cpp
   learned_planner.cpp
   model_file.cpp

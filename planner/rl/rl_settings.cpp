@@ -114,7 +114,8 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
               "times the map's coverage bound (1: at the bound, where no route is shorter; 0: "
               "never)");
   r.addDouble("training.demo_share", &t.demo_share, 0, 1,
-              "share of each batch drawn from a tsp demonstration of the map, with DQfD's "
+              "share of each batch drawn from a demonstration of the map "
+              "(training.demo_planner), with DQfD's "
               "large-margin loss on it (0: no demonstrations)");
   r.addDouble("training.demo_margin", &t.demo_margin, 0, 1e6,
               "DQfD margin: how far the demonstrated move's Q must lie above the others'");
@@ -122,6 +123,10 @@ void registerRlSettings(grid::SettingsRegistry& r, RlSettings& s) {
               "weight of DQfD's margin loss beside the TD loss");
   r.addInt("training.demo_pretrain", &t.demo_pretrain, 0, 100000000,
            "with demonstrations: updates on them alone before the first environment step");
+  r.addChoice("training.demo_planner", &t.demo_planner, {"tsp", "swath"},
+              "with demonstrations: the planner whose route on each demonstration map is "
+              "demonstrated (tsp: the shortest tour; swath: straight passes, sortie breaks at "
+              "pass ends)");
   r.addInt("training.checkpoint_every", &t.checkpoint_every, 0, 2000000000,
            "environment steps between checkpoints (0: only at the end and on Ctrl-C)");
   r.addDouble("training.checkpoint_minutes", &t.checkpoint_minutes, 0, 1e6,

@@ -11,7 +11,7 @@ namespace hcpp::planner::rl {
 
 // The five deep-RL algorithms; one implementation, these select its parts.
 enum class Algorithm { Dqn, Ddqn, Dueling, D3qn, MoeD3qn };
-const std::vector<std::string>& algorithmNames();  // "dqn", "ddqn", "dueling", "d3qn", "moe-d3qn"
+const std::vector<std::string>& algorithmNames();   // "dqn", "ddqn", "dueling", "d3qn", "moe-d3qn"
 Algorithm parseAlgorithm(const std::string& name);  // throws InputError
 const char* algorithmName(Algorithm a);
 inline bool usesDoubleTarget(Algorithm a) {
@@ -41,7 +41,7 @@ struct NetworkSettings {
   // false: the earlier frames are encoded without gradients (cheaper updates; measured in
   // docs/benchmarks.md), the current frame and everything after the encoder still learn.
   bool history_gradient = true;
-  int lstm_hidden = 64;         // per direction; the state is both final hidden states, 2 x this
+  int lstm_hidden = 64;  // per direction; the state is both final hidden states, 2 x this
   // The current frame's features beside the Bi-LSTM's final states: the experts then see this
   // frame's view without it passing through the LSTM's gates (docs/algorithms.md).
   bool frame_skip = true;
@@ -75,7 +75,7 @@ struct TrainingSettings {
   int eps_unit = 1000;     // Eq. 2's n: 0 = episodes so far; > 0 = steps so far / eps_unit
   double tau_start = 2.0;  // Eq. 13 gate temperature
   double tau_min = 0.5;
-  int tau_anneal_steps = 0;      // 0 = 80 % of `steps`
+  int tau_anneal_steps = 0;  // 0 = 80 % of `steps`
   // A fine-tune (TrainRequest::init_path) holds the gate at the temperature its starting model
   // plans with: its experts were trained to that gate, and annealing afresh from tau_start would
   // first blur a gate the model has already sharpened.
@@ -89,7 +89,7 @@ struct TrainingSettings {
   // ... and wall-clock minutes between them (0: by steps only), so a slow or shared machine
   // loses at most this much to a kill (SIGKILL, power). Checkpoints never change the training.
   double checkpoint_minutes = 10.0;
-  bool parallel_target = true;   // target network's forward on a second thread during updates
+  bool parallel_target = true;  // target network's forward on a second thread during updates
   // Training ends early once a greedy evaluation is complete within this factor of the map's
   // coverage bound (1: at the bound, where no route can be shorter; 0: never).
   double stop_at_bound = 1.0;
@@ -98,9 +98,12 @@ struct TrainingSettings {
   // share of every batch is drawn from it, and on those transitions a large-margin loss
   // max_a [Q(s,a) + margin (a != a_E)] - Q(s,a_E) pushes the demonstrated move above the rest.
   double demo_share = 0.0;
-  double demo_margin = 0.8;   // l(a_E, a) of the margin loss
-  double demo_weight = 1.0;   // lambda of the margin loss beside the TD loss
-  int demo_pretrain = 1000;   // updates on demonstrations alone before the first step
+  double demo_margin = 0.8;  // l(a_E, a) of the margin loss
+  double demo_weight = 1.0;  // lambda of the margin loss beside the TD loss
+  int demo_pretrain = 1000;  // updates on demonstrations alone before the first step
+  // Whose route is demonstrated: "tsp" (the shortest tours, the paper's metric) or "swath"
+  // (straight passes with sortie breaks at pass ends, what a field's flight time rewards).
+  std::string demo_planner = "tsp";
 };
 
 struct RlSettings {

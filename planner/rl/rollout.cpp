@@ -7,6 +7,10 @@
 
 namespace hcpp::planner::rl {
 
+bool isTerminal(Termination t) {
+  return t != Termination::None && t != Termination::StepLimit && t != Termination::NoProgress;
+}
+
 std::uint8_t validMoveMask(const Environment& env) {
   std::uint8_t mask = 0;
   for (grid::Move m : grid::kAllMoves) {
@@ -117,8 +121,7 @@ void flyTspTour(Environment& env, PathFinder& paths, const std::vector<grid::Cel
   }
 }
 
-void repairWithTsp(Environment& env, const StopCondition& stop,
-                   std::vector<grid::Move>* issued) {
+void repairWithTsp(Environment& env, const StopCondition& stop, std::vector<grid::Move>* issued) {
   const grid::TaskMap& map = env.map();
   PathFinder paths(map);
   while (!env.done() && env.currentLevel() > 0 && !stop.shouldStop()) {

@@ -41,6 +41,10 @@ struct RolloutOutcome {
   int decisions = 0;
 };
 
+// Time-limit endings (T_max, N_max) are truncations: the state still has a future, so the
+// n-step target bootstraps from it. Everything else really ends the episode.
+bool isTerminal(Termination t);
+
 // Flies the greedy policy (invalid moves always masked) until the episode ends, it loops, or
 // `stop` fires.
 RolloutOutcome greedyRollout(Environment& env, const ObservationBuilder& builder,

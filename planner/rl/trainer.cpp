@@ -13,8 +13,9 @@
 #include "grid/route.h"
 #include "planner/coverage_bound.h"
 #include "planner/environment.h"
-#include "planner/rl/hierarchical.h"
 #include "planner/rl/agent.h"
+#include "planner/rl/demonstrations.h"
+#include "planner/rl/hierarchical.h"
 #include "planner/rl/model_file.h"
 #include "planner/rl/replay_buffer.h"
 #include "planner/rl/rollout.h"
@@ -24,12 +25,6 @@ namespace hcpp::planner::rl {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// Time-limit endings (T_max, N_max) are truncations: the state still has a future, so the
-// n-step target bootstraps from it. Everything else really ends the episode.
-bool isTerminal(Termination t) {
-  return t != Termination::None && t != Termination::StepLimit && t != Termination::NoProgress;
-}
 
 nlohmann::json recordJson(const EpisodeRecord& r) {
   return {{"episode", r.episode},
@@ -68,13 +63,20 @@ EpisodeRecord recordFromJson(const nlohmann::json& j) {
 nlohmann::json diagnosticJson(const DiagnosticRecord& d) {
   nlohmann::json groups = nlohmann::json::array();
   for (const auto& [name, norm] : d.grad_groups) groups.push_back({name, norm});
-  return {{"step", d.step},         {"updates", d.updates},
-          {"epsilon", d.epsilon},   {"tau", d.tau},
-          {"loss", d.loss},         {"td_abs", d.td_abs},
-          {"q_mean", d.q_mean},     {"q_abs_max", d.q_abs_max},
-          {"target_mean", d.target_mean}, {"grad_norm", d.grad_norm},
-          {"gate_entropy", d.gate_entropy}, {"usage", d.usage},
-          {"grad_groups", groups},  {"jump_share", d.jump_share}};
+  return {{"step", d.step},
+          {"updates", d.updates},
+          {"epsilon", d.epsilon},
+          {"tau", d.tau},
+          {"loss", d.loss},
+          {"td_abs", d.td_abs},
+          {"q_mean", d.q_mean},
+          {"q_abs_max", d.q_abs_max},
+          {"target_mean", d.target_mean},
+          {"grad_norm", d.grad_norm},
+          {"gate_entropy", d.gate_entropy},
+          {"usage", d.usage},
+          {"grad_groups", groups},
+          {"jump_share", d.jump_share}};
 }
 
 DiagnosticRecord diagnosticFromJson(const nlohmann::json& j) {
@@ -152,64 +154,6 @@ nlohmann::json metricsJson(const grid::Route& route, long step, double tau) {
           {"coverage_efficiency", m.coverage_efficiency},
           {"redundancy_rate", m.redundancy_rate},
           {"recharges", m.recharges}};
-}
-
-// One map DQfD demonstrates on, and the seed its episode resets with.
-struct DemoSource {
-  const grid::TaskMap* map = nullptr;
-  std::uint64_t seed = 0;
-  PlannerSettings settings;
-};
-
-// DQfD's demonstrations: the tsp tour of each source map from its episode's start, flown once in
-// a fresh environment into a replay of its own with the trainer's n-step returns and reward scale.
-std::unique_ptr<ReplayBuffer> tspDemonstrations(const std::vector<DemoSource>& sources,
-                                                const AgentSpec& spec,
-                                                const ObservationSettings& observation,
-                                                const StopCondition& stop) {
-  const TrainingSettings& t = spec.training;
-  std::vector<std::vector<grid::Move>> tours(sources.size());
-  int frames = 0;
-  for (std::size_t s = 0; s < sources.size() && !stop.shouldStop(); ++s) {
-    Environment tour(*sources[s].map, sources[s].settings, sources[s].seed);
-    tour.reset(sources[s].seed);
-    repairWithTsp(tour, StopCondition(), &tours[s]);
-    frames += static_cast<int>(tours[s].size()) + 1;
-  }
-  auto demos = std::make_unique<ReplayBuffer>(spec.shape, std::max(1, frames), spec.frames());
-  Observation obs;
-  Frame frame;
-  std::deque<PendingStep> pending;
-  std::vector<Transition> ready;
-  for (std::size_t s = 0; s < sources.size() && !stop.shouldStop(); ++s) {
-    const ObservationBuilder builder(*sources[s].map, observation);
-    Environment env(*sources[s].map, sources[s].settings, sources[s].seed);
-    env.reset(sources[s].seed);
-    const auto observe = [&] {
-      builder.build(env, obs);
-      quantise(obs, validMoveMask(env), frame);
-    };
-    observe();
-    std::int64_t current = demos->addFrame(frame, true);
-    pending.clear();
-    const std::vector<grid::Move>& moves = tours[s];
-    for (std::size_t i = 0; i < moves.size() && !env.done(); ++i) {
-      const StepResult r = env.step(moves[i]);
-      observe();
-      const std::int64_t next = demos->addFrame(frame, false);
-      pending.push_back({current, static_cast<int>(moves[i]), r.reward * t.reward_scale});
-      ready.clear();
-      takeReadyTransitions(pending, next, t.n_step, t.gamma, r.done,
-                           r.done && isTerminal(r.termination), ready);
-      for (const Transition& one : ready) demos->addTransition(one);
-      current = next;
-    }
-  }
-  if (demos->size() == 0 && !stop.shouldStop()) {
-    throw PlanningError("training.demo_share: the tsp planner found no move to demonstrate on "
-                        "this map");
-  }
-  return demos;
 }
 
 // What identifies a stream of training maps (its checkpoint must resume on the same one).
@@ -425,10 +369,9 @@ Trainer::Trainer(const TrainRequest& request, const StopCondition& stop,
   replay_ = std::make_unique<ReplayBuffer>(spec_.shape, t_.replay_capacity, spec_.frames());
   if (t_.demo_share > 0) makeDemonstrations();
   if (stream_) makeValidationMaps();
-  demo_count_ =
-      demos_ ? std::clamp(static_cast<int>(std::lround(t_.demo_share * t_.batch_size)), 1,
-                          t_.batch_size)
-             : 0;
+  demo_count_ = demos_ ? std::clamp(static_cast<int>(std::lround(t_.demo_share * t_.batch_size)), 1,
+                                    t_.batch_size)
+                       : 0;
   rng_.seed(request_.seed * 0x9E3779B97F4A7C15ull + 1);
   total_ = t_.steps;
   reachable_ = reachableTaskCells(*env_);
@@ -514,7 +457,7 @@ void Trainer::makeDemonstrations() {
   } else {
     sources.push_back({map_, request_.seed, request_.planner});
   }
-  demos_ = tspDemonstrations(sources, spec_, observation_, stop_);
+  demos_ = demonstrations(sources, spec_, observation_, stop_);
 }
 
 void Trainer::makeValidationMaps() {

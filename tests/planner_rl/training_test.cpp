@@ -11,8 +11,10 @@
 #include <filesystem>
 #include <random>
 
-#include "grid/errors.h"
 #include "../planner/paper_settings.h"
+#include "grid/errors.h"
+#include "planner/map_generator.h"
+#include "planner/rl/demonstrations.h"
 #include "planner/rl/learned_planner.h"
 #include "planner/rl/model_file.h"
 #include "planner/rl/rl_settings.h"
@@ -121,12 +123,52 @@ TEST(Training, TspDemonstrationsGiveACompleteRouteBeforeTraining) {
     EXPECT_EQ(result.steps, steps);
     EXPECT_GE(result.updates, request.rl.training.demo_pretrain);
     const PlanResult learned = planWith(algorithmName(algorithm), model, map);
-    EXPECT_EQ(learned.status, PlanStatus::Complete) << algorithmName(algorithm) << ": "
-                                                   << learned.message;
+    EXPECT_EQ(learned.status, PlanStatus::Complete)
+        << algorithmName(algorithm) << ": " << learned.message;
     const ValidationReport report = validateRoute(map, learned.route, paperSettings());
     EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
     std::remove(model.c_str());
   }
+}
+
+// training.demo_planner=swath demonstrates swath's whole route. On a patch of a field in the
+// physical units it takes several sorties, whose breaks swath flies itself at pass ends, and the
+// replay follows every step of it: those moves issued, the environment's own station trips left
+// to the environment. The transitions are the moves issued, so fewer than the route's steps.
+TEST(Training, SwathDemonstrationsFollowTheWholeRoute) {
+  MapGeneratorOptions patch;
+  patch.solid = true;
+  patch.min_size = patch.max_size = 20;
+  patch.cell_size = 11;
+  const grid::TaskMap map = generatePaperLikeMap(patch, 4);
+  const PlannerSettings physical;  // the default UAV, energy.units si
+  PlanningProblem problem;
+  problem.map = &map;
+  problem.settings = physical;
+  const PlanResult swath = makePlanner("swath")->plan(problem, StopCondition());
+  ASSERT_EQ(swath.status, PlanStatus::Complete) << swath.message;
+  ASSERT_GT(swath.route.metrics.sorties, 1);
+
+  const ObservationSettings observation;
+  AgentSpec spec;
+  spec.algorithm = Algorithm::D3qn;
+  spec.training = smallSettings().training;
+  spec.shape = ObservationBuilder(map, observation).shape();
+  const std::vector<DemoSource> sources = {{&map, 0, physical}};
+  std::vector<std::size_t> replayed;
+  spec.training.demo_planner = "swath";
+  const auto demos = demonstrations(sources, spec, observation, StopCondition(), &replayed);
+  ASSERT_EQ(replayed.size(), 1u);
+  EXPECT_EQ(replayed[0], swath.route.steps.size());
+  EXPECT_GT(demos->size(), 0);
+  EXPECT_LE(static_cast<std::size_t>(demos->size()), swath.route.steps.size());
+
+  // tsp's tour, replayed as the moves it issued, is followed to its end too.
+  spec.training.demo_planner = "tsp";
+  replayed.clear();
+  EXPECT_GT(demonstrations(sources, spec, observation, StopCondition(), &replayed)->size(), 0);
+  ASSERT_EQ(replayed.size(), 1u);
+  EXPECT_GT(replayed[0], 0u);
 }
 
 TEST(Training, StopsEarlyWhenTheGreedyRouteReachesTheBound) {
@@ -269,8 +311,8 @@ TEST(Training, ResumeContinuesCountersAndSchedules) {
   TrainRequest wrong = tinyRequest(other, Algorithm::MoeD3qn, 1200, testing::tempPath("w.pt"));
   wrong.resume_path = first.checkpoint_path;
   EXPECT_THROW(train(wrong, StopCondition()), InputError);
-  for (const std::string& p : {full.model_path, first.model_path, first.checkpoint_path,
-                               second.model_path}) {
+  for (const std::string& p :
+       {full.model_path, first.model_path, first.checkpoint_path, second.model_path}) {
     std::remove(p.c_str());
   }
 }
@@ -305,8 +347,8 @@ TEST_P(LearnedConformance, RoutesPassTheValidator) {
   // A model for another algorithm or another map shape is refused.
   const std::string other = GetParam() == "dqn" ? "ddqn" : "dqn";
   EXPECT_THROW(planWith(other, model, map), InputError);
-  const grid::TaskMap bigger = grid::parseMap("B.1..1\n.1....\n2.....\n......\n......\n.....2\n",
-                                              "bigger.map");
+  const grid::TaskMap bigger =
+      grid::parseMap("B.1..1\n.1....\n2.....\n......\n......\n.....2\n", "bigger.map");
   EXPECT_THROW(planWith(GetParam(), model, bigger), InputError);
   std::remove(model.c_str());
 }
