@@ -223,7 +223,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
         planner::rl::TrainRequest request =
             makeTrainRequest(settings, &map, taskmap_tif, o->algo, o->seed, o->steps, model);
         request.init_path = init_model;
-        if (!init_model.empty()) request.eval_every = kFineTuneEvalEvery;
+        if (!init_model.empty()) request.eval_every = fineTuneEvalEvery(map);
         request.checkpoint_path = model + ".ckpt";
         std::error_code exists_ec;
         if (fs::exists(request.checkpoint_path, exists_ec))

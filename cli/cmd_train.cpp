@@ -183,9 +183,8 @@ CommandRunner registerTrainCommand(CLI::App& app) {
       ->check(CLI::IsMember({"cpu", "cuda"}))
       ->capture_default_str();
   cmd->add_option("--eval-every", options->eval_every,
-                  "Steps between greedy evaluations (" + std::to_string(kFineTuneEvalEvery) +
-                      " with --init); the best evaluated policy is saved (0: save the last "
-                      "policy)")
+                  "Steps between greedy evaluations (with --init on a map up to 24 cells a "
+                  "side: 500); the best evaluated policy is saved (0: save the last policy)")
       ->check(nonNegativeNumber())
       ->capture_default_str();
   cmd->add_flag("-q,--quiet", options->quiet, "No progress bar");
@@ -264,8 +263,8 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     request.init_path = initModelPath(options->init, options->algo);
     if (options->init == "general") refuseToOverwrite(options->output, {request.init_path}, "-o");
     request.eval_every = options->eval_every;
-    if (!options->init.empty() && cmd->count("--eval-every") == 0) {
-      request.eval_every = kFineTuneEvalEvery;
+    if (!options->init.empty() && map && cmd->count("--eval-every") == 0) {
+      request.eval_every = fineTuneEvalEvery(*map);
     }
     if (!options->diagnostics.empty()) request.diagnostics_every = options->diagnostics_every;
 

@@ -1,6 +1,7 @@
 #include "cli/training_support.h"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <iomanip>
 #include <memory>
 #include <ostream>
@@ -39,6 +40,11 @@ std::string fineTuneDefaultsText() {
     text += (text.empty() ? "" : ", ") + assignment;
   }
   return text;
+}
+
+int fineTuneEvalEvery(const grid::TaskMap& map) {
+  constexpr int kPaperScaleSide = 24;
+  return std::max(map.rows(), map.cols()) <= kPaperScaleSide ? 500 : 2000;
 }
 
 std::string initModelPath(const std::string& init, const std::string& algo) {

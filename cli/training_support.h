@@ -26,11 +26,13 @@ planner::rl::TrainRequest makeTrainRequest(const AllSettings& settings, const gr
 const std::vector<std::string>& fineTuneDefaults();
 // The same as one line for --help: "training.steps=10000, training.eps_max=0.2, ...".
 std::string fineTuneDefaultsText();
-// A fine-tune's steps between greedy evaluations (--eval-every), where a training from scratch
-// has 2000. A fine-tune's best policy is often one it passes through between two of those:
-// every 500 steps found 135 steps on an unseen map where every 2000 kept the start's 154
-// (docs/benchmarks.md), for about a second more per 10 000 steps on a paper-scale map.
-inline constexpr int kFineTuneEvalEvery = 500;
+// A fine-tune's steps between greedy evaluations (--eval-every) on one map: 500 on a map up to
+// 24 cells a side (the shipped model's trained_for, where an evaluation takes well under a
+// second), else the 2000 of a training from scratch (a field-scale evaluation plans the whole
+// field, seconds each). A fine-tune's best policy is often one it passes through between two
+// evaluations: every 500 steps found 135 steps on an unseen map where every 2000 kept the
+// start's 154 (docs/benchmarks.md). The evaluations do not touch the training.
+int fineTuneEvalEvery(const grid::TaskMap& map);
 
 // `--init` as given, "general" or a model file, as the model file to start from: "general" is
 // the shipped model of `algo`; throws CLI::ValidationError when none is shipped.

@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "cli/training_support.h"
 #include "cli_test_util.h"
+#include "grid/map_format.h"
 
 namespace hcpp::testing {
 namespace {
@@ -170,6 +172,17 @@ TEST_F(PlanCli, FineTuneDefaultsApplyUnderTheCommandLine) {
       " --preset paper --steps 50 --set training.demo_pretrain=7 -q -o " + path("scratch.pt"));
   ASSERT_EQ(scratch.exit_code, 0) << scratch.err;
   EXPECT_NE(scratch.out.find(", 0 updates"), std::string::npos) << scratch.out;
+}
+
+// A fine-tune evaluates every 500 steps where an evaluation is cheap, on a map the shipped
+// model flies whole (up to 24 cells a side), and every 2000 on anything larger, where each
+// evaluation plans the whole field.
+TEST(FineTuneEvaluations, OftenOnlyWhereTheyAreCheap) {
+  const auto row = [](int cells) {
+    return grid::parseMap("B" + std::string(cells - 1, '1') + "\n", "row.map");
+  };
+  EXPECT_EQ(cli::fineTuneEvalEvery(row(24)), 500);
+  EXPECT_EQ(cli::fineTuneEvalEvery(row(25)), 2000);
 }
 
 TEST_F(PlanCli, BadInputsExitWithOneLineAndWriteNothing) {
