@@ -13,11 +13,11 @@ namespace hcpp::planner::rl {
 
 namespace {
 
-// A planner's route from the episode's start: the moves, and (for a whole planned route) the
-// cell each step enters, which the replay checks it follows. tsp's issued moves need no check.
+// A planner's route from the episode's start: tsp's tour as the moves it issued, or another
+// planner's whole route, replayed by replayRoute.
 struct DemoRoute {
-  std::vector<grid::Cell> cells;
-  std::vector<int> moves;
+  std::vector<grid::Move> issued;
+  std::vector<grid::RouteStep> steps;
 };
 
 DemoRoute demoRoute(const DemoSource& source, const std::string& planner) {
@@ -25,24 +25,38 @@ DemoRoute demoRoute(const DemoSource& source, const std::string& planner) {
   if (planner == "tsp") {
     Environment tour(*source.map, source.settings, source.seed);
     tour.reset(source.seed);
-    std::vector<grid::Move> issued;
-    repairWithTsp(tour, StopCondition(), &issued);
-    for (grid::Move m : issued) route.moves.push_back(static_cast<int>(m));
-    return route;  // replayed move by move, no cells to check
+    repairWithTsp(tour, StopCondition(), &route.issued);
+    return route;
   }
   PlanningProblem problem;
   problem.map = source.map;
   problem.settings = source.settings;
   problem.seed = source.seed;
-  const PlanResult planned = makePlanner(planner)->plan(problem, StopCondition());
-  for (const grid::RouteStep& step : planned.route.steps) {
-    route.cells.push_back(step.cell);
-    route.moves.push_back(static_cast<int>(step.move));
-  }
+  route.steps = makePlanner(planner)->plan(problem, StopCondition()).route.steps;
   return route;
 }
 
 }  // namespace
+
+std::size_t replayRoute(Environment& env, const std::vector<grid::RouteStep>& route,
+                        const std::function<void(grid::Move, const StepResult&)>& on_step) {
+  const std::vector<grid::RouteStep>& flown = env.trajectory();
+  const std::size_t start = flown.size();
+  std::size_t followed = 0;
+  for (std::size_t i = 0; i < route.size() && !env.done(); ++i) {
+    if (start + i < flown.size()) continue;  // the environment flew this step: a station trip
+    const StepResult result = env.step(route[i].move);
+    std::size_t same = i;
+    while (start + same < flown.size() && same < route.size() &&
+           flown[start + same].cell == route[same].cell) {
+      ++same;
+    }
+    if (start + same < flown.size()) break;  // off the route: the rest would not be its moves
+    followed = same;
+    on_step(route[i].move, result);
+  }
+  return followed;
+}
 
 std::unique_ptr<ReplayBuffer> demonstrations(const std::vector<DemoSource>& sources,
                                              const AgentSpec& spec,
@@ -54,7 +68,7 @@ std::unique_ptr<ReplayBuffer> demonstrations(const std::vector<DemoSource>& sour
   int frames = 0;
   for (std::size_t s = 0; s < sources.size() && !stop.shouldStop(); ++s) {
     tours[s] = demoRoute(sources[s], t.demo_planner);
-    frames += static_cast<int>(tours[s].moves.size()) + 1;
+    frames += static_cast<int>(tours[s].issued.size() + tours[s].steps.size()) + 1;
   }
   auto demos = std::make_unique<ReplayBuffer>(spec.shape, std::max(1, frames), spec.frames());
   Observation obs;
@@ -72,23 +86,7 @@ std::unique_ptr<ReplayBuffer> demonstrations(const std::vector<DemoSource>& sour
     observe();
     std::int64_t current = demos->addFrame(frame, true);
     pending.clear();
-    const DemoRoute& tour = tours[s];
-    const bool checked = !tour.cells.empty();
-    const std::vector<grid::RouteStep>& flown = env.trajectory();
-    std::size_t followed = 0;
-    for (std::size_t i = 0; i < tour.moves.size() && !env.done(); ++i) {
-      if (checked && i < flown.size()) continue;  // the environment flew this step: a station trip
-      const grid::Move move = static_cast<grid::Move>(tour.moves[i]);
-      const StepResult r = env.step(move);
-      if (checked) {
-        const std::size_t end = std::min(flown.size(), tour.cells.size());
-        std::size_t same = i;
-        while (same < end && flown[same].cell == tour.cells[same]) ++same;
-        if (same < flown.size()) break;  // off the route: the rest would not be its moves
-        followed = same;
-      } else {
-        followed = i + 1;
-      }
+    const auto record = [&](grid::Move move, const StepResult& r) {
       observe();
       const std::int64_t next = demos->addFrame(frame, false);
       pending.push_back({current, static_cast<int>(move), r.reward * t.reward_scale});
@@ -97,6 +95,14 @@ std::unique_ptr<ReplayBuffer> demonstrations(const std::vector<DemoSource>& sour
                            r.done && isTerminal(r.termination), ready);
       for (const Transition& one : ready) demos->addTransition(one);
       current = next;
+    };
+    std::size_t followed = 0;
+    if (tours[s].steps.empty()) {
+      for (std::size_t i = 0; i < tours[s].issued.size() && !env.done(); ++i, ++followed) {
+        record(tours[s].issued[i], env.step(tours[s].issued[i]));
+      }
+    } else {
+      followed = replayRoute(env, tours[s].steps, record);
     }
     if (replayed) replayed->push_back(followed);
   }

@@ -13,6 +13,7 @@
 
 #include "../planner/paper_settings.h"
 #include "grid/errors.h"
+#include "grid/map_format.h"
 #include "planner/map_generator.h"
 #include "planner/rl/demonstrations.h"
 #include "planner/rl/learned_planner.h"
@@ -131,10 +132,37 @@ TEST(Training, TspDemonstrationsGiveACompleteRouteBeforeTraining) {
   }
 }
 
+// A whole planned route is replayed as it was flown, station trips included: astar's route on a
+// map with recharges, flown again in a fresh environment, enters the same cells in the same
+// order and ends the episode.
+TEST(Training, ReplayFliesAPlannedRouteCellForCell) {
+  const grid::TaskMap map =
+      grid::readMapFile(std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/three_level.map");
+  PlanningProblem problem;
+  problem.map = &map;
+  problem.settings = paperSettings();
+  const PlanResult astar = makePlanner("astar")->plan(problem, StopCondition());
+  ASSERT_EQ(astar.status, PlanStatus::Complete) << astar.message;
+  const std::vector<grid::RouteStep>& steps = astar.route.steps;
+  const auto trips = std::count_if(steps.begin(), steps.end(),
+                                   [](const grid::RouteStep& s) { return s.to_station; });
+  ASSERT_GT(trips, 0);
+  Environment env(map, problem.settings, 0);
+  std::size_t issued = 0;
+  EXPECT_EQ(replayRoute(env, steps, [&](grid::Move, const StepResult&) { ++issued; }),
+            steps.size());
+  EXPECT_LE(issued, steps.size());
+  ASSERT_EQ(env.trajectory().size(), steps.size());
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    EXPECT_EQ(env.trajectory()[i].cell, steps[i].cell) << "step " << i;
+  }
+  EXPECT_TRUE(env.done());
+}
+
 // training.demo_planner=swath demonstrates swath's whole route. On a patch of a field in the
 // physical units it takes several sorties, whose breaks swath flies itself at pass ends, and the
-// replay follows every step of it: those moves issued, the environment's own station trips left
-// to the environment. The transitions are the moves issued, so fewer than the route's steps.
+// replay follows every step of it. The transitions are the moves the replay issued, so no more
+// than the route's steps.
 TEST(Training, SwathDemonstrationsFollowTheWholeRoute) {
   MapGeneratorOptions patch;
   patch.solid = true;
