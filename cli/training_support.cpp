@@ -2,10 +2,12 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <filesystem>
 #include <iomanip>
 #include <memory>
 #include <ostream>
 
+#include "grid/errors.h"
 #include "planner/rl/model_file.h"
 
 namespace hcpp::cli {
@@ -48,7 +50,15 @@ int fineTuneEvalEvery(const grid::TaskMap& map) {
 }
 
 std::string initModelPath(const std::string& init, const std::string& algo) {
-  if (init != "general") return init;
+  if (init.empty()) return init;
+  if (init != "general") {
+    // Before the work, not after a task-map stage: a mistyped file must cost nothing.
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(init, ec)) {
+      throw InputError("--init " + init + ": file not found (a model file, or 'general')");
+    }
+    return init;
+  }
   const std::string shipped = planner::rl::shippedModelPath(planner::rl::parseAlgorithm(algo));
   if (shipped.empty()) {
     throw CLI::ValidationError("--init", "no general model is shipped for --algo " + algo +

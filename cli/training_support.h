@@ -34,8 +34,9 @@ std::string fineTuneDefaultsText();
 // start's 154 (docs/benchmarks.md). The evaluations do not touch the training.
 int fineTuneEvalEvery(const grid::TaskMap& map);
 
-// `--init` as given, "general" or a model file, as the model file to start from: "general" is
-// the shipped model of `algo`; throws CLI::ValidationError when none is shipped.
+// `--init` as given ("" for none), "general" or a model file, as the model file to start from:
+// "general" is the shipped model of `algo`. Throws CLI::ValidationError when none is shipped
+// and InputError when the file is not there.
 std::string initModelPath(const std::string& init, const std::string& algo);
 
 // Progress for logs as well as terminals: "0%..10%.." marks, or with `lines` one line per tenth

@@ -238,6 +238,11 @@ TEST_F(RunCli, BadArguments) {
     EXPECT_NE(r.err.find("--init"), std::string::npos) << init << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(path("o3") + "/taskmap.tif")) << init;
   }
+  CommandResult no_init = runHcppBinary("run " + sampleArgs() + " --algo moe-d3qn --init " +
+                                        path("none.pt") + " -o " + path("o4"));
+  EXPECT_EQ(no_init.exit_code, 2);
+  EXPECT_NE(no_init.err.find("none.pt: file not found"), std::string::npos) << no_init.err;
+  EXPECT_FALSE(std::filesystem::exists(path("o4") + "/taskmap.tif"));
   CommandResult missing = runHcppBinary("run " + path("none.tif") + " --algo tsp -o " + path("o2"));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(path("o2") + "/taskmap.tif"));
