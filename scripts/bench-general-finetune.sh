@@ -5,7 +5,9 @@
 #
 # Usage: scripts/bench-general-finetune.sh [OUT_DIR] [MAP...]
 #   default maps: both scenario maps and suite maps 1001, 1003, 1004 (ALL=1: the whole suite)
-# Environment: HCPP (default build/cli/hcpp), SEEDS (default "0").
+# Environment: HCPP (default build/cli/hcpp), SEEDS (default "0"), EVAL_EVERY (default: the
+# fine-tune's own, 500 on these maps; the CSVs in docs/data/general/ up to the eleventh session
+# and finetune-unseen-seed0.csv were made with 2000, EVAL_EVERY=2000 reproduces them).
 # Prints one line per run and writes OUT_DIR/finetune.csv. A run whose tuned route is already in
 # OUT_DIR is not trained again, so an interrupted sweep picks up where it stopped; REPORT=1 trains
 # nothing and reports the runs that are there.
@@ -23,6 +25,8 @@ elif [ ${#maps[@]} -eq 0 ]; then
         "$s/suite/map-1004.map")
 fi
 seeds=(${SEEDS:-0})
+eval_args=()
+[ -n "${EVAL_EVERY:-}" ] && eval_args=(--eval-every "$EVAL_EVERY")
 mkdir -p "$out"
 # "path length N" and "status complete|..." of an `hcpp plan` summary, as "N complete".
 summary() { awk '/path length/ {n=$3} /^  status/ {st=$2} END {print n, st}'; }
@@ -39,6 +43,7 @@ for map in "${maps[@]}"; do
     elif [ ! -s "$run.tuned.txt" ]; then
       start=$(date +%s)
       "$hcpp" train "$map" --init general --steps 10000 --preset paper --seed "$seed" -q \
+        "${eval_args[@]}" \
         --set training.eps_max=0.2 training.demo_share=0.25 training.demo_pretrain=500 \
         training.learning_rate=3e-4 -o "$run.pt" >"$run.train.txt" 2>&1
       echo "$(( $(date +%s) - start ))" >"$run.seconds"
