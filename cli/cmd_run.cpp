@@ -137,12 +137,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     AllSettings settings;
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
-    SettingsOptions settings_options = o->settings;
-    if (!init_model.empty()) {
-      settings_options.command_defaults = fineTuneDefaults();
-      settings_options.defaults_source = "--init";
-    }
-    loadSettings(settings_options, registry);
+    loadSettings(withFineTuneDefaults(o->settings, init_model), registry);
     // One swath per cell row by default: the planner's passes are then the sprayer's.
     resolveTaskMapSettings(o->taskmap, settings.taskmap, settings.planner.uav.swath_m);
     const double cell_size = o->taskmap.settings.cell_size;

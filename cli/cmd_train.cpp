@@ -211,12 +211,7 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     AllSettings settings;
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
-    SettingsOptions settings_options = options->settings;
-    if (!options->init.empty()) {
-      settings_options.command_defaults = fineTuneDefaults();
-      settings_options.defaults_source = "--init";
-    }
-    loadSettings(settings_options, registry);
+    loadSettings(withFineTuneDefaults(options->settings, options->init), registry);
     if (options->field_like) {
       // Dense blocks like a real field's windows, in its units: the swath's cell size.
       planner::MapGeneratorOptions& f = stream.alternate_generator;

@@ -36,6 +36,14 @@ const std::vector<std::string>& fineTuneDefaults() {
   return kDefaults;
 }
 
+SettingsOptions withFineTuneDefaults(SettingsOptions settings, const std::string& init) {
+  if (!init.empty()) {
+    settings.command_defaults = fineTuneDefaults();
+    settings.defaults_source = "--init";
+  }
+  return settings;
+}
+
 std::string fineTuneDefaultsText() {
   std::string text;
   for (const std::string& assignment : fineTuneDefaults()) {

@@ -24,6 +24,8 @@ planner::rl::TrainRequest makeTrainRequest(const AllSettings& settings, const gr
 // model that starts from nothing: 60 000 steps, epsilon from 1 and a learning rate of 1e-3 would
 // spend most of the run walking the starting policy off what it already does well.
 const std::vector<std::string>& fineTuneDefaults();
+// `settings` with the fine-tune defaults as its command defaults when `init` (--init) is given.
+SettingsOptions withFineTuneDefaults(SettingsOptions settings, const std::string& init);
 // The same as one line for --help: "training.steps=10000, training.eps_max=0.2, ...".
 std::string fineTuneDefaultsText();
 // A fine-tune's steps between greedy evaluations (--eval-every) on one map: 500 on a map up to
