@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <functional>
 #include <iomanip>
+#include <map>
 #include <memory>
 #include <ostream>
 #include <sstream>
@@ -49,6 +50,7 @@ struct CompareOptions {
   long steps = 0;
   int threads = 1;
   bool only_finished = false;
+  std::string init;
   std::string output_dir;
   SettingsOptions settings;
 };
@@ -155,6 +157,13 @@ CommandRunner registerCompareCommand(CLI::App& app) {
   cmd->add_flag("--only-finished", options->only_finished,
                 "Run nothing: write the tables from the runs already in the output folder (for "
                 "comparisons run in parts, e.g. one process per map)");
+  cmd->add_option("--init", options->init,
+                  "Fine-tune every learned row from this model (general: the shipped one of its "
+                  "algorithm) instead of training it from nothing; unless --config or --set say "
+                  "otherwise: " +
+                      fineTuneDefaultsText() +
+                      ", and on maps up to 24 cells a side an evaluation every 500 steps")
+      ->type_name("general|MODEL");
   cmd->add_option("--threads", options->threads, "Torch threads")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
@@ -166,13 +175,25 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     AllSettings settings;
     grid::SettingsRegistry registry;
     registerAllSettings(registry, settings);
-    loadSettings(options->settings, registry);
+    loadSettings(withFineTuneDefaults(options->settings, options->init), registry);
     applyStepsOption(options->steps, registry);
     const std::vector<std::string> known = planner::plannerNames();
     std::vector<experiment::AlgoEntry> algos;
     for (const std::string& a :
          options->algos.empty() ? kDefaultAlgos : splitList(options->algos)) {
       algos.push_back(parseAlgoEntry(a, known));
+    }
+    // --init: the model each learned algorithm starts from, checked before any run.
+    std::map<std::string, std::string> init_models;
+    if (!options->init.empty()) {
+      for (const experiment::AlgoEntry& entry : algos) {
+        if (planner::isLearnedPlanner(entry.planner) && !init_models.count(entry.planner)) {
+          init_models[entry.planner] = initModelPath(options->init, entry.planner);
+        }
+      }
+      if (init_models.empty()) {
+        throw CLI::ValidationError("--init", "no algorithm in --algos trains; list a learned one");
+      }
     }
     std::error_code ec;
     if (fs::exists(options->output_dir, ec) && !fs::is_directory(options->output_dir, ec)) {
@@ -204,6 +225,10 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     request.settings_tree = registry.toJson();
     request.output_dir = options->output_dir;
     request.only_finished = options->only_finished;
+    request.init_models = init_models;
+    if (!init_models.empty()) {
+      for (const grid::TaskMap& map : maps) request.eval_every.push_back(fineTuneEvalEvery(map));
+    }
 
     InterruptGuard interrupt_guard;
     const planner::StopCondition stop(&interruptFlag());
@@ -245,7 +270,8 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     for (std::size_t m = 0; m < maps.size(); ++m) drawFigures(out, maps[m], result.maps[m]);
     grid::writeTextAtomically(
         (out / "table.md").string(),
-        experiment::compareMarkdown(result.maps, options->seeds, settings.rl.training.steps));
+        experiment::compareMarkdown(result.maps, options->seeds, settings.rl.training.steps,
+                                    init_models.empty() ? "" : init_models.begin()->second));
     grid::writeTextAtomically((out / "table.csv").string(), experiment::compareCsv(result.maps));
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -51,10 +51,16 @@ struct OneRun {
       solve_request.options.model_path = model_path;
       solve_request.options.beam_width = entry.beam_width;
     }
-    // Only a run of the same map, settings (the budget, training.steps, among them) and seed,
-    // and for a learned one with no newer model, stands in for this one.
-    const nlohmann::json signature = solve::solveSignature(solve_request);
-    if (book.upToDate(tag, signature, {solve_request.options.model_path}, {run_file.string()})) {
+    const std::string init_path = initModel(entry.planner);
+    // Only a run of the same map, settings (the budget, training.steps, among them), seed and
+    // starting model, and for a learned one with no newer model, stands in for this one.
+    nlohmann::json signature = solve::solveSignature(solve_request);
+    std::vector<std::string> inputs = {solve_request.options.model_path};
+    if (!init_path.empty()) {
+      signature["init"] = init_path;
+      inputs.push_back(init_path);
+    }
+    if (book.upToDate(tag, signature, inputs, {run_file.string()})) {
       finished.push_back(runRecordFromJson(
           nlohmann::json::parse(grid::readTextFile(run_file.string())), run_file.string()));
       if (callbacks.run_kept) callbacks.run_kept(key);
@@ -91,6 +97,11 @@ struct OneRun {
     return RunOutcome::Finished;
   }
 
+  std::string initModel(const std::string& planner_name) const {
+    const auto found = request.init_models.find(planner_name);
+    return found == request.init_models.end() ? "" : found->second;
+  }
+
   // Trains the model the row (and its beam rows) plan with; false when interrupted.
   bool train(std::size_t m, const AlgoEntry& entry, int seed, const std::string& model_path,
              RunRecord& record) const {
@@ -103,6 +114,8 @@ struct OneRun {
     train_request.algorithm = planner::rl::parseAlgorithm(entry.planner);
     train_request.seed = static_cast<std::uint64_t>(seed);
     train_request.model_path = model_path;
+    train_request.init_path = initModel(entry.planner);
+    if (!request.eval_every.empty()) train_request.eval_every = request.eval_every[m];
     planner::rl::TrainCallbacks train_callbacks;
     train_callbacks.progress = callbacks.training_progress;
     train_callbacks.episode = [&record](const planner::rl::EpisodeRecord& e) {

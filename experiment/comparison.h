@@ -6,6 +6,7 @@
 // comparison resumes where it stopped. Library code: it throws and never prints; progress goes
 // through the callbacks.
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -52,7 +53,13 @@ struct ComparisonRequest {
   planner::ObservationSettings observation;
   planner::rl::RlSettings rl;  // network.*, training.* (training.steps is the budget)
   nlohmann::json settings_tree = nlohmann::json::object();  // the whole tree: each route's
-  std::string output_dir;      // holds runs/ and models/ (created by the caller)
+  std::string output_dir;  // holds runs/ and models/ (created by the caller)
+  // Per learned planner, the model its rows are fine-tuned from (`hcpp compare --init`); a
+  // planner not listed trains from nothing. The file is part of each run's signature and one of
+  // its inputs, so a run tuned from another (or a newer) model is not kept.
+  std::map<std::string, std::string> init_models;
+  // Per map, the steps between its trainings' greedy evaluations; empty: the trainer's default.
+  std::vector<int> eval_every;
   bool only_finished = false;  // run nothing: only the runs already kept count
 };
 

@@ -45,11 +45,13 @@ RowStats rowStats(const std::vector<RunRecord>& runs) {
 
 }  // namespace
 
-std::string compareMarkdown(const std::vector<MapResults>& maps, int seeds, long training_steps) {
+std::string compareMarkdown(const std::vector<MapResults>& maps, int seeds, long training_steps,
+                            const std::string& init_model) {
   std::ostringstream md;
   md << "# hcpp compare\n\n"
      << "Median [range] over the seeds run of 0.." << seeds - 1
-     << " (the complete column counts them) per algorithm; learned algorithms trained for "
+     << " (the complete column counts them) per algorithm; learned algorithms "
+     << (init_model.empty() ? "trained" : "fine-tuned from `" + init_model + "`") << " for "
      << training_steps
      << " steps each. Rows marked (paper) are the paper's figures on its own maps.\n";
   for (const MapResults& map : maps) {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include "cli_test_util.h"
@@ -82,6 +83,54 @@ TEST_F(CompareCli, BeamRowsReuseThePlainRowsModel) {
                                       path("c3"));
   EXPECT_EQ(alone.exit_code, 2);
   EXPECT_NE(alone.err.find("list dqn before it in --algos"), std::string::npos) << alone.err;
+}
+
+// --init fine-tunes every learned row from the shipped model with the fine-tune defaults, says
+// so in the table, and a run tuned from another model file is not kept.
+TEST_F(CompareCli, InitFineTunesTheLearnedRows) {
+  const std::string map = std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/two_level.map";
+  const std::string out = path("tuned");
+  const std::string command = "compare " + map +
+                              " --preset paper --algos tsp,moe-d3qn --seeds 1 --steps 30 --set "
+                              "training.demo_pretrain=3 -o " + out + " --init ";
+  CommandResult r = runHcppBinary(command + "general");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string table = readAll(out + "/table.md");
+  EXPECT_NE(table.find("learned algorithms fine-tuned from `"), std::string::npos) << table;
+  EXPECT_NE(table.find("moe-d3qn-general.pt` for 30 steps each"), std::string::npos) << table;
+  // The shipped policy is evaluated before the first step, so 30 steps cannot lose its route.
+  EXPECT_NE(table.find("| moe-d3qn | 1/1 |"), std::string::npos) << table;
+  const std::string run = readAll(out + "/runs/two_level__moe-d3qn__s0.json");
+  EXPECT_NE(run.find("\"demo_share\":0.25"), std::string::npos);  // a fine-tune default
+
+  CommandResult again = runHcppBinary(command + "general");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("[2/2] two_level moe-d3qn seed 0: kept from an earlier run"),
+            std::string::npos)
+      << again.err;
+  const std::string copy = path("copy.pt");
+  std::filesystem::copy_file(std::string(HCPP_SOURCE_DIR) + "/models/moe-d3qn-general.pt", copy);
+  // Older than the runs: only the signature, not the file's time, can tell them apart.
+  std::filesystem::last_write_time(
+      copy, std::filesystem::last_write_time(out + "/table.md") - std::chrono::hours(24));
+  CommandResult other = runHcppBinary(command + copy);
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  EXPECT_NE(other.err.find("[2/2] two_level moe-d3qn seed 0: training"), std::string::npos)
+      << other.err;
+  EXPECT_NE(readAll(out + "/table.md").find("fine-tuned from `" + copy + "`"), std::string::npos);
+
+  CommandResult classical =
+      runHcppBinary("compare " + map + " --algos tsp --init general -o " + path("c1"));
+  EXPECT_EQ(classical.exit_code, 1);
+  EXPECT_NE(classical.err.find("no algorithm in --algos trains"), std::string::npos)
+      << classical.err;
+  CommandResult unshipped =
+      runHcppBinary("compare " + map + " --algos dqn --init general -o " + path("c2"));
+  EXPECT_EQ(unshipped.exit_code, 1);
+  EXPECT_NE(unshipped.err.find("no general model is shipped for --algo dqn"), std::string::npos)
+      << unshipped.err;
+  EXPECT_FALSE(std::filesystem::exists(path("c1")));
+  EXPECT_FALSE(std::filesystem::exists(path("c2")));
 }
 
 TEST_F(CompareCli, BadArguments) {
