@@ -4,7 +4,6 @@
 // unless HCPP_TORCH_THREADS is set. HCPP_BENCH_SET="key=value;key=value" overrides network.*,
 // training.* and observation.* settings (to measure other network sizes).
 #include <benchmark/benchmark.h>
-#include <torch/csrc/autograd/profiler_legacy.h>
 
 #include <cstdlib>
 #include <random>
@@ -66,13 +65,6 @@ void BM_Update(benchmark::State& state) {
   ReplayBuffer replay = testing::randomWalkReplay(s.env, s.builder, spec.frames(), 2000, 1);
   std::mt19937_64 rng(2);
   Batch batch;
-  if (std::getenv("HCPP_PROFILE")) {
-    for (int i = 0; i < 20; ++i) { replay.sample(spec.training.batch_size, rng, batch); agent.learn(batch, 1.0); }
-    {
-      torch::autograd::profiler::RecordProfile guard(std::getenv("HCPP_PROFILE"));
-      for (int i = 0; i < 20; ++i) { replay.sample(spec.training.batch_size, rng, batch); agent.learn(batch, 1.0); }
-    }
-  }
   for (auto _ : state) {
     replay.sample(spec.training.batch_size, rng, batch);
     benchmark::DoNotOptimize(agent.learn(batch, 1.0));
