@@ -131,6 +131,13 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
   r.addInt("swath.variant_limit", &s.swath.variant_limit, 0, 100000000,
            "with heading auto, maps with at most this many task cells are also flown all-rows "
            "and all-columns and the best route kept (flight time, or moves with --preset paper)");
+  r.addDouble("swath.low_repeat_detour", &s.swath.low_repeat_detour, 0, 100,
+              "maps with at most swath.variant_limit task cells are also flown with this "
+              "sprayed_detour (0: not), for a route that crosses less sprayed crop");
+  r.addDouble("swath.repeat_tolerance", &s.swath.repeat_tolerance, 0, 1,
+              "a heading's route flown with swath.low_repeat_detour replaces the one flown with "
+              "swath.sprayed_detour when it has fewer repeats (entries into sprayed cells) and at "
+              "most this share more flight time (moves with --preset paper); 0: never");
 }
 
 void applyPaperPreset(PlannerSettings& settings) { settings.energy.units = "cells"; }

@@ -95,6 +95,11 @@ struct SwathSettings {
   int improvement_rounds = 20;     // passes of 2-opt and Or-opt over each level's field tour
   int variant_limit = 50000;       // heading auto on maps up to this many task cells: also fly
                                    // all-rows and all-columns and keep the best route
+  // Maps up to variant_limit task cells are also flown with this sprayed_detour (0: not), each
+  // heading choice twice; the low-repeat twin replaces its heading's route when it has fewer
+  // repeats and at most repeat_tolerance more flight time (moves with the paper's units).
+  double low_repeat_detour = 1.0;
+  double repeat_tolerance = 0.02;
 };
 
 // A general learned model on a map larger than it was trained for (docs/algorithms.md,

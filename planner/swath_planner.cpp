@@ -649,27 +649,65 @@ class SwathPlanner : public Planner {
     } else {
       choices = {HeadingChoice::Auto};
     }
-    // Complete first; then the shorter flight (physical units) or fewer moves (the paper's).
-    const bool si = problem.settings.energy.units == "si";
-    auto rank = [si](const PlanResult& r) {
-      const grid::RouteMetrics& m = r.route.metrics;
-      return std::make_tuple(static_cast<int>(r.status), si ? m.flight_time_s : m.path_length,
-                             m.path_length);
-    };
-    PlanResult best;
-    bool have = false;
-    for (HeadingChoice choice : choices) {
-      PlanResult result = planWith(problem, stop, choice);
-      if (!have || rank(result) < rank(best)) best = std::move(result);
-      have = true;
+    // Small maps are also flown with transits that go further round sprayed crop: the default
+    // detour cost is chosen for flight time on large fields, where detours add up (6-7 % more
+    // flight time at 1.0 on the real fields of docs/benchmarks.md), but on a small field they
+    // often cost a few seconds and spare most overflights.
+    std::vector<double> detours = {s.sprayed_detour};
+    if (problem.map->taskCellCount() <= s.variant_limit &&
+        s.low_repeat_detour > s.sprayed_detour) {
+      detours.push_back(s.low_repeat_detour);
+    }
+    std::vector<PlanResult> results;
+    for (double detour : detours) {
+      PlanningProblem variant = problem;
+      variant.settings.swath.sprayed_detour = detour;
+      for (HeadingChoice choice : choices) {
+        results.push_back(planWith(variant, stop, choice));
+        if (stop.shouldStop()) break;
+      }
       if (stop.shouldStop()) break;
     }
+    PlanResult best = std::move(results[keptVariant(results, choices.size(), problem.settings)]);
     best.route.planning_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return best;
   }
 
  private:
+  // Which of the routes flown for one map is kept. `results` holds, per detour, one route per
+  // heading choice (`choices` of them). Each heading's route gives way to its low-repeat twin
+  // (the same heading, the second detour) when that crosses less sprayed crop for at most
+  // swath.repeat_tolerance more flight time (moves in the paper's units); then the best is kept:
+  // complete first, then the shorter flight (fewer moves), then fewer moves. The twin is only
+  // weighed against its own heading: across headings the repeats are bought with turns (the
+  // 358-cell parcel of docs/benchmarks.md: 11 instead of 46 repeats, but 44 turns instead of 34).
+  static std::size_t keptVariant(const std::vector<PlanResult>& results, std::size_t choices,
+                                 const PlannerSettings& settings) {
+    const bool si = settings.energy.units == "si";
+    const auto cost = [si](const PlanResult& r) {
+      return si ? r.route.metrics.flight_time_s : static_cast<double>(r.route.metrics.path_length);
+    };
+    const auto rank = [&](const PlanResult& r) {
+      return std::make_tuple(static_cast<int>(r.status), cost(r), r.route.metrics.path_length);
+    };
+    std::size_t kept = 0;
+    for (std::size_t c = 0; c < std::min(choices, results.size()); ++c) {
+      std::size_t candidate = c;
+      const std::size_t twin = c + choices;
+      if (twin < results.size()) {
+        const PlanResult& fast = results[c];
+        const PlanResult& low = results[twin];
+        if (low.status == fast.status && low.route.metrics.repeats < fast.route.metrics.repeats &&
+            cost(low) <= cost(fast) * (1.0 + settings.swath.repeat_tolerance)) {
+          candidate = twin;
+        }
+      }
+      if (c == 0 || rank(results[candidate]) < rank(results[kept])) kept = candidate;
+    }
+    return kept;
+  }
+
   PlanResult planWith(const PlanningProblem& problem, const StopCondition& stop,
                       HeadingChoice choice) {
     const auto started = std::chrono::steady_clock::now();

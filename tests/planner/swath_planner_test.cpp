@@ -281,6 +281,33 @@ TEST(SwathPlanner, SameMapSameRoute) {
   EXPECT_EQ(grid::routeToJson(a.route)["steps"], grid::routeToJson(b.route)["steps"]);
 }
 
+// On a small map the planner flies several variants (headings, and transits that keep further off
+// sprayed crop) and keeps the one with the fewest repeats among those within
+// swath.repeat_tolerance of the fastest. Suite map 1010 (physical UAV): the fastest variant
+// flies 303.3 s with 10 repeats; one 1.9 % slower has none.
+TEST(SwathPlanner, FewerRepeatsWithinTheFlightTimeTolerance) {
+  const grid::TaskMap map = grid::readMapFile(std::string(HCPP_SOURCE_DIR) +
+                                              "/sample_data/scenarios/suite/map-1010.map");
+  PlannerSettings fastest;
+  fastest.swath.repeat_tolerance = 0;
+  const PlanResult quick = planSwath(map, fastest);
+  PlannerSettings tight;
+  tight.swath.repeat_tolerance = 0.001;
+  const PlanResult close = planSwath(map, tight);
+  const PlannerSettings defaults;
+  const PlanResult kept = planSwath(map, defaults);
+  for (const PlanResult* r : {&quick, &close, &kept}) {
+    ASSERT_EQ(r->status, PlanStatus::Complete) << r->message;
+    EXPECT_TRUE(validateRoute(map, r->route, defaults).ok());
+  }
+  EXPECT_GT(quick.route.metrics.repeats, 0);
+  EXPECT_EQ(close.route.metrics.repeats, quick.route.metrics.repeats);
+  EXPECT_LT(kept.route.metrics.repeats, quick.route.metrics.repeats);
+  EXPECT_GT(kept.route.metrics.flight_time_s, quick.route.metrics.flight_time_s);
+  EXPECT_LE(kept.route.metrics.flight_time_s,
+            quick.route.metrics.flight_time_s * (1 + defaults.swath.repeat_tolerance));
+}
+
 // Turns and passes counted on hand-made routes.
 TEST(RouteMetrics, PassesAndTurnsOfAHandMadeRoute) {
   const grid::TaskMap map = grid::parseMap("S111\n.111\n", "hand.map");
