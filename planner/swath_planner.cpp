@@ -654,8 +654,7 @@ class SwathPlanner : public Planner {
     // flight time at 1.0 on the real fields of docs/benchmarks.md), but on a small field they
     // often cost a few seconds and spare most overflights.
     std::vector<double> detours = {s.sprayed_detour};
-    if (problem.map->taskCellCount() <= s.variant_limit &&
-        s.low_repeat_detour > s.sprayed_detour) {
+    if (problem.map->taskCellCount() <= s.variant_limit && s.low_repeat_detour > s.sprayed_detour) {
       detours.push_back(s.low_repeat_detour);
     }
     std::vector<PlanResult> results;

@@ -286,8 +286,8 @@ TEST(SwathPlanner, SameMapSameRoute) {
 // swath.repeat_tolerance of the fastest. Suite map 1010 (physical UAV): the fastest variant
 // flies 303.3 s with 10 repeats; one 1.9 % slower has none.
 TEST(SwathPlanner, FewerRepeatsWithinTheFlightTimeTolerance) {
-  const grid::TaskMap map = grid::readMapFile(std::string(HCPP_SOURCE_DIR) +
-                                              "/sample_data/scenarios/suite/map-1010.map");
+  const grid::TaskMap map =
+      grid::readMapFile(std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/suite/map-1010.map");
   PlannerSettings fastest;
   fastest.swath.repeat_tolerance = 0;
   const PlanResult quick = planSwath(map, fastest);
