@@ -69,8 +69,8 @@ std::string initModelPath(const std::string& init, const std::string& algo) {
   }
   const std::string shipped = planner::rl::shippedModelPath(planner::rl::parseAlgorithm(algo));
   if (shipped.empty()) {
-    throw CLI::ValidationError("--init", "no general model is shipped for --algo " + algo +
-                                             " (there is one for moe-d3qn)");
+    throw CLI::ValidationError(
+        "--init", "no general model is shipped for " + algo + " (there is one for moe-d3qn)");
   }
   return shipped;
 }

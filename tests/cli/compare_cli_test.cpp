@@ -127,7 +127,7 @@ TEST_F(CompareCli, InitFineTunesTheLearnedRows) {
   CommandResult unshipped =
       runHcppBinary("compare " + map + " --algos dqn --init general -o " + path("c2"));
   EXPECT_EQ(unshipped.exit_code, 1);
-  EXPECT_NE(unshipped.err.find("no general model is shipped for --algo dqn"), std::string::npos)
+  EXPECT_NE(unshipped.err.find("no general model is shipped for dqn"), std::string::npos)
       << unshipped.err;
   EXPECT_FALSE(std::filesystem::exists(path("c1")));
   EXPECT_FALSE(std::filesystem::exists(path("c2")));
