@@ -11,6 +11,13 @@ namespace {
 // cell, where rounding could otherwise drop a cell the segment runs along.
 constexpr double kSlack = 1e-9;
 
+// How far (in cells) a point may lie off the line through its neighbours and still count as on
+// it, for flownTurns. An angle test is not enough: a spray switch where a diagonal move crosses
+// the field boundary is an intersection with rounding error of about 1e-10 cells, a hundredth
+// of a cell from the corner before it, so the angle of that tiny segment was off by 1e-8 and
+// counted as a turn of its own (and split the headland U-turn it sat in).
+constexpr double kOnLineCells = 1e-6;
+
 }  // namespace
 
 // Written by hand: GDAL's rasterizer and OpenCV's line iterator both pick one cell per step
@@ -96,15 +103,18 @@ FlownTurns flownTurns(const std::vector<GridPoint>& path) {
   // dropped).
   std::vector<GridPoint> corners;
   for (GridPoint p : path) {
-    if (!corners.empty() && corners.back() == p) continue;
+    if (!corners.empty() && std::hypot(corners.back().row - p.row, corners.back().col - p.col) <=
+                                kOnLineCells) {
+      continue;
+    }
     if (corners.size() >= 2) {
       const GridPoint a = corners[corners.size() - 2], b = corners.back();
       const double u_row = b.row - a.row, u_col = b.col - a.col;
       const double v_row = p.row - b.row, v_col = p.col - b.col;
       const double cross = u_row * v_col - u_col * v_row;
       const double dot = u_row * v_row + u_col * v_col;
-      const double scale = std::hypot(u_row, u_col) * std::hypot(v_row, v_col);
-      if (std::abs(cross) <= kSlack * scale && dot > 0) {
+      // b's distance from the line a-p is |cross| / |p - a|.
+      if (std::abs(cross) <= kOnLineCells * std::hypot(p.row - a.row, p.col - a.col) && dot > 0) {
         corners.back() = p;  // straight on
       } else {
         corners.push_back(p);

@@ -149,6 +149,22 @@ TEST(StraightTransits, FlownTurnsCountAHeadlandUTurnOnce) {
   EXPECT_DOUBLE_EQ(flownTurns({{0, 0}, {0, 4}, {1, 3}, {1, 0}}).degrees, 180);
 }
 
+TEST(StraightTransits, FlownTurnsIgnoreTheRoundingOfASwitchWhereADiagonalCrossesTheBoundary) {
+  // From the parcel's one-sortie mission: a pass north up column 35, a headland U-turn by a
+  // diagonal, and the pass south down column 36. The sprayer opens where the diagonal crosses
+  // the field boundary, an intersection a hundredth of a cell from the corner whose rounding
+  // (1e-10 cells) bent that short stretch by 1e-8 radians: it was counted as two more turns.
+  const std::vector<GridPoint> exact = {
+      {26, 34}, {26, 35}, {15, 35}, {15.5, 35.5}, {16, 36}, {22.5, 36}};
+  std::vector<GridPoint> clipped = exact;
+  clipped.insert(clipped.begin() + 3, GridPoint{15.012888543816, 35.012888543731});
+  EXPECT_EQ(flownTurns(exact).manoeuvres, 2);  // the turn north, the U-turn
+  EXPECT_EQ(flownTurns(clipped).manoeuvres, 2);
+  EXPECT_NEAR(flownTurns(clipped).degrees, 270, 1e-6);
+  // A real bend of a thousandth of a cell is still a turn.
+  EXPECT_EQ(flownTurns({{0, 0}, {0, 5}, {0.001, 10}}).manoeuvres, 1);
+}
+
 TEST(StraightTransits, TheFlownTransitIsTheOneThatTurnsLeastWhereItJoinsThePasses) {
   const grid::TaskMap map = grid::parseMap("cell_size 10\nS..1\n....\n....\n....\n", "open.map");
   // A headland U-turn over a cell off the field: the pass east along row 1 switches off on the
