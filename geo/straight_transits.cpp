@@ -103,8 +103,8 @@ FlownTurns flownTurns(const std::vector<GridPoint>& path) {
   // dropped).
   std::vector<GridPoint> corners;
   for (GridPoint p : path) {
-    if (!corners.empty() && std::hypot(corners.back().row - p.row, corners.back().col - p.col) <=
-                                kOnLineCells) {
+    if (!corners.empty() &&
+        std::hypot(corners.back().row - p.row, corners.back().col - p.col) <= kOnLineCells) {
       continue;
     }
     if (corners.size() >= 2) {

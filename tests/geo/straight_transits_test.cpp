@@ -154,8 +154,8 @@ TEST(StraightTransits, FlownTurnsIgnoreTheRoundingOfASwitchWhereADiagonalCrosses
   // diagonal, and the pass south down column 36. The sprayer opens where the diagonal crosses
   // the field boundary, an intersection a hundredth of a cell from the corner whose rounding
   // (1e-10 cells) bent that short stretch by 1e-8 radians: it was counted as two more turns.
-  const std::vector<GridPoint> exact = {
-      {26, 34}, {26, 35}, {15, 35}, {15.5, 35.5}, {16, 36}, {22.5, 36}};
+  const std::vector<GridPoint> exact = {{26, 34},     {26, 35}, {15, 35},
+                                        {15.5, 35.5}, {16, 36}, {22.5, 36}};
   std::vector<GridPoint> clipped = exact;
   clipped.insert(clipped.begin() + 3, GridPoint{15.012888543816, 35.012888543731});
   EXPECT_EQ(flownTurns(exact).manoeuvres, 2);  // the turn north, the U-turn
