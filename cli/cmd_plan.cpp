@@ -27,8 +27,9 @@ namespace hcpp::cli {
 
 namespace {
 
-// The largest map `hcpp plan` accepts (docs/benchmarks.md, "Swath planner": field scale).
-constexpr int kMaxPlanTaskCells = 2000000;
+// The largest map `hcpp plan` accepts (docs/benchmarks.md, "Swath planner": field scale): swath
+// plans 10 M task cells in about 4 minutes and 3.5 GB, and route.json is then about 3 GB.
+constexpr int kMaxPlanTaskCells = 10000000;
 
 struct PlanOptions {
   std::string map_path;
@@ -114,13 +115,11 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     const grid::TaskMap map = loadTaskMap(options->map_path);
     map.validate(options->map_path);
     if (map.taskCellCount() > kMaxPlanTaskCells) {
-      // Planning fits (swath: 4 M task cells in 30 s and 1 GB), but route.json is built as one
-      // JSON tree, about 2.2 KB of memory per step: 2 M task cells make about 2.7 M steps, 6 GB.
       throw InputError(options->map_path + " has " + std::to_string(map.taskCellCount()) +
-                       " task cells; hcpp plan writes routes of at most " +
+                       " task cells; hcpp plan takes maps of at most " +
                        std::to_string(kMaxPlanTaskCells) +
-                       " (route.json needs about 2 KB of memory per step); split the field "
-                       "into blocks (hcpp taskmap --aoi) and plan each");
+                       " (about 4 minutes, 3.5 GB and a 3 GB route.json at that size); split "
+                       "the field into blocks (hcpp taskmap --aoi) and plan each");
     }
 
     request.map = &map;

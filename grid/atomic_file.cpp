@@ -82,12 +82,17 @@ void writeTextAtomically(const std::string& path, const std::string& content) {
   });
 }
 
-std::string readTextFile(const std::string& path) {
+std::ifstream openInputFile(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path + ": file not found; check the path");
   if (fs::is_directory(path, ec)) throw InputError(path + ": is a folder, expected a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot be read; check its permissions");
+  return in;
+}
+
+std::string readTextFile(const std::string& path) {
+  std::ifstream in = openInputFile(path);
   std::ostringstream content;
   content << in.rdbuf();
   return content.str();

@@ -1,6 +1,7 @@
 #pragma once
 // Output files appear whole or not at all: everything hcpp writes goes through a temporary file in
 // the destination folder that is renamed over the target only once it is complete.
+#include <fstream>
 #include <functional>
 #include <string>
 
@@ -16,6 +17,8 @@ void writeTextAtomically(const std::string& path, const std::string& content);
 
 // Reads a whole text file; throws InputError naming the file when it cannot be read.
 std::string readTextFile(const std::string& path);
+// The same checks, then the open file, for readers that parse as they read.
+std::ifstream openInputFile(const std::string& path);
 
 // True when two paths name the same existing file (so an output would overwrite an input).
 bool sameFile(const std::string& a, const std::string& b);

@@ -5,7 +5,9 @@
 #include <cstdint>
 
 #include <cstdio>
+#include <fstream>
 #include <limits>
+#include <stdexcept>
 #include <type_traits>
 
 #include "grid/atomic_file.h"
@@ -89,21 +91,32 @@ std::string taskMapChecksum(const TaskMap& map) {
   return text;
 }
 
+namespace {
+
+nlohmann::json stepJson(const RouteStep& s) {
+  nlohmann::json step = {{"move", std::string(moveName(s.move))},
+                         {"cell", cellJson(s.cell)},
+                         {"event", stepEventName(s.event)},
+                         {"level", s.level},
+                         {"energy", s.energy},
+                         {"battery", s.battery},
+                         {"payload", s.payload},
+                         {"segment", s.segment}};
+  if (s.to_station) step["to_station"] = true;
+  if (s.planner != 0) step["planner"] = s.planner;
+  return step;
+}
+
+}  // namespace
+
 nlohmann::json routeToJson(const Route& route) {
-  nlohmann::json steps = nlohmann::json::array();
-  for (const RouteStep& s : route.steps) {
-    nlohmann::json step = {{"move", std::string(moveName(s.move))},
-                           {"cell", cellJson(s.cell)},
-                           {"event", stepEventName(s.event)},
-                           {"level", s.level},
-                           {"energy", s.energy},
-                           {"battery", s.battery},
-                           {"payload", s.payload},
-                           {"segment", s.segment}};
-    if (s.to_station) step["to_station"] = true;
-    if (s.planner != 0) step["planner"] = s.planner;
-    steps.push_back(std::move(step));
-  }
+  nlohmann::json j = routeHeadJson(route);
+  nlohmann::json& steps = j["steps"];
+  for (const RouteStep& s : route.steps) steps.push_back(stepJson(s));
+  return j;
+}
+
+nlohmann::json routeHeadJson(const Route& route) {
   const RouteMetrics& m = route.metrics;
   nlohmann::json metrics = {{"path_length", m.path_length},
                             {"task_cells", m.task_cells},
@@ -147,7 +160,7 @@ nlohmann::json routeToJson(const Route& route) {
           {"timing", {{"planning_seconds", route.planning_seconds}}},
           {"metrics", metrics},
           {"settings", route.settings},
-          {"steps", steps}};
+          {"steps", nlohmann::json::array()}};
 }
 
 namespace {
@@ -173,9 +186,34 @@ T field(const nlohmann::json& object, const char* key, const std::string& where)
   }
 }
 
-}  // namespace
 
-Route routeFromJson(const nlohmann::json& j, const std::string& source) {
+RouteStep stepFromJson(const nlohmann::json& s, int index) {
+  const std::string step_name = "steps[" + std::to_string(index) + "]";
+  RouteStep step;
+  const auto move = parseMove(field<std::string>(s, "move", step_name));
+  if (!move) throw InputError("step " + std::to_string(index) + " has an unknown move");
+  step.move = *move;
+  step.cell = cellFromJson(s.at("cell"));
+  step.event = parseStepEvent(field<std::string>(s, "event", step_name));
+  step.level = field<int>(s, "level", step_name);
+  step.energy = field<double>(s, "energy", step_name);
+  step.battery = field<double>(s, "battery", step_name);
+  step.payload = field<double>(s, "payload", step_name);
+  step.segment = field<int>(s, "segment", step_name);
+  step.to_station = s.value("to_station", false);
+  step.planner = s.contains("planner") ? field<int>(s, "planner", step_name) : 0;
+  return step;
+}
+
+// Steps the file reader took out of the tree as they were parsed, in order, and the first
+// problem with one (reported where the steps are read, after the head's checks).
+struct StreamedSteps {
+  std::vector<RouteStep> steps;
+  std::string error;
+};
+
+Route routeFromJson(const nlohmann::json& j, const std::string& source,
+                    StreamedSteps* streamed) {
   if (!j.is_object() || !j.contains("schema") || j.at("schema") != "hcpp-route") {
     throw InputError(source + ": not an hcpp route file (expected \"schema\": \"hcpp-route\")");
   }
@@ -246,29 +284,21 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
     metrics.transit_over_sprayed =
         m.contains("transit_over_sprayed") ? field<double>(m, "transit_over_sprayed", "metrics")
                                            : -1.0;
-    int index = 0;
+    where = "steps";
+    if (streamed) {
+      if (!streamed->error.empty()) throw InputError(streamed->error);
+      route.steps = std::move(streamed->steps);
+    }
     for (const auto& s : j.at("steps")) {
-      const std::string step_name = "steps[" + std::to_string(index) + "]";
-      where = step_name;
-      RouteStep step;
-      const auto move = parseMove(field<std::string>(s, "move", step_name));
-      if (!move) throw InputError("step " + std::to_string(index) + " has an unknown move");
-      step.move = *move;
-      step.cell = cellFromJson(s.at("cell"));
-      step.event = parseStepEvent(field<std::string>(s, "event", step_name));
-      step.level = field<int>(s, "level", step_name);
-      step.energy = field<double>(s, "energy", step_name);
-      step.battery = field<double>(s, "battery", step_name);
-      step.payload = field<double>(s, "payload", step_name);
-      step.segment = field<int>(s, "segment", step_name);
-      step.to_station = s.value("to_station", false);
-      step.planner = s.contains("planner") ? field<int>(s, "planner", step_name) : 0;
-      if (step.planner < 0 || step.planner >= static_cast<int>(route.planners.size())) {
-        throw InputError("step " + std::to_string(index) + " names planner " +
-                         std::to_string(step.planner) + ", which is not listed");
+      where = "steps[" + std::to_string(route.steps.size()) + "]";
+      route.steps.push_back(stepFromJson(s, static_cast<int>(route.steps.size())));
+    }
+    for (std::size_t i = 0; i < route.steps.size(); ++i) {
+      const int planner = route.steps[i].planner;
+      if (planner < 0 || planner >= static_cast<int>(route.planners.size())) {
+        throw InputError("step " + std::to_string(i) + " names planner " +
+                         std::to_string(planner) + ", which is not listed");
       }
-      route.steps.push_back(step);
-      ++index;
     }
     return route;
   } catch (const nlohmann::json::exception& e) {
@@ -279,19 +309,83 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source) {
   }
 }
 
+}  // namespace
+
+Route routeFromJson(const nlohmann::json& j, const std::string& source) {
+  return routeFromJson(j, source, nullptr);
+}
+
 Route readRouteFile(const std::string& path) {
-  const std::string text = readTextFile(path);
+  std::ifstream text = openInputFile(path);
+  // Parsed from the file as it is read, and each step becomes a RouteStep as soon as it is
+  // parsed and leaves the tree: a field-scale route (millions of steps) as one JSON tree took
+  // about 2 KB of memory per step.
+  StreamedSteps streamed;
+  std::string top_key;
+  const auto take_steps = [&](int depth, nlohmann::json::parse_event_t event,
+                              nlohmann::json& parsed) {
+    if (event == nlohmann::json::parse_event_t::key && depth == 1) {
+      top_key = parsed.get<std::string>();
+    } else if (event == nlohmann::json::parse_event_t::object_end && depth == 2 &&
+               top_key == "steps") {
+      if (!streamed.error.empty()) return false;
+      const int index = static_cast<int>(streamed.steps.size());
+      try {
+        streamed.steps.push_back(stepFromJson(parsed, index));
+      } catch (const nlohmann::json::exception& e) {
+        streamed.error =
+            "malformed route file at steps[" + std::to_string(index) + "]: " + e.what();
+      } catch (const InputError& e) {
+        streamed.error = e.what();
+      }
+      return false;
+    } else if ((event == nlohmann::json::parse_event_t::value ||
+                event == nlohmann::json::parse_event_t::array_end) &&
+               depth == 2 && top_key == "steps") {
+      if (streamed.error.empty()) {
+        streamed.error = "steps[" + std::to_string(streamed.steps.size()) + "] is not an object";
+      }
+      return false;
+    }
+    return true;
+  };
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(text);
+    j = nlohmann::json::parse(text, take_steps);
   } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw InputError(path + ": not valid JSON (" + e.what() + "); is this a route.json?");
   }
-  return routeFromJson(j, path);
+  return routeFromJson(j, path, &streamed);
 }
 
 void writeRouteFile(const std::string& path, const Route& route) {
-  writeTextAtomically(path, routeToJson(route).dump(1) + "\n");
+  // Written a step at a time (see readRouteFile), with the text routeToJson(route).dump(1)
+  // gives: the steps are spliced in where the head's empty "steps" array is.
+  const std::string head = routeHeadJson(route).dump(1);
+  const std::string empty_steps = "\n \"steps\": []";
+  const std::size_t at = head.find(empty_steps);
+  if (at == std::string::npos) throw std::logic_error("route head without its steps array");
+  writeAtomically(path, [&](const std::string& temp) {
+    std::ofstream out(temp, std::ios::binary);
+    out << head.substr(0, at) << "\n \"steps\": [";
+    if (route.steps.empty()) {
+      out << "]";
+    } else {
+      std::string text;
+      for (std::size_t i = 0; i < route.steps.size(); ++i) {
+        text = stepJson(route.steps[i]).dump(1);
+        out << (i == 0 ? "\n  " : ",\n  ");
+        for (char c : text) {
+          out << c;
+          if (c == '\n') out << "  ";  // the step's lines, two levels in
+        }
+      }
+      out << "\n ]";
+    }
+    out << head.substr(at + empty_steps.size()) << "\n";
+    out.close();
+    if (!out) throw InputError(path + ": could not write the file (disk full?)");
+  });
 }
 
 }  // namespace hcpp::grid

@@ -106,6 +106,8 @@ struct Route {
 std::string taskMapChecksum(const TaskMap& map);
 
 nlohmann::json routeToJson(const Route& route);
+// routeToJson without the steps (an empty "steps" array): everything but the route itself.
+nlohmann::json routeHeadJson(const Route& route);
 // Throws InputError prefixed with `source` when the JSON is not a route of a known schema.
 Route routeFromJson(const nlohmann::json& json, const std::string& source);
 

@@ -2,8 +2,8 @@
 # The "Swath planner" tables of docs/benchmarks.md: `hcpp plan --algo swath` against `--algo tsp`
 # on real fields (the BigEarthNet L2A patches of ../shared/realdata, the sample raster with its
 # field boundary, the hand-drawn parcel), on the paper's scenario maps (--preset paper), and at
-# field scale (1 km and 2.15 km blocks of the sample raster at 5 m, synthetic 1400 x 1400 and
-# 2000 x 2000 maps).
+# field scale (1 km and 2.15 km blocks of the sample raster at 5 m, synthetic 1400 x 1400, 2000 x 2000,
+# 3162 x 3162 (the largest `hcpp plan` takes) and 3200 x 3200 maps).
 # Each row: wall time and peak RSS from /usr/bin/time, the rest from the route's metrics.
 # Usage: scripts/bench-swath.sh [hcpp] [--scale-only|--no-scale]
 set -u
@@ -34,23 +34,53 @@ rss = f"{int(rss_kb) / 1024:.0f} MB"
 if not os.path.exists(route):
     print(f"| {name} | {algo} | {rc} | - | no route | - | - | - | - | - | - | - | - | - | - | {float(wall):.2f} s | {rss} |")
     sys.exit()
-r = json.load(open(route))
-m = r["metrics"]
+# Read a step at a time (route.json of a field-scale map is gigabytes): hcpp writes one key per
+# line, the steps two levels in, so the steps' event, move and cell are read off their lines and
+# the rest is loaded as JSON with the steps left out.
+def read_route(path, on_step):
+    head, in_steps, step, cell = [], False, {}, None
+    with open(path) as f:
+        for line in f:
+            if not in_steps:
+                if line.startswith(' "steps": [') and not line.startswith(' "steps": []'):
+                    in_steps = True
+                else:
+                    head.append(line)
+            elif line.startswith(" ]"):
+                in_steps = False
+                head.append(' "steps": []' + ("," if line.rstrip().endswith(",") else "") + "\n")
+            elif cell is not None:
+                if line.startswith("   ]"):
+                    step["cell"], cell = cell, None
+                else:
+                    cell.append(int(line.strip().rstrip(",")))
+            elif line.startswith('   "cell": ['):
+                cell = []
+            elif line.startswith('   "event": ') or line.startswith('   "move": '):
+                key, value = line.strip().rstrip(",").split(": ")
+                step[key.strip('"')] = value.strip('"')
+            elif line.startswith("  }"):
+                on_step(step)
+                step = {}
+    return json.loads("".join(head))
 # A sortie that ends mid-pass: the next sortie's first sprayed cell continues the line of the
 # last one sprayed before the trip home (the next cell along the last spraying move).
 deltas = {"N": (-1, 0), "S": (1, 0), "E": (0, 1), "W": (0, -1), "NE": (-1, 1), "SE": (1, 1),
           "SW": (1, -1), "NW": (-1, -1)}
-mid, last_cover, resume = 0, None, False
-for s in r["steps"]:
+state = {"mid": 0, "last_cover": None, "resume": False}
+def count_mid_pass(s):
     if s["event"] == "recharge":
-        resume = last_cover is not None
+        state["resume"] = state["last_cover"] is not None
     elif s["event"] == "cover":
-        if resume:
-            d = deltas[last_cover["move"]]
-            c = last_cover["cell"]
-            mid += s["cell"] == [c[0] + d[0], c[1] + d[1]]
-            resume = False
-        last_cover = s
+        if state["resume"]:
+            last = state["last_cover"]
+            d, c = deltas[last["move"]], last["cell"]
+            state["mid"] += s["cell"] == [c[0] + d[0], c[1] + d[1]]
+            state["resume"] = False
+        state["last_cover"] = s
+r = read_route(route, count_mid_pass)
+m = r["metrics"]
+mid = state["mid"]
 print(f"| {name} | {algo} | {rc} | {m['task_cells']} | {'yes' if m['complete'] else 'no'} "
       f"| {m['path_length']} | {m.get('manoeuvres', '-')} | {m['turns']} | {m['passes']} | {m['flight_time_s'] / 60:.1f} min "
       f"| {m['sorties']} | {mid} | {m['repeats']} ({100 * m['redundancy_rate']:.2f} %) "
@@ -197,6 +227,8 @@ PY
   }
   synthetic 1400
   synthetic 2000
+  synthetic 3162
+  synthetic 3200
   header
   plan_row block-1km-5m "$out/block-1km-5m.tif" tsp
   plan_row block-1km-5m "$out/block-1km-5m.tif" swath
@@ -218,9 +250,13 @@ PY
   plan_row block-2.15km-5m "$out/block-2.15km-5m.tif" tsp
   plan_row synthetic-1400-limit5 "$out/synthetic-1400.map" swath --time-limit 5 --allow-incomplete
   plan_row synthetic-1400 "$out/synthetic-1400.map" swath
-  # Above hcpp plan's limit (2 000 000 task cells): refused at once, with the reason.
   plan_row synthetic-2000 "$out/synthetic-2000.map" swath
+  # hcpp plan's limit is 10 000 000 task cells: the largest map it takes, and one just above
+  # (refused at once, with the reason). The route of the first is about 3 GB.
+  plan_row synthetic-3162 "$out/synthetic-3162.map" swath
+  rm -f "$out/synthetic-3162.swath.json"
+  plan_row synthetic-3200 "$out/synthetic-3200.map" swath
   echo
-  tail -n 1 "$out/synthetic-2000.swath.log"
+  tail -n 1 "$out/synthetic-3200.swath.log"
   cat "$out/missions.txt"
 fi

@@ -57,16 +57,18 @@ TEST_F(PlanCli, SwathIsTheDefaultAndPassesAreReported) {
   EXPECT_LE(nlohmann::json::parse(readAll(route))["metrics"]["path_length"].get<int>(), 51);
 }
 
-// A map whose route.json would not fit in memory is refused before planning, with the limit.
+// A map above the size hcpp plan was measured on is refused before planning, with the limit.
 TEST_F(PlanCli, MapsAboveThePlanLimitAreRefusedWithTheReason) {
-  std::string text = "cell_size 5\nS" + std::string(1419, '1') + "\n";
-  for (int r = 1; r < 1420; ++r) text += std::string(1420, '1') + "\n";
+  const int side = 3163;  // 3163 x 3163 - 1 = 10 004 568 task cells
+  std::string text = "cell_size 5\nS" + std::string(side - 1, '1') + "\n";
+  text.reserve(static_cast<std::size_t>(side + 1) * side + 16);
+  for (int r = 1; r < side; ++r) text += std::string(side, '1') + "\n";
   const std::string map = write("huge.map", text);
   const std::string route = path("route.json");
   CommandResult r = runHcppBinary("plan " + map + " -o " + route);
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("2016399 task cells"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("at most 2000000"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("10004568 task cells"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("at most 10000000"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(route));
 }
 

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include "../scratch_dir.h"
+#include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "grid/map_format.h"
 
@@ -85,6 +89,60 @@ TEST(Route, WrongTypesNameTheField) {
   j = routeToJson(sampleRoute());
   j["schema"] = 7;
   EXPECT_NE(message(j).find("not an hcpp route file"), std::string::npos) << message(j);
+}
+
+// route.json is written and read a step at a time (a field-scale route as one JSON tree took
+// about 2 KB per step); the file must still be exactly the tree's text, and read back the same.
+TEST(Route, FileIsTheTreesTextAndReadsBackWithTheSameErrors) {
+  const std::filesystem::path dir = testing::scratchDirFor("hcpp_route_file_");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "route.json").string();
+  Route route = sampleRoute();
+  for (int i = 0; i < 50; ++i) {
+    route.steps.push_back({Move::S, {i, 3}, StepEvent::Transit, 2, 0.25 * i, 90.0 - i, 5, 2,
+                           i % 7 == 0, i % 2});
+  }
+  for (const Route& r : {route, Route{}}) {  // many steps, and none ("steps": [])
+    writeRouteFile(path, r);
+    EXPECT_EQ(readTextFile(path), routeToJson(r).dump(1) + "\n");
+  }
+  writeRouteFile(path, route);
+  const Route back = readRouteFile(path);
+  EXPECT_EQ(routeToJson(back), routeToJson(route));
+  ASSERT_EQ(back.steps.size(), route.steps.size());
+  EXPECT_EQ(back.steps[9].cell, (Cell{7, 3}));
+  EXPECT_TRUE(back.steps[9].to_station);
+  EXPECT_EQ(back.steps[9].planner, 1);
+
+  const auto errorOfFile = [&](const nlohmann::json& j) -> std::string {
+    writeTextAtomically(path, j.dump(1));
+    try {
+      readRouteFile(path);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  nlohmann::json j = routeToJson(route);
+  j["steps"][12]["energy"] = "x";
+  EXPECT_NE(errorOfFile(j).find("route.json: steps[12].energy has the wrong type"),
+            std::string::npos)
+      << errorOfFile(j);
+  j["schema"] = "other";  // the head's checks come first, whatever is wrong with the steps
+  EXPECT_NE(errorOfFile(j).find("not an hcpp route file"), std::string::npos) << errorOfFile(j);
+  j = routeToJson(route);
+  j["steps"][4] = 17;
+  EXPECT_NE(errorOfFile(j).find("steps[4] is not an object"), std::string::npos)
+      << errorOfFile(j);
+  j = routeToJson(route);
+  j["steps"][30].erase("cell");
+  EXPECT_NE(errorOfFile(j).find("malformed route file at steps[30]"), std::string::npos)
+      << errorOfFile(j);
+  j = routeToJson(route);
+  j["steps"][3]["planner"] = 2;  // only two planners are listed
+  EXPECT_NE(errorOfFile(j).find("step 3 names planner 2"), std::string::npos) << errorOfFile(j);
+  std::filesystem::remove_all(dir);
 }
 
 // Fuzzing findings: a cell of 1.2e20 was cast to int (undefined behaviour), 4294967296 wrapped to
