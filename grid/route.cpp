@@ -145,8 +145,8 @@ nlohmann::json routeHeadJson(const Route& route) {
   return {{"schema", "hcpp-route"},
           {"schema_version", kRouteSchemaVersion},
           {"planner", route.planner},
-          {"planners", route.planners.empty() ? std::vector<std::string>{route.planner}
-                                              : route.planners},
+          {"planners",
+           route.planners.empty() ? std::vector<std::string>{route.planner} : route.planners},
           {"seed", route.seed},
           {"map", {{"path", route.map_path}, {"checksum", route.map_checksum}}},
           {"start", cellJson(route.start)},
@@ -186,7 +186,6 @@ T field(const nlohmann::json& object, const char* key, const std::string& where)
   }
 }
 
-
 RouteStep stepFromJson(const nlohmann::json& s, int index) {
   const std::string step_name = "steps[" + std::to_string(index) + "]";
   RouteStep step;
@@ -212,8 +211,7 @@ struct StreamedSteps {
   std::string error;
 };
 
-Route routeFromJson(const nlohmann::json& j, const std::string& source,
-                    StreamedSteps* streamed) {
+Route routeFromJson(const nlohmann::json& j, const std::string& source, StreamedSteps* streamed) {
   if (!j.is_object() || !j.contains("schema") || j.at("schema") != "hcpp-route") {
     throw InputError(source + ": not an hcpp route file (expected \"schema\": \"hcpp-route\")");
   }
@@ -296,8 +294,8 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source,
     for (std::size_t i = 0; i < route.steps.size(); ++i) {
       const int planner = route.steps[i].planner;
       if (planner < 0 || planner >= static_cast<int>(route.planners.size())) {
-        throw InputError("step " + std::to_string(i) + " names planner " +
-                         std::to_string(planner) + ", which is not listed");
+        throw InputError("step " + std::to_string(i) + " names planner " + std::to_string(planner) +
+                         ", which is not listed");
       }
     }
     return route;

@@ -100,8 +100,8 @@ TEST(Route, FileIsTheTreesTextAndReadsBackWithTheSameErrors) {
   const std::string path = (dir / "route.json").string();
   Route route = sampleRoute();
   for (int i = 0; i < 50; ++i) {
-    route.steps.push_back({Move::S, {i, 3}, StepEvent::Transit, 2, 0.25 * i, 90.0 - i, 5, 2,
-                           i % 7 == 0, i % 2});
+    route.steps.push_back(
+        {Move::S, {i, 3}, StepEvent::Transit, 2, 0.25 * i, 90.0 - i, 5, 2, i % 7 == 0, i % 2});
   }
   for (const Route& r : {route, Route{}}) {  // many steps, and none ("steps": [])
     writeRouteFile(path, r);
@@ -133,8 +133,7 @@ TEST(Route, FileIsTheTreesTextAndReadsBackWithTheSameErrors) {
   EXPECT_NE(errorOfFile(j).find("not an hcpp route file"), std::string::npos) << errorOfFile(j);
   j = routeToJson(route);
   j["steps"][4] = 17;
-  EXPECT_NE(errorOfFile(j).find("steps[4] is not an object"), std::string::npos)
-      << errorOfFile(j);
+  EXPECT_NE(errorOfFile(j).find("steps[4] is not an object"), std::string::npos) << errorOfFile(j);
   j = routeToJson(route);
   j["steps"][30].erase("cell");
   EXPECT_NE(errorOfFile(j).find("malformed route file at steps[30]"), std::string::npos)
