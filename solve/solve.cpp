@@ -1,12 +1,20 @@
 #include "solve/solve.h"
 
 #include <memory>
+#include <string>
 
 #include "grid/errors.h"
 #include "planner/rl/learned_planner.h"
 #include "planner/validator.h"
 
 namespace hcpp::solve {
+
+namespace {
+
+// Routes at least this long get progress notes for their validation and writing (about 3 s).
+constexpr std::size_t kNoteRouteSteps = 500000;
+
+}  // namespace
 
 void registerAllPlanners() {
   planner::rl::registerLearnedPlanners();
@@ -31,13 +39,22 @@ SolveResult solve(const SolveRequest& request, const planner::StopCondition& sto
   }
   grid::Route& route = solved.plan.route;
   route.settings = request.settings_tree;
+  // Replaying and writing a field-scale route takes seconds to a minute after the planner's
+  // last note (13.5 M steps: about a minute), so say what is going on.
+  const bool long_route = request.progress && route.steps.size() >= kNoteRouteSteps;
+  if (long_route) {
+    request.progress("validating the route (" + std::to_string(route.steps.size()) + " steps)");
+  }
   const planner::ValidationReport report =
       planner::validateRoute(*request.map, route, request.settings);
   if (!report.ok()) {
     throw PlanningError(request.algorithm + " on " + request.map_path +
                         " produced an invalid route: " + report.problems.front());
   }
-  if (!request.route_path.empty()) grid::writeRouteFile(request.route_path, route);
+  if (!request.route_path.empty()) {
+    if (long_route) request.progress("writing " + request.route_path);
+    grid::writeRouteFile(request.route_path, route);
+  }
   return solved;
 }
 
