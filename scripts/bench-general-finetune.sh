@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Fine-tuning the shipped general model on single maps (issues 14 and 15, docs/benchmarks.md
 # "General model"): 10 000 steps from models/moe-d3qn-general.pt per map and seed, then the route
-# lengths of tsp, the shipped model and the tuned one, all --preset paper.
+# lengths of tsp, the shipped model and the tuned one (greedy and with --search beam:8), all
+# --preset paper.
 #
 # Usage: scripts/bench-general-finetune.sh [OUT_DIR] [MAP...]
 #   default maps: both scenario maps and suite maps 1001, 1003, 1004 (ALL=1: the whole suite)
@@ -30,7 +31,7 @@ eval_args=()
 mkdir -p "$out"
 # "path length N" and "status complete|..." of an `hcpp plan` summary, as "N complete".
 summary() { awk '/path length/ {n=$3} /^  status/ {st=$2} END {print n, st}'; }
-echo "map,seed,tsp,shipped,shipped_status,tuned,tuned_status,train_seconds" >"$out/finetune.csv"
+echo "map,seed,tsp,shipped,shipped_status,tuned,tuned_status,train_seconds,beam8,beam8_status" >"$out/finetune.csv"
 for map in "${maps[@]}"; do
   name=$(basename "$map" .map)
   tsp=$("$hcpp" plan "$map" --preset paper --algo tsp -o "$out/$name.tsp.json" | summary)
@@ -50,9 +51,16 @@ for map in "${maps[@]}"; do
       "$hcpp" plan "$map" --preset paper --algo moe-d3qn --model "$run.pt" \
         -o "$run.tuned.json" >"$run.tuned.txt" 2>&1 || true
     fi
+    # The beam search plans the same model; runs tuned before it was measured get it here too.
+    if [ ! -s "$run.beam8.txt" ] && [ -s "$run.pt" ]; then
+      "$hcpp" plan "$map" --preset paper --algo moe-d3qn --model "$run.pt" --search beam:8 \
+        -o "$run.beam8.json" >"$run.beam8.txt" 2>&1 || true
+    fi
     tuned=$(summary <"$run.tuned.txt")
-    echo "$name seed=$seed tsp=${tsp% *} shipped=$shipped tuned=$tuned"
-    echo "$name,$seed,${tsp% *},${shipped// /,},${tuned// /,},$(cat "$run.seconds")" \
+    beam8="- -"
+    [ -s "$run.beam8.txt" ] && beam8=$(summary <"$run.beam8.txt")
+    echo "$name seed=$seed tsp=${tsp% *} shipped=$shipped tuned=$tuned beam:8=$beam8"
+    echo "$name,$seed,${tsp% *},${shipped// /,},${tuned// /,},$(cat "$run.seconds"),${beam8// /,}" \
       >>"$out/finetune.csv"
   done
 done
