@@ -1,9 +1,11 @@
 // `hcpp sensitivity MAP --param NAME[,NAME...] -o DIR`: the paper's Table 3. One setting at a
 // time is moved by +-delta (relative) around its default and MoE-D3QN is retrained; the table
 // gives coverage efficiency, redundancy and completion of each variant's greedy route beside the
-// default's. Finished variants are kept in DIR/runs/ and reused by the one resume rule
-// (solve/resume_book.h), so an interrupted study resumes; each variant trains, then runs the one
-// solve pipeline (solve/solve.h). The variants and the table's text are experiment/sensitivity.h.
+// default's. With --init each variant is fine-tuned from a model (the shipped one: minutes
+// instead of an hour for the study) rather than trained from nothing. Finished variants are kept
+// in DIR/runs/ and reused by the one resume rule (solve/resume_book.h), so an interrupted study
+// resumes; each variant trains, then runs the one solve pipeline (solve/solve.h). The variants
+// and the table's text are experiment/sensitivity.h.
 #include <CLI/CLI.hpp>
 
 #include <filesystem>
@@ -42,6 +44,7 @@ struct SensitivityOptions {
   double delta = 0.3;
   long steps = 0;
   std::string algo = "moe-d3qn";
+  std::string init;
   std::uint64_t seed = 0;
   int threads = 1;
   std::string output_dir;
@@ -63,6 +66,12 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
   cmd->add_option("--steps", o->steps, "Training steps per variant (default training.steps)")
       ->check(positiveNumber());
   cmd->add_option("--algo", o->algo, "Learned algorithm to retrain")->capture_default_str();
+  cmd->add_option("--init", o->init,
+                  "Fine-tune every variant from this model (general: the shipped one of --algo) "
+                  "instead of training it from nothing; unless --config or --set say otherwise: " +
+                      fineTuneDefaultsText() +
+                      ", and on maps up to 24 cells a side an evaluation every 500 steps")
+      ->type_name("general|MODEL");
   cmd->add_option("--seed", o->seed, "Seed of every variant")
       ->check(nonNegativeNumber())  // "-1" would wrap to 2^64-1 silently
       ->capture_default_str();
@@ -77,10 +86,13 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
     if (!planner::isLearnedPlanner(o->algo)) {
       throw CLI::ValidationError("--algo", "'" + o->algo + "' is not a learned algorithm");
     }
+    // Checked before anything is read or made: no shipped model, or no such file.
+    const std::string init_model = o->init.empty() ? "" : initModelPath(o->init, o->algo);
+    const SettingsOptions settings_options = withFineTuneDefaults(o->settings, init_model);
     AllSettings base;
     grid::SettingsRegistry base_registry;
     registerAllSettings(base_registry, base);
-    loadSettings(o->settings, base_registry);
+    loadSettings(settings_options, base_registry);
     const std::vector<experiment::SensitivityVariant> variants =
         experiment::sensitivityVariants(base_registry, o->params, o->delta);
     applyStepsOption(o->steps, base_registry);  // after: a variant moves the configured value
@@ -103,14 +115,14 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
     const planner::StopCondition stop(&interruptFlag());
 
     std::string md = experiment::sensitivityTableHead(o->algo, o->map_path, o->delta, o->seed,
-                                                      base.rl.training.steps);
+                                                      base.rl.training.steps, init_model);
     int index = 0;
     for (const experiment::SensitivityVariant& v : variants) {
       ++index;
       AllSettings settings;
       grid::SettingsRegistry registry;
       registerAllSettings(registry, settings);
-      loadSettings(o->settings, registry);
+      loadSettings(settings_options, registry);
       if (!v.key.empty()) {
         std::ostringstream assignment;
         assignment << v.key << "=" << std::setprecision(10) << v.value;
@@ -131,15 +143,23 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
       request.seed = o->seed;
       request.route_path = run_file.string();
       // An earlier run stands in for this one only if it had the same map, settings (the
-      // variant, --config, --set, --steps) and seed; otherwise it is run again and replaced.
-      const nlohmann::json signature = solve::solveSignature(request);
+      // variant, --config, --set, --steps), seed and starting model, and that model is not
+      // newer than it; otherwise it is run again and replaced.
+      nlohmann::json signature = solve::solveSignature(request);
+      std::vector<std::string> inputs = {request.options.model_path};
+      if (!init_model.empty()) {
+        signature["init"] = init_model;
+        inputs.push_back(init_model);
+      }
       grid::Route route;
-      if (book.upToDate(tag, signature, {request.options.model_path}, {request.route_path})) {
+      if (book.upToDate(tag, signature, inputs, {request.route_path})) {
         route = grid::readRouteFile(request.route_path);
         terminal.err << "kept from an earlier run\n";
       } else {
-        const planner::rl::TrainRequest train_request = makeTrainRequest(
+        planner::rl::TrainRequest train_request = makeTrainRequest(
             settings, &map, o->map_path, o->algo, o->seed, 0, request.options.model_path);
+        train_request.init_path = init_model;
+        if (!init_model.empty()) train_request.eval_every = fineTuneEvalEvery(map);
         planner::rl::TrainCallbacks callbacks;
         callbacks.progress = tenthsProgress(terminal.err, false);
         const planner::rl::TrainResult trained = planner::rl::train(train_request, stop, callbacks);

@@ -31,11 +31,14 @@ std::vector<SensitivityVariant> sensitivityVariants(const grid::SettingsRegistry
 }
 
 std::string sensitivityTableHead(const std::string& algo, const std::string& map_path, double delta,
-                                 std::uint64_t seed, long training_steps) {
+                                 std::uint64_t seed, long training_steps,
+                                 const std::string& init_model) {
   std::ostringstream md;
   md << "# hcpp sensitivity: " << algo << " on " << map_path << "\n\n"
      << "One setting at a time moved by +-" << 100 * delta << " %; seed " << seed << ", "
-     << training_steps << " training steps per variant; greedy routes, no repair.\n\n"
+     << training_steps << " training steps per variant"
+     << (init_model.empty() ? "" : ", each fine-tuned from `" + init_model + "`")
+     << "; greedy routes, no repair.\n\n"
      << "| variant | value | complete | covered | coverage efficiency | redundancy | path length "
         "|\n|---|---|---|---|---|---|---|\n";
   return md.str();

@@ -25,9 +25,11 @@ struct SensitivityVariant {
 std::vector<SensitivityVariant> sensitivityVariants(const grid::SettingsRegistry& registry,
                                                     const std::string& params, double delta);
 
-// The table's title, the study's description and the column header.
+// The table's title, the study's description and the column header; `init_model` is the model
+// every variant was fine-tuned from ("" when each was trained from nothing).
 std::string sensitivityTableHead(const std::string& algo, const std::string& map_path, double delta,
-                                 std::uint64_t seed, long training_steps);
+                                 std::uint64_t seed, long training_steps,
+                                 const std::string& init_model = "");
 // One variant's row: its value, completion, cells covered, efficiency, redundancy, length.
 std::string sensitivityTableRow(const SensitivityVariant& variant, const grid::Route& route);
 

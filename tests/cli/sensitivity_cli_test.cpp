@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include "cli_test_util.h"
@@ -53,6 +54,52 @@ TEST_F(SensitivityCli, VariantsAroundTheDefaultAndResume) {
       "--set training.warmup_steps=50 -o " + out);
   ASSERT_EQ(other_map.exit_code, 0) << other_map.err;
   EXPECT_EQ(other_map.err.find("kept from an earlier run"), std::string::npos) << other_map.err;
+}
+
+// --init: every variant starts from the model, with the fine-tune defaults, and the model is part
+// of what a kept variant must match.
+TEST_F(SensitivityCli, InitFineTunesEveryVariant) {
+  const std::string map = std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/two_level.map";
+  const std::string out = path("tuned");
+  const std::string command = "sensitivity " + map +
+                              " --preset paper --param reward.cover --delta 0.5 --steps 30 "
+                              "--set training.demo_pretrain=3 -o " + out;
+  CommandResult r = runHcppBinary(command + " --init general");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string table = readAll(out + "/table.md");
+  EXPECT_NE(table.find("30 training steps per variant, each fine-tuned from `"), std::string::npos)
+      << table;
+  EXPECT_NE(table.find("moe-d3qn-general.pt`"), std::string::npos) << table;
+  // The shipped policy is evaluated before the first step, so 30 steps cannot lose its route.
+  EXPECT_NE(table.find("| default | - | yes | 31/31 |"), std::string::npos) << table;
+  const std::string run = readAll(out + "/runs/default.json");
+  EXPECT_NE(run.find("\"demo_share\": 0.25"), std::string::npos);  // a fine-tune default
+
+  CommandResult again = runHcppBinary(command + " --init general");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("[3/3] reward.cover -50 %: kept from an earlier run"), std::string::npos)
+      << again.err;
+  const std::string copy = path("copy.pt");
+  std::filesystem::copy_file(std::string(HCPP_SOURCE_DIR) + "/models/moe-d3qn-general.pt", copy);
+  // Older than the runs: only the signature, not the file's time, can tell them apart.
+  std::filesystem::last_write_time(
+      copy, std::filesystem::last_write_time(out + "/table.md") - std::chrono::hours(24));
+  CommandResult other = runHcppBinary(command + " --init " + copy);
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  EXPECT_EQ(other.err.find("kept from an earlier run"), std::string::npos) << other.err;
+  EXPECT_NE(readAll(out + "/table.md").find("fine-tuned from `" + copy + "`"), std::string::npos);
+  // From nothing is another study.
+  CommandResult scratch = runHcppBinary(command);
+  ASSERT_EQ(scratch.exit_code, 0) << scratch.err;
+  EXPECT_EQ(scratch.err.find("kept from an earlier run"), std::string::npos) << scratch.err;
+  EXPECT_EQ(readAll(out + "/table.md").find("fine-tuned"), std::string::npos);
+
+  CommandResult unshipped =
+      runHcppBinary("sensitivity " + map + " --algo dqn --init general -o " + path("s2"));
+  EXPECT_EQ(unshipped.exit_code, 1);
+  EXPECT_NE(unshipped.err.find("no general model is shipped for dqn"), std::string::npos)
+      << unshipped.err;
+  EXPECT_FALSE(std::filesystem::exists(path("s2")));
 }
 
 TEST_F(SensitivityCli, BadArguments) {
