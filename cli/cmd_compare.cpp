@@ -161,8 +161,7 @@ CommandRunner registerCompareCommand(CLI::App& app) {
                   "Fine-tune every learned row from this model (general: the shipped one of its "
                   "algorithm) instead of training it from nothing; unless --config or --set say "
                   "otherwise: " +
-                      fineTuneDefaultsText() +
-                      ", and on maps up to 24 cells a side an evaluation every 500 steps")
+                      fineTuneDefaultsText() + ", and " + fineTuneEvalText())
       ->type_name("general|MODEL");
   cmd->add_option("--threads", options->threads, "Torch threads")
       ->check(CLI::Range(1, 256))

@@ -69,8 +69,7 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
   cmd->add_option("--init", o->init,
                   "Fine-tune every variant from this model (general: the shipped one of --algo) "
                   "instead of training it from nothing; unless --config or --set say otherwise: " +
-                      fineTuneDefaultsText() +
-                      ", and on maps up to 24 cells a side an evaluation every 500 steps")
+                      fineTuneDefaultsText() + ", and " + fineTuneEvalText())
       ->type_name("general|MODEL");
   cmd->add_option("--seed", o->seed, "Seed of every variant")
       ->check(nonNegativeNumber())  // "-1" would wrap to 2^64-1 silently

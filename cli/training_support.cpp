@@ -52,9 +52,18 @@ std::string fineTuneDefaultsText() {
   return text;
 }
 
+namespace {
+constexpr int kPaperScaleSide = 24;
+constexpr int kFineTuneEvalEvery = 500;
+}  // namespace
+
 int fineTuneEvalEvery(const grid::TaskMap& map) {
-  constexpr int kPaperScaleSide = 24;
-  return std::max(map.rows(), map.cols()) <= kPaperScaleSide ? 500 : 2000;
+  return std::max(map.rows(), map.cols()) <= kPaperScaleSide ? kFineTuneEvalEvery : 2000;
+}
+
+std::string fineTuneEvalText() {
+  return "on maps up to " + std::to_string(kPaperScaleSide) + " cells a side an evaluation every " +
+         std::to_string(kFineTuneEvalEvery) + " steps";
 }
 
 std::string initModelPath(const std::string& init, const std::string& algo) {

@@ -35,6 +35,9 @@ std::string fineTuneDefaultsText();
 // evaluations: every 500 steps found 135 steps on an unseen map where every 2000 kept the
 // start's 154 (docs/benchmarks.md). The evaluations do not touch the training.
 int fineTuneEvalEvery(const grid::TaskMap& map);
+// fineTuneEvalEvery's rule for --help: "on maps up to 24 cells a side an evaluation every 500
+// steps".
+std::string fineTuneEvalText();
 
 // `--init` as given ("" for none), "general" or a model file, as the model file to start from:
 // "general" is the shipped model of `algo`. Throws CLI::ValidationError when none is shipped
