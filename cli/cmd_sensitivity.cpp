@@ -144,14 +144,9 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
       // An earlier run stands in for this one only if it had the same map, settings (the
       // variant, --config, --set, --steps), seed and starting model, and that model is not
       // newer than it; otherwise it is run again and replaced.
-      nlohmann::json signature = solve::solveSignature(request);
-      std::vector<std::string> inputs = {request.options.model_path};
-      if (!init_model.empty()) {
-        signature["init"] = init_model;
-        inputs.push_back(init_model);
-      }
+      const solve::ResumeKey resume_key = solve::resumeKey(request, init_model);
       grid::Route route;
-      if (book.upToDate(tag, signature, inputs, {request.route_path})) {
+      if (book.upToDate(tag, resume_key.signature, resume_key.inputs, {request.route_path})) {
         route = grid::readRouteFile(request.route_path);
         terminal.err << "kept from an earlier run\n";
       } else {
@@ -172,7 +167,7 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
           return kExitOk;
         }
         route = std::move(solved.plan.route);
-        book.done(tag, signature);
+        book.done(tag, resume_key.signature);
         terminal.err << " " << route.metrics.covered << "/" << route.metrics.task_cells
                      << " covered\n";
       }

@@ -54,13 +54,8 @@ struct OneRun {
     const std::string init_path = initModel(entry.planner);
     // Only a run of the same map, settings (the budget, training.steps, among them), seed and
     // starting model, and for a learned one with no newer model, stands in for this one.
-    nlohmann::json signature = solve::solveSignature(solve_request);
-    std::vector<std::string> inputs = {solve_request.options.model_path};
-    if (!init_path.empty()) {
-      signature["init"] = init_path;
-      inputs.push_back(init_path);
-    }
-    if (book.upToDate(tag, signature, inputs, {run_file.string()})) {
+    const solve::ResumeKey resume_key = solve::resumeKey(solve_request, init_path);
+    if (book.upToDate(tag, resume_key.signature, resume_key.inputs, {run_file.string()})) {
       finished.push_back(runRecordFromJson(
           nlohmann::json::parse(grid::readTextFile(run_file.string())), run_file.string()));
       if (callbacks.run_kept) callbacks.run_kept(key);
@@ -91,7 +86,7 @@ struct OneRun {
     }
     record.route = std::move(solved.plan.route);
     grid::writeTextAtomically(run_file.string(), runRecordToJson(record).dump() + "\n");
-    book.done(tag, signature);
+    book.done(tag, resume_key.signature);
     if (callbacks.run_finished) callbacks.run_finished(key, record);
     finished.push_back(std::move(record));
     return RunOutcome::Finished;

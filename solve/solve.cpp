@@ -68,6 +68,15 @@ nlohmann::json solveSignature(const SolveRequest& request) {
           {"repair", request.options.repair}};
 }
 
+ResumeKey resumeKey(const SolveRequest& request, const std::string& init_model) {
+  ResumeKey key{solveSignature(request), {request.options.model_path}};
+  if (!init_model.empty()) {
+    key.signature["init"] = init_model;
+    key.inputs.push_back(init_model);
+  }
+  return key;
+}
+
 bool routeAccepted(const grid::Route& route, bool allow_incomplete) {
   return route.status == grid::RouteStatus::Complete || allow_incomplete;
 }

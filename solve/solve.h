@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -49,6 +50,15 @@ SolveResult solve(const SolveRequest& request, const planner::StopCondition& sto
 // checksum, the settings tree and the planner options. The signature of the resume rule
 // (resume_book.h) for a stage that solves.
 nlohmann::json solveSignature(const SolveRequest& request);
+
+// The resume rule's key for a solve that may be trained first (compare, sensitivity): the
+// solve's signature plus the model the training starts from (`init_model`; "" for none), and
+// the files an earlier run must not be older than (the model the solve reads, that start).
+struct ResumeKey {
+  nlohmann::json signature;
+  std::vector<std::string> inputs;
+};
+ResumeKey resumeKey(const SolveRequest& request, const std::string& init_model);
 
 // The one acceptance rule of plan and run: a route is the job's result when it is complete, or
 // when the user allowed an incomplete one (--allow-incomplete). Otherwise the command exits 3
