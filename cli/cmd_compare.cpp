@@ -64,18 +64,20 @@ std::vector<std::string> splitList(const std::string& text) {
   return items;
 }
 
-// "moe-d3qn+beam:8" -> {"moe-d3qn+beam:8", "moe-d3qn", 8}; a known planner or a usage error.
+// "moe-d3qn+beam:8" -> {"moe-d3qn+beam:8", "moe-d3qn", beam 8}; a known planner or a usage
+// error.
 experiment::AlgoEntry parseAlgoEntry(const std::string& entry,
                                      const std::vector<std::string>& known) {
   const std::size_t plus = entry.find('+');
-  experiment::AlgoEntry parsed{entry, entry.substr(0, plus), 0};
+  experiment::AlgoEntry parsed{entry, entry.substr(0, plus), {}};
   if (plus != std::string::npos) {
     if (!planner::isLearnedPlanner(parsed.planner)) {
-      throw CLI::ValidationError("--algos", "'" + entry + "': a search (+beam:W) needs a "
-                                            "learned algorithm");
+      throw CLI::ValidationError("--algos", "'" + entry +
+                                                "': a search (+beam:W, +rollout:K) needs a "
+                                                "learned algorithm");
     }
     try {
-      parsed.beam_width = planner::parseSearch(entry.substr(plus + 1));
+      parsed.search = planner::parseSearch(entry.substr(plus + 1));
     } catch (const InputError& e) {
       throw CLI::ValidationError("--algos", "'" + entry + "': " + e.what());
     }

@@ -71,10 +71,7 @@ CommandRunner registerPlanCommand(CLI::App& app) {
                   "moe-d3qn");
   cmd->add_flag("--repair", options->repair,
                 "Learned algorithms: finish an incomplete greedy route with tsp");
-  cmd->add_option("--search", options->search,
-                  "Learned algorithms: greedy, or beam:W, a Q-guided beam search of width W "
-                  "(deterministic; keeps the greedy route when it finds nothing better)")
-      ->capture_default_str();
+  cmd->add_option("--search", options->search, kSearchHelp)->capture_default_str();
   cmd->add_flag("--allow-incomplete", options->allow_incomplete,
                 "Exit 0 even when the route leaves task cells uncovered (it is still written)");
   cmd->add_option("--device", options->device, "Learned algorithms: cpu or cuda")
@@ -102,7 +99,9 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     request.options.repair = options->repair;
     request.options.device = options->device;
     try {
-      request.options.beam_width = planner::parseSearch(options->search);
+      const planner::PlanSearch search = planner::parseSearch(options->search);
+      request.options.beam_width = search.beam_width;
+      request.options.rollout_candidates = search.rollout_candidates;
     } catch (const InputError& e) {
       throw CLI::ValidationError(e.what());
     }

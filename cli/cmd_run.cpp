@@ -90,9 +90,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
                   "the shipped one (implies --train). Fine-tuning defaults, before --config and "
                   "--set: " +
                       fineTuneDefaultsText());
-  cmd->add_option("--search", o->search,
-                  "Learned algorithms: greedy, or beam:W, a Q-guided beam search of width W")
-      ->capture_default_str();
+  cmd->add_option("--search", o->search, kSearchHelp)->capture_default_str();
   cmd->add_flag("--no-repair", o->no_repair, "Do not finish an incomplete learned route with tsp");
   cmd->add_flag("--allow-incomplete", o->allow_incomplete,
                 "Write missions and exit 0 even when the route leaves task cells uncovered");
@@ -128,9 +126,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
     if (!learned && o->search != "greedy") {
       throw CLI::ValidationError("--search", "--algo " + o->algo + " is not a learned planner");
     }
-    int beam_width = 0;
+    planner::PlanSearch search;
     try {
-      beam_width = planner::parseSearch(o->search);
+      search = planner::parseSearch(o->search);
     } catch (const InputError& e) {
       throw CLI::ValidationError(e.what());
     }
@@ -255,7 +253,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
     request.algorithm = o->algo;
     request.options.model_path = model;
     request.options.repair = learned && !o->no_repair;
-    request.options.beam_width = beam_width;
+    request.options.beam_width = search.beam_width;
+    request.options.rollout_candidates = search.rollout_candidates;
     request.settings = settings.planner;
     request.settings_tree = registry.toJson();
     request.seed = o->seed;
@@ -265,6 +264,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
       announce("route", true);
     } else {
       announce("route (" + o->algo + ")", false);
+      // As in training: torch's default pool splits these small layers across threads, which
+      // on a busy machine made the demo's rollout search take 372 s instead of 34.
+      if (learned) planner::rl::setTorchThreads(o->threads);
       const solve::SolveResult solved = solve::solve(request, stop);
       if (solved.interrupted) {
         // A route cut short by Ctrl-C is no result: nothing is written or marked done.

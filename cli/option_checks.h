@@ -22,6 +22,12 @@ inline CLI::Validator numberCheck(bool allow_zero) {
       allow_zero ? "NONNEGATIVE" : "POSITIVE");
 }
 
+// The help of --search, which plan and run share.
+inline constexpr const char* kSearchHelp =
+    "Learned algorithms: greedy; beam:W, a Q-guided beam search of width W; or rollout:K, which "
+    "tries the K moves of highest Q at every decision and lets the policy finish each "
+    "(deterministic; both keep the greedy route when they find nothing better)";
+
 inline CLI::Validator nonNegativeNumber() { return numberCheck(true); }
 inline CLI::Validator positiveNumber() { return numberCheck(false); }
 

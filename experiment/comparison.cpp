@@ -49,7 +49,8 @@ struct OneRun {
     const bool learned = planner::isLearnedPlanner(entry.planner);
     if (learned) {
       solve_request.options.model_path = model_path;
-      solve_request.options.beam_width = entry.beam_width;
+      solve_request.options.beam_width = entry.search.beam_width;
+      solve_request.options.rollout_candidates = entry.search.rollout_candidates;
     }
     const std::string init_path = initModel(entry.planner);
     // Only a run of the same map, settings (the budget, training.steps, among them), seed and
@@ -66,7 +67,7 @@ struct OneRun {
       return RunOutcome::Skipped;
     }
     RunRecord record;
-    if (learned && entry.beam_width == 0) {
+    if (learned && !entry.search.any()) {
       if (!train(m, entry, seed, model_path, record)) {
         if (callbacks.run_interrupted) callbacks.run_interrupted(key, true);
         return RunOutcome::Interrupted;
@@ -97,7 +98,7 @@ struct OneRun {
     return found == request.init_models.end() ? "" : found->second;
   }
 
-  // Trains the model the row (and its beam rows) plan with; false when interrupted.
+  // Trains the model the row (and its search rows) plan with; false when interrupted.
   bool train(std::size_t m, const AlgoEntry& entry, int seed, const std::string& model_path,
              RunRecord& record) const {
     planner::rl::TrainRequest train_request;

@@ -22,13 +22,13 @@
 
 namespace hcpp::experiment {
 
-// One row of the comparison, e.g. "moe-d3qn+beam:8": a learned planner planned with a beam
-// search. Such a row plans with the model of the plain row's run (listed before it: same map,
-// seed, settings and budget), so one training serves both rows.
+// One row of the comparison, e.g. "moe-d3qn+beam:8": a learned planner planned with a search
+// (beam or rollout). Such a row plans with the model of the plain row's run (listed before it:
+// same map, seed, settings and budget), so one training serves both rows.
 struct AlgoEntry {
   std::string label;    // as listed: the row's name and its run files' tag
   std::string planner;  // a registered planner
-  int beam_width = 0;   // 0: no search
+  planner::PlanSearch search;  // none: the plain row
 };
 
 // The rows of one map: its coverage bound and, per algorithm in the order listed, the runs that

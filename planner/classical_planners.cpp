@@ -305,18 +305,28 @@ const RegisteredPlanner* findPlanner(const std::string& name) {
 
 }  // namespace
 
-int parseSearch(const std::string& text) {
-  if (text == "greedy") return 0;
-  const std::string prefix = "beam:";
-  if (text.rfind(prefix, 0) == 0) {
+PlanSearch parseSearch(const std::string& text) {
+  PlanSearch search;
+  if (text == "greedy") return search;
+  // The number after `prefix` when it is one from 1 to `most`; 0 otherwise.
+  const auto count = [&](const std::string& prefix, int most) {
+    if (text.rfind(prefix, 0) != 0) return 0;
     const std::string digits = text.substr(prefix.size());
-    if (!digits.empty() && digits.size() <= 4 &&
-        digits.find_first_not_of("0123456789") == std::string::npos) {
-      const int width = std::stoi(digits);
-      if (width >= 1 && width <= 1024) return width;
+    if (digits.empty() || digits.size() > 4 ||
+        digits.find_first_not_of("0123456789") != std::string::npos) {
+      return 0;
     }
+    const int n = std::stoi(digits);
+    return n >= 1 && n <= most ? n : 0;
+  };
+  search.beam_width = count("beam:", 1024);
+  search.rollout_candidates = count("rollout:", grid::kMoveCount);
+  if (!search.any()) {
+    throw InputError("--search " + text +
+                     ": expected greedy, beam:W with W from 1 to 1024, or rollout:K with K from 1 "
+                     "to 8");
   }
-  throw InputError("--search " + text + ": expected greedy or beam:W with W from 1 to 1024");
+  return search;
 }
 
 void registerPlanner(const std::string& name, PlannerFactory factory, bool learned) {

@@ -80,6 +80,7 @@ void Environment::reset(std::uint64_t seed) {
   nearest_target_ = -1;
   termination_ = Termination::None;
   trajectory_.clear();
+  decisions_.clear();
   updateCurrentLevel();
   nearest_distance_ = nearestDistance(position_, current_level_);
   if (current_level_ == 0) termination_ = Termination::Complete;
@@ -228,6 +229,7 @@ StepResult Environment::step(Move m) {
     result.termination = termination_;
     return result;
   }
+  if (record_) decisions_.push_back(m);
   const Cell next = grid::step(position_, m);
   if (!map_.isFlyable(next)) {
     // Eq. 18: entering an obstacle or leaving the map ends the episode; the UAV stays put.

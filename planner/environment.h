@@ -102,6 +102,9 @@ class Environment {
 
   // Every cell entered so far, as route steps (recording can be switched off for training).
   const std::vector<grid::RouteStep>& trajectory() const { return trajectory_; }
+  // Every move step() was asked for while recording, flown or not (a move that needs a station
+  // first is answered with the trip there). Replayed from the same start, they give this flight.
+  const std::vector<grid::Move>& decisions() const { return decisions_; }
   void setRecording(bool record) { record_ = record; }
   // The flight so far as a route with metrics; `planner` names who flew it.
   grid::Route toRoute(const std::string& planner) const;
@@ -174,6 +177,7 @@ class Environment {
   Termination termination_ = Termination::None;
   bool record_ = true;
   std::vector<grid::RouteStep> trajectory_;
+  std::vector<grid::Move> decisions_;
   // Scratch for the geodesic nearest-distance search.
   std::vector<double> scratch_dist_;
   std::vector<unsigned> scratch_stamp_;

@@ -70,14 +70,24 @@ class Planner {
 struct PlannerOptions {
   std::string model_path;  // learned planners: the trained model (hcpp train); required
   int beam_width = 0;      // learned: > 0 adds a Q-guided beam search of this width
+  int rollout_candidates = 0;  // learned: > 0 improves the flight by rollouts of this many moves
   bool repair = false;     // learned: finish an incomplete greedy route with tsp
   std::string device = "cpu";
-  bool learnedOnly() const { return !model_path.empty() || beam_width > 0 || repair; }
+  bool learnedOnly() const {
+    return !model_path.empty() || beam_width > 0 || rollout_candidates > 0 || repair;
+  }
 };
 
-// "greedy" -> 0, "beam:W" -> W (1..1024): PlannerOptions::beam_width from --search. Throws
-// InputError naming --search otherwise.
-int parseSearch(const std::string& text);
+// A learned planner's plan-time search (--search): none (greedy), a beam search of width W
+// (beam:W) or a rollout search that tries the K best moves of every decision (rollout:K).
+struct PlanSearch {
+  int beam_width = 0;
+  int rollout_candidates = 0;
+  bool any() const { return beam_width > 0 || rollout_candidates > 0; }
+};
+// "greedy", "beam:W" (W 1..1024) or "rollout:K" (K 1..8). Throws InputError naming --search
+// otherwise.
+PlanSearch parseSearch(const std::string& text);
 
 // The planner registry, the one way to build a planner. The classical planners ("astar", "ga",
 // "tsp", "swath") are always there; other libraries (planner/rl/) add theirs with

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # The general model's generalisation table (issue 15, docs/benchmarks.md "General model"):
 # plans 20 generated maps it never saw (seeds 600000-600019, the training stream's generator
-# options), the two scenario maps and the 14-map suite with tsp, the greedy policy and the beam
-# search, all with --preset paper, and prints per-map rows and the medians.
+# options), the two scenario maps and the 14-map suite with tsp, the greedy policy, the beam
+# search and the rollout search, all with --preset paper, and prints per-map rows and the medians.
 #
 # Usage: scripts/bench-general.sh [MODEL] [OUT_DIR]
 #   MODEL    default models/moe-d3qn-general.pt
 #   OUT_DIR  default build/bench-general (maps, routes, table.csv)
-# Environment: HCPP (default build/cli/hcpp), BEAM (default 8), SET (settings for the learned
+# Environment: HCPP (default build/cli/hcpp), BEAM (default 8), ROLLOUT (the K of
+# --search rollout:K, default 4), SET (settings for the learned
 # plans, e.g. SET="hierarchy.turn_penalty=0 hierarchy.repeat_penalty=0" for the plain greedy
 # policy).
 set -euo pipefail
@@ -16,6 +17,7 @@ hcpp="${HCPP:-$root/build/cli/hcpp}"
 model="${1:-$root/models/moe-d3qn-general.pt}"
 out="${2:-$root/build/bench-general}"
 beam="${BEAM:-8}"
+rollout="${ROLLOUT:-4}"
 read -r -a settings <<<"${SET:-}"
 set_args=()
 [ ${#settings[@]} -gt 0 ] && set_args=(--set "${settings[@]}")
@@ -42,7 +44,7 @@ done
 
 maps=("$out"/unseen/*.map "$root"/sample_data/scenarios/*.map "$root"/sample_data/scenarios/suite/*.map)
 csv="$out/table.csv"
-echo "set,map,tsp,greedy_complete,greedy,beam_complete,beam,greedy_s,beam_s" >"$csv.tmp"
+echo "set,map,tsp,greedy_complete,greedy,beam_complete,beam,greedy_s,beam_s,rollout_complete,rollout,rollout_s" >"$csv.tmp"
 metric() {  # route.json -> "complete path_length planning_seconds" ("0 0 0" when none)
   [ -f "$1" ] || { echo "0 0 0"; return; }
   python3 -c 'import json,sys; r=json.load(open(sys.argv[1])); m=r["metrics"];
@@ -57,10 +59,14 @@ for map in "${maps[@]}"; do
     -o "$out/routes/$name.greedy.json" >/dev/null 2>&1 || true
   "$hcpp" plan "$map" --preset paper --algo moe-d3qn --model "$model" --search "beam:$beam" \
     "${set_args[@]}" -o "$out/routes/$name.beam.json" >/dev/null 2>&1 || true
+  "$hcpp" plan "$map" --preset paper --algo moe-d3qn --model "$model" \
+    --search "rollout:$rollout" "${set_args[@]}" -o "$out/routes/$name.rollout.json" \
+    >/dev/null 2>&1 || true
   read -r _ tsp _ < <(metric "$out/routes/$name.tsp.json")
   read -r gc gl gs < <(metric "$out/routes/$name.greedy.json")
   read -r bc bl bs < <(metric "$out/routes/$name.beam.json")
-  echo "$set,$name,$tsp,$gc,$gl,$bc,$bl,$gs,$bs" | tee -a "$csv.tmp"
+  read -r rc rl rs < <(metric "$out/routes/$name.rollout.json")
+  echo "$set,$name,$tsp,$gc,$gl,$bc,$bl,$gs,$bs,$rc,$rl,$rs" | tee -a "$csv.tmp"
 done
 mv "$csv.tmp" "$csv"
 python3 - "$csv" <<'EOF'
@@ -68,11 +74,11 @@ import csv, statistics, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
 def summary(label, rows):
     n = len(rows)
-    for kind in ("greedy", "beam"):
+    for kind in ("greedy", "beam", "rollout"):
         done = [r for r in rows if r[kind + "_complete"] == "1"]
         ratios = [int(r[kind]) / int(r["tsp"]) for r in done]
         med = statistics.median(ratios) if ratios else float("nan")
-        print(f"{label:10s} {kind:6s}: complete {len(done)}/{n} ({100*len(done)/n:.0f} %), "
+        print(f"{label:10s} {kind:7s}: complete {len(done)}/{n} ({100*len(done)/n:.0f} %), "
               f"median length {med:.3f} x tsp on the complete ones")
 for s in ("unseen", "scenario", "suite"):
     summary(s, [r for r in rows if r["set"] == s])

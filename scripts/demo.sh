@@ -23,10 +23,12 @@ step "$hcpp" run "$data/changchun_ccc.tif" --aoi "$data/field_boundary.geojson" 
 # The paper's method on a paper-scale grid (15 x 15 cells of 150 m) with the paper's per-cell
 # energy model (--preset paper): the shipped general MoE-D3QN model (models/, trained once on
 # generated maps: docs/benchmarks.md) plans it without a training run (the route says which
-# steps are whose: the policy's, or the environment's station trips). HCPP_DEMO_STEPS=N trains
+# steps are whose: the policy's, or the environment's station trips), with the rollout search
+# (the four moves of highest Q tried at every decision, the policy finishing each): 152 moves
+# against tsp's 140, where the policy's greedy flight takes 168. HCPP_DEMO_STEPS=N trains
 # a model of this field from nothing for N steps instead, with demonstrations from tsp (DQfD)
 # and the settings docs/benchmarks.md measured them with: 20000 steps plan it in 150 moves
-# against tsp's 140 (the shipped model: 168) in 7 minutes with other jobs on the 2 cores.
+# greedy, in 7 minutes with other jobs on the 2 cores.
 train_args=()
 if [ -n "${HCPP_DEMO_STEPS:-}" ]; then
   train_args=(--steps "$HCPP_DEMO_STEPS" --set training.demo_share=0.25
@@ -35,7 +37,7 @@ if [ -n "${HCPP_DEMO_STEPS:-}" ]; then
 fi
 step "$hcpp" run "$data/changchun_ccc.tif" --cell-size 150 --preset paper \
   --aoi "$data/field_boundary.geojson" --obstacles "$data/obstacles.geojson" \
-  --stations "$data/stations.geojson" --algo moe-d3qn "${train_args[@]}" \
+  --stations "$data/stations.geojson" --algo moe-d3qn --search rollout:4 "${train_args[@]}" \
   -o "$out"
 step "$hcpp" info "$out/route.json"
 for map in "$data"/scenarios/*.map; do

@@ -59,13 +59,18 @@ SolveResult solve(const SolveRequest& request, const planner::StopCondition& sto
 }
 
 nlohmann::json solveSignature(const SolveRequest& request) {
-  return {{"algorithm", request.algorithm},
-          {"seed", request.seed},
-          {"map", grid::taskMapChecksum(*request.map)},
-          {"settings", request.settings_tree},
-          {"model", request.options.model_path},
-          {"search", request.options.beam_width},
-          {"repair", request.options.repair}};
+  nlohmann::json signature = {{"algorithm", request.algorithm},
+                              {"seed", request.seed},
+                              {"map", grid::taskMapChecksum(*request.map)},
+                              {"settings", request.settings_tree},
+                              {"model", request.options.model_path},
+                              {"search", request.options.beam_width},
+                              {"repair", request.options.repair}};
+  // Only when set, so the signatures of earlier runs without it stay what they were.
+  if (request.options.rollout_candidates > 0) {
+    signature["rollout"] = request.options.rollout_candidates;
+  }
+  return signature;
 }
 
 ResumeKey resumeKey(const SolveRequest& request, const std::string& init_model) {

@@ -11,6 +11,7 @@ add_library(hcpp_planner_rl STATIC
   replay_buffer.cpp
   rl_settings.cpp
   rollout.cpp
+  rollout_search.cpp
   trainer.cpp
 )
 target_include_directories(hcpp_planner_rl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})

@@ -1,6 +1,7 @@
 #include "planner/rl/learned_planner.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <memory>
 
@@ -12,11 +13,33 @@
 #include "planner/rl/model_file.h"
 #include "planner/rl/rl_settings.h"
 #include "planner/rl/rollout.h"
+#include "planner/rl/rollout_search.h"
 #include "planner/route_executor.h"
 
 namespace hcpp::planner::rl {
 
 namespace {
+
+// Names in route.planners the parts that flew steps (the policy first) and points each step at
+// its part; returns the steps per StepSource.
+std::array<int, kStepSources> labelSources(grid::Route& route,
+                                           const std::vector<StepSource>& sources,
+                                           const std::string& policy_name) {
+  std::array<int, kStepSources> count{};
+  for (StepSource source : sources) ++count[static_cast<int>(source)];
+  const char* part_names[kStepSources] = {nullptr, "a*", "tsp", "station"};
+  int part_index[kStepSources] = {0, 0, 0, 0};
+  route.planners = {policy_name};
+  for (int part = 1; part < kStepSources; ++part) {
+    if (count[part] == 0) continue;
+    part_index[part] = static_cast<int>(route.planners.size());
+    route.planners.push_back(part_names[part]);
+  }
+  for (std::size_t i = 0; i < route.steps.size() && i < sources.size(); ++i) {
+    route.steps[i].planner = part_index[static_cast<int>(sources[i])];
+  }
+  return count;
+}
 
 // Puts the planner's note in front of the route's status, and the timing in.
 void finishResult(PlanResult& result, const std::string& note,
@@ -57,6 +80,9 @@ class LearnedPlanner : public Planner {
     // training, and what the windows add is the A* nudge where the policy would loop.
     const int max_side = generalModelMaxSide(model.meta);
     const int longest = std::max(map.rows(), map.cols());
+    if (options_.rollout_candidates > 0 && (max_side == 0 || longest <= max_side)) {
+      return planWithRollouts(problem, builder, model, max_side, stop, started);
+    }
     if (max_side > 0 && (longest > max_side || options_.beam_width == 0)) {
       return planHierarchically(problem, builder, model,
                                 hierarchyPlanFor(map, max_side, problem.settings.hierarchy), stop,
@@ -124,6 +150,54 @@ class LearnedPlanner : public Planner {
   }
 
  private:
+  // --search rollout:K on a map the model serves without windows: the base flight is what plan
+  // flies without a search (the general model's one window per level with A* nudges, or the
+  // plain greedy policy), and the search improves on it (rollout_search.h).
+  PlanResult planWithRollouts(const PlanningProblem& problem, const ObservationBuilder& builder,
+                              const LoadedModel& model, int max_side, const StopCondition& stop,
+                              std::chrono::steady_clock::time_point started) const {
+    const std::string name = algorithmName(algorithm_);
+    const grid::TaskMap& map = *problem.map;
+    const HierarchyPlan plan = hierarchyPlanFor(map, max_side, problem.settings.hierarchy);
+    const Agent& agent = *model.agent;
+    const double tau = model.plan_tau;
+    const BaseFlight base = [&](Environment& env, std::vector<StepSource>& sources) {
+      const std::size_t before = env.trajectory().size();
+      if (max_side > 0) {
+        const HierarchicalOutcome flown =
+            flyHierarchically(env, builder, agent, tau, plan.settings, false, stop);
+        sources.insert(sources.end(), flown.sources.begin() + static_cast<long>(before),
+                       flown.sources.end());
+      } else {
+        greedyRollout(env, builder, agent, tau, stop);
+        for (std::size_t i = before; i < env.trajectory().size(); ++i) {
+          sources.push_back(env.trajectory()[i].to_station ? StepSource::Station
+                                                           : StepSource::Policy);
+        }
+      }
+    };
+    const Environment start(map, problem.settings, problem.seed);
+    RolloutSearchStats stats;
+    RolloutSearchResult found = rolloutSearch(start, builder, agent, tau,
+                                              options_.rollout_candidates, base, stop, &stats);
+    Environment& env = *found.flight;
+    std::vector<StepSource>& sources = found.sources;
+    const std::size_t searched_steps = env.trajectory().size();
+    if (options_.repair && !env.done() && !stop.shouldStop()) repairWithTsp(env, stop);
+    sources.resize(env.trajectory().size(), StepSource::Fallback);
+    PlanResult result = planResultOf(env, name, problem, started, false);
+    const int nudged = labelSources(result.route, sources, name)[1];
+    std::string note = "rollout search (" + std::to_string(options_.rollout_candidates) +
+                       " moves a decision, " + std::to_string(stats.rollouts) +
+                       " policy flights): " + std::to_string(stats.improvements) +
+                       " improvements on the policy's own flight";
+    if (nudged > 0) note += "; a* flew " + std::to_string(nudged) + " steps where the policy stalled";
+    if (env.trajectory().size() > searched_steps) note += "; then repaired by tsp";
+    if (stop.shouldStop()) note += "; stopped before finishing";
+    finishResult(result, note, started);
+    return result;
+  }
+
   PlanResult planHierarchically(const PlanningProblem& problem, const ObservationBuilder& builder,
                                 const LoadedModel& model, const HierarchyPlan& plan,
                                 const StopCondition& stop,
@@ -140,20 +214,7 @@ class LearnedPlanner : public Planner {
     sources.resize(env.trajectory().size(), StepSource::Fallback);
 
     PlanResult result = planResultOf(env, name, problem, started, false);
-    int count[kStepSources] = {0, 0, 0, 0};
-    for (StepSource source : sources) ++count[static_cast<int>(source)];
-    // Route::planners names the parts that flew steps, the policy first.
-    const char* part_names[kStepSources] = {nullptr, "a*", "tsp", "station"};
-    int part_index[kStepSources] = {0, 0, 0, 0};
-    result.route.planners = {name};
-    for (int part = 1; part < kStepSources; ++part) {
-      if (count[part] == 0) continue;
-      part_index[part] = static_cast<int>(result.route.planners.size());
-      result.route.planners.push_back(part_names[part]);
-    }
-    for (std::size_t i = 0; i < result.route.steps.size() && i < sources.size(); ++i) {
-      result.route.steps[i].planner = part_index[static_cast<int>(sources[i])];
-    }
+    const std::array<int, kStepSources> count = labelSources(result.route, sources, name);
     std::string note;
     if (plan.transits || count[1] + count[2] > 0) {
       const auto percent = [&](int of) {

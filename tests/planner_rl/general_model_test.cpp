@@ -455,5 +455,30 @@ TEST(ShippedModel, PlansAnUnseenScenarioMapCompleteAndValid) {
   }
 }
 
+// The rollout search improves on the shipped model's own flight where that flight wastes moves:
+// on map-1002 of the suite the policy flies 58 moves (tsp 43) and two candidate moves a
+// decision find a shorter route (docs/benchmarks.md, "Generalisation"), still the policy's.
+TEST(ShippedModel, RolloutSearchShortensItsFlightOnASuiteMap) {
+  ::unsetenv("HCPP_MODELS_DIR");
+  const grid::TaskMap map = grid::readMapFile(std::string(HCPP_SOURCE_DIR) +
+                                              "/sample_data/scenarios/suite/map-1002.map");
+  registerLearnedPlanners();
+  PlanningProblem problem;
+  problem.map = &map;
+  problem.map_path = "map-1002.map";
+  problem.settings = paperSettings();
+  const PlanResult greedy = makePlanner("moe-d3qn")->plan(problem, StopCondition());
+  PlannerOptions options;
+  options.rollout_candidates = 2;
+  const PlanResult searched = makePlanner("moe-d3qn", options)->plan(problem, StopCondition());
+  ASSERT_EQ(searched.status, PlanStatus::Complete) << searched.message;
+  const ValidationReport report = validateRoute(map, searched.route, paperSettings());
+  EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+  EXPECT_LT(searched.route.metrics.path_length, greedy.route.metrics.path_length);
+  for (const std::string& part : searched.route.planners) {
+    EXPECT_TRUE(part == "moe-d3qn" || part == "station") << part;
+  }
+}
+
 }  // namespace
 }  // namespace hcpp::planner::rl

@@ -47,12 +47,14 @@ TrainRequest tinyRequest(const grid::TaskMap& map, Algorithm algorithm, int step
 }
 
 PlanResult planWith(const std::string& algorithm, const std::string& model,
-                    const grid::TaskMap& map, bool repair = false, int beam_width = 0) {
+                    const grid::TaskMap& map, bool repair = false, int beam_width = 0,
+                    int rollout_candidates = 0) {
   registerLearnedPlanners();
   PlannerOptions options;
   options.model_path = model;
   options.repair = repair;
   options.beam_width = beam_width;
+  options.rollout_candidates = rollout_candidates;
   PlanningProblem problem;
   problem.map = &map;
   problem.map_path = "tiny.map";
@@ -417,9 +419,43 @@ TEST(BeamSearch, NeverWorseThanGreedyOnTheSameModel) {
     EXPECT_EQ(planWith(algo, model, map, false, 16).status, PlanStatus::Complete);
     std::remove(model.c_str());
   }
-  EXPECT_EQ(parseSearch("greedy"), 0);
-  EXPECT_EQ(parseSearch("beam:8"), 8);
-  for (const char* bad : {"beam:", "beam:0", "beam:x", "beam:2000", "wide"}) {
+}
+
+// The rollout search follows the best flight it has seen, the policy's own flight first, so on
+// the same model it is never worse than greedy, and it is deterministic.
+TEST(RolloutSearch, NeverWorseThanGreedyOnTheSameModel) {
+  const grid::TaskMap map = tinyMap();
+  const PlannerSettings settings = paperSettings();
+  for (const std::string algo : {"d3qn", "moe-d3qn"}) {
+    const std::string model = testing::tempPath("rollout_" + algo + ".pt");
+    train(tinyRequest(map, parseAlgorithm(algo), 1500, model), StopCondition());
+    const PlanResult greedy = planWith(algo, model, map);
+    for (int candidates : {1, 3, 8}) {
+      const PlanResult searched = planWith(algo, model, map, false, 0, candidates);
+      SCOPED_TRACE(algo + " rollout:" + std::to_string(candidates));
+      const ValidationReport report = validateRoute(map, searched.route, settings);
+      EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+      EXPECT_GE(searched.route.metrics.covered, greedy.route.metrics.covered);
+      if (greedy.status == PlanStatus::Complete) {
+        EXPECT_EQ(searched.status, PlanStatus::Complete) << searched.message;
+        EXPECT_LE(searched.route.metrics.path_length, greedy.route.metrics.path_length);
+      }
+      EXPECT_NE(searched.message.find("rollout search"), std::string::npos) << searched.message;
+      EXPECT_EQ(grid::routeToJson(searched.route)["steps"],
+                grid::routeToJson(planWith(algo, model, map, false, 0, candidates).route)["steps"]);
+    }
+    std::remove(model.c_str());
+  }
+}
+
+TEST(PlanSearch, ParsesGreedyBeamAndRollout) {
+  EXPECT_FALSE(parseSearch("greedy").any());
+  EXPECT_EQ(parseSearch("beam:8").beam_width, 8);
+  EXPECT_EQ(parseSearch("beam:8").rollout_candidates, 0);
+  EXPECT_EQ(parseSearch("rollout:3").rollout_candidates, 3);
+  EXPECT_EQ(parseSearch("rollout:3").beam_width, 0);
+  for (const char* bad : {"beam:", "beam:0", "beam:x", "beam:2000", "wide", "rollout:0",
+                          "rollout:9", "rollout:", "rollout:2x"}) {
     EXPECT_THROW(parseSearch(bad), InputError) << bad;
   }
 }
