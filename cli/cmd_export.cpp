@@ -8,6 +8,7 @@
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
+#include "cli/interrupt.h"
 #include "cli/route_check.h"
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
@@ -68,7 +69,7 @@ CommandRunner registerExportCommand(CLI::App& app) {
   cmd->add_flag("--allow-incomplete", options->allow_incomplete,
                 "Export a route that does not cover every task cell");
   addSettingsOptions(*cmd, options->tree);
-  return [options, cmd](Terminal& terminal) {
+  return [options, cmd](Terminal& terminal) -> int {
     // The settings tree (--config, --set export.*) first; a flag given on this command is its
     // export.* setting set last, checked by the registry like any other.
     AllSettings tree;
@@ -141,7 +142,14 @@ CommandRunner registerExportCommand(CLI::App& app) {
       export_options.settings.speed_m_s = planned.uav.spray_speed_m_s;
       export_options.settings.transit_speed_m_s = planned.uav.transit_speed_m_s;
     }
+    // Ctrl-C between mission files removes the ones written: all sorties or none.
+    const InterruptGuard interrupt_guard;
+    export_options.should_stop = [] { return interruptFlag().load(); };
     const geo::ExportResult result = geo::exportRoute(map, route, options->output, export_options);
+    if (result.interrupted) {
+      terminal.err << "hcpp export: interrupted; no mission file written\n";
+      return interruptExitCode();
+    }
     for (const std::string& warning : result.warnings) {
       terminal.err << "hcpp export: warning: " << warning << "\n";
     }

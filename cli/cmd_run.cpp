@@ -47,6 +47,39 @@ namespace hcpp::cli {
 
 namespace {
 
+// The run refuses, before any work, an input that one of its stages would overwrite or delete
+// in the output folder: the files it writes there, and the sortie missions of an earlier run,
+// which it removes when the new route has fewer. (`model` is written only when training; a
+// --model in the folder is read, not written.)
+void refuseInputsAmongRunOutputs(const fs::path& out, const std::vector<std::string>& inputs,
+                                 const std::string& model_input, bool trains) {
+  std::vector<std::string> names = {"taskmap.tif", "taskmap.qml",   "taskmap.png",
+                                    "run_state.json", "route.json", "route.geojson",
+                                    "route.kml",   "route.png",     "route.qml",
+                                    "route.points.qml", "route.plan", "summary.md"};
+  if (trains) names.insert(names.end(), {"model.pt", "model.pt.ckpt", "train.png"});
+  std::vector<std::string> all = inputs;
+  if (!model_input.empty()) all.push_back(model_input);
+  const auto refuse = [&](const std::string& written, const std::string& input) {
+    throw InputError("-o " + out.string() + ": hcpp run writes " + written +
+                     ", which is also an input (" + input +
+                     "); move that input or choose another output folder");
+  };
+  for (const std::string& in : all) {
+    if (in.empty()) continue;
+    for (const std::string& name : names) {
+      const std::string written = (out / name).string();
+      if (grid::sameFile(written, in)) refuse(written, in);
+    }
+    const std::string name = fs::path(in).filename().string();
+    const bool sortie_mission = name.rfind("route.sortie-", 0) == 0 && name.size() > 18 &&
+                                name.compare(name.size() - 5, 5, ".plan") == 0;
+    if (sortie_mission && grid::sameFile((out / name).string(), in)) {
+      refuse((out / name).string(), in);
+    }
+  }
+}
+
 struct RunOptions {
   TaskMapCliOptions taskmap;
   std::string output_dir;
@@ -150,9 +183,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
     const fs::path out(o->output_dir);
     const OutputFolder out_folder(o->output_dir);
     const auto path = [&out](const std::string& name) { return (out / name).string(); };
-    const std::vector<std::string> inputs = taskMapInputFiles(o->taskmap);
-    refuseToOverwrite(path("taskmap.tif"), inputs);
-    if (!init_model.empty()) refuseToOverwrite(path("model.pt"), {init_model}, "--init");
+    std::vector<std::string> inputs = taskMapInputFiles(o->taskmap);
+    inputs.push_back(o->settings.config_file);
+    inputs.push_back(init_model);
+    refuseInputsAmongRunOutputs(out, inputs, o->model, learned && o->model.empty());
     // The one resume rule (solve/resume_book.h), its book in OUT_DIR/run_state.json.
     const solve::ResumeBook book(path("run_state.json"));
     InterruptGuard interrupt_guard;
@@ -331,8 +365,15 @@ CommandRunner registerRunCommand(CLI::App& app) {
         export_options.format = geo::ExportFormat::Plan;
         export_options.settings = settings.export_settings;
         export_options.per_sortie = true;
+        export_options.should_stop = [] { return interruptFlag().load(); };
         const geo::ExportResult result =
             geo::exportRoute(map, route, mission_output, export_options);
+        if (result.interrupted) {
+          // All sorties or none; the stage is not marked done, so the next run writes them.
+          terminal.out << "interrupted while writing the missions (none kept); run the same "
+                          "command again to write them\n";
+          return interruptExitCode();
+        }
         warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
         sortie_items = result.sortie_items;
         mission_turns = result.mission_manoeuvres;

@@ -257,6 +257,18 @@ grid::TaskMap runTaskMapStage(const TaskMapCliOptions& o, const TaskMapOutputs& 
   if (out.qml) refuseToOverwrite(qml, inputs, "--output (its .qml)");
   if (!out.preview.empty()) {
     refuseToOverwrite(out.preview, inputs, "--preview");
+    // Two outputs on one path: the second written would replace the first.
+    for (const std::string& other : {out.tif, qml}) {
+      std::error_code ec_a, ec_b;
+      // Absolute first: weakly_canonical leaves a relative path none of which exists as it is.
+      namespace fs = std::filesystem;
+      const fs::path a = fs::weakly_canonical(fs::absolute(out.preview), ec_a);
+      const fs::path b = fs::weakly_canonical(fs::absolute(other), ec_b);
+      if (!ec_a && !ec_b && a == b) {
+        throw InputError("--preview " + out.preview + ": is also the task map's output (" +
+                         other + "); give the picture its own path");
+      }
+    }
     checkOutputPath(out.preview, "--preview");
   }
 

@@ -2,6 +2,7 @@
 // Exports of planned routes: georeferenced vector files for QGIS and Google Earth (GeoJSON, KML,
 // GeoPackage, written with GDAL/OGR drivers) and mission files for MAVLink autopilots
 // (QGroundControl .plan and the QGC WPL 110 .waypoints text format). See docs/qgis.md.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -67,9 +68,14 @@ struct ExportOptions {
   // (its metadata, geo/export_legs.h): border cells count when their centre is in the field, so
   // up to half of one may lie outside. No effect on maps without a recorded boundary.
   bool clip_to_boundary = true;
+  // Mission formats: asked before each mission file is written; when it says stop, the files
+  // this export already wrote are removed and ExportResult::interrupted is set (a partial set of
+  // sorties would be flown with a gap). Empty: never stops.
+  std::function<bool()> should_stop;
 };
 
 struct ExportResult {
+  bool interrupted = false;           // should_stop said stop: nothing was written
   std::vector<std::string> files;     // every file written, the main output first
   std::vector<std::string> warnings;  // one line each, for the caller to show
   int features = 0;                   // vector formats: features written, all layers

@@ -350,18 +350,27 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
   // Each file is atomic on its own; all or nothing across them by removing, on a failure, the
   // ones this call already wrote (a half set of sorties would be flown with a gap).
   std::vector<std::string> written;
+  const auto remove_written = [&written] {
+    for (const std::string& path : written) {
+      std::error_code ec;
+      std::filesystem::remove(path, ec);
+    }
+  };
   try {
     for (std::size_t i = 0; i < missions.size(); ++i) {
+      if (options.should_stop && options.should_stop()) {
+        remove_written();
+        ExportResult stopped;
+        stopped.interrupted = true;
+        return stopped;
+      }
       grid::writeTextAtomically(paths[i], options.format == ExportFormat::Plan
                                               ? planText(map, missions[i], settings)
                                               : waypointsText(missions[i]));
       written.push_back(paths[i]);
     }
   } catch (...) {
-    for (const std::string& path : written) {
-      std::error_code ec;
-      std::filesystem::remove(path, ec);
-    }
+    remove_written();
     throw;
   }
   if (options.per_sortie) {

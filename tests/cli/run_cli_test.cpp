@@ -243,6 +243,27 @@ TEST_F(RunCli, BadArguments) {
   EXPECT_EQ(no_init.exit_code, 2);
   EXPECT_NE(no_init.err.find("none.pt: file not found"), std::string::npos) << no_init.err;
   EXPECT_FALSE(std::filesystem::exists(path("o4") + "/taskmap.tif"));
+  // An input the run would overwrite or delete in its folder (an AOI named route.geojson, a
+  // config named summary.md, obstacles named like an earlier run's sortie mission) is refused
+  // before any work, and stays as it was.
+  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
+  std::filesystem::create_directories(path("o5"));
+  const std::string aoi_text = readAll(data + "field_boundary.geojson");
+  const std::string aoi = write("o5/route.geojson", aoi_text);
+  const std::string config = write("o5/summary.md", "{}");
+  const std::string obstacles =
+      write("o5/route.sortie-002.plan", readAll(data + "obstacles.geojson"));
+  const std::string field = " --aoi " + data + "field_boundary.geojson";
+  for (const std::string& extra :
+       {" --aoi " + aoi, field + " --config " + config, field + " --obstacles " + obstacles}) {
+    CommandResult r = runHcppBinary("run " + data + "changchun_ccc.tif --cell-size 150" + extra +
+                                    " --algo tsp -o " + path("o5"));
+    EXPECT_EQ(r.exit_code, 2) << extra << ": " << r.err;
+    EXPECT_NE(r.err.find("which is also an input"), std::string::npos) << extra << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(path("o5") + "/taskmap.tif")) << extra;
+  }
+  EXPECT_EQ(readAll(aoi), aoi_text);
+  EXPECT_EQ(readAll(config), "{}");
   CommandResult missing = runHcppBinary("run " + path("none.tif") + " --algo tsp -o " + path("o2"));
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(path("o2") + "/taskmap.tif"));

@@ -189,6 +189,12 @@ TEST_F(TaskmapCli, UnwritableOutputOrOutputEqualToAnInput) {
       path("ccc.tif") + " -o " + path("out.tif") + " --preview " + path("gone/preview.png"),
       "--preview");
   expectRefused(path("ccc.tif") + " -o " + path("out.map"), "give a .tif path");
+  // Two outputs on one path, however spelled: the picture would replace the map or its style.
+  expectRefused(path("ccc.tif") + " -o " + path("z.tif") + " --preview " + path("z.tif"),
+                ": is also the task map's output");
+  expectRefused(path("ccc.tif") + " -o z2.tif --preview ./z2.qml",
+                ": is also the task map's output");
+  EXPECT_FALSE(fs::exists(path("z.tif")));
 }
 
 }  // namespace

@@ -952,6 +952,16 @@ TEST_F(ExportTest, PerSortieExportIsAllOrNothingAndWarnsPerFile) {
   EXPECT_EQ(filesInDir(), std::vector<std::string>{"mission.sortie-02.plan"});
   fs::remove(path("mission.sortie-02.plan"));
 
+  // Asked to stop (Ctrl-C) after two of the three files: those two are taken away again.
+  int asked = 0;
+  options.should_stop = [&asked] { return ++asked > 2; };
+  const ExportResult stopped = exportRoute(map_, route, path("mission.plan"), options);
+  EXPECT_TRUE(stopped.interrupted);
+  EXPECT_EQ(asked, 3);
+  EXPECT_TRUE(stopped.files.empty());
+  EXPECT_TRUE(filesInDir().empty());
+  options.should_stop = nullptr;
+
   options.settings.max_mission_items = 5;
   const ExportResult result = exportRoute(map_, route, path("mission.plan"), options);
   ASSERT_EQ(result.warnings.size(), 3u);
