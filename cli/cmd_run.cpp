@@ -53,10 +53,10 @@ namespace {
 // --model in the folder is read, not written.)
 void refuseInputsAmongRunOutputs(const fs::path& out, const std::vector<std::string>& inputs,
                                  const std::string& model_input, bool trains) {
-  std::vector<std::string> names = {"taskmap.tif", "taskmap.qml",   "taskmap.png",
-                                    "run_state.json", "route.json", "route.geojson",
-                                    "route.kml",   "route.png",     "route.qml",
-                                    "route.points.qml", "route.plan", "summary.md"};
+  std::vector<std::string> names = {"taskmap.tif",      "taskmap.qml", "taskmap.png",
+                                    "run_state.json",   "route.json",  "route.geojson",
+                                    "route.kml",        "route.png",   "route.qml",
+                                    "route.points.qml", "route.plan",  "summary.md"};
   if (trains) names.insert(names.end(), {"model.pt", "model.pt.ckpt", "train.png"});
   std::vector<std::string> all = inputs;
   if (!model_input.empty()) all.push_back(model_input);

@@ -265,8 +265,8 @@ grid::TaskMap runTaskMapStage(const TaskMapCliOptions& o, const TaskMapOutputs& 
       const fs::path a = fs::weakly_canonical(fs::absolute(out.preview), ec_a);
       const fs::path b = fs::weakly_canonical(fs::absolute(other), ec_b);
       if (!ec_a && !ec_b && a == b) {
-        throw InputError("--preview " + out.preview + ": is also the task map's output (" +
-                         other + "); give the picture its own path");
+        throw InputError("--preview " + out.preview + ": is also the task map's output (" + other +
+                         "); give the picture its own path");
       }
     }
     checkOutputPath(out.preview, "--preview");

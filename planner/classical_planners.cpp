@@ -98,8 +98,8 @@ class TspPlanner : public Planner {
       if (!env.isCovered(c)) cells.push_back(c);
     }
     if (cells.size() == 1) return {};
-    const bool exact = static_cast<int>(cells.size()) <= tsp.exact_distance_limit;
-    const CellDistances distances(env.map(), cells, exact);
+    const CellDistances distances(
+        env.map(), cells, exactDistancesAffordable(env.map(), cells.size(), tsp.exact_distance_limit));
     std::vector<int> order = nearestNeighbourPath(distances, 0, [&] { return stop.shouldStop(); });
     improveOpenPath(order, distances, tsp.neighbours, tsp.improvement_rounds,
                     [&] { return stop.shouldStop(); });
@@ -181,8 +181,9 @@ class GaPlanner : public Planner {
       cells.insert(cells.end(), level_cells.begin(), level_cells.end());
       level_ranges.emplace_back(begin, static_cast<int>(cells.size()) - 1);
     }
-    const CellDistances distances(map, cells,
-                                  static_cast<int>(cells.size()) <= problem.settings.tsp.exact_distance_limit);
+    const CellDistances distances(
+        map, cells,
+        exactDistancesAffordable(map, cells.size(), problem.settings.tsp.exact_distance_limit));
     const int genes = static_cast<int>(cells.size()) - 1;
     using Chromosome = std::vector<int>;  // genes are node indices 1..genes
     auto fitness = [&](const Chromosome& c) {

@@ -28,6 +28,12 @@ double CellDistances::operator()(int a, int b) const {
   return octileDistance(cells_[a], cells_[b]);
 }
 
+bool exactDistancesAffordable(const grid::TaskMap& map, std::size_t cells, int limit) {
+  constexpr double kWork = 2.5e8;  // cell visits of the distance fields
+  return static_cast<int>(cells) <= limit &&
+         static_cast<double>(cells) * map.cellCount() <= kWork;
+}
+
 double openPathLength(const std::vector<int>& order, const CellDistances& d) {
   double length = 0.0;
   for (std::size_t i = 1; i < order.size(); ++i) length += d(order[i - 1], order[i]);

@@ -24,6 +24,12 @@ class CellDistances {
   bool exact_;
 };
 
+// Whether a list of `cells` cells may use exact geodesic distances: at most `limit` of them
+// (tsp.exact_distance_limit), and a search of the whole map per cell (their cost) within about
+// a second of work. A 698 x 903 map of 1447 task cells asked for 9e8 cell visits and planned for
+// minutes, uninterruptibly; octile distances order such a level in milliseconds.
+bool exactDistancesAffordable(const grid::TaskMap& map, std::size_t cells, int limit);
+
 // Length of the open path order[0] -> order[1] -> ... under `d`.
 double openPathLength(const std::vector<int>& order, const CellDistances& d);
 

@@ -178,8 +178,8 @@ class LearnedPlanner : public Planner {
     };
     const Environment start(map, problem.settings, problem.seed);
     RolloutSearchStats stats;
-    RolloutSearchResult found = rolloutSearch(start, builder, agent, tau,
-                                              options_.rollout_candidates, base, stop, &stats);
+    RolloutSearchResult found =
+        rolloutSearch(start, builder, agent, tau, options_.rollout_candidates, base, stop, &stats);
     Environment& env = *found.flight;
     std::vector<StepSource>& sources = found.sources;
     const std::size_t searched_steps = env.trajectory().size();
@@ -191,7 +191,9 @@ class LearnedPlanner : public Planner {
                        " moves a decision, " + std::to_string(stats.rollouts) +
                        " policy flights): " + std::to_string(stats.improvements) +
                        " improvements on the policy's own flight";
-    if (nudged > 0) note += "; a* flew " + std::to_string(nudged) + " steps where the policy stalled";
+    if (nudged > 0) {
+      note += "; a* flew " + std::to_string(nudged) + " steps where the policy stalled";
+    }
     if (env.trajectory().size() > searched_steps) note += "; then repaired by tsp";
     if (stop.shouldStop()) note += "; stopped before finishing";
     finishResult(result, note, started);

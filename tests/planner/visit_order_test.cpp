@@ -71,6 +71,19 @@ TEST(VisitOrder, SolvesALineOptimally) {
   EXPECT_DOUBLE_EQ(openPathLength(order, d), 9);
 }
 
+// Exact distances cost a whole-map search per cell: the limit on cells holds, and on a large
+// map a level far below it still gets octile distances (the 698 x 903 field of 1447 cells).
+TEST(VisitOrder, ExactDistancesOnlyWhereTheirSearchesAreAffordable) {
+  const grid::TaskMap paper(12, 12);
+  EXPECT_TRUE(exactDistancesAffordable(paper, 60, 2500));
+  EXPECT_FALSE(exactDistancesAffordable(paper, 61, 60));
+  const grid::TaskMap field(189, 186);  // the sample field at 11 m
+  EXPECT_TRUE(exactDistancesAffordable(field, 2500, 2500));
+  const grid::TaskMap large(698, 903);
+  EXPECT_FALSE(exactDistancesAffordable(large, 1447, 2500));
+  EXPECT_TRUE(exactDistancesAffordable(large, 300, 2500));
+}
+
 }  // namespace
 }  // namespace hcpp::planner
 

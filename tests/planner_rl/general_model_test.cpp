@@ -460,8 +460,8 @@ TEST(ShippedModel, PlansAnUnseenScenarioMapCompleteAndValid) {
 // decision find a shorter route (docs/benchmarks.md, "Generalisation"), still the policy's.
 TEST(ShippedModel, RolloutSearchShortensItsFlightOnASuiteMap) {
   ::unsetenv("HCPP_MODELS_DIR");
-  const grid::TaskMap map = grid::readMapFile(std::string(HCPP_SOURCE_DIR) +
-                                              "/sample_data/scenarios/suite/map-1002.map");
+  const grid::TaskMap map =
+      grid::readMapFile(std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/suite/map-1002.map");
   registerLearnedPlanners();
   PlanningProblem problem;
   problem.map = &map;
