@@ -154,7 +154,8 @@ void printTaskMap(std::ostream& out, const grid::TaskMap& map, const std::string
   }
   out << "  levels      " << map.levels() << "\n";
   for (int k = 1; k <= map.levels(); ++k) {
-    out << "  priority " << std::left << std::setw(3) << romanLevel(k) << std::right << std::setw(6)
+    // Roman numeral and count keep a space between them at any count (III 324783).
+    out << "  priority " << std::left << std::setw(4) << romanLevel(k) << std::right << std::setw(5)
         << counts.per_level[k - 1] << " cells  " << hectaresText(map, counts.per_level[k - 1])
         << "\n";
   }

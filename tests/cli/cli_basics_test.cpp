@@ -108,6 +108,12 @@ TEST_F(CliBasics, InfoPrintsCountsOfAMap) {
   EXPECT_NE(r.out.find("obstacle         2 cells"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("stations    1 (row 1, col 4)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("start       (row 1, col 0)\n"), std::string::npos) << r.out;
+  // A six-digit count still stands apart from its level's numeral.
+  std::string big = "cell_size 20\nS" + std::string(399, '3') + "\n";
+  for (int row = 1; row < 300; ++row) big += std::string(400, '3') + "\n";
+  const CommandResult large = runHcppBinary("info " + write("big.map", big));
+  ASSERT_EQ(large.exit_code, 0) << large.err;
+  EXPECT_NE(large.out.find("priority III 119999 cells"), std::string::npos) << large.out;
   // By hand: 1 empty move to reach level I, none to level II, 1 on to level III's cell at
   // (2, 0) when level II ends at (1, 2): 6 cells + 2 = 8 moves.
   EXPECT_NE(r.out.find("best route  >= 8 moves for 6 reachable task cells in 3 fields: coverage "
