@@ -741,8 +741,10 @@ class SwathPlanner : public Planner {
         planResultOf(env, "swath", problem, started, stop.shouldStop() || flight.stopped());
     if (result.status == PlanStatus::Incomplete && flight.unreachablePasses()) {
       result.route.status_message +=
-          " (some passes are beyond what one sortie can fly to, spray and return from; add a "
-          "station nearer them or raise the battery)";
+          " (some passes are beyond what one sortie can fly to, spray and return from, starting "
+          "from the station the UAV is at; the planner does not fly via other stations to reach "
+          "a far field: add a station between them, raise the battery, or plan each field on "
+          "its own)";
     }
     result.message = result.route.status_message;
     return result;
