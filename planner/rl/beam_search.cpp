@@ -52,12 +52,6 @@ std::string stateKey(const Environment& env, int last_action) {
   return key;
 }
 
-void observe(const ObservationBuilder& builder, const Environment& env, Observation& obs,
-             Frame& frame) {
-  builder.build(env, obs);
-  quantise(obs, validMoveMask(env), frame);
-}
-
 // betterFlight's order on the flights' metrics, so the search can keep its best flight's metrics
 // instead of rebuilding that route for every comparison.
 bool betterMetrics(const grid::RouteMetrics& ma, const grid::RouteMetrics& mb) {

@@ -19,6 +19,12 @@ std::uint8_t validMoveMask(const Environment& env) {
   return mask;
 }
 
+void observe(const ObservationBuilder& builder, const Environment& env, Observation& obs,
+             Frame& frame) {
+  builder.build(env, obs);
+  quantise(obs, validMoveMask(env), frame);
+}
+
 void FrameHistory::reset(const Frame& first) {
   window_.assign(frames_, first);
 }
@@ -58,8 +64,7 @@ RolloutOutcome greedyRollout(Environment& env, const ObservationBuilder& builder
   Observation obs;
   Frame frame;
   StateBatch state;
-  builder.build(env, obs);
-  quantise(obs, validMoveMask(env), frame);
+  observe(builder, env, obs, frame);
   history.reset(frame);
   // A deterministic policy that is back in the same cell with nothing new covered is probably
   // circling; the third time settles it.
@@ -79,8 +84,7 @@ RolloutOutcome greedyRollout(Environment& env, const ObservationBuilder& builder
     const int action = agent.greedyAction(state, frame.valid_mask, tau);
     env.step(static_cast<grid::Move>(action));
     ++outcome.decisions;
-    builder.build(env, obs);
-    quantise(obs, validMoveMask(env), frame);
+    observe(builder, env, obs, frame);
     history.push(frame);
   }
   return outcome;

@@ -15,6 +15,11 @@ namespace hcpp::planner::rl {
 // The valid moves of the current state as a bit mask (bit a = grid::Move a).
 std::uint8_t validMoveMask(const Environment& env);
 
+// The observation of env's current state and its frame (the quantised planes and valid moves),
+// which rollouts, the beam and the rollout search feed to the agent.
+void observe(const ObservationBuilder& builder, const Environment& env, Observation& obs,
+             Frame& frame);
+
 // The last T frames of an episode; before T frames exist the first one is repeated, as the
 // replay buffer does.
 class FrameHistory {

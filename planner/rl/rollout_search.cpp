@@ -28,8 +28,7 @@ RolloutSearchResult rolloutSearch(const Environment& start, const ObservationBui
   Observation obs;
   Frame frame;
   StateBatch state;
-  builder.build(env, obs);
-  quantise(obs, validMoveMask(env), frame);
+  observe(builder, env, obs, frame);
   history.reset(frame);
   while (!env.done() && !stop.shouldStop()) {
     const std::size_t t = env.decisions().size();
@@ -66,8 +65,7 @@ RolloutSearchResult rolloutSearch(const Environment& start, const ObservationBui
       }
     }
     env.step(best.flight->decisions()[t]);
-    builder.build(env, obs);
-    quantise(obs, validMoveMask(env), frame);
+    observe(builder, env, obs, frame);
     history.push(frame);
   }
   local.decisions = static_cast<int>(best.flight->decisions().size());
