@@ -11,6 +11,7 @@ add_library(hcpp_planner STATIC
   observation.cpp
   recharge_schedule.cpp
   route_executor.cpp
+  station_hops.cpp
   settings.cpp
   swath_planner.cpp
   validator.cpp

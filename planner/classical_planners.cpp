@@ -75,12 +75,14 @@ void flyOrders(RouteExecutor& executor, const std::vector<std::vector<Cell>>& or
 class TspPlanner : public Planner {
  public:
   PlanResult plan(const PlanningProblem& problem, const StopCondition& stop) override {
-    PlanResult scheduled = planScheduled(problem, stop);
+    // One allowance of exact distances for both ways of flying the plan.
+    ExactDistanceBudget exact(problem.settings.tsp.exact_distance_limit);
+    PlanResult scheduled = planScheduled(problem, exact, stop);
     if (problem.settings.env.recharge != "auto" || problem.map->stations().empty() ||
         problem.map->taskCellCount() > problem.settings.tsp.retour_limit) {
       return scheduled;
     }
-    PlanResult retoured = planRetoured(problem, stop);
+    PlanResult retoured = planRetoured(problem, exact, stop);
     auto rank = [](const PlanResult& r) {
       return std::make_tuple(static_cast<int>(r.status), r.route.metrics.path_length,
                              r.route.metrics.energy_used);
@@ -92,14 +94,14 @@ class TspPlanner : public Planner {
 
  private:
   std::vector<Cell> levelTour(const Environment& env, int level, Cell entry,
-                              const TspSettings& tsp, const StopCondition& stop) {
+                              ExactDistanceBudget& exact, const TspSettings& tsp,
+                              const StopCondition& stop) {
     std::vector<Cell> cells{entry};
     for (Cell c : reachableCellsOfLevel(env, level)) {
       if (!env.isCovered(c)) cells.push_back(c);
     }
     if (cells.size() == 1) return {};
-    const CellDistances distances(
-        env.map(), cells, exactDistancesAffordable(env.map(), cells.size(), tsp.exact_distance_limit));
+    const CellDistances distances(env.map(), cells, exact.spend(env.map(), cells.size()));
     std::vector<int> order = nearestNeighbourPath(distances, 0, [&] { return stop.shouldStop(); });
     improveOpenPath(order, distances, tsp.neighbours, tsp.improvement_rounds,
                     [&] { return stop.shouldStop(); });
@@ -123,13 +125,15 @@ class TspPlanner : public Planner {
     }
   }
 
-  PlanResult planScheduled(const PlanningProblem& problem, const StopCondition& stop) {
+  PlanResult planScheduled(const PlanningProblem& problem, ExactDistanceBudget& exact,
+                           const StopCondition& stop) {
     RouteExecutor executor(problem, stop);
     Environment& env = executor.env();
     std::vector<Cell> sequence;
     Cell entry = env.position();
     for (int level = 1; level <= env.map().levels(); ++level) {
-      const std::vector<Cell> tour = levelTour(env, level, entry, problem.settings.tsp, stop);
+      const std::vector<Cell> tour =
+          levelTour(env, level, entry, exact, problem.settings.tsp, stop);
       sequence.insert(sequence.end(), tour.begin(), tour.end());
       if (!sequence.empty()) entry = sequence.back();
     }
@@ -145,13 +149,14 @@ class TspPlanner : public Planner {
     return executor.result("tsp");
   }
 
-  PlanResult planRetoured(const PlanningProblem& problem, const StopCondition& stop) {
+  PlanResult planRetoured(const PlanningProblem& problem, ExactDistanceBudget& exact,
+                          const StopCondition& stop) {
     RouteExecutor executor(problem, stop);
     Environment& env = executor.env();
     while (!executor.finished() && env.currentLevel() > 0) {
       const int level = env.currentLevel();
       const int recharges = env.recharges();
-      for (Cell c : levelTour(env, level, env.position(), problem.settings.tsp, stop)) {
+      for (Cell c : levelTour(env, level, env.position(), exact, problem.settings.tsp, stop)) {
         if (executor.finished() || env.recharges() != recharges) break;  // re-tour from here
         if (!env.isCovered(c)) executor.flyTo(c);
       }

@@ -168,13 +168,14 @@ void Environment::computeReturnPaths() {
   }
 }
 
-void Environment::excludeCellsBeyondRange() {
-  // Cheapest energy from a station out to each cell with a full tank (forward Dijkstra).
+std::vector<double> Environment::outboundEnergy(const std::vector<Cell>& from, double limit) const {
+  // Forward Dijkstra at transit speed with a full tank; a hand-written search because a move's
+  // cost depends on its direction (wind).
   const int n = map_.cellCount();
   std::vector<double> outbound(n, kUnreachable);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  for (Cell s : map_.stations()) {
+  for (Cell s : from) {
     outbound[map_.index(s)] = 0.0;
     queue.push({0.0, map_.index(s)});
   }
@@ -187,23 +188,73 @@ void Environment::excludeCellsBeyondRange() {
       const Cell to = grid::step(map_.cellOf(i), m);
       if (!map_.isFlyable(to)) continue;
       const double c = cost + model_.moveEnergy(m, full, kReturnSprays, 0.0);
-      if (c < outbound[map_.index(to)] - kEps) {
+      if (c <= limit && c < outbound[map_.index(to)] - kEps) {
         outbound[map_.index(to)] = c;
         queue.push({c, map_.index(to)});
       }
     }
   }
+  return outbound;
+}
+
+bool Environment::withinRange(double outbound, Cell c) const {
   // Turning round on the cell (180 degrees) is the worst turn onto the way back; the way out's
   // turns are not tracked, so two more reversals stand for them.
-  const double usable = model_.usableBattery();
+  const double full = model_.tankCapacity();
   const double reversal = model_.moveEnergy(grid::Move::N, full, kReturnSprays, 180.0) -
                           model_.moveEnergy(grid::Move::N, full, kReturnSprays, 0.0);
-  for (int i = 0; i < n; ++i) {
+  const int i = map_.index(c);
+  const int reversed = return_move_[i] >= 0 ? (return_move_[i] + 4) % 8 : -1;
+  return outbound + 2 * reversal + returnEnergyBound(c, full, reversed) <= model_.usableBattery();
+}
+
+void Environment::excludeCellsBeyondRange() {
+  // Only the stations the UAV can get to count: from the start, station to station, each leg on
+  // one battery (any station recharges it). A field in range of a station no flight reaches is
+  // as far as one in range of none, and a planner would only fly out and back trying.
+  const double usable = model_.usableBattery();
+  const double full = model_.tankCapacity();
+  const double leg_margin = 2 * (model_.moveEnergy(grid::Move::N, full, kReturnSprays, 180.0) -
+                                 model_.moveEnergy(grid::Move::N, full, kReturnSprays, 0.0));
+  const std::vector<Cell>& stations = map_.stations();
+  std::vector<std::uint8_t> reached(stations.size(), 0);
+  std::vector<Cell> frontier{map_.start()};
+  if (stations.size() == 1 && stations[0] == map_.start()) {  // the usual field: nothing to find
+    reached[0] = 1;
+    frontier.clear();
+  }
+  while (!frontier.empty()) {
+    const std::vector<double> energy = outboundEnergy(frontier, usable);
+    frontier.clear();
+    for (std::size_t k = 0; k < stations.size(); ++k) {
+      if (!reached[k] && energy[map_.index(stations[k])] + leg_margin <= usable) {
+        reached[k] = 1;
+        frontier.push_back(stations[k]);
+      }
+    }
+  }
+  std::vector<Cell> usable_stations;
+  for (std::size_t k = 0; k < stations.size(); ++k) {
+    if (reached[k]) usable_stations.push_back(stations[k]);
+  }
+  const std::vector<double> outbound = outboundEnergy(usable_stations, usable);
+  std::vector<double> from_any;  // only needed to tell the user why
+  if (usable_stations.size() < stations.size()) {
+    from_any = outboundEnergy(stations, usable);
+    for (std::size_t k = 0; k < stations.size(); ++k) {
+      if (!reached[k] && unreached_station_.row < 0) unreached_station_ = stations[k];
+    }
+  }
+  for (int i = 0; i < map_.cellCount(); ++i) {
     if (!reachable_[i] || codes_[i] == 0 || codes_[i] > grid::kMaxLevels) continue;
-    const int reversed = return_move_[i] >= 0 ? (return_move_[i] + 4) % 8 : -1;
-    if (outbound[i] + 2 * reversal + returnEnergyBound(map_.cellOf(i), full, reversed) > usable) {
+    if (!withinRange(outbound[i], map_.cellOf(i))) {
       reachable_[i] = 0;
       ++beyond_range_;
+      if (!from_any.empty() && withinRange(from_any[i], map_.cellOf(i))) {
+        ++beyond_hops_;
+      } else if (range_example_.row < 0) {
+        range_example_ = map_.cellOf(i);
+      }
     }
   }
 }
@@ -528,16 +579,22 @@ std::string Environment::unreachableReason() const {
     text += " " + std::to_string(walled) + " walled off by obstacles or the map edge (e.g. " +
             cellText(*it) + ")";
   }
-  if (beyond_range_ > 0) {
-    const auto it = std::find_if(unreachable_.begin(), unreachable_.end(), [&](Cell c) {
-      return connected_[map_.index(c)] != 0;
-    });
-    text += std::string(walled > 0 ? ";" : "") + " " + std::to_string(beyond_range_) +
-            " beyond battery range (a full battery cannot fly to " + cellText(*it) +
-            " and back to a station keeping the reserve; " +
-            (model_.physical() ? "raise uav.battery_wh, lower uav.reserve" : "raise "
-                                                                              "energy.battery_capacity") +
+  const std::string raise = model_.physical() ? "raise uav.battery_wh, lower uav.reserve"
+                                              : "raise energy.battery_capacity";
+  std::string separator = walled > 0 ? ";" : "";
+  if (beyond_range_ > beyond_hops_) {
+    text += separator + " " + std::to_string(beyond_range_ - beyond_hops_) +
+            " beyond battery range (a full battery cannot fly to " + cellText(range_example_) +
+            " and back to a station keeping the reserve; " + raise +
             " or add a station nearer the field)";
+    separator = ";";
+  }
+  if (beyond_hops_ > 0) {
+    text += separator + " " + std::to_string(beyond_hops_) +
+            " in range only of stations the UAV cannot get to (no flight from the start reaches "
+            "the station at " +
+            cellText(unreached_station_) + ", even station to station on one battery per leg; " +
+            raise + " or add a station between)";
   }
   return text;
 }

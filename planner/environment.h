@@ -100,6 +100,14 @@ class Environment {
   // station it ends on.
   std::vector<grid::Move> returnPath(grid::Cell c, grid::Cell* station = nullptr) const;
 
+  // The cheapest energy, with a full tank at transit speed and no turns, from the nearest of
+  // `from` out to each cell; kUnreachable where there is no path or it costs more than `limit`.
+  std::vector<double> outboundEnergy(const std::vector<grid::Cell>& from,
+                                     double limit = kUnreachable) const;
+  // The range rule of isReachable: a fresh sortie that spends `outbound` on its way out to task
+  // cell `c` can spray it and fly home with the reserve left.
+  bool withinRange(double outbound, grid::Cell c) const;
+
   // Every cell entered so far, as route steps (recording can be switched off for training).
   const std::vector<grid::RouteStep>& trajectory() const { return trajectory_; }
   // Every move step() was asked for while recording, flown or not (a move that needs a station
@@ -142,6 +150,10 @@ class Environment {
   std::vector<double> return_base_;
   std::vector<double> return_per_payload_;
   int beyond_range_ = 0;
+  // Of those, cells a station's range covers but no flight from the start reaches that station.
+  int beyond_hops_ = 0;
+  grid::Cell unreached_station_{-1, -1};
+  grid::Cell range_example_{-1, -1};  // a cell beyond range of every station
   void computeReturnPaths();
   // Cells a full battery cannot reach from a station and come back from: left out like
   // walled-off cells, since no route could cover them safely.

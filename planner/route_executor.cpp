@@ -12,25 +12,60 @@ RouteExecutor::RouteExecutor(const PlanningProblem& problem, const StopCondition
       stop_(stop),
       env_(*problem.map, problem.settings, problem.seed),
       paths_(*problem.map),
+      hops_(env_),
       started_(std::chrono::steady_clock::now()) {}
 
-bool RouteExecutor::flyTo(grid::Cell target) {
-  while (!env_.done() && env_.position() != target) {
-    if (stop_.shouldStop()) {
-      stopped_ = true;
-      return false;
-    }
-    const std::vector<grid::Move> path = paths_.shortestPath(env_.position(), target);
-    for (grid::Move m : path) {
-      const grid::Cell expected = grid::step(env_.position(), m);
-      env_.step(m);
-      if (env_.done()) return false;
-      if (env_.position() != expected) break;  // a station trip intervened: re-plan from here
-      if (env_.map().isTask(target) && env_.isCovered(target)) return true;
-    }
-    if (env_.map().isTask(target) && env_.isCovered(target)) return true;
+namespace {
+
+// Flies `moves` from the UAV's position; false when the episode ended or a station trip
+// intervened (the UAV is not where the moves lead).
+bool flyMoves(Environment& env, const std::vector<grid::Move>& moves, grid::Cell target,
+              std::vector<grid::Move>* issued) {
+  for (grid::Move m : moves) {
+    const grid::Cell expected = grid::step(env.position(), m);
+    if (issued) issued->push_back(m);
+    env.step(m);
+    if (env.done() || env.position() != expected) return false;
+    if (env.isCovered(target)) return false;
   }
-  return !env_.done();
+  return true;
+}
+
+}  // namespace
+
+bool flyToTarget(Environment& env, PathFinder& paths, StationHops* hops, grid::Cell target,
+                 const std::function<bool()>& stop, std::vector<grid::Move>* issued) {
+  // Hop chains are retried after a diverted leg, but not for ever: then the direct flight is
+  // left to the environment, whose step limits end a flight that cannot get anywhere.
+  int chains_left = 3;
+  while (!env.done() && env.position() != target) {
+    if (stop && stop()) return false;
+    if (env.isCovered(target)) return true;
+    std::vector<grid::Move> path = paths.shortestPath(env.position(), target);
+    if (path.empty()) return false;
+    if (hops && chains_left > 0) {
+      const std::vector<grid::Cell> chain = hops->before(target, path);
+      if (!chain.empty()) {
+        --chains_left;
+        if (!env.map().isStation(env.position())) {
+          if (!flyMoves(env, env.returnPath(env.position()), target, issued)) continue;
+        }
+        for (grid::Cell station : chain) {
+          if (!flyMoves(env, paths.shortestPath(env.position(), station), target, issued)) break;
+        }
+        continue;
+      }
+    }
+    flyMoves(env, path, target, issued);
+  }
+  return !env.done();
+}
+
+bool RouteExecutor::flyTo(grid::Cell target) {
+  const bool flying =
+      flyToTarget(env_, paths_, &hops_, target, [this] { return stop_.shouldStop(); });
+  if (stop_.shouldStop()) stopped_ = true;
+  return flying && !stopped_;
 }
 
 void RouteExecutor::run(const std::function<std::optional<grid::Cell>()>& next) {

@@ -10,8 +10,17 @@
 #include "planner/environment.h"
 #include "planner/grid_paths.h"
 #include "planner/planner.h"
+#include "planner/station_hops.h"
 
 namespace hcpp::planner {
+
+// Flies `env` to `target` along A* paths, stopping early once the target is covered on the way
+// and re-planning after any station trip. With `hops`, a target only another station's sorties
+// reach is flown to via the stations StationHops names (home first when in the air). Every move
+// goes through env.step and, when `issued` is given, is appended to it, so replaying `issued`
+// from the same start flies the same route. False when the episode ended or `stop` fired.
+bool flyToTarget(Environment& env, PathFinder& paths, StationHops* hops, grid::Cell target,
+                 const std::function<bool()>& stop, std::vector<grid::Move>* issued = nullptr);
 
 // The route flown in `env` as a planner's result: its status from the route's (Failed when the
 // UAV was stranded), the problem's seed and map, and the planning time since `started`.
@@ -26,6 +35,7 @@ class RouteExecutor {
 
   Environment& env() { return env_; }
   PathFinder& paths() { return paths_; }
+  StationHops& hops() { return hops_; }
 
   // Flies to `target` (stopping early once it is covered on the way), re-planning after any
   // station trip. Returns false when the episode ended or planning must stop.
@@ -43,6 +53,7 @@ class RouteExecutor {
   const StopCondition& stop_;
   Environment env_;
   PathFinder paths_;
+  StationHops hops_;
   bool stopped_ = false;
   std::chrono::steady_clock::time_point started_;
 };

@@ -16,6 +16,7 @@
 #include "planner/environment.h"
 #include "planner/progress_note.h"
 #include "planner/route_executor.h"
+#include "planner/station_hops.h"
 
 namespace hcpp::planner {
 
@@ -742,9 +743,8 @@ class SwathPlanner : public Planner {
     if (result.status == PlanStatus::Incomplete && flight.unreachablePasses()) {
       result.route.status_message +=
           " (some passes are beyond what one sortie can fly to, spray and return from, starting "
-          "from the station the UAV is at; the planner does not fly via other stations to reach "
-          "a far field: add a station between them, raise the battery, or plan each field on "
-          "its own)";
+          "from any station the UAV can hop to on one battery: add a station nearer, or raise "
+          "the battery)";
     }
     result.message = result.route.status_message;
     return result;
@@ -1199,9 +1199,14 @@ class SwathPlanner : public Planner {
     // a sortie or enough of it fits (swath.split_share): then the part that fits is flown.
     bool flyPass(const std::vector<Cell>& cells) {
       int attempts = 0;
+      int chains = 0;
       while (!halted()) {
         Approach a;
         if (!approach(cells, a)) return true;
+        if (a.fit < a.want && fresh() && chains < 3 && hopTowards(a)) {
+          ++chains;
+          continue;  // plan the pass again from the station the hops ended on
+        }
         if (a.fit == 0 && fresh()) {
           // Not even a fresh sortie gets there and back: the environment's range check is an
           // estimate. Leave the pass; the route reports its cells uncovered.
@@ -1226,11 +1231,25 @@ class SwathPlanner : public Planner {
       return false;
     }
 
+    // When the pass lies in another station's range: flies there via the stations StationHops
+    // names. False when no hop is needed or none helps.
+    bool hopTowards(const Approach& a) {
+      const std::vector<Cell> chain = hops_.before(a.rest.front(), a.path);
+      for (Cell station : chain) {
+        if (!flyMoves(transit_.path(env_.position(), station, TransitFinder::Kind::Shortest,
+                                    heading()))) {
+          break;
+        }
+      }
+      return !chain.empty();
+    }
+
     Environment& env_;
     const EnergyModel& model_;
     const StopCondition& stop_;
     ProgressNote& progress_;
     TransitFinder transit_;
+    StationHops hops_{env_};
     double split_cells_;
     std::vector<PlannedLevel> levels_;
     std::vector<PlannedPass> passes_;

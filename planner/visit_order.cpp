@@ -28,10 +28,22 @@ double CellDistances::operator()(int a, int b) const {
   return octileDistance(cells_[a], cells_[b]);
 }
 
+namespace {
+// Cell visits of the distance fields: 1e8 take about 10 s on the 2-core machine (0.1 us each,
+// measured on a 698 x 903 map).
+constexpr double kExactWork = 1e8;
+}  // namespace
+
 bool exactDistancesAffordable(const grid::TaskMap& map, std::size_t cells, int limit) {
-  constexpr double kWork = 2.5e8;  // cell visits of the distance fields
   return static_cast<int>(cells) <= limit &&
-         static_cast<double>(cells) * map.cellCount() <= kWork;
+         static_cast<double>(cells) * map.cellCount() <= kExactWork;
+}
+
+bool ExactDistanceBudget::spend(const grid::TaskMap& map, std::size_t cells) {
+  const double work = static_cast<double>(cells) * map.cellCount();
+  if (static_cast<int>(cells) > limit_ || spent_ + work > kExactWork) return false;
+  spent_ += work;
+  return true;
 }
 
 double openPathLength(const std::vector<int>& order, const CellDistances& d) {

@@ -26,9 +26,24 @@ class CellDistances {
 
 // Whether a list of `cells` cells may use exact geodesic distances: at most `limit` of them
 // (tsp.exact_distance_limit), and a search of the whole map per cell (their cost) within about
-// a second of work. A 698 x 903 map of 1447 task cells asked for 9e8 cell visits and planned for
+// 1e8 cell visits, some 10 s. A 698 x 903 map of 1447 task cells asked for 9e8 and planned for
 // minutes, uninterruptibly; octile distances order such a level in milliseconds.
 bool exactDistancesAffordable(const grid::TaskMap& map, std::size_t cells, int limit);
+
+// The same allowance for a planner that builds several lists, once per plan: tsp's re-touring
+// variant orders the rest of a level again after every station trip, and on a 698 x 903 map
+// those orders took 192 s of exact distances in all (1.4 s with octile ones). Lists are exact
+// while the plan's total stays within the one-list allowance.
+class ExactDistanceBudget {
+ public:
+  explicit ExactDistanceBudget(int limit) : limit_(limit) {}
+  // Whether this list may be exact; if so its work is spent.
+  bool spend(const grid::TaskMap& map, std::size_t cells);
+
+ private:
+  int limit_;
+  double spent_ = 0.0;
+};
 
 // Length of the open path order[0] -> order[1] -> ... under `d`.
 double openPathLength(const std::vector<int>& order, const CellDistances& d);

@@ -10,6 +10,7 @@
 #include "planner/progress_note.h"
 #include "planner/rl/replay_buffer.h"
 #include "planner/rl/rollout.h"
+#include "planner/route_executor.h"
 #include "planner/visit_order.h"
 
 namespace hcpp::planner::rl {
@@ -152,8 +153,13 @@ class WindowFlight {
         stop_(stop),
         outcome_(outcome),
         paths_(env.map()),
+        hops_(env),
         focus_cells_(static_cast<std::size_t>(env.map().cellCount()), 0),
         history_(agent.spec().frames()) {}
+
+  bool flyTo(grid::Cell target) {
+    return flyToTarget(env_, paths_, &hops_, target, [this] { return stop_.shouldStop(); });
+  }
 
   // Covers the window's cells that are still uncovered.
   void cover(const Window& window) {
@@ -178,7 +184,7 @@ class WindowFlight {
       if (transits_ && focus.target_distance > reach) {
         const bool from_station = map.isStation(env_.position());
         const std::size_t before = env_.trajectory().size();
-        const bool arrived = flyToCell(env_, paths_, map.cellOf(focus.target), stop_);
+        const bool arrived = flyTo(map.cellOf(focus.target));
         label(env_, before, StepSource::Transit, outcome_.sources);
         if (from_station) {
           outcome_.station_returns += static_cast<int>(env_.trajectory().size() - before);
@@ -199,7 +205,7 @@ class WindowFlight {
         }
         ++outcome_.nudges;
         const std::size_t before = env_.trajectory().size();
-        const bool arrived = flyToCell(env_, paths_, map.cellOf(focus.target), stop_);
+        const bool arrived = flyTo(map.cellOf(focus.target));
         label(env_, before, StepSource::Transit, outcome_.sources);
         if (!arrived) break;
         visits.clear();
@@ -234,7 +240,7 @@ class WindowFlight {
       const std::size_t before = env_.trajectory().size();
       // A window is compact: octile distances order it as well as geodesic ones would, and
       // the geodesic ones cost a search of the whole field per cell.
-      flyTspTour(env_, paths_, left, stop_, nullptr, /*exact_allowed=*/false);
+      flyTspTour(env_, paths_, &hops_, left, stop_, nullptr, /*exact_allowed=*/false);
       label(env_, before, StepSource::Fallback, outcome_.sources);
     }
     for (int i : window.cells) focus_cells_[i] = 0;
@@ -287,6 +293,7 @@ class WindowFlight {
   const StopCondition& stop_;
   HierarchicalOutcome& outcome_;
   PathFinder paths_;
+  StationHops hops_;
   std::vector<std::uint8_t> focus_cells_;
   FrameHistory history_;
   Observation obs_;
@@ -315,6 +322,7 @@ HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder
   outcome.sources.assign(env.trajectory().size(), StepSource::Policy);
   WindowFlight flight(env, builder, agent, tau, settings, transits, stop, outcome);
   PathFinder paths(env.map());
+  StationHops hops(env);
   while (!env.done() && env.currentLevel() > 0 && !stop.shouldStop()) {
     const int level = env.currentLevel();
     const std::vector<Window> windows = levelWindows(env, level, settings.window,
@@ -339,7 +347,7 @@ HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder
         }
       }
       const std::size_t before = env.trajectory().size();
-      flyTspTour(env, paths, left, stop);
+      flyTspTour(env, paths, &hops, left, stop);
       label(env, before, StepSource::Fallback, outcome.sources);
       if (env.currentLevel() == level) break;  // no progress possible
     }

@@ -3,6 +3,7 @@
 #include <unordered_map>
 
 #include "planner/grid_paths.h"
+#include "planner/route_executor.h"
 #include "planner/visit_order.h"
 
 namespace hcpp::planner::rl {
@@ -90,28 +91,9 @@ RolloutOutcome greedyRollout(Environment& env, const ObservationBuilder& builder
   return outcome;
 }
 
-bool flyToCell(Environment& env, PathFinder& paths, grid::Cell target, const StopCondition& stop,
-               std::vector<grid::Move>* issued) {
-  // RouteExecutor::flyTo on an environment we already have: A* legs, re-planned after a trip.
-  while (!env.done() && env.position() != target) {
-    if (stop.shouldStop()) return false;
-    if (env.isCovered(target)) return true;
-    const std::vector<grid::Move> path = paths.shortestPath(env.position(), target);
-    if (path.empty()) return false;
-    for (grid::Move m : path) {
-      const grid::Cell expected = grid::step(env.position(), m);
-      if (issued) issued->push_back(m);
-      env.step(m);
-      if (env.done()) return false;
-      if (env.position() != expected) break;
-      if (env.isCovered(target)) return true;
-    }
-  }
-  return !env.done();
-}
-
-void flyTspTour(Environment& env, PathFinder& paths, const std::vector<grid::Cell>& targets,
-                const StopCondition& stop, std::vector<grid::Move>* issued, bool exact_allowed) {
+void flyTspTour(Environment& env, PathFinder& paths, StationHops* hops,
+                const std::vector<grid::Cell>& targets, const StopCondition& stop,
+                std::vector<grid::Move>* issued, bool exact_allowed) {
   const TspSettings& tsp = env.settings().tsp;
   std::vector<grid::Cell> cells{env.position()};
   cells.insert(cells.end(), targets.begin(), targets.end());
@@ -121,13 +103,17 @@ void flyTspTour(Environment& env, PathFinder& paths, const std::vector<grid::Cel
   improveOpenPath(order, distances, tsp.neighbours, tsp.improvement_rounds,
                   [&] { return stop.shouldStop(); });
   for (std::size_t i = 1; i < order.size(); ++i) {
-    if (!flyToCell(env, paths, cells[order[i]], stop, issued)) break;
+    if (!flyToTarget(
+            env, paths, hops, cells[order[i]], [&] { return stop.shouldStop(); }, issued)) {
+      break;
+    }
   }
 }
 
 void repairWithTsp(Environment& env, const StopCondition& stop, std::vector<grid::Move>* issued) {
   const grid::TaskMap& map = env.map();
   PathFinder paths(map);
+  StationHops hops(env);
   while (!env.done() && env.currentLevel() > 0 && !stop.shouldStop()) {
     const int level = env.currentLevel();
     std::vector<grid::Cell> cells;
@@ -135,7 +121,7 @@ void repairWithTsp(Environment& env, const StopCondition& stop, std::vector<grid
       const grid::Cell c = map.cellOf(i);
       if (map.level(c) == level && env.isReachable(c) && !env.isCovered(c)) cells.push_back(c);
     }
-    flyTspTour(env, paths, cells, stop, issued);
+    flyTspTour(env, paths, &hops, cells, stop, issued);
     if (env.currentLevel() == level) break;  // no progress possible
   }
 }

@@ -9,6 +9,7 @@
 #include "planner/observation.h"
 #include "planner/planner.h"
 #include "planner/rl/agent.h"
+#include "planner/station_hops.h"
 
 namespace hcpp::planner::rl {
 
@@ -55,17 +56,13 @@ bool isTerminal(Termination t);
 RolloutOutcome greedyRollout(Environment& env, const ObservationBuilder& builder,
                              const Agent& agent, double tau, const StopCondition& stop);
 
-// Flies to `target` along A* paths, re-planned after an automatic station trip; false when the
-// episode ended, `stop` fired or there is no path. `issued` as for repairWithTsp.
-bool flyToCell(Environment& env, PathFinder& paths, grid::Cell target, const StopCondition& stop,
-               std::vector<grid::Move>* issued = nullptr);
-
 // Visits `targets` in the tsp planner's order (nearest neighbour + 2-opt/Or-opt from the UAV's
 // position) along A* paths. The order uses geodesic distances up to tsp.exact_distance_limit
-// cells when `exact_allowed` (each costs a search of the whole map), else octile ones.
-void flyTspTour(Environment& env, PathFinder& paths, const std::vector<grid::Cell>& targets,
-                const StopCondition& stop, std::vector<grid::Move>* issued = nullptr,
-                bool exact_allowed = true);
+// cells when `exact_allowed` (each costs a search of the whole map), else octile ones. `hops` as
+// for flyToTarget.
+void flyTspTour(Environment& env, PathFinder& paths, StationHops* hops,
+                const std::vector<grid::Cell>& targets, const StopCondition& stop,
+                std::vector<grid::Move>* issued = nullptr, bool exact_allowed = true);
 
 // Covers what is left with the tsp planner's tour (per level in priority order, nearest
 // neighbour + 2-opt/Or-opt over geodesic distances) from the UAV's current state.

@@ -256,6 +256,31 @@ TEST(Environment, CellsBeyondBatteryRangeAreLeftOutNotChased) {
   EXPECT_EQ(env.toRoute("t").status, grid::RouteStatus::Incomplete);
 }
 
+TEST(Environment, OnlyStationsAFlightCanGetToCount) {
+  // Energy 1 per cell. B -> C at col 5 is 5, C -> C at col 18 is 13: a battery of 12 flies the
+  // first hop but not the second, so the cell at col 19, one cell from the far station, is out.
+  const grid::TaskMap m = map("B.1..C............C1\n");
+  PlannerSettings s = quiet();
+  s.energy.battery_capacity = 12;
+  s.energy.safety_margin = 0;
+  Environment short_legs(m, s, 1);
+  ASSERT_EQ(short_legs.unreachableTaskCells().size(), 1u);
+  EXPECT_EQ(short_legs.unreachableTaskCells()[0], (Cell{0, 19}));
+  EXPECT_TRUE(short_legs.isReachable({0, 2}));
+  short_legs.step(Move::E);
+  short_legs.step(Move::E);
+  ASSERT_EQ(short_legs.termination(), Termination::Complete);
+  const std::string reason = short_legs.toRoute("t").status_message;
+  EXPECT_NE(reason.find("1 in range only of stations the UAV cannot get to"), std::string::npos)
+      << reason;
+  EXPECT_NE(reason.find("station at row 0, col 18"), std::string::npos) << reason;
+  EXPECT_EQ(reason.find("beyond battery range"), std::string::npos) << reason;
+
+  s.energy.battery_capacity = 14;  // now the 13-cell hop fits
+  const Environment long_legs(m, s, 1);
+  EXPECT_TRUE(long_legs.unreachableTaskCells().empty());
+}
+
 TEST(Environment, ReturnPathsAvoidTheHeadwindWhenCheaper) {
   PlannerSettings s = quiet();
   s.energy.e_base = 1;

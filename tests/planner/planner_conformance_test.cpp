@@ -72,6 +72,28 @@ TEST_P(Conformance, WalledOffCellsAreReportedNotHung) {
   EXPECT_TRUE(validateRoute(map, result.route, settings).ok());
 }
 
+TEST_P(Conformance, FarFieldsAreReachedStationToStation) {
+  // The field is in range of the station at (0, 40) only, off the straight way from the start:
+  // flying at it from the start, the UAV must turn back to the start before the far station is
+  // nearer. It gets there by landing on that station first.
+  std::string text;
+  for (int r = 0; r < 20; ++r) {
+    std::string row(45, '.');
+    if (r == 0) row[0] = 'B', row[40] = 'C';
+    if (r >= 14 && r <= 16) row.replace(34, 3, "111");
+    text += row + "\n";
+  }
+  const grid::TaskMap map = grid::parseMap(text, "hops.map");
+  PlannerSettings settings = paperSettings();
+  settings.energy.battery_capacity = 100;
+  const PlanResult result = planOn(GetParam(), map, settings);
+  EXPECT_EQ(result.status, PlanStatus::Complete) << result.message;
+  EXPECT_EQ(result.route.metrics.covered, 9);
+  EXPECT_GE(result.route.metrics.recharges, 1);
+  const ValidationReport report = validateRoute(map, result.route, settings);
+  EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+}
+
 TEST_P(Conformance, WindAndNoiseStillGiveValidRoutes) {
   const grid::TaskMap map = grid::readMapFile(scenario("two_level.map"));
   PlannerSettings settings = paperSettings();

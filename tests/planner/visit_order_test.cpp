@@ -81,7 +81,12 @@ TEST(VisitOrder, ExactDistancesOnlyWhereTheirSearchesAreAffordable) {
   EXPECT_TRUE(exactDistancesAffordable(field, 2500, 2500));
   const grid::TaskMap large(698, 903);
   EXPECT_FALSE(exactDistancesAffordable(large, 1447, 2500));
-  EXPECT_TRUE(exactDistancesAffordable(large, 300, 2500));
+  EXPECT_TRUE(exactDistancesAffordable(large, 150, 2500));
+  // A plan's lists share one allowance: two of 150 cells on the large map are one too many.
+  ExactDistanceBudget budget(2500);
+  EXPECT_TRUE(budget.spend(large, 150));
+  EXPECT_FALSE(budget.spend(large, 150));
+  EXPECT_TRUE(budget.spend(paper, 60));
 }
 
 }  // namespace
