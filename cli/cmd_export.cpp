@@ -44,15 +44,17 @@ CommandRunner registerExportCommand(CLI::App& app) {
   cmd->add_option("ROUTE", options->route_path, "route.json written by hcpp plan")->required();
   cmd->add_option("-o,--output", options->output, "File to write")->required();
   cmd->add_option("--format", options->format,
-                  "geojson, kml, gpkg, plan or waypoints (default: from the extension)");
+                  "geojson, kml, gpkg, plan or waypoints (default: from the extension)")
+      ->check(CLI::IsMember({"geojson", "kml", "gpkg", "plan", "waypoints"}));
   cmd->add_option("--map", options->map_path,
                   "Task map the route was planned on (default: the one the route names)");
   cmd->add_option("--altitude", options->settings.altitude_m,
                   "Flight altitude above home in metres (mission files)")
       ->capture_default_str();
   cmd->add_option("--speed", options->settings.speed_m_s,
-                  "Cruise speed in m/s (mission files, leg times)")
-      ->capture_default_str();
+                  "Ground speed in m/s for the whole mission and the leg times (default: the "
+                  "spray and transit speeds a physical route was planned with, uav.*; for a "
+                  "--preset paper route export.speed_m_s, 4)");
   cmd->add_option("--spray-command", options->settings.spray_command,
                   "servo (MAV_CMD_DO_SET_SERVO) or sprayer (MAV_CMD_DO_SPRAYER)")
       ->capture_default_str();

@@ -1,6 +1,8 @@
 // The task-map stage: options and work shared by `hcpp taskmap` and `hcpp run`.
 #include "cli/taskmap_stage.h"
 
+#include "cli/option_checks.h"
+
 #include <gdal.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
@@ -203,6 +205,7 @@ void addTaskMapOptions(CLI::App& cmd_ref, TaskMapCliOptions& o) {
   addSetting(*cmd, o, "--offset", &S::offset, "Offset added after --scale (the band's offset tag)");
   addSetting(*cmd, o, "--cell-size", &S::cell_size,
              "Cell side in metres (default: the UAV's swath width uav.swath_m, 11 m)")
+      ->check(positiveNumber())
       ->each([&o](const std::string&) { o.cell_size_given = true; });
   addSetting(*cmd, o, "--crs", &S::crs, "Task-map CRS: auto (UTM zone of the area) or EPSG:N")
       ->capture_default_str();
@@ -210,6 +213,7 @@ void addTaskMapOptions(CLI::App& cmd_ref, TaskMapCliOptions& o) {
       ->capture_default_str();
   cmd->add_option("--aoi", o.aoi, "Field boundary polygons (GeoJSON, shapefile, GPKG, KML)");
   addSetting(*cmd, o, "--levels", &S::levels, "Number of priority levels K (1-5)")
+      ->check(CLI::Range(1, grid::kMaxLevels))
       ->capture_default_str();
   addSetting(*cmd, o, "--thresholds", &S::thresholds,
              "K+1 increasing values t0..tK: non-task floor, boundaries, cap (inf for none); "

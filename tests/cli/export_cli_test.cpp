@@ -282,8 +282,11 @@ TEST_F(ExportCli, RouteThatDoesNotFitItsMapIsRefused) {
 
 TEST_F(ExportCli, UnknownFormatAndUnwritableOutputAreRefused) {
   expectFailure("export " + path("route.json") + " -o " + path("r.shp"), "--format");
-  expectFailure("export " + path("route.json") + " -o " + path("r.geojson") + " --format shp",
-                "unknown export format");
+  const CommandResult shp =
+      runHcppBinary("export " + path("route.json") + " -o " + path("r.geojson") + " --format shp");
+  EXPECT_EQ(shp.exit_code, 1) << shp.err;  // a usage error: no input makes shp a format
+  EXPECT_NE(shp.err.find("--format"), std::string::npos) << shp.err;
+  EXPECT_FALSE(fs::exists(path("r.geojson")));
   expectFailure("export " + path("route.json") + " -o " + path("no/such/dir/r.geojson"),
                 "does not exist");
   const std::string route_text = readAll(path("route.json"));

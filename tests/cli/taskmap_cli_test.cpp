@@ -136,8 +136,15 @@ TEST_F(TaskmapCli, BadThresholdsAndCellSizes) {
   expectRefused(base + " --thresholds 100000,230000,410000",
                 "--thresholds: 3 values given for 3 levels; give 4");
   expectRefused(base + " --levels 2 --thresholds 1,2,3,4", "--thresholds: 4 values given for 2");
-  expectRefused(base + " --cell-size 0", "--cell-size 0: the cell size must be a positive");
-  expectRefused(base + " --cell-size -5", "--cell-size -5");
+  // A value no command could take is a usage error (1); one the inputs refuse, an input error.
+  for (const char* usage : {" --cell-size 0", " --cell-size -5", " --levels 9", " --levels 0"}) {
+    const CommandResult r = runHcppBinary("taskmap " + base + usage);
+    EXPECT_EQ(r.exit_code, 1) << usage << "\n" << r.err;
+    EXPECT_NE(r.err.find(std::string(usage).substr(1, std::string(usage).find(' ', 1) - 1)),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(path("out.tif")));
+  }
   expectRefused(base + " --cell-size 1000",
                 "--cell-size 1000: larger than the area (200 m x 200 m)");
   expectRefused(base + " --index ndvi --b4 " + path("ccc.tif") + " --b8 " + path("ccc.tif"),
