@@ -17,6 +17,7 @@
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "grid/route.h"
+#include "planner/energy_model.h"
 #include "planner/planner.h"
 #include "planner/rl/agent.h"
 #include "planner/rl/model_file.h"
@@ -120,6 +121,10 @@ CommandRunner registerPlanCommand(CLI::App& app) {
                        " (about 4 minutes, 3.5 GB and a 3 GB route.json at that size); split "
                        "the field into blocks (hcpp taskmap --aoi) and plan each");
     }
+
+    const std::string swath_warning = planner::swathMismatchWarning(
+        settings.planner.energy, settings.planner.uav, map.geo().cell_size);
+    if (!swath_warning.empty()) terminal.err << "hcpp plan: warning: " << swath_warning << "\n";
 
     request.map = &map;
     request.map_path = options->map_path;

@@ -279,6 +279,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
       }
     }
 
+    const std::string swath_warning = planner::swathMismatchWarning(
+        settings.planner.energy, settings.planner.uav, map.geo().cell_size);
+    if (!swath_warning.empty()) err << "hcpp run: warning: " << swath_warning << "\n";
+
     // 3. Route.
     const std::string route_path = path("route.json");
     solve::SolveRequest request;

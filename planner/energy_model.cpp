@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <sstream>
 
@@ -20,6 +21,28 @@ std::string number(double v) {
 }
 
 }  // namespace
+
+std::string swathMismatchWarning(const EnergySettings& energy, const UavSettings& uav,
+                                 double cell_size_m) {
+  if (energy.units != "si" || uav.swath_m <= 0 || cell_size_m <= 0) return {};
+  const double ratio = uav.swath_m / cell_size_m;
+  if (std::abs(ratio - 1.0) <= 0.1) return {};
+  char text[400];
+  if (ratio > 1.0) {
+    std::snprintf(text, sizeof text,
+                  "cells of %g m are narrower than the %g m swath (uav.swath_m): passes one cell "
+                  "apart overlap, so the ground gets %.2f x the planned dose; make the task map "
+                  "at the swath (hcpp taskmap without --cell-size) or set uav.swath_m",
+                  cell_size_m, uav.swath_m, ratio);
+  } else {
+    std::snprintf(text, sizeof text,
+                  "cells of %g m are wider than the %g m swath (uav.swath_m): passes one cell "
+                  "apart leave %.0f %% of each cell unsprayed; make the task map at the swath "
+                  "(hcpp taskmap without --cell-size) or set uav.swath_m",
+                  cell_size_m, uav.swath_m, 100.0 * (1.0 - ratio));
+  }
+  return text;
+}
 
 double turnDegrees(int from, grid::Move to) {
   if (from < 0) return 0.0;

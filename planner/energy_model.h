@@ -4,6 +4,8 @@
 // where t is the move's length in cells ("cells" units) or its duration in hours including the
 // turn before it ("si" units: base and load in W and W per litre, so e is in Wh). The environment,
 // the recharge schedule and the metrics use this; the validator writes the physics out again.
+#include <string>
+
 #include "grid/move.h"
 #include "planner/settings.h"
 
@@ -14,6 +16,13 @@ namespace hcpp::planner {
 double turnDegrees(int from, grid::Move to);
 // The side of that change: 1 clockwise (right), -1 anticlockwise, 0 for none or a reversal.
 int turnSide(int from, grid::Move to);
+
+// What a cell size other than the spray swath does on the ground: passes fly one cell apart, so
+// with cells narrower than the swath neighbouring passes overlap (each spot gets swath/cell times
+// the dose), and with wider cells strips between passes go unsprayed. Empty when the two agree
+// within 10 % and with the paper's units, where cells are abstract.
+std::string swathMismatchWarning(const EnergySettings& energy, const UavSettings& uav,
+                                 double cell_size_m);
 
 class EnergyModel {
  public:

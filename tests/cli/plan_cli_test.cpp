@@ -57,6 +57,26 @@ TEST_F(PlanCli, SwathIsTheDefaultAndPassesAreReported) {
   EXPECT_LE(nlohmann::json::parse(readAll(route))["metrics"]["path_length"].get<int>(), 51);
 }
 
+// Passes fly one cell apart: a cell size other than the swath over- or under-sprays, and the
+// user is told by how much; at the swath, or in the paper's abstract units, nothing is said.
+TEST_F(PlanCli, ACellSizeOffTheSwathIsWarnedAbout) {
+  const auto planAt = [&](const std::string& cell, const std::string& extra) {
+    write("m.map", "cell_size " + cell + "\nS.11\n..11\n");
+    return runHcppBinary("plan " + path("m.map") + " --algo tsp -o " + path("r.json") + extra);
+  };
+  const CommandResult narrow = planAt("4", "");
+  EXPECT_EQ(narrow.exit_code, 0) << narrow.err;
+  EXPECT_NE(narrow.err.find("warning: cells of 4 m are narrower than the 11 m swath"),
+            std::string::npos)
+      << narrow.err;
+  EXPECT_NE(narrow.err.find("2.75 x the planned dose"), std::string::npos) << narrow.err;
+  const CommandResult wide = planAt("22", "");
+  EXPECT_NE(wide.err.find("leave 50 % of each cell unsprayed"), std::string::npos) << wide.err;
+  EXPECT_EQ(planAt("11", "").err.find("warning"), std::string::npos);
+  EXPECT_EQ(planAt("4", " --set uav.swath_m=4").err.find("warning"), std::string::npos);
+  EXPECT_EQ(planAt("4", " --preset paper").err.find("warning"), std::string::npos);
+}
+
 // A map above the size hcpp plan was measured on is refused before planning, with the limit.
 TEST_F(PlanCli, MapsAboveThePlanLimitAreRefusedWithTheReason) {
   const int side = 3163;  // 3163 x 3163 - 1 = 10 004 568 task cells
