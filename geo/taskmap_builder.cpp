@@ -544,10 +544,13 @@ DataThresholds quantileThresholds(const TaskMapOptions& options, const CellValue
   for (std::size_t i = 1; i + 2 < thresholds.values.size(); ++i) {
     const double gap = thresholds.values[i + 1] - thresholds.values[i];
     if (spread > 0 && gap < 0.02 * spread) {
-      result.warning = "levels " + std::to_string(i) + " and " + std::to_string(i + 1) +
-                       " are split by only " + number(gap) + " (" + number(100.0 * gap / spread) +
-                       " % of the value range): the classes may be noise; use fewer "
-                       "--levels or fixed --thresholds";
+      // Values in [t_i, t_i+1) are bin i from the lowest, the level classify() gives them.
+      const int level =
+          options.invert ? static_cast<int>(i) + 1 : options.levels - static_cast<int>(i);
+      result.warning = "level " + std::to_string(level) + " spans only " + number(gap) + " (" +
+                       number(100.0 * gap / spread) + " % of the value range, from " +
+                       number(thresholds.values[i]) + " to " + number(thresholds.values[i + 1]) +
+                       "): the classes may be noise; use fewer --levels or fixed --thresholds";
       break;
     }
   }

@@ -130,6 +130,19 @@ TEST_F(TaskMapBuilder, QuantileClassesThatAreNoiseAreWarnedAbout) {
   const grid::TaskMap map = geo::buildTaskMap(o);
   ASSERT_EQ(map.metadata().count("warning"), 1u);
   EXPECT_NE(map.metadata().at("warning").find("may be noise"), std::string::npos);
+
+  // Four levels, half the cells on one value: the second-lowest bin is empty, which is level 3
+  // (highest values are level 1), or level 2 with --invert.
+  raster.clear();
+  for (int i = 0; i < 120; ++i) raster.push_back(i < 30 ? 1.0 + i : i < 90 ? 50.0 : 100.0 + i);
+  TaskMapOptions four = options(utmRaster(raster, 12, 10));
+  four.quantiles = true;
+  four.levels = 4;
+  const std::string warning = geo::buildTaskMap(four).metadata().at("warning");
+  EXPECT_NE(warning.find("level 3 spans only"), std::string::npos) << warning;
+  four.invert = true;
+  const std::string inverted = geo::buildTaskMap(four).metadata().at("warning");
+  EXPECT_NE(inverted.find("level 2 spans only"), std::string::npos) << inverted;
 }
 
 TEST_F(TaskMapBuilder, QuantilesGiveEqualCountsAboveTheFloor) {
