@@ -685,8 +685,11 @@ grid::TaskMap emptyTaskMap(const TargetGrid& grid, int levels) {
   return map;
 }
 
+// Burns every obstacle file into `code`. A file none of whose obstacles touches the task map is
+// most likely the wrong file or in a wrong CRS; a warning per such file is added to `warnings`,
+// since a map without its obstacles would be flown through them.
 void burnObstacles(std::vector<std::uint8_t>& code, const TaskMapOptions& options,
-                   const TargetGrid& grid) {
+                   const TargetGrid& grid, std::vector<std::string>& warnings) {
   for (const std::string& path : options.obstacles) {
     Geometries geometries = readGeometries(path, path, grid.srs);
     std::vector<std::unique_ptr<OGRGeometry>> buffered;
@@ -700,8 +703,26 @@ void burnObstacles(std::vector<std::uint8_t>& code, const TaskMapOptions& option
       }
     }
     const std::vector<std::uint8_t> mask = rasterize(burn, grid, true, path);
+    std::size_t burned = 0;
     for (std::size_t c = 0; c < cellCount(grid); ++c) {
       if (mask[c]) code[c] = grid::TaskMap::kObstacleCode;
+      burned += mask[c] != 0;
+    }
+    if (burned == 0 && !burn.empty()) {
+      OGREnvelope all;
+      for (const OGRGeometry* g : burn) {
+        OGREnvelope e;
+        g->getEnvelope(&e);
+        all.Merge(e);
+      }
+      const double max_x = grid.min_x + grid.cols * grid.cell;
+      const double min_y = grid.max_y - grid.rows * grid.cell;
+      const double dx = std::max({0.0, grid.min_x - all.MaxX, all.MinX - max_x});
+      const double dy = std::max({0.0, min_y - all.MaxY, all.MinY - grid.max_y});
+      warnings.push_back(path + ": none of its " + std::to_string(burn.size()) +
+                         " obstacles is on the task map (the nearest part is " +
+                         number(std::round(std::hypot(dx, dy))) +
+                         " m away); check the file and its CRS");
     }
   }
 }
@@ -978,7 +999,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
   grid::TaskMap map = emptyTaskMap(grid, options.levels);
   // The levels' buffer becomes the final codes, settled before any goes into the map.
   std::vector<std::uint8_t>& code = levels.code;
-  burnObstacles(code, options, grid);
+  burnObstacles(code, options, grid, warnings);
   const PlacedCells placed =
       placeStationsAndStart(map, code, places, options, grid, wgs84_to_grid.get());
   fillTaskMap(map, code, placed, grid, options.levels);

@@ -419,6 +419,23 @@ TEST_F(TaskMapBuilder, ObstaclesAreBurntInAllTouchedWithBuffer) {
   EXPECT_GT(map.counts().obstacle, without_buffer + 10);
 }
 
+// Obstacles in the wrong file or CRS land nowhere on the map: said, with how far they are.
+TEST_F(TaskMapBuilder, ObstaclesThatMissTheMapAreWarnedAbout) {
+  utmRaster(std::vector<double>(20 * 20, 300000), 20, 20);  // x 500000..500400
+  writeFile(path("far.geojson"),
+            geoJson({polygonJson(503400, 4799955, 503500, 4799925)}, 32651));  // 3 km east
+  TaskMapOptions o = options(path("ccc.tif"));
+  o.obstacles = {path("far.geojson")};
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  EXPECT_EQ(map.counts().obstacle, 0);
+  ASSERT_EQ(map.metadata().count("warning"), 1u);
+  const std::string warning = map.metadata().at("warning");
+  EXPECT_NE(warning.find("far.geojson: none of its 1 obstacles is on the task map (the nearest "
+                         "part is 3000 m away)"),
+            std::string::npos)
+      << warning;
+}
+
 TEST_F(TaskMapBuilder, StationsAndStartArePlacedFromLonLatAndFiles) {
   utmRaster(std::vector<double>(10 * 10, 300000), 10, 10);
   const auto [lon, lat] = utm51ToLonLat(500030, 4799950);                             // cell (2, 1)
