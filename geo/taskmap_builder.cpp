@@ -147,7 +147,7 @@ std::vector<RasterSource> openRasters(const NamedBands& wanted) {
 std::unique_ptr<OGRGeometry> readAoiWgs84(const TaskMapOptions& options,
                                           const OGRSpatialReference& wgs84) {
   if (options.aoi.empty()) return nullptr;
-  Geometries geometries = readGeometries(options.aoi, options.aoi, wgs84);
+  Geometries geometries = readGeometries(options.aoi, options.aoi, wgs84, /*one_dataset=*/true);
   std::unique_ptr<OGRGeometry> aoi_wgs84 = polygonUnion(geometries);
   if (!aoi_wgs84) {
     throw InputError(options.aoi +

@@ -125,8 +125,12 @@ using Geometries = std::vector<std::unique_ptr<OGRGeometry>>;
 
 // Every feature geometry of every layer, transformed into `to`. A layer without a CRS is taken
 // as WGS84 longitude/latitude, which is what GeoJSON means.
+// `one_dataset`: refuse a database file (GeoPackage, SpatiaLite, FileGDB) with more than one
+// layer of features, naming them, rather than merge layers that may mean different things (a
+// field boundary from a package that also holds buildings). Layers of other formats (KML
+// folders, say) are parts of one file's content and are all read.
 Geometries readGeometries(const std::string& path, const std::string& what,
-                          const OGRSpatialReference& to);
+                          const OGRSpatialReference& to, bool one_dataset = false);
 // The union of the polygons (linearised), or nullptr when there are none.
 std::unique_ptr<OGRGeometry> polygonUnion(const Geometries& geometries);
 // The geometries burnt into a 0/1 mask of the grid (GDAL's rasterizer).

@@ -32,7 +32,7 @@ std::string vectorPath(const std::string& path) {
 // Every feature geometry of every layer, transformed into `to`. A layer without a CRS is taken
 // as WGS84 longitude/latitude, which is what GeoJSON means.
 Geometries readGeometries(const std::string& path, const std::string& what,
-                          const OGRSpatialReference& to) {
+                          const OGRSpatialReference& to, bool one_dataset) {
   if (!fileExists(path)) throw InputError(what + ": file not found; check the path");
   QuietGdalErrors quiet;
   DatasetPtr ds(GDALDataset::Open(vectorPath(path).c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
@@ -40,6 +40,22 @@ Geometries readGeometries(const std::string& path, const std::string& what,
     throw InputError(what +
                      ": not a vector file OGR can read; give GeoJSON, shapefile, "
                      "GeoPackage, KML or a .zip of one");
+  }
+  if (one_dataset) {
+    const std::string driver = ds->GetDriver() ? ds->GetDriver()->GetDescription() : "";
+    std::string names;
+    int with_features = 0;
+    for (OGRLayer* layer : ds->GetLayers()) {
+      if (layer->GetFeatureCount() == 0) continue;
+      ++with_features;
+      names += (names.empty() ? "" : ", ") + std::string(layer->GetName());
+    }
+    if (with_features > 1 && (driver == "GPKG" || driver == "SQLite" || driver == "OpenFileGDB" ||
+                              driver == "FileGDB")) {
+      throw InputError(what + ": holds " + std::to_string(with_features) + " layers (" + names +
+                       "); export the one you mean, e.g. ogr2ogr -f GeoJSON field.geojson " + path +
+                       " LAYER");
+    }
   }
   Geometries out;
   const OGRSpatialReference wgs84 = detail::wgs84LonLat();

@@ -492,6 +492,49 @@ TEST_F(TaskMapBuilder, AoiIsRecordedInTheMapCrsForTheExports) {
   EXPECT_EQ(geo::buildTaskMap(options(path("ccc.tif"))).metadata().count("aoi_wkt"), 0u);
 }
 
+// A GeoPackage of fields and buildings must not become one field boundary: the user names the
+// layer by exporting it. A package of one layer is read as before.
+TEST_F(TaskMapBuilder, AnAoiPackageOfSeveralLayersIsRefusedWithTheirNames) {
+  utmRaster(std::vector<double>(20 * 20, 300000), 20, 20);
+  writeFile(path("fields.geojson"),
+            geoJson({polygonJson(500045, 4799955, 500235, 4799765)}, 32651));
+  writeFile(path("sheds.geojson"), geoJson({polygonJson(500300, 4799700, 500350, 4799650)}, 32651));
+  const auto append = [&](const std::string& source, const std::string& layer, bool update) {
+    std::vector<std::string> args = {"-f", "GPKG", "-nln", layer};
+    if (update) args.insert(args.begin(), "-update");
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    GDALVectorTranslateOptions* o = GDALVectorTranslateOptionsNew(argv.data(), nullptr);
+    GDALDatasetH in = GDALOpenEx(source.c_str(), GDAL_OF_VECTOR, nullptr, nullptr, nullptr);
+    GDALDatasetH out = update
+                           ? GDALOpenEx(path("both.gpkg").c_str(), GDAL_OF_VECTOR | GDAL_OF_UPDATE,
+                                        nullptr, nullptr, nullptr)
+                           : nullptr;
+    GDALDatasetH made =
+        GDALVectorTranslate(update ? nullptr : path("both.gpkg").c_str(), out, 1, &in, o, nullptr);
+    ASSERT_NE(made, nullptr);
+    GDALClose(made);
+    GDALClose(in);
+    GDALVectorTranslateOptionsFree(o);
+  };
+  append(path("fields.geojson"), "fields", false);
+  TaskMapOptions o = options(path("ccc.tif"));
+  o.aoi = path("fields.geojson");
+  const int field_cells = geo::buildTaskMap(o).taskCellCount();
+  o.aoi = path("both.gpkg");
+  EXPECT_EQ(geo::buildTaskMap(o).taskCellCount(), field_cells);  // one layer: the field
+  append(path("sheds.geojson"), "sheds", true);
+  try {
+    geo::buildTaskMap(o);
+    FAIL() << "a two-layer package was taken as one boundary";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("holds 2 layers (fields, sheds)"), std::string::npos) << message;
+    EXPECT_NE(message.find("ogr2ogr"), std::string::npos) << message;
+  }
+}
+
 TEST_F(TaskMapBuilder, StationOrStartBesideTheAreaGrowsTheGrid) {
   utmRaster(std::vector<double>(40 * 40, 300000), 40, 40);
   writeFile(path("aoi.geojson"), geoJson({polygonJson(500000, 4800000, 500200, 4799800)}, 32651));
