@@ -394,9 +394,25 @@ CommandRunner registerRunCommand(CLI::App& app) {
 
     // 5. Summary.
     const grid::ClassCounts counts = map.counts();
+    // Without INPUT the raster is the band files (--index from --b4 ... alone).
+    std::string input = o->taskmap.input.empty() ? "" : "`" + o->taskmap.input + "`";
+    const TaskMapCliOptions& t = o->taskmap;
+    for (const auto& [flag, band] : {std::pair{"--b3", &t.b3},
+                                     {"--b4", &t.b4},
+                                     {"--b5", &t.b5},
+                                     {"--b6", &t.b6},
+                                     {"--b7", &t.b7},
+                                     {"--b8", &t.b8},
+                                     {"--b8a", &t.b8a},
+                                     {"--b11", &t.b11},
+                                     {"--b12", &t.b12},
+                                     {"--scl", &t.scl}}) {
+      if (band->empty()) continue;
+      input += std::string(input.empty() ? "" : ", ") + flag + " `" + *band + "`";
+    }
     std::ostringstream md;
     md << "# hcpp run\n\n"
-       << "- input: `" << o->taskmap.input << "`\n"
+       << "- input: " << input << "\n"
        << "- task map: `taskmap.tif`, " << map.rows() << " x " << map.cols() << " cells of "
        << map.geo().cell_size << " m in " << grid::crsShortName(map.geo().crs_wkt) << "\n"
        << "- algorithm: " << o->algo << ", seed " << o->seed << "\n";

@@ -99,5 +99,17 @@ TEST_F(CccCli, RunReusesTheTaskMapUntilAnAngleChanges) {
   EXPECT_EQ(r.err.find("== task map: up to date, skipped"), std::string::npos) << r.err;
 }
 
+// With no INPUT the raster is the band files: the summary names them, not an empty input.
+TEST_F(CccCli, RunFromBandFilesAloneNamesThemInTheSummary) {
+  SKIP_WITHOUT_DATA();
+  const CommandResult r = runHcppBinary("run --index cire --b5 " + stack_ + ":4 --b8a " + stack_ +
+                                        ":8 --quantiles --algo tsp -o " + path("bands"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string summary = readAll(path("bands/summary.md"));
+  EXPECT_NE(summary.find("- input: --b5 `" + stack_ + ":4`, --b8a `" + stack_ + ":8`"),
+            std::string::npos)
+      << summary;
+}
+
 }  // namespace
 }  // namespace hcpp::testing
