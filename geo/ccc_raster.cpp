@@ -410,22 +410,24 @@ void recordCounts(const CccRaster& r, const TaskMapOptions& options, bool in_aoi
 
 }  // namespace
 
+std::map<std::string, int> describedBands(const std::string& path) {
+  std::map<std::string, int> described;
+  QuietGdalErrors quiet;
+  DatasetPtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  if (!ds) return described;
+  for (int b = 1; b <= ds->GetRasterCount(); ++b) {
+    const std::string name = bandOfDescription(ds->GetRasterBand(b)->GetDescription());
+    if (!name.empty() && !described.count(name)) described[name] = b;
+  }
+  return described;
+}
+
 std::vector<std::pair<std::string, BandSource>> cccBandSources(const TaskMapOptions& options) {
   std::vector<std::pair<std::string, BandSource>> out;
   std::map<std::string, std::string> safe;
   if (!options.input.empty()) safe = safeBandFiles20m(options.input);
-  // A multi-band raster as INPUT: its band descriptions name the bands (B02 ... B12).
   std::map<std::string, int> described;
-  if (safe.empty() && !options.input.empty()) {
-    QuietGdalErrors quiet;
-    DatasetPtr ds(GDALDataset::Open(options.input.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
-    if (ds) {
-      for (int b = 1; b <= ds->GetRasterCount(); ++b) {
-        const std::string name = bandOfDescription(ds->GetRasterBand(b)->GetDescription());
-        if (!name.empty() && !described.count(name)) described[name] = b;
-      }
-    }
-  }
+  if (safe.empty() && !options.input.empty()) described = describedBands(options.input);
   std::string missing;
   for (int i = 0; i < Sl2pNetwork::kBands; ++i) {
     BandSource source = *optionBand(options, i);

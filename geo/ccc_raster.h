@@ -34,6 +34,10 @@ struct CccRaster {
 // Throws InputError naming the first missing band.
 std::vector<std::pair<std::string, BandSource>> cccBandSources(const TaskMapOptions& options);
 
+// A multi-band raster's bands by the Sentinel-2 band their description names ("B05", "B8A"; a
+// description "b5" or "B05" both give "B05"); empty when the file is no raster or names none.
+std::map<std::string, int> describedBands(const std::string& path);
+
 // Computes CCC over the bands' whole grid. `aoi_wgs84` (may be null) restricts the counts and
 // statistics to the field. `progress` reports 0..1. Throws InputError naming the option.
 CccRaster computeCccRaster(const TaskMapOptions& options, const OGRGeometry* aoi_wgs84,

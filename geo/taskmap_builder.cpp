@@ -104,30 +104,46 @@ NamedBands wantedBands(const TaskMapOptions& options) {
     wanted.push_back({"INPUT", {options.input, options.band}});
     return wanted;
   }
-  std::vector<std::pair<std::string, const BandSource*>> needed;
-  switch (options.index) {
-    case ChlorophyllIndex::CIRedEdge:
-    case ChlorophyllIndex::NDRE:
-      needed = {{"--b5", &options.b5}, {"--b8a", &options.b8a}};
-      break;
-    case ChlorophyllIndex::NDVI:
-      needed = {{"--b4", &options.b4}, {"--b8", &options.b8}};
-      break;
-    case ChlorophyllIndex::MTCI:
-      needed = {{"--b4", &options.b4}, {"--b5", &options.b5}, {"--b6", &options.b6}};
-      break;
-    case ChlorophyllIndex::None:
-    case ChlorophyllIndex::CCC:
-      break;
-  }
-  for (const auto& [name, source] : needed) {
-    if (source->empty()) {
-      std::string list;
-      for (const auto& n : needed) list += (list.empty() ? "" : " ") + n.first;
-      throw InputError(std::string("--index ") + indexName(options.index) + " needs " + list +
-                       "; " + name + " is missing (a file, or FILE:BAND of a stack)");
+  struct Needed {
+    const char* option;
+    const char* product;  // the band's name in a stack's band descriptions
+    const BandSource* source;
+  };
+  const std::vector<Needed> needed = [&]() -> std::vector<Needed> {
+    switch (options.index) {
+      case ChlorophyllIndex::CIRedEdge:
+      case ChlorophyllIndex::NDRE:
+        return {{"--b5", "B05", &options.b5}, {"--b8a", "B8A", &options.b8a}};
+      case ChlorophyllIndex::NDVI:
+        return {{"--b4", "B04", &options.b4}, {"--b8", "B08", &options.b8}};
+      case ChlorophyllIndex::MTCI:
+        return {{"--b4", "B04", &options.b4},
+                {"--b5", "B05", &options.b5},
+                {"--b6", "B06", &options.b6}};
+      case ChlorophyllIndex::None:
+      case ChlorophyllIndex::CCC:
+        break;
     }
-    wanted.push_back({name, *source});
+    return {};
+  }();
+  // A stack as INPUT: a band not given by number is the one its description names.
+  std::map<std::string, int> described;
+  if (!options.input.empty()) described = describedBands(options.input);
+  for (const Needed& n : needed) {
+    BandSource source = *n.source;
+    if (source.empty() && described.count(n.product)) {
+      source = {options.input, described[n.product]};
+    }
+    if (source.empty()) {
+      std::string list;
+      for (const Needed& m : needed) list += std::string(list.empty() ? "" : " ") + m.option;
+      throw InputError(std::string("--index ") + indexName(options.index) + " needs " + list +
+                       "; " + n.option +
+                       " is missing (a file, FILE:BAND of a stack, or a band number of INPUT; "
+                       "or an INPUT whose band descriptions name it, " +
+                       n.product + ")");
+    }
+    wanted.push_back({n.option, source});
   }
   return wanted;
 }

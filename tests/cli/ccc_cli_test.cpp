@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "cli_test_util.h"
+#include "grid/taskmap_geotiff.h"
 
 namespace hcpp::testing {
 namespace {
@@ -97,6 +98,23 @@ TEST_F(CccCli, RunReusesTheTaskMapUntilAnAngleChanges) {
   r = runHcppBinary("run " + cccArgs("40") + args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("== task map: up to date, skipped"), std::string::npos) << r.err;
+}
+
+// The patch's stack names its bands (B02 ... B12): an index finds them without band numbers,
+// and gives the same task map as the numbers do.
+TEST_F(CccCli, AnIndexTakesItsBandsFromTheStacksDescriptions) {
+  SKIP_WITHOUT_DATA();
+  const CommandResult named =
+      runHcppBinary("taskmap " + stack_ + " --index cire --quantiles -o " + path("named.tif"));
+  ASSERT_EQ(named.exit_code, 0) << named.err;
+  const CommandResult numbered = runHcppBinary(
+      "taskmap " + stack_ + " --index cire --b5 4 --b8a 8 --quantiles -o " + path("numbered.tif"));
+  ASSERT_EQ(numbered.exit_code, 0) << numbered.err;
+  EXPECT_EQ(grid::readTaskMapGeoTiff(path("named.tif")).codes(),
+            grid::readTaskMapGeoTiff(path("numbered.tif")).codes());
+  const CommandResult info = runHcppBinary("info " + path("named.tif"));
+  EXPECT_NE(info.out.find("source_b5_band: 4"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("source_b8a_band: 8"), std::string::npos) << info.out;
 }
 
 // With no INPUT the raster is the band files: the summary names them, not an empty input.
