@@ -448,9 +448,14 @@ CommandRunner registerRunCommand(CLI::App& app) {
       const planner::EnergyModel model(settings.planner.energy, settings.planner.uav,
                                        map.geo().cell_size);
       const bool si = route.energy_units == "si";
+      const double load = settings.planner.uav.load_l;
+      std::ostringstream fill;
+      if (si && load > 0)
+        fill << " to " << load << " L (uav.load_l; the tank holds " << settings.planner.uav.tank_l
+             << " L)";
       md << "## Sorties\n\n"
-         << "Each sortie takes off, sprays and lands; batteries are swapped and the tank refilled "
-            "between them.\n\n"
+         << "Each sortie takes off, sprays and lands; batteries are swapped and the tank refilled"
+         << fill.str() << " between them.\n\n"
          << "| sortie | take-off (row, col) | lands | moves | sprayed cells | "
          << (si ? "litres" : "payload") << " | flight time (min) | energy" << (si ? " (Wh)" : "")
          << " | mission |\n|---|---|---|---|---|---|---|---|---|\n";

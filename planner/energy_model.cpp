@@ -97,8 +97,12 @@ EnergyModel::EnergyModel(const EnergySettings& e, const UavSettings& u, double c
     throw InputError("the task map's cell size (" + number(cell_size_m) +
                      " m) must be a positive number of metres for energy.units=si");
   }
+  if (u.load_l > u.tank_l) {
+    throw InputError("uav.load_l (" + number(u.load_l) +
+                     " L) is more than the tank holds (uav.tank_l " + number(u.tank_l) + " L)");
+  }
   battery_ = u.battery_wh;
-  tank_ = u.tank_l;
+  tank_ = u.load_l > 0 ? u.load_l : u.tank_l;  // what each sortie takes off with
   reserve_ = u.reserve;
   dose_ = u.application_rate_l_ha * cell_size_m * cell_size_m / 10000.0;
   // Power, linear in the litres on board (Eq. 7's payload term), from the spec sheet's hover
@@ -110,10 +114,11 @@ EnergyModel::EnergyModel(const EnergySettings& e, const UavSettings& u, double c
   wind_coef_ = u.headwind_w_per_m_s;
   turn_s_per_deg_ = u.turn_s_per_180 / 180.0;
   if (dose_ > tank_) {
-    throw InputError("uav.tank_l (" + number(tank_) + " L) is smaller than one cell's dose (" +
-                        number(dose_) + " L = uav.application_rate_l_ha " +
-                        number(u.application_rate_l_ha) + " x " + number(cell_size_m) + " m x " +
-                        number(cell_size_m) + " m); lower the rate or the cell size");
+    throw InputError(std::string(u.load_l > 0 ? "uav.load_l" : "uav.tank_l") + " (" +
+                     number(tank_) + " L) is smaller than one cell's dose (" + number(dose_) +
+                     " L = uav.application_rate_l_ha " + number(u.application_rate_l_ha) + " x " +
+                     number(cell_size_m) + " m x " + number(cell_size_m) +
+                     " m); lower the rate or the cell size");
   }
 }
 

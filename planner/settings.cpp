@@ -46,6 +46,9 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
   r.addDouble("uav.hover_min_full", &s.uav.hover_min_full, 0, 10000,
               "flight time with a full tank, minutes (see hover_min_empty)");
   r.addDouble("uav.tank_l", &s.uav.tank_l, 1e-6, 100000, "spray tank, litres");
+  r.addDouble("uav.load_l", &s.uav.load_l, 0, 100000,
+              "litres loaded before each sortie, at most uav.tank_l; 0 = a full tank (less on "
+              "board costs less power, so a battery-limited sortie sprays more)");
   r.addDouble("uav.application_rate_l_ha", &s.uav.application_rate_l_ha, 1e-6, 100000,
               "application rate, litres per hectare");
   r.addDouble("uav.swath_m", &s.uav.swath_m, 0.1, 1000,

@@ -38,6 +38,10 @@ struct UavSettings {
   double hover_min_empty = 0.0;
   double hover_min_full = 0.0;
   double tank_l = 40.0;                  // spray tank
+  // Litres loaded before each sortie; 0: a full tank. The power the spec sheet gives for a full
+  // tank rises with the litres on board, so a battery-limited sortie that sprays less than a
+  // tank flies further with less on board (docs/benchmarks.md, "Loading less than a tank").
+  double load_l = 0.0;
   double application_rate_l_ha = 15.0;   // dose; litres per cell follow from the cell area
   double swath_m = 11.0;                 // effective spray width; the default task-map cell size
   double spray_speed_m_s = 7.0;          // ground speed while spraying

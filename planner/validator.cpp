@@ -28,7 +28,7 @@ struct ReplayModel {
       : si(settings.energy.units == "si"), e(&settings.energy), u(&settings.uav),
         cell_m(cell_size_m) {
     capacity = si ? u->battery_wh : e->battery_capacity;
-    tank = si ? u->tank_l : e->payload_capacity;
+    tank = si ? (u->load_l > 0 ? u->load_l : u->tank_l) : e->payload_capacity;
     dose = si ? u->application_rate_l_ha * cell_m * cell_m / 1e4 : e->dose_per_cell;
   }
 

@@ -56,6 +56,27 @@ TEST(EnergyModel, PowerFromTheSpecSheetTimesTheMoveDuration) {
               empty_w * 2.0 / 3600.0, 1e-9);
 }
 
+// uav.load_l: each sortie takes off with that many litres, at the spec sheet's power per litre
+// (the full-tank power belongs to uav.tank_l), and more than the tank holds is refused.
+TEST(EnergyModel, APartialLoadIsWhatASortieCarriesAtTheSamePowerPerLitre) {
+  PlannerSettings s;
+  s.uav.load_l = 25.0;
+  const EnergyModel partial(s.energy, s.uav, 10.0);
+  EXPECT_DOUBLE_EQ(partial.tankCapacity(), 25.0);
+  const EnergyModel full(PlannerSettings{}.energy, PlannerSettings{}.uav, 10.0);
+  EXPECT_DOUBLE_EQ(partial.moveEnergy(Move::E, 25.0, true, 0.0),
+                   full.moveEnergy(Move::E, 25.0, true, 0.0));
+  EXPECT_LT(partial.moveEnergy(Move::E, partial.tankCapacity(), true, 0.0),
+            full.moveEnergy(Move::E, full.tankCapacity(), true, 0.0));
+  s.uav.load_l = 41.0;
+  try {
+    EnergyModel(s.energy, s.uav, 10.0);
+    FAIL() << "a load over the tank was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("uav.load_l"), std::string::npos) << e.what();
+  }
+}
+
 TEST(EnergyModel, TurnAnglesAndHeadwind) {
   EXPECT_DOUBLE_EQ(turnDegrees(-1, Move::S), 0.0);  // a take-off
   EXPECT_DOUBLE_EQ(turnDegrees(grid::moveIndex(Move::N), Move::N), 0.0);
@@ -152,6 +173,25 @@ TEST_P(PhysicalPlanners, CompleteLandedAndValidWithSorties) {
   EXPECT_GT(m.turns, 0);
   // Never below the reserve before landing: 20 % of 1566 Wh.
   for (const grid::RouteStep& step : route.steps) EXPECT_GE(step.battery, 0.2 * 1566.0 - 1e-6);
+}
+
+// A battery-limited field: loading less than a tank leaves each sortie lighter, so it sprays
+// more and the field needs fewer sorties; the route takes off with the load and validates.
+TEST_P(PhysicalPlanners, LoadingLessThanATankSavesSortiesWhenTheBatteryLimits) {
+  std::string text = "S" + std::string(29, '.') + "\n";
+  for (int r = 0; r < 12; ++r) text += "." + std::string(28, '1') + ".\n";
+  const grid::TaskMap map = mapWithCells(text.c_str(), 11.0);
+  PlannerSettings s;
+  s.uav.battery_wh = 400;  // a few minutes of flight: far less than a tank's 220 cells a sortie
+  const PlanResult full = plan(GetParam(), map, s);
+  s.uav.load_l = 10;
+  const PlanResult light = plan(GetParam(), map, s);
+  ASSERT_EQ(full.status, PlanStatus::Complete) << full.message;
+  ASSERT_EQ(light.status, PlanStatus::Complete) << light.message;
+  EXPECT_DOUBLE_EQ(light.route.initial_payload, 10.0);
+  EXPECT_TRUE(validateRoute(map, light.route, s).ok());
+  EXPECT_LT(light.route.metrics.sorties, full.route.metrics.sorties);
+  EXPECT_LT(light.route.metrics.flight_time_s, full.route.metrics.flight_time_s);
 }
 
 // With a battery for a few dozen moves, the flights home cross cells still to spray: they are
