@@ -80,9 +80,8 @@ TEST(TaskMapSettings, FlagsWinOverSetAndSetOverDefaults) {
   EXPECT_EQ(taskMapOptions(swath.options).cell_size, 7.0);
   const Parsed cell("", {"uav.swath_m=7", "taskmap.cell_size=30"});
   EXPECT_EQ(taskMapOptions(cell.options).cell_size, 30.0);
-  // --cell-size 0 is refused by the builder as before, not taken for "the swath".
-  const Parsed zero("--cell-size 0");
-  EXPECT_EQ(taskMapOptions(zero.options).cell_size, 0.0);
+  // --cell-size 0 is a usage error, not taken for "the swath" (taskmap.cell_size=0 means that).
+  EXPECT_THROW(Parsed("--cell-size 0"), CLI::ParseError);
 }
 
 TEST(TaskMapSettings, BadConfigValuesNameTheirKey) {
