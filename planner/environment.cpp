@@ -197,15 +197,20 @@ std::vector<double> Environment::outboundEnergy(const std::vector<Cell>& from, d
   return outbound;
 }
 
+double Environment::untrackedTurnsEnergy() const {
+  const double full = model_.tankCapacity();
+  return 2 * (model_.moveEnergy(grid::Move::N, full, kReturnSprays, 180.0) -
+              model_.moveEnergy(grid::Move::N, full, kReturnSprays, 0.0));
+}
+
 bool Environment::withinRange(double outbound, Cell c) const {
   // Turning round on the cell (180 degrees) is the worst turn onto the way back; the way out's
-  // turns are not tracked, so two more reversals stand for them.
+  // turns are not tracked, untrackedTurnsEnergy stands for them.
   const double full = model_.tankCapacity();
-  const double reversal = model_.moveEnergy(grid::Move::N, full, kReturnSprays, 180.0) -
-                          model_.moveEnergy(grid::Move::N, full, kReturnSprays, 0.0);
   const int i = map_.index(c);
   const int reversed = return_move_[i] >= 0 ? (return_move_[i] + 4) % 8 : -1;
-  return outbound + 2 * reversal + returnEnergyBound(c, full, reversed) <= model_.usableBattery();
+  return outbound + untrackedTurnsEnergy() + returnEnergyBound(c, full, reversed) <=
+         model_.usableBattery();
 }
 
 void Environment::excludeCellsBeyondRange() {
@@ -213,9 +218,7 @@ void Environment::excludeCellsBeyondRange() {
   // one battery (any station recharges it). A field in range of a station no flight reaches is
   // as far as one in range of none, and a planner would only fly out and back trying.
   const double usable = model_.usableBattery();
-  const double full = model_.tankCapacity();
-  const double leg_margin = 2 * (model_.moveEnergy(grid::Move::N, full, kReturnSprays, 180.0) -
-                                 model_.moveEnergy(grid::Move::N, full, kReturnSprays, 0.0));
+  const double leg_margin = untrackedTurnsEnergy();
   const std::vector<Cell>& stations = map_.stations();
   std::vector<std::uint8_t> reached(stations.size(), 0);
   std::vector<Cell> frontier{map_.start()};

@@ -107,6 +107,9 @@ class Environment {
   // The range rule of isReachable: a fresh sortie that spends `outbound` on its way out to task
   // cell `c` can spray it and fly home with the reserve left.
   bool withinRange(double outbound, grid::Cell c) const;
+  // Two reversals with a full tank: what the range rule and station hops allow for the turns of
+  // a way out whose path they do not trace.
+  double untrackedTurnsEnergy() const;
 
   // Every cell entered so far, as route steps (recording can be switched off for training).
   const std::vector<grid::RouteStep>& trajectory() const { return trajectory_; }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <limits>
-#include <queue>
 
 namespace hcpp::planner {
 
@@ -11,12 +10,10 @@ constexpr double kEps = 1e-9;
 }  // namespace
 
 StationHops::StationHops(const Environment& env)
-    : env_(env), stations_(env.map().stations()), outbound_(stations_.size()) {
-  const EnergyModel& model = env.energyModel();
-  const double full = model.tankCapacity();
-  hop_margin_ = 2 * (model.moveEnergy(grid::Move::N, full, false, 180.0) -
-                     model.moveEnergy(grid::Move::N, full, false, 0.0));
-}
+    : env_(env),
+      stations_(env.map().stations()),
+      outbound_(stations_.size()),
+      hop_margin_(env.untrackedTurnsEnergy()) {}
 
 int StationHops::baseStation() const {
   grid::Cell station = env_.position();
