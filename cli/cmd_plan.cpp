@@ -155,6 +155,8 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     terminal.out << options->output << ": " << options->algo << " route on " << options->map_path
                  << "\n";
     printRouteMetrics(terminal.out, route);
+    const std::string load_hint = partialLoadHint(route, settings.planner);
+    if (!load_hint.empty()) terminal.err << "hcpp plan: note: " << load_hint << "\n";
     if (route.status != grid::RouteStatus::Complete) {
       terminal.err << "hcpp plan: " << incompleteRouteMessage(route)
                    << (options->allow_incomplete ? " (allowed by --allow-incomplete)" : "")

@@ -297,6 +297,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     request.settings_tree = registry.toJson();
     request.seed = o->seed;
     request.route_path = route_path;
+    request.progress = [&err](const std::string& note) { err << "hcpp run: " << note << "\n"; };
     const nlohmann::json plan_signature = solve::solveSignature(request);
     if (book.upToDate("plan", plan_signature, {taskmap_tif, model}, {route_path})) {
       announce("route", true);
@@ -312,6 +313,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
         return interruptExitCode();
       }
       printRouteMetrics(terminal.out, solved.plan.route);
+      const std::string load_hint = partialLoadHint(solved.plan.route, settings.planner);
+      if (!load_hint.empty()) err << "hcpp run: note: " << load_hint << "\n";
       book.done("plan", plan_signature);
     }
     const grid::Route route = grid::readRouteFile(route_path);
@@ -448,11 +451,15 @@ CommandRunner registerRunCommand(CLI::App& app) {
       const planner::EnergyModel model(settings.planner.energy, settings.planner.uav,
                                        map.geo().cell_size);
       const bool si = route.energy_units == "si";
-      const double load = settings.planner.uav.load_l;
+      // The route's own load: uav.auto_load chose it while planning.
+      const double load = route.settings.contains("uav") && route.settings["uav"].contains("load_l")
+                              ? route.settings["uav"]["load_l"].get<double>()
+                              : settings.planner.uav.load_l;
       std::ostringstream fill;
       if (si && load > 0)
-        fill << " to " << load << " L (uav.load_l; the tank holds " << settings.planner.uav.tank_l
-             << " L)";
+        fill << " to " << load << " L ("
+             << (settings.planner.uav.auto_load ? "uav.auto_load chose it" : "uav.load_l")
+             << "; the tank holds " << settings.planner.uav.tank_l << " L)";
       md << "## Sorties\n\n"
          << "Each sortie takes off, sprays and lands; batteries are swapped and the tank refilled"
          << fill.str() << " between them.\n\n"

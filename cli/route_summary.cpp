@@ -1,8 +1,13 @@
 // The route summary printed by plan, info and run (and written into run's summary.md).
 #include "cli/route_summary.h"
 
+#include <algorithm>
 #include <iomanip>
 #include <ostream>
+#include <sstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace hcpp::cli {
 
@@ -19,6 +24,21 @@ void printRouteMetrics(std::ostream& out, const grid::Route& route) {
   out << "  flight time          " << m.flight_time_s / 60.0 << " min\n";
   out << "  sprayed              " << std::setprecision(2) << m.sprayed_l
       << (si ? " L" : " payload units") << "\n";
+  // A load below a full tank is what the operator must put in before each sortie.
+  // (Read defensively: route.json comes from anywhere, and this is printed before it is checked.)
+  const nlohmann::json uav =
+      route.settings.is_object() ? route.settings.value("uav", nlohmann::json()) : nlohmann::json();
+  auto number = [&uav](const char* key) {
+    return uav.is_object() && uav.contains(key) && uav[key].is_number() ? uav[key].get<double>()
+                                                                        : 0.0;
+  };
+  if (si && number("load_l") > 0) {
+    out << std::setprecision(1) << "  load per sortie      " << number("load_l") << " L";
+    if (number("tank_l") > 0) out << " of a " << number("tank_l") << " L tank";
+    const bool chosen = uav.is_object() && uav.contains("auto_load") &&
+                        uav["auto_load"].is_boolean() && uav["auto_load"].get<bool>();
+    out << (chosen ? " (chosen by uav.auto_load)" : " (uav.load_l)") << "\n";
+  }
   out << "  turns                ";
   if (m.manoeuvres >= 0) out << m.manoeuvres << " (a U-turn counts once; ";
   else out << "(";
@@ -57,6 +77,28 @@ std::string incompleteRouteMessage(const grid::Route& route) {
                                                  : route.status_message;
   return "the route is incomplete (" + std::to_string(m.covered) + " of " +
          std::to_string(m.task_cells) + " task cells covered): " + why;
+}
+
+std::string partialLoadHint(const grid::Route& route, const planner::PlannerSettings& settings) {
+  if (route.energy_units != "si" || settings.uav.auto_load || settings.uav.load_l > 0) return "";
+  std::vector<double> landing_litres;
+  for (std::size_t i = 1; i < route.steps.size(); ++i) {
+    if (route.steps[i].event == grid::StepEvent::Recharge) {
+      landing_litres.push_back(route.steps[i - 1].payload);
+    }
+  }
+  if (landing_litres.size() < 2) return "";
+  std::nth_element(landing_litres.begin(), landing_litres.begin() + landing_litres.size() / 2,
+                   landing_litres.end());
+  const double median = landing_litres[landing_litres.size() / 2];
+  const double tank = settings.uav.tank_l;
+  if (median <= 0.25 * tank) return "";
+  std::ostringstream hint;
+  hint << std::fixed << std::setprecision(1) << "half of the " << landing_litres.size()
+       << " landings for a refill come back with more than " << median << " of the " << tank
+       << " L: the battery, not the tank, ends those sorties; --set uav.auto_load=true searches "
+          "the lighter load that flies the field fastest (it plans about 8 times)";
+  return hint.str();
 }
 
 }  // namespace hcpp::cli

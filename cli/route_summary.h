@@ -3,6 +3,7 @@
 #include <string>
 
 #include "grid/route.h"
+#include "planner/settings.h"
 
 namespace hcpp::cli {
 
@@ -12,5 +13,10 @@ void printRouteMetrics(std::ostream& out, const grid::Route& route);
 // "the route is incomplete: <why>; no mission is written" for a route that is not complete:
 // the one-line reason plan, run and export give before exiting with kExitPlanning.
 std::string incompleteRouteMessage(const grid::Route& route);
+
+// A hint for a route flown with full tanks whose sorties the battery ends with much of the tank
+// left (median landing load above a quarter of the tank): uav.auto_load would search a lighter
+// load. "" when it does not apply (paper units, a load given or searched, few sorties).
+std::string partialLoadHint(const grid::Route& route, const planner::PlannerSettings& settings);
 
 }  // namespace hcpp::cli

@@ -6,6 +6,7 @@ add_library(hcpp_planner STATIC
   environment.cpp
   grid_paths.cpp
   energy_model.cpp
+  load_search.cpp
   map_generator.cpp
   metrics.cpp
   observation.cpp

@@ -42,6 +42,9 @@ struct UavSettings {
   // tank rises with the litres on board, so a battery-limited sortie that sprays less than a
   // tank flies further with less on board (docs/benchmarks.md, "Loading less than a tank").
   double load_l = 0.0;
+  // Search the load_l that gives the shortest flight (planner/load_search.h): the planner runs
+  // about ten times; the route records the load it chose.
+  bool auto_load = false;
   double application_rate_l_ha = 15.0;   // dose; litres per cell follow from the cell area
   double swath_m = 11.0;                 // effective spray width; the default task-map cell size
   double spray_speed_m_s = 7.0;          // ground speed while spraying

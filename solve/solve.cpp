@@ -4,6 +4,7 @@
 #include <string>
 
 #include "grid/errors.h"
+#include "planner/load_search.h"
 #include "planner/rl/learned_planner.h"
 #include "planner/validator.h"
 
@@ -31,7 +32,16 @@ SolveResult solve(const SolveRequest& request, const planner::StopCondition& sto
   problem.map_path = request.map_path;
   problem.progress = request.progress;
   SolveResult solved;
-  solved.plan = chosen->plan(problem, stop);
+  // The settings the route is replayed with: the request's, with the load the search chose.
+  planner::PlannerSettings flown = request.settings;
+  if (request.settings.uav.auto_load) {
+    planner::LoadSearchResult searched =
+        planner::planWithBestLoad(*chosen, problem, stop, request.progress);
+    solved.plan = std::move(searched.plan);
+    flown.uav.load_l = searched.load_l;
+  } else {
+    solved.plan = chosen->plan(problem, stop);
+  }
   if (stop.cancelled()) {
     solved.interrupted = true;
     solved.plan = planner::PlanResult();
@@ -39,14 +49,14 @@ SolveResult solve(const SolveRequest& request, const planner::StopCondition& sto
   }
   grid::Route& route = solved.plan.route;
   route.settings = request.settings_tree;
+  if (request.settings.uav.auto_load) route.settings["uav"]["load_l"] = flown.uav.load_l;
   // Replaying and writing a field-scale route takes seconds to a minute after the planner's
   // last note (13.5 M steps: about a minute), so say what is going on.
   const bool long_route = request.progress && route.steps.size() >= kNoteRouteSteps;
   if (long_route) {
     request.progress("validating the route (" + std::to_string(route.steps.size()) + " steps)");
   }
-  const planner::ValidationReport report =
-      planner::validateRoute(*request.map, route, request.settings);
+  const planner::ValidationReport report = planner::validateRoute(*request.map, route, flown);
   if (!report.ok()) {
     throw PlanningError(request.algorithm + " on " + request.map_path +
                         " produced an invalid route: " + report.problems.front());

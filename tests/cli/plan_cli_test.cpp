@@ -77,6 +77,35 @@ TEST_F(PlanCli, ACellSizeOffTheSwathIsWarnedAbout) {
   EXPECT_EQ(planAt("4", " --preset paper").err.find("warning"), std::string::npos);
 }
 
+// uav.auto_load: the route records the load the search chose, plan and info tell the operator
+// to load it, and the route replays with it.
+TEST_F(PlanCli, AutoLoadRecordsTheChosenLoadAndReplaysWithIt) {
+  std::string text = "cell_size 11\nS" + std::string(29, '.') + "\n";
+  for (int r = 0; r < 12; ++r) text += "." + std::string(28, '1') + ".\n";
+  const std::string map = write("field.map", text);
+  const std::string route = path("route.json");
+  // With full tanks the battery ends these sorties with most of the tank left: the hint says so.
+  const CommandResult full =
+      runHcppBinary("plan " + map + " -o " + route + " --set uav.battery_wh=400");
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  EXPECT_NE(full.err.find("note: half of the "), std::string::npos) << full.err;
+  EXPECT_NE(full.err.find("uav.auto_load=true"), std::string::npos) << full.err;
+  const CommandResult r = runHcppBinary("plan " + map + " -o " + route +
+                                        " --set uav.battery_wh=400 uav.auto_load=true");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err.find("note: half of the "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("load search: a full tank: "), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("(chosen by uav.auto_load)"), std::string::npos) << r.out;
+  const nlohmann::json written = nlohmann::json::parse(readAll(route));
+  const double load = written["settings"]["uav"]["load_l"].get<double>();
+  EXPECT_GT(load, 0.0);
+  EXPECT_LT(load, 40.0);
+  const CommandResult info = runHcppBinary("info " + route + " --map " + map);
+  EXPECT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("load per sortie"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("validation           ok"), std::string::npos) << info.out;
+}
+
 // A map above the size hcpp plan was measured on is refused before planning, with the limit.
 TEST_F(PlanCli, MapsAboveThePlanLimitAreRefusedWithTheReason) {
   const int side = 3163;  // 3163 x 3163 - 1 = 10 004 568 task cells

@@ -2,12 +2,16 @@
 // dose from L/ha and the cell area, turns, the home base, the final landing and honest outcomes.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "grid/errors.h"
 #include "grid/map_format.h"
 #include "planner/energy_model.h"
 #include "planner/environment.h"
+#include "planner/load_search.h"
 #include "planner/metrics.h"
 #include "planner/planner.h"
 #include "planner/validator.h"
@@ -243,6 +247,64 @@ TEST_P(PhysicalPlanners, WalledOffCellsAreNamedAsSuch) {
 
 INSTANTIATE_TEST_SUITE_P(Classical, PhysicalPlanners, ::testing::Values("astar", "ga", "tsp"),
                          [](const auto& info) { return info.param; });
+
+// uav.auto_load on a battery-limited field (the map above): the search settles on a lighter load
+// than the tank, its route is faster than the full tank's and replays with the load it records.
+TEST(LoadSearch, ALighterLoadIsChosenWhereTheBatteryEndsTheSorties) {
+  std::string text = "S" + std::string(29, '.') + "\n";
+  for (int r = 0; r < 12; ++r) text += "." + std::string(28, '1') + ".\n";
+  const grid::TaskMap map = mapWithCells(text.c_str(), 11.0);
+  PlanningProblem problem;
+  problem.map = &map;
+  problem.settings.uav.battery_wh = 400;
+  problem.settings.uav.auto_load = true;
+  const PlanResult full = makePlanner("swath")->plan(problem, StopCondition());
+  ASSERT_EQ(full.status, PlanStatus::Complete) << full.message;
+  std::vector<std::string> notes;
+  const LoadSearchResult searched =
+      planWithBestLoad(*makePlanner("swath"), problem, StopCondition(),
+                       [&notes](const std::string& line) { notes.push_back(line); });
+  ASSERT_EQ(searched.plan.status, PlanStatus::Complete) << searched.plan.message;
+  EXPECT_GT(searched.load_l, 0.0);
+  EXPECT_LT(searched.load_l, 40.0);
+  EXPECT_DOUBLE_EQ(searched.plan.route.initial_payload, searched.load_l);
+  EXPECT_LT(searched.plan.route.metrics.flight_time_s, full.route.metrics.flight_time_s);
+  EXPECT_GT(searched.plans, 3);
+  EXPECT_EQ(notes.size(), static_cast<std::size_t>(searched.plans));
+  PlannerSettings flown = problem.settings;
+  flown.uav.load_l = searched.load_l;
+  EXPECT_TRUE(validateRoute(map, searched.plan.route, flown).ok());
+  // Same problem, same load and route.
+  const LoadSearchResult again = planWithBestLoad(*makePlanner("swath"), problem, StopCondition());
+  EXPECT_EQ(again.load_l, searched.load_l);
+  EXPECT_EQ(again.plan.route.steps.size(), searched.plan.route.steps.size());
+}
+
+// Nothing to search: one sortie covers the field, the paper's per-cell units have no litres, or
+// the user stopped the search. The full tank's route is the answer, planned once.
+TEST(LoadSearch, OneSortieThePapersUnitsOrAStopPlanOnceWithAFullTank) {
+  const grid::TaskMap map = mapWithCells("S.11\n.111\n", 11.0);
+  PlanningProblem problem;
+  problem.map = &map;
+  const LoadSearchResult one_sortie = planWithBestLoad(*makePlanner("swath"), problem, {});
+  EXPECT_EQ(one_sortie.plans, 1);
+  EXPECT_EQ(one_sortie.load_l, 0.0);
+  EXPECT_EQ(one_sortie.plan.status, PlanStatus::Complete);
+
+  std::string text = "S" + std::string(29, '.') + "\n";
+  for (int r = 0; r < 12; ++r) text += "." + std::string(28, '1') + ".\n";
+  const grid::TaskMap field = mapWithCells(text.c_str(), 11.0);
+  problem.map = &field;
+  problem.settings.uav.battery_wh = 400;
+  std::atomic<bool> cancel{true};
+  EXPECT_EQ(planWithBestLoad(*makePlanner("swath"), problem, StopCondition(&cancel)).plans, 1);
+  problem.settings.energy.units = "cells";
+  problem.settings.energy.battery_capacity = 150;
+  const LoadSearchResult cells = planWithBestLoad(*makePlanner("swath"), problem, {});
+  EXPECT_EQ(cells.plans, 1);
+  EXPECT_EQ(cells.plan.status, PlanStatus::Complete) << cells.plan.message;
+  EXPECT_GT(cells.plan.route.metrics.sorties, 1);
+}
 
 TEST(PhysicalValidator, CatchesATamperedFlightTimeAndUnits) {
   const grid::TaskMap map = mapWithCells("S.11\n.111\n", 11.0);

@@ -1,0 +1,30 @@
+#pragma once
+// uav.auto_load: the litres loaded per sortie (uav.load_l) that give the shortest flight. On the
+// physical UAV a full tank is most of the power, so where the battery ends a sortie before the
+// tank a lighter load sprays more per sortie; too light a load and the tank ends them instead
+// (docs/benchmarks.md, "Loading less than a tank"). No formula gives the best load, because it
+// depends on how far each sortie flies out, so it is searched: the planner is run with a full
+// tank and with lighter loads, and the fastest complete route is kept.
+#include <functional>
+#include <string>
+
+#include "planner/planner.h"
+
+namespace hcpp::planner {
+
+struct LoadSearchResult {
+  PlanResult plan;      // the fastest complete route found (the full tank's otherwise)
+  double load_l = 0.0;  // the load it was planned with; 0 = a full tank
+  int plans = 0;        // how many times the planner ran
+};
+
+// Plans `problem` with a full tank and then, when that route is complete and the settings are
+// the physical UAV's (energy.units si), with lighter loads between 30 % and 100 % of uav.tank_l
+// on a grid of tank_l / 40, by a golden-section search over the flight time. Ties keep the
+// heavier load. Stops searching when `stop` fires and returns the best route planned so far.
+// `note` (optional) gets one line per plan. Same problem, same result.
+LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& problem,
+                                  const StopCondition& stop,
+                                  const std::function<void(const std::string&)>& note = {});
+
+}  // namespace hcpp::planner
