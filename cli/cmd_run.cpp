@@ -456,13 +456,14 @@ CommandRunner registerRunCommand(CLI::App& app) {
                               ? route.settings["uav"]["load_l"].get<double>()
                               : settings.planner.uav.load_l;
       std::ostringstream fill;
-      if (si && load > 0)
-        fill << " to " << load << " L ("
+      if (si && load > 0) {
+        fill << " Load " << load << " L before every sortie, the first too ("
              << (settings.planner.uav.auto_load ? "uav.auto_load chose it" : "uav.load_l")
-             << "; the tank holds " << settings.planner.uav.tank_l << " L)";
+             << "; the tank holds " << settings.planner.uav.tank_l << " L).";
+      }
       md << "## Sorties\n\n"
          << "Each sortie takes off, sprays and lands; batteries are swapped and the tank refilled"
-         << fill.str() << " between them.\n\n"
+         << " between them." << fill.str() << "\n\n"
          << "| sortie | take-off (row, col) | lands | moves | sprayed cells | "
          << (si ? "litres" : "payload") << " | flight time (min) | energy" << (si ? " (Wh)" : "")
          << " | mission |\n|---|---|---|---|---|---|---|---|---|\n";

@@ -32,12 +32,14 @@ void printRouteMetrics(std::ostream& out, const grid::Route& route) {
     return uav.is_object() && uav.contains(key) && uav[key].is_number() ? uav[key].get<double>()
                                                                         : 0.0;
   };
+  const bool chosen = uav.is_object() && uav.contains("auto_load") &&
+                      uav["auto_load"].is_boolean() && uav["auto_load"].get<bool>();
   if (si && number("load_l") > 0) {
     out << std::setprecision(1) << "  load per sortie      " << number("load_l") << " L";
     if (number("tank_l") > 0) out << " of a " << number("tank_l") << " L tank";
-    const bool chosen = uav.is_object() && uav.contains("auto_load") &&
-                        uav["auto_load"].is_boolean() && uav["auto_load"].get<bool>();
     out << (chosen ? " (chosen by uav.auto_load)" : " (uav.load_l)") << "\n";
+  } else if (si && chosen) {
+    out << "  load per sortie      a full tank (chosen by uav.auto_load)\n";
   }
   out << "  turns                ";
   if (m.manoeuvres >= 0) out << m.manoeuvres << " (a U-turn counts once; ";

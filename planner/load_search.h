@@ -18,11 +18,14 @@ struct LoadSearchResult {
   int plans = 0;        // how many times the planner ran
 };
 
-// Plans `problem` with a full tank and then, when that route is complete and the settings are
-// the physical UAV's (energy.units si), with lighter loads between 30 % and 100 % of uav.tank_l
-// on a grid of tank_l / 40, by a golden-section search over the flight time. Ties keep the
-// heavier load. Stops searching when `stop` fires and returns the best route planned so far.
-// `note` (optional) gets one line per plan. Same problem, same result.
+// Plans `problem` with a full tank and then, when the settings are the physical UAV's
+// (energy.units si) and more than one sortie is needed, with lighter loads between 30 % of
+// uav.tank_l (or one cell's dose, if more) and 100 %, on a grid of tank_l / 40, by a
+// golden-section search. Routes are ranked by the cells they leave uncovered, then by flight
+// time (so a lighter load that reaches cells a full tank cannot is found too); ties keep the
+// heavier load. Plans cut short by `stop` are not ranked; the search ends there and returns the
+// best route so far, with planning_seconds covering the whole search. `note` (optional) gets one
+// line per plan. Throws InputError when uav.load_l is set as well. Same problem, same result.
 LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& problem,
                                   const StopCondition& stop,
                                   const std::function<void(const std::string&)>& note = {});

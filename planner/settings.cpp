@@ -50,9 +50,9 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
               "litres loaded before each sortie, at most uav.tank_l; 0 = a full tank (less on "
               "board costs less power, so a battery-limited sortie sprays more)");
   r.addBool("uav.auto_load", &s.uav.auto_load,
-            "choose uav.load_l for the shortest flight: plans with a full tank and about nine "
-            "lighter loads (30-100 % of the tank) and keeps the fastest complete route, which "
-            "records the load");
+            "choose uav.load_l for the shortest flight: plans with a full tank and lighter "
+            "loads (30-100 % of the tank; about eight plans in all) and keeps the route that "
+            "covers most, then flies fastest; the route records the load (leave load_l at 0)");
   r.addDouble("uav.application_rate_l_ha", &s.uav.application_rate_l_ha, 1e-6, 100000,
               "application rate, litres per hectare");
   r.addDouble("uav.swath_m", &s.uav.swath_m, 0.1, 1000,

@@ -306,6 +306,46 @@ TEST(LoadSearch, OneSortieThePapersUnitsOrAStopPlanOnceWithAFullTank) {
   EXPECT_GT(cells.plan.route.metrics.sorties, 1);
 }
 
+// A field beyond a full tank's range: the lighter load's longer range reaches it, so the search
+// keeps that complete route over the full tank's incomplete one.
+TEST(LoadSearch, ALighterLoadThatReachesWhatAFullTankCannotIsFound) {
+  const std::string text = "B" + std::string(199, '.') + "111\n" + std::string(203, '.') + "\n";
+  const grid::TaskMap map = mapWithCells(text.c_str(), 11.0);
+  PlanningProblem problem;
+  problem.map = &map;
+  problem.settings.uav.auto_load = true;
+  const PlanResult full = makePlanner("swath")->plan(problem, StopCondition());
+  ASSERT_NE(full.status, PlanStatus::Complete);
+  const LoadSearchResult searched = planWithBestLoad(*makePlanner("swath"), problem, {});
+  ASSERT_EQ(searched.plan.status, PlanStatus::Complete) << searched.plan.message;
+  EXPECT_GT(searched.load_l, 0.0);
+  PlannerSettings flown = problem.settings;
+  flown.uav.load_l = searched.load_l;
+  EXPECT_TRUE(validateRoute(map, searched.plan.route, flown).ok());
+}
+
+// Loads below one cell's dose are never tried (the energy model refuses them): at 150 m cells a
+// dose is 33.75 L, so only 34-40 L are; and a load_l given as well is refused by name.
+TEST(LoadSearch, NoLoadBelowOneDoseAndNoLoadLBesideIt) {
+  std::string text = "S" + std::string(9, '.') + "\n";
+  for (int r = 0; r < 4; ++r) text += "." + std::string(9, '1') + "\n";
+  const grid::TaskMap map = mapWithCells(text.c_str(), 150.0);
+  PlanningProblem problem;
+  problem.map = &map;
+  problem.settings.uav.auto_load = true;
+  problem.settings.uav.battery_wh = 20000;
+  const LoadSearchResult searched = planWithBestLoad(*makePlanner("tsp"), problem, {});
+  EXPECT_TRUE(searched.load_l == 0.0 || searched.load_l >= 33.75) << searched.load_l;
+  EXPECT_GT(searched.plan.route.metrics.covered, 0);
+  problem.settings.uav.load_l = 30;
+  try {
+    planWithBestLoad(*makePlanner("tsp"), problem, {});
+    ADD_FAILURE() << "load_l beside auto_load was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("uav.load_l"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PhysicalValidator, CatchesATamperedFlightTimeAndUnits) {
   const grid::TaskMap map = mapWithCells("S.11\n.111\n", 11.0);
   const PlannerSettings s;
