@@ -13,6 +13,7 @@ namespace {
 struct RowStats {
   SeedStats length, efficiency, redundancy, coverage, recharges, energy, violations;
   SeedStats plan_seconds, train_seconds, turns, passes, manoeuvres, transit_over_sprayed;
+  SeedStats flight_minutes, sorties;
   int complete = 0;
 };
 
@@ -39,6 +40,9 @@ RowStats rowStats(const std::vector<RunRecord>& runs) {
   s.manoeuvres = over(runs, [](const RunRecord& r) { return r.route.metrics.manoeuvres; });
   s.transit_over_sprayed =
       over(runs, [](const RunRecord& r) { return r.route.metrics.transit_over_sprayed; });
+  s.flight_minutes =
+      over(runs, [](const RunRecord& r) { return r.route.metrics.flight_time_s / 60.0; });
+  s.sorties = over(runs, [](const RunRecord& r) { return r.route.metrics.sorties; });
   for (const RunRecord& r : runs) s.complete += r.route.status == grid::RouteStatus::Complete;
   return s;
 }
@@ -62,8 +66,9 @@ std::string compareMarkdown(const std::vector<MapResults>& maps, int seeds, long
        << " (recharge trips not counted; see `hcpp info`).\n\n"
        << "| algorithm | complete | path length | coverage efficiency | redundancy | coverage "
           "| recharges | energy | priority violations | plan time (s) | training time (s) "
-          "| turns (U-turn once) | heading changes | passes | transit over sprayed |\n"
-       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+          "| turns (U-turn once) | heading changes | passes | transit over sprayed "
+          "| flight time (min) | sorties |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (const AlgoRuns& row : map.rows) {
       const RowStats s = rowStats(row.runs);
       md << "| " << row.algo << " | " << s.complete << "/" << row.runs.size() << " | "
@@ -73,7 +78,8 @@ std::string compareMarkdown(const std::vector<MapResults>& maps, int seeds, long
          << statText(s.violations, 0) << " | " << statText(s.plan_seconds, 3) << " | "
          << statText(s.train_seconds, 1) << " | " << statText(s.manoeuvres, 0) << " | "
          << statText(s.turns, 0) << " | " << statText(s.passes, 0) << " | "
-         << statText(s.transit_over_sprayed, 2, 100.0, " %") << " |\n";
+         << statText(s.transit_over_sprayed, 2, 100.0, " %") << " | "
+         << statText(s.flight_minutes, 1) << " | " << statText(s.sorties, 0) << " |\n";
     }
     md << paperRows(mapStem(map.map_path));
   }
@@ -85,7 +91,7 @@ std::string compareCsv(const std::vector<MapResults>& maps) {
   csv << "map,algorithm,seeds,path_length,path_length_min,path_length_max,coverage_efficiency,"
          "coverage_efficiency_min,coverage_efficiency_max,redundancy_rate,coverage_rate,"
          "recharges,energy,priority_violations,complete_runs,plan_seconds,train_seconds,turns,"
-         "passes,transit_over_sprayed,manoeuvres\n";
+         "passes,transit_over_sprayed,manoeuvres,flight_time_min,sorties\n";
   for (const MapResults& map : maps) {
     for (const AlgoRuns& row : map.rows) {
       const RowStats s = rowStats(row.runs);
@@ -95,7 +101,8 @@ std::string compareCsv(const std::vector<MapResults>& maps) {
           << s.coverage.median << "," << s.recharges.median << "," << s.energy.median << ","
           << s.violations.median << "," << s.complete << "," << s.plan_seconds.median << ","
           << s.train_seconds.median << "," << s.turns.median << "," << s.passes.median << ","
-          << s.transit_over_sprayed.median << "," << s.manoeuvres.median << "\n";
+          << s.transit_over_sprayed.median << "," << s.manoeuvres.median << ","
+          << s.flight_minutes.median << "," << s.sorties.median << "\n";
     }
   }
   return csv.str();
@@ -103,12 +110,14 @@ std::string compareCsv(const std::vector<MapResults>& maps) {
 
 std::string paperRows(const std::string& map_stem) {
   if (map_stem == "two_level") {
-    return "| moe-d3qn (paper) | - | - | 0.8378 | 3.23 % | - | - | - | - | - | - | - | - | - |\n"
-           "| astar (paper) | - | - | - | 41.94 % | - | - | - | - | - | - | - | - | - |\n"
-           "| ga (paper) | - | - | - | 38.71 % | - | - | - | - | - | - | - | - | - |\n";
+    return "| moe-d3qn (paper) | - | - | 0.8378 | 3.23 % | - | - | - | - | - | - | - | - | - | - | "
+           "- |\n"
+           "| astar (paper) | - | - | - | 41.94 % | - | - | - | - | - | - | - | - | - | - | - |\n"
+           "| ga (paper) | - | - | - | 38.71 % | - | - | - | - | - | - | - | - | - | - | - |\n";
   }
   if (map_stem == "three_level") {
-    return "| moe-d3qn (paper) | - | - | 0.8261 | 5.26 % | - | - | - | - | - | - | - | - | - |\n";
+    return "| moe-d3qn (paper) | - | - | 0.8261 | 5.26 % | - | - | - | - | - | - | - | - | - | - | "
+           "- |\n";
   }
   return "";
 }

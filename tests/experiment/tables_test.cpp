@@ -36,6 +36,8 @@ RunRecord run(std::uint64_t seed, const Figures& f) {
   m.passes = f.passes;
   m.manoeuvres = f.manoeuvres;
   m.transit_over_sprayed = f.transit_over_sprayed;
+  m.flight_time_s = 12.0 * f.path_length;  // 12 s a move
+  m.sorties = f.recharges + 1;
   return r;
 }
 
@@ -70,23 +72,25 @@ TEST(CompareTables, MarkdownOfMediansRangesBoundsAndThePapersRows) {
       "efficiency exceeds 0.7381 (recharge trips not counted; see `hcpp info`).\n\n"
       "| algorithm | complete | path length | coverage efficiency | redundancy | coverage | "
       "recharges | energy | priority violations | plan time (s) | training time (s) | turns "
-      "(U-turn once) | heading changes | passes | transit over sprayed |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+      "(U-turn once) | heading changes | passes | transit over sprayed | flight time (min) | "
+      "sorties |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
       "| tsp | 1/2 | 49 [47-51] | 0.6337 [0.6078-0.6596] | 6.25 % [0.00-12.50] | 100.0 % | 1 | "
       "52.0 [50.0-54.0] | 0 | 0.013 [0.012-0.014] | 0.0 | 9 [8-10] | 11 [10-12] | 6 | "
-      "27.50 % [25.00-30.00] |\n"
+      "27.50 % [25.00-30.00] | 9.8 [9.4-10.2] | 2 |\n"
       "| astar | 1/1 | 60 | 0.5167 | 41.94 % | 100.0 % | 0 | 60.5 | 2 | 0.500 | 0.0 | 15 | 20 | "
-      "9 | 50.00 % |\n"
-      "| moe-d3qn (paper) | - | - | 0.8378 | 3.23 % | - | - | - | - | - | - | - | - | - |\n"
-      "| astar (paper) | - | - | - | 41.94 % | - | - | - | - | - | - | - | - | - |\n"
-      "| ga (paper) | - | - | - | 38.71 % | - | - | - | - | - | - | - | - | - |\n"
+      "9 | 50.00 % | 12.0 | 1 |\n"
+      "| moe-d3qn (paper) | - | - | 0.8378 | 3.23 % | - | - | - | - | - | - | - | - | - | - | - |\n"
+      "| astar (paper) | - | - | - | 41.94 % | - | - | - | - | - | - | - | - | - | - | - |\n"
+      "| ga (paper) | - | - | - | 38.71 % | - | - | - | - | - | - | - | - | - | - | - |\n"
       "\n## other.map\n\n"
       "No complete route on this map has fewer than 0 moves, so no complete route's coverage "
       "efficiency exceeds 0.0000 (recharge trips not counted; see `hcpp info`).\n\n"
       "| algorithm | complete | path length | coverage efficiency | redundancy | coverage | "
       "recharges | energy | priority violations | plan time (s) | training time (s) | turns "
-      "(U-turn once) | heading changes | passes | transit over sprayed |\n"
-      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+      "(U-turn once) | heading changes | passes | transit over sprayed | flight time (min) | "
+      "sorties |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   EXPECT_EQ(compareMarkdown(results(), 2, 60000), expected);
 }
 
@@ -95,11 +99,11 @@ TEST(CompareTables, CsvOfMedians) {
             "map,algorithm,seeds,path_length,path_length_min,path_length_max,coverage_efficiency,"
             "coverage_efficiency_min,coverage_efficiency_max,redundancy_rate,coverage_rate,"
             "recharges,energy,priority_violations,complete_runs,plan_seconds,train_seconds,turns,"
-            "passes,transit_over_sprayed,manoeuvres\n"
+            "passes,transit_over_sprayed,manoeuvres,flight_time_min,sorties\n"
             "maps/two_level.map,tsp,2,49,47,51,0.6337,0.6078,0.6596,0.0625,1,1,52,0,1,0.013,0,11,"
-            "6,0.275,9\n"
+            "6,0.275,9,9.8,2\n"
             "maps/two_level.map,astar,1,60,60,60,0.5167,0.5167,0.5167,0.4194,1,0,60.5,2,1,0.5,0,20,"
-            "9,0.5,15\n");
+            "9,0.5,15,12,1\n");
 }
 
 TEST(CompareTables, PapersRowsOnlyOnThePapersMaps) {
