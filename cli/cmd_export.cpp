@@ -78,6 +78,15 @@ CommandRunner registerExportCommand(CLI::App& app) {
     grid::SettingsRegistry registry;
     registerAllSettings(registry, tree);
     loadSettings(options->tree, registry);
+    // Only export.* shapes the output: the route is replayed and drawn with the settings it was
+    // planned with, so any other --set would be silently lost.
+    for (const std::string& item : options->tree.overrides) {
+      if (item.rfind("export.", 0) != 0) {
+        terminal.err << "hcpp export: warning: --set " << item
+                     << " has no effect here: a route is exported with the settings it was "
+                        "planned with (its route.json); re-plan with it to change the route\n";
+      }
+    }
     for (const auto& [flag, key] :
          {std::pair{"--altitude", "export.altitude_m"}, std::pair{"--speed", "export.speed_m_s"},
           std::pair{"--spray-command", "export.spray_command"},

@@ -105,6 +105,19 @@ TEST_F(ExportCli, TooManyItemsWarnsOnStderrAndStillWrites) {
   EXPECT_TRUE(fs::exists(path("r.waypoints")));
 }
 
+// A --set outside export.* cannot change a planned route: it is named in a warning, not lost.
+TEST_F(ExportCli, APlanningSettingIsNamedAsHavingNoEffect) {
+  const CommandResult result =
+      runHcppBinary("export " + path("route.json") + " -o " + path("r.geojson") +
+                    " --set uav.transit_speed_m_s=8 export.altitude_m=4");
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.err.find("warning: --set uav.transit_speed_m_s=8 has no effect here"),
+            std::string::npos)
+      << result.err;
+  EXPECT_EQ(result.err.find("export.altitude_m"), std::string::npos) << result.err;
+  EXPECT_EQ(lineCount(result.err), 1) << result.err;
+}
+
 TEST_F(ExportCli, MissingOrChangedMapIsRefused) {
   fs::rename(map_path_, path("moved.map"));
   expectFailure("export " + path("route.json") + " -o " + path("r.geojson"), "not found");
