@@ -463,8 +463,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
       }
       md << "## Sorties\n\n"
          << "Each sortie takes off, sprays and lands; batteries are swapped and the tank refilled"
-         << " between them." << fill.str() << "\n\n"
-         << "| sortie | take-off (row, col) | lands | moves | sprayed cells | "
+         << " between them." << fill.str() << "\n\n";
+      const std::string load_note = partialLoadHint(route, settings.planner);
+      if (!load_note.empty()) md << "Note: " << load_note << ".\n\n";
+      md << "| sortie | take-off (row, col) | lands | moves | sprayed cells | "
          << (si ? "litres" : "payload") << " | flight time (min) | energy" << (si ? " (Wh)" : "")
          << " | mission |\n|---|---|---|---|---|---|---|---|---|\n";
       for (std::size_t i = 0; i < sorties.size(); ++i) {

@@ -124,6 +124,24 @@ TEST_F(RunCli, FieldBoundaryOnlyGivesOneMissionPerSortieAndAnOperatorsSummary) {
   EXPECT_NE(summary.find("The missions fly "), std::string::npos) << summary;
 }
 
+// A battery-limited parcel (a 400 Wh battery): with full tanks summary.md notes that the battery
+// ends the sorties; with uav.auto_load it tells the operator the load the search chose.
+TEST_F(RunCli, SummaryTellsTheOperatorWhatToLoad) {
+  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
+  const std::string job = "run " + data + "changchun_ccc.tif --aoi " + data +
+                          "parcel_boundary.geojson --algo tsp --set uav.battery_wh=400";
+  const CommandResult full = runHcppBinary(job + " -o " + path("full"));
+  ASSERT_EQ(full.exit_code, 0) << full.err;
+  EXPECT_NE(readAll(path("full") + "/summary.md").find("Note: half of the "), std::string::npos);
+  const CommandResult searched = runHcppBinary(job + " uav.auto_load=true -o " + path("auto"));
+  ASSERT_EQ(searched.exit_code, 0) << searched.err;
+  const std::string summary = readAll(path("auto") + "/summary.md");
+  EXPECT_NE(summary.find(" L before every sortie, the first too (uav.auto_load chose it"),
+            std::string::npos)
+      << summary;
+  EXPECT_EQ(summary.find("Note: half of the "), std::string::npos) << summary;
+}
+
 // Metres of `layer`'s sprayed lines (spray = 1) outside `boundary`, both in UTM 51N.
 double sprayedOutsideM(const std::string& route_geojson, const std::string& boundary_file) {
   GDALAllRegister();
