@@ -202,7 +202,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
     const nlohmann::json taskmap_signature =
         taskMapSignature(o->taskmap, registry.toJson()["taskmap"]);
     const std::string taskmap_tif = path("taskmap.tif");
-    if (book.upToDate("taskmap", taskmap_signature, inputs, {taskmap_tif})) {
+    // Its inputs are the raster and vector files alone: every setting it uses, a config file's
+    // too, is in the signature, so editing the UAV's settings does not classify the raster again.
+    if (book.upToDate("taskmap", taskmap_signature, taskMapInputFiles(o->taskmap), {taskmap_tif})) {
       announce("task map", true);
     } else {
       announce("task map", false);

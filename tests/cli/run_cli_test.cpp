@@ -50,6 +50,20 @@ TEST_F(RunCli, WholeJobThenEveryStageSkippedOnARerun) {
   ASSERT_EQ(changed.exit_code, 0) << changed.err;
   EXPECT_NE(changed.err.find("== task map: up to date, skipped"), std::string::npos);
   EXPECT_NE(changed.err.find("== route (astar)"), std::string::npos) << changed.err;
+
+  // A config file that changes only the UAV re-plans without classifying the raster again; one
+  // that changes a task-map setting classifies it again.
+  write("uav.json", R"({"uav": {"reserve": 0.25}})");
+  CommandResult uav = runHcppBinary("run " + sampleArgs() + " --algo astar --config " +
+                                    path("uav.json") + " -o " + out);
+  ASSERT_EQ(uav.exit_code, 0) << uav.err;
+  EXPECT_NE(uav.err.find("== task map: up to date, skipped"), std::string::npos) << uav.err;
+  EXPECT_NE(uav.err.find("== route (astar)"), std::string::npos) << uav.err;
+  write("uav.json", R"({"uav": {"reserve": 0.25}, "taskmap": {"min_patch_cells": 2}})");
+  CommandResult levels = runHcppBinary("run " + sampleArgs() + " --algo astar --config " +
+                                       path("uav.json") + " -o " + out);
+  ASSERT_EQ(levels.exit_code, 0) << levels.err;
+  EXPECT_EQ(levels.err.find("== task map: up to date"), std::string::npos) << levels.err;
 }
 
 // summary.md says which model planned: the shipped one with no training, or one fine-tuned from
