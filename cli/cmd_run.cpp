@@ -267,9 +267,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
         const planner::rl::TrainResult trained = planner::rl::train(request, stop, callbacks);
         train_seconds = trained.total_seconds;
         if (trained.interrupted) {
-          terminal.out << "interrupted during training; run the same command again to resume "
-                          "from "
-                       << request.checkpoint_path << "\n";
+          err << "hcpp run: interrupted during training; run the same command again to resume "
+                 "from "
+              << request.checkpoint_path << "\n";
           return kExitOk;
         }
         std::remove(request.checkpoint_path.c_str());
@@ -311,7 +311,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       const solve::SolveResult solved = solve::solve(request, stop);
       if (solved.interrupted) {
         // A route cut short by Ctrl-C is no result: nothing is written or marked done.
-        terminal.out << "interrupted while planning; run the same command again to plan\n";
+        err << "hcpp run: interrupted while planning; run the same command again to plan\n";
         return interruptExitCode();
       }
       printRouteMetrics(terminal.out, solved.plan.route);
@@ -379,8 +379,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
             geo::exportRoute(map, route, mission_output, export_options);
         if (result.interrupted) {
           // All sorties or none; the stage is not marked done, so the next run writes them.
-          terminal.out << "interrupted while writing the missions (none kept); run the same "
-                          "command again to write them\n";
+          err << "hcpp run: interrupted while writing the missions (none kept); run the same "
+                 "command again to write them\n";
           return interruptExitCode();
         }
         warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
