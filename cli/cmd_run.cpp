@@ -20,6 +20,7 @@
 #include "cli/interrupt.h"
 #include "cli/option_checks.h"
 #include "cli/output_folder.h"
+#include "cli/route_check.h"
 #include "cli/route_summary.h"
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
@@ -454,9 +455,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
                                        map.geo().cell_size);
       const bool si = route.energy_units == "si";
       // The route's own load: uav.auto_load chose it while planning.
-      const double load = route.settings.contains("uav") && route.settings["uav"].contains("load_l")
-                              ? route.settings["uav"]["load_l"].get<double>()
-                              : settings.planner.uav.load_l;
+      const double load = routePlannerSettings(route, route_path).uav.load_l;
       std::ostringstream fill;
       if (si && load > 0) {
         fill << " Load " << load << " L before every sortie, the first too ("

@@ -75,7 +75,6 @@ LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& probl
   const double dose =
       EnergyModel(problem.settings.energy, uav, problem.map->geo().cell_size).dosePerCell();
   Score best_score;
-  bool search_stopped = false;
   std::map<int, Score> scores;  // grid step -> score
   auto planAt = [&](int step) -> Score {
     const auto known = scores.find(step);
@@ -87,7 +86,6 @@ LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& probl
     // A plan the stop cut short says nothing about its load: it is kept only if it is the
     // first (the full tank's, which the planner returns however far it got).
     const bool cut = stop.shouldStop();
-    search_stopped = search_stopped || cut;
     const Score score = cut && best.plans > 1 ? Score{} : scoreOf(result);
     scores[step] = score;
     if (note && !(cut && best.plans > 1)) {
@@ -144,7 +142,8 @@ LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& probl
     }
     for (int step = lo; step <= hi && !stop.shouldStop(); ++step) planAt(step);
   }
-  if (note && !one_sortie && (search_stopped || stop.shouldStop()) && !stop.cancelled()) {
+  // (A deadline once passed stays passed, so this also covers a plan the stop cut short.)
+  if (note && !one_sortie && stop.shouldStop() && !stop.cancelled()) {
     note("load search: stopped by the time limit after " + std::to_string(best.plans) +
          (best.plans == 1 ? " plan" : " plans") + "; the best route so far is kept");
   }
