@@ -27,6 +27,14 @@ grid::TaskMap mapWithCells(const char* text, double cell_m) {
   return map;
 }
 
+// 12 rows of 28 task cells at 11 m beside the start: with a 400 Wh battery the battery, not the
+// tank, ends every sortie.
+grid::TaskMap batteryLimitedField() {
+  std::string text = "S" + std::string(29, '.') + "\n";
+  for (int r = 0; r < 12; ++r) text += "." + std::string(28, '1') + ".\n";
+  return mapWithCells(text.c_str(), 11.0);
+}
+
 PlanResult plan(const std::string& planner, const grid::TaskMap& map,
                 const PlannerSettings& settings) {
   PlanningProblem problem;
@@ -182,9 +190,7 @@ TEST_P(PhysicalPlanners, CompleteLandedAndValidWithSorties) {
 // A battery-limited field: loading less than a tank leaves each sortie lighter, so it sprays
 // more and the field needs fewer sorties; the route takes off with the load and validates.
 TEST_P(PhysicalPlanners, LoadingLessThanATankSavesSortiesWhenTheBatteryLimits) {
-  std::string text = "S" + std::string(29, '.') + "\n";
-  for (int r = 0; r < 12; ++r) text += "." + std::string(28, '1') + ".\n";
-  const grid::TaskMap map = mapWithCells(text.c_str(), 11.0);
+  const grid::TaskMap map = batteryLimitedField();
   PlannerSettings s;
   s.uav.battery_wh = 400;  // a few minutes of flight: far less than a tank's 220 cells a sortie
   const PlanResult full = plan(GetParam(), map, s);
@@ -251,9 +257,7 @@ INSTANTIATE_TEST_SUITE_P(Classical, PhysicalPlanners, ::testing::Values("astar",
 // uav.auto_load on a battery-limited field (the map above): the search settles on a lighter load
 // than the tank, its route is faster than the full tank's and replays with the load it records.
 TEST(LoadSearch, ALighterLoadIsChosenWhereTheBatteryEndsTheSorties) {
-  std::string text = "S" + std::string(29, '.') + "\n";
-  for (int r = 0; r < 12; ++r) text += "." + std::string(28, '1') + ".\n";
-  const grid::TaskMap map = mapWithCells(text.c_str(), 11.0);
+  const grid::TaskMap map = batteryLimitedField();
   PlanningProblem problem;
   problem.map = &map;
   problem.settings.uav.battery_wh = 400;
@@ -291,9 +295,7 @@ TEST(LoadSearch, OneSortieThePapersUnitsOrAStopPlanOnceWithAFullTank) {
   EXPECT_EQ(one_sortie.load_l, 0.0);
   EXPECT_EQ(one_sortie.plan.status, PlanStatus::Complete);
 
-  std::string text = "S" + std::string(29, '.') + "\n";
-  for (int r = 0; r < 12; ++r) text += "." + std::string(28, '1') + ".\n";
-  const grid::TaskMap field = mapWithCells(text.c_str(), 11.0);
+  const grid::TaskMap field = batteryLimitedField();
   problem.map = &field;
   problem.settings.uav.battery_wh = 400;
   std::atomic<bool> cancel{true};
