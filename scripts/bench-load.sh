@@ -23,16 +23,9 @@ if [ -f "$patch" ]; then
   "$hcpp" taskmap "$patch" --index cire --b5 4 --b8a 8 --quantiles -o "$out/patch.tif" >/dev/null
   maps+=(patch)
 fi
-# Square blocks round the raster's centre (125.40 E, 43.8092 N), as in scripts/bench-swath.sh.
+# Square blocks round the raster's centre, as in scripts/bench-swath.sh.
 block() {  # NAME HALF_DEG_LON HALF_DEG_LAT
-  python3 - "$out/$1.geojson" "$2" "$3" <<'PY'
-import json, sys
-path, dx, dy = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
-x, y = 125.40, 43.8092
-ring = [[x - dx, y - dy], [x + dx, y - dy], [x + dx, y + dy], [x - dx, y + dy], [x - dx, y - dy]]
-json.dump({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {},
-           "geometry": {"type": "Polygon", "coordinates": [ring]}}]}, open(path, "w"))
-PY
+  python3 "$root/scripts/centre-block.py" "$out/$1.geojson" "$2" "$3"
   "$hcpp" taskmap "$sample" --aoi "$out/$1.geojson" --cell-size 5 -o "$out/$1.tif" >/dev/null
 }
 block block-1km 0.006225 0.0045

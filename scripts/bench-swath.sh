@@ -192,14 +192,7 @@ if [ "$mode" != "--no-scale" ]; then
   # Square blocks of the sample raster round its centre (125.40 E, 43.8092 N): 1 km and 2.15 km
   # (the size that gives about 150 000 task cells at 5 m).
   block() {  # NAME HALF_DEG_LON HALF_DEG_LAT
-    python3 - "$out/$1.geojson" "$2" "$3" <<'PY'
-import json, sys
-path, dx, dy = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
-x, y = 125.40, 43.8092
-ring = [[x - dx, y - dy], [x + dx, y - dy], [x + dx, y + dy], [x - dx, y + dy], [x - dx, y - dy]]
-json.dump({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {},
-           "geometry": {"type": "Polygon", "coordinates": [ring]}}]}, open(path, "w"))
-PY
+    python3 "$root/scripts/centre-block.py" "$out/$1.geojson" "$2" "$3"
   }
   block block-1km 0.006225 0.0045
   block block-2.15km 0.013385 0.009675
