@@ -121,70 +121,147 @@ std::vector<SortieLegs> sortieLegs(const grid::TaskMap& map, const grid::Route& 
 // How a sortie that does not land on a station ends.
 enum class SortieEnd { ReturnToLaunch, OverLastCell };
 
+// A stretch of one sortie's flight with the sprayer in one state: consecutive legs' polylines
+// joined, points.front() being where the stretch before it ended.
+struct FlightRun {
+  bool spray = false;
+  std::vector<GridPoint> points;
+  // Spraying runs: the sprayed cells whose edges its first and last switches lie on, when the
+  // flight passes their centres next to them (a field boundary's switch is not on such an edge).
+  std::optional<grid::Cell> first_cell;
+  std::optional<grid::Cell> last_cell;
+};
+
+bool isEdgePointOf(GridPoint p, grid::Cell c) {
+  const double dr = std::abs(p.row - c.row), dc = std::abs(p.col - c.col);
+  const auto half_or_zero = [](double d) { return d == 0 || d == 0.5; };
+  return half_or_zero(dr) && half_or_zero(dc) && (dr > 0 || dc > 0);
+}
+
+// True when `m` lies on the segment a-b (both ends included).
+bool passesThrough(GridPoint a, GridPoint b, GridPoint m) {
+  const double cross = (b.row - a.row) * (m.col - a.col) - (b.col - a.col) * (m.row - a.row);
+  const double dot = (m.row - a.row) * (b.row - a.row) + (m.col - a.col) * (b.col - a.col);
+  const double ab2 = (b.row - a.row) * (b.row - a.row) + (b.col - a.col) * (b.col - a.col);
+  return std::abs(cross) < 1e-9 && dot >= -1e-9 && dot <= ab2 + 1e-9;
+}
+
+bool passesCentre(GridPoint a, GridPoint b, grid::Cell c) {
+  return passesThrough(a, b, centreOf(c));
+}
+
+std::vector<FlightRun> flightRuns(const grid::Route& route, const std::vector<RouteLeg>& legs,
+                                  const SortieLegs& sortie) {
+  std::vector<FlightRun> runs;
+  for (std::size_t i = sortie.first; i < sortie.last; ++i) {
+    const RouteLeg& leg = legs[i];
+    if (leg.vertices.empty()) continue;
+    const bool new_run = runs.empty() || runs.back().spray != leg.spray;
+    if (new_run) {
+      runs.push_back({leg.spray, leg.vertices, std::nullopt, std::nullopt});
+    } else {
+      runs.back().points.insert(runs.back().points.end(), leg.vertices.begin() + 1,
+                                leg.vertices.end());
+    }
+    FlightRun& run = runs.back();
+    if (!leg.spray || leg.step_count == 0 || leg.vertices.size() < 2) {
+      if (leg.spray) run.last_cell.reset();
+      continue;
+    }
+    const grid::Cell first = route.steps[leg.first_step].cell;
+    const grid::Cell last = route.steps[leg.first_step + leg.step_count - 1].cell;
+    const std::vector<GridPoint>& v = leg.vertices;
+    if (new_run && isEdgePointOf(v[0], first) && passesCentre(v[0], v[1], first)) {
+      run.first_cell = first;
+    }
+    if (isEdgePointOf(v.back(), last) && passesCentre(v[v.size() - 2], v.back(), last)) {
+      run.last_cell = last;
+    } else {
+      run.last_cell.reset();
+    }
+  }
+  return runs;
+}
+
 // Takes off at the sortie's take-off cell, sets the speed and flies its simplified legs. A DO_
 // command runs when the NAV item before it is reached, and every leg ends at a waypoint on the
-// cell edge where the spray state changes, so each switch sits right after that waypoint. The
-// stretches between a switch off and the next switch on (or the landing) keep their two ends
-// and, with export.straight_transits, fly straight where no obstacle is in the way. A
-// sortie ending on a station lands there; one ending in the field returns to launch (per-sortie
-// missions) or stays over its last cell (the whole-route mission, as it always did).
-// Returns the flown polyline in grid coordinates, take-off first (for flownTurns).
+// cell edge where the spray state changes, so each switch sits right after that waypoint. With
+// export.straight_transits the stretches between a switch off and the next switch on (or the
+// landing) fly straight where no obstacle is in the way, and their switches may move round the
+// edges of the cells they sit on where that turns less (flyableJoin). A sortie ending on a
+// station lands there; one ending in the field returns to launch (per-sortie missions) or stays
+// over its last cell (the whole-route mission, as it always did). Returns the flown polyline in
+// grid coordinates, take-off first (for flownTurns).
 std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items, const grid::TaskMap& map,
-                                    const Wgs84Transform& wgs84, const std::vector<RouteLeg>& legs,
-                                    const SortieLegs& sortie, const ExportSettings& settings,
+                                    const Wgs84Transform& wgs84, const grid::Route& route,
+                                    const std::vector<RouteLeg>& legs, const SortieLegs& sortie,
+                                    const ExportSettings& settings, bool clipped,
                                     SortieEnd field_end) {
+  std::vector<FlightRun> runs = flightRuns(route, legs, sortie);
+  if (settings.straight_transits) {
+    // Where the spray is clipped to the field boundary, a switch moves only to a point every
+    // cell round which is a task cell, so that it cannot open the sprayer outside the field.
+    const auto may_switch_at = [&](GridPoint at, grid::Cell) {
+      if (!clipped) return true;
+      const auto cells_at = [](double x) {
+        const double below = std::floor(x), frac = x - below;
+        return frac == 0.5 ? std::vector<int>{int(below), int(below) + 1}
+                           : std::vector<int>{int(std::lround(x))};
+      };
+      for (int r : cells_at(at.row)) {
+        for (int c : cells_at(at.col)) {
+          if (!map.inBounds({r, c}) || !map.isTask({r, c})) return false;
+        }
+      }
+      return true;
+    };
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      if (runs[k].spray) continue;
+      FlightRun* before = k > 0 ? &runs[k - 1] : nullptr;
+      FlightRun* after = k + 1 < runs.size() ? &runs[k + 1] : nullptr;
+      const JoinedTransit joined = flyableJoin(
+          map, runs[k].points, before ? SprayJoin{before->points, before->last_cell} : SprayJoin{},
+          after ? SprayJoin{after->points, after->first_cell} : SprayJoin{}, may_switch_at);
+      if (before) before->points = joined.before;
+      runs[k].points = joined.stretch;
+      if (after) after->points = joined.after;
+    }
+    // A switch moved on along its pass leaves the pass's last corner on a straight line.
+    for (FlightRun& run : runs) {
+      std::vector<GridPoint> kept;
+      for (std::size_t v = 0; v < run.points.size(); ++v) {
+        if (kept.size() >= 1 && v + 1 < run.points.size() &&
+            passesThrough(kept.back(), run.points[v + 1], run.points[v])) {
+          continue;
+        }
+        kept.push_back(run.points[v]);
+      }
+      run.points = std::move(kept);
+    }
+  }
+
   std::vector<GridPoint> flown = {centreOf(sortie.takeoff)};
-  const auto waypoint = [&](GridPoint p) {
-    items.push_back(
-        navItem(kNavWaypoint, wgs84.toWgs84(mapPoint(map.geo(), p)), settings.altitude_m));
-    flown.push_back(p);
-  };
   // With a transit speed the UAV flies it between spray legs and slows to the spraying speed
   // (the dose per hectare depends on it) as the sprayer opens.
   const bool two_speeds =
       settings.transit_speed_m_s > 0 && settings.transit_speed_m_s != settings.speed_m_s;
   items.push_back(navItem(kNavTakeoff, wgs84.cellCentre(sortie.takeoff), settings.altitude_m));
   items.push_back(speedItem(two_speeds ? settings.transit_speed_m_s : settings.speed_m_s));
-  // The sprayer-off stretch flown so far (from the point where it began), held back until it
-  // ends so that it can be flown as straight lines.
-  std::vector<GridPoint> off_stretch;
-  // `next`: the spraying leg that follows, nullptr at the sortie's end.
-  const auto flyOffStretch = [&](const RouteLeg* next) {
-    std::vector<GridPoint> path = off_stretch;
-    if (settings.straight_transits && off_stretch.size() > 2) {
-      // Two points each side are enough to see a U-turn made around the stretch's ends.
-      const std::size_t flown_before = flown.size() - 1;  // flown.back() is the stretch's start
-      const std::vector<GridPoint> before(
-          flown.begin() + flown_before - std::min<std::size_t>(2, flown_before),
-          flown.begin() + flown_before);
-      std::vector<GridPoint> after;
-      for (std::size_t v = 1; next && v < next->vertices.size() && v <= 2; ++v) {
-        after.push_back(next->vertices[v]);
-      }
-      path = flyableTransit(map, off_stretch, before, after);
-    }
-    for (std::size_t v = 1; v < path.size(); ++v) waypoint(path[v]);
-    off_stretch.clear();
-  };
   bool spraying = false;
-  for (std::size_t i = sortie.first; i < sortie.last; ++i) {
-    const RouteLeg& leg = legs[i];
-    if (leg.spray != spraying) {
-      if (leg.spray) flyOffStretch(&leg);
-      items.push_back(sprayItem(settings, leg.spray));
+  for (const FlightRun& run : runs) {
+    if (run.spray != spraying) {
+      items.push_back(sprayItem(settings, run.spray));
       if (two_speeds) {
-        items.push_back(speedItem(leg.spray ? settings.speed_m_s : settings.transit_speed_m_s));
+        items.push_back(speedItem(run.spray ? settings.speed_m_s : settings.transit_speed_m_s));
       }
-      spraying = leg.spray;
+      spraying = run.spray;
     }
-    if (leg.spray) {
-      for (std::size_t v = 1; v < leg.vertices.size(); ++v) waypoint(leg.vertices[v]);
-    } else if (!leg.vertices.empty()) {
-      const auto from = off_stretch.empty() ? leg.vertices.begin() : leg.vertices.begin() + 1;
-      off_stretch.insert(off_stretch.end(), from, leg.vertices.end());
+    for (std::size_t v = 1; v < run.points.size(); ++v) {
+      items.push_back(navItem(kNavWaypoint, wgs84.toWgs84(mapPoint(map.geo(), run.points[v])),
+                              settings.altitude_m));
+      flown.push_back(run.points[v]);
     }
   }
-  flyOffStretch(nullptr);
   if (spraying) items.push_back(sprayItem(settings, false));
   if (sortie.landing) {
     items.push_back(navItem(kNavLand, wgs84.cellCentre(*sortie.landing), 0));
@@ -199,7 +276,8 @@ std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items, const grid:
 // next take-off from the same station. After the battery and tank are swapped the operator
 // restarts the mission at that take-off item.
 Mission wholeRouteMission(const grid::TaskMap& map, const grid::Route& route,
-                          const std::vector<RouteLeg>& legs, const ExportSettings& settings) {
+                          const std::vector<RouteLeg>& legs, const ExportSettings& settings,
+                          bool clipped) {
   const Wgs84Transform wgs84(map, "export");
   Mission mission;
   mission.home = wgs84.cellCentre(route.start);
@@ -209,8 +287,8 @@ Mission wholeRouteMission(const grid::TaskMap& map, const grid::Route& route,
     mission.items.push_back(speedItem(settings.speed_m_s));
   }
   for (const SortieLegs& sortie : sorties) {
-    const FlownTurns turns = flownTurns(
-        appendSortie(mission.items, map, wgs84, legs, sortie, settings, SortieEnd::OverLastCell));
+    const FlownTurns turns = flownTurns(appendSortie(mission.items, map, wgs84, route, legs, sortie,
+                                                     settings, clipped, SortieEnd::OverLastCell));
     mission.turns.manoeuvres += turns.manoeuvres;
     mission.turns.degrees += turns.degrees;
   }
@@ -220,14 +298,14 @@ Mission wholeRouteMission(const grid::TaskMap& map, const grid::Route& route,
 // One complete mission per sortie, home at its take-off.
 std::vector<Mission> sortieMissions(const grid::TaskMap& map, const grid::Route& route,
                                     const std::vector<RouteLeg>& legs,
-                                    const ExportSettings& settings) {
+                                    const ExportSettings& settings, bool clipped) {
   const Wgs84Transform wgs84(map, "export");
   std::vector<Mission> missions;
   for (const SortieLegs& sortie : sortieLegs(map, route, legs)) {
     Mission mission;
     mission.home = wgs84.cellCentre(sortie.takeoff);
-    mission.turns = flownTurns(
-        appendSortie(mission.items, map, wgs84, legs, sortie, settings, SortieEnd::ReturnToLaunch));
+    mission.turns = flownTurns(appendSortie(mission.items, map, wgs84, route, legs, sortie,
+                                            settings, clipped, SortieEnd::ReturnToLaunch));
     missions.push_back(std::move(mission));
   }
   if (missions.empty()) {
@@ -319,9 +397,13 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
   const ExportSettings& settings = options.settings;
   const std::vector<RouteLeg> legs =
       exportLegs(map, route, settings.speed_m_s, /*simplify=*/true, options.clip_to_boundary);
+  const auto boundary = map.metadata().find(kBoundaryMetadataKey);
+  const bool clipped =
+      options.clip_to_boundary && boundary != map.metadata().end() && !boundary->second.empty();
   const std::vector<Mission> missions =
-      options.per_sortie ? sortieMissions(map, route, legs, settings)
-                         : std::vector<Mission>{wholeRouteMission(map, route, legs, settings)};
+      options.per_sortie
+          ? sortieMissions(map, route, legs, settings, clipped)
+          : std::vector<Mission>{wholeRouteMission(map, route, legs, settings, clipped)};
   std::vector<std::string> paths;
   if (missions.size() == 1) {
     paths.push_back(output);

@@ -67,18 +67,167 @@ std::vector<GridPoint> straightenTransit(const grid::TaskMap& map,
   return kept;
 }
 
-std::vector<GridPoint> flyableTransit(const grid::TaskMap& map, const std::vector<GridPoint>& path,
-                                      const std::vector<GridPoint>& before,
-                                      const std::vector<GridPoint>& after) {
-  std::vector<std::vector<GridPoint>> candidates = {path, straightenTransit(map, path)};
+namespace {
+
+// The ways flyableTransit weighs to fly `path`: its own corners, straightened, and straightened
+// with its first and last straight runs kept.
+std::vector<std::vector<GridPoint>> transitShapes(const grid::TaskMap& map,
+                                                  const std::vector<GridPoint>& path) {
+  std::vector<std::vector<GridPoint>> shapes = {path, straightenTransit(map, path)};
   if (path.size() >= 4) {
-    // The first and last straight runs kept, the middle straightened.
     std::vector<GridPoint> middle(path.begin() + 1, path.end() - 1);
     std::vector<GridPoint> kept = {path.front()};
     for (GridPoint p : straightenTransit(map, middle)) kept.push_back(p);
     kept.push_back(path.back());
-    candidates.push_back(std::move(kept));
+    shapes.push_back(std::move(kept));
   }
+  return shapes;
+}
+
+double distance(GridPoint a, GridPoint b) {
+  return std::hypot(a.row - b.row, a.col - b.col);
+}
+
+double polylineLength(const std::vector<GridPoint>& path) {
+  double length = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) length += distance(path[i - 1], path[i]);
+  return length;
+}
+
+// True when `p` lies on the segment a-b (within kOnLineCells).
+bool onSegment(GridPoint p, GridPoint a, GridPoint b) {
+  const double ab = distance(a, b);
+  if (ab <= kOnLineCells) return distance(p, a) <= kOnLineCells;
+  const double cross = (b.row - a.row) * (p.col - a.col) - (b.col - a.col) * (p.row - a.row);
+  const double dot = (p.row - a.row) * (b.row - a.row) + (p.col - a.col) * (b.col - a.col);
+  return std::abs(cross) <= kOnLineCells * ab && dot >= -kOnLineCells * ab &&
+         dot <= ab * ab + kOnLineCells * ab;
+}
+
+// One way to leave (or, walked backwards, join) the spraying flight on one side of a stretch:
+// what replaces the flight's last point, the route's switch (the cell's centre where the
+// flight now turns there, then the new switch), and how far that is from the centre.
+struct JoinEnd {
+  std::vector<GridPoint> added;  // ends with the switch point
+  double length = 0;             // from the cell's centre (0 for a fixed switch) to the switch
+  bool moved = false;
+};
+
+GridPoint switchOf(const JoinEnd& end) {
+  return end.added.back();
+}
+
+// The ways to leave `flight` (switch last) from its cell's edge, the route's own switch first.
+std::vector<JoinEnd> joinEnds(const std::vector<GridPoint>& flight, std::optional<grid::Cell> cell,
+                              GridPoint route_switch,
+                              const std::function<bool(GridPoint, grid::Cell)>& may_switch_at) {
+  if (!cell || flight.size() < 2) return {{{route_switch}, 0, false}};
+  const GridPoint centre = centreOf(*cell);
+  const GridPoint previous = flight[flight.size() - 2];
+  std::vector<JoinEnd> ends = {{{route_switch}, distance(centre, route_switch), false}};
+  for (int dr = -1; dr <= 1; ++dr) {
+    for (int dc = -1; dc <= 1; ++dc) {
+      const GridPoint at{centre.row + dr * 0.5, centre.col + dc * 0.5};
+      if ((dr == 0 && dc == 0) || at == route_switch || !may_switch_at(at, *cell)) continue;
+      JoinEnd end{{}, distance(centre, at), true};
+      // The flight turns at the centre unless it lies on the way from the point before.
+      if (distance(previous, centre) > kOnLineCells && !onSegment(centre, previous, at)) {
+        end.added.push_back(centre);
+      }
+      end.added.push_back(at);
+      ends.push_back(std::move(end));
+    }
+  }
+  return ends;
+}
+
+std::vector<GridPoint> reversed(std::vector<GridPoint> path) {
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+}  // namespace
+
+JoinedTransit flyableJoin(const grid::TaskMap& map, const std::vector<GridPoint>& path,
+                          const SprayJoin& before, const SprayJoin& after,
+                          const std::function<bool(GridPoint, grid::Cell)>& may_switch_at) {
+  const std::vector<std::vector<GridPoint>> shapes = transitShapes(map, path);
+  const std::vector<JoinEnd> offs =
+      joinEnds(before.flight, before.cell, path.front(), may_switch_at);
+  // The flight after the stretch, walked backwards, is left the same way.
+  const std::vector<GridPoint> after_backwards = reversed(after.flight);
+  const std::vector<JoinEnd> ons =
+      joinEnds(after_backwards, after.cell, path.back(), may_switch_at);
+
+  // The flight either side without the switch, which every choice keeps; its three points
+  // nearest the stretch give the turns there their context.
+  const std::vector<GridPoint> kept_before(
+      before.flight.begin(), before.flight.end() - std::min<std::size_t>(1, before.flight.size()));
+  const std::vector<GridPoint> kept_after(
+      after.flight.begin() + std::min<std::size_t>(1, after.flight.size()), after.flight.end());
+  constexpr std::size_t kContext = 3;
+  const std::vector<GridPoint> context_before(
+      kept_before.end() - std::min(kContext, kept_before.size()), kept_before.end());
+  const std::vector<GridPoint> context_after(
+      kept_after.begin(), kept_after.begin() + std::min(kContext, kept_after.size()));
+  const double route_length = offs.front().length + polylineLength(path) + ons.front().length;
+
+  struct Choice {
+    int turns = 0;
+    std::size_t points = 0;
+    double length = 0;
+  };
+  std::optional<Choice> best;
+  JoinedTransit chosen;
+  for (const JoinEnd& off : offs) {
+    for (const JoinEnd& on : ons) {
+      if ((off.moved || on.moved) && distance(switchOf(off), switchOf(on)) <= kOnLineCells) {
+        continue;
+      }
+      const std::vector<GridPoint> on_added = reversed(on.added);  // switch first
+      for (const std::vector<GridPoint>& shape : shapes) {
+        std::vector<GridPoint> stretch = shape;
+        stretch.front() = switchOf(off);
+        stretch.back() = switchOf(on);
+        if (off.moved && !segmentIsClear(map, stretch[0], stretch[1])) continue;
+        if (on.moved && !segmentIsClear(map, stretch[stretch.size() - 2], stretch.back())) {
+          continue;
+        }
+        const double length = off.length + polylineLength(stretch) + on.length;
+        if (length > route_length + kOnLineCells) continue;
+        std::vector<GridPoint> flight = context_before;
+        flight.insert(flight.end(), off.added.begin(), off.added.end());
+        flight.insert(flight.end(), stretch.begin() + 1, stretch.end() - 1);
+        flight.insert(flight.end(), on_added.begin(), on_added.end());
+        flight.insert(flight.end(), context_after.begin(), context_after.end());
+        const Choice choice{flownTurns(flight).manoeuvres,
+                            off.added.size() + stretch.size() + on_added.size(), length};
+        const bool better =
+            !best || choice.turns < best->turns ||
+            (choice.turns == best->turns &&
+             (choice.points < best->points ||
+              (choice.points == best->points && choice.length < best->length - kOnLineCells)));
+        if (better) {
+          best = choice;
+          chosen.before = kept_before;
+          chosen.before.insert(chosen.before.end(), off.added.begin(), off.added.end());
+          chosen.stretch = std::move(stretch);
+          chosen.after = on_added;
+          chosen.after.insert(chosen.after.end(), kept_after.begin(), kept_after.end());
+        }
+      }
+    }
+  }
+  // The route's own switches and corners are always a choice, so `best` is set.
+  if (before.flight.empty()) chosen.before.clear();
+  if (after.flight.empty()) chosen.after.clear();
+  return chosen;
+}
+
+std::vector<GridPoint> flyableTransit(const grid::TaskMap& map, const std::vector<GridPoint>& path,
+                                      const std::vector<GridPoint>& before,
+                                      const std::vector<GridPoint>& after) {
+  const std::vector<std::vector<GridPoint>> candidates = transitShapes(map, path);
   const auto turnsInContext = [&](const std::vector<GridPoint>& stretch) {
     std::vector<GridPoint> flight = before;
     flight.insert(flight.end(), stretch.begin(), stretch.end());

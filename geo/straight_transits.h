@@ -4,6 +4,8 @@
 // mission waypoint. An autopilot flies a straight line between two waypoints as well as it flies
 // the staircase, and a shorter one, so where the straight line crosses only flyable cells the
 // corners in between are not needed.
+#include <functional>
+#include <optional>
 #include <vector>
 
 #include "geo/export_legs.h"
@@ -34,6 +36,40 @@ std::vector<GridPoint> straightenTransit(const grid::TaskMap& map,
 std::vector<GridPoint> flyableTransit(const grid::TaskMap& map, const std::vector<GridPoint>& path,
                                       const std::vector<GridPoint>& before,
                                       const std::vector<GridPoint>& after);
+
+// One end of a sprayer-off stretch, where it meets the spraying flight.
+struct SprayJoin {
+  // The spraying flight on that side: before the stretch, oldest first, ending at the switch
+  // (the stretch's first point); after it, starting at the switch (its last point). Empty at a
+  // take-off or a landing.
+  std::vector<GridPoint> flight;
+  // The sprayed cell whose edge the switch lies on, when the flight passes that cell's centre
+  // next to the switch: the switch may then move to any point of that cell's edge, since the
+  // cell is sprayed whichever way the flight leaves or enters it. Unset where a field boundary
+  // placed the switch.
+  std::optional<grid::Cell> cell;
+};
+
+struct JoinedTransit {
+  std::vector<GridPoint> before;   // SprayJoin::flight before the stretch, its end changed
+  std::vector<GridPoint> stretch;  // from the (moved) switch off to the (moved) switch on
+  std::vector<GridPoint> after;    // SprayJoin::flight after it, its start changed
+};
+
+// flyableTransit with the switches at the stretch's ends free to move round their cells'
+// edges: a pass may run on to its last cell's far edge and the next one start on its first
+// cell's near edge, as a sprayer flies a headland turn, instead of leaving and joining through
+// the corners the route's diagonal moves cut. Of every pair of switch points (the cells'
+// eight edge midpoints and corners, only those `may_switch_at` accepts and from where the
+// stretch's segments are clear) and flyableTransit's three shapes, it returns the one with the
+// fewest flownTurns over the flight either side, then the fewest waypoints, then the shortest;
+// never one longer than the route's flight between the two cells' centres, and the route's own
+// switches when nothing is better. A cell's centre becomes a waypoint where the flight now
+// turns there.
+JoinedTransit flyableJoin(
+    const grid::TaskMap& map, const std::vector<GridPoint>& path, const SprayJoin& before,
+    const SprayJoin& after,
+    const std::function<bool(GridPoint switch_at, grid::Cell cell)>& may_switch_at);
 
 // The turns a UAV flies along `path` (one sortie's polyline, take-off first), counted as
 // RouteMetrics::manoeuvres counts a route's: every change of heading is a turn, except that a

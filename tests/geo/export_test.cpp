@@ -1171,6 +1171,60 @@ TEST_F(ExportTest, MissionsFlyTransitsStraightButNeverThroughAnObstacle) {
   EXPECT_LT(segmentLength(straight.back(), {4, 9}), 1e-4);
 }
 
+// Row 1's pass leaves (1, 2) and the pass down column 9 starts at (1, 9).
+const char* kLaneChangeMapText =
+    "cell_size 20\n"
+    "crs EPSG:32651\n"
+    "origin 500000 4800000\n"
+    "S...........\n"
+    "111......1..\n"
+    ".........1..\n"
+    ".........1..\n";
+
+TEST_F(ExportTest, MissionsRunAPassOnToItsCellsEdgeInsteadOfChangingLane) {
+  const grid::TaskMap map = grid::parseMap(kLaneChangeMapText, "lane.map");
+  // East along row 1, off by the corner to row 0 round (1, 3)-(1, 8), back down into (1, 9) by
+  // the corner and south: the route turns four times.
+  const grid::Route route =
+      testing::walkRoute(map, {{1, 0}, {1, 2}, {0, 3}, {0, 8}, {1, 9}, {3, 9}});
+  ASSERT_TRUE(route.metrics.complete);
+  ExportOptions options;
+  options.format = ExportFormat::Plan;
+  // Flying every corner moves nothing.
+  options.settings.straight_transits = false;
+  const ExportResult corners = exportRoute(map, route, path("corners.plan"), options);
+  EXPECT_EQ(corners.mission_manoeuvres, 4);
+  options.settings.straight_transits = true;
+  const ExportResult free = exportRoute(map, route, path("free.plan"), options);
+  const MissionRead mission = readMission(map, path("free.plan"), ExportFormat::Plan);
+  expectSprayingExactlyOverCells(mission, sprayedCells(route), Cell{3, 9});
+  // The pass runs on to (1, 2.5), the stretch flies row 1, the next pass starts on (1, 8.5):
+  // the turn south and the one at the start.
+  EXPECT_EQ(free.mission_manoeuvres, 2);
+  const SprayedPath sprayed = sprayedPath(mission);
+  ASSERT_EQ(sprayed.switch_off.size(), 2u);
+  EXPECT_LT(segmentLength(sprayed.switch_off[0], {1, 2.5}), 1e-4);
+  EXPECT_LT(segmentLength(sprayed.switch_on[1], {1, 8.5}), 1e-4);
+
+  // With the field's boundary recorded, a switch moves only to a point surrounded by task
+  // cells; (1, 2.5) and (1, 8.5) touch the cells between the passes, so the switches stay.
+  grid::TaskMap bounded = map;
+  const auto xy = [&](double row, double col) {
+    const grid::PointXY p = mapPoint(map.geo(), {row, col});
+    return std::to_string(p.x) + " " + std::to_string(p.y);
+  };
+  bounded.metadata()[kBoundaryMetadataKey] = "POLYGON ((" + xy(-0.5, -0.5) + "," + xy(-0.5, 11.5) +
+                                             "," + xy(3.5, 11.5) + "," + xy(3.5, -0.5) + "," +
+                                             xy(-0.5, -0.5) + "))";
+  const ExportResult kept = exportRoute(bounded, route, path("bounded.plan"), options);
+  const MissionRead bounded_mission = readMission(map, path("bounded.plan"), ExportFormat::Plan);
+  expectSprayingExactlyOverCells(bounded_mission, sprayedCells(route), Cell{3, 9});
+  const SprayedPath bounded_sprayed = sprayedPath(bounded_mission);
+  ASSERT_EQ(bounded_sprayed.switch_off.size(), 2u);
+  EXPECT_LT(segmentLength(bounded_sprayed.switch_off[0], {0.5, 2.5}), 1e-4);
+  EXPECT_GT(kept.mission_manoeuvres, free.mission_manoeuvres);
+}
+
 TEST_F(ExportTest, BadInputsThrowAndWriteNothing) {
   grid::TaskMap no_crs = map_;
   no_crs.geo().crs_wkt.clear();

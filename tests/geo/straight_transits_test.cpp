@@ -191,5 +191,81 @@ TEST(StraightTransits, TheFlownTransitIsTheOneThatTurnsLeastWhereItJoinsThePasse
   EXPECT_EQ(flown.back(), hop.back());
 }
 
+TEST(StraightTransits, ASwitchMovesRoundItsCellWhereThePassCanRunOnInstead) {
+  const grid::TaskMap map = grid::parseMap(
+      "cell_size 10\nS...........\n111......1..\n.........1..\n"
+      ".........1..\n",
+      "open.map");
+  // A pass east along row 1 leaves its last cell (1, 2) by the corner (0.5, 2.5), flies row 0 with
+  // the sprayer off and enters (1, 9) by the corner (0.5, 8.5) for a pass south: a lane change
+  // of three turns round the cells (1, 3) to (1, 8), which the route may not cross (sprayed
+  // earlier, say). Flying on along row 1 and switching on the edges the passes point at, it is
+  // one turn, and shorter.
+  const std::vector<GridPoint> before = {{1, 0}, {1, 2}, {0.5, 2.5}};
+  const std::vector<GridPoint> stretch = {{0.5, 2.5}, {0, 3}, {0, 8}, {0.5, 8.5}};
+  const std::vector<GridPoint> after = {{0.5, 8.5}, {1, 9}, {3, 9}};
+  const auto anywhere = [](GridPoint, Cell) { return true; };
+  const JoinedTransit joined =
+      flyableJoin(map, stretch, {before, Cell{1, 2}}, {after, Cell{1, 9}}, anywhere);
+  EXPECT_EQ(joined.stretch, (std::vector<GridPoint>{{1, 2.5}, {1, 8.5}}));
+  EXPECT_EQ(joined.before.back(), joined.stretch.front());
+  EXPECT_EQ(joined.after.front(), joined.stretch.back());
+  EXPECT_EQ(joined.before.front(), before.front());
+  EXPECT_EQ(joined.after.back(), after.back());
+  const auto flight = [](const JoinedTransit& j) {
+    std::vector<GridPoint> all = j.before;
+    all.insert(all.end(), j.stretch.begin() + 1, j.stretch.end());
+    all.insert(all.end(), j.after.begin() + 1, j.after.end());
+    return all;
+  };
+  const JoinedTransit route{before, stretch, after};
+  EXPECT_EQ(flownTurns(flight(route)).manoeuvres, 3);
+  EXPECT_EQ(flownTurns(flight(joined)).manoeuvres, 1);
+  const auto length = [](const std::vector<GridPoint>& path) {
+    double sum = 0;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      sum += std::hypot(path[i].row - path[i - 1].row, path[i].col - path[i - 1].col);
+    }
+    return sum;
+  };
+  EXPECT_LT(length(flight(joined)), length(flight(route)));
+  // The cells' centres stay on the flight: each is still sprayed.
+  const std::vector<GridPoint> flown = flight(joined);
+  for (GridPoint centre : {GridPoint{1, 2}, GridPoint{1, 9}}) {
+    bool passed = false;
+    for (std::size_t i = 1; i < flown.size(); ++i) {
+      const GridPoint a = flown[i - 1], b = flown[i];
+      const double cross =
+          (b.row - a.row) * (centre.col - a.col) - (b.col - a.col) * (centre.row - a.row);
+      passed =
+          passed || (std::abs(cross) < 1e-9 && std::min(a.col, b.col) <= centre.col &&
+                     centre.col <= std::max(a.col, b.col) && std::min(a.row, b.row) <= centre.row &&
+                     centre.row <= std::max(a.row, b.row));
+    }
+    EXPECT_TRUE(passed) << centre.row << "," << centre.col;
+  }
+
+  // Switches that may not move, or a cell not given, keep the route's switches: the best of
+  // flyableTransit's ways between them.
+  const auto nowhere = [](GridPoint, Cell) { return false; };
+  for (const JoinedTransit& fixed :
+       {flyableJoin(map, stretch, {before, Cell{1, 2}}, {after, Cell{1, 9}}, nowhere),
+        flyableJoin(map, stretch, {before, std::nullopt}, {after, std::nullopt}, anywhere)}) {
+    EXPECT_EQ(fixed.before, before);
+    EXPECT_EQ(fixed.after, after);
+    EXPECT_EQ(fixed.stretch, flyableTransit(map, stretch, {{1, 0}, {1, 2}}, {{1, 9}, {3, 9}}));
+  }
+  // An obstacle on row 1 between the passes keeps the flight off it.
+  const grid::TaskMap walled = grid::parseMap(
+      "cell_size 10\nS...........\n111..#...1..\n.........1..\n"
+      ".........1..\n",
+      "walled.map");
+  const JoinedTransit round =
+      flyableJoin(walled, stretch, {before, Cell{1, 2}}, {after, Cell{1, 9}}, anywhere);
+  for (std::size_t i = 1; i < round.stretch.size(); ++i) {
+    EXPECT_TRUE(segmentIsClear(walled, round.stretch[i - 1], round.stretch[i])) << i;
+  }
+}
+
 }  // namespace
 }  // namespace hcpp::geo
