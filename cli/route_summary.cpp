@@ -101,8 +101,10 @@ std::string partialLoadHint(const grid::Route& route, const planner::PlannerSett
   std::ostringstream hint;
   hint << std::fixed << std::setprecision(1) << "half of the " << landing_litres.size()
        << " landings for a refill come back with more than " << median << " of the " << tank
-       << " L: the battery, not the tank, ends those sorties; --set uav.auto_load=true searches "
-          "the lighter load that flies the field fastest (it plans about 8 times)";
+       << " L: the battery, not the tank, ends those sorties; --set "
+       << (settings.uav.load_l > 0 ? "uav.load_l=0 " : "")
+       << "uav.auto_load=true searches the lighter load that flies the field fastest (it plans "
+          "about 8 times)";
   return hint.str();
 }
 

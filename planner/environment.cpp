@@ -582,13 +582,15 @@ std::string Environment::unreachableReason() const {
     text += " " + std::to_string(walled) + " walled off by obstacles or the map edge (e.g. " +
             cellText(*it) + ")";
   }
-  // A lighter load flies further; uav.auto_load finds one unless the load is already chosen.
-  const bool load_chosen = settings_.uav.auto_load || settings_.uav.load_l > 0;
-  const std::string raise = !model_.physical() ? "raise energy.battery_capacity"
-                            : load_chosen
-                                ? "raise uav.battery_wh, lower uav.reserve"
-                                : "raise uav.battery_wh, lower uav.reserve, load less (--set "
-                                  "uav.auto_load=true)";
+  // A lighter load flies further; uav.auto_load finds one unless the load is already chosen
+  // (a uav.load_l of the whole tank is a full tank, and auto_load needs it unset).
+  const UavSettings& uav = settings_.uav;
+  const bool load_chosen = uav.auto_load || (uav.load_l > 0 && uav.load_l < uav.tank_l);
+  const std::string raise =
+      !model_.physical() ? "raise energy.battery_capacity"
+      : load_chosen      ? "raise uav.battery_wh, lower uav.reserve"
+                    : std::string("raise uav.battery_wh, lower uav.reserve, load less (--set ") +
+                          (uav.load_l > 0 ? "uav.load_l=0 " : "") + "uav.auto_load=true)";
   std::string separator = walled > 0 ? ";" : "";
   if (beyond_range_ > beyond_hops_) {
     text += separator + " " + std::to_string(beyond_range_ - beyond_hops_) +

@@ -90,6 +90,13 @@ TEST_F(PlanCli, AutoLoadRecordsTheChosenLoadAndReplaysWithIt) {
   ASSERT_EQ(full.exit_code, 0) << full.err;
   EXPECT_NE(full.err.find("note: half of the "), std::string::npos) << full.err;
   EXPECT_NE(full.err.find("uav.auto_load=true"), std::string::npos) << full.err;
+  // A uav.load_l of the whole tank is a full tank too, and the hint says to unset it, which
+  // auto_load needs.
+  const CommandResult whole_tank =
+      runHcppBinary("plan " + map + " -o " + route + " --set uav.battery_wh=400 uav.load_l=40");
+  ASSERT_EQ(whole_tank.exit_code, 0) << whole_tank.err;
+  EXPECT_NE(whole_tank.err.find("--set uav.load_l=0 uav.auto_load=true"), std::string::npos)
+      << whole_tank.err;
   const CommandResult r = runHcppBinary("plan " + map + " -o " + route +
                                         " --set uav.battery_wh=400 uav.auto_load=true");
   ASSERT_EQ(r.exit_code, 0) << r.err;
