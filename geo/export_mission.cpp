@@ -257,9 +257,16 @@ std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items, const grid:
       spraying = run.spray;
     }
     for (std::size_t v = 1; v < run.points.size(); ++v) {
-      items.push_back(navItem(kNavWaypoint, wgs84.toWgs84(mapPoint(map.geo(), run.points[v])),
-                              settings.altitude_m));
-      flown.push_back(run.points[v]);
+      const GridPoint p = run.points[v];
+      // A waypoint where the UAV already is (a stretch of no length between two switches), or
+      // on the station it lands on next (the landing flies there itself), would be an item
+      // that flies nothing.
+      const bool lands_here = sortie.landing && &run == &runs.back() &&
+                              v + 1 == run.points.size() && p == centreOf(*sortie.landing);
+      if (p == flown.back() || lands_here) continue;
+      items.push_back(
+          navItem(kNavWaypoint, wgs84.toWgs84(mapPoint(map.geo(), p)), settings.altitude_m));
+      flown.push_back(p);
     }
   }
   if (spraying) items.push_back(sprayItem(settings, false));

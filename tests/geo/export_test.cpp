@@ -1150,9 +1150,15 @@ TEST_F(ExportTest, MissionsFlyTransitsStraightButNeverThroughAnObstacle) {
   // The sprayer goes off at the corner (1.5, 1.5) as the flight leaves (2, 1). With corners it
   // flies by (1, 2), the edge (1, 2.5) where the repeat over (1, 2) ends, (1, 8) and (4, 8) to the
   // station; straight, by (1, 8) only: the line from (1.5, 1.5) to (4, 8) would cross the wall.
+  // Either way the landing flies to the station itself, with no waypoint on it before.
   EXPECT_EQ(straight.size() + 3, corners.size());
   EXPECT_EQ(missions[true].items.size() + 3, missions[false].items.size());
-  EXPECT_LT(segmentLength(straight.at(straight.size() - 3), {1, 8}), 1e-4);
+  EXPECT_LT(segmentLength(straight.at(straight.size() - 2), {1, 8}), 1e-4);
+  for (const std::vector<GridPoint>* points : {&corners, &straight}) {
+    for (std::size_t i = 1; i < points->size(); ++i) {
+      EXPECT_GT(segmentLength((*points)[i - 1], (*points)[i]), 1e-4) << "item " << i;
+    }
+  }
   double corners_m = 0, straight_m = 0;
   for (std::size_t i = 1; i < corners.size(); ++i) corners_m += segmentLength(corners[i - 1], corners[i]);
   for (std::size_t i = 1; i < straight.size(); ++i) {
