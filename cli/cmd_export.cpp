@@ -10,6 +10,7 @@
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
 #include "cli/route_check.h"
+#include "cli/route_summary.h"
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
 #include "geo/export.h"
@@ -146,12 +147,21 @@ CommandRunner registerExportCommand(CLI::App& app) {
                           "; re-plan, or pass --allow-incomplete to export it anyway");
     }
 
-    // A physical route's mission flies the speeds it was planned with, unless --speed says
-    // otherwise (then one speed throughout).
-    if (route.energy_units == "si" && !cmd->count("--speed")) {
+    if (route.energy_units == "si") {
       const planner::PlannerSettings planned = routePlannerSettings(route, options->route_path);
-      export_options.settings.speed_m_s = planned.uav.spray_speed_m_s;
-      export_options.settings.transit_speed_m_s = planned.uav.transit_speed_m_s;
+      // A UAV flying passes one cell apart at another swath would not put down what the route
+      // plans, nor use the litres it counts: no mission for it (the drawings are still fine).
+      const std::string swath =
+          planner::swathMismatchWarning(planned.energy, planned.uav, map.geo().cell_size);
+      if (mission && !swath.empty()) {
+        throw InputError(options->route_path + ": " + missionSwathRefusal(swath));
+      }
+      // The mission flies the speeds the route was planned with, unless --speed says otherwise
+      // (then one speed throughout).
+      if (!cmd->count("--speed")) {
+        export_options.settings.speed_m_s = planned.uav.spray_speed_m_s;
+        export_options.settings.transit_speed_m_s = planned.uav.transit_speed_m_s;
+      }
     }
     // Ctrl-C between mission files removes the ones written: all sorties or none.
     const InterruptGuard interrupt_guard;

@@ -188,6 +188,13 @@ CommandRunner registerRunCommand(CLI::App& app) {
     inputs.push_back(o->settings.config_file);
     inputs.push_back(init_model);
     refuseInputsAmongRunOutputs(out, inputs, o->model, learned && o->model.empty());
+    // The run writes missions, and a UAV flying passes one cell apart at another swath would
+    // not put down what the route plans (nor use the litres it counts).
+    if (cell_size > 0 && std::isfinite(cell_size)) {
+      const std::string swath =
+          planner::swathMismatchWarning(settings.planner.energy, settings.planner.uav, cell_size);
+      if (!swath.empty()) throw InputError(missionSwathRefusal(swath));
+    }
     // The one resume rule (solve/resume_book.h), its book in OUT_DIR/run_state.json.
     const solve::ResumeBook book(path("run_state.json"));
     InterruptGuard interrupt_guard;
@@ -282,9 +289,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       }
     }
 
-    const std::string swath_warning = planner::swathMismatchWarning(
-        settings.planner.energy, settings.planner.uav, map.geo().cell_size);
-    if (!swath_warning.empty()) err << "hcpp run: warning: " << swath_warning << "\n";
+    // (A task map from an earlier run at the resolved cell size passed the check above.)
 
     // 3. Route.
     const std::string route_path = path("route.json");
@@ -319,6 +324,15 @@ CommandRunner registerRunCommand(CLI::App& app) {
       const std::string load_hint = partialLoadHint(solved.plan.route, settings.planner);
       if (!load_hint.empty()) err << "hcpp run: note: " << load_hint << "\n";
       book.done("plan", plan_signature);
+      // What an earlier run made from the route this one replaces describes another flight
+      // (another battery, say): it goes now, so that an interrupted export cannot leave those
+      // missions beside this route.
+      std::vector<std::string> derived = {path("route.plan"), path("route.geojson"),
+                                          path("route.kml"), path("route.png"), path("summary.md")};
+      for (const std::string& f : geo::existingSortieMissionFiles(path("route.plan"))) {
+        derived.push_back(f);
+      }
+      for (const std::string& f : derived) fs::remove(f, ec);
     }
     const grid::Route route = grid::readRouteFile(route_path);
     const bool flyable = solve::routeAccepted(route, o->allow_incomplete);
@@ -380,8 +394,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
             geo::exportRoute(map, route, mission_output, export_options);
         if (result.interrupted) {
           // All sorties or none; the stage is not marked done, so the next run writes them.
-          err << "hcpp run: interrupted while writing the missions (none kept); run the same "
-                 "command again to write them\n";
+          err << "hcpp run: interrupted while writing the missions (none of them written); run "
+                 "the same command again to write them\n";
           return interruptExitCode();
         }
         warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());

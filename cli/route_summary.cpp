@@ -108,4 +108,8 @@ std::string partialLoadHint(const grid::Route& route, const planner::PlannerSett
   return hint.str();
 }
 
+std::string missionSwathRefusal(const std::string& swath_warning) {
+  return swath_warning + "; a mission would not spray what the route plans, so none is written";
+}
+
 }  // namespace hcpp::cli

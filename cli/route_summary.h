@@ -19,4 +19,9 @@ std::string incompleteRouteMessage(const grid::Route& route);
 // load. "" when it does not apply (paper units, a load given or searched, few sorties).
 std::string partialLoadHint(const grid::Route& route, const planner::PlannerSettings& settings);
 
+// Why no mission is written where the cells are not the swath's width (`swath_warning`, from
+// planner::swathMismatchWarning): passes one cell apart would over- or under-spray, and the
+// litres the route counts would not be what the sprayer uses.
+std::string missionSwathRefusal(const std::string& swath_warning);
+
 }  // namespace hcpp::cli

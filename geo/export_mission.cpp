@@ -436,39 +436,71 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
                                 "limit");
     }
   }
-  // Each file is atomic on its own; all or nothing across them by removing, on a failure, the
-  // ones this call already wrote (a half set of sorties would be flown with a gap).
-  std::vector<std::string> written;
-  const auto remove_written = [&written] {
-    for (const std::string& path : written) {
+  // All or nothing across the files: each is staged beside its target and the set is renamed
+  // into place only once every file is written, so a failure or Ctrl-C leaves an earlier export
+  // of the same name whole (a half set of sorties, or one mixed with an older set, would be
+  // flown with a gap). A folder in the way is found before anything is written.
+  namespace fs = std::filesystem;
+  for (const std::string& target : paths) {
+    std::error_code ec;
+    if (fs::is_directory(target, ec)) {
+      throw InputError(target + ": is a folder; give a file name for the output");
+    }
+  }
+  std::vector<std::string> staged;
+  const auto remove_all = [](const std::vector<std::string>& files) {
+    for (const std::string& file : files) {
       std::error_code ec;
-      std::filesystem::remove(path, ec);
+      fs::remove(file, ec);
     }
   };
   try {
     for (std::size_t i = 0; i < missions.size(); ++i) {
       if (options.should_stop && options.should_stop()) {
-        remove_written();
+        remove_all(staged);
         ExportResult stopped;
         stopped.interrupted = true;
         return stopped;
       }
-      grid::writeTextAtomically(paths[i], options.format == ExportFormat::Plan
-                                              ? planText(map, missions[i], settings)
-                                              : waypointsText(missions[i]));
-      written.push_back(paths[i]);
+      // Hidden like writeTextAtomically's temporary files, which a SIGKILL may leave too.
+      const fs::path target(paths[i]);
+      const std::string stage =
+          (target.parent_path() / ("." + target.filename().string() + ".partial")).string();
+      grid::writeTextAtomically(stage, options.format == ExportFormat::Plan
+                                           ? planText(map, missions[i], settings)
+                                           : waypointsText(missions[i]));
+      staged.push_back(stage);
     }
   } catch (...) {
-    remove_written();
+    remove_all(staged);
     throw;
   }
-  if (options.per_sortie) {
-    // Sortie files of an earlier export would look like part of this mission.
-    for (const std::string& stale : existingSortieMissionFiles(output)) {
-      if (std::find(paths.begin(), paths.end(), stale) != paths.end()) continue;
-      result.warnings.push_back(stale + ": left from an earlier export and not part of this " +
-                                "mission; delete it before flying");
+  // Sortie files of an earlier export to the same name would look like part of this mission.
+  std::vector<std::string> stale;
+  for (const std::string& file :
+       options.per_sortie ? existingSortieMissionFiles(output) : std::vector<std::string>{}) {
+    if (std::find(paths.begin(), paths.end(), file) == paths.end()) stale.push_back(file);
+  }
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    std::error_code ec;
+    fs::rename(staged[i], paths[i], ec);
+    if (ec) {
+      // Rare (the folder became unwritable): no set is left rather than a mixed one.
+      remove_all(std::vector<std::string>(paths.begin(), paths.begin() + i));
+      remove_all(std::vector<std::string>(staged.begin() + i, staged.end()));
+      remove_all(stale);
+      throw InputError(paths[i] + ": cannot be written (" + ec.message() +
+                       "); no mission file of this export is left");
     }
+  }
+  remove_all(stale);
+  if (!stale.empty()) {
+    result.warnings.push_back(
+        "removed " + std::to_string(stale.size()) + " sortie file" +
+        (stale.size() == 1 ? "" : "s") + " of an earlier export to " + output + " (" +
+        fs::path(stale.front()).filename().string() +
+        (stale.size() > 1 ? " ... " + fs::path(stale.back()).filename().string() : "") +
+        ") that this mission does not have");
   }
   result.files = paths;
   return result;

@@ -47,5 +47,6 @@ for f in "$root"/../shared/realdata/bigearthnet_s2l2a_farmland/*_DERIVED_stack20
   row "$(basename "$f" _DERIVED_stack20m_B02-B12.tif)" "$f" --index cire --b5 4 --b8a 8 --quantiles
 done
 row "sample, 11 m" "$root/sample_data/changchun_ccc.tif" --aoi "$root/sample_data/field_boundary.geojson"
-row "sample, 40 m" "$root/sample_data/changchun_ccc.tif" --aoi "$root/sample_data/field_boundary.geojson" --cell-size 40
+# (hcpp run refuses cells off the swath: a UAV with a 40 m swath.)
+row "sample, 40 m" "$root/sample_data/changchun_ccc.tif" --aoi "$root/sample_data/field_boundary.geojson" --cell-size 40 --set uav.swath_m=40
 row "parcel, 11 m" "$root/sample_data/changchun_ccc.tif" --aoi "$root/sample_data/parcel_boundary.geojson"

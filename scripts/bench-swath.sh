@@ -223,8 +223,10 @@ PY
   synthetic 3162
   synthetic 3200
   header
-  plan_row block-1km-5m "$out/block-1km-5m.tif" tsp
-  plan_row block-1km-5m "$out/block-1km-5m.tif" swath
+  # A 5 m swath, so that the block's missions may be written (hcpp export refuses missions whose
+  # passes, one cell apart, would over- or under-spray); the routes do not depend on it.
+  plan_row block-1km-5m "$out/block-1km-5m.tif" tsp --set uav.swath_m=5
+  plan_row block-1km-5m "$out/block-1km-5m.tif" swath --set uav.swath_m=5
   # Mission size: one QGroundControl mission per sortie; the largest item count of each (printed
   # after the table).
   rm -f "$out/missions.txt"

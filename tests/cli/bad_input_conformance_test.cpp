@@ -67,8 +67,8 @@ const std::vector<Command>& commands() {
        false,
        {"map"}},
       {"run",
-       "run {raster} --cell-size 150 --aoi " + kData + "field_boundary.geojson --stations " +
-           kData + "stations.geojson --algo tsp -o {out}",
+       "run {raster} --cell-size 150 --set uav.swath_m=150 --aoi " + kData +
+           "field_boundary.geojson --stations " + kData + "stations.geojson --algo tsp -o {out}",
        "out",
        true,
        {"--set", "--config", "--seed", "--algo"},
@@ -234,7 +234,8 @@ class BadInputConformance : public TempDirTest, public ::testing::WithParamInter
     write("file.txt", "a file where a folder should be\n");
 
     const CommandResult planned =
-        runHcppInProcess("plan " + path("g.map") + " --algo tsp -o " + path("route.json"));
+        runHcppInProcess("plan " + path("g.map") + " --algo tsp -o " + path("route.json") +
+                         " --set uav.swath_m=20");  // the map's cells: missions may be written
     ASSERT_EQ(planned.exit_code, 0) << planned.err;
     const nlohmann::json route = nlohmann::json::parse(readAll(path("route.json")));
     ASSERT_GE(route["steps"].size(), 2u);

@@ -14,8 +14,9 @@
 
 #include "../geo/route_test_util.h"
 #include "cli/route_check.h"
-#include "grid/errors.h"
 #include "cli_test_util.h"
+#include "geo/export.h"
+#include "grid/errors.h"
 #include "grid/map_format.h"
 
 namespace hcpp::testing {
@@ -45,7 +46,8 @@ std::string bigFieldMapText() {
 
 class ExportCli : public TempDirTest {
  protected:
-  // Routes come from the planner, so they replay exactly as `hcpp export` checks them.
+  // Routes come from the planner, so they replay exactly as `hcpp export` checks them; for a
+  // UAV whose swath is the maps' 20 m cells, so that missions may be written.
   void SetUp() override {
     TempDirTest::SetUp();
     map_path_ = write("field.map", kFieldMapText);
@@ -53,8 +55,8 @@ class ExportCli : public TempDirTest {
   }
   grid::Route plan(const std::string& map, const std::string& route,
                    const std::string& extra = "") {
-    const CommandResult result =
-        runHcppBinary("plan " + path(map) + " --algo tsp -o " + path(route) + " " + extra);
+    const CommandResult result = runHcppBinary("plan " + path(map) + " --algo tsp -o " +
+                                               path(route) + " --set uav.swath_m=20 " + extra);
     EXPECT_EQ(result.exit_code, 0) << result.err;
     return grid::readRouteFile(path(route));
   }
@@ -273,6 +275,30 @@ TEST_F(ExportCli, RouteWithLyingEventsIsRefused) {
   expectFailure("export " + path("lie.json") + " -o " + path("lie.waypoints"), "priority rule");
 }
 
+// Passes one cell apart on 20 m cells with the default 11 m swath leave 45 % of every cell
+// unsprayed: no mission is written for that UAV (the drawings still are), and the message says
+// what to change.
+TEST_F(ExportCli, NoMissionWhereTheCellsAreNotTheSwathsWidth) {
+  const CommandResult planned =
+      runHcppBinary("plan " + map_path_ + " --algo tsp -o " + path("narrow_swath.json"));
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;
+  EXPECT_NE(planned.err.find("leave 45 % of each cell unsprayed"), std::string::npos)
+      << planned.err;
+  const CommandResult mission =
+      runHcppBinary("export " + path("narrow_swath.json") + " -o " + path("m.plan"));
+  EXPECT_EQ(mission.exit_code, 2) << mission.err;
+  EXPECT_EQ(lineCount(mission.err), 1) << mission.err;
+  EXPECT_NE(mission.err.find("narrow_swath.json: cells of 20 m are wider than the 11 m swath"),
+            std::string::npos)
+      << mission.err;
+  EXPECT_NE(mission.err.find("set uav.swath_m"), std::string::npos) << mission.err;
+  EXPECT_TRUE(geo::existingSortieMissionFiles(path("m.plan")).empty());
+  EXPECT_FALSE(fs::exists(path("m.plan")));
+  const CommandResult drawing =
+      runHcppBinary("export " + path("narrow_swath.json") + " -o " + path("m.geojson"));
+  EXPECT_EQ(drawing.exit_code, 0) << drawing.err;
+}
+
 TEST_F(ExportCli, IncompleteRouteNeedsAllowIncomplete) {
   const grid::Route route = plan("field.map", "short.json", "--set env.t_max=8 --allow-incomplete");
   ASSERT_NE(route.status, grid::RouteStatus::Complete);
@@ -324,8 +350,8 @@ TEST_F(ExportCli, RouteFromTheGeographicSampleRasterLandsOnTheField) {
       "taskmap " + samples + "changchun_ccc.tif -o " + path("field.tif") + " --aoi " + samples +
       "field_boundary.geojson --stations " + samples + "stations.geojson --cell-size 40");
   ASSERT_EQ(taskmap.exit_code, 0) << taskmap.err;
-  const CommandResult plan =
-      runHcppBinary("plan " + path("field.tif") + " --algo tsp -o " + path("field_route.json"));
+  const CommandResult plan = runHcppBinary("plan " + path("field.tif") + " --algo tsp -o " +
+                                           path("field_route.json") + " --set uav.swath_m=40");
   ASSERT_NE(plan.exit_code, 1) << plan.err;  // incomplete routes (battery) are fine here
   ASSERT_TRUE(fs::exists(path("field_route.json"))) << plan.err;
   const CommandResult exported =

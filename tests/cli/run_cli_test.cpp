@@ -17,7 +17,7 @@ class RunCli : public TempDirTest {
  protected:
   std::string sampleArgs() const {
     const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
-    return data + "changchun_ccc.tif --cell-size 150 --aoi " + data +
+    return data + "changchun_ccc.tif --cell-size 150 --set uav.swath_m=150 --aoi " + data +
            "field_boundary.geojson --obstacles " + data + "obstacles.geojson --stations " + data +
            "stations.geojson";
   }
@@ -99,8 +99,9 @@ TEST_F(RunCli, LearnedRunSaysWhichModelPlanned) {
 TEST_F(RunCli, FieldBoundaryOnlyGivesOneMissionPerSortieAndAnOperatorsSummary) {
   const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
   const std::string out = path("out");
-  const CommandResult r = runHcppBinary("run " + data + "changchun_ccc.tif --cell-size 60 --aoi " +
-                                        data + "field_boundary.geojson --algo tsp -o " + out);
+  const CommandResult r =
+      runHcppBinary("run " + data + "changchun_ccc.tif --cell-size 60 --set uav.swath_m=60 --aoi " +
+                    data + "field_boundary.geojson --algo tsp -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("home base"), std::string::npos) << r.out;
   const nlohmann::json route = nlohmann::json::parse(readAll(out + "/route.json"));
@@ -154,6 +155,43 @@ TEST_F(RunCli, SummaryTellsTheOperatorWhatToLoad) {
             std::string::npos)
       << summary;
   EXPECT_EQ(summary.find("Note: half of the "), std::string::npos) << summary;
+}
+
+// `hcpp run` writes missions, so a cell size off the swath is refused before any work, with
+// what to change; at the swath (uav.swath_m set to the cells) it runs.
+TEST_F(RunCli, ACellSizeOffTheSwathIsRefusedBeforeAnyWork) {
+  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
+  const std::string job = "run " + data + "changchun_ccc.tif --cell-size 4 --aoi " + data +
+                          "parcel_boundary.geojson --algo tsp -o " + path("job");
+  const CommandResult r = runHcppBinary(job);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("cells of 4 m are narrower than the 11 m swath"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("2.75 x the planned dose"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("job") + "/taskmap.tif"));
+}
+
+// A rerun that plans a new route (another battery) removes what the earlier run made from its
+// route before it exports: if the export then fails (here a folder where a mission goes), no
+// mission or summary of the other flight is left beside the new route.
+TEST_F(RunCli, ANewRouteTakesTheEarlierRunsMissionsAwayBeforeItsOwnAreWritten) {
+  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
+  const std::string job = "run " + data + "changchun_ccc.tif --aoi " + data +
+                          "parcel_boundary.geojson --algo tsp -o " + path("job");
+  const CommandResult first = runHcppBinary(job);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  ASSERT_TRUE(std::filesystem::exists(path("job") + "/route.sortie-01.plan"));
+  ASSERT_TRUE(std::filesystem::exists(path("job") + "/summary.md"));
+  // 400 Wh needs more sorties than the default battery's: a folder (not empty, so that no
+  // clean-up removes it) stands where the fourth mission goes.
+  std::filesystem::create_directories(path("job") + "/route.sortie-04.plan/keep");
+  const CommandResult second = runHcppBinary(job + " --set uav.battery_wh=400");
+  EXPECT_EQ(second.exit_code, 2) << second.err;
+  EXPECT_NE(second.err.find("route.sortie-04.plan: is a folder"), std::string::npos) << second.err;
+  EXPECT_FALSE(std::filesystem::exists(path("job") + "/route.sortie-01.plan"));
+  EXPECT_FALSE(std::filesystem::exists(path("job") + "/summary.md"));
+  const nlohmann::json route = nlohmann::json::parse(readAll(path("job") + "/route.json"));
+  EXPECT_GT(route["metrics"]["sorties"].get<int>(), 4);
 }
 
 // Metres of `layer`'s sprayed lines (spray = 1) outside `boundary`, both in UTM 51N.
@@ -288,8 +326,9 @@ TEST_F(RunCli, BadArguments) {
   const std::string field = " --aoi " + data + "field_boundary.geojson";
   for (const std::string& extra :
        {" --aoi " + aoi, field + " --config " + config, field + " --obstacles " + obstacles}) {
-    CommandResult r = runHcppBinary("run " + data + "changchun_ccc.tif --cell-size 150" + extra +
-                                    " --algo tsp -o " + path("o5"));
+    CommandResult r =
+        runHcppBinary("run " + data + "changchun_ccc.tif --cell-size 150 --set uav.swath_m=150" +
+                      extra + " --algo tsp -o " + path("o5"));
     EXPECT_EQ(r.exit_code, 2) << extra << ": " << r.err;
     EXPECT_NE(r.err.find("which is also an input"), std::string::npos) << extra << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(path("o5") + "/taskmap.tif")) << extra;

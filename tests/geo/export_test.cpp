@@ -970,14 +970,36 @@ TEST_F(ExportTest, PerSortieExportIsAllOrNothingAndWarnsPerFile) {
         << result.warnings[i];
     EXPECT_NE(result.warnings[i].find("max_mission_items"), std::string::npos);
   }
-  // A shorter route exported over them: the earlier sortie files are named as left over.
+  // A shorter route exported over them: the earlier sortie files are removed, in one warning.
   options.settings.max_mission_items = 700;
   const ExportResult shorter =
       exportRoute(map_, testing::walkRoute(map_, {{1, 1}, {1, 3}}), path("mission.plan"), options);
-  ASSERT_EQ(shorter.warnings.size(), 3u);
-  EXPECT_NE(shorter.warnings[0].find("mission.sortie-01.plan: left from an earlier export"),
+  ASSERT_EQ(shorter.warnings.size(), 1u);
+  EXPECT_NE(shorter.warnings[0].find("removed 3 sortie files of an earlier export"),
             std::string::npos)
       << shorter.warnings[0];
+  EXPECT_NE(shorter.warnings[0].find("(mission.sortie-01.plan ... mission.sortie-03.plan)"),
+            std::string::npos)
+      << shorter.warnings[0];
+  EXPECT_EQ(filesInDir(), std::vector<std::string>{"mission.plan"});
+  fs::remove(path("mission.plan"));
+
+  // A failure or Ctrl-C over an earlier export leaves that export whole: every file as it was.
+  const ExportResult first = exportRoute(map_, route, path("mission.plan"), options);
+  ASSERT_EQ(first.files.size(), 3u);
+  std::map<std::string, std::string> before;
+  for (const std::string& f : first.files) before[f] = readText(f);
+  options.settings.altitude_m = 12;  // so that a new set would differ in every file
+  asked = 0;
+  options.should_stop = [&asked] { return ++asked > 2; };
+  EXPECT_TRUE(exportRoute(map_, route, path("mission.plan"), options).interrupted);
+  options.should_stop = nullptr;
+  fs::remove(first.files[2]);
+  fs::create_directory(first.files[2]);
+  EXPECT_THROW(exportRoute(map_, route, path("mission.plan"), options), InputError);
+  fs::remove(first.files[2]);
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_EQ(readText(first.files[i]), before[first.files[i]]);
+  EXPECT_EQ(filesInDir().size(), 2u);  // no staged file left
 }
 
 TEST_F(ExportTest, PointAndFootprintStylesMatchTheirLayers) {
