@@ -19,6 +19,8 @@
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "grid/route.h"
+#include "planner/energy_model.h"
+#include "planner/metrics.h"
 
 namespace hcpp::cli {
 
@@ -161,6 +163,9 @@ CommandRunner registerExportCommand(CLI::App& app) {
       if (!cmd->count("--speed")) {
         export_options.settings.speed_m_s = planned.uav.spray_speed_m_s;
         export_options.settings.transit_speed_m_s = planned.uav.transit_speed_m_s;
+        // The drawings' leg times are the planner's, so the last ends at the flight time.
+        export_options.step_seconds = planner::stepSeconds(
+            route.steps, planner::EnergyModel(planned.energy, planned.uav, map.geo().cell_size));
       }
     }
     // Ctrl-C between mission files removes the ones written: all sorties or none.

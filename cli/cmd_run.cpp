@@ -381,6 +381,11 @@ CommandRunner registerRunCommand(CLI::App& app) {
         geo::ExportOptions export_options;
         export_options.format = format;
         export_options.settings = settings.export_settings;
+        if (route.energy_units == "si") {
+          export_options.step_seconds = planner::stepSeconds(
+              route.steps, planner::EnergyModel(settings.planner.energy, settings.planner.uav,
+                                                map.geo().cell_size));
+        }
         const geo::ExportResult result = geo::exportRoute(map, route, file, export_options);
         warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
       }

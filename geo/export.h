@@ -72,6 +72,10 @@ struct ExportOptions {
   // this export already wrote are removed and ExportResult::interrupted is set (a partial set of
   // sorties would be flown with a gap). Empty: never stops.
   std::function<bool()> should_stop;
+  // Vector formats: the airborne seconds of each route step (planner::stepSeconds: the spraying
+  // and transit speeds, turns included), for each leg's start_s and end_s. Empty: each move's
+  // length at settings.speed_m_s.
+  std::vector<double> step_seconds;
 };
 
 struct ExportResult {

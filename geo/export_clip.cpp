@@ -185,8 +185,9 @@ std::vector<RouteLeg> clipSprayToBoundary(const grid::TaskMap& map, const std::v
 }
 
 std::vector<RouteLeg> exportLegs(const grid::TaskMap& map, const grid::Route& route,
-                                 double speed_m_s, bool simplify, bool clip) {
-  std::vector<RouteLeg> legs = splitRouteIntoLegs(map, route, speed_m_s, simplify);
+                                 double speed_m_s, bool simplify, bool clip,
+                                 const std::vector<double>& step_seconds) {
+  std::vector<RouteLeg> legs = splitRouteIntoLegs(map, route, speed_m_s, simplify, step_seconds);
   const auto boundary = map.metadata().find(kBoundaryMetadataKey);
   if (!clip || boundary == map.metadata().end() || boundary->second.empty()) return legs;
   return clipSprayToBoundary(map, legs, boundary->second);

@@ -106,7 +106,8 @@ const char* legColourClass(LegKind kind, int segment) {
 }
 
 std::vector<RouteLeg> splitRouteIntoLegs(const grid::TaskMap& map, const grid::Route& route,
-                                         double speed_m_s, bool simplify) {
+                                         double speed_m_s, bool simplify,
+                                         const std::vector<double>& step_seconds) {
   // First which moves belong together: a leg owns the moves whose entered cells share its kind,
   // segment, spray state and level.
   std::vector<RouteLeg> legs;
@@ -160,7 +161,11 @@ std::vector<RouteLeg> splitRouteIntoLegs(const grid::TaskMap& map, const grid::R
   const auto move_length = [&](int step) {
     return grid::moveLength(route.steps[step].move) * cell_m;
   };
-  double elapsed_m = 0;
+  const bool timed = step_seconds.size() == route.steps.size();
+  const auto move_seconds = [&](int step) {
+    return timed ? step_seconds[step] : move_length(step) / speed_m_s;
+  };
+  double elapsed_s = 0;
   for (std::size_t l = 0; l < legs.size(); ++l) {
     RouteLeg& leg = legs[l];
     const int first = leg.first_step;
@@ -168,22 +173,23 @@ std::vector<RouteLeg> splitRouteIntoLegs(const grid::TaskMap& map, const grid::R
     const bool starts_on_edge = l > 0 && legs[l - 1].recharges == 0;
     const bool ends_on_edge = l + 1 < legs.size() && leg.recharges == 0;
     const int next = last + 1;  // the move that crosses the leg's far edge
-    leg.start_s = elapsed_m / speed_m_s;
+    leg.start_s = elapsed_s;
     leg.vertices.push_back(starts_on_edge ? edgeBetween(cell_before(first), route.steps[first].cell)
                                           : centreOf(cell_before(first)));
     for (int s = first; s <= last; ++s) {
       const bool halved = s == first && starts_on_edge;
       leg.length_m += halved ? move_length(s) / 2 : move_length(s);
       leg.energy += halved ? route.steps[s].energy / 2 : route.steps[s].energy;
+      elapsed_s += halved ? move_seconds(s) / 2 : move_seconds(s);
       leg.vertices.push_back(centreOf(route.steps[s].cell));
     }
     if (ends_on_edge) {
       leg.length_m += move_length(next) / 2;
       leg.energy += route.steps[next].energy / 2;
+      elapsed_s += move_seconds(next) / 2;
       leg.vertices.push_back(edgeBetween(cell_before(next), route.steps[next].cell));
     }
-    elapsed_m += leg.length_m;
-    leg.end_s = elapsed_m / speed_m_s;
+    leg.end_s = elapsed_s;
   }
   if (simplify) {
     for (RouteLeg& leg : legs) leg.vertices = dropCollinear(leg.vertices);

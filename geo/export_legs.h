@@ -97,8 +97,11 @@ struct RouteLeg {
 // edge, flown with the sprayer off. With `simplify`, collinear vertices inside a leg are dropped;
 // the legs themselves are unchanged. Over all legs, steps, covered, repeats, recharges, length
 // and energy add up to the route's totals.
+// Times: `step_seconds` (one per route step, the planner's airborne seconds of each move, turns
+// included) when given, else each move's length at `speed_m_s`.
 std::vector<RouteLeg> splitRouteIntoLegs(const grid::TaskMap& map, const grid::Route& route,
-                                         double speed_m_s, bool simplify);
+                                         double speed_m_s, bool simplify,
+                                         const std::vector<double>& step_seconds = {});
 
 // The task-map metadata key holding the field boundary (the AOI, in the map's CRS, as WKT) that
 // the task map was built from; exports close the sprayer outside it.
@@ -118,6 +121,7 @@ std::vector<RouteLeg> clipSprayToBoundary(const grid::TaskMap& map, const std::v
 // splitRouteIntoLegs, then clipSprayToBoundary when `clip` is set and the map records a
 // boundary (kBoundaryMetadataKey): the legs every export draws and flies.
 std::vector<RouteLeg> exportLegs(const grid::TaskMap& map, const grid::Route& route,
-                                 double speed_m_s, bool simplify, bool clip);
+                                 double speed_m_s, bool simplify, bool clip,
+                                 const std::vector<double>& step_seconds = {});
 
 }  // namespace hcpp::geo

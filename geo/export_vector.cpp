@@ -266,8 +266,8 @@ ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& rout
   const Target target = targetFor(options.format);
   const Placer placer(map, target.wgs84);
   const std::vector<RouteLeg> legs =
-      exportLegs(map, route, options.settings.speed_m_s, options.simplify,
-                 options.clip_to_boundary);
+      exportLegs(map, route, options.settings.speed_m_s, options.simplify, options.clip_to_boundary,
+                 options.step_seconds);
 
   OGRSpatialReference srs;
   OGRSpatialReference* layer_srs = nullptr;

@@ -104,4 +104,17 @@ grid::RouteMetrics computeMetrics(const grid::TaskMap& map,
   return m;
 }
 
+std::vector<double> stepSeconds(const std::vector<grid::RouteStep>& steps,
+                                const EnergyModel& model) {
+  std::vector<double> seconds;
+  seconds.reserve(steps.size());
+  int heading = -1;
+  for (const grid::RouteStep& s : steps) {
+    seconds.push_back(
+        model.moveSeconds(s.move, s.event == grid::StepEvent::Cover, turnDegrees(heading, s.move)));
+    heading = s.event == grid::StepEvent::Recharge ? -1 : grid::moveIndex(s.move);
+  }
+  return seconds;
+}
+
 }  // namespace hcpp::planner

@@ -17,4 +17,10 @@ grid::RouteMetrics computeMetrics(const grid::TaskMap& map,
                                   const std::vector<grid::Cell>& excluded,
                                   const EnergyModel& model);
 
+// The airborne seconds of each move, turn included, as RouteMetrics::flight_time_s adds them up
+// (no turn on a take-off, the route's start or a station after a recharge): what a leg of the
+// route takes, for the exports' times.
+std::vector<double> stepSeconds(const std::vector<grid::RouteStep>& steps,
+                                const EnergyModel& model);
+
 }  // namespace hcpp::planner

@@ -275,6 +275,29 @@ TEST_F(ExportCli, RouteWithLyingEventsIsRefused) {
   expectFailure("export " + path("lie.json") + " -o " + path("lie.waypoints"), "priority rule");
 }
 
+// The drawings time each leg as the planner flew it (the spraying and transit speeds, turns
+// included), so the last leg ends at the route's flight time and a transit leg takes its length
+// at the transit speed.
+TEST_F(ExportCli, LegTimesEndAtTheRoutesFlightTime) {
+  write("big.map", bigFieldMapText());
+  const grid::Route route = plan("big.map", "big.json");
+  ASSERT_GT(route.metrics.sorties, 1);
+  for (const std::string name : {"big.geojson", "big.kml"}) {
+    const CommandResult r = runHcppBinary("export " + path("big.json") + " -o " + path(name));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const nlohmann::json drawn = nlohmann::json::parse(readAll(path("big.geojson")));
+  double last_end = 0;
+  for (const nlohmann::json& f : drawn["features"]) {
+    const nlohmann::json& p = f["properties"];
+    if (!p.contains("end_s")) continue;
+    last_end = std::max(last_end, p["end_s"].get<double>());
+    EXPECT_LE(p["start_s"].get<double>(), p["end_s"].get<double>() + 1e-9);
+  }
+  EXPECT_NEAR(last_end, route.metrics.flight_time_s, 1e-6 * route.metrics.flight_time_s);
+  EXPECT_NE(readAll(path("big.kml")).find("end_s"), std::string::npos);
+}
+
 // Passes one cell apart on 20 m cells with the default 11 m swath leave 45 % of every cell
 // unsprayed: no mission is written for that UAV (the drawings still are), and the message says
 // what to change.
