@@ -12,6 +12,7 @@
 #include <iomanip>
 #include <map>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
 
@@ -212,7 +213,13 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     const fs::path out(options->output_dir);
     const OutputFolder out_folder(options->output_dir);
     const OutputFolder runs_folder((out / "runs").string());
-    const OutputFolder models_folder((out / "models").string());
+    const bool any_learned =
+        std::any_of(algos.begin(), algos.end(), [](const experiment::AlgoEntry& entry) {
+          return planner::isLearnedPlanner(entry.planner);
+        });
+    // Only learned runs keep models.
+    const std::optional<OutputFolder> models_folder =
+        any_learned ? std::optional<OutputFolder>((out / "models").string()) : std::nullopt;
     planner::rl::setTorchThreads(options->threads);
 
     experiment::ComparisonRequest request;
@@ -271,7 +278,8 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     for (std::size_t m = 0; m < maps.size(); ++m) drawFigures(out, maps[m], result.maps[m]);
     grid::writeTextAtomically(
         (out / "table.md").string(),
-        experiment::compareMarkdown(result.maps, options->seeds, settings.rl.training.steps,
+        experiment::compareMarkdown(result.maps, options->seeds,
+                                    any_learned ? settings.rl.training.steps : 0,
                                     init_models.empty() ? "" : init_models.begin()->second));
     grid::writeTextAtomically((out / "table.csv").string(), experiment::compareCsv(result.maps));
     const double seconds =

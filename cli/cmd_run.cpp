@@ -417,7 +417,28 @@ CommandRunner registerRunCommand(CLI::App& app) {
     written.insert(written.end(), missions.begin(), missions.end());
     written.push_back(path("route.qml"));
 
-    // 5. Summary.
+    // 5. Summary. Rewritten only when what it describes changed: a rerun that skipped the
+    // export does not know the missions' turns any more, and would drop them.
+    const nlohmann::json summary_signature = {
+        {"plan", plan_signature}, {"export", export_signature}, {"algo", o->algo}};
+    std::vector<std::string> summary_inputs = {route_path, taskmap_tif};
+    summary_inputs.insert(summary_inputs.end(), missions.begin(), missions.end());
+    const bool summary_current =
+        book.upToDate("summary", summary_signature, summary_inputs, {path("summary.md")});
+    if (!summary_current && sortie_items.empty()) {
+      // The missions this route already had: their item counts, read back.
+      for (const std::string& mission : missions) {
+        std::error_code exists;
+        if (!fs::exists(mission, exists)) break;
+        try {
+          sortie_items.push_back(static_cast<int>(
+              nlohmann::json::parse(grid::readTextFile(mission))["mission"]["items"].size()));
+        } catch (const std::exception&) {
+          sortie_items.clear();
+          break;
+        }
+      }
+    }
     const grid::ClassCounts counts = map.counts();
     // Without INPUT the raster is the band files (--index from --b4 ... alone).
     std::string input = o->taskmap.input.empty() ? "" : "`" + o->taskmap.input + "`";
@@ -442,6 +463,26 @@ CommandRunner registerRunCommand(CLI::App& app) {
        << map.geo().cell_size << " m in " << grid::crsShortName(map.geo().crs_wkt) << "\n"
        << "- algorithm: " << o->algo << ", seed " << o->seed << "\n";
     if (!model_origin.empty()) md << "- model: " << model_origin << "\n";
+    // The UAV the route was planned for, so that missions are not flown with another one.
+    const planner::UavSettings& uav = settings.planner.uav;
+    if (route.energy_units == "si") {
+      md << std::defaultfloat << "- UAV: battery " << uav.battery_wh << " Wh (" << uav.reserve * 100
+         << " % kept in reserve), tank " << uav.tank_l << " L, " << uav.application_rate_l_ha
+         << " L/ha, swath " << uav.swath_m << " m, spraying at " << uav.spray_speed_m_s
+         << " m/s, transit at " << uav.transit_speed_m_s << " m/s\n";
+    } else {
+      md << "- energy model: the paper's per-cell units (`--preset paper`), not a UAV's\n";
+    }
+    std::string given;
+    if (!o->settings.preset.empty()) given += "`--preset " + o->settings.preset + "`";
+    if (!o->settings.config_file.empty()) {
+      given +=
+          std::string(given.empty() ? "" : ", ") + "`--config " + o->settings.config_file + "`";
+    }
+    for (const std::string& set : o->settings.overrides) {
+      given += std::string(given.empty() ? "" : ", ") + "`--set " + set + "`";
+    }
+    md << "- settings: " << (given.empty() ? "the defaults" : given) << "\n";
     md << "\n"
        << "| class | cells | hectares |\n|---|---|---|\n";
     for (int k = 1; k <= map.levels(); ++k) {
@@ -527,7 +568,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
     for (const std::string& f : written) {
       if (fs::exists(f, ec)) md << "- `" << fs::path(f).filename().string() << "`\n";
     }
-    grid::writeTextAtomically(path("summary.md"), md.str());
+    if (!summary_current) {
+      grid::writeTextAtomically(path("summary.md"), md.str());
+      book.done("summary", summary_signature);
+    }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     terminal.out << path("summary.md") << ": done in " << std::fixed << std::setprecision(1)

@@ -54,10 +54,13 @@ std::string compareMarkdown(const std::vector<MapResults>& maps, int seeds, long
   std::ostringstream md;
   md << "# hcpp compare\n\n"
      << "Median [range] over the seeds run of 0.." << seeds - 1
-     << " (the complete column counts them) per algorithm; learned algorithms "
-     << (init_model.empty() ? "trained" : "fine-tuned from `" + init_model + "`") << " for "
-     << training_steps
-     << " steps each. Rows marked (paper) are the paper's figures on its own maps.\n";
+     << " (the complete column counts them) per algorithm";
+  if (training_steps > 0) {
+    md << "; learned algorithms "
+       << (init_model.empty() ? "trained" : "fine-tuned from `" + init_model + "`") << " for "
+       << training_steps << " steps each";
+  }
+  md << ". Rows marked (paper) are the paper's figures on its own maps.\n";
   for (const MapResults& map : maps) {
     md << "\n## " << map.map_path << "\n\n"
        << "No complete route on this map has fewer than " << map.min_moves

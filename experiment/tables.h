@@ -10,9 +10,10 @@
 
 namespace hcpp::experiment {
 
-// table.md: a header naming the seeds (0..seeds-1) and the training budget, then per map its
-// bound and one row per algorithm, then the paper's rows for the paper's maps. `init_model`: the
-// model the learned rows were fine-tuned from ("" when they trained from nothing).
+// table.md: a header naming the seeds (0..seeds-1) and the training budget (none said when
+// `training_steps` is 0: no learned row), then per map its bound and one row per algorithm, then
+// the paper's rows for the paper's maps. `init_model`: the model the learned rows were
+// fine-tuned from ("" when they trained from nothing).
 std::string compareMarkdown(const std::vector<MapResults>& maps, int seeds, long training_steps,
                             const std::string& init_model = "");
 // table.csv: one line per map and algorithm, medians (and the path length's and efficiency's

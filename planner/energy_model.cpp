@@ -83,6 +83,14 @@ EnergyModel::EnergyModel(const EnergySettings& e, const UavSettings& u, double c
     return;
   }
   const bool from_times = u.hover_min_empty > 0 && u.hover_min_full > 0;
+  // One flight time alone cannot set the two powers; ignoring it would plan another UAV.
+  if ((u.hover_min_empty > 0) != (u.hover_min_full > 0)) {
+    const bool empty_given = u.hover_min_empty > 0;
+    throw InputError(std::string("uav.") + (empty_given ? "hover_min_empty" : "hover_min_full") +
+                     " is set but uav." + (empty_given ? "hover_min_full" : "hover_min_empty") +
+                     " is not: give both flight times from the spec sheet (then they set the "
+                     "powers), or neither and set uav.power_empty_w and uav.power_full_w");
+  }
   if (from_times && u.hover_min_full > u.hover_min_empty) {
     throw InputError("uav.hover_min_full (" + number(u.hover_min_full) +
                      " min) is longer than uav.hover_min_empty (" + number(u.hover_min_empty) +

@@ -44,6 +44,12 @@ TEST_F(RunCli, WholeJobThenEveryStageSkippedOnARerun) {
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.err.find("== task map: up to date, skipped"), std::string::npos) << again.err;
   EXPECT_NE(again.err.find("== route: up to date, skipped"), std::string::npos) << again.err;
+  // Nothing changed, so neither does the summary (the missions' turns and items stay in it).
+  EXPECT_EQ(readAll(out + "/summary.md"), summary);
+  // Without it, the rerun writes it again, with the items read back from the missions.
+  std::filesystem::remove(out + "/summary.md");
+  ASSERT_EQ(runHcppBinary("run " + sampleArgs() + " --algo tsp -o " + out).exit_code, 0);
+  EXPECT_NE(readAll(out + "/summary.md").find(" items)"), std::string::npos);
 
   // A changed option re-runs the stages after it.
   CommandResult changed = runHcppBinary("run " + sampleArgs() + " --algo astar -o " + out);
@@ -151,6 +157,14 @@ TEST_F(RunCli, SummaryTellsTheOperatorWhatToLoad) {
   const CommandResult searched = runHcppBinary(job + " uav.auto_load=true -o " + path("auto"));
   ASSERT_EQ(searched.exit_code, 0) << searched.err;
   const std::string summary = readAll(path("auto") + "/summary.md");
+  // Which UAV, and which settings, the missions are for.
+  EXPECT_NE(summary.find("- UAV: battery 400 Wh (20 % kept in reserve), tank 40 L, 15 L/ha, "
+                         "swath 11 m, spraying at 7 m/s, transit at 10 m/s"),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("- settings: `--set uav.battery_wh=400`, `--set uav.auto_load=true`"),
+            std::string::npos)
+      << summary;
   EXPECT_NE(summary.find(" L before every sortie, the first too (uav.auto_load chose it"),
             std::string::npos)
       << summary;

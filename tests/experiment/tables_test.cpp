@@ -94,6 +94,14 @@ TEST(CompareTables, MarkdownOfMediansRangesBoundsAndThePapersRows) {
   EXPECT_EQ(compareMarkdown(results(), 2, 60000), expected);
 }
 
+TEST(CompareTables, NoTrainingBudgetIsNamedWithoutALearnedRow) {
+  const std::string md = compareMarkdown(results(), 2, 0);
+  EXPECT_EQ(md.find("learned algorithms"), std::string::npos) << md;
+  EXPECT_NE(md.find("(the complete column counts them) per algorithm. Rows marked (paper)"),
+            std::string::npos)
+      << md;
+}
+
 TEST(CompareTables, CsvOfMedians) {
   EXPECT_EQ(compareCsv(results()),
             "map,algorithm,seeds,path_length,path_length_min,path_length_max,coverage_efficiency,"

@@ -135,6 +135,17 @@ TEST(EnergyModel, FlightTimesFromASpecSheetGiveThePowers) {
   EXPECT_NEAR(model.moveEnergy(Move::N, 0.0, true, 0.0), 3000.0 / 3600.0, 1e-9);
   EXPECT_NEAR(model.moveEnergy(Move::N, 40.0, true, 0.0), 6000.0 / 3600.0, 1e-9);
   EXPECT_NEAR(model.moveEnergy(Move::N, 20.0, true, 0.0), 4500.0 / 3600.0, 1e-9);
+  // One time alone is refused, naming the one missing, rather than ignored.
+  s.uav.hover_min_empty = 0;
+  try {
+    EnergyModel(s.energy, s.uav, 7.0);
+    FAIL() << "hover_min_full alone was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("uav.hover_min_full is set but uav.hover_min_empty is not"),
+        std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(HomeBase, AMapWithoutStationsHasOneAtItsStart) {
