@@ -148,7 +148,11 @@ int runHcpp(int argc, const char* const* argv, Terminal& terminal) {
     try {
       const int code = runner(terminal);
       // However a command ends after Ctrl-C or SIGTERM (it keeps what it did), the shell hears
-      // 130 or 143.
+      // 130 or 143; one that finished before it saw the signal says so.
+      if (interruptFlag().load() && code == kExitOk) {
+        terminal.err << "hcpp " << command->get_name()
+                     << ": interrupted after the work was done; every output is complete\n";
+      }
       return interruptFlag().load() ? interruptExitCode() : code;
     } catch (const CLI::ParseError& e) {
       terminal.err << "hcpp " << command->get_name() << ": " << oneLine(e.what()) << "\n";

@@ -289,7 +289,7 @@ CommandRunner registerCompareCommand(CLI::App& app) {
                  << " runs in " << std::fixed << std::setprecision(0) << seconds << " s"
                  << std::defaultfloat
                  << (result.interrupted ? " (interrupted: run again to resume)" : "") << "\n";
-    return kExitOk;
+    return result.interrupted ? interruptExitCode() : kExitOk;
   };
 }
 

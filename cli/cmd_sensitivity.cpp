@@ -80,7 +80,7 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
   cmd->add_option("-o,--output", o->output_dir, "Output folder (created)")->required();
   addSettingsOptions(*cmd, o->settings);
 
-  return [o](Terminal& terminal) {
+  return [o](Terminal& terminal) -> int {
     solve::registerAllPlanners();
     if (!planner::isLearnedPlanner(o->algo)) {
       throw CLI::ValidationError("--algo", "'" + o->algo + "' is not a learned algorithm");
@@ -159,12 +159,12 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
         const planner::rl::TrainResult trained = planner::rl::train(train_request, stop, callbacks);
         if (trained.interrupted) {
           terminal.err << " interrupted; run again to resume\n";
-          return kExitOk;
+          return interruptExitCode();
         }
         solve::SolveResult solved = solve::solve(request, stop);
         if (solved.interrupted) {
           terminal.err << " interrupted; run again to resume\n";
-          return kExitOk;
+          return interruptExitCode();
         }
         route = std::move(solved.plan.route);
         book.done(tag, resume_key.signature);

@@ -332,7 +332,7 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     } else {
       std::remove(request.checkpoint_path.c_str());  // a finished run needs no checkpoint
     }
-    return kExitOk;
+    return result.interrupted ? interruptExitCode() : kExitOk;
   };
 }
 
