@@ -139,7 +139,10 @@ int runHcpp(int argc, const char* const* argv, Terminal& terminal) {
     terminal.out << "hcpp " << kVersion << "\n";
     return kExitOk;
   } catch (const CLI::ParseError& e) {
-    terminal.err << "hcpp: " << oneLine(e.what()) << " (see hcpp --help)\n";
+    // Name the subcommand the arguments were for, when it was recognised.
+    std::string name = "hcpp";
+    for (const CLI::App* sub : app.get_subcommands()) name += " " + sub->get_name();
+    terminal.err << name << ": " << oneLine(e.what()) << " (see " << name << " --help)\n";
     return kExitUsage;
   }
 

@@ -83,6 +83,11 @@ CommandRunner registerExportCommand(CLI::App& app) {
     loadSettings(options->tree, registry);
     // Only export.* shapes the output: the route is replayed and drawn with the settings it was
     // planned with, so any other --set would be silently lost.
+    if (!options->tree.preset.empty()) {
+      terminal.err << "hcpp export: warning: --preset " << options->tree.preset
+                   << " has no effect here: a route is exported with the settings it was planned "
+                      "with (its route.json); re-plan with it to change the route\n";
+    }
     for (const std::string& item : options->tree.overrides) {
       if (item.rfind("export.", 0) != 0) {
         terminal.err << "hcpp export: warning: --set " << item

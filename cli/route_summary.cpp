@@ -85,7 +85,10 @@ std::string partialLoadHint(const grid::Route& route, const planner::PlannerSett
   // (A load_l equal to the tank is a full tank too.)
   const bool load_chosen = settings.uav.auto_load ||
                            (settings.uav.load_l > 0 && settings.uav.load_l < settings.uav.tank_l);
-  if (route.energy_units != "si" || load_chosen) return "";
+  // An incomplete route has its own message, which says what to change.
+  if (route.energy_units != "si" || load_chosen || route.status != grid::RouteStatus::Complete) {
+    return "";
+  }
   std::vector<double> landing_litres;
   for (std::size_t i = 1; i < route.steps.size(); ++i) {
     if (route.steps[i].event == grid::StepEvent::Recharge) {

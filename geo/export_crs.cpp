@@ -23,8 +23,9 @@ struct Wgs84Transform::Impl {
 Wgs84Transform::Wgs84Transform(const grid::TaskMap& map, const std::string& what)
     : impl_(std::make_unique<Impl>()), geo_(map.geo()) {
   if (!geo_.hasCrs()) {
-    throw InputError(what + ": the task map has no CRS, so the route cannot be placed on the " +
-                     "Earth; give the map a `crs` (and `origin`) header or use --format gpkg");
+    throw InputError("the task map has no CRS, so the " + what +
+                     " cannot place the route on the Earth; give the map a `crs` (and `origin`) "
+                     "header or use --format gpkg");
   }
   CPLPushErrorHandler(CPLQuietErrorHandler);
   const bool read = impl_->grid_srs.importFromWkt(geo_.crs_wkt.c_str()) == OGRERR_NONE;

@@ -69,9 +69,11 @@ void checkRouteMatchesMap(const grid::TaskMap& map, const grid::Route& route,
                           const std::string& route_source, const std::string& map_source) {
   const std::string checksum = grid::taskMapChecksum(map);
   if (checksum != route.map_checksum) {
-    throw InputError(route_source + ": task map " + map_source + " has changed since the route " +
-                     "was planned (checksum " + checksum + ", route expects " + route.map_checksum +
-                     "); re-plan the route on the current map");
+    throw InputError(route_source + ": task map " + map_source +
+                     " is not the one the route was planned on (another map, or that one changed "
+                     "since; checksum " +
+                     checksum + ", route expects " + route.map_checksum +
+                     "); give the route's own map with --map, or re-plan on this one");
   }
   checkRouteFitsMap(map, route, route_source);
 }

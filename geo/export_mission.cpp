@@ -432,8 +432,9 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
       result.warnings.push_back(paths[i] + ": the mission has " + std::to_string(items) +
                                 " items, more than export.max_mission_items = " +
                                 std::to_string(settings.max_mission_items) +
-                                "; many autopilots refuse it, so split the route or raise the "
-                                "limit");
+                                "; many autopilots refuse so many: check that yours takes it "
+                                "(then raise the limit), or plan shorter sorties (fewer "
+                                "litres per sortie, uav.load_l)");
     }
   }
   // All or nothing across the files: each is staged beside its target and the set is renamed

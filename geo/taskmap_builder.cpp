@@ -262,7 +262,7 @@ AreaInGrid areaInGrid(const TaskMapOptions& options, const std::vector<RasterSou
                       const OGRGeometry* aoi_wgs84, OGRCoordinateTransformation* wgs84_to_grid,
                       const TargetGrid& grid) {
   AreaInGrid area;
-  if (aoi_wgs84) area.aoi = transformed(*aoi_wgs84, wgs84_to_grid, options.aoi);
+  if (aoi_wgs84) area.aoi = transformedLonLat(*aoi_wgs84, wgs84_to_grid, options.aoi);
   std::unique_ptr<OGRGeometry> raster_area;
   for (const RasterSource& r : rasters) {
     TransformPtr to_grid = makeTransform(r.srs, grid.srs);

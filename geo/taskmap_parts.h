@@ -58,6 +58,12 @@ std::unique_ptr<OGRPolygon> footprint(const RasterSource& source);
 std::unique_ptr<OGRGeometry> transformed(const OGRGeometry& geometry,
                                          OGRCoordinateTransformation* transform,
                                          const std::string& what);
+// The same for a geometry in longitude, latitude degrees (WGS84): on failure the message says
+// how the coordinates were read and what they span, since the usual causes are metres in a file
+// that does not say its CRS, or latitude first.
+std::unique_ptr<OGRGeometry> transformedLonLat(const OGRGeometry& geometry,
+                                               OGRCoordinateTransformation* transform,
+                                               const std::string& what);
 
 // How stored values become physical ones. Sentinel-2 products store reflectance as integers
 // x10000 (often without a scale tag); a scale/offset tag, when present, wins.

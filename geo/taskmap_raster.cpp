@@ -93,6 +93,22 @@ std::unique_ptr<OGRGeometry> transformed(const OGRGeometry& geometry,
   return copy;
 }
 
+std::unique_ptr<OGRGeometry> transformedLonLat(const OGRGeometry& geometry,
+                                               OGRCoordinateTransformation* transform,
+                                               const std::string& what) {
+  std::unique_ptr<OGRGeometry> copy(geometry.clone());
+  if (copy->transform(transform) == OGRERR_NONE) return copy;
+  OGREnvelope box;
+  geometry.getEnvelope(&box);
+  char span[160];
+  std::snprintf(span, sizeof span, "x %.6g to %.6g, y %.6g to %.6g", box.MinX, box.MaxX, box.MinY,
+                box.MaxY);
+  throw InputError(what + ": coordinates cannot be transformed to the task-map CRS: they are " +
+                   "read as longitude, latitude in degrees (WGS84, longitude first), and these " +
+                   "span " + span + "; if they are metres, tag the file's CRS (ogr2ogr -a_srs " +
+                   "EPSG:NNNN), if latitude comes first, swap them");
+}
+
 // A CCC (or any single-value) band: its scale/offset tags, if any, give physical values (NDVI
 // stored x250 with scale 0.004), so thresholds and floors are in the units the tags describe.
 ValueScaling taggedScaling(GDALRasterBand* band) {

@@ -69,7 +69,9 @@ Geometries readGeometries(const std::string& path, const std::string& what,
     for (auto& feature : *layer) {
       const OGRGeometry* geometry = feature->GetGeometryRef();
       if (!geometry || geometry->IsEmpty()) continue;
-      out.push_back(transformed(*geometry, transform.get(), what));
+      const bool lon_lat = !layer_srs || layer_srs->IsGeographic();
+      out.push_back(lon_lat ? transformedLonLat(*geometry, transform.get(), what)
+                            : transformed(*geometry, transform.get(), what));
     }
   }
   return out;

@@ -125,11 +125,12 @@ TEST_F(ExportCli, MissingOrChangedMapIsRefused) {
   expectFailure("export " + path("route.json") + " -o " + path("r.geojson"), "not found");
   fs::rename(path("moved.map"), map_path_);
   write("field.map", std::string(kFieldMapText) + "..........\n");  // one more row
-  expectFailure("export " + path("route.json") + " -o " + path("r.geojson"), "has changed");
+  expectFailure("export " + path("route.json") + " -o " + path("r.geojson"),
+                "is not the one the route was planned on");
   write("other.map", "S.1\n...\n");
   expectFailure(
       "export " + path("route.json") + " --map " + path("other.map") + " -o " + path("r.geojson"),
-      "has changed");
+      "is not the one the route was planned on");
 }
 
 TEST_F(ExportCli, RouteOfOneSortieIsExactlyTheOutputFile) {

@@ -49,7 +49,8 @@ TEST_F(RenderCli, RouteOfAnotherMapIsRefused) {
                                        path("route.json") + " -o " + path("fig.png"));
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_EQ(lineCount(result.err), 1) << result.err;
-  EXPECT_NE(result.err.find("has changed"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("is not the one the route was planned on"), std::string::npos)
+      << result.err;
   EXPECT_FALSE(fs::exists(path("fig.png")));
 }
 

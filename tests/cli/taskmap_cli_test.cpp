@@ -105,6 +105,13 @@ TEST_F(TaskmapCli, BadAreaOfInterest) {
                                                    "has no polygons");
   write("junk.geojson", "{not json");
   expectRefused(base + path("junk.geojson"), "not a vector file");
+  // UTM metres in a GeoJSON that does not say so are read as lon/lat: the message says how they
+  // were read, what they span and what to do.
+  write("untagged.geojson", geoJson({polygonJson(500000, 4799800, 500200, 4800000)}));
+  expectRefused(base + path("untagged.geojson"),
+                "read as longitude, latitude in degrees (WGS84, longitude first), and these span "
+                "x 500000 to 500200, y 4.7998e+06 to 4.8e+06; if they are metres, tag the file's "
+                "CRS");
 }
 
 // A field boundary as users get it from a farm-management export: zipped.
