@@ -37,13 +37,22 @@ CommandRunner registerConfigCommand(CLI::App& app) {
       terminal.out << registry.dump().dump(2) << "\n";
     } else if (check->parsed()) {
       registry.applyFile(options->check_file);
-      // What `plan` would refuse about the settings alone, at the default cell size (the swath).
+      // What `plan` and `run` would refuse about the settings alone: at the file's cell size,
+      // or the default one (the swath).
+      const bool cell_given = settings.taskmap.cell_size > 0;
+      const double cell_size =
+          cell_given ? settings.taskmap.cell_size : settings.planner.uav.swath_m;
       try {
-        const planner::EnergyModel model(settings.planner.energy, settings.planner.uav,
-                                         settings.planner.uav.swath_m);
+        const planner::EnergyModel model(settings.planner.energy, settings.planner.uav, cell_size);
       } catch (const InputError& e) {
-        throw InputError(options->check_file + ": " + e.what() + " (at the default cell size, " +
-                         "uav.swath_m)");
+        throw InputError(options->check_file + ": " + e.what() +
+                         (cell_given ? "" : " (at the default cell size, uav.swath_m)"));
+      }
+      const std::string swath =
+          planner::swathMismatchWarning(settings.planner.energy, settings.planner.uav, cell_size);
+      if (!swath.empty()) {
+        throw InputError(options->check_file + ": taskmap.cell_size: " + swath +
+                         "; hcpp run refuses it, as its missions would not spray what it plans");
       }
       terminal.out << options->check_file << ": ok, " << registry.keys().size()
                    << " settings known\n";

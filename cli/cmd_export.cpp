@@ -3,8 +3,10 @@
 // sortie. Only a route that replays on its map (as `hcpp info` checks it) is exported.
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <memory>
 #include <ostream>
+#include <sstream>
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
@@ -21,6 +23,8 @@
 #include "grid/route.h"
 #include "planner/energy_model.h"
 #include "planner/metrics.h"
+
+namespace fs = std::filesystem;
 
 namespace hcpp::cli {
 
@@ -137,6 +141,14 @@ CommandRunner registerExportCommand(CLI::App& app) {
     }
     for (const std::string& output : outputs) {
       refuseToOverwrite(output, {options->route_path, map_path});
+      // A route drawing named like the task map would replace the raster's QGIS style beside it.
+      std::error_code style_ec;
+      if (output.size() > 4 && output.compare(output.size() - 4, 4, ".qml") == 0 &&
+          fs::is_regular_file(output, style_ec) &&
+          grid::readTextFile(output).find("<rasterrenderer") != std::string::npos) {
+        throw InputError(output + " is a raster's QGIS style (the task map's?), which this " +
+                         "export would replace with the route's; choose another -o name");
+      }
     }
     const grid::TaskMap map = loadTaskMap(map_path);
     geo::checkRouteMatchesMap(map, route, options->route_path, map_path);
@@ -154,6 +166,7 @@ CommandRunner registerExportCommand(CLI::App& app) {
                           "; re-plan, or pass --allow-incomplete to export it anyway");
     }
 
+    std::string load_note;  // for the crew, once the missions are written
     if (route.energy_units == "si") {
       const planner::PlannerSettings planned = routePlannerSettings(route, options->route_path);
       // A UAV flying passes one cell apart at another swath would not put down what the route
@@ -161,8 +174,16 @@ CommandRunner registerExportCommand(CLI::App& app) {
       const std::string swath =
           planner::swathMismatchWarning(planned.energy, planned.uav, map.geo().cell_size);
       if (mission && !swath.empty()) {
-        throw InputError(options->route_path + ": " + missionSwathRefusal(swath));
+        throw InputError(options->route_path + ": " + missionSwathRefusal(swath) +
+                         " (the route's settings decide: re-plan it with --set uav.swath_m=" +
+                         [&] {
+                           std::ostringstream cell;
+                           cell << map.geo().cell_size;
+                           return cell.str();
+                         }() +
+                         " if that is the sprayer's swath)");
       }
+      if (mission) load_note = routeLoadNote(route, planned);
       // The mission flies the speeds the route was planned with, unless --speed says otherwise
       // (then one speed throughout).
       if (!cmd->count("--speed")) {
@@ -172,6 +193,9 @@ CommandRunner registerExportCommand(CLI::App& app) {
         export_options.step_seconds = planner::stepSeconds(
             route.steps, planner::EnergyModel(planned.energy, planned.uav, map.geo().cell_size));
       }
+    }
+    if (mission && route.energy_units != "si") {
+      terminal.err << "hcpp export: warning: " << paperUnitsMissionWarning(map) << "\n";
     }
     // Ctrl-C between mission files removes the ones written: all sorties or none.
     const InterruptGuard interrupt_guard;
@@ -184,6 +208,7 @@ CommandRunner registerExportCommand(CLI::App& app) {
     for (const std::string& warning : result.warnings) {
       terminal.err << "hcpp export: warning: " << warning << "\n";
     }
+    if (!load_note.empty()) terminal.err << "hcpp export: note: " << load_note << "\n";
     const char* format = geo::exportFormatName(export_options.format);
     if (mission && result.files.size() > 1) {
       for (std::size_t i = 0; i < result.files.size(); ++i) {

@@ -188,6 +188,13 @@ CommandRunner registerRunCommand(CLI::App& app) {
     inputs.push_back(o->settings.config_file);
     inputs.push_back(init_model);
     refuseInputsAmongRunOutputs(out, inputs, o->model, learned && o->model.empty());
+    if (!o->model.empty()) {
+      std::error_code model_ec;
+      if (!fs::is_regular_file(o->model, model_ec)) {
+        throw InputError("--model " + o->model + ": file not found; give a model file from " +
+                         "hcpp train, or leave --model out to use the shipped model");
+      }
+    }
     // The run writes missions, and a UAV flying passes one cell apart at another swath would
     // not put down what the route plans (nor use the litres it counts).
     if (cell_size > 0 && std::isfinite(cell_size)) {
@@ -390,6 +397,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
         warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
       }
       if (flyable && !route.steps.empty()) {
+        if (route.energy_units != "si") warnings.push_back(paperUnitsMissionWarning(map));
         geo::ExportOptions export_options;
         export_options.format = geo::ExportFormat::Plan;
         export_options.settings = settings.export_settings;

@@ -115,4 +115,25 @@ std::string missionSwathRefusal(const std::string& swath_warning) {
   return swath_warning + "; a mission would not spray what the route plans, so none is written";
 }
 
+std::string paperUnitsMissionWarning(const grid::TaskMap& map) {
+  std::ostringstream text;
+  text << "the route is in the paper's per-cell units (--preset paper): its missions fly each "
+       << map.geo().cell_size
+       << " m cell as one line, which no sprayer's swath covers; they draw the paper's route, "
+          "not a spray job (plan without --preset paper for one)";
+  return text.str();
+}
+
+std::string routeLoadNote(const grid::Route& route, const planner::PlannerSettings& planned) {
+  if (route.energy_units != "si" || planned.uav.load_l <= 0 ||
+      planned.uav.load_l >= planned.uav.tank_l) {
+    return "";
+  }
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(1) << "load " << planned.uav.load_l
+       << " L before every sortie, the first too, not a full " << planned.uav.tank_l
+       << " L tank: the route was planned with that load";
+  return text.str();
+}
+
 }  // namespace hcpp::cli

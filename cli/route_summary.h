@@ -3,6 +3,7 @@
 #include <string>
 
 #include "grid/route.h"
+#include "grid/task_map.h"
 #include "planner/settings.h"
 
 namespace hcpp::cli {
@@ -23,5 +24,13 @@ std::string partialLoadHint(const grid::Route& route, const planner::PlannerSett
 // planner::swathMismatchWarning): passes one cell apart would over- or under-spray, and the
 // litres the route counts would not be what the sprayer uses.
 std::string missionSwathRefusal(const std::string& swath_warning);
+
+// The warning beside missions of a route in the paper's units (--preset paper): its cells are not
+// a sprayer's swath, so those missions reproduce the paper's route, not a spray job.
+std::string paperUnitsMissionWarning(const grid::TaskMap& map);
+
+// "load 29.0 L before every sortie, the first too" for a route planned with a uav.load_l (or
+// one uav.auto_load chose); "" for full tanks and the paper's units.
+std::string routeLoadNote(const grid::Route& route, const planner::PlannerSettings& planned);
 
 }  // namespace hcpp::cli

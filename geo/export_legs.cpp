@@ -73,7 +73,7 @@ void checkRouteMatchesMap(const grid::TaskMap& map, const grid::Route& route,
                      " is not the one the route was planned on (another map, or that one changed "
                      "since; checksum " +
                      checksum + ", route expects " + route.map_checksum +
-                     "); give the route's own map with --map, or re-plan on this one");
+                     "); give the route's own task map, or re-plan on this one");
   }
   checkRouteFitsMap(map, route, route_source);
 }

@@ -482,6 +482,12 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
        options.per_sortie ? existingSortieMissionFiles(output) : std::vector<std::string>{}) {
     if (std::find(paths.begin(), paths.end(), file) == paths.end()) stale.push_back(file);
   }
+  // A route of one sortie is written to `output` itself: an earlier such export is stale
+  // beside a set of sortie files too.
+  std::error_code output_ec;
+  if (options.per_sortie && paths.size() > 1 && fs::is_regular_file(output, output_ec)) {
+    stale.insert(stale.begin(), output);
+  }
   for (std::size_t i = 0; i < paths.size(); ++i) {
     std::error_code ec;
     fs::rename(staged[i], paths[i], ec);
@@ -497,7 +503,7 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
   remove_all(stale);
   if (!stale.empty()) {
     result.warnings.push_back(
-        "removed " + std::to_string(stale.size()) + " sortie file" +
+        "removed " + std::to_string(stale.size()) + " mission file" +
         (stale.size() == 1 ? "" : "s") + " of an earlier export to " + output + " (" +
         fs::path(stale.front()).filename().string() +
         (stale.size() > 1 ? " ... " + fs::path(stale.back()).filename().string() : "") +

@@ -26,7 +26,8 @@ std::string swathMismatchWarning(const EnergySettings& energy, const UavSettings
                                  double cell_size_m) {
   if (energy.units != "si" || uav.swath_m <= 0 || cell_size_m <= 0) return {};
   const double ratio = uav.swath_m / cell_size_m;
-  if (std::abs(ratio - 1.0) <= 0.1) return {};
+  // Within 10 % of the swath either way (9.9 to 12.1 m for 11 m).
+  if (std::abs(cell_size_m - uav.swath_m) <= 0.1 * uav.swath_m * (1 + 1e-9)) return {};
   char text[400];
   if (ratio > 1.0) {
     std::snprintf(text, sizeof text,

@@ -299,6 +299,18 @@ TEST_F(ExportCli, LegTimesEndAtTheRoutesFlightTime) {
   EXPECT_NE(readAll(path("big.kml")).find("end_s"), std::string::npos);
 }
 
+// A drawing named like the task map would overwrite the raster's QGIS style: refused.
+TEST_F(ExportCli, ARastersStyleIsNotReplacedByARouteStyle) {
+  const std::string style = "<qgis><pipe><rasterrenderer type=\"paletted\"/></pipe></qgis>\n";
+  write("taskmap.qml", style);
+  const CommandResult r =
+      runHcppBinary("export " + path("route.json") + " -o " + path("taskmap.geojson"));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("taskmap.qml is a raster's QGIS style"), std::string::npos) << r.err;
+  EXPECT_EQ(readAll(path("taskmap.qml")), style);
+  EXPECT_FALSE(fs::exists(path("taskmap.geojson")));
+}
+
 // Passes one cell apart on 20 m cells with the default 11 m swath leave 45 % of every cell
 // unsprayed: no mission is written for that UAV (the drawings still are), and the message says
 // what to change.
@@ -379,7 +391,7 @@ TEST_F(ExportCli, RouteFromTheGeographicSampleRasterLandsOnTheField) {
   ASSERT_NE(plan.exit_code, 1) << plan.err;  // incomplete routes (battery) are fine here
   ASSERT_TRUE(fs::exists(path("field_route.json"))) << plan.err;
   const CommandResult exported =
-      runHcppBinary("export " + path("field_route.json") + " -o " + path("field.geojson") +
+      runHcppBinary("export " + path("field_route.json") + " -o " + path("field_route.geojson") +
                     " --footprints --allow-incomplete");
   ASSERT_EQ(exported.exit_code, 0) << exported.err;
 
@@ -389,7 +401,7 @@ TEST_F(ExportCli, RouteFromTheGeographicSampleRasterLandsOnTheField) {
         GDALOpenEx(file.c_str(), GDAL_OF_VECTOR, nullptr, nullptr, nullptr));
   };
   GDALDataset* boundary = open(samples + "field_boundary.geojson");
-  GDALDataset* route = open(path("field.geojson"));
+  GDALDataset* route = open(path("field_route.geojson"));
   ASSERT_TRUE(boundary && route);
   std::vector<std::unique_ptr<OGRGeometry>> fields;
   for (auto& feature : *boundary->GetLayer(0)) {

@@ -80,7 +80,8 @@ TEST_F(PlanCli, ACellSizeOffTheSwathIsWarnedAbout) {
 // uav.auto_load: the route records the load the search chose, plan and info tell the operator
 // to load it, and the route replays with it.
 TEST_F(PlanCli, AutoLoadRecordsTheChosenLoadAndReplaysWithIt) {
-  std::string text = "cell_size 11\nS" + std::string(29, '.') + "\n";
+  std::string text =
+      "cell_size 11\ncrs EPSG:32651\norigin 500000 4800000\nS" + std::string(29, '.') + "\n";
   for (int r = 0; r < 12; ++r) text += "." + std::string(28, '1') + ".\n";
   const std::string map = write("field.map", text);
   const std::string route = path("route.json");
@@ -111,6 +112,14 @@ TEST_F(PlanCli, AutoLoadRecordsTheChosenLoadAndReplaysWithIt) {
   EXPECT_EQ(info.exit_code, 0) << info.err;
   EXPECT_NE(info.out.find("load per sortie"), std::string::npos) << info.out;
   EXPECT_NE(info.out.find("validation           ok"), std::string::npos) << info.out;
+  // The missions' crew is told the load too, not only the planner's user.
+  const CommandResult exported =
+      runHcppBinary("export " + route + " --map " + map + " -o " + path("m.plan"));
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  EXPECT_NE(exported.err.find("note: load "), std::string::npos) << exported.err;
+  EXPECT_NE(exported.err.find(" L before every sortie, the first too, not a full 40.0 L tank"),
+            std::string::npos)
+      << exported.err;
 }
 
 // A map above the size hcpp plan was measured on is refused before planning, with the limit.

@@ -975,14 +975,21 @@ TEST_F(ExportTest, PerSortieExportIsAllOrNothingAndWarnsPerFile) {
   const ExportResult shorter =
       exportRoute(map_, testing::walkRoute(map_, {{1, 1}, {1, 3}}), path("mission.plan"), options);
   ASSERT_EQ(shorter.warnings.size(), 1u);
-  EXPECT_NE(shorter.warnings[0].find("removed 3 sortie files of an earlier export"),
+  EXPECT_NE(shorter.warnings[0].find("removed 3 mission files of an earlier export"),
             std::string::npos)
       << shorter.warnings[0];
   EXPECT_NE(shorter.warnings[0].find("(mission.sortie-01.plan ... mission.sortie-03.plan)"),
             std::string::npos)
       << shorter.warnings[0];
   EXPECT_EQ(filesInDir(), std::vector<std::string>{"mission.plan"});
-  fs::remove(path("mission.plan"));
+  // And the other way: that one-sortie mission.plan goes when a set of sorties replaces it.
+  const ExportResult longer = exportRoute(map_, route, path("mission.plan"), options);
+  ASSERT_EQ(longer.warnings.size(), 1u);
+  EXPECT_NE(longer.warnings[0].find("removed 1 mission file of an earlier export"),
+            std::string::npos)
+      << longer.warnings[0];
+  EXPECT_FALSE(fs::exists(path("mission.plan")));
+  for (const std::string& f : longer.files) fs::remove(f);
 
   // A failure or Ctrl-C over an earlier export leaves that export whole: every file as it was.
   const ExportResult first = exportRoute(map_, route, path("mission.plan"), options);
