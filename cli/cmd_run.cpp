@@ -202,6 +202,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
           planner::swathMismatchWarning(settings.planner.energy, settings.planner.uav, cell_size);
       if (!swath.empty()) throw InputError(missionSwathRefusal(swath));
     }
+    // What a killed earlier run left half-written (hidden temporary files) goes first.
+    grid::removeAbandonedTemporaryFiles(o->output_dir);
     // The one resume rule (solve/resume_book.h), its book in OUT_DIR/run_state.json.
     const solve::ResumeBook book(path("run_state.json"));
     InterruptGuard interrupt_guard;

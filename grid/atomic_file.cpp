@@ -1,8 +1,11 @@
 #include "grid/atomic_file.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -40,6 +43,28 @@ fs::path resolvedTarget(const std::string& path) {
 }
 
 }  // namespace
+
+int removeAbandonedTemporaryFiles(const std::string& folder) {
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    const std::size_t tag = name.rfind(".tmp-");
+    if (name.empty() || name[0] != '.' || tag == std::string::npos) continue;
+    // .NAME.tmp-PID-N, maybe with the target's extension after N.
+    std::size_t digits = tag + 5, end = digits;
+    while (end < name.size() && std::isdigit(static_cast<unsigned char>(name[end]))) ++end;
+    if (end == digits || end >= name.size() || name[end] != '-') continue;
+    const long pid = std::stol(name.substr(digits, end - digits));
+    if (pid <= 0 || pid == getpid()) continue;
+    if (kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or unknown
+    std::error_code remove_ec;
+    if (fs::is_regular_file(entry.path(), remove_ec) && fs::remove(entry.path(), remove_ec)) {
+      ++removed;
+    }
+  }
+  return removed;
+}
 
 void writeAtomically(const std::string& path,
                      const std::function<void(const std::string&)>& write) {

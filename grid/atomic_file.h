@@ -12,6 +12,11 @@ namespace hcpp::grid {
 // when the destination folder is missing or not writable.
 void writeAtomically(const std::string& path, const std::function<void(const std::string&)>& write);
 
+// Removes the temporary files writeAtomically left in `folder` when its process died mid-write
+// (SIGKILL, or a second Ctrl-C): hidden `.NAME.tmp-PID-N...` files whose process is gone.
+// Returns how many it removed; files of a live process are left alone.
+int removeAbandonedTemporaryFiles(const std::string& folder);
+
 // Convenience for text content.
 void writeTextAtomically(const std::string& path, const std::string& content);
 

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <stdexcept>
 
@@ -46,6 +49,27 @@ TEST_F(AtomicFile, FailedWriteLeavesNothingAndKeepsTheOldFile) {
     ++files;
   }
   EXPECT_EQ(files, 1);
+}
+
+// A process killed mid-write leaves its hidden temporary file; the next run's clean-up removes
+// it, and leaves a live process's and every other file alone.
+TEST_F(AtomicFile, TemporaryFilesOfADeadProcessAreRemoved) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) _exit(0);
+  ASSERT_EQ(waitpid(child, nullptr, 0), child);  // its pid now names no process
+  const std::string dead = ".route.json.tmp-" + std::to_string(child) + "-0";
+  const std::string dead_ext = ".route.geojson.tmp-" + std::to_string(child) + "-2.geojson";
+  const std::string live = ".route.json.tmp-" + std::to_string(getpid()) + "-7";
+  for (const std::string name :
+       {dead, dead_ext, live, std::string(".hidden.tmp-x"), std::string("route.json")}) {
+    writeTextAtomically((dir_ / name).string(), "x");
+  }
+  EXPECT_EQ(removeAbandonedTemporaryFiles(dir_.string()), 2);
+  EXPECT_FALSE(fs::exists(dir_ / dead));
+  EXPECT_FALSE(fs::exists(dir_ / dead_ext));
+  for (const char* kept : {".hidden.tmp-x", "route.json"}) EXPECT_TRUE(fs::exists(dir_ / kept));
+  EXPECT_TRUE(fs::exists(dir_ / live));
 }
 
 TEST_F(AtomicFile, MissingFolderIsAnInputError) {
