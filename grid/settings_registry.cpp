@@ -151,6 +151,15 @@ void SettingsRegistry::applyJson(const nlohmann::json& json, const std::string& 
   for (const auto& [key, value] : pairs) {
     const Entry* entry = find(key);
     if (!entry) {
+      // A section given a value ({"uav": 5}) is a known prefix, not an unknown setting.
+      const std::string prefix = key + ".";
+      for (const std::string& known : keys()) {
+        if (known.rfind(prefix, 0) == 0) {
+          throw InputError(source + ": '" + key + "' is a section of settings, so it takes an " +
+                           "object (e.g. {\"" + known.substr(prefix.size()) + "\": ...}), not " +
+                           value.dump());
+        }
+      }
       throw InputError(source + ": unknown setting '" + key +
                        "'; `hcpp config dump` lists the known ones");
     }

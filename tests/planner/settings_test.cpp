@@ -45,6 +45,12 @@ TEST_F(SettingsTree, UnknownKeysAndBadValuesAreNamed) {
   };
   EXPECT_EQ(message({{"reward", {{"cuver", 1}}}}),
             "c.json: unknown setting 'reward.cuver'; `hcpp config dump` lists the known ones");
+  // A section given a value is named as a section, not as an unknown setting.
+  EXPECT_NE(message({{"reward", 5}})
+                .find("c.json: 'reward' is a section of settings, so it takes "
+                      "an object"),
+            std::string::npos)
+      << message({{"reward", 5}});
   EXPECT_NE(message({{"ga", {{"population", 2}}}}).find("setting 'ga.population' is 2"),
             std::string::npos);
   EXPECT_NE(message({{"env", {{"distance", "manhattan"}}}}).find("must be one of euclidean|geodesic"),
