@@ -8,6 +8,8 @@
 // and the table's text are experiment/sensitivity.h.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+
 #include <filesystem>
 #include <iomanip>
 #include <memory>
@@ -92,6 +94,28 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
     grid::SettingsRegistry base_registry;
     registerAllSettings(base_registry, base);
     loadSettings(settings_options, base_registry);
+    // Variants that could not change what is measured are refused rather than tabulated.
+    std::vector<std::string> params;
+    std::stringstream list(o->params);
+    for (std::string key; std::getline(list, key, ',');) {
+      if (!key.empty()) params.push_back(key);
+    }
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      const std::string& param = params[i];
+      if (std::find(params.begin(), params.begin() + i, param) != params.begin() + i) {
+        throw CLI::ValidationError("--param", param + " is given twice");
+      }
+      if (param == "training.steps" && o->steps > 0) {
+        throw CLI::ValidationError("--param",
+                                   "training.steps is varied, and --steps would fix it for every "
+                                   "variant; leave --steps out (or set training.steps)");
+      }
+      if (param.rfind("export.", 0) == 0) {
+        throw CLI::ValidationError("--param", param +
+                                                  " only shapes exported files, not the "
+                                                  "route this table measures");
+      }
+    }
     const std::vector<experiment::SensitivityVariant> variants =
         experiment::sensitivityVariants(base_registry, o->params, o->delta);
     applyStepsOption(o->steps, base_registry);  // after: a variant moves the configured value

@@ -109,6 +109,16 @@ TEST_F(SensitivityCli, BadArguments) {
   EXPECT_NE(not_numeric.err.find("--param env.distance: not a numeric setting"), std::string::npos);
   CommandResult classical = runHcppBinary("sensitivity " + map + " --algo tsp -o " + path("s"));
   EXPECT_EQ(classical.exit_code, 1);
+  // Variants that could not change the table are usage errors, before any training.
+  for (const auto& [args, message] :
+       {std::pair<std::string, std::string>{" --param training.steps --steps 100",
+                                            "training.steps is varied, and --steps would fix it"},
+        {" --param reward.cover,reward.cover", "reward.cover is given twice"},
+        {" --param export.altitude_m", "export.altitude_m only shapes exported files"}}) {
+    const CommandResult r = runHcppBinary("sensitivity " + map + args + " -o " + path("s"));
+    EXPECT_EQ(r.exit_code, 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
   EXPECT_FALSE(std::filesystem::exists(path("s")));
 }
 
