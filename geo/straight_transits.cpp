@@ -227,24 +227,14 @@ JoinedTransit flyableJoin(const grid::TaskMap& map, const std::vector<GridPoint>
 std::vector<GridPoint> flyableTransit(const grid::TaskMap& map, const std::vector<GridPoint>& path,
                                       const std::vector<GridPoint>& before,
                                       const std::vector<GridPoint>& after) {
-  const std::vector<std::vector<GridPoint>> candidates = transitShapes(map, path);
-  const auto turnsInContext = [&](const std::vector<GridPoint>& stretch) {
-    std::vector<GridPoint> flight = before;
-    flight.insert(flight.end(), stretch.begin(), stretch.end());
-    flight.insert(flight.end(), after.begin(), after.end());
-    return flownTurns(flight).manoeuvres;
-  };
-  std::size_t best = 0;
-  int best_turns = turnsInContext(candidates[0]);
-  for (std::size_t i = 1; i < candidates.size(); ++i) {
-    const int turns = turnsInContext(candidates[i]);
-    if (turns < best_turns ||
-        (turns == best_turns && candidates[i].size() < candidates[best].size())) {
-      best = i;
-      best_turns = turns;
-    }
-  }
-  return candidates[best];
+  // flyableJoin with both switches held where the route has them.
+  std::vector<GridPoint> flight_before = before;
+  flight_before.push_back(path.front());
+  std::vector<GridPoint> flight_after = {path.back()};
+  flight_after.insert(flight_after.end(), after.begin(), after.end());
+  return flyableJoin(map, path, {flight_before, std::nullopt}, {flight_after, std::nullopt},
+                     [](GridPoint, grid::Cell) { return false; })
+      .stretch;
 }
 
 FlownTurns flownTurns(const std::vector<GridPoint>& path) {

@@ -30,7 +30,8 @@ std::vector<GridPoint> straightenTransit(const grid::TaskMap& map,
 // take-off) and `after` those flown after path.back() (empty at a landing). Of the route's own
 // corners, straightenTransit's lines, and those lines with the stretch's first and last straight
 // runs kept (so that it leaves and joins the passes along their line), it returns the one with
-// the fewest flownTurns over before + stretch + after, and of those the one with fewest points. A
+// the fewest flownTurns over before + stretch + after (three points either side count), and of
+// those the one with fewest points, then the shortest: flyableJoin with both switches fixed. A
 // straight line alone can add a turn: a headland U-turn flown as the route's two quarter turns
 // becomes three bends when the half cell to the pass's first edge is cut off.
 std::vector<GridPoint> flyableTransit(const grid::TaskMap& map, const std::vector<GridPoint>& path,
