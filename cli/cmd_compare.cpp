@@ -122,8 +122,8 @@ void drawFigures(const fs::path& out, const grid::TaskMap& map,
     const experiment::RunRecord& shown = experiment::medianRun(row.runs);
     geo::RenderOptions render;
     render.title = map_stem + ": " + row.algo + " (seed " + std::to_string(shown.route.seed) + ")";
-    geo::writePng((out / (map_stem + "_" + row.algo + ".png")).string(),
-                  geo::renderRoute(map, shown.route, render));
+    geo::writePicture((out / (map_stem + "_" + row.algo + ".png")).string(),
+                      geo::renderRoute(map, shown.route, render));
   }
   std::vector<geo::PlotSeries> curves;
   for (experiment::RewardCurve& curve : experiment::rewardCurves(results)) {

@@ -33,11 +33,12 @@ struct RenderCommandOptions {
 
 CommandRunner registerRenderCommand(CLI::App& app) {
   auto options = std::make_shared<RenderCommandOptions>();
-  CLI::App* cmd =
-      app.add_subcommand("render", "Draw a task map, optionally with a route, as a PNG picture");
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Draw a task map, optionally with a route, as a PNG (or JPEG) picture");
   cmd->add_option("MAP", options->map_path, "Task map (.map or task-map GeoTIFF)")->required();
   cmd->add_option("--route", options->route_path, "route.json planned on MAP to draw over it");
-  cmd->add_option("-o,--output", options->output, "PNG file to write")->required();
+  cmd->add_option("-o,--output", options->output, "Picture to write: .png, or .jpg for JPEG")
+      ->required();
   cmd->add_option("--title", options->title, "First caption line (default: the file names)");
   cmd->add_option("--cell-px", options->max_cell_px, "Pixels per cell for small maps")
       ->capture_default_str()
@@ -48,6 +49,7 @@ CommandRunner registerRenderCommand(CLI::App& app) {
   cmd->add_flag("--no-legend", options->no_legend, "Leave out the legend");
   return [options](Terminal& terminal) {
     refuseToOverwrite(options->output, {options->map_path, options->route_path});
+    geo::checkPictureName(options->output, "-o");
     const grid::TaskMap map = loadTaskMap(options->map_path);
     geo::RenderOptions render_options;
     render_options.max_cell_px = options->max_cell_px;
@@ -69,7 +71,7 @@ CommandRunner registerRenderCommand(CLI::App& app) {
       geo::checkRouteMatchesMap(map, route, options->route_path, options->map_path);
       picture = geo::renderRoute(map, route, render_options);
     }
-    geo::writePng(options->output, picture);
+    geo::writePicture(options->output, picture);
     terminal.out << options->output << ": " << picture.width << " x " << picture.height
                  << " px picture written\n";
     return kExitOk;

@@ -419,7 +419,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       }
       geo::RenderOptions render;
       render.title = "hcpp run: " + route.planner;
-      geo::writePng(exports[2], geo::renderRoute(map, route, render));
+      geo::writePicture(exports[2], geo::renderRoute(map, route, render));
       book.done("export", export_signature);
     }
     for (const std::string& w : warnings) err << "hcpp run: warning: " << w << "\n";

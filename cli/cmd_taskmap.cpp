@@ -22,7 +22,8 @@ CommandRunner registerTaskMapCommand(CLI::App& app) {
                   "CCC raster, any format GDAL reads (optional with --index and --bN FILE)");
   cmd->add_option("-o,--output", out->tif, "Task-map GeoTIFF to write (.tif)")->required();
   addTaskMapOptions(*cmd, *o);
-  cmd->add_option("--preview", out->preview, "Also write a PNG picture of the task map");
+  cmd->add_option("--preview", out->preview,
+                  "Also write a picture of the task map (.png, or .jpg for JPEG)");
   cmd->add_flag(
       "--no-qml", [out](std::int64_t n) { out->qml = n == 0; },
       "Do not write the QGIS style (.qml) beside the GeoTIFF");

@@ -22,6 +22,7 @@
 #include "cli/interrupt.h"
 #include "cli/task_map_loader.h"
 #include "cli/version.h"
+#include "geo/render.h"
 #include "geo/taskmap_builder.h"
 #include "geo/taskmap_preview.h"
 #include "grid/atomic_file.h"
@@ -274,6 +275,7 @@ grid::TaskMap runTaskMapStage(const TaskMapCliOptions& o, const TaskMapOutputs& 
       }
     }
     checkOutputPath(out.preview, "--preview");
+    geo::checkPictureName(out.preview, "--preview");
   }
 
   // GDAL-style progress ("0...10...20...") only where someone watches it, so scripted runs

@@ -1,6 +1,5 @@
 #include "geo/plot.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -8,7 +7,7 @@
 #include <cstdio>
 #include <limits>
 
-#include "grid/atomic_file.h"
+#include "geo/picture_file.h"
 #include "grid/errors.h"
 
 namespace hcpp::geo {
@@ -72,9 +71,7 @@ void writeLinePlot(const std::string& path, const std::string& title, const std:
     cv::putText(image, line.name, {width - right - 150, ly}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 black, 1, cv::LINE_AA);
   }
-  std::vector<uchar> png;
-  if (!cv::imencode(".png", image, png)) throw InputError(path + ": cannot encode the plot");
-  grid::writeTextAtomically(path, std::string(png.begin(), png.end()));
+  writeImageFile(path, image);
 }
 
 }  // namespace hcpp::geo

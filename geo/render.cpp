@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "geo/export_legs.h"
+#include "geo/picture_file.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 
@@ -374,19 +375,13 @@ Picture renderRoute(const grid::TaskMap& map, const grid::Route& route,
   return render(map, &route, options);
 }
 
-void writePng(const std::string& path, const Picture& picture) {
+void writePicture(const std::string& path, const Picture& picture) {
   if (picture.width <= 0 || picture.height <= 0 ||
       picture.bgr.size() != static_cast<std::size_t>(picture.width) * picture.height * 3) {
     throw InputError(path + ": nothing to write (empty picture)");
   }
-  const cv::Mat image(picture.height, picture.width, CV_8UC3,
-                      const_cast<unsigned char*>(picture.bgr.data()));
-  std::vector<unsigned char> png;
-  // Maximum zlib compression: the pictures are flat colours and go into docs and reports.
-  if (!cv::imencode(".png", image, png, {cv::IMWRITE_PNG_COMPRESSION, 9})) {
-    throw InputError(path + ": OpenCV could not encode the PNG");
-  }
-  grid::writeTextAtomically(path, std::string(png.begin(), png.end()));
+  writeImageFile(path, cv::Mat(picture.height, picture.width, CV_8UC3,
+                               const_cast<unsigned char*>(picture.bgr.data())));
 }
 
 }  // namespace hcpp::geo

@@ -57,7 +57,13 @@ Picture renderTaskMap(const grid::TaskMap& map, const RenderOptions& options = {
 Picture renderRoute(const grid::TaskMap& map, const grid::Route& route,
                     const RenderOptions& options = {});
 
-// Writes a picture as PNG through grid::writeAtomically; throws InputError on failure.
-void writePng(const std::string& path, const Picture& picture);
+// Throws InputError (naming `option` when given) unless writePicture can write a file of that
+// name: .png, .jpg, .jpeg, or no extension. Lets a command refuse the name before any work.
+void checkPictureName(const std::string& path, const std::string& option = "");
+
+// Writes a picture through grid::writeTextAtomically, as JPEG when the name ends in .jpg or
+// .jpeg and as PNG otherwise; throws InputError for any other extension (.tif, .svg, ...) or on
+// failure.
+void writePicture(const std::string& path, const Picture& picture);
 
 }  // namespace hcpp::geo

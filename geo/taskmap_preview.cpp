@@ -1,13 +1,11 @@
 #include "geo/taskmap_preview.h"
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <fstream>
 
-#include "grid/atomic_file.h"
-#include "grid/errors.h"
+#include "geo/picture_file.h"
 #include "grid/taskmap_geotiff.h"
 
 namespace hcpp::geo {
@@ -18,9 +16,7 @@ cv::Scalar bgr(std::uint32_t rgb) {
   return cv::Scalar(rgb & 0xff, (rgb >> 8) & 0xff, (rgb >> 16) & 0xff);
 }
 
-}  // namespace
-
-std::string taskMapPreviewPng(const grid::TaskMap& map, int max_px) {
+cv::Mat taskMapPreviewImage(const grid::TaskMap& map, int max_px) {
   // Whole pixels per cell keep cells square; very large maps drop to one pixel per cell.
   const int cell_px = std::max(1, std::min(40, max_px / std::max(map.rows(), map.cols())));
   cv::Mat image(map.rows() * cell_px, map.cols() * cell_px, CV_8UC3);
@@ -42,13 +38,13 @@ std::string taskMapPreviewPng(const grid::TaskMap& map, int max_px) {
     cv::drawMarker(image, centre(s), bgr(grid::taskMapColour(grid::kTiffStation, 1)),
                    cv::MARKER_STAR, marker, std::max(1, marker / 5));
   }
-  std::vector<unsigned char> png;
-  if (!cv::imencode(".png", image, png)) throw InputError("preview: PNG encoding failed");
-  return std::string(png.begin(), png.end());
+  return image;
 }
 
+}  // namespace
+
 void writeTaskMapPreview(const std::string& path, const grid::TaskMap& map, int max_px) {
-  grid::writeTextAtomically(path, taskMapPreviewPng(map, max_px));
+  writeImageFile(path, taskMapPreviewImage(map, max_px));
 }
 
 }  // namespace hcpp::geo

@@ -8,10 +8,8 @@
 
 namespace hcpp::geo {
 
-// Encodes the preview as PNG bytes; cells are drawn square, the longest side at most max_px.
-std::string taskMapPreviewPng(const grid::TaskMap& map, int max_px = 1200);
-
-// Writes it atomically (grid::writeAtomically). Throws InputError.
+// Writes the preview atomically, as PNG (or JPEG for a .jpg name, see geo::checkPictureName);
+// cells are drawn square, the longest side at most max_px. Throws InputError.
 void writeTaskMapPreview(const std::string& path, const grid::TaskMap& map, int max_px = 1200);
 
 }  // namespace hcpp::geo

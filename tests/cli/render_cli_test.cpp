@@ -28,6 +28,10 @@ bool isPng(const std::string& path) {
   return readAll(path).rfind("\x89PNG\r\n\x1a\n", 0) == 0;
 }
 
+bool isJpeg(const std::string& path) {
+  return readAll(path).rfind("\xff\xd8\xff", 0) == 0;
+}
+
 int lineCount(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
@@ -41,6 +45,24 @@ TEST_F(RenderCli, DrawsTheMapAloneAndWithARoute) {
   ASSERT_EQ(with_route.exit_code, 0) << with_route.err;
   EXPECT_TRUE(isPng(path("route.png")));
   EXPECT_NE(readAll(path("map.png")), readAll(path("route.png")));
+}
+
+// The name says the format: a .jpg is a JPEG, an upper-case .PNG a PNG, and a name that says a
+// format render does not write is refused before the map is read (a missing map is not reported).
+TEST_F(RenderCli, WritesTheFormatTheNameSaysAndRefusesOthers) {
+  CommandResult jpeg = runHcppBinary("render " + map_path_ + " -o " + path("map.jpg"));
+  ASSERT_EQ(jpeg.exit_code, 0) << jpeg.err;
+  EXPECT_TRUE(isJpeg(path("map.jpg")));
+  CommandResult upper = runHcppBinary("render " + map_path_ + " -o " + path("map.PNG"));
+  ASSERT_EQ(upper.exit_code, 0) << upper.err;
+  EXPECT_TRUE(isPng(path("map.PNG")));
+  CommandResult tif = runHcppBinary("render " + path("none.map") + " -o " + path("map.tif"));
+  EXPECT_EQ(tif.exit_code, 2);
+  EXPECT_EQ(lineCount(tif.err), 1) << tif.err;
+  EXPECT_NE(tif.err.find("-o " + path("map.tif") + ": cannot write a picture as '.tif'"),
+            std::string::npos)
+      << tif.err;
+  EXPECT_FALSE(fs::exists(path("map.tif")));
 }
 
 TEST_F(RenderCli, RouteOfAnotherMapIsRefused) {

@@ -203,6 +203,10 @@ TEST_F(TaskmapCli, UnwritableOutputOrOutputEqualToAnInput) {
       path("ccc.tif") + " -o " + path("out.tif") + " --preview " + path("gone/preview.png"),
       "--preview");
   expectRefused(path("ccc.tif") + " -o " + path("out.map"), "give a .tif path");
+  // A picture name in a format the preview does not write is refused before the map is built.
+  expectRefused(path("ccc.tif") + " -o " + path("out.tif") + " --preview " + path("map.svg"),
+                "--preview " + path("map.svg") + ": cannot write a picture as '.svg'");
+  EXPECT_FALSE(fs::exists(path("out.tif")));
   // Two outputs on one path, however spelled: the picture would replace the map or its style.
   expectRefused(path("ccc.tif") + " -o " + path("z.tif") + " --preview " + path("z.tif"),
                 ": is also the task map's output");

@@ -127,14 +127,34 @@ TEST(Render, IsDeterministicAndWritesAReadablePng) {
   const Picture first = renderRoute(map, route, {});
   EXPECT_EQ(first.bgr, renderRoute(map, route, {}).bgr);
   const auto path = testing::scratchFile("hcpp_render_test.png");
-  writePng(path.string(), first);
+  writePicture(path.string(), first);
   const cv::Mat read = cv::imread(path.string(), cv::IMREAD_COLOR);
   std::filesystem::remove(path);
   ASSERT_FALSE(read.empty());
   EXPECT_EQ(read.cols, first.width);
   EXPECT_EQ(read.rows, first.height);
   EXPECT_EQ(std::vector<unsigned char>(read.data, read.data + read.total() * 3), first.bgr);
-  EXPECT_THROW(writePng("/nonexistent-folder/fig.png", first), InputError);
+  EXPECT_THROW(writePicture("/nonexistent-folder/fig.png", first), InputError);
+}
+
+TEST(Render, WritesJpegForAJpgNameAndRefusesAnUnknownExtension) {
+  const grid::TaskMap map = fieldMap();
+  const Picture picture = renderTaskMap(map, {});
+  const auto jpeg_path = testing::scratchFile("hcpp_render_test.JPEG");
+  writePicture(jpeg_path.string(), picture);
+  const cv::Mat read = cv::imread(jpeg_path.string(), cv::IMREAD_COLOR);
+  std::filesystem::remove(jpeg_path);
+  ASSERT_FALSE(read.empty());
+  EXPECT_EQ(read.cols, picture.width);
+  // Lossy, but close: the mean absolute error of a quality-95 JPEG of flat colours is small.
+  const cv::Mat original(picture.height, picture.width, CV_8UC3,
+                         const_cast<unsigned char*>(picture.bgr.data()));
+  EXPECT_LT(cv::norm(read, original, cv::NORM_L1) / static_cast<double>(original.total() * 3), 4.0);
+  const auto tif_path = testing::scratchFile("hcpp_render_test.tif");
+  EXPECT_THROW(writePicture(tif_path.string(), picture), InputError);
+  EXPECT_FALSE(std::filesystem::exists(tif_path));
+  EXPECT_THROW(checkPictureName("fig.svg", "-o"), InputError);
+  EXPECT_NO_THROW(checkPictureName("fig", "-o"));
 }
 
 TEST(Render, RefusesARouteThatLeavesTheMap) {
