@@ -160,6 +160,11 @@ int runHcpp(int argc, const char* const* argv, Terminal& terminal) {
     } catch (const CLI::ParseError& e) {
       terminal.err << "hcpp " << command->get_name() << ": " << oneLine(e.what()) << "\n";
       return kExitUsage;
+    } catch (const InputProblems& e) {
+      for (const std::string& problem : e.problems()) {
+        terminal.err << "hcpp " << command->get_name() << ": " << oneLine(problem) << "\n";
+      }
+      return kExitIo;
     } catch (const InputError& e) {
       terminal.err << "hcpp " << command->get_name() << ": " << oneLine(e.what()) << "\n";
       // Work cancelled by the signal ends in an error of its own ("cancelled by the user").

@@ -3,13 +3,29 @@
 // maps exceptions to exit codes. Each subcommand lives in its own cmd_*.cpp.
 #include <functional>
 #include <iosfwd>
+#include <string>
+#include <utility>
 #include <vector>
+
+#include "grid/errors.h"
 
 namespace CLI {
 class App;
 }
 
 namespace hcpp::cli {
+
+// Thrown by a command that found several independent problems in one input (`config check`):
+// each is printed as its own error line, and the exit code is that of an InputError.
+class InputProblems : public InputError {
+ public:
+  explicit InputProblems(std::vector<std::string> problems)
+      : InputError(problems.empty() ? "" : problems.front()), problems_(std::move(problems)) {}
+  const std::vector<std::string>& problems() const { return problems_; }
+
+ private:
+  std::vector<std::string> problems_;
+};
 
 // Where a command prints. Tests pass string streams; main passes std::cout / std::cerr.
 struct Terminal {

@@ -1,9 +1,13 @@
 // `hcpp config dump`: every setting with its default and a one-line description, in the JSON
-// format `--config` reads. `hcpp config check FILE` reads a config file and names bad keys.
+// format `--config` reads. `hcpp config check FILE` reads a config file and lists every
+// problem it has, one per line.
 #include <CLI/CLI.hpp>
 
 #include <memory>
 #include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
@@ -36,24 +40,26 @@ CommandRunner registerConfigCommand(CLI::App& app) {
     if (dump->parsed()) {
       terminal.out << registry.dump().dump(2) << "\n";
     } else if (check->parsed()) {
-      registry.applyFile(options->check_file);
+      std::vector<std::string> problems = registry.applyFileListingProblems(options->check_file);
       // What `plan` and `run` would refuse about the settings alone: at the file's cell size,
-      // or the default one (the swath).
+      // or the default one (the swath). Checked on the file's valid settings, so one run lists
+      // every problem.
       const bool cell_given = settings.taskmap.cell_size > 0;
       const double cell_size =
           cell_given ? settings.taskmap.cell_size : settings.planner.uav.swath_m;
       try {
         const planner::EnergyModel model(settings.planner.energy, settings.planner.uav, cell_size);
       } catch (const InputError& e) {
-        throw InputError(options->check_file + ": " + e.what() +
-                         (cell_given ? "" : " (at the default cell size, uav.swath_m)"));
+        problems.push_back(options->check_file + ": " + e.what() +
+                           (cell_given ? "" : " (at the default cell size, uav.swath_m)"));
       }
       const std::string swath =
           planner::swathMismatchWarning(settings.planner.energy, settings.planner.uav, cell_size);
       if (!swath.empty()) {
-        throw InputError(options->check_file + ": taskmap.cell_size: " + swath +
-                         "; hcpp run refuses it, as its missions would not spray what it plans");
+        problems.push_back(options->check_file + ": taskmap.cell_size: " + swath +
+                           "; hcpp run refuses it, as its missions would not spray what it plans");
       }
+      if (!problems.empty()) throw InputProblems(std::move(problems));
       terminal.out << options->check_file << ": ok, " << registry.keys().size()
                    << " settings known\n";
     }

@@ -143,40 +143,68 @@ void SettingsRegistry::addChoice(const std::string& key, std::string* value,
        }});
 }
 
+std::string SettingsRegistry::problemWith(const std::string& key, const nlohmann::json& value,
+                                          const std::string& source) const {
+  const Entry* entry = find(key);
+  if (!entry) {
+    // A section given a value ({"uav": 5}) is a known prefix, not an unknown setting.
+    const std::string prefix = key + ".";
+    for (const std::string& known : keys()) {
+      if (known.rfind(prefix, 0) == 0) {
+        return source + ": '" + key + "' is a section of settings, so it takes an " +
+               "object (e.g. {\"" + known.substr(prefix.size()) + "\": ...}), not " + value.dump();
+      }
+    }
+    return source + ": unknown setting '" + key + "'; `hcpp config dump` lists the known ones";
+  }
+  const std::string error = entry->set(value, false);
+  return error.empty() ? "" : source + ": setting '" + key + "' " + error;
+}
+
+namespace {
+
+// The first problem, and how many more a file has: commands stop at one line, `hcpp config
+// check` lists them all.
+[[noreturn]] void throwFirstOf(const std::vector<std::string>& problems) {
+  std::string message = problems.front();
+  if (problems.size() > 1) {
+    message += " (and " + std::to_string(problems.size() - 1) + " more; `hcpp config check` " +
+               "lists every problem)";
+  }
+  throw InputError(message);
+}
+
+}  // namespace
+
 void SettingsRegistry::applyJson(const nlohmann::json& json, const std::string& source) {
   if (!json.is_object()) throw InputError(source + ": settings must be a JSON object");
   std::vector<std::pair<std::string, nlohmann::json>> pairs;
   flatten(json, "", pairs);
   // Check everything first so a bad file changes nothing.
+  std::vector<std::string> problems;
   for (const auto& [key, value] : pairs) {
-    const Entry* entry = find(key);
-    if (!entry) {
-      // A section given a value ({"uav": 5}) is a known prefix, not an unknown setting.
-      const std::string prefix = key + ".";
-      for (const std::string& known : keys()) {
-        if (known.rfind(prefix, 0) == 0) {
-          throw InputError(source + ": '" + key + "' is a section of settings, so it takes an " +
-                           "object (e.g. {\"" + known.substr(prefix.size()) + "\": ...}), not " +
-                           value.dump());
-        }
-      }
-      throw InputError(source + ": unknown setting '" + key +
-                       "'; `hcpp config dump` lists the known ones");
-    }
-    const std::string error = entry->set(value, false);
-    if (!error.empty()) throw InputError(source + ": setting '" + key + "' " + error);
+    std::string problem = problemWith(key, value, source);
+    if (!problem.empty()) problems.push_back(std::move(problem));
   }
+  if (!problems.empty()) throwFirstOf(problems);
   for (const auto& [key, value] : pairs) find(key)->set(value, true);
 }
 
-void SettingsRegistry::applyFile(const std::string& path) {
-  const std::string text = readTextFile(path);
+namespace {
+
+struct ParsedSettingsFile {
   nlohmann::json json;
+  std::vector<std::string> duplicate_keys;  // dotted, each once, in file order
+};
+
+ParsedSettingsFile parseSettingsFile(const std::string& path) {
+  const std::string text = readTextFile(path);
+  ParsedSettingsFile parsed_file;
   // JSON readers keep the last of two equal keys, so a section written twice would silently lose
   // the first one's settings: found while parsing, per object, and refused.
   std::vector<std::set<std::string>> keys_per_object;
   std::vector<std::string> key_path;  // the key that opened each open object
-  std::string last_key, duplicate;
+  std::string last_key;
   const auto on_event = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
     using Event = nlohmann::json::parse_event_t;
     if (event == Event::object_start) {
@@ -187,11 +215,16 @@ void SettingsRegistry::applyFile(const std::string& path) {
       if (!key_path.empty()) key_path.pop_back();
     } else if (event == Event::key && !keys_per_object.empty()) {
       last_key = parsed.get<std::string>();
-      if (!keys_per_object.back().insert(last_key).second && duplicate.empty()) {
+      if (!keys_per_object.back().insert(last_key).second) {
+        std::string duplicate;
         for (const std::string& part : key_path) {
           if (!part.empty()) duplicate += part + ".";
         }
         duplicate += last_key;
+        std::vector<std::string>& found = parsed_file.duplicate_keys;
+        if (std::find(found.begin(), found.end(), duplicate) == found.end()) {
+          found.push_back(duplicate);
+        }
       }
     } else if (event == Event::array_start) {
       last_key.clear();
@@ -199,15 +232,54 @@ void SettingsRegistry::applyFile(const std::string& path) {
     return true;
   };
   try {
-    json = nlohmann::json::parse(text, on_event);
+    parsed_file.json = nlohmann::json::parse(text, on_event);
   } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e999
     throw InputError(path + ": not valid JSON: " + e.what());
   }
-  if (!duplicate.empty()) {
-    throw InputError(path + ": '" + duplicate +
-                     "' appears twice in one object; merge them (only the last would count)");
+  return parsed_file;
+}
+
+std::string duplicateKeyProblem(const std::string& path, const std::string& key) {
+  return path + ": '" + key +
+         "' appears twice in one object; merge them (only the last would count)";
+}
+
+}  // namespace
+
+std::vector<std::string> SettingsRegistry::applyFileListingProblems(const std::string& path) {
+  return applyFileSettings(path, /*apply_valid=*/true);
+}
+
+void SettingsRegistry::applyFile(const std::string& path) {
+  // Every problem is found before anything is applied, so a bad file changes nothing.
+  const std::vector<std::string> problems = applyFileSettings(path, /*apply_valid=*/false);
+  if (!problems.empty()) throwFirstOf(problems);
+  applyFileSettings(path, /*apply_valid=*/true);
+}
+
+std::vector<std::string> SettingsRegistry::applyFileSettings(const std::string& path,
+                                                             bool apply_valid) {
+  const ParsedSettingsFile parsed = parseSettingsFile(path);
+  std::vector<std::string> problems;
+  for (const std::string& key : parsed.duplicate_keys) {
+    problems.push_back(duplicateKeyProblem(path, key));
   }
-  applyJson(json, path);
+  if (!parsed.json.is_object()) {
+    problems.push_back(path + ": settings must be a JSON object");
+    return problems;
+  }
+  std::vector<std::pair<std::string, nlohmann::json>> pairs;
+  flatten(parsed.json, "", pairs);
+  std::vector<bool> valid;
+  for (const auto& [key, value] : pairs) {
+    std::string problem = problemWith(key, value, path);
+    valid.push_back(problem.empty());
+    if (!problem.empty()) problems.push_back(std::move(problem));
+  }
+  for (std::size_t i = 0; apply_valid && i < pairs.size(); ++i) {
+    if (valid[i]) find(pairs[i].first)->set(pairs[i].second, true);
+  }
+  return problems;
 }
 
 void SettingsRegistry::applyOverride(const std::string& assignment, const std::string& option) {

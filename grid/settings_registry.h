@@ -29,8 +29,13 @@ class SettingsRegistry {
 
   // Applies a nested JSON object ({"reward": {"cover": 12}}). Throws InputError prefixed with
   // `source` naming the first unknown key or bad value; on error nothing is changed.
+  // When there is more than one problem, the message says how many more.
   void applyJson(const nlohmann::json& json, const std::string& source);
   void applyFile(const std::string& path);
+  // For `hcpp config check`: every problem of the file, one line each (a duplicated key, an
+  // unknown key, a bad value), with the valid settings applied so that checks of the values
+  // together can follow. Throws InputError only when the file cannot be read or parsed.
+  std::vector<std::string> applyFileListingProblems(const std::string& path);
   // "reward.cover=12"; throws InputError naming `option` (e.g. "--set").
   void applyOverride(const std::string& assignment, const std::string& option);
 
@@ -53,6 +58,12 @@ class SettingsRegistry {
     std::function<std::string(const nlohmann::json&, bool commit)> set;
   };
   const Entry* find(const std::string& key) const;
+  // "" when `value` is acceptable for `key`, else the one-line message prefixed with `source`.
+  std::string problemWith(const std::string& key, const nlohmann::json& value,
+                          const std::string& source) const;
+  // Reads and checks a settings file; applies its valid settings when asked; returns every
+  // problem.
+  std::vector<std::string> applyFileSettings(const std::string& path, bool apply_valid);
   void add(Entry entry);
   std::vector<Entry> entries_;
 };

@@ -323,6 +323,29 @@ TEST_F(PlanCli, ConfigDumpReadsBackAndCheckNamesBadKeys) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("uav.tank_l"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("tank.json"), std::string::npos) << r.err;
+
+  // Every problem of a file in one check, one line each, the value checks on the valid settings
+  // included; a command that reads the file names the first and says how many more there are.
+  const std::string three = write(
+      "three.json",
+      R"({"env": {"t_max": -1, "t_maxx": 5}, "uav": {"tank_l": 0.1}, "uav": {"tank_l": 0.1}})");
+  r = runHcppBinary("config check " + three);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 4) << r.err;
+  for (const char* part : {"'uav' appears twice", "setting 'env.t_max' is -1",
+                           "unknown setting 'env.t_maxx'", "uav.tank_l"}) {
+    EXPECT_NE(r.err.find(part), std::string::npos) << part << "\n" << r.err;
+  }
+  r = runHcppBinary("plan " + write("p.map", "S.1\n...\n") + " --config " + three + " -o " +
+                    path("p.json"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(
+      r.err.find(three + ": 'uav' appears twice in one object; merge them (only the last "
+                         "would count) (and 2 more; `hcpp config check` lists every problem)"),
+      std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("p.json")));
 }
 
 }  // namespace
