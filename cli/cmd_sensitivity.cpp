@@ -110,6 +110,12 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
                                    "training.steps is varied, and --steps would fix it for every "
                                    "variant; leave --steps out (or set training.steps)");
       }
+      if (param.rfind("uav.", 0) == 0 && base.planner.energy.units == "cells") {
+        throw CLI::ValidationError(
+            "--param", param + " is a setting of the physical UAV, which the paper's units " +
+                           "(energy.units=cells, --preset paper) do not use; vary energy.* " +
+                           "instead, or leave out --preset paper");
+      }
       if (param.rfind("export.", 0) == 0) {
         throw CLI::ValidationError("--param", param +
                                                   " only shapes exported files, not the "

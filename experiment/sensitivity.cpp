@@ -53,9 +53,16 @@ std::string sensitivityTableRow(const SensitivityVariant& variant, const grid::R
   } else {
     md << std::setprecision(6) << variant.value;
   }
-  md << " | " << (route.status == grid::RouteStatus::Complete ? "yes" : "no") << " | " << m.covered
-     << "/" << m.task_cells << " | " << std::fixed << std::setprecision(4) << m.coverage_efficiency
-     << " | " << std::setprecision(2) << 100 * m.redundancy_rate << " % | " << m.path_length
+  const bool complete = route.status == grid::RouteStatus::Complete;
+  md << " | " << (complete ? "yes" : "no") << " | " << m.covered << "/" << m.task_cells << " | "
+     << std::fixed << std::setprecision(4);
+  // covered / steps of a route that stopped early would read as better than a complete one's.
+  if (complete) {
+    md << m.coverage_efficiency;
+  } else {
+    md << "n/a (incomplete)";
+  }
+  md << " | " << std::setprecision(2) << 100 * m.redundancy_rate << " % | " << m.path_length
      << " |\n";
   return md.str();
 }

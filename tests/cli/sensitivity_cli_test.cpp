@@ -114,7 +114,9 @@ TEST_F(SensitivityCli, BadArguments) {
        {std::pair<std::string, std::string>{" --param training.steps --steps 100",
                                             "training.steps is varied, and --steps would fix it"},
         {" --param reward.cover,reward.cover", "reward.cover is given twice"},
-        {" --param export.altitude_m", "export.altitude_m only shapes exported files"}}) {
+        {" --param export.altitude_m", "export.altitude_m only shapes exported files"},
+        {" --preset paper --param uav.battery_wh",
+         "uav.battery_wh is a setting of the physical UAV, which the paper's units"}}) {
     const CommandResult r = runHcppBinary("sensitivity " + map + args + " -o " + path("s"));
     EXPECT_EQ(r.exit_code, 1) << args << ": " << r.err;
     EXPECT_NE(r.err.find(message), std::string::npos) << r.err;

@@ -210,7 +210,7 @@ TEST(Sensitivity, TableHeadAndRows) {
   route.status = grid::RouteStatus::Incomplete;
   route.metrics.covered = 30;
   EXPECT_EQ(sensitivityTableRow({"reward.cover +30 %", "reward.cover", 13.0000001, "x"}, route),
-            "| reward.cover +30 % | 13 | no | 30/31 | 0.6596 | 3.23 % | 47 |\n");
+            "| reward.cover +30 % | 13 | no | 30/31 | n/a (incomplete) | 3.23 % | 47 |\n");
 }
 
 }  // namespace
