@@ -44,13 +44,14 @@ fs::path resolvedTarget(const std::string& path) {
 
 }  // namespace
 
-int removeAbandonedTemporaryFiles(const std::string& folder) {
+int removeAbandonedTemporaryFiles(const std::string& folder, const std::string& target_name) {
   int removed = 0;
   std::error_code ec;
+  const std::string prefix = target_name.empty() ? "." : "." + target_name + ".tmp-";
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     const std::string name = entry.path().filename().string();
     const std::size_t tag = name.rfind(".tmp-");
-    if (name.empty() || name[0] != '.' || tag == std::string::npos) continue;
+    if (name.rfind(prefix, 0) != 0 || tag == std::string::npos) continue;
     // .NAME.tmp-PID-N, maybe with the target's extension after N.
     std::size_t digits = tag + 5, end = digits;
     while (end < name.size() && std::isdigit(static_cast<unsigned char>(name[end]))) ++end;
@@ -88,6 +89,9 @@ void writeAtomically(const std::string& path,
     throw InputError(path + ": output folder '" + folder.string() +
                      "' is not writable; choose another path");
   }
+  // A write of this file that a second Ctrl-C or SIGKILL cut off left its temporary file here;
+  // the next write of the same file is where a user would otherwise find it lying about.
+  removeAbandonedTemporaryFiles(folder.string(), target.filename().string());
   const std::string temp = temporaryPathFor(target.string());
   try {
     write(temp);

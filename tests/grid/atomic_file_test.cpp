@@ -62,7 +62,7 @@ TEST_F(AtomicFile, TemporaryFilesOfADeadProcessAreRemoved) {
   const std::string dead_ext = ".route.geojson.tmp-" + std::to_string(child) + "-2.geojson";
   const std::string live = ".route.json.tmp-" + std::to_string(getpid()) + "-7";
   for (const std::string name :
-       {dead, dead_ext, live, std::string(".hidden.tmp-x"), std::string("route.json")}) {
+       {std::string("route.json"), dead, dead_ext, live, std::string(".hidden.tmp-x")}) {
     writeTextAtomically((dir_ / name).string(), "x");
   }
   EXPECT_EQ(removeAbandonedTemporaryFiles(dir_.string()), 2);
@@ -70,6 +70,23 @@ TEST_F(AtomicFile, TemporaryFilesOfADeadProcessAreRemoved) {
   EXPECT_FALSE(fs::exists(dir_ / dead_ext));
   for (const char* kept : {".hidden.tmp-x", "route.json"}) EXPECT_TRUE(fs::exists(dir_ / kept));
   EXPECT_TRUE(fs::exists(dir_ / live));
+}
+
+// The next write of the same file clears what a killed write of it left, and only that.
+TEST_F(AtomicFile, AWriteRemovesTheAbandonedTemporaryFilesOfItsOwnTarget) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) _exit(0);
+  ASSERT_EQ(waitpid(child, nullptr, 0), child);
+  const std::string own = ".m.plan.tmp-" + std::to_string(child) + "-3";
+  const std::string other = ".m_2.plan.tmp-" + std::to_string(child) + "-4";
+  for (const std::string& name : {own, other}) {
+    std::ofstream((dir_ / name).string()) << "half";
+  }
+  writeTextAtomically((dir_ / "m.plan").string(), "whole");
+  EXPECT_FALSE(fs::exists(dir_ / own));
+  EXPECT_TRUE(fs::exists(dir_ / other));
+  EXPECT_EQ(readTextFile((dir_ / "m.plan").string()), "whole");
 }
 
 TEST_F(AtomicFile, MissingFolderIsAnInputError) {
