@@ -21,6 +21,13 @@ class RunCli : public TempDirTest {
            "field_boundary.geojson --obstacles " + data + "obstacles.geojson --stations " + data +
            "stations.geojson";
   }
+  // The sample raster cut to the parcel at the default cell size (the swath), planned by tsp;
+  // `options` go between the raster and the boundary.
+  std::string parcelJob(const std::string& options = "") const {
+    const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
+    return "run " + data + "changchun_ccc.tif " + (options.empty() ? "" : options + " ") +
+           "--aoi " + data + "parcel_boundary.geojson --algo tsp";
+  }
 };
 
 TEST_F(RunCli, WholeJobThenEveryStageSkippedOnARerun) {
@@ -148,9 +155,7 @@ TEST_F(RunCli, FieldBoundaryOnlyGivesOneMissionPerSortieAndAnOperatorsSummary) {
 // A battery-limited parcel (a 400 Wh battery): with full tanks summary.md notes that the battery
 // ends the sorties; with uav.auto_load it tells the operator the load the search chose.
 TEST_F(RunCli, SummaryTellsTheOperatorWhatToLoad) {
-  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
-  const std::string job = "run " + data + "changchun_ccc.tif --aoi " + data +
-                          "parcel_boundary.geojson --algo tsp --set uav.battery_wh=400";
+  const std::string job = parcelJob() + " --set uav.battery_wh=400";
   const CommandResult full = runHcppBinary(job + " -o " + path("full"));
   ASSERT_EQ(full.exit_code, 0) << full.err;
   EXPECT_NE(readAll(path("full") + "/summary.md").find("Note: half of the "), std::string::npos);
@@ -174,9 +179,7 @@ TEST_F(RunCli, SummaryTellsTheOperatorWhatToLoad) {
 // `hcpp run` writes missions, so a cell size off the swath is refused before any work, with
 // what to change; at the swath (uav.swath_m set to the cells) it runs.
 TEST_F(RunCli, ACellSizeOffTheSwathIsRefusedBeforeAnyWork) {
-  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
-  const std::string job = "run " + data + "changchun_ccc.tif --cell-size 4 --aoi " + data +
-                          "parcel_boundary.geojson --algo tsp -o " + path("job");
+  const std::string job = parcelJob("--cell-size 4") + " -o " + path("job");
   const CommandResult r = runHcppBinary(job);
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("cells of 4 m are narrower than the 11 m swath"), std::string::npos)
@@ -189,9 +192,7 @@ TEST_F(RunCli, ACellSizeOffTheSwathIsRefusedBeforeAnyWork) {
 // route before it exports: if the export then fails (here a folder where a mission goes), no
 // mission or summary of the other flight is left beside the new route.
 TEST_F(RunCli, ANewRouteTakesTheEarlierRunsMissionsAwayBeforeItsOwnAreWritten) {
-  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
-  const std::string job = "run " + data + "changchun_ccc.tif --aoi " + data +
-                          "parcel_boundary.geojson --algo tsp -o " + path("job");
+  const std::string job = parcelJob() + " -o " + path("job");
   const CommandResult first = runHcppBinary(job);
   ASSERT_EQ(first.exit_code, 0) << first.err;
   ASSERT_TRUE(std::filesystem::exists(path("job") + "/route.sortie-01.plan"));
@@ -249,11 +250,9 @@ double sprayedOutsideM(const std::string& route_geojson, const std::string& boun
 // Border cells count when their centre is in the field, so their outer halves stick out of it:
 // the sprayer closes there. No GDAL, PROJ or GEOS chatter on the way either.
 TEST_F(RunCli, NothingIsSprayedOutsideTheFieldBoundary) {
-  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
   const std::string out = path("out");
-  const std::string aoi = data + "parcel_boundary.geojson";
-  const CommandResult r =
-      runHcppBinary("run " + data + "changchun_ccc.tif --aoi " + aoi + " --algo tsp -o " + out);
+  const std::string aoi = std::string(HCPP_SOURCE_DIR) + "/sample_data/parcel_boundary.geojson";
+  const CommandResult r = runHcppBinary(parcelJob() + " -o " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_LT(sprayedOutsideM(out + "/route.geojson", aoi), 0.01);
   for (const char* noise : {"ERROR ", "Warning ", "GEOS"}) {
