@@ -500,8 +500,13 @@ CommandRunner registerRunCommand(CLI::App& app) {
          << std::setprecision(2) << map.hectares(counts.per_level[k - 1]) << " |\n";
     }
     md << "| non-task | " << counts.non_task << " | " << map.hectares(counts.non_task) << " |\n"
-       << "| obstacle | " << counts.obstacle << " | " << map.hectares(counts.obstacle) << " |\n\n"
-       << "## Route\n\n```\n";
+       << "| obstacle | " << counts.obstacle << " | " << map.hectares(counts.obstacle) << " |\n\n";
+    // What the task map's stage warned about (a bare field, noise classes, a far zone) stays
+    // with the route, for whoever reads the summary instead of the terminal.
+    if (const auto warning = map.metadata().find("warning"); warning != map.metadata().end()) {
+      md << "**Task map warning:** " << warning->second << ".\n\n";
+    }
+    md << "## Route\n\n```\n";
     printRouteMetrics(md, route);
     md << "```\n\n";
     if (route.planners.size() > 1) {

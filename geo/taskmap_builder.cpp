@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <map>
@@ -503,6 +504,58 @@ struct DataThresholds {
   std::string warning;  // empty unless the classes look like noise
 };
 
+// A cell whose value classifies: a finite value from enough valid pixels, inside the AOI when
+// `inside` is not empty.
+bool usableCell(const TaskMapOptions& options, const CellValues& cells,
+                const std::vector<std::uint8_t>& inside, std::size_t c) {
+  return std::isfinite(cells.value[c]) && cells.valid_percent[c] >= minValidPercent(options) &&
+         (inside.empty() || inside[c]);
+}
+
+// Quantile levels rank any field, a bare one too: where the index says there is hardly any green
+// canopy, the priorities would be noise over soil. The limits are the field medians below which
+// no crop in leaf falls: summer farmland (the BigEarthNet L2A patches in ../shared/realdata) has
+// median NDVI 0.72-0.87, NDRE 0.49-0.65, CIred-edge 1.9-3.7 and SL2P CCC terciles from 56
+// ug/cm^2 up, where a February L1C scene of the same data folder has NDVI 0.19, NDRE 0.20, CIred-
+// edge 0.49. CCC: bare soil's LAI below 0.3 times a leaf's 30-40 ug/cm^2 stays under about 12.
+// MTCI is left out, as over soil its ratio of small differences can take any value.
+std::string sparseCanopyWarning(const TaskMapOptions& options, const CellValues& cells,
+                                const std::vector<std::uint8_t>& inside) {
+  double limit = 0;
+  const char* crop_range = "";
+  switch (options.index) {
+    case ChlorophyllIndex::NDVI:
+      limit = 0.3, crop_range = "0.5-0.9";
+      break;
+    case ChlorophyllIndex::NDRE:
+      limit = 0.25, crop_range = "0.4-0.7";
+      break;
+    case ChlorophyllIndex::CIRedEdge:
+      limit = 0.65, crop_range = "1.5-4";
+      break;
+    case ChlorophyllIndex::CCC:
+      limit = 20, crop_range = "50-300 ug/cm^2";
+      break;
+    default:
+      return "";
+  }
+  std::vector<float> values;
+  for (std::size_t c = 0; c < cells.value.size(); ++c) {
+    if (usableCell(options, cells, inside, c)) values.push_back(cells.value[c]);
+  }
+  if (values.empty()) return "";
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  if (*middle >= limit) return "";
+  char median[32];
+  std::snprintf(median, sizeof median, options.index == ChlorophyllIndex::CCC ? "%.0f" : "%.2f",
+                static_cast<double>(*middle));
+  return std::string("the field's median ") + indexName(options.index) + " is " + median +
+         " (a crop in leaf gives " + crop_range +
+         "): little green canopy (bare soil, stubble, winter or haze), so the levels rank noise, " +
+         "not crop need; check the image date and the --aoi";
+}
+
 // Equal-count quantiles of the usable cells (enough valid pixels, inside the AOI when `inside`
 // is not empty). The cells cropped away later are all NaN or outside the AOI, so they would not
 // count here either.
@@ -510,11 +563,7 @@ DataThresholds quantileThresholds(const TaskMapOptions& options, const CellValue
                                   const std::vector<std::uint8_t>& inside, const TargetGrid& grid,
                                   const std::string& source_what) {
   const std::vector<float>& value = cells.value;
-  const double min_percent = minValidPercent(options);
-  auto usable = [&](std::size_t c) {
-    return std::isfinite(value[c]) && cells.valid_percent[c] >= min_percent &&
-           (inside.empty() || inside[c]);
-  };
+  auto usable = [&](std::size_t c) { return usableCell(options, cells, inside, c); };
   DataThresholds result;
   Thresholds& thresholds = result.thresholds;
   // No --floor means no floor: every valid cell is a task cell. The paper's CCC floor would
@@ -657,6 +706,7 @@ struct Levels {
   std::vector<std::uint8_t> code;  // per cell: its level, 0 for non-task
   Thresholds thresholds;
   std::string quantile_warning;  // empty unless the quantile classes look like noise
+  std::string canopy_warning;    // empty unless the index sees hardly any green canopy
   int merged_patches = 0;
 };
 
@@ -673,6 +723,7 @@ Levels classifyCells(const TaskMapOptions& options, CellValues cells, Thresholds
     thresholds = std::move(from_data.thresholds);
     levels.quantile_warning = std::move(from_data.warning);
   }
+  if (!cells.value.empty()) levels.canopy_warning = sparseCanopyWarning(options, cells, inside);
   if (cells.level_of.empty()) {
     cells.level_of = levelsOfValues(cells.value, thresholds, options.invert);
     cells.value = {};
@@ -1010,6 +1061,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
   Levels levels = classifyCells(options, std::move(cells), fixed_thresholds, area.aoi.get(), grid,
                                 places, rasters.front().what);
   if (!levels.quantile_warning.empty()) warnings.push_back(levels.quantile_warning);
+  if (!levels.canopy_warning.empty()) warnings.push_back(levels.canopy_warning);
   report(0.9, "obstacles");
 
   grid::TaskMap map = emptyTaskMap(grid, options.levels);

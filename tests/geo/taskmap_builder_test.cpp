@@ -674,6 +674,37 @@ TEST_F(TaskMapBuilder, IntegerReflectanceGivesTheSameIndexAsFractions) {
   }
 }
 
+// A field whose red-edge index is that of bare soil still gets its quantile levels, with a
+// warning that they rank noise; the same field in leaf gets none.
+TEST_F(TaskMapBuilder, ABareFieldIsClassifiedWithAWarning) {
+  const int n = 6;
+  RasterSpec spec;
+  spec.cols = n;
+  spec.rows = n;
+  writeRaster(path("b5.tif"), spec, std::vector<double>(n * n, 0.1));
+  for (const auto& [nir_base, bare] : {std::pair{0.12, true}, std::pair{0.3, false}}) {
+    std::vector<double> nir;
+    for (int i = 0; i < n * n; ++i) nir.push_back(nir_base + 0.001 * (i % 7));
+    writeRaster(path("b8a.tif"), spec, nir);
+    TaskMapOptions o;
+    o.crs = "EPSG:32651";
+    o.index = geo::ChlorophyllIndex::CIRedEdge;
+    o.b5 = {path("b5.tif"), 1};
+    o.b8a = {path("b8a.tif"), 1};
+    o.quantiles = true;
+    const grid::TaskMap map = geo::buildTaskMap(o);
+    EXPECT_EQ(map.taskCellCount(), n * n - 1);
+    const auto warning = map.metadata().find("warning");
+    const bool warned = warning != map.metadata().end() &&
+                        warning->second.find("little green canopy") != std::string::npos;
+    EXPECT_EQ(warned, bare) << nir_base;
+    if (bare) {
+      EXPECT_NE(warning->second.find("the field's median cire is 0.2"), std::string::npos)
+          << warning->second;
+    }
+  }
+}
+
 TEST_F(TaskMapBuilder, CiRedEdgeValuesAndMixedResolutionBands) {
   // B5 at 20 m = 0.1 everywhere; B8A at 10 m so that each 20 m cell's mean gives CIred-edge
   // 0.5 (west half) or 2.5 (east half). Thresholds 0,1,2,inf: levels II (west) and I (east).

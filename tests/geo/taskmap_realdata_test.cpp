@@ -73,6 +73,11 @@ TEST(TaskMapRealData, BigEarthNetBandFilesGiveSensibleCiRedEdgeMaps) {
     const double lower = std::stod(thresholds.substr(thresholds.find(',') + 1));
     EXPECT_GT(lower, 0.3) << name << " " << thresholds;
     EXPECT_LT(lower, 6.0) << name << " " << thresholds;
+    // Farmland in leaf: no warning that the field is bare.
+    const auto warning = map.metadata().find("warning");
+    if (warning != map.metadata().end()) {
+      EXPECT_EQ(warning->second.find("little green canopy"), std::string::npos) << name;
+    }
   }
 }
 
@@ -140,6 +145,10 @@ TEST(TaskMapRealData, JpegTwoThousandLevelOneTileWithWaterObstacles) {
   for (int k = 0; k < 3; ++k) {
     EXPECT_NEAR(counts.per_level[k], counts.task() / 3, counts.task() / 10) << k + 1;
   }
+  // February: the levels are made, and the map says they rank a field with hardly any canopy.
+  ASSERT_EQ(map.metadata().count("warning"), 1u);
+  EXPECT_NE(map.metadata().at("warning").find("the field's median cire is 0."), std::string::npos)
+      << map.metadata().at("warning");
 }
 
 }  // namespace
