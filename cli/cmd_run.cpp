@@ -229,7 +229,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       outputs.tif = taskmap_tif;
       outputs.preview = path("taskmap.png");
       runTaskMapStage(o->taskmap, outputs, terminal);
-      book.done("taskmap", taskmap_signature);
+      book.done("taskmap", taskmap_signature, taskMapInputFiles(o->taskmap));
     }
     const grid::TaskMap map = loadTaskMap(taskmap_tif);
     map.validate(taskmap_tif);
@@ -294,7 +294,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
           geo::writeLinePlot(path("train.png"), o->algo + " training: episode reward",
                              "training step", "reward", {{o->algo, steps_x, rewards, true}});
         }
-        book.done("train", signature);
+        book.done("train", signature, train_inputs);
       }
     }
 
@@ -332,7 +332,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       printRouteMetrics(terminal.out, solved.plan.route);
       const std::string load_hint = partialLoadHint(solved.plan.route, settings.planner);
       if (!load_hint.empty()) err << "hcpp run: note: " << load_hint << "\n";
-      book.done("plan", plan_signature);
+      book.done("plan", plan_signature, {taskmap_tif, model});
       // What an earlier run made from the route this one replaces describes another flight
       // (another battery, say): it goes now, so that an interrupted export cannot leave those
       // missions beside this route.
@@ -420,7 +420,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       geo::RenderOptions render;
       render.title = "hcpp run: " + route.planner;
       geo::writePicture(exports[2], geo::renderRoute(map, route, render));
-      book.done("export", export_signature);
+      book.done("export", export_signature, {route_path, taskmap_tif});
     }
     for (const std::string& w : warnings) err << "hcpp run: warning: " << w << "\n";
     written.insert(written.end(), exports.begin(), exports.end());
@@ -585,7 +585,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     }
     if (!summary_current) {
       grid::writeTextAtomically(path("summary.md"), md.str());
-      book.done("summary", summary_signature);
+      book.done("summary", summary_signature, summary_inputs);
     }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -197,7 +197,7 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
           return interruptExitCode();
         }
         route = std::move(solved.plan.route);
-        book.done(tag, resume_key.signature);
+        book.done(tag, resume_key.signature, resume_key.inputs);
         terminal.err << " " << route.metrics.covered << "/" << route.metrics.task_cells
                      << " covered\n";
       }

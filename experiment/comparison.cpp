@@ -87,7 +87,7 @@ struct OneRun {
     }
     record.route = std::move(solved.plan.route);
     grid::writeTextAtomically(run_file.string(), runRecordToJson(record).dump() + "\n");
-    book.done(tag, resume_key.signature);
+    book.done(tag, resume_key.signature, resume_key.inputs);
     if (callbacks.run_finished) callbacks.run_finished(key, record);
     finished.push_back(std::move(record));
     return RunOutcome::Finished;

@@ -1,5 +1,6 @@
 add_library(hcpp_grid STATIC
   atomic_file.cpp
+  checksum.cpp
   gdal_support.cpp
   geo_ref.cpp
   map_format.cpp

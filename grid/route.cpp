@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "grid/atomic_file.h"
+#include "grid/checksum.h"
 #include "grid/errors.h"
 
 namespace hcpp::grid {
@@ -71,24 +72,15 @@ StepEvent parseStepEvent(const std::string& name) {
 const char* routeStatusName(RouteStatus s) { return kStatusNames[static_cast<int>(s)]; }
 
 std::string taskMapChecksum(const TaskMap& map) {
-  std::uint64_t hash = 1469598103934665603ull;
-  auto mix = [&hash](const void* data, std::size_t size) {
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    for (std::size_t i = 0; i < size; ++i) {
-      hash ^= bytes[i];
-      hash *= 1099511628211ull;
-    }
-  };
+  Fnv1a64 hash;
   const int header[] = {map.rows(), map.cols(), map.levels(), map.start().row, map.start().col};
-  mix(header, sizeof header);
-  mix(map.codes().data(), map.codes().size());
-  for (Cell s : map.stations()) mix(&s, sizeof s);
+  hash.add(header, sizeof header);
+  hash.add(map.codes().data(), map.codes().size());
+  for (Cell s : map.stations()) hash.add(&s, sizeof s);
   const double geo[] = {map.geo().origin_x, map.geo().origin_y, map.geo().cell_size};
-  mix(geo, sizeof geo);
-  mix(map.geo().crs_wkt.data(), map.geo().crs_wkt.size());
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-  return text;
+  hash.add(geo, sizeof geo);
+  hash.add(map.geo().crs_wkt.data(), map.geo().crs_wkt.size());
+  return hash.hex();
 }
 
 namespace {

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "grid/atomic_file.h"
+#include "grid/checksum.h"
 
 namespace fs = std::filesystem;
 
@@ -25,6 +26,16 @@ fs::file_time_type newest(const std::vector<std::string>& paths) {
     t = ec ? fs::file_time_type::max() : std::max(t, w);
   }
   return t;
+}
+
+// Each input's content, so that a file replaced by another whose modification time is older
+// (`mv`, `cp -p`, `tar x` and `rsync -a` keep the source's) is still seen as changed.
+nlohmann::json fingerprints(const std::vector<std::string>& paths) {
+  nlohmann::json prints = nlohmann::json::object();
+  for (const std::string& p : paths) {
+    if (!p.empty()) prints[p] = grid::fileFingerprint(p);
+  }
+  return prints;
 }
 
 nlohmann::json readBook(const std::string& path) {
@@ -65,7 +76,11 @@ bool ResumeBook::upToDate(const std::string& name, const nlohmann::json& signatu
                           const std::vector<std::string>& inputs,
                           const std::vector<std::string>& outputs) const {
   const nlohmann::json book = readBook(path_);
-  if (!book.contains(name) || book[name] != signature) return false;
+  if (!book.contains(name) || !book[name].is_object() ||
+      book[name].value("signature", nlohmann::json()) != signature ||
+      book[name].value("inputs", nlohmann::json()) != fingerprints(inputs)) {
+    return false;
+  }
   std::error_code ec;
   fs::file_time_type oldest_output = fs::file_time_type::max();
   for (const std::string& o : outputs) {
@@ -75,10 +90,12 @@ bool ResumeBook::upToDate(const std::string& name, const nlohmann::json& signatu
   return newest(inputs) <= oldest_output;
 }
 
-void ResumeBook::done(const std::string& name, const nlohmann::json& signature) const {
+void ResumeBook::done(const std::string& name, const nlohmann::json& signature,
+                      const std::vector<std::string>& inputs) const {
+  const nlohmann::json entry = {{"signature", signature}, {"inputs", fingerprints(inputs)}};
   const FolderLock lock(path_);
   nlohmann::json book = readBook(path_);
-  book[name] = signature;
+  book[name] = entry;
   grid::writeTextAtomically(path_, book.dump(2) + "\n");
 }
 

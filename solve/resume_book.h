@@ -2,9 +2,10 @@
 // The one resume rule of hcpp run, compare and sensitivity. A result made earlier stands in for
 // a new one only when the book records it under the same name with the same signature (a JSON of
 // everything it depends on: options, settings tree, seed, the map's checksum, ...; solve.h's
-// solveSignature for a stage that plans), every one of its output files exists, and none of them
-// is older than any of its input files (a missing input counts as newer). Anything else runs
-// again. Library code: it throws and never prints.
+// solveSignature for a stage that plans), its input files hold what they held when it was made
+// (size and content checksum, grid::fileFingerprint), every one of its output files exists, and
+// none of them is older than any of its input files (a missing input counts as newer). Anything
+// else runs again. Library code: it throws and never prints.
 #include <string>
 #include <vector>
 
@@ -22,8 +23,10 @@ class ResumeBook {
   bool upToDate(const std::string& name, const nlohmann::json& signature,
                 const std::vector<std::string>& inputs,
                 const std::vector<std::string>& outputs) const;
-  // Records `name` as made with `signature`; call it after its outputs are written.
-  void done(const std::string& name, const nlohmann::json& signature) const;
+  // Records `name` as made with `signature` from `inputs` (the same list upToDate is asked
+  // with); call it after its outputs are written.
+  void done(const std::string& name, const nlohmann::json& signature,
+            const std::vector<std::string>& inputs) const;
 
  private:
   std::string path_;

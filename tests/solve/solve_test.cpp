@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "../planner/paper_settings.h"
@@ -120,7 +121,7 @@ TEST_F(Solve, OneResumeRule) {
   EXPECT_FALSE(book.upToDate("stage", signature, {input}, {path("out.txt")}));
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   const std::string output = write("out.txt", "out");
-  book.done("stage", signature);
+  book.done("stage", signature, {input});
   EXPECT_TRUE(book.upToDate("stage", signature, {input}, {output}));
   EXPECT_FALSE(book.upToDate("stage", {{"seed", 1}}, {input}, {output}));     // other options
   EXPECT_FALSE(book.upToDate("other", signature, {input}, {output}));         // never recorded
@@ -132,15 +133,46 @@ TEST_F(Solve, OneResumeRule) {
 
   // Two processes sharing one book (compare in parts) keep each other's entries.
   const ResumeBook second(path("state.json"));
-  second.done("another", signature);
+  second.done("another", signature, {});
   EXPECT_TRUE(book.upToDate("another", signature, {}, {output}));
+  book.done("stage", signature, {});
   EXPECT_TRUE(book.upToDate("stage", signature, {}, {output}));
+  EXPECT_TRUE(second.upToDate("another", signature, {}, {output}));
 
   // An unreadable book only costs a re-run.
   write("state.json", "{not json");
   EXPECT_FALSE(book.upToDate("stage", signature, {}, {output}));
-  book.done("stage", signature);
+  book.done("stage", signature, {});
   EXPECT_TRUE(book.upToDate("stage", signature, {}, {output}));
+}
+
+// A field boundary replaced by another with an older modification time (`mv`, `cp -p`, `tar x`
+// keep the source's) is a changed input, though no output is older than it.
+TEST_F(Solve, AnInputReplacedByAnOlderFileIsChanged) {
+  const ResumeBook book(path("state.json"));
+  const std::string replacement = write("v2.geojson", "{\"two parcels\": true}");
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const std::string input = write("field.geojson", "{\"one\": 1}");
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const std::string output = write("out.txt", "out");
+  book.done("stage", {}, {input});
+  ASSERT_TRUE(book.upToDate("stage", {}, {input}, {output}));
+  std::filesystem::rename(replacement, input);
+  EXPECT_FALSE(book.upToDate("stage", {}, {input}, {output}));
+  // The same size and an old time, other bytes: still changed.
+  const std::string same_size = write("v3.geojson", "{\"one\": 2}");
+  book.done("stage", {}, {same_size});
+  std::filesystem::last_write_time(
+      same_size, std::filesystem::file_time_type::min() + std::chrono::hours(24 * 365 * 100));
+  ASSERT_TRUE(book.upToDate("stage", {}, {same_size}, {output}));
+  {
+    std::fstream edit(same_size, std::ios::in | std::ios::out | std::ios::binary);
+    edit.seekp(9);
+    edit.put('3');
+  }
+  std::filesystem::last_write_time(
+      same_size, std::filesystem::file_time_type::min() + std::chrono::hours(24 * 365 * 100));
+  EXPECT_FALSE(book.upToDate("stage", {}, {same_size}, {output}));
 }
 
 }  // namespace
