@@ -213,6 +213,20 @@ CommandRunner registerRunCommand(CLI::App& app) {
     auto announce = [&err](const std::string& stage, bool skipped) {
       err << "== " << stage << (skipped ? ": up to date, skipped" : "") << "\n";
     };
+    // Once a stage runs again, the earlier route and what was made from it (missions, drawings,
+    // summary) describe another flight (another field, battery or model): they go before the
+    // stage starts, so that neither an interrupt nor a failure can leave missions an operator
+    // might fly beside a changed job.
+    auto discardEarlierRoute = [&] {
+      std::vector<std::string> derived = {path("route.json"),    path("route.plan"),
+                                          path("route.geojson"), path("route.kml"),
+                                          path("route.png"),     path("summary.md")};
+      for (const std::string& f : geo::existingSortieMissionFiles(path("route.plan"))) {
+        derived.push_back(f);
+      }
+      std::error_code remove_ec;
+      for (const std::string& f : derived) fs::remove(f, remove_ec);
+    };
 
     // 1. Task map.
     // Derived from the options themselves, so no option can be left out of it.
@@ -225,6 +239,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       announce("task map", true);
     } else {
       announce("task map", false);
+      discardEarlierRoute();
       TaskMapOutputs outputs;
       outputs.tif = taskmap_tif;
       outputs.preview = path("taskmap.png");
@@ -265,6 +280,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
         announce("training", true);
       } else {
         announce("training " + o->algo, false);
+        discardEarlierRoute();
         planner::rl::setTorchThreads(o->threads);
         planner::rl::TrainRequest request =
             makeTrainRequest(settings, &map, taskmap_tif, o->algo, o->seed, o->steps, model);
@@ -320,6 +336,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       announce("route", true);
     } else {
       announce("route (" + o->algo + ")", false);
+      discardEarlierRoute();
       // As in training: torch's default pool splits these small layers across threads, which
       // on a busy machine made the demo's rollout search take 372 s instead of 34.
       if (learned) planner::rl::setTorchThreads(o->threads);
@@ -333,15 +350,6 @@ CommandRunner registerRunCommand(CLI::App& app) {
       const std::string load_hint = partialLoadHint(solved.plan.route, settings.planner);
       if (!load_hint.empty()) err << "hcpp run: note: " << load_hint << "\n";
       book.done("plan", plan_signature, {taskmap_tif, model});
-      // What an earlier run made from the route this one replaces describes another flight
-      // (another battery, say): it goes now, so that an interrupted export cannot leave those
-      // missions beside this route.
-      std::vector<std::string> derived = {path("route.plan"), path("route.geojson"),
-                                          path("route.kml"), path("route.png"), path("summary.md")};
-      for (const std::string& f : geo::existingSortieMissionFiles(path("route.plan"))) {
-        derived.push_back(f);
-      }
-      for (const std::string& f : derived) fs::remove(f, ec);
     }
     const grid::Route route = grid::readRouteFile(route_path);
     const bool flyable = solve::routeAccepted(route, o->allow_incomplete);

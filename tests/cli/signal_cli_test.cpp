@@ -312,6 +312,42 @@ TEST_F(SignalCli, KilledExportLeavesNoHalfFile) {
   }
 }
 
+// A rerun with another battery, interrupted while it plans: the earlier route's missions and
+// summary are gone before planning starts, so none an operator might fly is left beside the job.
+TEST_F(SignalCli, AnInterruptedReplanLeavesNoEarlierMission) {
+  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
+  const std::string job = "run " + data + "changchun_ccc.tif --aoi " + data +
+                          "field_boundary.geojson --algo swath -o " + path("job");
+  const CommandResult first = runHcppBinary(job + " --set uav.battery_wh=3000");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const auto missions = [&] {
+    int count = 0;
+    for (const auto& entry : fs::directory_iterator(path("job"))) {
+      count += entry.path().extension() == ".plan";
+    }
+    return count;
+  };
+  ASSERT_GT(missions(), 1);
+  const pid_t pid = spawnHcpp(job, dir_);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (readAll(dir_ / "stderr.txt").find("== route (") == std::string::npos &&
+         std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGINT);
+  const int code = waitExit(pid);
+  const std::string err = readAll(dir_ / "stderr.txt");
+  if (code == 0) {
+    std::cout << "note: the rerun finished before the interrupt; nothing to check\n";
+    return;
+  }
+  EXPECT_EQ(code, 130) << err;
+  EXPECT_EQ(missions(), 0) << err;
+  EXPECT_FALSE(fs::exists(path("job") + "/summary.md"));
+  EXPECT_FALSE(fs::exists(path("job") + "/route.json"));
+  EXPECT_TRUE(fs::exists(path("job") + "/taskmap.tif"));  // the stage that stands stays
+}
+
 TEST_F(SignalCli, InterruptedTaskmapWritesNothing) {
   const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
   // 2 m cells over the whole sample raster: long enough to be interrupted in the warp.
