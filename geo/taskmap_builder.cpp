@@ -236,6 +236,38 @@ TargetGrid metricGridCrs(const TaskMapOptions& options, const OGREnvelope& area_
   return grid;
 }
 
+// A grid metre must be a ground metre at the field: cells are flown as swath-wide passes and
+// sprayed by the hectare, so a CRS whose scale is off there (Web Mercator at 45 degrees: 1.41)
+// would space passes and dose litres by that factor. The scale is measured along both axes over
+// a short step at the area's centre, against the ellipsoid's radii of curvature there.
+void refuseDistortedGrid(const TargetGrid& grid, const OGREnvelope& area_envelope) {
+  const double lon = (area_envelope.MinX + area_envelope.MaxX) / 2;
+  const double lat = (area_envelope.MinY + area_envelope.MaxY) / 2;
+  const TransformPtr to_grid = makeTransform(detail::wgs84LonLat(), grid.srs);
+  if (!to_grid) return;           // the area's transform refuses such a CRS later, by file
+  constexpr double kStep = 1e-3;  // degrees: about 100 m
+  double x[3] = {lon, lon + kStep, lon}, y[3] = {lat, lat, lat + kStep};
+  if (!to_grid->Transform(3, x, y)) return;
+  constexpr double kA = 6378137.0, kE2 = 6.69437999014e-3;  // WGS84
+  constexpr double kRadians = 3.14159265358979323846 / 180.0;
+  const double phi = lat * kRadians;
+  const double w = std::sqrt(1 - kE2 * std::sin(phi) * std::sin(phi));
+  const double east_m = kA / w * std::cos(phi) * kStep * kRadians;
+  const double north_m = kA * (1 - kE2) / (w * w * w) * kStep * kRadians;
+  const double scale_east = std::hypot(x[1] - x[0], y[1] - y[0]) / east_m;
+  const double scale_north = std::hypot(x[2] - x[0], y[2] - y[0]) / north_m;
+  const double worst =
+      std::abs(scale_east - 1) > std::abs(scale_north - 1) ? scale_east : scale_north;
+  if (std::abs(worst - 1) <= 0.02) return;
+  char scale[32];
+  std::snprintf(scale, sizeof scale, "%.3f", worst);
+  throw InputError("--crs " + grid.definition + ": at the field one ground metre spans " + scale +
+                   " grid metres, so cells, pass spacing, hectares and litres would be off " +
+                   "by " + number(std::round(std::abs(worst - 1) * 1000) / 10) +
+                   " %; use --crs auto (the field's UTM zone) or a CRS true to scale within 2 % " +
+                   "at the field");
+}
+
 // A UTM zone far from the area distorts distances and areas (a 125 E field in zone 1 comes out
 // at twice its width): accepted, since it may be the farm's convention, but said.
 std::optional<std::string> distantZoneWarning(const TargetGrid& grid,
@@ -1047,6 +1079,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
   }
   const OGREnvelope area_envelope = areaEnvelopeWgs84(rasters, aoi_wgs84.get(), wgs84);
   TargetGrid grid = metricGridCrs(options, area_envelope);
+  refuseDistortedGrid(grid, area_envelope);
   std::vector<std::string> warnings;
   if (auto warning = distantZoneWarning(grid, area_envelope)) warnings.push_back(*warning);
 

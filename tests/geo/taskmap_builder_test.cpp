@@ -591,17 +591,27 @@ TEST_F(TaskMapBuilder, ScaleAndOffsetOptionsGivePhysicalValues) {
   EXPECT_EQ(map.metadata().at("scale_override"), "1000");
 }
 
-TEST_F(TaskMapBuilder, UtmZoneFarFromTheAreaIsAWarning) {
+// A grid whose metre is not a ground metre at the field would space passes and dose litres
+// wrongly: the next UTM zone is true to scale within 2 %, Web Mercator (1.38 at 43 N) and a
+// zone far away are refused, by the factor.
+TEST_F(TaskMapBuilder, AGridOffScaleAtTheFieldIsRefused) {
   utmRaster(std::vector<double>(10 * 10, 300000), 10, 10);  // zone 51, 123 E
   TaskMapOptions o = options(path("ccc.tif"));
   o.crs = "EPSG:32652";  // the next zone: fine
   EXPECT_EQ(geo::buildTaskMap(o).metadata().count("warning"), 0u);
-  o.crs = "EPSG:32601";
-  const grid::TaskMap far = geo::buildTaskMap(o);
-  ASSERT_EQ(far.metadata().count("warning"), 1u);
-  EXPECT_NE(far.metadata().at("warning").find("10 zones from the area's zone 51"),
-            std::string::npos)
-      << far.metadata().at("warning");
+  for (const char* crs : {"EPSG:3857", "EPSG:32601"}) {
+    o.crs = crs;
+    try {
+      geo::buildTaskMap(o);
+      ADD_FAILURE() << crs << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("--crs ") + crs +
+                                           ": at the field one ground metre spans 1."),
+                std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find("use --crs auto"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST_F(TaskMapBuilder, SmallPatchesMergeIntoTheirNeighbourOrDrop) {
