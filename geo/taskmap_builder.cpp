@@ -704,6 +704,34 @@ CellBounds boundsToKeep(const std::vector<std::uint8_t>& level_of,
 }
 
 // A level only where the share of valid pixels is enough, inside the AOI; non-task elsewhere.
+// The share of the field (the AOI's cells) with no usable value: outside the raster, nodata,
+// masked clouds, or outside the CCC model's domain. Those cells become non-task, so a route over
+// the rest is complete while part of the field is never sprayed: said when it is over 5 %.
+std::string unimagedShareWarning(const std::vector<std::uint8_t>& level_of,
+                                 const std::vector<std::uint8_t>& valid_percent,
+                                 const std::vector<std::uint8_t>& inside,
+                                 const TaskMapOptions& options, const TargetGrid& grid) {
+  if (inside.empty()) return "";
+  const double min_percent = minValidPercent(options);
+  long field = 0, unusable = 0;
+  for (std::size_t c = 0; c < level_of.size(); ++c) {
+    if (!inside[c]) continue;
+    ++field;
+    unusable += level_of[c] == kNoValue || valid_percent[c] < min_percent;
+  }
+  if (field == 0 || unusable * 20 <= field) return "";
+  char share[64];
+  std::snprintf(share, sizeof share, "%.1f %% of the field (%.2f ha)", 100.0 * unusable / field,
+                unusable * grid.cell * grid.cell / 10000.0);
+  return std::string(share) +
+         " has no usable value (outside the raster, nodata, masked or below --min-valid" +
+         (options.index == ChlorophyllIndex::CCC ? ", or outside the CCC model's domain: see "
+                                                   "--ccc-domain keep"
+                                                 : "") +
+         "): it is left as non-task and will not be sprayed; check that the raster covers the "
+         "--aoi";
+}
+
 void keepUsableLevels(std::vector<std::uint8_t>& level_of,
                       const std::vector<std::uint8_t>& valid_percent,
                       const std::vector<std::uint8_t>& inside, const TaskMapOptions& options) {
@@ -739,6 +767,7 @@ struct Levels {
   Thresholds thresholds;
   std::string quantile_warning;  // empty unless the quantile classes look like noise
   std::string canopy_warning;    // empty unless the index sees hardly any green canopy
+  std::string unimaged_warning;  // empty unless much of the field has no usable value
   int merged_patches = 0;
 };
 
@@ -761,6 +790,8 @@ Levels classifyCells(const TaskMapOptions& options, CellValues cells, Thresholds
     cells.value = {};
   }
   const CellBounds bounds = boundsToKeep(cells.level_of, inside, grid, places, source_what);
+  levels.unimaged_warning =
+      unimagedShareWarning(cells.level_of, cells.valid_percent, inside, options, grid);
   keepUsableLevels(cells.level_of, cells.valid_percent, inside, options);
   cells.valid_percent = {};
   inside = {};
@@ -1095,6 +1126,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
                                 places, rasters.front().what);
   if (!levels.quantile_warning.empty()) warnings.push_back(levels.quantile_warning);
   if (!levels.canopy_warning.empty()) warnings.push_back(levels.canopy_warning);
+  if (!levels.unimaged_warning.empty()) warnings.push_back(levels.unimaged_warning);
   report(0.9, "obstacles");
 
   grid::TaskMap map = emptyTaskMap(grid, options.levels);

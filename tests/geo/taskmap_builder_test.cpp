@@ -684,6 +684,23 @@ TEST_F(TaskMapBuilder, IntegerReflectanceGivesTheSameIndexAsFractions) {
   }
 }
 
+// A boundary only half over the raster: the route over the imaged half would be complete, so
+// the map says how much of the field has no value and is left out; a boundary inside it, not.
+TEST_F(TaskMapBuilder, AFieldHalfOutsideTheRasterIsAWarning) {
+  TaskMapOptions o = options(utmRaster(std::vector<double>(10 * 10, 300000), 10, 10));
+  writeFile(path("inside.geojson"),
+            geoJson({polygonJson(500000, 4799800, 500200, 4800000)}, 32651));
+  o.aoi = path("inside.geojson");
+  EXPECT_EQ(geo::buildTaskMap(o).metadata().count("warning"), 0u);
+  writeFile(path("half.geojson"), geoJson({polygonJson(500100, 4799800, 500300, 4800000)}, 32651));
+  o.aoi = path("half.geojson");
+  const grid::TaskMap half = geo::buildTaskMap(o);
+  ASSERT_EQ(half.metadata().count("warning"), 1u);
+  EXPECT_NE(half.metadata().at("warning").find("50.0 % of the field (2.00 ha) has no usable value"),
+            std::string::npos)
+      << half.metadata().at("warning");
+}
+
 // A field whose red-edge index is that of bare soil still gets its quantile levels, with a
 // warning that they rank noise; the same field in leaf gets none.
 TEST_F(TaskMapBuilder, ABareFieldIsClassifiedWithAWarning) {
