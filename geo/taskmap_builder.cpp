@@ -839,20 +839,23 @@ void burnObstacles(std::vector<std::uint8_t>& code, const TaskMapOptions& option
       burned += mask[c] != 0;
     }
     if (burned == 0 && !burn.empty()) {
-      OGREnvelope all;
-      for (const OGRGeometry* g : burn) {
-        OGREnvelope e;
-        g->getEnvelope(&e);
-        all.Merge(e);
-      }
+      // The obstacles themselves (not grown by the buffer) against the grid's rectangle: an
+      // envelope of them all would overlap the grid when the obstacles lie round it.
       const double max_x = grid.min_x + grid.cols * grid.cell;
       const double min_y = grid.max_y - grid.rows * grid.cell;
-      const double dx = std::max({0.0, grid.min_x - all.MaxX, all.MinX - max_x});
-      const double dy = std::max({0.0, min_y - all.MaxY, all.MinY - grid.max_y});
+      OGRLinearRing ring;
+      ring.addPoint(grid.min_x, min_y);
+      ring.addPoint(max_x, min_y);
+      ring.addPoint(max_x, grid.max_y);
+      ring.addPoint(grid.min_x, grid.max_y);
+      ring.closeRings();
+      OGRPolygon rectangle;
+      rectangle.addRing(&ring);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const auto& g : geometries) nearest = std::min(nearest, g->Distance(&rectangle));
       warnings.push_back(path + ": none of its " + std::to_string(burn.size()) +
                          " obstacles is on the task map (the nearest part is " +
-                         number(std::round(std::hypot(dx, dy))) +
-                         " m away); check the file and its CRS");
+                         number(std::round(nearest)) + " m away); check the file and its CRS");
     }
   }
 }

@@ -86,7 +86,11 @@ struct TaskMapOptions {
   int min_patch_cells = 0;      // priority patches smaller than this merge into a neighbour
 
   std::vector<std::string> obstacles;      // OGR vectors of any geometry type
-  double obstacle_buffer = 0.0;            // metres added around every obstacle
+  // Metres added around every obstacle. Cells are burnt where they touch the grown shape, so a
+  // route, corners included, keeps at least this far from the obstacle itself: by default half
+  // a T40's 3.15 m span plus 1.5 m for positioning error (a pole in a cell corner was flown past
+  // at 2 m with no margin).
+  double obstacle_buffer = 3.0;
   std::vector<std::string> station_files;  // OGR point layers
   std::vector<LonLat> stations;            // WGS84
   std::optional<LonLat> start;             // default: the first station
