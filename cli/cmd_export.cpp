@@ -92,11 +92,15 @@ CommandRunner registerExportCommand(CLI::App& app) {
                    << " has no effect here: a route is exported with the settings it was planned "
                       "with (its route.json); re-plan with it to change the route\n";
     }
+    // A setting of the UAV or the planner cannot change a planned route: refused, so that no
+    // one flies missions believed re-cut for another battery or tank.
     for (const std::string& item : options->tree.overrides) {
       if (item.rfind("export.", 0) != 0) {
-        terminal.err << "hcpp export: warning: --set " << item
-                     << " has no effect here: a route is exported with the settings it was "
-                        "planned with (its route.json); re-plan with it to change the route\n";
+        throw CLI::ValidationError("--set", item +
+                                                ": export draws and writes the route as it "
+                                                "was planned (its route.json); only export.* "
+                                                "settings apply here; re-plan with --set " +
+                                                item + " to change the route");
       }
     }
     for (const auto& [flag, key] :
@@ -184,15 +188,15 @@ CommandRunner registerExportCommand(CLI::App& app) {
                          " if that is the sprayer's swath)");
       }
       if (mission) load_note = routeLoadNote(route, planned);
-      // The mission flies the speeds the route was planned with, unless --speed says otherwise
-      // (then one speed throughout).
-      if (!cmd->count("--speed")) {
-        export_options.settings.speed_m_s = planned.uav.spray_speed_m_s;
-        export_options.settings.transit_speed_m_s = planned.uav.transit_speed_m_s;
-        // The drawings' leg times are the planner's, so the last ends at the flight time.
-        export_options.step_seconds = planner::stepSeconds(
-            route.steps, planner::EnergyModel(planned.energy, planned.uav, map.geo().cell_size));
-      }
+      // (--speed is export.speed_m_s by now.)
+      const std::string speeds = plannedSpeedsRefusal(tree.export_settings, planned.uav);
+      if (!speeds.empty()) throw CLI::ValidationError("--speed", speeds);
+      // The mission flies the speeds the route was planned with.
+      export_options.settings.speed_m_s = planned.uav.spray_speed_m_s;
+      export_options.settings.transit_speed_m_s = planned.uav.transit_speed_m_s;
+      // The drawings' leg times are the planner's, so the last ends at the flight time.
+      export_options.step_seconds = planner::stepSeconds(
+          route.steps, planner::EnergyModel(planned.energy, planned.uav, map.geo().cell_size));
     }
     if (mission && route.energy_units != "si") {
       terminal.err << "hcpp export: warning: " << paperUnitsMissionWarning(map) << "\n";

@@ -202,6 +202,12 @@ CommandRunner registerRunCommand(CLI::App& app) {
           planner::swathMismatchWarning(settings.planner.energy, settings.planner.uav, cell_size);
       if (!swath.empty()) throw InputError(missionSwathRefusal(swath));
     }
+    // Missions of a physical route fly its planned speeds (export reads them from the route).
+    if (settings.planner.energy.units == "si") {
+      const std::string speeds =
+          plannedSpeedsRefusal(settings.export_settings, settings.planner.uav);
+      if (!speeds.empty()) throw CLI::ValidationError("--set", speeds);
+    }
     // What a killed earlier run left half-written (hidden temporary files) goes first.
     grid::removeAbandonedTemporaryFiles(o->output_dir);
     // The one resume rule (solve/resume_book.h), its book in OUT_DIR/run_state.json.

@@ -136,4 +136,25 @@ std::string routeLoadNote(const grid::Route& route, const planner::PlannerSettin
   return text.str();
 }
 
+std::string plannedSpeedsRefusal(const geo::ExportSettings& given,
+                                 const planner::UavSettings& planned) {
+  const geo::ExportSettings defaults;
+  const bool spray_given = given.speed_m_s != defaults.speed_m_s &&
+                           std::abs(given.speed_m_s - planned.spray_speed_m_s) > 1e-9;
+  const bool transit_given = given.transit_speed_m_s != defaults.transit_speed_m_s &&
+                             std::abs(given.transit_speed_m_s - planned.transit_speed_m_s) > 1e-9;
+  if (!spray_given && !transit_given) return "";
+  std::ostringstream message;
+  message << (spray_given ? "export.speed_m_s (--speed) " : "export.transit_speed_m_s ")
+          << (spray_given ? given.speed_m_s : given.transit_speed_m_s)
+          << " m/s: a physical route's missions fly the speeds it was planned with "
+             "(uav.spray_speed_m_s "
+          << planned.spray_speed_m_s << ", uav.transit_speed_m_s " << planned.transit_speed_m_s
+          << " m/s), as the dose a sprayer puts down and each sortie's battery depend on them; "
+             "re-plan with --set "
+          << (spray_given ? "uav.spray_speed_m_s=" : "uav.transit_speed_m_s=")
+          << (spray_given ? given.speed_m_s : given.transit_speed_m_s);
+  return message.str();
+}
+
 }  // namespace hcpp::cli

@@ -2,6 +2,7 @@
 #include <iosfwd>
 #include <string>
 
+#include "geo/export.h"
 #include "grid/route.h"
 #include "grid/task_map.h"
 #include "planner/settings.h"
@@ -32,5 +33,12 @@ std::string paperUnitsMissionWarning(const grid::TaskMap& map);
 // "load 29.0 L before every sortie, the first too" for a route planned with a uav.load_l (or
 // one uav.auto_load chose); "" for full tanks and the paper's units.
 std::string routeLoadNote(const grid::Route& route, const planner::PlannerSettings& planned);
+
+// Why missions of a physical route cannot fly other speeds than it was planned with: the dose a
+// fixed-flow sprayer puts down and the battery each sortie uses both depend on them. `given` is
+// what --speed, --set export.speed_m_s or export.transit_speed_m_s asked for; "" when they ask
+// for nothing (their defaults) or for the planned speeds.
+std::string plannedSpeedsRefusal(const geo::ExportSettings& given,
+                                 const planner::UavSettings& planned);
 
 }  // namespace hcpp::cli

@@ -87,8 +87,10 @@ TEST_F(ExportCli, WritesEveryFormatFromTheExtension) {
 }
 
 TEST_F(ExportCli, AltitudeSpeedAndFormatOptionsReachTheFile) {
+  // --speed is for routes in the paper's units; a physical route flies its planned speeds.
+  plan("field.map", "paper.json", "--preset paper");
   const CommandResult result =
-      runHcppBinary("export " + path("route.json") + " -o " + path("mission.txt") +
+      runHcppBinary("export " + path("paper.json") + " -o " + path("mission.txt") +
                     " --format plan --altitude 6.5 --speed 3 --spray-command sprayer");
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const nlohmann::json plan = nlohmann::json::parse(readAll(path("mission.txt")));
@@ -99,6 +101,23 @@ TEST_F(ExportCli, AltitudeSpeedAndFormatOptionsReachTheFile) {
   EXPECT_TRUE(sprayer);
 }
 
+// A physical route's missions fly the speeds it was planned with: the dose and the battery
+// depend on them, so another speed is refused (the planned one is accepted), by export and run.
+TEST_F(ExportCli, APhysicalRoutesSpeedsCannotBeChangedAtExport) {
+  for (const std::string& option :
+       {std::string("--speed 15"), std::string("--set export.transit_speed_m_s=25")}) {
+    expectFailure("export " + path("route.json") + " -o " + path("m.plan") + " " + option,
+                  "a physical route's missions fly the speeds it was planned with", 1);
+  }
+  const CommandResult same =
+      runHcppBinary("export " + path("route.json") + " -o " + path("m.plan") + " --speed 7");
+  EXPECT_EQ(same.exit_code, 0) << same.err;
+  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
+  expectFailure("run " + data + "changchun_ccc.tif --aoi " + data +
+                    "parcel_boundary.geojson --set export.speed_m_s=12 -o " + path("job"),
+                "re-plan with --set uav.spray_speed_m_s=12", 1);
+}
+
 TEST_F(ExportCli, TooManyItemsWarnsOnStderrAndStillWrites) {
   const CommandResult result = runHcppBinary("export " + path("route.json") + " -o " +
                                              path("r.waypoints") + " --max-items 4");
@@ -107,17 +126,13 @@ TEST_F(ExportCli, TooManyItemsWarnsOnStderrAndStillWrites) {
   EXPECT_TRUE(fs::exists(path("r.waypoints")));
 }
 
-// A --set outside export.* cannot change a planned route: it is named in a warning, not lost.
-TEST_F(ExportCli, APlanningSettingIsNamedAsHavingNoEffect) {
-  const CommandResult result =
-      runHcppBinary("export " + path("route.json") + " -o " + path("r.geojson") +
-                    " --set uav.transit_speed_m_s=8 export.altitude_m=4");
-  ASSERT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_NE(result.err.find("warning: --set uav.transit_speed_m_s=8 has no effect here"),
-            std::string::npos)
-      << result.err;
-  EXPECT_EQ(result.err.find("export.altitude_m"), std::string::npos) << result.err;
-  EXPECT_EQ(lineCount(result.err), 1) << result.err;
+// A --set outside export.* cannot change a planned route: refused, so that no one flies missions
+// believed re-cut for another battery.
+TEST_F(ExportCli, APlanningSettingIsRefused) {
+  expectFailure("export " + path("route.json") + " -o " + path("r.plan") +
+                    " --set uav.battery_wh=500 export.altitude_m=4",
+                "--set: uav.battery_wh=500: export draws and writes the route as it was planned",
+                1);
 }
 
 TEST_F(ExportCli, MissingOrChangedMapIsRefused) {
