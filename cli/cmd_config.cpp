@@ -12,6 +12,7 @@
 #include "cli/app.h"
 #include "cli/exit_codes.h"
 #include "cli/settings_tree.h"
+#include "geo/export.h"
 #include "grid/errors.h"
 #include "planner/energy_model.h"
 
@@ -58,6 +59,11 @@ CommandRunner registerConfigCommand(CLI::App& app) {
       if (!swath.empty()) {
         problems.push_back(options->check_file + ": taskmap.cell_size: " + swath +
                            "; hcpp run refuses it, as its missions would not spray what it plans");
+      }
+      try {
+        geo::validateExportSettings(settings.export_settings, options->check_file);
+      } catch (const InputError& e) {
+        problems.push_back(e.what());
       }
       if (!problems.empty()) throw InputProblems(std::move(problems));
       terminal.out << options->check_file << ": ok, " << registry.keys().size()

@@ -26,6 +26,13 @@ void validateExportSettings(const ExportSettings& s, const std::string& source) 
                      std::to_string(s.transit_speed_m_s) +
                      "; give 0 (the cruise speed) or 0.1 to 50 m/s");
   }
+  // A servo switched between two equal pulse widths never opens (or never closes) the pump.
+  if (s.spray_command == "servo" && s.servo_pwm_on == s.servo_pwm_off) {
+    throw InputError(source + ": export.servo_pwm_on and export.servo_pwm_off are both " +
+                     std::to_string(s.servo_pwm_on) +
+                     " us, so the sprayer would never switch; give the pump's on and off pulse " +
+                     "widths");
+  }
 }
 
 void registerExportSettings(grid::SettingsRegistry& r, ExportSettings& s) {

@@ -324,6 +324,13 @@ TEST_F(PlanCli, ConfigDumpReadsBackAndCheckNamesBadKeys) {
   EXPECT_NE(r.err.find("uav.tank_l"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("tank.json"), std::string::npos) << r.err;
 
+  // Equal servo pulse widths: a pump that never switches.
+  const std::string pwm =
+      write("pwm.json", R"({"export": {"servo_pwm_on": 1500, "servo_pwm_off": 1500}})");
+  r = runHcppBinary("config check " + pwm);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("the sprayer would never switch"), std::string::npos) << r.err;
+
   // Every problem of a file in one check, one line each, the value checks on the valid settings
   // included; a command that reads the file names the first and says how many more there are.
   const std::string three = write(
