@@ -95,6 +95,7 @@ nlohmann::json stepJson(const RouteStep& s) {
                          {"payload", s.payload},
                          {"segment", s.segment}};
   if (s.to_station) step["to_station"] = true;
+  if (s.sprayer_off) step["sprayer_off"] = true;
   if (s.planner != 0) step["planner"] = s.planner;
   return step;
 }
@@ -192,6 +193,7 @@ RouteStep stepFromJson(const nlohmann::json& s, int index) {
   step.payload = field<double>(s, "payload", step_name);
   step.segment = field<int>(s, "segment", step_name);
   step.to_station = s.value("to_station", false);
+  step.sprayer_off = s.contains("sprayer_off") ? field<bool>(s, "sprayer_off", step_name) : false;
   step.planner = s.contains("planner") ? field<int>(s, "planner", step_name) : 0;
   return step;
 }

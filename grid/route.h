@@ -37,6 +37,10 @@ struct RouteStep {
   double payload = 0.0;     // payload mass carried after the move
   int segment = 0;          // 0 outbound, n after the n-th recharge
   bool to_station = false;  // part of a leg flown to reach a charging station
+  // An uncovered cell of the current level flown over with the sprayer off (a planner's transit
+  // with the physical UAV): not sprayed, so its own pass sprays it later. Set only where it
+  // changed the event.
+  bool sprayer_off = false;
   int planner = 0;          // index into Route::planners (a repaired route mixes two)
 };
 

@@ -262,13 +262,14 @@ void Environment::excludeCellsBeyondRange() {
   }
 }
 
-bool Environment::needsStationFirst(Move m) const {
+bool Environment::needsStationFirst(Move m, bool sprayer_off) const {
   if (!auto_recharge_ || map_.stations().empty()) return false;
   const Cell next = grid::step(position_, m);
   if (map_.isStation(next)) return false;
   const int index = map_.index(next);
   // Out of spray: go and refill before the next cell that would be sprayed.
-  const bool target = current_level_ > 0 && isTarget(index, current_level_);
+  const bool target =
+      current_level_ > 0 && isTarget(index, current_level_) && !(sprayer_off && model_.physical());
   if (target && payload_ + kEps < model_.dosePerCell()) return true;
   const double after_move =
       battery_ - model_.moveEnergy(m, payload_, target, turnDegrees(heading_, m));
@@ -276,7 +277,7 @@ bool Environment::needsStationFirst(Move m) const {
          model_.reserve() * model_.batteryCapacity();
 }
 
-StepResult Environment::step(Move m) {
+StepResult Environment::step(Move m, bool sprayer_off) {
   StepResult result;
   if (done()) {
     result.done = true;
@@ -295,7 +296,7 @@ StepResult Environment::step(Move m) {
     result.termination = termination_;
     return result;
   }
-  if (needsStationFirst(m)) {
+  if (needsStationFirst(m, sprayer_off)) {
     if (map_.isStation(position_) && battery_ >= model_.batteryCapacity() - kEps &&
         payload_ >= model_.tankCapacity() - kEps) {
       // Fresh battery and full tank at a station, and still the move cannot be flown safely:
@@ -307,7 +308,7 @@ StepResult Environment::step(Move m) {
     }
     return returnToStation();
   }
-  result.reward = enter(m, false);
+  result.reward = enter(m, false, false, sprayer_off);
   result.moves = 1;
   checkEndOfEpisode(result);
   return result;
@@ -330,7 +331,7 @@ StepResult Environment::returnToStation() {
   return result;
 }
 
-double Environment::enter(Move m, bool to_station, bool final_landing) {
+double Environment::enter(Move m, bool to_station, bool final_landing, bool sprayer_off) {
   const RewardSettings& r = settings_.reward;
   const int level_before = current_level_;
   const double distance_before = nearest_distance_;
@@ -342,14 +343,20 @@ double Environment::enter(Move m, bool to_station, bool final_landing) {
   // The event first: the move's speed, and so its energy, depends on whether it sprays.
   StepEvent event = StepEvent::Transit;
   double reward = 0.0;
+  bool held_off = false;  // the sprayer kept off over a cell it would have sprayed
   if (level > 0 && reachable_[index]) {
     if (covered_[index]) {
       event = StepEvent::Repeat;
       reward += r.repeat;
     } else if (level == current_level_ && payload_ + kEps >= dose &&
                !(to_station && model_.physical())) {
-      event = StepEvent::Cover;
-      reward += r.cover;
+      if (sprayer_off && model_.physical()) {
+        held_off = true;
+        reward += r.non_task;
+      } else {
+        event = StepEvent::Cover;
+        reward += r.cover;
+      }
     } else if (level > current_level_) {
       event = StepEvent::Early;
       reward += r.early;
@@ -416,6 +423,7 @@ double Environment::enter(Move m, bool to_station, bool final_landing) {
     s.payload = payload_;
     s.segment = segment_;
     s.to_station = to_station;
+    s.sprayer_off = held_off;
     trajectory_.push_back(s);
   }
   return reward;

@@ -47,7 +47,9 @@ class Environment {
   // Flies move m. In auto recharge mode, if m would leave too little energy to reach a station
   // (or m would spray with an empty tank), the UAV first flies to the nearest station instead and
   // m is not executed; the result then reports the trip's moves and reward.
-  StepResult step(grid::Move m);
+  // `sprayer_off`: with physical units, an uncovered cell of the current level entered by m is
+  // flown over and not sprayed (a transit; the paper's units always spray it).
+  StepResult step(grid::Move m, bool sprayer_off = false);
 
   // Flies straight to the nearest station and recharges (used by planners and the agent mode).
   // With physical units a completed route also ends with this flight home (a UAV lands).
@@ -123,7 +125,7 @@ class Environment {
  private:
   // Enters the neighbour cell through move m (which must be valid) and applies every rule; a
   // final landing on a station does not recharge.
-  double enter(grid::Move m, bool to_station, bool final_landing = false);
+  double enter(grid::Move m, bool to_station, bool final_landing = false, bool sprayer_off = false);
   void updateCurrentLevel();
   double nearestDistance(grid::Cell from, int level);
   double nearestEuclidean(grid::Cell from, int level);
@@ -131,7 +133,7 @@ class Environment {
   bool isTarget(int index, int level) const {
     return codes_[index] == level && !covered_[index] && reachable_[index];
   }
-  bool needsStationFirst(grid::Move m) const;
+  bool needsStationFirst(grid::Move m, bool sprayer_off) const;
   void checkEndOfEpisode(StepResult& result);
   void flyHome(StepResult& result);
   // The way back (returnPath) from here to its station, move by move: returnToStation's trips

@@ -130,6 +130,9 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
               "transit cost of a cell of sprayed ground, on top of its length (detours round it)");
   r.addDouble("swath.uncovered_detour", &s.swath.uncovered_detour, 0, 100,
               "transit cost of an unsprayed cell of the current level, on top of its length");
+  r.addBool("swath.sprayer_off_transits", &s.swath.sprayer_off_transits,
+            "physical units: transits fly over unsprayed cells of the current level with the "
+            "sprayer off, leaving them to their own passes (false: sprayed on the way)");
   r.addDouble("swath.transit_turn_cost", &s.swath.transit_turn_cost, 0, 100,
               "transit cost of a change of heading in cells, on top of the turn's flight time "
               "(uav.turn_s_per_180): straighter paths home and between fields");

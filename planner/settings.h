@@ -97,6 +97,11 @@ struct SwathSettings {
   double sprayed_detour = 0.2;     // transits: extra cost per cell of sprayed ground (x length)
   double uncovered_detour = 0.0;   // transits: extra cost per cell of the current level not yet
                                    // sprayed (crossing it would spray it out of pass order)
+  // Physical units: transits fly over the current level's unsprayed cells with the sprayer off,
+  // leaving them to their own passes: fewer overflights of sprayed ground (with sprayed_detour
+  // about 1) for more flight time (docs/benchmarks.md, "Swath planner"). false: a transit
+  // sprays what it crosses, which keeps sorties few.
+  bool sprayer_off_transits = false;
   double transit_turn_cost = 0.05;  // transits: cost of a change of heading, in cells, on top
                                     // of the turn's flight time (uav.turn_s_per_180)
   int improvement_rounds = 20;     // passes of 2-opt and Or-opt over each level's field tour

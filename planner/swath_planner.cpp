@@ -753,12 +753,14 @@ class SwathPlanner : public Planner {
   // Flies the planned passes through the environment.
   class Flight {
    public:
-    Flight(Environment& env, const SwathSettings& s, const StopCondition& stop, ProgressNote& progress)
+    Flight(Environment& env, const SwathSettings& s, const StopCondition& stop,
+           ProgressNote& progress)
         : env_(env),
           model_(env.energyModel()),
           stop_(stop),
           progress_(progress),
           transit_(env, s),
+          sprayer_off_(s.sprayer_off_transits && model_.physical()),
           split_cells_(s.split_share * model_.tankCapacity() /
                        std::max(model_.dosePerCell(), 1e-12)) {}
 
@@ -1057,9 +1059,9 @@ class SwathPlanner : public Planner {
       const double sigma = env_.settings().energy.noise_sigma;
       int moves = 0;
       Cell at = env_.position();
-      auto fly = [&](Move m, bool pass_cell) {
+      auto fly = [&](Move m, bool pass_cell, bool may_spray) {
         const Cell next = grid::step(at, m);
-        const bool target = map.level(next) == level && env_.isReachable(next) &&
+        const bool target = may_spray && map.level(next) == level && env_.isReachable(next) &&
                             !env_.isCovered(next) && sprayed_stamp_[map.index(next)] != generation_;
         if (pass_cell && target && payload + kEps < model_.dosePerCell()) return false;
         const bool spray = target && payload + kEps >= model_.dosePerCell();
@@ -1091,25 +1093,26 @@ class SwathPlanner : public Planner {
         generation_ = 1;
       }
       // The transit ends on the pass's first cell (and sprays it).
-      for (Move m : path) {
-        if (!fly(m, false)) return 0;
+      for (std::size_t k = 0; k < path.size(); ++k) {
+        if (!fly(path[k], false, !sprayer_off_ || k + 1 == path.size())) return 0;
       }
       int fit = 1;
       for (std::size_t k = 1; k < cells.size(); ++k) {
         const auto m = grid::moveBetween(at, cells[k]);
-        if (!m || !fly(*m, true)) break;
+        if (!m || !fly(*m, true, true)) break;
         ++fit;
       }
       return fit;
     }
 
     // Flies `from` -> the path's end, move by move; false when a station trip intervened or the
-    // episode ended.
-    bool flyMoves(const std::vector<Move>& moves) {
-      for (Move m : moves) {
+    // episode ended. `spray_end`: the last move enters a pass's first cell and sprays it.
+    bool flyMoves(const std::vector<Move>& moves, bool spray_end, bool off) {
+      for (std::size_t k = 0; k < moves.size(); ++k) {
+        const Move m = moves[k];
         if (halted()) return false;
         const Cell expected = grid::step(env_.position(), m);
-        env_.step(m);
+        env_.step(m, off && !(spray_end && k + 1 == moves.size()));
         if (env_.position() != expected) return false;
       }
       return !halted();
@@ -1125,7 +1128,8 @@ class SwathPlanner : public Planner {
         env_.returnToStation();
         return;
       }
-      flyMoves(transit_.path(env_.position(), station, TransitFinder::Kind::Detours, heading()));
+      flyMoves(transit_.path(env_.position(), station, TransitFinder::Kind::Detours, heading()),
+               false, sprayer_off_);
       if (!halted() && !env_.map().isStation(env_.position())) env_.returnToStation();
     }
 
@@ -1172,7 +1176,7 @@ class SwathPlanner : public Planner {
     // Flies the transit and the first `count` cells; false when a station trip intervened or
     // the episode ended (then plan again from where the UAV is).
     bool flyApproach(const Approach& a, int count) {
-      if (!flyMoves(a.path)) return false;
+      if (!flyMoves(a.path, true, sprayer_off_)) return false;
       for (int k = 1; k < count; ++k) {
         const auto m = grid::moveBetween(env_.position(), a.rest[k]);
         if (!m) return false;
@@ -1236,8 +1240,9 @@ class SwathPlanner : public Planner {
     bool hopTowards(const Approach& a) {
       const std::vector<Cell> chain = hops_.before(a.rest.front(), a.path);
       for (Cell station : chain) {
-        if (!flyMoves(transit_.path(env_.position(), station, TransitFinder::Kind::Shortest,
-                                    heading()))) {
+        if (!flyMoves(
+                transit_.path(env_.position(), station, TransitFinder::Kind::Shortest, heading()),
+                false, sprayer_off_)) {
           break;
         }
       }
@@ -1250,6 +1255,9 @@ class SwathPlanner : public Planner {
     ProgressNote& progress_;
     TransitFinder transit_;
     StationHops hops_{env_};
+    // Transits fly over the current level's unsprayed cells with the sprayer off (physical
+    // units), so they leave those cells to their passes instead of splitting them.
+    bool sprayer_off_;
     double split_cells_;
     std::vector<PlannedLevel> levels_;
     std::vector<PlannedPass> passes_;

@@ -128,17 +128,23 @@ ValidationReport validateRoute(const grid::TaskMap& map, const grid::Route& rout
     if (s.level != level) problem(i, "reported level differs from the map");
     const int k_star = current_level();
     grid::StepEvent expected = grid::StepEvent::Transit;
+    bool sprayable = false;  // a cell the UAV sprays unless the sprayer is kept off
     if (level > 0) {
       if (excluded[index]) {
         expected = grid::StepEvent::Transit;  // left out of the task: flown over as ground
       } else if (covered[index]) {
         expected = grid::StepEvent::Repeat;
       } else if (level == k_star && payload + 1e-9 >= model.dose && !(model.si && s.to_station)) {
-        // (With physical units the flight to a station is flown with the valve closed.)
-        expected = grid::StepEvent::Cover;
+        // (With physical units the flight to a station is flown with the valve closed, and so
+        // is a planner's transit marked sprayer_off.)
+        sprayable = true;
+        expected = model.si && s.sprayer_off ? grid::StepEvent::Transit : grid::StepEvent::Cover;
       } else if (level > k_star) {
         expected = grid::StepEvent::Early;
       }
+    }
+    if (s.sprayer_off && !(sprayable && model.si)) {
+      problem(i, "sprayer_off on a move that would spray nothing");
     }
     if (settings.energy.noise_sigma == 0.0 &&
         !near(s.energy, model.energy(s.move, payload_before,

@@ -9,6 +9,7 @@
 
 #include "grid/errors.h"
 #include "grid/map_format.h"
+#include "grid/route.h"
 #include "planner/energy_model.h"
 #include "planner/environment.h"
 #include "planner/load_search.h"
@@ -374,6 +375,61 @@ TEST(PhysicalValidator, CatchesATamperedFlightTimeAndUnits) {
   PlannerSettings paper;
   applyPaperPreset(paper);
   EXPECT_FALSE(validateRoute(map, good, paper).ok());
+}
+
+// swath.sprayer_off_transits: a move flown with the sprayer off over an unsprayed cell of the
+// current level leaves it unsprayed (a transit) with the physical UAV, and marks the step; the
+// validator accepts the mark only there, and route.json keeps it.
+TEST(SprayerOff, AMoveOverAnUnsprayedCellLeavesItForItsPass) {
+  const grid::TaskMap map = mapWithCells("S11\n...\n", 11.0);
+  const PlannerSettings s;
+  Environment env(map, s, 0);
+  env.step(Move::E, /*sprayer_off=*/true);
+  EXPECT_FALSE(env.isCovered({0, 1}));
+  EXPECT_EQ(env.trajectory().back().event, grid::StepEvent::Transit);
+  EXPECT_TRUE(env.trajectory().back().sprayer_off);
+  env.step(Move::E);
+  EXPECT_TRUE(env.isCovered({0, 2}));
+  env.step(Move::W);  // back over (0, 1), sprayer on: sprayed now
+  EXPECT_TRUE(env.isCovered({0, 1}));
+  EXPECT_FALSE(env.trajectory().back().sprayer_off);
+
+  env.returnToStation();  // a UAV lands
+  const grid::Route route = env.toRoute("hand");
+  const ValidationReport report = validateRoute(map, route, s);
+  EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+  // The mark where nothing would be sprayed (a covered cell) is refused.
+  grid::Route lying = route;
+  lying.steps.back().sprayer_off = true;
+  EXPECT_FALSE(validateRoute(map, lying, s).ok());
+  // Written and read back, the mark stays.
+  grid::Route with_map = route;
+  EXPECT_TRUE(grid::routeFromJson(grid::routeToJson(with_map), "r.json").steps[0].sprayer_off);
+}
+
+TEST(SprayerOff, SwathWithSprayerOffTransitsIsCompleteAndSpraysEveryCellOnce) {
+  const grid::TaskMap map = batteryLimitedField();
+  PlannerSettings s;
+  s.uav.battery_wh = 400;
+  s.swath.sprayer_off_transits = true;
+  s.swath.sprayed_detour = 1.0;
+  const PlanResult result = plan("swath", map, s);
+  ASSERT_EQ(result.status, PlanStatus::Complete) << result.message;
+  const grid::Route& route = result.route;
+  EXPECT_TRUE(validateRoute(map, route, s).ok());
+  ASSERT_GT(route.metrics.sorties, 1);
+  int covers = 0, held_off = 0;
+  for (const grid::RouteStep& step : route.steps) {
+    covers += step.event == grid::StepEvent::Cover;
+    held_off += step.sprayer_off;
+  }
+  EXPECT_EQ(covers, map.taskCellCount());  // every cell sprayed, none twice
+  // Off by default: the same plan without it marks no step.
+  s.swath.sprayer_off_transits = false;
+  for (const grid::RouteStep& step : plan("swath", map, s).route.steps) {
+    EXPECT_FALSE(step.sprayer_off);
+  }
+  EXPECT_GT(held_off, 0);  // the field's later sorties fly over unsprayed rows to their passes
 }
 
 }  // namespace
