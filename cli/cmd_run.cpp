@@ -27,6 +27,7 @@
 #include "cli/taskmap_stage.h"
 #include "cli/training_support.h"
 #include "geo/export.h"
+#include "geo/export_crs.h"
 #include "geo/plot.h"
 #include "geo/render.h"
 #include "geo/sorties.h"
@@ -556,7 +557,29 @@ CommandRunner registerRunCommand(CLI::App& app) {
          << " between them." << fill.str() << "\n\n";
       const std::string load_note = partialLoadHint(route, settings.planner);
       if (!load_note.empty()) md << "Note: " << load_note << ".\n\n";
-      md << "| sortie | take-off (row, col) | lands | moves | sprayed cells | "
+      // Where the crew waits: stations by number and position, so that a sortie landing at
+      // another station than it left is seen in the table.
+      const geo::Wgs84Transform to_wgs84(map, taskmap_tif);
+      const auto place = [&](grid::Cell cell) {
+        const std::vector<grid::Cell>& stations = map.stations();
+        const auto at = std::find(stations.begin(), stations.end(), cell);
+        std::ostringstream text;
+        const auto source = map.metadata().find("start_source");
+        const bool home_base = !map.hasExplicitStations() ||
+                               (map.stations().size() == 1 && source != map.metadata().end() &&
+                                source->second.rfind("home base", 0) == 0);
+        if (home_base) {
+          text << "home base";
+        } else if (at != stations.end()) {
+          text << "station " << (at - stations.begin()) + 1;
+        } else {
+          text << "row " << cell.row << ", col " << cell.col;
+        }
+        const geo::LonLat ll = to_wgs84.cellCentre(cell);
+        text << std::fixed << std::setprecision(6) << " (" << ll.lat << ", " << ll.lon << ")";
+        return text.str();
+      };
+      md << "| sortie | take-off (lat, lon) | lands (lat, lon) | moves | sprayed cells | "
          << (si ? "litres" : "payload") << " | flight time (min) | energy" << (si ? " (Wh)" : "")
          << " | mission |\n|---|---|---|---|---|---|---|---|---|\n";
       for (std::size_t i = 0; i < sorties.size(); ++i) {
@@ -564,10 +587,11 @@ CommandRunner registerRunCommand(CLI::App& app) {
         const std::vector<grid::RouteStep> steps(route.steps.begin() + sortie.first_step,
                                                  route.steps.begin() + sortie.last_step + 1);
         const grid::RouteMetrics m = planner::computeMetrics(map, steps, route.unreachable, model);
-        md << "| " << sortie.index << " | " << sortie.takeoff.row << ", " << sortie.takeoff.col
-           << " | " << (sortie.landing ? "station" : "in the field") << " | " << sortie.moves
-           << " | " << sortie.sprayed_cells << " | " << std::fixed << std::setprecision(1)
-           << m.sprayed_l << " | " << m.flight_time_s / 60.0 << " | " << sortie.energy << " | ";
+        md << "| " << sortie.index << " | " << place(sortie.takeoff) << " | "
+           << (sortie.landing ? place(*sortie.landing) : std::string("in the field")) << " | "
+           << sortie.moves << " | " << sortie.sprayed_cells << " | " << std::fixed
+           << std::setprecision(1) << m.sprayed_l << " | " << m.flight_time_s / 60.0 << " | "
+           << sortie.energy << " | ";
         if (i < missions.size()) {
           md << "`" << fs::path(missions[i]).filename().string() << "`";
           if (i < sortie_items.size()) md << " (" << sortie_items[i] << " items)";
