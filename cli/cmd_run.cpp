@@ -35,6 +35,7 @@
 #include "grid/errors.h"
 #include "grid/taskmap_geotiff.h"
 #include "planner/energy_model.h"
+#include "planner/load_search.h"
 #include "planner/metrics.h"
 #include "planner/planner.h"
 #include "planner/rl/agent.h"
@@ -209,6 +210,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
           plannedSpeedsRefusal(settings.export_settings, settings.planner.uav);
       if (!speeds.empty()) throw CLI::ValidationError("--set", speeds);
     }
+    // The load search would refuse a load given beside it, after the task map was built.
+    planner::checkLoadSearchSettings(settings.planner.uav);
     // What a killed earlier run left half-written (hidden temporary files) goes first.
     grid::removeAbandonedTemporaryFiles(o->output_dir);
     // The one resume rule (solve/resume_book.h), its book in OUT_DIR/run_state.json.

@@ -64,6 +64,12 @@ void checkPlainOptions(const TaskMapOptions& options) {
   if (!(options.obstacle_buffer >= 0) || !std::isfinite(options.obstacle_buffer)) {
     throw InputError("--obstacle-buffer: give a safety margin of 0 or more metres");
   }
+  if (options.floor && !options.quantiles) {
+    // Fixed thresholds carry their own floor (the first value); a second one would be ignored.
+    throw InputError("--floor " + number(*options.floor) +
+                     ": a floor applies to --quantiles; with --thresholds the first value is the "
+                     "non-task floor (or add --quantiles)");
+  }
   if (!options.thresholds.empty()) {
     checkThresholds(options.thresholds, options.levels, "--thresholds");
   } else if (!options.quantiles) {
@@ -1140,6 +1146,11 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
       placeStationsAndStart(map, code, places, options, grid, wgs84_to_grid.get());
   fillTaskMap(map, code, placed, grid, options.levels);
   if (map.taskCellCount() == 0) {
+    if (levels.merged_patches > 0) {
+      throw InputError("--min-patch-cells " + std::to_string(options.min_patch_cells) +
+                       ": every priority patch is smaller, so no task cell is left; give a "
+                       "smaller size");
+    }
     throw InputError(rasters.front().what + ": no cell is a task cell under thresholds " +
                      joinNumbers(levels.thresholds.values) + "; lower the thresholds or --floor");
   }

@@ -54,15 +54,19 @@ std::string litres(double l) {
 
 }  // namespace
 
+void checkLoadSearchSettings(const UavSettings& uav) {
+  if (uav.auto_load && uav.load_l > 0) {
+    throw InputError("uav.auto_load chooses uav.load_l, and uav.load_l is set too (" +
+                     litres(uav.load_l) + "): leave uav.load_l at 0 or turn uav.auto_load off");
+  }
+}
+
 LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& problem,
                                   const StopCondition& stop,
                                   const std::function<void(const std::string&)>& note) {
   const auto started = std::chrono::steady_clock::now();
   const UavSettings& uav = problem.settings.uav;
-  if (uav.load_l > 0) {
-    throw InputError("uav.auto_load chooses uav.load_l, and uav.load_l is set too (" +
-                     litres(uav.load_l) + "): leave uav.load_l at 0 or turn uav.auto_load off");
-  }
+  checkLoadSearchSettings(uav);
   LoadSearchResult best;
   const bool physical = problem.settings.energy.units == "si";
   if (!physical) {  // the paper's per-cell units carry no litres to choose

@@ -26,6 +26,10 @@ struct LoadSearchResult {
 // heavier load. Plans cut short by `stop` are not ranked; the search ends there and returns the
 // best route so far, with planning_seconds covering the whole search. `note` (optional) gets one
 // line per plan. Throws InputError when uav.load_l is set as well. Same problem, same result.
+// Throws InputError when uav.auto_load is on and uav.load_l is set as well (the search chooses
+// it); commands call it before any work.
+void checkLoadSearchSettings(const UavSettings& uav);
+
 LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& problem,
                                   const StopCondition& stop,
                                   const std::function<void(const std::string&)>& note = {});

@@ -315,6 +315,12 @@ TEST_F(RunCli, BadArguments) {
                                      " --algo moe-d3qn --train --model m.pt -o " + path("o"));
   EXPECT_EQ(both.exit_code, 1);
   EXPECT_NE(both.err.find("--train"), std::string::npos) << both.err;
+  // A load beside the load search: refused before the task map is built.
+  CommandResult load = runHcppBinary("run " + sampleArgs() +
+                                     " --set uav.auto_load=true uav.load_l=39 -o " + path("o"));
+  EXPECT_EQ(load.exit_code, 2);
+  EXPECT_NE(load.err.find("uav.auto_load chooses uav.load_l"), std::string::npos) << load.err;
+  EXPECT_FALSE(std::filesystem::exists(path("o") + "/taskmap.tif"));
   // --init fine-tunes a model of a learned planner; a classical one, --model beside it, or an
   // algorithm with no shipped model is a usage error, before the task map is built.
   for (const char* init : {" --algo tsp --init general", " --algo d3qn --init general",

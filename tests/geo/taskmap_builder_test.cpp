@@ -701,6 +701,32 @@ TEST_F(TaskMapBuilder, AFieldHalfOutsideTheRasterIsAWarning) {
       << half.metadata().at("warning");
 }
 
+// Options whose effect would silently vanish are named: a floor beside fixed thresholds (which
+// carry their own), and a patch size that removes every task cell.
+TEST_F(TaskMapBuilder, AFloorBesideThresholdsAndAPatchSizeThatEmptiesTheMapAreNamed) {
+  TaskMapOptions o = options(utmRaster(std::vector<double>(10 * 10, 300000), 10, 10));
+  o.floor = 200000;
+  o.thresholds = {100000, 230000, 410000, kInf};
+  try {
+    geo::buildTaskMap(o);
+    ADD_FAILURE() << "a floor beside --thresholds accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--floor 200000: a floor applies to --quantiles"),
+              std::string::npos)
+        << e.what();
+  }
+  o = options(path("ccc.tif"));
+  o.min_patch_cells = 1000;  // the whole level-II field is 100 cells
+  try {
+    geo::buildTaskMap(o);
+    ADD_FAILURE() << "an emptied map accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--min-patch-cells 1000: every priority patch is smaller"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 // A field whose red-edge index is that of bare soil still gets its quantile levels, with a
 // warning that they rank noise; the same field in leaf gets none.
 TEST_F(TaskMapBuilder, ABareFieldIsClassifiedWithAWarning) {
