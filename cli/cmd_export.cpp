@@ -63,10 +63,12 @@ CommandRunner registerExportCommand(CLI::App& app) {
                   "spray and transit speeds a physical route was planned with, uav.*; for a "
                   "--preset paper route export.speed_m_s, 4)");
   cmd->add_option("--spray-command", options->settings.spray_command,
-                  "servo (MAV_CMD_DO_SET_SERVO) or sprayer (MAV_CMD_DO_SPRAYER)")
+                  "servo (MAV_CMD_DO_SET_SERVO), sprayer (MAV_CMD_DO_SPRAYER; both ArduPilot) or "
+                  "actuator (MAV_CMD_DO_SET_ACTUATOR, PX4)")
       ->capture_default_str();
   cmd->add_option("--servo-channel", options->settings.servo_channel,
-                  "Servo output that switches the pump (--spray-command servo)")
+                  "Servo output that switches the pump (servo), or PX4's actuator set 1-6 "
+                  "(actuator)")
       ->capture_default_str();
   cmd->add_option("--max-items", options->settings.max_mission_items,
                   "Warn when a mission has more items than this")

@@ -7,6 +7,7 @@
 
 #include "geo/export_legs.h"
 #include "geo/export_writers.h"
+#include "grid/errors.h"
 
 namespace hcpp::geo {
 
@@ -56,6 +57,12 @@ ExportResult exportRoute(const grid::TaskMap& map, const grid::Route& route,
                          const std::string& output, const ExportOptions& options) {
   checkRouteFitsMap(map, route, "route for " + output);
   validateExportSettings(options.settings, "export");
+  if (options.format == ExportFormat::Waypoints && options.settings.spray_command == "actuator") {
+    // A .waypoints line has no "no change" value, so the other actuator sets would be reset.
+    throw InputError(output +
+                     ": a .waypoints file cannot carry MAV_CMD_DO_SET_ACTUATOR's "
+                     "unchanged sets; export a .plan for PX4");
+  }
   switch (options.format) {
     case ExportFormat::Plan:
     case ExportFormat::Waypoints:

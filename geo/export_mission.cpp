@@ -32,6 +32,7 @@ constexpr int kNavTakeoff = 22;
 constexpr int kDoChangeSpeed = 178;
 constexpr int kDoSetServo = 183;
 constexpr int kDoSprayer = 216;
+constexpr int kDoSetActuator = 187;
 constexpr int kFrameGlobal = 0;             // absolute altitude (used for home only)
 constexpr int kFrameMission = 2;            // DO_ commands, no position
 constexpr int kFrameGlobalRelativeAlt = 3;  // altitude above home
@@ -74,6 +75,13 @@ MissionItem sprayItem(const ExportSettings& s, bool on) {
   if (s.spray_command == "sprayer") {
     item.command = kDoSprayer;
     item.params = {on ? 1.0 : 0.0, 0, 0, 0, 0, 0, 0};
+  } else if (s.spray_command == "actuator") {
+    // PX4's generic actuator control: param N drives the outputs assigned "Peripheral via
+    // Actuator Set N", from -1 to 1; the other sets are left as they are (NaN: no change).
+    constexpr double kNoChange = std::numeric_limits<double>::quiet_NaN();
+    item.command = kDoSetActuator;
+    item.params = {kNoChange, kNoChange, kNoChange, kNoChange, kNoChange, kNoChange, 0};
+    item.params[static_cast<std::size_t>(s.servo_channel - 1)] = on ? 1.0 : -1.0;
   } else {
     item.command = kDoSetServo;
     item.params = {static_cast<double>(s.servo_channel),

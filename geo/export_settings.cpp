@@ -26,6 +26,11 @@ void validateExportSettings(const ExportSettings& s, const std::string& source) 
                      std::to_string(s.transit_speed_m_s) +
                      "; give 0 (the cruise speed) or 0.1 to 50 m/s");
   }
+  if (s.spray_command == "actuator" && s.servo_channel > 6) {
+    throw InputError(source + ": export.servo_channel is " + std::to_string(s.servo_channel) +
+                     ", and MAV_CMD_DO_SET_ACTUATOR drives actuator sets 1 to 6; give the set the "
+                     "pump is assigned to");
+  }
   // A servo switched between two equal pulse widths never opens (or never closes) the pump.
   if (s.spray_command == "servo" && s.servo_pwm_on == s.servo_pwm_off) {
     throw InputError(source + ": export.servo_pwm_on and export.servo_pwm_off are both " +
@@ -43,10 +48,12 @@ void registerExportSettings(grid::SettingsRegistry& r, ExportSettings& s) {
               "transit_speed_m_s is set)");
   r.addDouble("export.transit_speed_m_s", &s.transit_speed_m_s, 0, kMaxSpeed,
               "ground speed between spray legs, m/s; 0: speed_m_s throughout");
-  r.addChoice("export.spray_command", &s.spray_command, {"servo", "sprayer"},
-              "spray switch in missions: servo (MAV_CMD_DO_SET_SERVO) or sprayer "
-              "(MAV_CMD_DO_SPRAYER)");
-  r.addInt("export.servo_channel", &s.servo_channel, 1, 32, "servo output driving the pump");
+  r.addChoice("export.spray_command", &s.spray_command, {"servo", "sprayer", "actuator"},
+              "spray switch in missions: servo (MAV_CMD_DO_SET_SERVO, ArduPilot), sprayer "
+              "(MAV_CMD_DO_SPRAYER, ArduPilot's sprayer library) or actuator "
+              "(MAV_CMD_DO_SET_ACTUATOR, PX4: 1 on, -1 off on actuator set servo_channel)");
+  r.addInt("export.servo_channel", &s.servo_channel, 1, 32,
+           "servo output driving the pump (actuator: PX4's actuator set, 1-6)");
   r.addInt("export.servo_pwm_on", &s.servo_pwm_on, 800, 2200, "PWM for spraying on, us");
   r.addInt("export.servo_pwm_off", &s.servo_pwm_off, 800, 2200, "PWM for spraying off, us");
   r.addInt("export.max_mission_items", &s.max_mission_items, 1, 1000000,

@@ -1101,6 +1101,35 @@ TEST_F(ExportTest, SprayerCommandReplacesServoWhenChosen) {
   EXPECT_GE(sprayer, 2);
 }
 
+// PX4: MAV_CMD_DO_SET_ACTUATOR drives the pump's actuator set, 1 on and -1 off, and leaves the
+// other sets unchanged (null in the .plan, which QGC reads as NaN); a .waypoints file cannot say
+// "unchanged", so it is refused, as is a set beyond the six the command has.
+TEST_F(ExportTest, ActuatorCommandSwitchesOnePx4ActuatorSet) {
+  ExportOptions options;
+  options.format = ExportFormat::Plan;
+  options.settings.spray_command = "actuator";
+  options.settings.servo_channel = 2;
+  exportRoute(map_, route_, path("route.plan"), options);
+  const nlohmann::json plan = nlohmann::json::parse(readText(path("route.plan")));
+  int on = 0, off = 0;
+  for (const auto& item : plan["mission"]["items"]) {
+    EXPECT_NE(item["command"], 183);
+    if (item["command"] != 187) continue;
+    const nlohmann::json& p = item["params"];
+    EXPECT_TRUE(p[0].is_null() && p[2].is_null() && p[5].is_null()) << p.dump();
+    EXPECT_EQ(p[6], 0);
+    on += p[1] == 1.0;
+    off += p[1] == -1.0;
+  }
+  EXPECT_GE(on, 1);
+  EXPECT_EQ(on, off);
+  options.format = ExportFormat::Waypoints;
+  EXPECT_THROW(exportRoute(map_, route_, path("route.waypoints"), options), InputError);
+  options.format = ExportFormat::Plan;
+  options.settings.servo_channel = 7;
+  EXPECT_THROW(exportRoute(map_, route_, path("route7.plan"), options), InputError);
+}
+
 TEST_F(ExportTest, WaypointsFileHasOneWellFormedLinePerItem) {
   const ExportResult result = run("route.waypoints", ExportFormat::Waypoints);
   std::istringstream in(readText(path("route.waypoints")));
