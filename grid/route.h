@@ -37,11 +37,11 @@ struct RouteStep {
   double payload = 0.0;     // payload mass carried after the move
   int segment = 0;          // 0 outbound, n after the n-th recharge
   bool to_station = false;  // part of a leg flown to reach a charging station
+  int planner = 0;          // index into Route::planners (a repaired route mixes two)
   // An uncovered cell of the current level flown over with the sprayer off (a planner's transit
   // with the physical UAV): not sprayed, so its own pass sprays it later. Set only where it
   // changed the event.
   bool sprayer_off = false;
-  int planner = 0;          // index into Route::planners (a repaired route mixes two)
 };
 
 // The paper's Table 5 metrics plus what a user needs to trust a route (docs/algorithms.md).
