@@ -490,6 +490,18 @@ CommandRunner registerRunCommand(CLI::App& app) {
        << "- task map: `taskmap.tif`, " << map.rows() << " x " << map.cols() << " cells of "
        << map.geo().cell_size << " m in " << grid::crsShortName(map.geo().crs_wkt) << "\n"
        << "- algorithm: " << o->algo << ", seed " << o->seed << "\n";
+    // How the priorities were made, from the task map's own record: an agronomist reading the
+    // summary sees what the levels mean (an index, its thresholds, which end is priority 1).
+    const auto meta = [&](const char* key) {
+      const auto found = map.metadata().find(key);
+      return found == map.metadata().end() ? std::string() : found->second;
+    };
+    if (!meta("value").empty()) md << "- classified: " << meta("value") << "\n";
+    if (!meta("threshold_method").empty()) {
+      md << "- levels: " << meta("threshold_method") << "; thresholds " << meta("thresholds")
+         << (meta("level_order").empty() ? "" : "; " + meta("level_order")) << "\n";
+    }
+    if (!meta("aoi").empty()) md << "- field boundary: `" << meta("aoi") << "`\n";
     if (!model_origin.empty()) md << "- model: " << model_origin << "\n";
     // The UAV the route was planned for, so that missions are not flown with another one.
     const planner::UavSettings& uav = settings.planner.uav;

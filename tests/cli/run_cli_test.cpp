@@ -46,6 +46,9 @@ TEST_F(RunCli, WholeJobThenEveryStageSkippedOnARerun) {
   const std::string summary = readAll(out + "/summary.md");
   EXPECT_NE(summary.find("status               complete"), std::string::npos) << summary;
   EXPECT_NE(summary.find("| priority 1 |"), std::string::npos) << summary;
+  // What the levels are: the task map's own record of how they were made.
+  EXPECT_NE(summary.find("- levels: paper CCC thresholds"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("highest values are level 1"), std::string::npos) << summary;
   // Sorties take off and land at the stations of stations.geojson, named and placed.
   EXPECT_NE(summary.find("| 1 | station 1 (43.8"), std::string::npos) << summary;
   EXPECT_NE(summary.find("| take-off (lat, lon) | lands (lat, lon) |"), std::string::npos);
