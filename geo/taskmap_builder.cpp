@@ -374,7 +374,11 @@ OGREnvelope extentHoldingPlaces(const OGREnvelope& area_extent, const std::vecto
   OGREnvelope extent = area_extent;
   for (const Place& place : places) {
     if (distanceOutside(area_extent, place.xy) <= kMaxPlaceDistanceM) {
-      extent.Merge(place.xy.x, place.xy.y);
+      // A little round the point, so that one lying exactly on a cell line beyond the area gets
+      // the cell it falls in (rows and columns count down and right from the edge).
+      constexpr double kMargin = 0.01;  // metres
+      extent.Merge(place.xy.x - kMargin, place.xy.y - kMargin);
+      extent.Merge(place.xy.x + kMargin, place.xy.y + kMargin);
     }
   }
   return extent;

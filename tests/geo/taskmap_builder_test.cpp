@@ -436,6 +436,20 @@ TEST_F(TaskMapBuilder, ObstaclesThatMissTheMapAreWarnedAbout) {
       << warning;
 }
 
+// A station exactly on a cell line below and right of the raster (UTM 500240, 4799700: two cells
+// right of the east edge, five below the south one) grows the grid to hold its cell.
+TEST_F(TaskMapBuilder, AStationOnACellLineBeyondTheAreaGetsItsCell) {
+  utmRaster(std::vector<double>(10 * 10, 300000), 10, 10);  // x 500000..500200, y ..4799800
+  writeFile(path("stations.geojson"), geoJson({pointJson(500240, 4799700)}, 32651));
+  TaskMapOptions o = options(path("ccc.tif"));
+  o.station_files = {path("stations.geojson")};
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  ASSERT_EQ(map.stations().size(), 1u);
+  EXPECT_EQ(map.stations()[0], (grid::Cell{map.rows() - 1, map.cols() - 1}));
+  EXPECT_EQ(map.rows(), 16);
+  EXPECT_EQ(map.cols(), 13);
+}
+
 TEST_F(TaskMapBuilder, StationsAndStartArePlacedFromLonLatAndFiles) {
   utmRaster(std::vector<double>(10 * 10, 300000), 10, 10);
   const auto [lon, lat] = utm51ToLonLat(500030, 4799950);                             // cell (2, 1)
