@@ -204,6 +204,23 @@ CommandRunner registerRunCommand(CLI::App& app) {
           planner::swathMismatchWarning(settings.planner.energy, settings.planner.uav, cell_size);
       if (!swath.empty()) throw InputError(missionSwathRefusal(swath));
     }
+    // Within the tolerance, but not the swath: what that does on the ground, said once on stderr
+    // and in summary.md.
+    std::string swath_note;
+    const double swath_m = settings.planner.uav.swath_m;
+    if (settings.planner.energy.units == "si" && cell_size > 0 && std::isfinite(cell_size) &&
+        std::abs(cell_size - swath_m) > 0.01 * swath_m) {
+      std::ostringstream note;
+      note << std::setprecision(3) << "cells of " << cell_size << " m with the " << swath_m
+           << " m swath (uav.swath_m): passes " << cell_size << " m apart "
+           << (cell_size > swath_m ? "leave a strip of " : "overlap by ")
+           << std::abs(cell_size - swath_m) << " m "
+           << (cell_size > swath_m ? "unsprayed" : "sprayed twice") << " along each ("
+           << std::setprecision(2) << 100.0 * std::abs(cell_size - swath_m) / cell_size
+           << " % of the field)";
+      swath_note = note.str();
+      terminal.err << "hcpp run: note: " << swath_note << "\n";
+    }
     // Missions of a physical route fly its planned speeds (export reads them from the route).
     if (settings.planner.energy.units == "si") {
       const std::string speeds =
@@ -536,6 +553,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     if (const auto warning = map.metadata().find("warning"); warning != map.metadata().end()) {
       md << "**Task map warning:** " << warning->second << ".\n\n";
     }
+    if (!swath_note.empty()) md << "Note: " << swath_note << ".\n\n";
     md << "## Route\n\n```\n";
     printRouteMetrics(md, route);
     md << "```\n\n";

@@ -192,6 +192,14 @@ TEST_F(RunCli, ACellSizeOffTheSwathIsRefusedBeforeAnyWork) {
       << r.err;
   EXPECT_NE(r.err.find("2.75 x the planned dose"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(path("job") + "/taskmap.tif"));
+  // Within the tolerance it runs, and says what the gap between passes does.
+  const CommandResult near = runHcppBinary(parcelJob("--cell-size 12") + " -o " + path("near"));
+  ASSERT_EQ(near.exit_code, 0) << near.err;
+  const std::string note =
+      "cells of 12 m with the 11 m swath (uav.swath_m): passes 12 m apart "
+      "leave a strip of 1 m unsprayed along each (8.3 % of the field)";
+  EXPECT_NE(near.err.find(note), std::string::npos) << near.err;
+  EXPECT_NE(readAll(path("near") + "/summary.md").find(note), std::string::npos);
 }
 
 // A rerun that plans a new route (another battery) removes what the earlier run made from its
