@@ -203,6 +203,10 @@ CommandRunner registerExportCommand(CLI::App& app) {
     if (mission && route.energy_units != "si") {
       terminal.err << "hcpp export: warning: " << paperUnitsMissionWarning(map) << "\n";
     }
+    if (mission && !missionAltitudeWarning(export_options.settings).empty()) {
+      terminal.err << "hcpp export: warning: " << missionAltitudeWarning(export_options.settings)
+                   << "\n";
+    }
     // Ctrl-C between mission files removes the ones written: all sorties or none.
     const InterruptGuard interrupt_guard;
     export_options.should_stop = [] { return interruptFlag().load(); };

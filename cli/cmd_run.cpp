@@ -435,6 +435,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
       }
       if (flyable && !route.steps.empty()) {
         if (route.energy_units != "si") warnings.push_back(paperUnitsMissionWarning(map));
+        const std::string altitude = missionAltitudeWarning(settings.export_settings);
+        if (!altitude.empty()) warnings.push_back(altitude);
         geo::ExportOptions export_options;
         export_options.format = geo::ExportFormat::Plan;
         export_options.settings = settings.export_settings;

@@ -136,6 +136,18 @@ std::string routeLoadNote(const grid::Route& route, const planner::PlannerSettin
   return text.str();
 }
 
+std::string missionAltitudeWarning(const geo::ExportSettings& settings) {
+  const double altitude = settings.altitude_m;
+  if (altitude >= 1.5 && altitude <= 30) return "";
+  std::ostringstream text;
+  text << "export.altitude_m " << altitude << " m: "
+       << (altitude < 1.5 ? "the UAV would fly in the crop"
+                          : "the spray would drift off the swath it was planned for")
+       << "; spray UAVs fly about 2-5 m above the crop, and every leg, transits too, is flown at "
+          "this one altitude";
+  return text.str();
+}
+
 std::string plannedSpeedsRefusal(const geo::ExportSettings& given,
                                  const planner::UavSettings& planned) {
   const geo::ExportSettings defaults;

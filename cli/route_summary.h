@@ -34,6 +34,11 @@ std::string paperUnitsMissionWarning(const grid::TaskMap& map);
 // one uav.auto_load chose); "" for full tanks and the paper's units.
 std::string routeLoadNote(const grid::Route& route, const planner::PlannerSettings& planned);
 
+// A mission altitude no spray job flies at (below 1.5 m the UAV is in the crop; above 30 m the
+// spray drifts off the swath, and most countries cap small UAVs near 120 m): the warning beside
+// such missions, or "".
+std::string missionAltitudeWarning(const geo::ExportSettings& settings);
+
 // Why missions of a physical route cannot fly other speeds than it was planned with: the dose a
 // fixed-flow sprayer puts down and the battery each sortie uses both depend on them. `given` is
 // what --speed, --set export.speed_m_s or export.transit_speed_m_s asked for; "" when they ask

@@ -118,6 +118,20 @@ TEST_F(ExportCli, APhysicalRoutesSpeedsCannotBeChangedAtExport) {
                 "re-plan with --set uav.spray_speed_m_s=12", 1);
 }
 
+// An altitude no spray job flies at is written as asked, with a warning; the default is quiet.
+TEST_F(ExportCli, AnAltitudeNoSprayJobFliesAtIsWarned) {
+  const CommandResult high =
+      runHcppBinary("export " + path("route.json") + " -o " + path("h.plan") + " --altitude 80");
+  ASSERT_EQ(high.exit_code, 0) << high.err;
+  EXPECT_NE(high.err.find("warning: export.altitude_m 80 m: the spray would drift off the swath"),
+            std::string::npos)
+      << high.err;
+  const CommandResult normal =
+      runHcppBinary("export " + path("route.json") + " -o " + path("n.plan"));
+  ASSERT_EQ(normal.exit_code, 0) << normal.err;
+  EXPECT_EQ(normal.err.find("altitude"), std::string::npos) << normal.err;
+}
+
 TEST_F(ExportCli, TooManyItemsWarnsOnStderrAndStillWrites) {
   const CommandResult result = runHcppBinary("export " + path("route.json") + " -o " +
                                              path("r.waypoints") + " --max-items 4");
