@@ -13,6 +13,7 @@
 #include "cli/exit_codes.h"
 #include "cli/settings_tree.h"
 #include "geo/export.h"
+#include "geo/taskmap_builder.h"
 #include "grid/errors.h"
 #include "planner/energy_model.h"
 
@@ -64,6 +65,14 @@ CommandRunner registerConfigCommand(CLI::App& app) {
         geo::validateExportSettings(settings.export_settings, options->check_file);
       } catch (const InputError& e) {
         problems.push_back(e.what());
+      }
+      if (!settings.taskmap.thresholds.empty()) {
+        try {
+          geo::parseThresholdsForLevels(settings.taskmap.thresholds, settings.taskmap.levels,
+                                        "taskmap.thresholds");
+        } catch (const InputError& e) {
+          problems.push_back(options->check_file + ": " + e.what());
+        }
       }
       if (!problems.empty()) throw InputProblems(std::move(problems));
       terminal.out << options->check_file << ": ok, " << registry.keys().size()

@@ -107,6 +107,10 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& prog
 BandSource parseBandSource(const std::string& text, const std::string& option);
 LonLat parseLonLat(const std::string& text, const std::string& option);
 std::vector<double> parseThresholds(const std::string& text, const std::string& option);
+// parseThresholds, then the checks buildTaskMap makes of them for `levels` levels (K+1 strictly
+// increasing values), so that `hcpp config check` refuses what a build would.
+std::vector<double> parseThresholdsForLevels(const std::string& text, int levels,
+                                             const std::string& option);
 ChlorophyllIndex parseIndex(const std::string& name);
 Resampling parseResampling(const std::string& name);
 const char* indexName(ChlorophyllIndex index);

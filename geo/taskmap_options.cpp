@@ -108,6 +108,13 @@ std::vector<double> parseThresholds(const std::string& text, const std::string& 
   return values;
 }
 
+std::vector<double> parseThresholdsForLevels(const std::string& text, int levels,
+                                             const std::string& option) {
+  std::vector<double> values = parseThresholds(text, option);
+  taskmap_detail::checkThresholds(values, levels, option);
+  return values;
+}
+
 int utmEpsgFor(double lon, double lat) {
   const int zone = std::clamp(static_cast<int>(std::floor((lon + 180.0) / 6.0)) + 1, 1, 60);
   return (lat >= 0 ? 32600 : 32700) + zone;

@@ -331,6 +331,13 @@ TEST_F(PlanCli, ConfigDumpReadsBackAndCheckNamesBadKeys) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("the sprayer would never switch"), std::string::npos) << r.err;
 
+  // Thresholds that a task-map build would refuse (two values for three levels).
+  const std::string thresholds = write("thresholds.json", R"({"taskmap": {"thresholds": "1,2"}})");
+  r = runHcppBinary("config check " + thresholds);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("taskmap.thresholds: 2 values given for 3 levels"), std::string::npos)
+      << r.err;
+
   // Every problem of a file in one check, one line each, the value checks on the valid settings
   // included; a command that reads the file names the first and says how many more there are.
   const std::string three = write(
