@@ -203,10 +203,8 @@ CommandRunner registerExportCommand(CLI::App& app) {
     if (mission && route.energy_units != "si") {
       terminal.err << "hcpp export: warning: " << paperUnitsMissionWarning(map) << "\n";
     }
-    if (mission && !missionAltitudeWarning(export_options.settings).empty()) {
-      terminal.err << "hcpp export: warning: " << missionAltitudeWarning(export_options.settings)
-                   << "\n";
-    }
+    const std::string altitude = mission ? missionAltitudeWarning(export_options.settings) : "";
+    if (!altitude.empty()) terminal.err << "hcpp export: warning: " << altitude << "\n";
     // Ctrl-C between mission files removes the ones written: all sorties or none.
     const InterruptGuard interrupt_guard;
     export_options.should_stop = [] { return interruptFlag().load(); };

@@ -6,12 +6,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "../scratch_dir.h"
+#include "grid/errors.h"
 
 namespace hcpp::testing {
 
@@ -112,5 +114,15 @@ inline std::string realDataDir() {
 
 // A fresh folder per test (scratch_dir.h).
 using GeoTempDir = ScratchDirTest;
+
+// The what() of the InputError `f` throws, "" when it throws none.
+inline std::string messageOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 }  // namespace hcpp::testing

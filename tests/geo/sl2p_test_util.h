@@ -2,12 +2,11 @@
 // Shared by the SL2P and CCC tests: where the (GPL, not shipped) SL2P coefficients are, the skip
 // when they are absent, and the message of an expected InputError.
 #include <filesystem>
-#include <functional>
 #include <string>
 
 #include <gtest/gtest.h>
 
-#include "grid/errors.h"
+#include "geo_test_util.h"
 
 namespace hcpp::testing {
 
@@ -22,15 +21,5 @@ inline std::string sl2pDir() {
     GTEST_SKIP() << "SL2P coefficients not found at ../shared/snap-biophysical/3_0 next to " \
                     "the project; see docs/geo.md (--index ccc) for where to get them";      \
   }
-
-// The what() of the InputError `f` throws, "" when it throws none.
-inline std::string messageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace hcpp::testing

@@ -615,16 +615,12 @@ TEST_F(TaskMapBuilder, AGridOffScaleAtTheFieldIsRefused) {
   EXPECT_EQ(geo::buildTaskMap(o).metadata().count("warning"), 0u);
   for (const char* crs : {"EPSG:3857", "EPSG:32601"}) {
     o.crs = crs;
-    try {
-      geo::buildTaskMap(o);
-      ADD_FAILURE() << crs << " accepted";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(std::string("--crs ") + crs +
-                                           ": at the field one ground metre spans 1."),
-                std::string::npos)
-          << e.what();
-      EXPECT_NE(std::string(e.what()).find("use --crs auto"), std::string::npos) << e.what();
-    }
+    const std::string message = messageOf([&] { geo::buildTaskMap(o); });
+    EXPECT_NE(
+        message.find(std::string("--crs ") + crs + ": at the field one ground metre spans 1."),
+        std::string::npos)
+        << crs << ": " << message;
+    EXPECT_NE(message.find("use --crs auto"), std::string::npos) << message;
   }
 }
 
@@ -721,24 +717,15 @@ TEST_F(TaskMapBuilder, AFloorBesideThresholdsAndAPatchSizeThatEmptiesTheMapAreNa
   TaskMapOptions o = options(utmRaster(std::vector<double>(10 * 10, 300000), 10, 10));
   o.floor = 200000;
   o.thresholds = {100000, 230000, 410000, kInf};
-  try {
-    geo::buildTaskMap(o);
-    ADD_FAILURE() << "a floor beside --thresholds accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--floor 200000: a floor applies to --quantiles"),
-              std::string::npos)
-        << e.what();
-  }
+  std::string message = messageOf([&] { geo::buildTaskMap(o); });
+  EXPECT_NE(message.find("--floor 200000: a floor applies to --quantiles"), std::string::npos)
+      << message;
   o = options(path("ccc.tif"));
   o.min_patch_cells = 1000;  // the whole level-II field is 100 cells
-  try {
-    geo::buildTaskMap(o);
-    ADD_FAILURE() << "an emptied map accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("--min-patch-cells 1000: every priority patch is smaller"),
-              std::string::npos)
-        << e.what();
-  }
+  message = messageOf([&] { geo::buildTaskMap(o); });
+  EXPECT_NE(message.find("--min-patch-cells 1000: every priority patch is smaller"),
+            std::string::npos)
+      << message;
 }
 
 // A field whose red-edge index is that of bare soil still gets its quantile levels, with a
