@@ -262,7 +262,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
     const std::string taskmap_tif = path("taskmap.tif");
     // Its inputs are the raster and vector files alone: every setting it uses, a config file's
     // too, is in the signature, so editing the UAV's settings does not classify the raster again.
-    if (book.upToDate("taskmap", taskmap_signature, taskMapInputFiles(o->taskmap), {taskmap_tif})) {
+    const std::vector<std::string> taskmap_inputs = taskMapInputFiles(o->taskmap);
+    if (book.upToDate("taskmap", taskmap_signature, taskmap_inputs, {taskmap_tif})) {
       announce("task map", true);
     } else {
       announce("task map", false);
@@ -271,7 +272,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       outputs.tif = taskmap_tif;
       outputs.preview = path("taskmap.png");
       runTaskMapStage(o->taskmap, outputs, terminal);
-      book.done("taskmap", taskmap_signature, taskMapInputFiles(o->taskmap));
+      book.done("taskmap", taskmap_signature, taskmap_inputs);
     }
     const grid::TaskMap map = loadTaskMap(taskmap_tif);
     map.validate(taskmap_tif);
@@ -359,7 +360,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
     request.route_path = route_path;
     request.progress = [&err](const std::string& note) { err << "hcpp run: " << note << "\n"; };
     const nlohmann::json plan_signature = solve::solveSignature(request);
-    if (book.upToDate("plan", plan_signature, {taskmap_tif, model}, {route_path})) {
+    const std::vector<std::string> plan_inputs = {taskmap_tif, model};
+    if (book.upToDate("plan", plan_signature, plan_inputs, {route_path})) {
       announce("route", true);
     } else {
       announce("route (" + o->algo + ")", false);
@@ -376,7 +378,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       printRouteMetrics(terminal.out, solved.plan.route);
       const std::string load_hint = partialLoadHint(solved.plan.route, settings.planner);
       if (!load_hint.empty()) err << "hcpp run: note: " << load_hint << "\n";
-      book.done("plan", plan_signature, {taskmap_tif, model});
+      book.done("plan", plan_signature, plan_inputs);
     }
     const grid::Route route = grid::readRouteFile(route_path);
     const bool flyable = solve::routeAccepted(route, o->allow_incomplete);
@@ -416,7 +418,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
     }
     nlohmann::json export_signature = registry.toJson()["export"];
     export_signature["missions"] = flyable;
-    if (book.upToDate("export", export_signature, {route_path, taskmap_tif}, export_outputs)) {
+    const std::vector<std::string> export_inputs = {route_path, taskmap_tif};
+    if (book.upToDate("export", export_signature, export_inputs, export_outputs)) {
       announce("exports and picture", true);
     } else {
       announce("exports and picture", false);
@@ -457,7 +460,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       geo::RenderOptions render;
       render.title = "hcpp run: " + route.planner;
       geo::writePicture(exports[2], geo::renderRoute(map, route, render));
-      book.done("export", export_signature, {route_path, taskmap_tif});
+      book.done("export", export_signature, export_inputs);
     }
     for (const std::string& w : warnings) err << "hcpp run: warning: " << w << "\n";
     written.insert(written.end(), exports.begin(), exports.end());
@@ -595,14 +598,14 @@ CommandRunner registerRunCommand(CLI::App& app) {
       // Where the crew waits: stations by number and position, so that a sortie landing at
       // another station than it left is seen in the table.
       const geo::Wgs84Transform to_wgs84(map, taskmap_tif);
+      const auto start_source = map.metadata().find("start_source");
+      const bool home_base = !map.hasExplicitStations() ||
+                             (map.stations().size() == 1 && start_source != map.metadata().end() &&
+                              start_source->second.rfind("home base", 0) == 0);
       const auto place = [&](grid::Cell cell) {
         const std::vector<grid::Cell>& stations = map.stations();
         const auto at = std::find(stations.begin(), stations.end(), cell);
         std::ostringstream text;
-        const auto source = map.metadata().find("start_source");
-        const bool home_base = !map.hasExplicitStations() ||
-                               (map.stations().size() == 1 && source != map.metadata().end() &&
-                                source->second.rfind("home base", 0) == 0);
         if (home_base) {
           text << "home base";
         } else if (at != stations.end()) {
