@@ -247,18 +247,17 @@ std::string duplicateKeyProblem(const std::string& path, const std::string& key)
 }  // namespace
 
 std::vector<std::string> SettingsRegistry::applyFileListingProblems(const std::string& path) {
-  return applyFileSettings(path, /*apply_valid=*/true);
+  return applyFileSettings(path, /*only_if_all_valid=*/false);
 }
 
 void SettingsRegistry::applyFile(const std::string& path) {
   // Every problem is found before anything is applied, so a bad file changes nothing.
-  const std::vector<std::string> problems = applyFileSettings(path, /*apply_valid=*/false);
+  const std::vector<std::string> problems = applyFileSettings(path, /*only_if_all_valid=*/true);
   if (!problems.empty()) throwFirstOf(problems);
-  applyFileSettings(path, /*apply_valid=*/true);
 }
 
 std::vector<std::string> SettingsRegistry::applyFileSettings(const std::string& path,
-                                                             bool apply_valid) {
+                                                             bool only_if_all_valid) {
   const ParsedSettingsFile parsed = parseSettingsFile(path);
   std::vector<std::string> problems;
   for (const std::string& key : parsed.duplicate_keys) {
@@ -276,7 +275,8 @@ std::vector<std::string> SettingsRegistry::applyFileSettings(const std::string& 
     valid.push_back(problem.empty());
     if (!problem.empty()) problems.push_back(std::move(problem));
   }
-  for (std::size_t i = 0; apply_valid && i < pairs.size(); ++i) {
+  if (only_if_all_valid && !problems.empty()) return problems;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
     if (valid[i]) find(pairs[i].first)->set(pairs[i].second, true);
   }
   return problems;

@@ -61,9 +61,9 @@ class SettingsRegistry {
   // "" when `value` is acceptable for `key`, else the one-line message prefixed with `source`.
   std::string problemWith(const std::string& key, const nlohmann::json& value,
                           const std::string& source) const;
-  // Reads and checks a settings file; applies its valid settings when asked; returns every
-  // problem.
-  std::vector<std::string> applyFileSettings(const std::string& path, bool apply_valid);
+  // Reads and checks a settings file once and returns every problem; applies its valid
+  // settings, or with `only_if_all_valid` none unless the file has no problem.
+  std::vector<std::string> applyFileSettings(const std::string& path, bool only_if_all_valid);
   void add(Entry entry);
   std::vector<Entry> entries_;
 };
