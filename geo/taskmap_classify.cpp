@@ -10,21 +10,6 @@
 
 namespace hcpp::geo::taskmap_detail {
 
-void checkThresholds(const std::vector<double>& t, int levels, const std::string& option) {
-  if (static_cast<int>(t.size()) != levels + 1) {
-    throw InputError(option + ": " + std::to_string(t.size()) + " values given for " +
-                     std::to_string(levels) + " levels; give " + std::to_string(levels + 1) +
-                     " strictly increasing values (the non-task floor, the level boundaries, "
-                     "the upper cap or inf)");
-  }
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    if (std::isnan(t[i]) || (i > 0 && !(t[i] > t[i - 1]))) {
-      throw InputError(option + ": values " + joinNumbers(t) +
-                       " are not strictly increasing; give them from the non-task floor up");
-    }
-  }
-}
-
 // Merges priority patches smaller than min_cells (8-connected) into the level most common on
 // their border, or drops them to non-task when no priority cell touches them. Repeated because a
 // merge can make a patch big enough or leave another one isolated.

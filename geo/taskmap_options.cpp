@@ -12,6 +12,41 @@ namespace hcpp::geo {
 
 using taskmap_detail::kInf;
 
+namespace taskmap_detail {
+
+// Here, not beside the classifier, so the settings fuzzer links the option checks without
+// OpenCV or GDAL.
+std::string number(double v) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream out;
+  out.precision(10);
+  out << v;
+  return out.str();
+}
+
+std::string joinNumbers(const std::vector<double>& values) {
+  std::string out;
+  for (std::size_t i = 0; i < values.size(); ++i) out += (i ? "," : "") + number(values[i]);
+  return out;
+}
+
+void checkThresholds(const std::vector<double>& t, int levels, const std::string& option) {
+  if (static_cast<int>(t.size()) != levels + 1) {
+    throw InputError(option + ": " + std::to_string(t.size()) + " values given for " +
+                     std::to_string(levels) + " levels; give " + std::to_string(levels + 1) +
+                     " strictly increasing values (the non-task floor, the level boundaries, "
+                     "the upper cap or inf)");
+  }
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (std::isnan(t[i]) || (i > 0 && !(t[i] > t[i - 1]))) {
+      throw InputError(option + ": values " + joinNumbers(t) +
+                       " are not strictly increasing; give them from the non-task floor up");
+    }
+  }
+}
+
+}  // namespace taskmap_detail
+
 std::vector<double> paperThresholds() {
   return {100000.0, 230000.0, 410000.0, kInf};
 }

@@ -9,20 +9,6 @@
 
 namespace hcpp::geo::taskmap_detail {
 
-std::string number(double v) {
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  std::ostringstream out;
-  out.precision(10);
-  out << v;
-  return out.str();
-}
-
-std::string joinNumbers(const std::vector<double>& values) {
-  std::string out;
-  for (std::size_t i = 0; i < values.size(); ++i) out += (i ? "," : "") + number(values[i]);
-  return out;
-}
-
 std::string isoTime(std::time_t t) {
   char text[32];
   std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
