@@ -62,7 +62,7 @@ struct RouteMetrics {
   int lower_bound_gap = 0;          // path_length - task_cells (>= 0 for a complete route)
   // What an operator plans with (energy.units "si"; in "cells" units litres are payload units).
   double flight_time_s = 0;         // airborne time at the spray/transit speeds, turns included
-  double sprayed_l = 0;             // covered cells times the dose per cell
+  double sprayed_l = 0;             // litres (payload units) put down; diagonals spray more
   int sorties = 0;                  // take-off to landing; each recharge ends one
   int turns = 0;                    // changes of heading within a sortie
   double turn_angle_deg = 0;        // their summed angles

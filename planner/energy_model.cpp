@@ -122,12 +122,17 @@ EnergyModel::EnergyModel(const EnergySettings& e, const UavSettings& u, double c
   load_ = (full - base_) / u.tank_l;
   wind_coef_ = u.headwind_w_per_m_s;
   turn_s_per_deg_ = u.turn_s_per_180 / 180.0;
-  if (dose_ > tank_) {
+  // A take-off must be able to spray any cell, however it is entered: a diagonal in and a
+  // diagonal out spray sqrt(2) doses (litresToSpray). Below that a planner could be sent round
+  // stations for ever to spray a cell from the one side that fits.
+  const double to_spray = litresToSpray(grid::Move::NE, false);
+  if (to_spray > tank_ + 1e-12) {
     throw InputError(std::string(u.load_l > 0 ? "uav.load_l" : "uav.tank_l") + " (" +
-                     number(tank_) + " L) is smaller than one cell's dose (" + number(dose_) +
-                     " L = uav.application_rate_l_ha " + number(u.application_rate_l_ha) + " x " +
-                     number(cell_size_m) + " m x " + number(cell_size_m) +
-                     " m); lower the rate or the cell size");
+                     number(tank_) + " L) cannot spray one cell: a cell's dose is " +
+                     number(dose_) + " L (uav.application_rate_l_ha " +
+                     number(u.application_rate_l_ha) + " x " + number(cell_size_m) + " m x " +
+                     number(cell_size_m) + " m) and a diagonal in and out sprays " +
+                     number(to_spray) + " L; lower the rate or the cell size");
   }
 }
 
@@ -143,6 +148,22 @@ double EnergyModel::moveSeconds(grid::Move m, bool spraying, double turn_deg) co
   const double metres = grid::moveLength(m) * cell_m_;
   return metres / (spraying ? spray_speed_ : transit_speed_) +
          (physical_ ? turn_s_per_deg_ * turn_deg : 0.0);
+}
+
+double EnergyModel::sprayLitres(grid::Move m, bool left_sprayed_cell, bool sprays) const {
+  if (!physical_) return sprays ? dose_ : 0.0;
+  return dose_ * grid::moveLength(m) * 0.5 * ((left_sprayed_cell ? 1 : 0) + (sprays ? 1 : 0));
+}
+
+double EnergyModel::litresToSpray(grid::Move m, bool left_sprayed_cell) const {
+  if (!physical_) return dose_;
+  return sprayLitres(m, left_sprayed_cell, true) + dose_ * 0.5 * grid::kSqrt2;
+}
+
+double EnergyModel::passLitres(int cells) const {
+  if (cells <= 0) return 0.0;
+  if (!physical_) return dose_ * cells;
+  return dose_ * (cells - 1 + grid::kSqrt2);
 }
 
 double EnergyModel::moveEnergy(grid::Move m, double payload, bool spraying,

@@ -34,6 +34,19 @@ class EnergyModel {
   double batteryCapacity() const { return battery_; }  // Wh, or the paper's energy units
   double tankCapacity() const { return tank_; }        // litres, or the paper's payload units
   double dosePerCell() const { return dose_; }
+  // With physical units the sprayer runs at one rate along the flown line, and a mission opens
+  // it on the edge where the flight enters a sprayed cell and closes it on the edge where it
+  // leaves: each move sprays its first half if the move before it sprayed the cell it left, and
+  // its second half if it sprays the cell it enters. A diagonal move is sqrt(2) cells long, so
+  // it puts down more than one cell's dose (the litres and the tank a mission needs, not the
+  // paper's one dose per cell, which the "cells" units keep). The litres move m sprays:
+  double sprayLitres(grid::Move m, bool left_sprayed_cell, bool sprays) const;
+  // What must be on board for move m to spray the cell it enters: what m sprays plus the most
+  // the way out of that cell can take (half a diagonal), so the move after never runs dry.
+  double litresToSpray(grid::Move m, bool left_sprayed_cell) const;
+  // An upper bound on the litres a straight pass of `cells` cells takes, entered and left by
+  // any moves (each end at most half a diagonal; one dose per cell with the paper's units).
+  double passLitres(int cells) const;
   double reserve() const { return reserve_; }  // share of the battery kept back
   double usableBattery() const { return battery_ * (1.0 - reserve_); }
 

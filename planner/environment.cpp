@@ -75,6 +75,7 @@ void Environment::reset(std::uint64_t seed) {
   recharges_ = 0;
   productive_recharges_ = 0;
   sortie_covered_ = false;
+  last_move_sprayed_ = false;
   obstacle_entries_ = 0;
   energy_used_ = 0.0;
   nearest_target_ = -1;
@@ -270,7 +271,8 @@ bool Environment::needsStationFirst(Move m, bool sprayer_off) const {
   // Out of spray: go and refill before the next cell that would be sprayed.
   const bool target =
       current_level_ > 0 && isTarget(index, current_level_) && !(sprayer_off && model_.physical());
-  if (target && payload_ + kEps < model_.dosePerCell()) return true;
+  // (A full tank can spray any cell a take-off reaches: EnergyModel refuses a smaller one.)
+  if (target && payload_ + kEps < model_.litresToSpray(m, last_move_sprayed_)) return true;
   const double after_move =
       battery_ - model_.moveEnergy(m, payload_, target, turnDegrees(heading_, m));
   return after_move - returnEnergyBound(next, payload_, grid::moveIndex(m)) <
@@ -338,7 +340,6 @@ double Environment::enter(Move m, bool to_station, bool final_landing, bool spra
   const Cell next = grid::step(position_, m);
   const int index = map_.index(next);
   const int level = codes_[index] <= grid::kMaxLevels ? codes_[index] : 0;
-  const double dose = model_.dosePerCell();
 
   // The event first: the move's speed, and so its energy, depends on whether it sprays.
   StepEvent event = StepEvent::Transit;
@@ -348,7 +349,8 @@ double Environment::enter(Move m, bool to_station, bool final_landing, bool spra
     if (covered_[index]) {
       event = StepEvent::Repeat;
       reward += r.repeat;
-    } else if (level == current_level_ && payload_ + kEps >= dose &&
+    } else if (level == current_level_ &&
+               payload_ + kEps >= model_.litresToSpray(m, last_move_sprayed_) &&
                !(to_station && model_.physical())) {
       if (sprayer_off && model_.physical()) {
         held_off = true;
@@ -382,15 +384,18 @@ double Environment::enter(Move m, bool to_station, bool final_landing, bool spra
     sortie_covered_ = true;
     covered_[index] = 1;
     --remaining_[level];
-    payload_ = std::max(0.0, payload_ - dose);
     steps_since_cover_ = 0;
   }
+  payload_ = std::max(
+      0.0, payload_ - model_.sprayLitres(m, last_move_sprayed_, event == StepEvent::Cover));
+  last_move_sprayed_ = event == StepEvent::Cover;
   if (!final_landing && battery_ >= 0.0 && map_.isStation(position_) &&
       (battery_ < model_.batteryCapacity() - kEps || payload_ < model_.tankCapacity() - kEps)) {
     event = StepEvent::Recharge;
     battery_ = model_.batteryCapacity();
     payload_ = model_.tankCapacity();
     heading_ = -1;  // landed: the next sortie takes off straight
+    last_move_sprayed_ = false;
     ++segment_;
     ++recharges_;
     // A sortie that sprayed something is progress; one that did not (flown out and forced back)

@@ -62,6 +62,8 @@ class Environment {
   grid::Cell position() const { return position_; }
   double battery() const { return battery_; }
   double payload() const { return payload_; }
+  // Whether the last move sprayed the cell it entered (EnergyModel::sprayLitres).
+  bool lastMoveSprayed() const { return last_move_sprayed_; }
   bool isCovered(grid::Cell c) const { return covered_[map_.index(c)] != 0; }
   bool isReachable(grid::Cell c) const { return reachable_[map_.index(c)] != 0; }
   // k*: the highest-priority level with uncovered reachable cells; 0 when all are covered.
@@ -186,6 +188,7 @@ class Environment {
   int recharges_ = 0;
   int productive_recharges_ = 0;  // landings after a sortie that sprayed at least one cell
   bool sortie_covered_ = false;
+  bool last_move_sprayed_ = false;  // the move before sprayed: the next sprays its first half
   int obstacle_entries_ = 0;
   double energy_used_ = 0.0;
   double nearest_distance_ = 0.0;

@@ -75,9 +75,9 @@ LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& probl
     return best;
   }
   const double tank = uav.tank_l;
-  // Below one cell's dose no load can spray anything (the energy model refuses it).
-  const double dose =
-      EnergyModel(problem.settings.energy, uav, problem.map->geo().cell_size).dosePerCell();
+  // Below what spraying one cell takes no load can spray anything (the energy model refuses it).
+  const double dose = EnergyModel(problem.settings.energy, uav, problem.map->geo().cell_size)
+                          .litresToSpray(grid::Move::NE, false);
   Score best_score;
   std::map<int, Score> scores;  // grid step -> score
   auto planAt = [&](int step) -> Score {

@@ -26,8 +26,12 @@ grid::RouteMetrics computeMetrics(const grid::TaskMap& map,
   int manoeuvre_step = -2, manoeuvre_side = 0, manoeuvre_deg = 0;
   bool manoeuvre_open = false;
   int step_index = -1;
+  bool last_sprayed = false;
   for (const grid::RouteStep& s : steps) {
     ++step_index;
+    const bool sprays = s.event == grid::StepEvent::Cover;
+    m.sprayed_l += model.sprayLitres(s.move, last_sprayed, sprays);
+    last_sprayed = sprays;
     if (s.event == grid::StepEvent::Cover) {
       // A pass's first cell may be entered from any side (the turn onto it); the second sets
       // the pass's heading and every later one must keep it.
@@ -97,7 +101,6 @@ grid::RouteMetrics computeMetrics(const grid::TaskMap& map,
   m.complete = m.task_cells > 0 && m.covered == m.task_cells && m.obstacle_entries == 0;
   m.distance_m = cells_flown * map.geo().cell_size;
   m.lower_bound_gap = m.path_length - m.task_cells;
-  m.sprayed_l = m.covered * model.dosePerCell();
   // Every landing ends a sortie; a route that stops in the field ends one more.
   m.sorties = m.recharges;
   if (!steps.empty() && steps.back().event != grid::StepEvent::Recharge) ++m.sorties;

@@ -77,19 +77,31 @@ std::vector<bool> planRechargeStops(const Environment& env, PathFinder& paths,
   const double usable = model.usableBattery() - 1e-9;
   const double full = model.tankCapacity();
   const double dose = model.dosePerCell();
-  const int cells_per_tank = dose > 0 ? static_cast<int>(full / dose + 1e-9) : n + 1;
   // A landed UAV's last sortie must reach a station too (see Environment::flyHome).
   const bool ends_home = model.physical();
 
   // legs[k]: from order[k-1] (or the current position for k = 0) to order[k].
   std::vector<Leg> legs(n);
   std::vector<int> arrival_heading(n, -1);
+  // The litres between consecutive cells: the half of the move out of order[k] and of the move
+  // into order[k + 1] (EnergyModel::sprayLitres), so diagonals count what they spray.
+  std::vector<double> sum_litres(n + 1, 0.0);
+  double first_litres = 0.0;  // spraying order[0]
   grid::Cell from = env.position();
   int heading = env.steps() == 0 ? -1 : kUnknownHeading;
   for (int k = 0; k < n; ++k) {
     if (stopped(k)) return stops;
     const std::vector<grid::Move> path = paths.shortestPath(from, order[k]);
     legs[k] = legAlong(model, path, heading);
+    const grid::Move in = path.empty() ? grid::Move::N : path.back();
+    if (k == 0) {
+      first_litres = model.sprayLitres(in, env.lastMoveSprayed(), true);
+    } else {
+      const double between =
+          model.sprayLitres(path.empty() ? grid::Move::N : path.front(), true, false) +
+          model.sprayLitres(in, false, true);
+      sum_litres[k + 1] = sum_litres[k] + between;
+    }
     if (!path.empty()) heading = grid::moveIndex(path.back());
     arrival_heading[k] = heading;
     from = order[k];
@@ -142,6 +154,16 @@ std::vector<bool> planRechargeStops(const Environment& env, PathFinder& paths,
     }
     return energy;
   };
+  // What must be on board to spray order[i..j] after a recharge (or from the start for i = 0):
+  // a sortie out of a station may reach order[i] by a diagonal, and the way out of order[j] may
+  // be one.
+  const double exit_reserve =
+      model.litresToSpray(grid::Move::N, false) - model.sprayLitres(grid::Move::N, false, true);
+  const double station_entry = model.sprayLitres(grid::Move::NE, false, true);
+  auto segment_litres = [&](int i, int j) {
+    return (i == 0 ? first_litres : station_entry) + sum_litres[j + 1] - sum_litres[i + 1] +
+           exit_reserve;
+  };
   auto segment_steps = [&](int i, int j, bool returns) {
     const int first = i == 0 ? legs[0].steps : out[i].steps;
     return first + sum_steps[j + 1] - sum_steps[i + 1] + (returns ? home[j].steps : 0);
@@ -158,7 +180,7 @@ std::vector<bool> planRechargeStops(const Environment& env, PathFinder& paths,
     // Longer segments only cost more energy, so scan i downwards and stop when one no longer
     // fits (the first segment starts elsewhere, so it is checked on its own).
     for (int i = j; i >= 0; --i) {
-      if (j - i + 1 > cells_per_tank) break;
+      if (segment_litres(i, j) > full + 1e-9) break;
       if (best[i] == kNone) continue;
       if (segment_energy(i, j, true) > usable) {
         if (i > 0) break;

@@ -905,7 +905,8 @@ class SwathPlanner : public Planner {
           const Linear move = moveCost(false, true, 0);
           while (end < pass.cells.size()) {
             const double next = used + move.at(payload);
-            if (payload - dose < -kEps ||
+            const int cells = static_cast<int>(end - begin) + 1;
+            if (model_.passLitres(cells) > full + kEps ||
                 next + env_.returnEnergyBound(pass.cells[end], payload - dose) > usable) {
               break;
             }
@@ -936,7 +937,6 @@ class SwathPlanner : public Planner {
       const grid::TaskMap& map = env_.map();
       if (m == 0 || map.stations().empty()) return home_after;
       const double usable = model_.usableBattery();
-      const double dose = model_.dosePerCell();
       const double full = model_.tankCapacity();
       const bool ends_home = model_.physical();
       std::vector<int> out_steps(m), end_home_steps(m);
@@ -977,11 +977,14 @@ class SwathPlanner : public Planner {
             steps += chebyshev(from, to);
           }
           const int n = static_cast<int>(pass.cells.size());
-          if (payload - dose * n < -kEps) break;
+          // Each pass as if entered and left by diagonals (passLitres): safe, and the flight
+          // tops a sortie up where the estimate was short (fillSortie).
+          const double litres = model_.passLitres(n);
+          if (payload - litres < -kEps) break;
           // A sortie's first pass always goes in (pieces of split passes fit on their own).
           if (j > i && used + env_.returnEnergyBound(pass.cells.front(), payload) > usable) break;
           used += passEnergy(pass, payload);
-          payload -= dose * n;
+          payload -= litres;
           steps += n - 1;
           if (used + env_.returnEnergyBound(pass.cells.back(), payload) > usable && j > i) break;
           const long with_trip = best[i] + steps + end_home_steps[j];
@@ -1059,12 +1062,14 @@ class SwathPlanner : public Planner {
       const double sigma = env_.settings().energy.noise_sigma;
       int moves = 0;
       Cell at = env_.position();
+      bool last_sprayed = env_.lastMoveSprayed();
       auto fly = [&](Move m, bool pass_cell, bool may_spray) {
         const Cell next = grid::step(at, m);
         const bool target = may_spray && map.level(next) == level && env_.isReachable(next) &&
                             !env_.isCovered(next) && sprayed_stamp_[map.index(next)] != generation_;
-        if (pass_cell && target && payload + kEps < model_.dosePerCell()) return false;
-        const bool spray = target && payload + kEps >= model_.dosePerCell();
+        if (pass_cell && target && payload + kEps < model_.litresToSpray(m, last_sprayed))
+          return false;
+        const bool spray = target && payload + kEps >= model_.litresToSpray(m, last_sprayed);
         const double after =
             battery - model_.moveEnergy(m, payload, spray, turnDegrees(heading, m));
         ++moves;
@@ -1075,14 +1080,14 @@ class SwathPlanner : public Planner {
         }
         battery = after;
         heading = grid::moveIndex(m);
-        if (spray) {
-          payload = std::max(0.0, payload - model_.dosePerCell());
-          sprayed_stamp_[map.index(next)] = generation_;
-        }
+        payload = std::max(0.0, payload - model_.sprayLitres(m, last_sprayed, spray));
+        last_sprayed = spray;
+        if (spray) sprayed_stamp_[map.index(next)] = generation_;
         if (map.isStation(next)) {
           battery = model_.batteryCapacity();
           payload = model_.tankCapacity();
           heading = -1;
+          last_sprayed = false;
         }
         at = next;
         return true;

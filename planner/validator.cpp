@@ -32,6 +32,18 @@ struct ReplayModel {
     dose = si ? u->application_rate_l_ha * cell_m * cell_m / 1e4 : e->dose_per_cell;
   }
 
+  // Physical units: the sprayer runs along the flown line from the edge where the flight enters
+  // a sprayed cell to the edge where it leaves it, so a move sprays half its length for each of
+  // its two cells that is sprayed (a diagonal sqrt(2) cells long); the paper's: one dose a cell.
+  double litres(grid::Move m, bool left_sprayed, bool sprays) const {
+    if (!si) return sprays ? dose : 0.0;
+    return dose * grid::moveLength(m) * ((left_sprayed ? 0.5 : 0.0) + (sprays ? 0.5 : 0.0));
+  }
+  // On board before spraying the cell m enters: what m sprays, and half a diagonal out.
+  double toSpray(grid::Move m, bool left_sprayed) const {
+    return si ? litres(m, left_sprayed, true) + dose * 0.5 * grid::kSqrt2 : dose;
+  }
+
   double energy(grid::Move m, double payload, bool spraying, double turn_deg) const {
     const double length = grid::moveLength(m);
     const double from = e->wind_from_deg * kPi / 180.0;
@@ -105,6 +117,7 @@ ValidationReport validateRoute(const grid::TaskMap& map, const grid::Route& rout
   }
   int segment = 0;
   int heading = -1;
+  bool last_sprayed = false;
   for (std::size_t i = 0; i < route.steps.size(); ++i) {
     const grid::RouteStep& s = route.steps[i];
     if (grid::step(position, s.move) != s.cell) {
@@ -134,7 +147,8 @@ ValidationReport validateRoute(const grid::TaskMap& map, const grid::Route& rout
         expected = grid::StepEvent::Transit;  // left out of the task: flown over as ground
       } else if (covered[index]) {
         expected = grid::StepEvent::Repeat;
-      } else if (level == k_star && payload + 1e-9 >= model.dose && !(model.si && s.to_station)) {
+      } else if (level == k_star && payload + 1e-9 >= model.toSpray(s.move, last_sprayed) &&
+                 !(model.si && s.to_station)) {
         // (With physical units the flight to a station is flown with the valve closed, and so
         // is a planner's transit marked sprayer_off.)
         sprayable = true;
@@ -154,12 +168,15 @@ ValidationReport validateRoute(const grid::TaskMap& map, const grid::Route& rout
     if (expected == grid::StepEvent::Cover) {
       covered[index] = 1;
       --remaining[level];
-      payload = std::max(0.0, payload - model.dose);
     }
+    const bool sprays = expected == grid::StepEvent::Cover;
+    payload = std::max(0.0, payload - model.litres(s.move, last_sprayed, sprays));
+    last_sprayed = sprays;
     if (s.event == grid::StepEvent::Recharge) {
       if (!map.isStation(s.cell)) problem(i, "recharges away from a charging station");
       battery = model.capacity;
       payload = model.tank;
+      last_sprayed = false;
       heading = -1;  // landed
       ++segment;
       if (expected != grid::StepEvent::Transit) problem(i, "recharge on a task cell");

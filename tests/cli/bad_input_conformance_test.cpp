@@ -67,7 +67,7 @@ const std::vector<Command>& commands() {
        false,
        {"map"}},
       {"run",
-       "run {raster} --cell-size 150 --set uav.swath_m=150 --aoi " + kData +
+       "run {raster} --cell-size 130 --set uav.swath_m=130 --aoi " + kData +
            "field_boundary.geojson --stations " + kData + "stations.geojson --algo tsp -o {out}",
        "out",
        true,

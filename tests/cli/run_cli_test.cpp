@@ -17,9 +17,11 @@ class RunCli : public TempDirTest {
  protected:
   std::string sampleArgs() const {
     const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
-    return data + "changchun_ccc.tif --cell-size 150 --set uav.swath_m=150 --aoi " + data +
-           "field_boundary.geojson --obstacles " + data + "obstacles.geojson --stations " + data +
-           "stations.geojson";
+    return data +
+           "changchun_ccc.tif --cell-size 150 --set uav.swath_m=150 uav.application_rate_l_ha=10 "
+           "--aoi " +
+           data + "field_boundary.geojson --obstacles " + data + "obstacles.geojson --stations " +
+           data + "stations.geojson";
   }
   // The sample raster cut to the parcel at the default cell size (the swath), planned by tsp;
   // `options` go between the raster and the boundary.
@@ -359,9 +361,10 @@ TEST_F(RunCli, BadArguments) {
   const std::string field = " --aoi " + data + "field_boundary.geojson";
   for (const std::string& extra :
        {" --aoi " + aoi, field + " --config " + config, field + " --obstacles " + obstacles}) {
-    CommandResult r =
-        runHcppBinary("run " + data + "changchun_ccc.tif --cell-size 150 --set uav.swath_m=150" +
-                      extra + " --algo tsp -o " + path("o5"));
+    CommandResult r = runHcppBinary(
+        "run " + data +
+        "changchun_ccc.tif --cell-size 150 --set uav.swath_m=150 uav.application_rate_l_ha=10" +
+        extra + " --algo tsp -o " + path("o5"));
     EXPECT_EQ(r.exit_code, 2) << extra << ": " << r.err;
     EXPECT_NE(r.err.find("which is also an input"), std::string::npos) << extra << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(path("o5") + "/taskmap.tif")) << extra;

@@ -186,7 +186,25 @@ TEST_P(PhysicalPlanners, CompleteLandedAndValidWithSorties) {
   const int cells = map.taskCellCount();
   EXPECT_GE(m.sorties, (cells + 10) / 11);  // the tank alone needs this many
   EXPECT_EQ(m.sorties, m.recharges + 1);
-  EXPECT_NEAR(m.sprayed_l, cells * 15.0 * 11 * 11 / 10000.0, 1e-9);
+  // The litres a mission sprays: the sprayer runs from the edge where the flight enters a
+  // sprayed cell to the edge where it leaves, so a diagonal leg puts down its length.
+  const double dose = 15.0 * 11 * 11 / 10000.0;
+  double litres = 0, sortie_litres = 0;
+  bool last_sprayed = false;
+  for (const grid::RouteStep& step : route.steps) {
+    const bool sprays = step.event == grid::StepEvent::Cover;
+    const double move = 0.5 * dose * grid::moveLength(step.move) * (last_sprayed + sprays);
+    litres += move;
+    sortie_litres += move;
+    last_sprayed = sprays;
+    if (step.event == grid::StepEvent::Recharge) {
+      EXPECT_LE(sortie_litres, 2.0 + 1e-9) << "a sortie sprays more than its tank";
+      sortie_litres = 0;
+    }
+  }
+  EXPECT_LE(sortie_litres, 2.0 + 1e-9);
+  EXPECT_NEAR(m.sprayed_l, litres, 1e-9);
+  EXPECT_GE(m.sprayed_l, cells * dose - 1e-9);
   // Flight time: every move at its speed, plus the turns.
   double seconds = 0;
   for (const grid::RouteStep& step : route.steps) {
@@ -343,13 +361,15 @@ TEST(LoadSearch, ALighterLoadThatReachesWhatAFullTankCannotIsFound) {
 TEST(LoadSearch, NoLoadBelowOneDoseAndNoLoadLBesideIt) {
   std::string text = "S" + std::string(9, '.') + "\n";
   for (int r = 0; r < 4; ++r) text += "." + std::string(9, '1') + "\n";
-  const grid::TaskMap map = mapWithCells(text.c_str(), 150.0);
+  const grid::TaskMap map = mapWithCells(text.c_str(), 130.0);  // 25.35 L a cell
   PlanningProblem problem;
   problem.map = &map;
   problem.settings.uav.auto_load = true;
   problem.settings.uav.battery_wh = 20000;
   const LoadSearchResult searched = planWithBestLoad(*makePlanner("tsp"), problem, {});
-  EXPECT_TRUE(searched.load_l == 0.0 || searched.load_l >= 33.75) << searched.load_l;
+  // Any take-off must be able to spray a cell entered and left by diagonals: sqrt(2) doses.
+  const double to_spray = 25.35 * std::sqrt(2.0);
+  EXPECT_TRUE(searched.load_l == 0.0 || searched.load_l >= to_spray - 1e-9) << searched.load_l;
   EXPECT_GT(searched.plan.route.metrics.covered, 0);
   problem.settings.uav.load_l = 30;
   try {
@@ -380,6 +400,64 @@ TEST(PhysicalValidator, CatchesATamperedFlightTimeAndUnits) {
 // swath.sprayer_off_transits: a move flown with the sprayer off over an unsprayed cell of the
 // current level leaves it unsprayed (a transit) with the physical UAV, and marks the step; the
 // validator accepts the mark only there, and route.json keeps it.
+// The tank holds what the mission sprays: a move sprays half its length for each of its two
+// cells that is sprayed, so diagonals put down sqrt(2) times an orthogonal move's litres.
+TEST(SprayLitres, DiagonalMovesSprayTheirLengthAndTheTankKeepsTheWayOut) {
+  const grid::TaskMap map = mapWithCells("S...\n.1..\n..1.\n...1\n", 10.0);
+  PlannerSettings s;  // 15 L/ha: 0.15 L a 10 m cell
+  const double dose = 0.15, tank = s.uav.tank_l;
+  Environment env(map, s, 0);
+  env.step(Move::SE);  // sprays (1, 1) from the corner it enters by: half a diagonal
+  EXPECT_TRUE(env.isCovered({1, 1}));
+  EXPECT_NEAR(env.payload(), tank - dose * std::sqrt(2.0) / 2, 1e-12);
+  env.step(Move::SE);  // leaves (1, 1) and enters (2, 2), both by a diagonal
+  EXPECT_NEAR(env.payload(), tank - dose * 1.5 * std::sqrt(2.0), 1e-12);
+  env.step(Move::E);  // leaves (2, 2): its half of the move is sprayed, the rest is not
+  EXPECT_NEAR(env.payload(), tank - dose * (1.5 * std::sqrt(2.0) + 0.5), 1e-12);
+  env.returnToStation();  // leaves (3, 3) for another sortie
+  const grid::Route route = env.toRoute("hand");
+  const ValidationReport report = validateRoute(map, route, s);
+  EXPECT_TRUE(report.ok()) << (report.ok() ? "" : report.problems.front());
+  EXPECT_NEAR(route.metrics.sprayed_l, dose * (1.5 * std::sqrt(2.0) + 0.5), 1e-12);
+  // A route that claims one dose a cell is refused.
+  grid::Route lying = route;
+  for (std::size_t i = 0; i < lying.steps.size(); ++i) {
+    lying.steps[i].payload = tank - dose * (i == 0 ? 1 : 2);
+  }
+  EXPECT_FALSE(validateRoute(map, lying, s).ok());
+
+  // The paper's units keep one dose per cell.
+  PlannerSettings paper;
+  paper.energy.units = "cells";
+  Environment cells(map, paper, 0);
+  cells.step(Move::SE);
+  cells.step(Move::SE);
+  cells.step(Move::E);
+  EXPECT_NEAR(cells.payload(), paper.energy.payload_capacity - 2 * paper.energy.dose_per_cell,
+              1e-12);
+
+  EXPECT_NEAR(env.energyModel().litresToSpray(Move::E, false), dose * (0.5 + std::sqrt(0.5)),
+              1e-12);
+  EXPECT_NEAR(env.energyModel().litresToSpray(Move::E, true), dose * (1 + std::sqrt(0.5)), 1e-12);
+  // A take-off must be able to spray a cell entered and left by diagonals (0.21 L here).
+  PlannerSettings small = s;
+  small.uav.tank_l = 0.2;
+  EXPECT_THROW(EnergyModel(small.energy, small.uav, 10.0), InputError);
+  // With 0.25 L: the first cell (0.075 L in) leaves 0.175 L, less than the second needs with
+  // the way out of it kept (0.15 + 0.106 L), so it is flown over unsprayed and only the first
+  // cell's half of the move is sprayed.
+  small.uav.tank_l = 0.25;
+  small.env.recharge = "agent";
+  const grid::TaskMap row = mapWithCells("S11\n...\n", 10.0);
+  Environment straight(row, small, 0);
+  straight.step(Move::E);
+  EXPECT_TRUE(straight.isCovered({0, 1}));
+  EXPECT_NEAR(straight.payload(), 0.175, 1e-12);
+  straight.step(Move::E);
+  EXPECT_FALSE(straight.isCovered({0, 2}));
+  EXPECT_NEAR(straight.payload(), 0.1, 1e-12);
+}
+
 TEST(SprayerOff, AMoveOverAnUnsprayedCellLeavesItForItsPass) {
   const grid::TaskMap map = mapWithCells("S11\n...\n", 11.0);
   const PlannerSettings s;
