@@ -133,6 +133,9 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
   r.addBool("swath.sprayer_off_transits", &s.swath.sprayer_off_transits,
             "physical units: transits fly over unsprayed cells of the current level with the "
             "sprayer off, leaving them to their own passes (false: sprayed on the way)");
+  r.addBool("swath.diagonal_spray", &s.swath.diagonal_spray,
+            "physical units: false holds the sprayer off on diagonal transit moves, whose "
+            "spray band does not fit the cells, leaving those cells to their own passes");
   r.addDouble("swath.transit_turn_cost", &s.swath.transit_turn_cost, 0, 100,
               "transit cost of a change of heading in cells, on top of the turn's flight time "
               "(uav.turn_s_per_180): straighter paths home and between fields");

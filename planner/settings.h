@@ -102,6 +102,11 @@ struct SwathSettings {
   // about 1) for more flight time (docs/benchmarks.md, "Swath planner"). false: a transit
   // sprays what it crosses, which keeps sorties few.
   bool sprayer_off_transits = false;
+  // Physical units: false holds the sprayer off on diagonal transit moves over unsprayed cells
+  // (they are left to their own passes), since a diagonal's spray band does not fit the cells it
+  // crosses: corners of the neighbours sprayed twice, of the cell itself missed. The move into
+  // a pass's first cell sprays whatever its direction.
+  bool diagonal_spray = false;
   double transit_turn_cost = 0.05;  // transits: cost of a change of heading, in cells, on top
                                     // of the turn's flight time (uav.turn_s_per_180)
   int improvement_rounds = 20;     // passes of 2-opt and Or-opt over each level's field tour

@@ -761,6 +761,7 @@ class SwathPlanner : public Planner {
           progress_(progress),
           transit_(env, s),
           sprayer_off_(s.sprayer_off_transits && model_.physical()),
+          diagonals_off_(!s.diagonal_spray && model_.physical()),
           split_cells_(s.split_share * model_.tankCapacity() /
                        std::max(model_.dosePerCell(), 1e-12)) {}
 
@@ -1099,7 +1100,7 @@ class SwathPlanner : public Planner {
       }
       // The transit ends on the pass's first cell (and sprays it).
       for (std::size_t k = 0; k < path.size(); ++k) {
-        if (!fly(path[k], false, !sprayer_off_ || k + 1 == path.size())) return 0;
+        if (!fly(path[k], false, k + 1 == path.size() || !holdsSprayerOff(path[k]))) return 0;
       }
       int fit = 1;
       for (std::size_t k = 1; k < cells.size(); ++k) {
@@ -1110,6 +1111,11 @@ class SwathPlanner : public Planner {
       return fit;
     }
 
+    // Whether a transit move is flown with the sprayer off over an unsprayed cell.
+    bool holdsSprayerOff(Move m) const {
+      return sprayer_off_ || (diagonals_off_ && grid::isDiagonal(m));
+    }
+
     // Flies `from` -> the path's end, move by move; false when a station trip intervened or the
     // episode ended. `spray_end`: the last move enters a pass's first cell and sprays it.
     bool flyMoves(const std::vector<Move>& moves, bool spray_end, bool off) {
@@ -1117,7 +1123,7 @@ class SwathPlanner : public Planner {
         const Move m = moves[k];
         if (halted()) return false;
         const Cell expected = grid::step(env_.position(), m);
-        env_.step(m, off && !(spray_end && k + 1 == moves.size()));
+        env_.step(m, (off || holdsSprayerOff(m)) && !(spray_end && k + 1 == moves.size()));
         if (env_.position() != expected) return false;
       }
       return !halted();
@@ -1263,6 +1269,7 @@ class SwathPlanner : public Planner {
     // Transits fly over the current level's unsprayed cells with the sprayer off (physical
     // units), so they leave those cells to their passes instead of splitting them.
     bool sprayer_off_;
+    bool diagonals_off_;  // the same for diagonal transit moves only (swath.diagonal_spray)
     double split_cells_;
     std::vector<PlannedLevel> levels_;
     std::vector<PlannedPass> passes_;

@@ -502,12 +502,63 @@ TEST(SprayerOff, SwathWithSprayerOffTransitsIsCompleteAndSpraysEveryCellOnce) {
     held_off += step.sprayer_off;
   }
   EXPECT_EQ(covers, map.taskCellCount());  // every cell sprayed, none twice
-  // Off by default: the same plan without it marks no step.
+  // Off by default: the same plan without it (and spraying on diagonals) marks no step.
   s.swath.sprayer_off_transits = false;
+  s.swath.diagonal_spray = true;
   for (const grid::RouteStep& step : plan("swath", map, s).route.steps) {
     EXPECT_FALSE(step.sprayer_off);
   }
   EXPECT_GT(held_off, 0);  // the field's later sorties fly over unsprayed rows to their passes
+}
+
+// A diagonal's spray band does not fit the cells it crosses, so by default (swath.diagonal_spray
+// false) swath holds the sprayer off on a diagonal transit over unsprayed cells and leaves them
+// to their passes; only the move into a pass's first cell sprays whatever its direction.
+TEST(SprayerOff, SwathSpraysNoDiagonalTransitsByDefault) {
+  // The suite's map-1002: the way from level 2's first pass to its next crosses unsprayed cells
+  // of level 2 by a diagonal.
+  const grid::TaskMap map = mapWithCells(
+      "....3.....\n"
+      "..333.....\n"
+      "..333.....\n"
+      "...33..1..\n"
+      ".......1..\n"
+      "....11....\n"
+      "....11....\n"
+      "....111...\n"
+      "........##\n"
+      "#......222\n"
+      "#.....2222\n"
+      "#......22B\n",
+      11.0);
+  struct Counts {
+    int diagonal_covers = 0, held_off = 0, held_off_orthogonal = 0;
+  };
+  auto count = [&](const PlannerSettings& s) {
+    const PlanResult result = plan("swath", map, s);
+    EXPECT_EQ(result.status, PlanStatus::Complete) << result.message;
+    EXPECT_TRUE(validateRoute(map, result.route, s).ok());
+    Counts c;
+    int covers = 0;
+    for (const grid::RouteStep& step : result.route.steps) {
+      const bool diagonal = grid::isDiagonal(step.move);
+      covers += step.event == grid::StepEvent::Cover;
+      c.diagonal_covers += step.event == grid::StepEvent::Cover && diagonal;
+      c.held_off += step.sprayer_off;
+      c.held_off_orthogonal += step.sprayer_off && !diagonal;
+    }
+    EXPECT_EQ(covers, map.taskCellCount());  // every cell sprayed once
+    return c;
+  };
+  PlannerSettings s;
+  EXPECT_FALSE(s.swath.diagonal_spray);
+  const Counts by_default = count(s);
+  EXPECT_GT(by_default.held_off, 0);
+  EXPECT_EQ(by_default.held_off_orthogonal, 0);
+  s.swath.diagonal_spray = true;
+  const Counts spraying = count(s);
+  EXPECT_EQ(spraying.held_off, 0);
+  EXPECT_LT(by_default.diagonal_covers, spraying.diagonal_covers);
 }
 
 }  // namespace
