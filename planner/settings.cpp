@@ -135,7 +135,8 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
             "sprayer off, leaving them to their own passes (false: sprayed on the way)");
   r.addBool("swath.diagonal_spray", &s.swath.diagonal_spray,
             "physical units: false holds the sprayer off on diagonal transit moves, whose "
-            "spray band does not fit the cells, leaving those cells to their own passes");
+            "spray band does not fit the cells, leaving those cells to their own passes, and "
+            "makes a pass opened by a diagonal cost a cell more");
   r.addDouble("swath.transit_turn_cost", &s.swath.transit_turn_cost, 0, 100,
               "transit cost of a change of heading in cells, on top of the turn's flight time "
               "(uav.turn_s_per_180): straighter paths home and between fields");

@@ -105,7 +105,8 @@ struct SwathSettings {
   // Physical units: false holds the sprayer off on diagonal transit moves over unsprayed cells
   // (they are left to their own passes), since a diagonal's spray band does not fit the cells it
   // crosses: corners of the neighbours sprayed twice, of the cell itself missed. The move into
-  // a pass's first cell sprays whatever its direction.
+  // a pass's first cell sprays whatever its direction, but a path that opens a pass by a
+  // diagonal costs a cell more.
   bool diagonal_spray = false;
   double transit_turn_cost = 0.05;  // transits: cost of a change of heading, in cells, on top
                                     // of the turn's flight time (uav.turn_s_per_180)

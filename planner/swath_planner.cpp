@@ -446,6 +446,7 @@ class TransitFinder {
         uncovered_(s.uncovered_detour),
         turn_cost_(s.transit_turn_cost),
         turn_cost_per_deg_(turnCellsPerDegree(env.energyModel())),
+        diagonal_entry_cost_(!s.diagonal_spray && env.energyModel().physical() ? 1.0 : 0.0),
         g_(static_cast<std::size_t>(map_.cellCount()) * grid::kMoveCount, 0.0),
         parent_(static_cast<std::size_t>(map_.cellCount()) * grid::kMoveCount, -1),
         stamp_(static_cast<std::size_t>(map_.cellCount()) * grid::kMoveCount, 0),
@@ -541,7 +542,12 @@ class TransitFinder {
         if (ni == start) continue;
         const int mi = grid::moveIndex(m);
         double ng = g + grid::moveLength(m) * factorOf(ni) + turnCost(in_heading, mi);
-        if (ni == goal) ng += turnCost(mi, onward);  // so the first goal state popped is best
+        if (ni == goal) {  // so the first goal state popped is best
+          ng += turnCost(mi, onward);
+          // A pass opened by a diagonal sprays its first cell from the corner, over the
+          // neighbours' corners (swath.diagonal_spray): worth up to a cell's detour to avoid.
+          if (onward >= 0 && grid::isDiagonal(m)) ng += diagonal_entry_cost_;
+        }
         const long ns = static_cast<long>(ni) * grid::kMoveCount + mi;
         if (stamp_[ns] != generation_ || ng < g_[ns] - 1e-12) {
           stamp_[ns] = generation_;
@@ -623,6 +629,7 @@ class TransitFinder {
   const Environment& env_;
   const grid::TaskMap& map_;
   double sprayed_, uncovered_, turn_cost_, turn_cost_per_deg_;
+  double diagonal_entry_cost_;  // cells added to a path that opens a pass by a diagonal
   std::vector<double> g_;
   std::vector<std::int8_t> parent_;  // heading the previous cell was entered with; -1: start
   std::vector<unsigned> stamp_;
