@@ -98,6 +98,23 @@ TaskMapOptions withIndexDefaults(const TaskMapOptions& given) {
 
 using NamedBands = std::vector<std::pair<std::string, BandSource>>;  // option name, source
 
+// A band number that the raster's own band descriptions say is another Sentinel-2 band (--b5 3
+// on a stack whose band 3 is "B04") would compute another index without a word: refused, with
+// the band that is described as the one wanted.
+void refuseMisnamedBand(const char* option, const std::string& product, const BandSource& source,
+                        const std::map<std::string, int>& described) {
+  for (const auto& [name, band] : described) {
+    if (band != source.band || name == product) continue;
+    const auto wanted = described.find(product);
+    throw InputError(std::string(option) + ": band " + std::to_string(source.band) + " of " +
+                     source.path + " is described as " + name + ", not " + product + "; " +
+                     (wanted != described.end()
+                          ? product + " is band " + std::to_string(wanted->second) + " (or leave " +
+                                option + " out to take it from the descriptions)"
+                          : "give the band that holds " + product));
+  }
+}
+
 // The bands the value is made from, named by their option: the messages and the source_* keys
 // of the provenance name them so.
 NamedBands wantedBands(const TaskMapOptions& options) {
@@ -150,6 +167,8 @@ NamedBands wantedBands(const TaskMapOptions& options) {
                        "or an INPUT whose band descriptions name it, " +
                        n.product + ")");
     }
+    refuseMisnamedBand(n.option, n.product, source,
+                       source.path == options.input ? described : describedBands(source.path));
     wanted.push_back({n.option, source});
   }
   return wanted;

@@ -188,6 +188,35 @@ class CccTaskMap : public GeoTempDir {
   }
 };
 
+// A band number that the stack's descriptions say is another band is refused, with the right
+// band named; the right number, or none, works.
+TEST_F(CccTaskMap, ABandNumberThatTheDescriptionsContradictIsRefused) {
+  RasterSpec spec;
+  spec.bands = 3;
+  std::vector<double> values;
+  for (int b = 0; b < 3; ++b) values.insert(values.end(), 100, 1000.0 + 1000.0 * b);
+  const std::string stack = path("three.tif");
+  writeRaster(stack, spec, values);
+  setDescriptions(stack, {"B04", "B05", "B8A"});
+  geo::TaskMapOptions o;
+  o.index = geo::ChlorophyllIndex::CIRedEdge;
+  o.input = stack;
+  o.quantiles = true;
+  o.cell_size = 20;
+  o.b5 = {stack, 1};  // B04
+  o.b8a = {stack, 3};
+  const std::string message = messageOf([&] { geo::buildTaskMap(o); });
+  EXPECT_NE(message.find("--b5: band 1 of " + stack + " is described as B04, not B05"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("B05 is band 2"), std::string::npos) << message;
+  o.b5 = {stack, 2};
+  EXPECT_NO_THROW(geo::buildTaskMap(o));
+  o.b5 = {};
+  o.b8a = {};
+  EXPECT_NO_THROW(geo::buildTaskMap(o));  // both from the descriptions
+}
+
 TEST_F(CccTaskMap, StackPixelsAreTheNetworksOwnAndInvalidOnesAreCounted) {
   const std::string sl2p = sl2pDir();
   SKIP_WITHOUT_SL2P(sl2p);
