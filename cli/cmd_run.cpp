@@ -524,6 +524,13 @@ CommandRunner registerRunCommand(CLI::App& app) {
          << (meta("level_order").empty() ? "" : "; " + meta("level_order")) << "\n";
     }
     if (!meta("aoi").empty()) md << "- field boundary: `" << meta("aoi") << "`\n";
+    if (!meta("obstacles").empty()) {
+      md << "- obstacles: `" << meta("obstacles") << "`"
+         << (meta("obstacle_buffer_m").empty() ? ""
+                                               : ", grown by " + meta("obstacle_buffer_m") + " m")
+         << "\n";
+    }
+    if (!meta("stations").empty()) md << "- stations: `" << meta("stations") << "`\n";
     if (!model_origin.empty()) md << "- model: " << model_origin << "\n";
     // The UAV the route was planned for, so that missions are not flown with another one.
     const planner::UavSettings& uav = settings.planner.uav;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -1096,6 +1097,18 @@ void recordChoices(Metadata& meta, const TaskMapOptions& options, const TargetGr
   }
   if (!obstacle_files.empty()) meta["obstacles"] = obstacle_files;
   meta["obstacle_buffer_m"] = number(options.obstacle_buffer);
+  // Where the stations came from, for the operator's summary: files, then --station points.
+  std::string station_sources;
+  for (const std::string& path : options.station_files) {
+    station_sources += (station_sources.empty() ? "" : ";") + path;
+  }
+  for (const LonLat& p : options.stations) {
+    std::ostringstream point;
+    point.precision(10);
+    point << p.lon << "," << p.lat;
+    station_sources += (station_sources.empty() ? "" : ";") + point.str();
+  }
+  if (!station_sources.empty()) meta["stations"] = station_sources;
   meta["start_source"] = start_source;
 }
 

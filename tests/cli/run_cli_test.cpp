@@ -51,6 +51,12 @@ TEST_F(RunCli, WholeJobThenEveryStageSkippedOnARerun) {
   // What the levels are: the task map's own record of how they were made.
   EXPECT_NE(summary.find("- levels: paper CCC thresholds"), std::string::npos) << summary;
   EXPECT_NE(summary.find("highest values are level 1"), std::string::npos) << summary;
+  // The obstacle and station files the map was made with, for the operator to check.
+  EXPECT_NE(summary.find("- obstacles: `" + std::string(HCPP_SOURCE_DIR) +
+                         "/sample_data/obstacles.geojson`, grown by 3 m"),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(summary.find("/sample_data/stations.geojson`"), std::string::npos) << summary;
   // Sorties take off and land at the stations of stations.geojson, named and placed.
   EXPECT_NE(summary.find("| 1 | station 1 (43.8"), std::string::npos) << summary;
   EXPECT_NE(summary.find("| take-off (lat, lon) | lands (lat, lon) |"), std::string::npos);
