@@ -111,8 +111,13 @@ CommandRunner registerExportCommand(CLI::App& app) {
           std::pair{"--servo-channel", "export.servo_channel"},
           std::pair{"--max-items", "export.max_mission_items"}}) {
       if (cmd->count(flag)) {
-        registry.applyOverride(std::string(key) + "=" + cmd->get_option(flag)->as<std::string>(),
-                               flag);
+        // Out of range on the command line is a usage error (exit 1), as with --set.
+        try {
+          registry.applyOverride(std::string(key) + "=" + cmd->get_option(flag)->as<std::string>(),
+                                 flag);
+        } catch (const InputError& e) {
+          throw CLI::ValidationError(e.what());
+        }
       }
     }
     const geo::ExportSettings& settings = tree.export_settings;

@@ -397,8 +397,12 @@ TEST_F(ExportCli, UnknownFormatAndUnwritableOutputAreRefused) {
   expectFailure("export " + path("route.json") + " -o " + path("route.json") + " --format geojson",
                 "is also an input");
   EXPECT_EQ(readAll(path("route.json")), route_text);
+  // Out of range is a usage error (exit 1), by its flag as by --set.
   expectFailure("export " + path("route.json") + " -o " + path("r.plan") + " --altitude -3",
-                "altitude_m");
+                "--altitude: setting 'export.altitude_m' is -3", 1);
+  expectFailure(
+      "export " + path("route.json") + " -o " + path("r.plan") + " --set export.altitude_m=-3",
+      "altitude_m", 1);
 }
 
 }  // namespace
