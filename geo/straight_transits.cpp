@@ -124,11 +124,16 @@ std::vector<JoinEnd> joinEnds(const std::vector<GridPoint>& flight, std::optiona
   if (!cell || flight.size() < 2) return {{{route_switch}, 0, false}};
   const GridPoint centre = centreOf(*cell);
   const GridPoint previous = flight[flight.size() - 2];
-  std::vector<JoinEnd> ends = {{{route_switch}, distance(centre, route_switch), false}};
+  const double route_length = distance(centre, route_switch);
+  std::vector<JoinEnd> ends = {{{route_switch}, route_length, false}};
   for (int dr = -1; dr <= 1; ++dr) {
     for (int dc = -1; dc <= 1; ++dc) {
       const GridPoint at{centre.row + dr * 0.5, centre.col + dc * 0.5};
       if ((dr == 0 && dc == 0) || at == route_switch || !may_switch_at(at, *cell)) continue;
+      // Not farther from the centre than the route's switch: the sprayer runs from the centre
+      // to the switch, and the route counts the litres of its own half move (a corner would be
+      // half a diagonal, sqrt(2) times more, and a sortie could need more than its tank).
+      if (distance(centre, at) > route_length + kOnLineCells) continue;
       JoinEnd end{{}, distance(centre, at), true};
       // The flight turns at the centre unless it lies on the way from the point before.
       if (distance(previous, centre) > kOnLineCells && !onSegment(centre, previous, at)) {

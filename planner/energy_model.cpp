@@ -127,12 +127,14 @@ EnergyModel::EnergyModel(const EnergySettings& e, const UavSettings& u, double c
   // stations for ever to spray a cell from the one side that fits.
   const double to_spray = litresToSpray(grid::Move::NE, false);
   if (to_spray > tank_ + 1e-12) {
-    throw InputError(std::string(u.load_l > 0 ? "uav.load_l" : "uav.tank_l") + " (" +
-                     number(tank_) + " L) cannot spray one cell: a cell's dose is " +
-                     number(dose_) + " L (uav.application_rate_l_ha " +
+    const std::string name = u.load_l > 0 ? "uav.load_l" : "uav.tank_l";
+    throw InputError(name + " (" + number(tank_) + " L) is less than the " + number(to_spray) +
+                     " L a sortie needs to spray one cell entered and left by diagonals (sqrt(2) "
+                     "x a cell's dose of " +
+                     number(dose_) + " L = uav.application_rate_l_ha " +
                      number(u.application_rate_l_ha) + " x " + number(cell_size_m) + " m x " +
-                     number(cell_size_m) + " m) and a diagonal in and out sprays " +
-                     number(to_spray) + " L; lower the rate or the cell size");
+                     number(cell_size_m) + " m); raise " + name +
+                     ", or lower the rate or the cell size");
   }
 }
 

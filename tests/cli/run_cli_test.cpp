@@ -3,6 +3,7 @@
 #include <ogrsf_frmts.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -280,6 +281,75 @@ TEST_F(RunCli, NothingIsSprayedOutsideTheFieldBoundary) {
   for (const char* noise : {"ERROR ", "Warning ", "GEOS"}) {
     EXPECT_EQ(r.err.find(noise), std::string::npos) << r.err;
     EXPECT_EQ(r.out.find(noise), std::string::npos) << r.out;
+  }
+}
+
+// Each sortie's missions spray no more than the route counts for it: the sprayer runs at one rate
+// from where it opens to where it closes, so spray-on metres x swath x rate, measured in the task
+// map's metres, must stay within the route's litres (a move sprays half its length per sprayed
+// cell it leaves or enters), or a sortie could need more than its tank. A high rate makes the
+// half cells where switches sit count: moving a switch to a cell's corner once broke this.
+TEST_F(RunCli, EachSortiesMissionSpraysNoMoreThanTheRouteCounts) {
+  const std::string out = path("out");
+  const double rate = 200, swath = 11;
+  const CommandResult r = runHcppBinary(
+      "run " + std::string(HCPP_SOURCE_DIR) + "/sample_data/changchun_ccc.tif --aoi " +
+      HCPP_SOURCE_DIR + "/sample_data/parcel_boundary.geojson --stations " + HCPP_SOURCE_DIR +
+      "/sample_data/stations.geojson --set uav.application_rate_l_ha=200 -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json route = nlohmann::json::parse(readAll(out + "/route.json"));
+  const double dose = rate * swath * swath / 1e4;
+  std::vector<double> counted;  // per sortie
+  bool last_sprayed = false;
+  for (const auto& step : route["steps"]) {
+    const std::string move = step["move"];
+    const double length = move.size() == 2 ? std::sqrt(2.0) : 1.0;
+    const bool sprays = step["event"] == "cover";
+    const std::size_t sortie = step["segment"].get<int>();
+    if (counted.size() <= sortie) counted.resize(sortie + 1, 0.0);
+    counted[sortie] += 0.5 * dose * length * ((last_sprayed ? 1 : 0) + (sprays ? 1 : 0));
+    last_sprayed = sprays && step["event"] != "recharge";
+    if (step["event"] == "recharge") last_sprayed = false;
+  }
+  ASSERT_GT(counted.size(), 2u);
+
+  GDALAllRegister();
+  std::unique_ptr<GDALDataset> map(
+      GDALDataset::Open((out + "/taskmap.tif").c_str(), GDAL_OF_RASTER));
+  ASSERT_NE(map, nullptr);
+  OGRSpatialReference wgs84, grid;
+  wgs84.SetWellKnownGeogCS("WGS84");
+  wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  grid = *map->GetSpatialRef();
+  grid.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  std::unique_ptr<OGRCoordinateTransformation> to_grid(
+      OGRCreateCoordinateTransformation(&wgs84, &grid));
+  ASSERT_NE(to_grid, nullptr);
+  std::vector<std::string> missions;  // numbered with as many digits as needed: sorted in order
+  for (const auto& entry : std::filesystem::directory_iterator(out)) {
+    const std::string file = entry.path().filename().string();
+    if (file.rfind("route.sortie-", 0) == 0 && entry.path().extension() == ".plan") {
+      missions.push_back(entry.path().string());
+    }
+  }
+  std::sort(missions.begin(), missions.end());
+  ASSERT_EQ(missions.size(), counted.size());
+  for (std::size_t k = 0; k < counted.size(); ++k) {
+    const std::string& name = missions[k];
+    const nlohmann::json plan = nlohmann::json::parse(readAll(name));
+    bool on = false, have = false;
+    double x = 0, y = 0, sprayed_m = 0;
+    for (const auto& item : plan["mission"]["items"]) {
+      const int command = item["command"];
+      const auto& p = item["params"];
+      if (command == 183) on = p[1].get<double>() == 1900;
+      if (command != 16 && command != 21 && command != 22) continue;
+      double px = p[5].get<double>(), py = p[4].get<double>();  // lon, lat
+      ASSERT_TRUE(to_grid->Transform(1, &px, &py));
+      if (have && on) sprayed_m += std::hypot(px - x, py - y);
+      x = px, y = py, have = true;
+    }
+    EXPECT_LE(sprayed_m * swath * rate / 1e4, counted[k] + 1e-6) << name;
   }
 }
 
