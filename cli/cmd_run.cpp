@@ -99,6 +99,30 @@ struct RunOptions {
   SettingsOptions settings;
 };
 
+// " (... an earlier run's ...)" when `output_dir` holds a route or sortie missions written
+// before `started`; else empty.
+std::string earlierRunNote(const std::string& output_dir, fs::file_time_type started) {
+  std::error_code ec;
+  const fs::path out(output_dir);
+  if (output_dir.empty() || !fs::is_directory(out, ec)) return "";
+  const auto earlier = [&](const fs::path& file) {
+    std::error_code time_ec;
+    const fs::file_time_type written = fs::last_write_time(file, time_ec);
+    return !time_ec && written < started;
+  };
+  std::size_t missions = 0;
+  for (const std::string& f : geo::existingSortieMissionFiles((out / "route.plan").string())) {
+    missions += earlier(f) ? 1 : 0;
+  }
+  const bool route = earlier(out / "route.json");
+  if (!route && missions == 0) return "";
+  return " (" + output_dir + " still holds an earlier run's " +
+         (route ? std::string("route") : std::string()) + (route && missions ? " and " : "") +
+         (missions ? std::to_string(missions) + " mission file" + (missions == 1 ? "" : "s")
+                   : std::string()) +
+         ", not this command's)";
+}
+
 }  // namespace
 
 CommandRunner registerRunCommand(CLI::App& app) {
@@ -135,7 +159,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
       ->capture_default_str();
   addSettingsOptions(*cmd, o->settings);
 
-  return [o](Terminal& terminal) -> int {
+  const auto job = [o](Terminal& terminal) -> int {
     solve::registerAllPlanners();
     const std::vector<std::string> known = planner::plannerNames();
     if (std::find(known.begin(), known.end(), o->algo) == known.end()) {
@@ -682,6 +706,20 @@ CommandRunner registerRunCommand(CLI::App& app) {
       if (!flyable) return kExitPlanning;
     }
     return kExitOk;
+  };
+  return [o, job](Terminal& terminal) -> int {
+    const fs::file_time_type started = fs::file_time_type::clock::now();
+    try {
+      return job(terminal);
+    } catch (const InputProblems&) {
+      throw;
+    } catch (const InputError& e) {
+      // A run refused before it replaced anything leaves an earlier run's route and missions in
+      // the folder: say so, so that they are not flown as this command's.
+      const std::string note = earlierRunNote(o->output_dir, started);
+      if (note.empty()) throw;
+      throw InputError(e.what() + note);
+    }
   };
 }
 

@@ -353,6 +353,27 @@ TEST_F(RunCli, EachSortiesMissionSpraysNoMoreThanTheRouteCounts) {
   }
 }
 
+// A run refused for its settings replaces nothing, and says that the route and missions already
+// in the folder are an earlier run's, so they are not flown as this command's.
+TEST_F(RunCli, ARefusedRunNamesTheEarlierRunsFilesItLeaves) {
+  const std::string out = path("out");
+  ASSERT_EQ(runHcppBinary(parcelJob() + " -o " + out).exit_code, 0);
+  const std::string route = readAll(out + "/route.json");
+  const CommandResult refused =
+      runHcppBinary(parcelJob("--set uav.application_rate_l_ha=3300") + " -o " + out);
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  EXPECT_NE(refused.err.find("uav.tank_l"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find(out + " still holds an earlier run's route and "), std::string::npos)
+      << refused.err;
+  EXPECT_EQ(readAll(out + "/route.json"), route);
+  // In a fresh folder there is nothing to name.
+  const CommandResult fresh =
+      runHcppBinary(parcelJob("--set uav.application_rate_l_ha=3300") + " -o " + path("new"));
+  EXPECT_EQ(fresh.exit_code, 2);
+  EXPECT_EQ(fresh.err.find("earlier run"), std::string::npos) << fresh.err;
+}
+
 TEST_F(RunCli, ATinyBatteryExitsThreeWithTheReasonAndWritesNoMission) {
   const std::string out = path("out");
   const CommandResult r =
