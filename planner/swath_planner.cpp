@@ -1125,12 +1125,12 @@ class SwathPlanner : public Planner {
 
     // Flies `from` -> the path's end, move by move; false when a station trip intervened or the
     // episode ended. `spray_end`: the last move enters a pass's first cell and sprays it.
-    bool flyMoves(const std::vector<Move>& moves, bool spray_end, bool off) {
+    bool flyMoves(const std::vector<Move>& moves, bool spray_end) {
       for (std::size_t k = 0; k < moves.size(); ++k) {
         const Move m = moves[k];
         if (halted()) return false;
         const Cell expected = grid::step(env_.position(), m);
-        env_.step(m, (off || holdsSprayerOff(m)) && !(spray_end && k + 1 == moves.size()));
+        env_.step(m, holdsSprayerOff(m) && !(spray_end && k + 1 == moves.size()));
         if (env_.position() != expected) return false;
       }
       return !halted();
@@ -1147,7 +1147,7 @@ class SwathPlanner : public Planner {
         return;
       }
       flyMoves(transit_.path(env_.position(), station, TransitFinder::Kind::Detours, heading()),
-               false, sprayer_off_);
+               false);
       if (!halted() && !env_.map().isStation(env_.position())) env_.returnToStation();
     }
 
@@ -1194,7 +1194,7 @@ class SwathPlanner : public Planner {
     // Flies the transit and the first `count` cells; false when a station trip intervened or
     // the episode ended (then plan again from where the UAV is).
     bool flyApproach(const Approach& a, int count) {
-      if (!flyMoves(a.path, true, sprayer_off_)) return false;
+      if (!flyMoves(a.path, true)) return false;
       for (int k = 1; k < count; ++k) {
         const auto m = grid::moveBetween(env_.position(), a.rest[k]);
         if (!m) return false;
@@ -1260,7 +1260,7 @@ class SwathPlanner : public Planner {
       for (Cell station : chain) {
         if (!flyMoves(
                 transit_.path(env_.position(), station, TransitFinder::Kind::Shortest, heading()),
-                false, sprayer_off_)) {
+                false)) {
           break;
         }
       }

@@ -308,8 +308,7 @@ TEST_F(RunCli, EachSortiesMissionSpraysNoMoreThanTheRouteCounts) {
     const std::size_t sortie = step["segment"].get<int>();
     if (counted.size() <= sortie) counted.resize(sortie + 1, 0.0);
     counted[sortie] += 0.5 * dose * length * ((last_sprayed ? 1 : 0) + (sprays ? 1 : 0));
-    last_sprayed = sprays && step["event"] != "recharge";
-    if (step["event"] == "recharge") last_sprayed = false;
+    last_sprayed = sprays;  // a recharge is no cover: the next sortie starts closed
   }
   ASSERT_GT(counted.size(), 2u);
 
