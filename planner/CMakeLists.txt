@@ -18,7 +18,8 @@ add_library(hcpp_planner STATIC
   validator.cpp
   visit_order.cpp
 )
-target_link_libraries(hcpp_planner PUBLIC hcpp_grid PRIVATE hcpp_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(hcpp_planner PUBLIC hcpp_grid PRIVATE hcpp_warnings Threads::Threads)
 
 # The learned planners (libtorch) in their own library.
 add_subdirectory(rl)

@@ -152,6 +152,13 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
               "a heading's route flown with swath.low_repeat_detour replaces the one flown with "
               "swath.sprayed_detour when it has fewer repeats (entries into sprayed cells) and at "
               "most this share more flight time (moves with --preset paper); 0: never");
+  r.addChoice("swath.tour_order", &s.swath.tour_order,
+              {"auto", "near_first", "reversed", "far_first"},
+              "order of each level's fields: near_first outwards from where the UAV is; reversed "
+              "the same from its start flown backwards, ending near the base; far_first in rings "
+              "round the start, outermost first, so the ways out cross unsprayed ground; auto: "
+              "all three on maps of up to swath.variant_limit task cells (the route kept as for "
+              "the low-repeat twin), reversed on larger ones");
 }
 
 void applyPaperPreset(PlannerSettings& settings) { settings.energy.units = "cells"; }

@@ -118,6 +118,13 @@ struct SwathSettings {
   // repeats and at most repeat_tolerance more flight time (moves with the paper's units).
   double low_repeat_detour = 1.0;
   double repeat_tolerance = 0.02;
+  // The order each level's fields are flown in. near_first: nearest neighbour from where the
+  // UAV is (the last level's exit); reversed: nearest neighbour from the UAV's start, flown
+  // backwards, so the level ends near the base; far_first: rings of distance round the start,
+  // outermost first, so the sorties work back towards the base and their ways out cross ground
+  // the level has not sprayed yet. auto: all three on maps of up to variant_limit task cells
+  // (kept by the repeat rule above), reversed on larger ones.
+  std::string tour_order = "auto";
 };
 
 // A general learned model on a map larger than it was trained for (docs/algorithms.md,

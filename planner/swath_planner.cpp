@@ -7,9 +7,14 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
+#include <mutex>
+#include <optional>
 #include <queue>
+#include <thread>
 #include <tuple>
 
 #include "grid/errors.h"
@@ -255,22 +260,38 @@ bool orientSequence(const std::vector<const SwathField*>& sequence, std::vector<
   return true;
 }
 
+// How a level's tour of fields starts (swath.tour_order). Which flies the fewest repeats, and
+// often the shortest flight, depends on the field and where its base is (docs/benchmarks.md,
+// "Tour orders"), so small maps are flown all three ways.
+enum class TourOrder : std::uint8_t {
+  NearFirst,  // nearest neighbour from where the UAV is (the last level's exit)
+  Reversed,   // nearest neighbour from the UAV's start, flown backwards: ends near the base
+  FarFirst,   // rings of distance round the start, outermost first: the sorties work back towards
+              // the base, so their ways out cross ground the level has not sprayed yet
+};
+
 // Order and orientation of one level's fields: nearest neighbour over entry corners (a bucket
 // grid keeps it near-linear), then windowed 2-opt and Or-opt on the open tour, then the best
 // orientation of every field for that order (exact: a 4-state dynamic programme).
 class FieldTour {
  public:
+  // `from`: where the tour starts from (NearFirst, Reversed) or the centre of its rings (FarFirst).
   FieldTour(const grid::TaskMap& map, const std::vector<SwathField>& fields, Cell from,
             const std::function<bool()>& stop)
       : map_(map), fields_(fields), from_(from), stop_(stop) {}
 
-  std::vector<FieldVisit> plan(int rounds) {
-    std::vector<FieldVisit> tour = nearestNeighbour();
+  std::vector<FieldVisit> plan(int rounds, TourOrder order) {
+    std::vector<FieldVisit> tour =
+        order == TourOrder::FarFirst ? outermostRingFirst() : nearestNeighbour();
     for (int round = 0; round < rounds && !stopped(stop_); ++round) {
       bool better = twoOpt(tour);
       better = orOpt(tour) || better;
       better = orient(tour) || better;
       if (!better) break;
+    }
+    if (order == TourOrder::Reversed) {
+      std::reverse(tour.begin(), tour.end());
+      for (FieldVisit& v : tour) v.option = reversedOption(fields_[v.field], v.option);
     }
     return tour;
   }
@@ -278,6 +299,30 @@ class FieldTour {
  private:
   static constexpr int kBucket = 16;
   static constexpr int kWindow = 40;
+  // Width of FarFirst's rings in cells: on the patches of docs/benchmarks.md 8 gave the fewest
+  // repeats and the shortest flights of 4, 6, 8, 12 and 24 (about a sortie's spraying depth).
+  static constexpr double kRingWidth = 8.0;
+
+  // Fields by rings of distance from from_, outermost first, round each ring by angle (the
+  // direction alternating from ring to ring, as a boustrophedon over rings). The tour then
+  // starts at its first field: its first link costs nothing, so 2-opt keeps it far out.
+  std::vector<FieldVisit> outermostRingFirst() {
+    std::vector<std::tuple<int, double, int>> keys;  // -ring, angle, field
+    for (int f = 0; f < static_cast<int>(fields_.size()); ++f) {
+      const Cell e = fieldEnds(fields_[f], 0).entry;
+      const double dr = e.row - from_.row, dc = e.col - from_.col;
+      const int ring = static_cast<int>(std::hypot(dr, dc) / kRingWidth);
+      const double angle = std::atan2(dr, dc);
+      keys.emplace_back(-ring, ring % 2 ? -angle : angle, f);
+    }
+    std::sort(keys.begin(), keys.end());
+    std::vector<FieldVisit> tour;
+    tour.reserve(keys.size());
+    for (const auto& key : keys) tour.push_back({std::get<2>(key), 0});
+    if (!tour.empty()) from_ = ends(tour.front()).entry;
+    orient(tour);
+    return tour;
+  }
 
   FieldEnds ends(const FieldVisit& v) const { return fieldEnds(fields_[v.field], v.option); }
   Cell exitOf(const std::vector<FieldVisit>& tour, int i) const {
@@ -662,34 +707,88 @@ class SwathPlanner : public Planner {
     // flight time at 1.0 on the real fields of docs/benchmarks.md), but on a small field they
     // often cost a few seconds and spare most overflights.
     std::vector<double> detours = {s.sprayed_detour};
-    if (problem.map->taskCellCount() <= s.variant_limit && s.low_repeat_detour > s.sprayed_detour) {
-      detours.push_back(s.low_repeat_detour);
+    const bool small = problem.map->taskCellCount() <= s.variant_limit;
+    if (small && s.low_repeat_detour > s.sprayed_detour) detours.push_back(s.low_repeat_detour);
+    // On the real fields of docs/benchmarks.md ("Tour orders") reversed or far_first flew the
+    // kept route, on the paper's scenario maps near_first; above variant_limit reversed alone.
+    std::vector<TourOrder> orders;
+    if (s.tour_order == "near_first" || (s.tour_order == "auto" && small)) {
+      orders.push_back(TourOrder::NearFirst);
+    }
+    if (s.tour_order == "reversed" || s.tour_order == "auto") orders.push_back(TourOrder::Reversed);
+    if (s.tour_order == "far_first" || (s.tour_order == "auto" && small)) {
+      orders.push_back(TourOrder::FarFirst);
+    }
+    struct Variant {
+      TourOrder order;
+      double detour;
+      std::size_t heading;
+    };
+    std::vector<Variant> variants;
+    for (TourOrder order : orders) {
+      for (double detour : detours) {
+        for (std::size_t c = 0; c < choices.size(); ++c) variants.push_back({order, detour, c});
+      }
+    }
+    // The variants are independent plans of the same map, flown on every core: up to 18 of
+    // them on a small map would otherwise take 18 times one plan. Each has its own
+    // environment; only the progress sink is shared.
+    std::mutex progress_mutex;
+    PlanningProblem shared = problem;
+    if (problem.progress) {
+      shared.progress = [&](const std::string& line) {
+        const std::lock_guard<std::mutex> lock(progress_mutex);
+        problem.progress(line);
+      };
+    }
+    std::vector<std::optional<PlanResult>> flown(variants.size());
+    std::vector<std::exception_ptr> failures(variants.size());
+    std::atomic<std::size_t> next{0};
+    const auto worker = [&] {
+      for (std::size_t i = next++; i < variants.size(); i = next++) {
+        if (i > 0 && stop.shouldStop()) continue;  // the first is always flown
+        try {
+          PlanningProblem variant = shared;
+          variant.settings.swath.sprayed_detour = variants[i].detour;
+          flown[i] = planWith(variant, stop, choices[variants[i].heading], variants[i].order);
+        } catch (...) {
+          failures[i] = std::current_exception();
+        }
+      }
+    };
+    const std::size_t workers =
+        std::min<std::size_t>(variants.size(), std::max(1u, std::thread::hardware_concurrency()));
+    std::vector<std::thread> threads;
+    for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(worker);
+    worker();
+    for (std::thread& t : threads) t.join();
+    for (const std::exception_ptr& failure : failures) {
+      if (failure) std::rethrow_exception(failure);
     }
     std::vector<PlanResult> results;
-    for (double detour : detours) {
-      PlanningProblem variant = problem;
-      variant.settings.swath.sprayed_detour = detour;
-      for (HeadingChoice choice : choices) {
-        results.push_back(planWith(variant, stop, choice));
-        if (stop.shouldStop()) break;
-      }
-      if (stop.shouldStop()) break;
+    std::vector<std::size_t> heading_of;
+    for (std::size_t i = 0; i < variants.size(); ++i) {
+      if (!flown[i]) continue;
+      results.push_back(std::move(*flown[i]));
+      heading_of.push_back(variants[i].heading);
     }
-    PlanResult best = std::move(results[keptVariant(results, choices.size(), problem.settings)]);
+    PlanResult best = std::move(results[keptVariant(results, heading_of, problem.settings)]);
     best.route.planning_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return best;
   }
 
  private:
-  // Which of the routes flown for one map is kept. `results` holds, per detour, one route per
-  // heading choice (`choices` of them). Each heading's route gives way to its low-repeat twin
-  // (the same heading, the second detour) when that crosses less sprayed crop for at most
-  // swath.repeat_tolerance more flight time (moves in the paper's units); then the best is kept:
-  // complete first, then the shorter flight (fewer moves), then fewer moves. The twin is only
-  // weighed against its own heading: across headings the repeats are bought with turns (the
-  // 358-cell parcel of docs/benchmarks.md: 11 instead of 46 repeats, but 44 turns instead of 34).
-  static std::size_t keptVariant(const std::vector<PlanResult>& results, std::size_t choices,
+  // Which of the routes flown for one map is kept; heading_of[i] is the heading choice results[i]
+  // was flown with (each heading is flown with every detour and tour order). Per heading, the
+  // best route (complete first, then the shorter flight, fewer moves in the paper's units)
+  // gives way to the one of the same status with the fewest repeats among those of at most
+  // swath.repeat_tolerance more flight time (moves); then the best heading is kept by the same
+  // rank. Repeats are only weighed within a heading: across headings they are bought with turns
+  // (the 358-cell parcel of docs/benchmarks.md: 11 instead of 46 repeats, but 44 turns instead
+  // of 34).
+  static std::size_t keptVariant(const std::vector<PlanResult>& results,
+                                 const std::vector<std::size_t>& heading_of,
                                  const PlannerSettings& settings) {
     const bool si = settings.energy.units == "si";
     const auto cost = [si](const PlanResult& r) {
@@ -698,25 +797,38 @@ class SwathPlanner : public Planner {
     const auto rank = [&](const PlanResult& r) {
       return std::make_tuple(static_cast<int>(r.status), cost(r), r.route.metrics.path_length);
     };
-    std::size_t kept = 0;
-    for (std::size_t c = 0; c < std::min(choices, results.size()); ++c) {
-      std::size_t candidate = c;
-      const std::size_t twin = c + choices;
-      if (twin < results.size()) {
-        const PlanResult& fast = results[c];
-        const PlanResult& low = results[twin];
-        if (low.status == fast.status && low.route.metrics.repeats < fast.route.metrics.repeats &&
-            cost(low) <= cost(fast) * (1.0 + settings.swath.repeat_tolerance)) {
-          candidate = twin;
+    const std::size_t headings = *std::max_element(heading_of.begin(), heading_of.end()) + 1;
+    std::size_t kept = results.size();
+    for (std::size_t h = 0; h < headings; ++h) {
+      std::size_t fastest = results.size();
+      for (std::size_t i = 0; i < results.size(); ++i) {
+        if (heading_of[i] == h &&
+            (fastest == results.size() || rank(results[i]) < rank(results[fastest]))) {
+          fastest = i;
         }
       }
-      if (c == 0 || rank(results[candidate]) < rank(results[kept])) kept = candidate;
+      if (fastest == results.size()) continue;
+      std::size_t candidate = fastest;
+      const double allowed = cost(results[fastest]) * (1.0 + settings.swath.repeat_tolerance);
+      for (std::size_t i = 0; i < results.size(); ++i) {
+        const PlanResult& r = results[i];
+        if (heading_of[i] != h || r.status != results[fastest].status || cost(r) > allowed)
+          continue;
+        const int repeats = r.route.metrics.repeats;
+        const int best_repeats = results[candidate].route.metrics.repeats;
+        if (repeats < best_repeats ||
+            (repeats == best_repeats && rank(r) < rank(results[candidate]))) {
+          candidate = i;
+        }
+      }
+      if (kept == results.size() || rank(results[candidate]) < rank(results[kept]))
+        kept = candidate;
     }
     return kept;
   }
 
   PlanResult planWith(const PlanningProblem& problem, const StopCondition& stop,
-                      HeadingChoice choice) {
+                      HeadingChoice choice, TourOrder tour_order) {
     const auto started = std::chrono::steady_clock::now();
     const std::function<bool()> should_stop = [&] { return stop.shouldStop(); };
     Environment env(*problem.map, problem.settings, problem.seed);
@@ -738,8 +850,12 @@ class SwathPlanner : public Planner {
         return "swath: level " + std::to_string(level) + ": " + std::to_string(fields.size()) +
                " fields, ordering them";
       });
-      FieldTour tour(*problem.map, fields, from, should_stop);
-      const std::vector<FieldVisit> order = tour.plan(s.improvement_rounds);
+      // Reversed plans from the start (so that, flown backwards, it ends near the base); far
+      // first rings round where the UAV is, the start for the first level, and each level ends
+      // in its innermost ring, so near there for the next.
+      FieldTour tour(*problem.map, fields,
+                     tour_order == TourOrder::Reversed ? problem.map->start() : from, should_stop);
+      const std::vector<FieldVisit> order = tour.plan(s.improvement_rounds, tour_order);
       if (!order.empty()) from = fieldEnds(fields[order.back().field], order.back().option).exit;
       flight.addLevel(std::move(fields), order);
     }

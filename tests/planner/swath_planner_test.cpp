@@ -9,6 +9,7 @@
 
 #include "../planner/paper_settings.h"
 #include "grid/map_format.h"
+#include "planner/grid_paths.h"
 #include "planner/metrics.h"
 #include "planner/planner.h"
 #include "planner/swath_planner.h"
@@ -288,13 +289,15 @@ TEST(SwathPlanner, SameMapSameRoute) {
 TEST(SwathPlanner, FewerRepeatsWithinTheFlightTimeTolerance) {
   const grid::TaskMap map =
       grid::readMapFile(std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/suite/map-1010.map");
-  PlannerSettings fastest;
+  // One tour order, so that only the detour twins compete (the orders are tested below).
+  PlannerSettings defaults;
+  defaults.swath.tour_order = "near_first";
+  PlannerSettings fastest = defaults;
   fastest.swath.repeat_tolerance = 0;
   const PlanResult quick = planSwath(map, fastest);
-  PlannerSettings tight;
+  PlannerSettings tight = defaults;
   tight.swath.repeat_tolerance = 0.001;
   const PlanResult close = planSwath(map, tight);
-  const PlannerSettings defaults;
   const PlanResult kept = planSwath(map, defaults);
   for (const PlanResult* r : {&quick, &close, &kept}) {
     ASSERT_EQ(r->status, PlanStatus::Complete) << r->message;
@@ -306,6 +309,104 @@ TEST(SwathPlanner, FewerRepeatsWithinTheFlightTimeTolerance) {
   EXPECT_GT(kept.route.metrics.flight_time_s, quick.route.metrics.flight_time_s);
   EXPECT_LE(kept.route.metrics.flight_time_s,
             quick.route.metrics.flight_time_s * (1 + defaults.swath.repeat_tolerance));
+}
+
+// Separate 3 x 4 blocks of three levels, the base on the west edge, many sorties.
+grid::TaskMap blocksWithTheBaseOnTheEdge() {
+  std::string text = "cell_size 11\n";
+  for (int r = 0; r < 36; ++r) {
+    for (int c = 0; c < 60; ++c) {
+      if (c == 0) {
+        text += r == 18 ? 'S' : '.';
+      } else {
+        text += r % 4 == 3 || c % 5 == 0 ? '.' : static_cast<char>('1' + (r / 4 + 2 * (c / 5)) % 3);
+      }
+    }
+    text += "\n";
+  }
+  return grid::parseMap(text, "blocks.map");
+}
+
+// Mean distance from the base of the first and the last third of a level's sprayed cells.
+std::pair<double, double> firstAndLastThird(const grid::TaskMap& map, const grid::Route& route,
+                                            int level) {
+  std::vector<double> d;
+  for (const grid::RouteStep& step : route.steps) {
+    if (step.event == grid::StepEvent::Cover && map.level(step.cell) == level) {
+      d.push_back(octileDistance(step.cell, map.start()));
+    }
+  }
+  const std::size_t third = d.size() / 3;
+  double first = 0, last = 0;
+  for (std::size_t i = 0; i < third; ++i) {
+    first += d[i] / third;
+    last += d[d.size() - 1 - i] / third;
+  }
+  return {first, last};
+}
+
+TEST(SwathPlanner, FarFirstToursWorkBackTowardsTheBase) {
+  const grid::TaskMap map = blocksWithTheBaseOnTheEdge();
+  PlannerSettings settings;
+  settings.uav.tank_l = 4;  // about 20 cells a sortie
+  settings.swath.variant_limit = 0;
+  // Transits that spray nothing, so that the cells are sprayed in the tour's order.
+  settings.swath.sprayer_off_transits = true;
+  for (const char* order : {"near_first", "far_first"}) {
+    settings.swath.tour_order = order;
+    const PlanResult r = planSwath(map, settings);
+    ASSERT_EQ(r.status, PlanStatus::Complete) << r.message;
+    EXPECT_TRUE(validateRoute(map, r.route, settings).ok());
+    EXPECT_GT(r.route.metrics.sorties, 30);
+    for (int level = 1; level <= 3; ++level) {
+      const auto [first, last] = firstAndLastThird(map, r.route, level);
+      if (std::string(order) == "far_first") {
+        EXPECT_GT(first, last + 10) << order << " level " << level;
+      } else if (level == 1) {
+        EXPECT_LT(first, last) << order << " level " << level;  // from the base outwards
+      }
+    }
+  }
+}
+
+// auto flies every order on small maps and keeps, per heading, the route with the fewest
+// repeats within swath.repeat_tolerance of the fastest; on larger maps reversed alone.
+TEST(SwathPlanner, AutoTourOrderKeepsFewerRepeatsWithinTheTolerance) {
+  const grid::TaskMap map = blocksWithTheBaseOnTheEdge();
+  PlannerSettings settings;
+  settings.uav.tank_l = 4;
+  settings.swath.repeat_tolerance = 0.05;
+  std::map<std::string, PlanResult> by_order;
+  for (const char* order : {"auto", "near_first", "reversed", "far_first"}) {
+    settings.swath.tour_order = order;
+    by_order[order] = planSwath(map, settings);
+    ASSERT_EQ(by_order[order].status, PlanStatus::Complete) << by_order[order].message;
+    EXPECT_TRUE(validateRoute(map, by_order[order].route, settings).ok());
+  }
+  const grid::RouteMetrics& automatic = by_order["auto"].route.metrics;
+  const grid::RouteMetrics& reversed = by_order["reversed"].route.metrics;
+  const grid::RouteMetrics& far_first = by_order["far_first"].route.metrics;
+  const grid::RouteMetrics& near_first = by_order["near_first"].route.metrics;
+  // The orders differ here, and auto keeps one of them.
+  EXPECT_NE(reversed.repeats, far_first.repeats);
+  EXPECT_NE(near_first.repeats, far_first.repeats);
+  EXPECT_TRUE(automatic.repeats == reversed.repeats || automatic.repeats == far_first.repeats ||
+              automatic.repeats == near_first.repeats);
+  const grid::RouteMetrics* fastest = &near_first;
+  for (const grid::RouteMetrics* m : {&reversed, &far_first}) {
+    if (m->flight_time_s < fastest->flight_time_s) fastest = m;
+  }
+  EXPECT_LE(automatic.repeats, fastest->repeats);
+  EXPECT_LE(automatic.flight_time_s,
+            fastest->flight_time_s * (1 + settings.swath.repeat_tolerance) + 1e-9);
+
+  settings.swath.variant_limit = 0;
+  settings.swath.tour_order = "auto";
+  const PlanResult large_auto = planSwath(map, settings);
+  settings.swath.tour_order = "reversed";
+  const PlanResult large_reversed = planSwath(map, settings);
+  EXPECT_EQ(large_auto.route.steps.size(), large_reversed.route.steps.size());
+  EXPECT_EQ(large_auto.route.metrics.repeats, large_reversed.route.metrics.repeats);
 }
 
 // Turns and passes counted on hand-made routes.
