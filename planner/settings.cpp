@@ -143,22 +143,24 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
   r.addInt("swath.improvement_rounds", &s.swath.improvement_rounds, 0, 100000,
            "passes of 2-opt and Or-opt over each level's tour of fields");
   r.addInt("swath.variant_limit", &s.swath.variant_limit, 0, 100000000,
-           "with heading auto, maps with at most this many task cells are also flown all-rows "
-           "and all-columns and the best route kept (flight time, or moves with --preset paper)");
+           "maps with at most this many task cells are flown in variants (with heading auto "
+           "all-rows and all-columns too, with swath.low_repeat_detour, with tour_order auto "
+           "all three orders) and the best route kept (flight time, or moves with --preset "
+           "paper)");
   r.addDouble("swath.low_repeat_detour", &s.swath.low_repeat_detour, 0, 100,
               "maps with at most swath.variant_limit task cells are also flown with this "
               "sprayed_detour (0: not), for a route that crosses less sprayed crop");
   r.addDouble("swath.repeat_tolerance", &s.swath.repeat_tolerance, 0, 1,
-              "a heading's route flown with swath.low_repeat_detour replaces the one flown with "
-              "swath.sprayed_detour when it has fewer repeats (entries into sprayed cells) and at "
-              "most this share more flight time (moves with --preset paper); 0: never");
+              "per heading, the fastest variant gives way to the one with the fewest repeats "
+              "(entries into sprayed cells) among those of at most this share more flight time "
+              "(moves with --preset paper); 0: never");
   r.addChoice("swath.tour_order", &s.swath.tour_order,
               {"auto", "near_first", "reversed", "far_first"},
               "order of each level's fields: near_first outwards from where the UAV is; reversed "
               "the same from its start flown backwards, ending near the base; far_first in rings "
-              "round the start, outermost first, so the ways out cross unsprayed ground; auto: "
-              "all three on maps of up to swath.variant_limit task cells (the route kept as for "
-              "the low-repeat twin), reversed on larger ones");
+              "round where the UAV is (the start, for the first level), outermost first, so the "
+              "ways out cross unsprayed ground; auto: all three on maps of up to "
+              "swath.variant_limit task cells, reversed on larger ones");
 }
 
 void applyPaperPreset(PlannerSettings& settings) { settings.energy.units = "cells"; }

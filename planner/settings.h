@@ -111,19 +111,20 @@ struct SwathSettings {
   double transit_turn_cost = 0.05;  // transits: cost of a change of heading, in cells, on top
                                     // of the turn's flight time (uav.turn_s_per_180)
   int improvement_rounds = 20;     // passes of 2-opt and Or-opt over each level's field tour
-  int variant_limit = 50000;       // heading auto on maps up to this many task cells: also fly
-                                   // all-rows and all-columns and keep the best route
-  // Maps up to variant_limit task cells are also flown with this sprayed_detour (0: not), each
-  // heading choice twice; the low-repeat twin replaces its heading's route when it has fewer
-  // repeats and at most repeat_tolerance more flight time (moves with the paper's units).
+  // Maps up to this many task cells are flown in variants and the best route kept: with heading
+  // auto also all-rows and all-columns, each heading also with low_repeat_detour as
+  // sprayed_detour (0: not), and with tour_order auto in all three orders. Per heading the
+  // fastest route gives way to the one with the fewest repeats among those of at most
+  // repeat_tolerance more flight time (moves with the paper's units).
+  int variant_limit = 50000;
   double low_repeat_detour = 1.0;
   double repeat_tolerance = 0.02;
   // The order each level's fields are flown in. near_first: nearest neighbour from where the
   // UAV is (the last level's exit); reversed: nearest neighbour from the UAV's start, flown
-  // backwards, so the level ends near the base; far_first: rings of distance round the start,
-  // outermost first, so the sorties work back towards the base and their ways out cross ground
-  // the level has not sprayed yet. auto: all three on maps of up to variant_limit task cells
-  // (kept by the repeat rule above), reversed on larger ones.
+  // backwards, so the level ends near the base; far_first: rings of distance round where the
+  // UAV is (the start, for the first level), outermost first, so the sorties work back towards
+  // it and their ways out cross ground the level has not sprayed yet. auto: all three on maps
+  // of up to variant_limit task cells, reversed on larger ones.
   std::string tour_order = "auto";
 };
 

@@ -14,6 +14,9 @@
 #include <mutex>
 #include <optional>
 #include <queue>
+#include <stdexcept>
+#include <string>
+#include <system_error>
 #include <thread>
 #include <tuple>
 
@@ -304,8 +307,9 @@ class FieldTour {
   static constexpr double kRingWidth = 8.0;
 
   // Fields by rings of distance from from_, outermost first, round each ring by angle (the
-  // direction alternating from ring to ring, as a boustrophedon over rings). The tour then
-  // starts at its first field: its first link costs nothing, so 2-opt keeps it far out.
+  // direction alternating from ring to ring, as a boustrophedon over rings). The tour is then
+  // anchored at its first field's entry, so reaching it costs nothing and 2-opt keeps it far
+  // out.
   std::vector<FieldVisit> outermostRingFirst() {
     std::vector<std::tuple<int, double, int>> keys;  // -ring, angle, field
     for (int f = 0; f < static_cast<int>(fields_.size()); ++f) {
@@ -719,6 +723,10 @@ class SwathPlanner : public Planner {
     if (s.tour_order == "far_first" || (s.tour_order == "auto" && small)) {
       orders.push_back(TourOrder::FarFirst);
     }
+    if (orders.empty()) {
+      throw std::invalid_argument("swath.tour_order '" + s.tour_order +
+                                  "': use auto, near_first, reversed or far_first");
+    }
     struct Variant {
       TourOrder order;
       double detour;
@@ -734,10 +742,18 @@ class SwathPlanner : public Planner {
     // them on a small map would otherwise take 18 times one plan. Each has its own
     // environment; only the progress sink is shared.
     std::mutex progress_mutex;
+    std::chrono::steady_clock::time_point last_note{};
     PlanningProblem shared = problem;
     if (problem.progress) {
+      // Each variant throttles its own notes; together they still get one a second.
       shared.progress = [&](const std::string& line) {
         const std::lock_guard<std::mutex> lock(progress_mutex);
+        const auto now = std::chrono::steady_clock::now();
+        if (last_note != std::chrono::steady_clock::time_point{} &&
+            now - last_note < std::chrono::seconds(1)) {
+          return;
+        }
+        last_note = now;
         problem.progress(line);
       };
     }
@@ -756,10 +772,22 @@ class SwathPlanner : public Planner {
         }
       }
     };
+    // Each plan holds about 150 bytes per map cell (transit search, environment): a sparse map
+    // of few task cells on a large raster is planned one variant at a time.
+    constexpr int kParallelCellLimit = 2'000'000;
     const std::size_t workers =
-        std::min<std::size_t>(variants.size(), std::max(1u, std::thread::hardware_concurrency()));
+        problem.map->cellCount() > kParallelCellLimit
+            ? 1
+            : std::min<std::size_t>(variants.size(),
+                                    std::max(1u, std::thread::hardware_concurrency()));
     std::vector<std::thread> threads;
-    for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(worker);
+    for (std::size_t w = 1; w < workers; ++w) {
+      try {
+        threads.emplace_back(worker);
+      } catch (const std::system_error&) {
+        break;  // no more threads to be had: the ones started and this one fly the rest
+      }
+    }
     worker();
     for (std::thread& t : threads) t.join();
     for (const std::exception_ptr& failure : failures) {
@@ -794,8 +822,11 @@ class SwathPlanner : public Planner {
     const auto cost = [si](const PlanResult& r) {
       return si ? r.route.metrics.flight_time_s : static_cast<double>(r.route.metrics.path_length);
     };
+    // Cells covered rank before flight time: of routes stopped part-way (a time limit stops
+    // the variants in flight at once) the one that got furthest is kept.
     const auto rank = [&](const PlanResult& r) {
-      return std::make_tuple(static_cast<int>(r.status), cost(r), r.route.metrics.path_length);
+      return std::make_tuple(static_cast<int>(r.status), -r.route.metrics.covered, cost(r),
+                             r.route.metrics.path_length);
     };
     const std::size_t headings = *std::max_element(heading_of.begin(), heading_of.end()) + 1;
     std::size_t kept = results.size();
@@ -851,8 +882,8 @@ class SwathPlanner : public Planner {
                " fields, ordering them";
       });
       // Reversed plans from the start (so that, flown backwards, it ends near the base); far
-      // first rings round where the UAV is, the start for the first level, and each level ends
-      // in its innermost ring, so near there for the next.
+      // first rings round where the UAV is, the start for the first level; a level's tour
+      // tends to end in its innermost ring, so near there for the next.
       FieldTour tour(*problem.map, fields,
                      tour_order == TourOrder::Reversed ? problem.map->start() : from, should_stop);
       const std::vector<FieldVisit> order = tour.plan(s.improvement_rounds, tour_order);

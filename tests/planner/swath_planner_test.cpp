@@ -409,6 +409,21 @@ TEST(SwathPlanner, AutoTourOrderKeepsFewerRepeatsWithinTheTolerance) {
   EXPECT_EQ(large_auto.route.metrics.repeats, large_reversed.route.metrics.repeats);
 }
 
+// The settings registry refuses an unknown order; a caller that sets the field directly gets
+// an error that names it, not an empty plan.
+TEST(SwathPlanner, AnUnknownTourOrderIsRefusedByName) {
+  const grid::TaskMap map = blocksWithTheBaseOnTheEdge();
+  PlannerSettings settings;
+  settings.swath.tour_order = "outwards";
+  try {
+    planSwath(map, settings);
+    FAIL() << "planned with swath.tour_order 'outwards'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("swath.tour_order 'outwards'"), std::string::npos)
+        << e.what();
+  }
+}
+
 // Turns and passes counted on hand-made routes.
 TEST(RouteMetrics, PassesAndTurnsOfAHandMadeRoute) {
   const grid::TaskMap map = grid::parseMap("S111\n.111\n", "hand.map");
