@@ -8,7 +8,8 @@
 # Usage: scripts/bench-suite-learned.sh ROW [OUT_DIR] [MAP...]
 #   ROW   no-lstm | one-expert | no-anneal   the DQfD row (MoE-D3QN + demonstrations) without
 #                                            its Bi-LSTM, with one expert, without gate annealing
-#         d3qn-seed1 | d3qn-seed2            plain D3QN from nothing with that seed
+#         ALGO-seed1 | ALGO-seed2            ALGO (dqn, ddqn, dueling or d3qn) from nothing with
+#                                            that seed, the settings of the seed-0 rows
 #   OUT_DIR  default build/bench-suite-learned
 #   MAP...   default: two_level, three_level and the 14 suite maps, in that order
 # Environment: HCPP (default build/cli/hcpp).
@@ -16,7 +17,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 hcpp="${HCPP:-$root/build/cli/hcpp}"
-row="${1:?ROW: no-lstm | one-expert | no-anneal | d3qn-seed1 | d3qn-seed2}"
+row="${1:?ROW: no-lstm | one-expert | no-anneal | ALGO-seed1 | ALGO-seed2}"
 out="${2:-$root/build/bench-suite-learned}"
 shift $(($# >= 2 ? 2 : 1))
 maps=("$@")
@@ -31,8 +32,8 @@ case "$row" in
   no-lstm) algo=moe-d3qn seed=0 settings=("${dqfd[@]}" network.use_lstm=false) ;;
   one-expert) algo=moe-d3qn seed=0 settings=("${dqfd[@]}" network.experts=1) ;;
   no-anneal) algo=moe-d3qn seed=0 settings=("${dqfd[@]}" training.tau_start=0.5) ;;
-  d3qn-seed1) algo=d3qn seed=1 settings=(training.parallel_target=false) ;;
-  d3qn-seed2) algo=d3qn seed=2 settings=(training.parallel_target=false) ;;
+  dqn-seed[12] | ddqn-seed[12] | dueling-seed[12] | d3qn-seed[12])
+    algo="${row%-seed*}" seed="${row##*-seed}" settings=(training.parallel_target=false) ;;
   *) echo "bench-suite-learned.sh: unknown ROW '$row'" >&2; exit 1 ;;
 esac
 for map in "${maps[@]}"; do
