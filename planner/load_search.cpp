@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -80,10 +81,14 @@ LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& probl
                           .litresToSpray(grid::Move::NE, false);
   Score best_score;
   std::map<int, Score> scores;  // grid step -> score
+  // The probes are planned with the full tank's kept variant (swath flies up to 18 variants
+  // of a small map in each plan); the load found is planned once more in full at the end.
+  std::optional<PlannerSettings> probe_settings;
   auto planAt = [&](int step) -> Score {
     const auto known = scores.find(step);
     if (known != scores.end()) return known->second;
     PlanningProblem trial = problem;
+    if (probe_settings) trial.settings = *probe_settings;
     trial.settings.uav.load_l = step == kLoadSteps ? 0.0 : tank * step / kLoadSteps;
     PlanResult result = planner.plan(trial, stop);
     ++best.plans;
@@ -116,6 +121,7 @@ LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& probl
   };
 
   planAt(kLoadSteps);
+  probe_settings = best.plan.kept_variant;
   const int lightest = static_cast<int>(
       std::ceil(std::max(kLightestShare * kLoadSteps, dose / tank * kLoadSteps) - 1e-9));
   const bool one_sortie =
@@ -145,6 +151,23 @@ LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& probl
       }
     }
     for (int step = lo; step <= hi && !stop.shouldStop(); ++step) planAt(step);
+    if (probe_settings && best.load_l > 0 && !stop.shouldStop()) {
+      // The chosen load with every variant: kept when it is better still.
+      PlanningProblem full = problem;
+      full.settings.uav.load_l = best.load_l;
+      PlanResult result = planner.plan(full, stop);
+      ++best.plans;
+      const bool cut = stop.shouldStop();
+      const Score score = scoreOf(result);
+      if (note && !cut) {
+        note("load search: " + litres(best.load_l) + " with every variant: " +
+             (result.status == PlanStatus::Complete ? minutes(score.flight_s) : "incomplete"));
+      }
+      if (!cut && score < best_score) {
+        best.plan = std::move(result);
+        best_score = score;
+      }
+    }
   }
   // (A deadline once passed stays passed, so this also covers a plan the stop cut short.)
   if (note && !one_sortie && stop.shouldStop() && !stop.cancelled()) {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,10 @@ struct PlanResult {
   PlanStatus status = PlanStatus::Failed;
   grid::Route route;
   std::string message;
+  // Planners that fly several variants of a map and keep one (swath): the settings that make
+  // the kept route in a single plan. A search that plans the same map many times (the load
+  // search) plans its probes with these.
+  std::optional<PlannerSettings> kept_variant;
 };
 
 class Planner {

@@ -794,13 +794,29 @@ class SwathPlanner : public Planner {
       if (failure) std::rethrow_exception(failure);
     }
     std::vector<PlanResult> results;
-    std::vector<std::size_t> heading_of;
+    std::vector<std::size_t> heading_of, variant_of;
     for (std::size_t i = 0; i < variants.size(); ++i) {
       if (!flown[i]) continue;
       results.push_back(std::move(*flown[i]));
       heading_of.push_back(variants[i].heading);
+      variant_of.push_back(i);
     }
-    PlanResult best = std::move(results[keptVariant(results, heading_of, problem.settings)]);
+    const std::size_t kept = keptVariant(results, heading_of, problem.settings);
+    PlanResult best = std::move(results[kept]);
+    // The kept variant alone: its heading, detour and order, and no variants (variant_limit 0
+    // leaves one heading choice, one detour and the one order named).
+    const Variant& v = variants[variant_of[kept]];
+    PlannerSettings alone = problem.settings;
+    const HeadingChoice heading = choices[v.heading];
+    alone.swath.heading = heading == HeadingChoice::Rows      ? "rows"
+                          : heading == HeadingChoice::Columns ? "columns"
+                                                              : "auto";
+    alone.swath.sprayed_detour = v.detour;
+    alone.swath.tour_order = v.order == TourOrder::NearFirst  ? "near_first"
+                             : v.order == TourOrder::Reversed ? "reversed"
+                                                              : "far_first";
+    alone.swath.variant_limit = 0;
+    best.kept_variant = alone;
     best.route.planning_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return best;

@@ -409,6 +409,26 @@ TEST(SwathPlanner, AutoTourOrderKeepsFewerRepeatsWithinTheTolerance) {
   EXPECT_EQ(large_auto.route.metrics.repeats, large_reversed.route.metrics.repeats);
 }
 
+// The kept variant's settings make the kept route in one plan (the load search plans its probes
+// with them).
+TEST(SwathPlanner, TheKeptVariantAloneFliesTheKeptRoute) {
+  const grid::TaskMap map = blocksWithTheBaseOnTheEdge();
+  PlannerSettings settings;
+  settings.uav.tank_l = 4;
+  const PlanResult all = planSwath(map, settings);
+  ASSERT_EQ(all.status, PlanStatus::Complete) << all.message;
+  ASSERT_TRUE(all.kept_variant.has_value());
+  EXPECT_EQ(all.kept_variant->swath.variant_limit, 0);
+  EXPECT_NE(all.kept_variant->swath.tour_order, "auto");
+  const PlanResult alone = planSwath(map, *all.kept_variant);
+  ASSERT_EQ(alone.route.steps.size(), all.route.steps.size());
+  for (std::size_t i = 0; i < all.route.steps.size(); ++i) {
+    ASSERT_EQ(alone.route.steps[i].cell, all.route.steps[i].cell) << "step " << i;
+    ASSERT_EQ(alone.route.steps[i].event, all.route.steps[i].event) << "step " << i;
+  }
+  EXPECT_DOUBLE_EQ(alone.route.metrics.flight_time_s, all.route.metrics.flight_time_s);
+}
+
 // The settings registry refuses an unknown order; a caller that sets the field directly gets
 // an error that names it, not an empty plan.
 TEST(SwathPlanner, AnUnknownTourOrderIsRefusedByName) {
