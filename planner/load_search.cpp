@@ -84,11 +84,13 @@ LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& probl
   // The probes are planned with the full tank's kept variant (swath flies up to 18 variants
   // of a small map in each plan); the load found is planned once more in full at the end.
   std::optional<PlannerSettings> probe_settings;
-  auto planAt = [&](int step) -> Score {
+  int best_step = kLoadSteps;
+  // every_variant: plan `step` with the problem's own settings, whatever was planned there.
+  auto planAt = [&](int step, bool every_variant = false) -> Score {
     const auto known = scores.find(step);
-    if (known != scores.end()) return known->second;
+    if (!every_variant && known != scores.end()) return known->second;
     PlanningProblem trial = problem;
-    if (probe_settings) trial.settings = *probe_settings;
+    if (probe_settings && !every_variant) trial.settings = *probe_settings;
     trial.settings.uav.load_l = step == kLoadSteps ? 0.0 : tank * step / kLoadSteps;
     PlanResult result = planner.plan(trial, stop);
     ++best.plans;
@@ -96,12 +98,12 @@ LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& probl
     // first (the full tank's, which the planner returns however far it got).
     const bool cut = stop.shouldStop();
     const Score score = cut && best.plans > 1 ? Score{} : scoreOf(result);
-    scores[step] = score;
+    if (!every_variant) scores[step] = score;
     if (note && !(cut && best.plans > 1)) {
       std::ostringstream line;
       line << "load search: "
            << (step == kLoadSteps ? std::string("a full tank") : litres(trial.settings.uav.load_l))
-           << ": "
+           << (every_variant ? " with every variant" : "") << ": "
            << (result.status == PlanStatus::Complete
                    ? minutes(score.flight_s)
                    : "incomplete, " + std::to_string(result.route.metrics.covered) + " of " +
@@ -116,6 +118,7 @@ LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& probl
       best.plan = std::move(result);
       best.load_l = trial.settings.uav.load_l;
       best_score = score;
+      best_step = step;
     }
     return score;
   };
@@ -151,23 +154,8 @@ LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& probl
       }
     }
     for (int step = lo; step <= hi && !stop.shouldStop(); ++step) planAt(step);
-    if (probe_settings && best.load_l > 0 && !stop.shouldStop()) {
-      // The chosen load with every variant: kept when it is better still.
-      PlanningProblem full = problem;
-      full.settings.uav.load_l = best.load_l;
-      PlanResult result = planner.plan(full, stop);
-      ++best.plans;
-      const bool cut = stop.shouldStop();
-      const Score score = scoreOf(result);
-      if (note && !cut) {
-        note("load search: " + litres(best.load_l) + " with every variant: " +
-             (result.status == PlanStatus::Complete ? minutes(score.flight_s) : "incomplete"));
-      }
-      if (!cut && score < best_score) {
-        best.plan = std::move(result);
-        best_score = score;
-      }
-    }
+    // The chosen load with every variant: kept when it is better still.
+    if (probe_settings && best_step != kLoadSteps && !stop.shouldStop()) planAt(best_step, true);
   }
   // (A deadline once passed stays passed, so this also covers a plan the stop cut short.)
   if (note && !one_sortie && stop.shouldStop() && !stop.cancelled()) {

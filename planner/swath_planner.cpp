@@ -269,9 +269,35 @@ bool orientSequence(const std::vector<const SwathField*>& sequence, std::vector<
 enum class TourOrder : std::uint8_t {
   NearFirst,  // nearest neighbour from where the UAV is (the last level's exit)
   Reversed,   // nearest neighbour from the UAV's start, flown backwards: ends near the base
-  FarFirst,   // rings of distance round the start, outermost first: the sorties work back towards
-              // the base, so their ways out cross ground the level has not sprayed yet
+  FarFirst,   // rings of distance round where the UAV is, outermost first: the sorties work back
+              // towards the base, so their ways out cross ground the level has not sprayed yet
 };
+constexpr TourOrder kTourOrders[] = {TourOrder::NearFirst, TourOrder::Reversed,
+                                     TourOrder::FarFirst};
+
+// The names of swath.tour_order and swath.heading.
+const char* tourOrderName(TourOrder order) {
+  switch (order) {
+    case TourOrder::NearFirst:
+      return "near_first";
+    case TourOrder::Reversed:
+      return "reversed";
+    case TourOrder::FarFirst:
+      return "far_first";
+  }
+  return "";
+}
+const char* headingName(HeadingChoice heading) {
+  switch (heading) {
+    case HeadingChoice::Rows:
+      return "rows";
+    case HeadingChoice::Columns:
+      return "columns";
+    case HeadingChoice::Auto:
+      return "auto";
+  }
+  return "";
+}
 
 // Order and orientation of one level's fields: nearest neighbour over entry corners (a bucket
 // grid keeps it near-linear), then windowed 2-opt and Or-opt on the open tour, then the best
@@ -716,12 +742,11 @@ class SwathPlanner : public Planner {
     // On the real fields of docs/benchmarks.md ("Tour orders") reversed or far_first flew the
     // kept route, on the paper's scenario maps near_first; above variant_limit reversed alone.
     std::vector<TourOrder> orders;
-    if (s.tour_order == "near_first" || (s.tour_order == "auto" && small)) {
-      orders.push_back(TourOrder::NearFirst);
-    }
-    if (s.tour_order == "reversed" || s.tour_order == "auto") orders.push_back(TourOrder::Reversed);
-    if (s.tour_order == "far_first" || (s.tour_order == "auto" && small)) {
-      orders.push_back(TourOrder::FarFirst);
+    for (TourOrder order : kTourOrders) {
+      if (s.tour_order == tourOrderName(order) ||
+          (s.tour_order == "auto" && (small || order == TourOrder::Reversed))) {
+        orders.push_back(order);
+      }
     }
     if (orders.empty()) {
       throw std::invalid_argument("swath.tour_order '" + s.tour_order +
@@ -807,14 +832,9 @@ class SwathPlanner : public Planner {
     // leaves one heading choice, one detour and the one order named).
     const Variant& v = variants[variant_of[kept]];
     PlannerSettings alone = problem.settings;
-    const HeadingChoice heading = choices[v.heading];
-    alone.swath.heading = heading == HeadingChoice::Rows      ? "rows"
-                          : heading == HeadingChoice::Columns ? "columns"
-                                                              : "auto";
+    alone.swath.heading = headingName(choices[v.heading]);
     alone.swath.sprayed_detour = v.detour;
-    alone.swath.tour_order = v.order == TourOrder::NearFirst  ? "near_first"
-                             : v.order == TourOrder::Reversed ? "reversed"
-                                                              : "far_first";
+    alone.swath.tour_order = tourOrderName(v.order);
     alone.swath.variant_limit = 0;
     best.kept_variant = alone;
     best.route.planning_seconds =
