@@ -84,7 +84,10 @@ experiment::AlgoEntry parseAlgoEntry(const std::string& entry,
     }
   }
   if (std::find(known.begin(), known.end(), parsed.planner) == known.end()) {
-    throw CLI::ValidationError("--algos", "'" + entry + "' is not an algorithm");
+    std::string names;
+    for (const std::string& name : known) names += (names.empty() ? "" : ", ") + name;
+    throw CLI::ValidationError("--algos",
+                               "'" + entry + "' is not an algorithm; use one of " + names);
   }
   return parsed;
 }

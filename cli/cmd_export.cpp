@@ -133,7 +133,7 @@ CommandRunner registerExportCommand(CLI::App& app) {
     // An autopilot takes one take-off to landing per mission; a route with recharges becomes
     // one file per sortie.
     export_options.per_sortie = mission;
-    geo::validateExportSettings(export_options.settings, "export");
+    geo::validateExportSettings(export_options.settings, "the export settings");
 
     const grid::Route route = grid::readRouteFile(options->route_path);
     const std::string map_path = resolveRouteMapPath(options->route_path, route, options->map_path);

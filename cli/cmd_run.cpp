@@ -163,7 +163,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
     solve::registerAllPlanners();
     const std::vector<std::string> known = planner::plannerNames();
     if (std::find(known.begin(), known.end(), o->algo) == known.end()) {
-      throw CLI::ValidationError("--algo", "'" + o->algo + "' is not an algorithm");
+      std::string names;
+      for (const std::string& name : known) names += (names.empty() ? "" : ", ") + name;
+      throw CLI::ValidationError("--algo",
+                                 "'" + o->algo + "' is not an algorithm; use one of " + names);
     }
     const bool learned = planner::isLearnedPlanner(o->algo);
     if (!learned && !o->model.empty()) {
@@ -372,7 +375,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     const std::string route_path = path("route.json");
     solve::SolveRequest request;
     request.map = &map;
-    request.map_path = "taskmap.tif";  // relative: the route travels with its folder
+    request.map_path = path("taskmap.tif");  // the route names it "taskmap.tif"
     request.algorithm = o->algo;
     request.options.model_path = model;
     request.options.repair = learned && !o->no_repair;

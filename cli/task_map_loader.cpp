@@ -20,6 +20,10 @@ std::string taskMapFormatName(const std::string& path) {
 }
 
 grid::TaskMap loadTaskMap(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw InputError(path + ": file not found; check the path");
+  }
   const std::string format = taskMapFormatName(path);
   if (format == "map") return grid::readMapFile(path);
   if (format == "geotiff") return grid::readTaskMapGeoTiff(path);
@@ -40,6 +44,10 @@ std::string resolveRouteMapPath(const std::string& route_path, const grid::Route
     if (fs::exists(beside, ec)) return beside.string();
     if (fs::exists(named, ec)) return named.string();
   }
+  // Routes written before map paths were kept relative to the route's folder name the map as
+  // seen from where hcpp ran; a folder copied elsewhere still holds the map by its file name.
+  const fs::path by_name = fs::path(route_path).parent_path() / named.filename();
+  if (!named.filename().empty() && fs::exists(by_name, ec)) return by_name.string();
   throw InputError(route_path + ": its task map '" + route.map_path +
                    "' was not found (next to the route or in the current folder); "
                    "give it with --map");

@@ -13,9 +13,9 @@ grid::TaskMap loadTaskMap(const std::string& path);
 // "map" for the text format, "geotiff" for a task-map GeoTIFF.
 std::string taskMapFormatName(const std::string& path);
 
-// The task map a route was planned on. A route names its map as the planner was given it: a
-// relative path is looked up next to the route file first (routes travel with their maps), then
-// in the current folder. `override_path` (a --map option) wins when given. Throws InputError.
+// The task map a route was planned on. A relative path is looked up next to the route file
+// first (routes travel with their maps), then in the current folder, then by its file name next
+// to the route. `override_path` (a --map option) wins when given. Throws InputError.
 std::string resolveRouteMapPath(const std::string& route_path, const grid::Route& route,
                                 const std::string& override_path);
 

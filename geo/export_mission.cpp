@@ -372,8 +372,10 @@ std::string planText(const grid::TaskMap& map, const Mission& mission,
       {"rallyPoints", {{"points", rally}, {"version", 2}}},
       {"mission",
        {{"version", 2},
-        {"firmwareType", 3},  // MAV_AUTOPILOT_ARDUPILOTMEGA; QGC also loads it for PX4
-        {"vehicleType", 2},   // MAV_TYPE_QUADROTOR
+        // MAV_AUTOPILOT_PX4 for PX4's own actuator command, else MAV_AUTOPILOT_ARDUPILOTMEGA
+        // (DO_SET_SERVO and DO_SPRAYER are ArduPilot's; QGC also loads such a plan for PX4).
+        {"firmwareType", settings.spray_command == "actuator" ? 12 : 3},
+        {"vehicleType", 2},  // MAV_TYPE_QUADROTOR
         {"cruiseSpeed", settings.speed_m_s},
         {"hoverSpeed", settings.speed_m_s},
         {"globalPlanAltitudeMode", 1},

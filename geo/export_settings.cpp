@@ -27,7 +27,8 @@ void validateExportSettings(const ExportSettings& s, const std::string& source) 
                      "; give 0 (the cruise speed) or 0.1 to 50 m/s");
   }
   if (s.spray_command == "actuator" && s.servo_channel > 6) {
-    throw InputError(source + ": export.servo_channel is " + std::to_string(s.servo_channel) +
+    throw InputError(source + ": export.servo_channel (--servo-channel) is " +
+                     std::to_string(s.servo_channel) +
                      ", and MAV_CMD_DO_SET_ACTUATOR drives actuator sets 1 to 6; give the set the "
                      "pump is assigned to");
   }

@@ -665,18 +665,31 @@ DataThresholds quantileThresholds(const TaskMapOptions& options, const CellValue
       (std::isfinite(floor) ? " cells at or above the floor"
                             : " valid cells (no --floor: every valid cell is a task cell)");
   // Classes whose boundaries lie closer than a few percent of the values' spread are noise,
-  // not crop: say so rather than plan priorities on them.
-  const auto [lowest, highest] = std::minmax_element(above.begin(), above.end());
-  const double spread = static_cast<double>(*highest) - *lowest;
+  // not crop: say so rather than plan priorities on them. The spread is that of the middle 96 %:
+  // a ratio index (MTCI divides by B5 - B4) has outliers that would make any class look narrow.
+  const auto percentile = [&above](double share) {
+    const auto at = above.begin() + static_cast<std::ptrdiff_t>(share * (above.size() - 1));
+    std::nth_element(above.begin(), at, above.end());
+    return static_cast<double>(*at);
+  };
+  const double spread = percentile(0.98) - percentile(0.02);
+  const auto short_number = [](double v) {
+    std::ostringstream out;
+    out.precision(3);
+    out << v;
+    return out.str();
+  };
   for (std::size_t i = 1; i + 2 < thresholds.values.size(); ++i) {
     const double gap = thresholds.values[i + 1] - thresholds.values[i];
     if (spread > 0 && gap < 0.02 * spread) {
       // Values in [t_i, t_i+1) are bin i from the lowest, the level classify() gives them.
       const int level =
           options.invert ? static_cast<int>(i) + 1 : options.levels - static_cast<int>(i);
-      result.warning = "level " + std::to_string(level) + " spans only " + number(gap) + " (" +
-                       number(100.0 * gap / spread) + " % of the value range, from " +
-                       number(thresholds.values[i]) + " to " + number(thresholds.values[i + 1]) +
+      result.warning = "level " + std::to_string(level) + " spans only " + short_number(gap) +
+                       " (" + short_number(100.0 * gap / spread) +
+                       " % of the range of the middle 96 % of values, from " +
+                       short_number(thresholds.values[i]) + " to " +
+                       short_number(thresholds.values[i + 1]) +
                        "): the classes may be noise; use fewer --levels or fixed --thresholds";
       break;
     }

@@ -143,6 +143,41 @@ void SettingsRegistry::addChoice(const std::string& key, std::string* value,
        }});
 }
 
+namespace {
+
+// Levenshtein distance; the registry's few hundred short keys make the quadratic table cheap.
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1 : 0)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// The known key a typo most likely meant: the closest within two edits, if only one is.
+std::string nearestKey(const std::string& key, const std::vector<std::string>& known) {
+  std::string best;
+  std::size_t best_distance = 3, ties = 0;
+  for (const std::string& k : known) {
+    const std::size_t d = editDistance(key, k);
+    if (d < best_distance) {
+      best = k, best_distance = d, ties = 0;
+    } else if (d == best_distance) {
+      ++ties;
+    }
+  }
+  return ties == 0 ? best : "";
+}
+
+}  // namespace
+
 std::string SettingsRegistry::problemWith(const std::string& key, const nlohmann::json& value,
                                           const std::string& source) const {
   const Entry* entry = find(key);
@@ -155,7 +190,10 @@ std::string SettingsRegistry::problemWith(const std::string& key, const nlohmann
                "object (e.g. {\"" + known.substr(prefix.size()) + "\": ...}), not " + value.dump();
       }
     }
-    return source + ": unknown setting '" + key + "'; `hcpp config dump` lists the known ones";
+    const std::string near = nearestKey(key, keys());
+    return source + ": unknown setting '" + key + "'" +
+           (near.empty() ? "" : "; did you mean '" + near + "'?") +
+           "; `hcpp config dump` lists the known ones";
   }
   const std::string error = entry->set(value, false);
   return error.empty() ? "" : source + ": setting '" + key + "' " + error;
@@ -168,8 +206,9 @@ namespace {
 [[noreturn]] void throwFirstOf(const std::vector<std::string>& problems) {
   std::string message = problems.front();
   if (problems.size() > 1) {
-    message += " (and " + std::to_string(problems.size() - 1) + " more; `hcpp config check` " +
-               "lists every problem)";
+    // "at least": config check also tries the settings together (the energy model, exports).
+    message += " (and at least " + std::to_string(problems.size() - 1) +
+               " more; `hcpp config check` " + "lists every problem)";
   }
   throw InputError(message);
 }

@@ -791,6 +791,14 @@ class SwathPlanner : public Planner {
         try {
           PlanningProblem variant = shared;
           variant.settings.swath.sprayed_detour = variants[i].detour;
+          if (shared.progress && variants.size() > 1) {
+            // Variants fly at once, each with its own pass count: say whose note it is.
+            variant.progress = [&shared, i, count = variants.size()](const std::string& line) {
+              const std::string tag =
+                  "swath, variant " + std::to_string(i + 1) + " of " + std::to_string(count) + ": ";
+              shared.progress(line.rfind("swath: ", 0) == 0 ? tag + line.substr(7) : tag + line);
+            };
+          }
           flown[i] = planWith(variant, stop, choices[variants[i].heading], variants[i].order);
         } catch (...) {
           failures[i] = std::current_exception();

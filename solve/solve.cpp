@@ -1,5 +1,6 @@
 #include "solve/solve.h"
 
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -19,6 +20,17 @@ constexpr std::size_t kNoteRouteSteps = 500000;
 
 void registerAllPlanners() {
   planner::rl::registerLearnedPlanners();
+}
+
+std::string mapPathSeenFromRoute(const std::string& map_path, const std::string& route_path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path map = fs::absolute(map_path, ec).lexically_normal();
+  if (ec) return map_path;
+  const fs::path folder = fs::absolute(route_path, ec).lexically_normal().parent_path();
+  if (ec) return map.string();
+  const fs::path relative = map.lexically_relative(folder);
+  return relative.empty() ? map.string() : relative.string();
 }
 
 SolveResult solve(const SolveRequest& request, const planner::StopCondition& stop) {
@@ -49,6 +61,9 @@ SolveResult solve(const SolveRequest& request, const planner::StopCondition& sto
   }
   grid::Route& route = solved.plan.route;
   route.settings = request.settings_tree;
+  if (!request.route_path.empty() && !request.map_path.empty()) {
+    route.map_path = mapPathSeenFromRoute(request.map_path, request.route_path);
+  }
   if (request.settings.uav.auto_load) route.settings["uav"]["load_l"] = flown.uav.load_l;
   // Replaying and writing a field-scale route takes seconds to a minute after the planner's
   // last note (13.5 M steps: about a minute), so say what is going on.

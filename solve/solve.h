@@ -19,7 +19,9 @@ namespace hcpp::solve {
 
 struct SolveRequest {
   const grid::TaskMap* map = nullptr;  // validated (TaskMap::validate)
-  std::string map_path;                // recorded in the route
+  // As it opens from the current folder. The route file names it relative to its own folder
+  // (mapPathSeenFromRoute), so that a folder holding both can be moved.
+  std::string map_path;
   std::string algorithm;               // a registered planner (planner::plannerNames())
   planner::PlannerOptions options;     // learned planners: model, search, repair, device
   planner::PlannerSettings settings;
@@ -29,6 +31,10 @@ struct SolveRequest {
   // One-line notes from planners that take long (PlanningProblem::progress).
   std::function<void(const std::string&)> progress;
 };
+
+// How a route file at `route_path` names its task map `map_path` (both as they open from the
+// current folder): relative to the route's folder, or absolute where no relative path exists.
+std::string mapPathSeenFromRoute(const std::string& map_path, const std::string& route_path);
 
 struct SolveResult {
   // The stop's flag was raised (Ctrl-C): a route cut short is no result, so `plan` is empty and

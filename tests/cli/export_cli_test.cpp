@@ -162,6 +162,20 @@ TEST_F(ExportCli, MissingOrChangedMapIsRefused) {
       "is not the one the route was planned on");
 }
 
+// `hcpp plan` run from anywhere names the map from the route's folder, so the folder of both can
+// be copied to the field laptop and exported there.
+TEST_F(ExportCli, AFolderOfMapAndRouteExportsWhereverItIsCopied) {
+  EXPECT_EQ(route_.map_path, "field.map");
+  fs::create_directory(path("copy"));
+  fs::copy_file(map_path_, path("copy/field.map"));
+  fs::copy_file(path("route.json"), path("copy/route.json"));
+  fs::remove(map_path_);  // only the copy is left
+  const CommandResult result =
+      runHcppBinary("export " + path("copy/route.json") + " -o " + path("copy/r.geojson"));
+  EXPECT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_TRUE(fs::exists(path("copy/r.geojson")));
+}
+
 TEST_F(ExportCli, RouteOfOneSortieIsExactlyTheOutputFile) {
   ASSERT_EQ(route_.metrics.recharges, 0);
   const CommandResult result =

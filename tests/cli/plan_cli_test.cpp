@@ -355,8 +355,9 @@ TEST_F(PlanCli, ConfigDumpReadsBackAndCheckNamesBadKeys) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(
-      r.err.find(three + ": 'uav' appears twice in one object; merge them (only the last "
-                         "would count) (and 2 more; `hcpp config check` lists every problem)"),
+      r.err.find(three +
+                 ": 'uav' appears twice in one object; merge them (only the last "
+                 "would count) (and at least 2 more; `hcpp config check` lists every problem)"),
       std::string::npos)
       << r.err;
   EXPECT_FALSE(std::filesystem::exists(path("p.json")));

@@ -1044,6 +1044,7 @@ TEST_F(ExportTest, PlanHasTheFieldsQGroundControlRequires) {
   EXPECT_TRUE(plan.at("groundStation").is_string());
   const nlohmann::json& mission = plan.at("mission");
   EXPECT_EQ(mission.at("version"), 2);
+  EXPECT_EQ(mission.at("firmwareType"), 3);  // DO_SET_SERVO: MAV_AUTOPILOT_ARDUPILOTMEGA
   for (const char* key : {"firmwareType", "vehicleType", "cruiseSpeed", "hoverSpeed"}) {
     EXPECT_TRUE(mission.contains(key)) << key;
   }
@@ -1111,6 +1112,7 @@ TEST_F(ExportTest, ActuatorCommandSwitchesOnePx4ActuatorSet) {
   options.settings.servo_channel = 2;
   exportRoute(map_, route_, path("route.plan"), options);
   const nlohmann::json plan = nlohmann::json::parse(readText(path("route.plan")));
+  EXPECT_EQ(plan["mission"]["firmwareType"], 12);  // MAV_AUTOPILOT_PX4
   int on = 0, off = 0;
   for (const auto& item : plan["mission"]["items"]) {
     EXPECT_NE(item["command"], 183);

@@ -145,6 +145,19 @@ TEST_F(TaskMapBuilder, QuantileClassesThatAreNoiseAreWarnedAbout) {
   EXPECT_NE(inverted.find("level 2 spans only"), std::string::npos) << inverted;
 }
 
+// A ratio index (MTCI) has a few huge values where its denominator is near zero: they must not
+// make evenly spread classes look narrow.
+TEST_F(TaskMapBuilder, AFewOutliersDoNotMakeWideClassesLookLikeNoise) {
+  std::vector<double> raster;
+  for (int i = 0; i < 120; ++i) raster.push_back(i < 2 ? 1e6 : 1.0 + i);
+  TaskMapOptions o = options(utmRaster(raster, 12, 10));
+  o.quantiles = true;
+  o.levels = 3;
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  const auto warning = map.metadata().find("warning");
+  EXPECT_TRUE(warning == map.metadata().end()) << warning->second;
+}
+
 TEST_F(TaskMapBuilder, QuantilesGiveEqualCountsAboveTheFloor) {
   std::vector<double> raster;
   for (int i = 0; i < 120; ++i) raster.push_back(i < 20 ? 1.0 : 10.0 + i);  // 20 below the floor

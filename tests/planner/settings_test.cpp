@@ -43,8 +43,16 @@ TEST_F(SettingsTree, UnknownKeysAndBadValuesAreNamed) {
     }
     return std::string();
   };
+  // A typo gets the one known key within two edits of it; a key near none gets no guess.
   EXPECT_EQ(message({{"reward", {{"cuver", 1}}}}),
-            "c.json: unknown setting 'reward.cuver'; `hcpp config dump` lists the known ones");
+            "c.json: unknown setting 'reward.cuver'; did you mean 'reward.cover'?; `hcpp config "
+            "dump` lists the known ones");
+  EXPECT_EQ(message({{"uav", {{"batery_wh", 100}}}}).find("did you mean 'uav.battery_wh'?") !=
+                std::string::npos,
+            true);
+  EXPECT_EQ(message({{"reward", {{"nothing_like_it", 1}}}}),
+            "c.json: unknown setting 'reward.nothing_like_it'; `hcpp config dump` lists the known "
+            "ones");
   // A section given a value is named as a section, not as an unknown setting.
   EXPECT_NE(message({{"reward", 5}})
                 .find("c.json: 'reward' is a section of settings, so it takes "

@@ -29,7 +29,7 @@ class Solve : public ScratchDirTest {
   SolveRequest request(const std::string& algorithm) const {
     SolveRequest r;
     r.map = &map_;
-    r.map_path = "tiny.map";
+    r.map_path = path("tiny.map");
     r.algorithm = algorithm;
     r.settings = planner::paperSettings();
     r.settings_tree = {{"note", "recorded"}};
@@ -47,13 +47,22 @@ TEST_F(Solve, PlansValidatesRecordsTheSettingsAndWritesTheRoute) {
   EXPECT_EQ(solved.plan.route.settings, r.settings_tree);
   const grid::Route written = grid::readRouteFile(r.route_path);
   EXPECT_EQ(grid::routeToJson(written), grid::routeToJson(solved.plan.route));
-  EXPECT_EQ(written.map_path, "tiny.map");
+  EXPECT_EQ(written.map_path, "tiny.map");  // next to the route
   EXPECT_TRUE(routeAccepted(written, false));
 
   // Without a route path the caller keeps the route; nothing is written.
   SolveRequest kept = request("tsp");
   EXPECT_EQ(solve(kept, planner::StopCondition()).plan.status, planner::PlanStatus::Complete);
   EXPECT_EQ(files(), std::vector<std::string>{"route.json"});
+}
+
+// A route names its map from its own folder, whatever the current folder, so that a folder
+// holding both (or a tree of maps and routes) can be moved or copied.
+TEST(MapPathSeenFromRoute, IsRelativeToTheRoutesFolder) {
+  EXPECT_EQ(mapPathSeenFromRoute("out/taskmap.tif", "out/route.json"), "taskmap.tif");
+  EXPECT_EQ(mapPathSeenFromRoute("maps/a.map", "routes/r.json"), "../maps/a.map");
+  EXPECT_EQ(mapPathSeenFromRoute("/data/a.map", "/data/x/./r.json"), "../a.map");
+  EXPECT_EQ(mapPathSeenFromRoute("a.map", "r.json"), "a.map");
 }
 
 // The learned planners are in the same registry: without a model they are refused, not trained.
