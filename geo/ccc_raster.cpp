@@ -426,6 +426,8 @@ std::vector<std::pair<std::string, BandSource>> cccBandSources(const TaskMapOpti
   std::vector<std::pair<std::string, BandSource>> out;
   std::map<std::string, std::string> safe;
   if (!options.input.empty()) safe = safeBandFiles20m(options.input);
+  // Not a SAFE product: a plain folder of one file per band, named for its band.
+  if (safe.empty()) safe = bandFilesInFolder(options.input);
   std::map<std::string, int> described;
   if (safe.empty() && !options.input.empty()) described = describedBands(options.input);
   std::string missing;
@@ -442,7 +444,8 @@ std::vector<std::pair<std::string, BandSource>> cccBandSources(const TaskMapOpti
     throw InputError(std::string("--index ccc needs B3, B4, B5, B6, B7, B8A, B11 and B12; ") +
                      missing + (missing.find(' ') == std::string::npos ? " is" : " are") +
                      " missing: give each as FILE, FILE:BAND or a band number of INPUT, or give "
-                     "a SAFE folder (or a stack whose band descriptions name the bands) as INPUT");
+                     "a SAFE folder, a folder of files named for their bands (..._B05.tif), or a "
+                     "stack whose band descriptions name the bands as INPUT");
   }
   BandSource scl = options.scl;
   if (scl.empty() && safe.count("SCL")) scl = {safe["SCL"], 1};

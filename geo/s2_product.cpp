@@ -3,8 +3,10 @@
 #include <cpl_minixml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -230,6 +232,52 @@ std::map<std::string, std::string> safeBandFiles20m(const std::string& path) {
   if (files.empty()) {
     throw InputError(path + ": no 20 m band files in " + r20.string() +
                      "; give the band files with --b3 ... --b12");
+  }
+  return files;
+}
+
+std::string bandNamedInFileName(const std::string& path) {
+  const std::string stem = fs::path(path).stem().string();
+  const auto alnum = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; };
+  std::string named;
+  for (const char* band : {"B01", "B02", "B03", "B04", "B05", "B06", "B07", "B08", "B8A", "B09",
+                           "B10", "B11", "B12", "SCL"}) {
+    const std::size_t length = std::strlen(band);
+    for (std::size_t at = stem.find(band); at != std::string::npos; at = stem.find(band, at + 1)) {
+      const std::size_t end = at + length;
+      if ((at == 0 || !alnum(stem[at - 1])) && (end == stem.size() || !alnum(stem[end]))) {
+        if (!named.empty()) return "";  // a stack's name, or no telling
+        named = band;
+        break;
+      }
+    }
+  }
+  return named;
+}
+
+std::map<std::string, std::string> bandFilesInFolder(const std::string& path) {
+  std::map<std::string, std::string> files;
+  if (path.empty() || !isDirectory(path) || isFile(fs::path(path) / "MTD_MSIL2A.xml")) {
+    return files;
+  }
+  std::vector<fs::path> entries;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(path, ec)) {
+    if (entry.is_regular_file(ec)) entries.push_back(entry.path());
+  }
+  std::sort(entries.begin(), entries.end());
+  for (const fs::path& file : entries) {
+    std::string ext = file.extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".tif" && ext != ".tiff" && ext != ".jp2") continue;
+    const std::string band = bandNamedInFileName(file.string());
+    if (band.empty()) continue;
+    const auto [it, added] = files.emplace(band, file.string());
+    if (!added) {
+      throw InputError(path + ": two files for " + band + " (" +
+                       fs::path(it->second).filename().string() + " and " +
+                       file.filename().string() + "); give the one to use with its band option");
+    }
   }
   return files;
 }

@@ -1,9 +1,11 @@
 #include "geo/taskmap_builder.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <optional>
@@ -14,6 +16,7 @@
 #include "geo/ccc_raster.h"
 #include "geo/export_legs.h"  // kBoundaryMetadataKey
 #include "geo/gdal_support.h"
+#include "geo/s2_product.h"
 #include "geo/taskmap_parts.h"
 #include "grid/errors.h"
 #include "grid/geo_ref.h"
@@ -116,6 +119,17 @@ void refuseMisnamedBand(const char* option, const std::string& product, const Ba
   }
 }
 
+// A band file named for another Sentinel-2 band (--b5 ..._B04.tif, as BigEarthNet and the SAFE
+// products name theirs) would compute another index without a word: refused. Names with no
+// band, or with several (a stack), are not judged.
+void refuseMisnamedFile(const char* option, const std::string& product, const BandSource& source) {
+  const std::string named = bandNamedInFileName(source.path);
+  if (!named.empty() && named != product) {
+    throw InputError(std::string(option) + " " + source.path + ": the file is named for " + named +
+                     ", not " + product + "; give the " + product + " file");
+  }
+}
+
 // The bands the value is made from, named by their option: the messages and the source_* keys
 // of the provenance name them so.
 NamedBands wantedBands(const TaskMapOptions& options) {
@@ -152,12 +166,26 @@ NamedBands wantedBands(const TaskMapOptions& options) {
     return {};
   }();
   // A stack as INPUT: a band not given by number is the one its description names.
+  // A folder of one file per band as INPUT: a band not given is the file named for it.
   std::map<std::string, int> described;
-  if (!options.input.empty()) described = describedBands(options.input);
+  std::map<std::string, std::string> in_folder = safeBandFiles20m(options.input);
+  if (in_folder.empty()) in_folder = bandFilesInFolder(options.input);
+  if (in_folder.empty() && !options.input.empty()) described = describedBands(options.input);
   for (const Needed& n : needed) {
     BandSource source = *n.source;
     if (source.empty() && described.count(n.product)) {
       source = {options.input, described[n.product]};
+    }
+    if (source.empty() && in_folder.count(n.product)) source = {in_folder.at(n.product), 1};
+    // INPUT one band's file, named for it.
+    if (source.empty() && !options.input.empty() &&
+        bandNamedInFileName(options.input) == n.product &&
+        !std::filesystem::is_directory(options.input)) {
+      source = {options.input, 1};
+    }
+    if (source.empty() && std::filesystem::is_directory(options.input)) {
+      throw InputError(options.input + ": no file in the folder is named for " + n.product +
+                       " (such as ..._" + n.product + ".tif); give " + n.option + " FILE");
     }
     if (source.empty()) {
       std::string list;
@@ -170,6 +198,7 @@ NamedBands wantedBands(const TaskMapOptions& options) {
     }
     refuseMisnamedBand(n.option, n.product, source,
                        source.path == options.input ? described : describedBands(source.path));
+    refuseMisnamedFile(n.option, n.product, source);
     wanted.push_back({n.option, source});
   }
   return wanted;
@@ -608,10 +637,17 @@ std::string sparseCanopyWarning(const TaskMapOptions& options, const CellValues&
   if (values.empty()) return "";
   const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
   std::nth_element(values.begin(), middle, values.end());
-  if (*middle >= limit) return "";
   char median[32];
   std::snprintf(median, sizeof median, options.index == ChlorophyllIndex::CCC ? "%.0f" : "%.2f",
                 static_cast<double>(*middle));
+  // CIred-edge far above any crop's is a band mix-up, most likely red (B04) as the red edge:
+  // B8A / B04 - 1 over green crop is 5-15. The densest canopy of the patches stays under 4.
+  if (options.index == ChlorophyllIndex::CIRedEdge && *middle > 8) {
+    return std::string("the field's median ") + indexName(options.index) + " is " + median +
+           ", far above what a crop gives (" + crop_range +
+           "): check that --b5 is the red-edge band B05 (705 nm) and --b8a the narrow NIR B8A";
+  }
+  if (*middle >= limit) return "";
   return std::string("the field's median ") + indexName(options.index) + " is " + median +
          " (a crop in leaf gives " + crop_range +
          "): little green canopy (bare soil, stubble, winter or haze), so the levels rank noise, " +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <queue>
 
 #include "grid/errors.h"
@@ -249,6 +250,8 @@ void Environment::excludeCellsBeyondRange() {
       if (!reached[k] && unreached_station_.row < 0) unreached_station_ = stations[k];
     }
   }
+  // The example named is the nearest cell out of range: how far short the battery falls.
+  double example_energy = std::numeric_limits<double>::infinity();
   for (int i = 0; i < map_.cellCount(); ++i) {
     if (!reachable_[i] || codes_[i] == 0 || codes_[i] > grid::kMaxLevels) continue;
     if (!withinRange(outbound[i], map_.cellOf(i))) {
@@ -256,8 +259,9 @@ void Environment::excludeCellsBeyondRange() {
       ++beyond_range_;
       if (!from_any.empty() && withinRange(from_any[i], map_.cellOf(i))) {
         ++beyond_hops_;
-      } else if (range_example_.row < 0) {
+      } else if (range_example_.row < 0 || outbound[i] < example_energy) {
         range_example_ = map_.cellOf(i);
+        example_energy = outbound[i];
       }
     }
   }
@@ -594,6 +598,12 @@ std::string Environment::unreachableReason() const {
     });
     text += " " + std::to_string(walled) + " walled off by obstacles or the map edge (e.g. " +
             cellText(*it) + ")";
+    // Most of the field cut off from the start: the start is what is wrong, not the field.
+    if (2 * walled > map_.taskCellCount()) {
+      text += ", more than half of the field: the start (" + cellText(map_.start()) +
+              ") is cut off from it; put the start or a station inside the field (hcpp taskmap "
+              "--start LON,LAT or --stations)";
+    }
   }
   // A lighter load flies further; uav.auto_load finds one unless the load is already chosen
   // (a uav.load_l of the whole tank is a full tank, and auto_load needs it unset).
@@ -608,7 +618,7 @@ std::string Environment::unreachableReason() const {
   if (beyond_range_ > beyond_hops_) {
     text += separator + " " + std::to_string(beyond_range_ - beyond_hops_) +
             " beyond battery range (a full battery cannot fly to " + cellText(range_example_) +
-            " and back to a station keeping the reserve; " + raise +
+            ", the nearest of them, and back to a station keeping the reserve; " + raise +
             " or add a station nearer the field)";
     separator = ";";
   }

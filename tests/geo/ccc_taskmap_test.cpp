@@ -8,10 +8,12 @@
 #include <functional>
 
 #include "geo/ccc_raster.h"
+#include "geo/s2_product.h"
 #include "geo/sl2p.h"
 #include "geo/taskmap_builder.h"
 #include "geo_test_util.h"
 #include "grid/errors.h"
+#include "grid/route.h"
 #include "sl2p_test_util.h"
 
 namespace hcpp::testing {
@@ -215,6 +217,79 @@ TEST_F(CccTaskMap, ABandNumberThatTheDescriptionsContradictIsRefused) {
   o.b5 = {};
   o.b8a = {};
   EXPECT_NO_THROW(geo::buildTaskMap(o));  // both from the descriptions
+}
+
+// Band files named the BigEarthNet / SAFE way: one named for another band than its option's is
+// refused; the right one, or a name that says no band, works.
+TEST_F(CccTaskMap, ABandFileNamedForAnotherBandIsRefused) {
+  RasterSpec spec;
+  std::vector<double> red(100, 500.0), edge(100, 2000.0), nir(100, 5000.0);
+  const std::string b04 = path("S2B_patch_B04.tif"), b05 = path("S2B_patch_B05.tif");
+  const std::string b8a = path("S2B_patch_B8A.tif"), plain = path("rededge.tif");
+  const std::string unnamed_red = path("band_a.tif");
+  writeRaster(b04, spec, red);
+  writeRaster(b05, spec, edge);
+  writeRaster(b8a, spec, nir);
+  writeRaster(plain, spec, edge);
+  writeRaster(unnamed_red, spec, red);
+  geo::TaskMapOptions o;
+  o.index = geo::ChlorophyllIndex::CIRedEdge;
+  o.quantiles = true;
+  o.cell_size = 20;
+  o.b5 = {b04, 1};
+  o.b8a = {b8a, 1};
+  const std::string message = messageOf([&] { geo::buildTaskMap(o); });
+  EXPECT_EQ(message, "--b5 " + b04 + ": the file is named for B04, not B05; give the B05 file");
+  o.b5 = {b05, 1};
+  EXPECT_NO_THROW(geo::buildTaskMap(o));
+  o.b5 = {plain, 1};
+  const grid::TaskMap right = geo::buildTaskMap(o);
+  EXPECT_EQ(right.metadata().count("warning"), 0u);
+  // Red under a name that says nothing: CIred-edge 9, far above a crop's, is warned about.
+  o.b5 = {unnamed_red, 1};
+  const grid::TaskMap mixed = geo::buildTaskMap(o);
+  ASSERT_EQ(mixed.metadata().count("warning"), 1u);
+  EXPECT_NE(mixed.metadata().at("warning").find("check that --b5 is the red-edge band B05"),
+            std::string::npos)
+      << mixed.metadata().at("warning");
+}
+
+TEST(BandFileNames, NameTheirBandWhenThereIsOne) {
+  EXPECT_EQ(geo::bandNamedInFileName("/p/S2A_MSIL2A_20170617T113321_36_85_B8A.tif"), "B8A");
+  EXPECT_EQ(geo::bandNamedInFileName("T33UUU_20230615T101031_B05_20m.jp2"), "B05");
+  EXPECT_EQ(geo::bandNamedInFileName("T33UUU_20230615T101031_SCL_20m.jp2"), "SCL");
+  EXPECT_EQ(geo::bandNamedInFileName("stack_B04_B05_B8A.tif"), "");  // several: a stack
+  EXPECT_EQ(geo::bandNamedInFileName("rededge.tif"), "");
+  EXPECT_EQ(geo::bandNamedInFileName("XB05.tif"), "");  // inside a word
+}
+
+// A BigEarthNet patch is a folder of one file per band: as INPUT, each band comes from the file
+// named for it; a band with no file is named in the error.
+TEST_F(CccTaskMap, AFolderOfBandFilesGivesTheBandsByTheirNames) {
+  RasterSpec spec;
+  std::vector<double> edge, nir;
+  for (int i = 0; i < 100; ++i) edge.push_back(1000.0 + i), nir.push_back(4000.0 + 20.0 * i);
+  const fs::path folder = path("patch");
+  fs::create_directory(folder);
+  writeRaster((folder / "S2B_patch_B05.tif").string(), spec, edge);
+  writeRaster((folder / "S2B_patch_B8A.tif").string(), spec, nir);
+  geo::TaskMapOptions o;
+  o.index = geo::ChlorophyllIndex::CIRedEdge;
+  o.quantiles = true;
+  o.cell_size = 20;
+  o.input = folder.string();
+  geo::TaskMapOptions by_file = o;
+  by_file.input.clear();
+  by_file.b5 = {(folder / "S2B_patch_B05.tif").string(), 1};
+  by_file.b8a = {(folder / "S2B_patch_B8A.tif").string(), 1};
+  const grid::TaskMap from_folder = geo::buildTaskMap(o);
+  const grid::TaskMap from_files = geo::buildTaskMap(by_file);
+  EXPECT_EQ(grid::taskMapChecksum(from_folder), grid::taskMapChecksum(from_files));
+  EXPECT_GE(from_folder.taskCellCount(), 99);  // all but the home base
+  fs::remove(folder / "S2B_patch_B8A.tif");
+  EXPECT_EQ(messageOf([&] { geo::buildTaskMap(o); }),
+            folder.string() +
+                ": no file in the folder is named for B8A (such as ..._B8A.tif); give --b8a FILE");
 }
 
 TEST_F(CccTaskMap, StackPixelsAreTheNetworksOwnAndInvalidOnesAreCounted) {

@@ -279,6 +279,18 @@ TEST_P(PhysicalPlanners, WalledOffCellsAreNamedAsSuch) {
   EXPECT_NE(result.route.status_message.find("walled off by obstacles"), std::string::npos)
       << result.route.status_message;
   EXPECT_NE(result.route.status_message.find("row 1, col 5"), std::string::npos);
+  // One of two task cells walled off: the start is not blamed.
+  EXPECT_EQ(result.route.status_message.find("the start"), std::string::npos);
+}
+
+// A start in a pocket that most of the field cannot be reached from is named as the problem.
+TEST_P(PhysicalPlanners, AStartCutOffFromMostOfTheFieldIsNamed) {
+  const grid::TaskMap map = mapWithCells("S#111\n##111\n..111\n", 11.0);
+  const PlanResult result = plan(GetParam(), map, PlannerSettings{});
+  EXPECT_EQ(result.route.metrics.covered, 0);
+  EXPECT_NE(result.route.status_message.find("the start (row 0, col 0) is cut off from it"),
+            std::string::npos)
+      << result.route.status_message;
 }
 
 INSTANTIATE_TEST_SUITE_P(Classical, PhysicalPlanners, ::testing::Values("astar", "ga", "tsp"),
