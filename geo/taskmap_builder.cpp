@@ -1,5 +1,7 @@
 #include "geo/taskmap_builder.h"
 
+#include <opencv2/imgproc.hpp>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -1010,15 +1012,40 @@ StartCell homeBase(const grid::TaskMap& map, std::vector<std::uint8_t>& code,
   auto on_edge = [&](grid::Cell cell) {
     return cell.row == 0 || cell.col == 0 || cell.row == grid.rows - 1 || cell.col == grid.cols - 1;
   };
-  std::optional<grid::Cell> start =
-      nearestCell(map, grid_cells, centre_row, centre_col,
-                  [&](std::size_t c, grid::Cell) { return code[c] == 0; });
+  // Obstacles (lakes, buildings) can cut the ground into parts: the home base goes in the part
+  // that holds the most task cells, or a free cell between two lakes could reach none of them.
+  cv::Mat flyable(grid.rows, grid.cols, CV_8U);
+  for (std::size_t c = 0; c < grid_cells; ++c) {
+    flyable.at<std::uint8_t>(static_cast<int>(c / grid.cols), static_cast<int>(c % grid.cols)) =
+        code[c] != grid::TaskMap::kObstacleCode ? 255 : 0;
+  }
+  cv::Mat part;
+  const int parts = cv::connectedComponents(flyable, part, 8, CV_32S);
+  std::vector<int> task_in_part(static_cast<std::size_t>(parts), 0);
+  const auto part_of = [&](std::size_t c) {
+    return part.at<int>(static_cast<int>(c / grid.cols), static_cast<int>(c % grid.cols));
+  };
+  for (std::size_t c = 0; c < grid_cells; ++c) {
+    if (code[c] != 0 && code[c] != grid::TaskMap::kObstacleCode) ++task_in_part[part_of(c)];
+  }
+  // (Label 0 is the obstacles; with no other part, no cell qualifies and the error below says so.)
+  const int main_part =
+      parts > 1 ? static_cast<int>(std::max_element(task_in_part.begin() + 1, task_in_part.end()) -
+                                   task_in_part.begin())
+                : 0;
+  const bool split = task_in_part[main_part] < task_cells;
+  std::optional<grid::Cell> start = nearestCell(
+      map, grid_cells, centre_row, centre_col,
+      [&](std::size_t c, grid::Cell) { return code[c] == 0 && part_of(c) == main_part; });
   std::string source =
-      "home base: the free cell nearest the field's centre (no --start or station)";
+      split ? "home base: the free cell nearest the field's centre in the part of the ground that "
+              "obstacles leave the most task cells in (no --start or station)"
+            : "home base: the free cell nearest the field's centre (no --start or station)";
   if (!start) {
     start =
         nearestCell(map, grid_cells, centre_row, centre_col, [&](std::size_t c, grid::Cell cell) {
-          return on_edge(cell) && code[c] != grid::TaskMap::kObstacleCode;
+          return on_edge(cell) && code[c] != grid::TaskMap::kObstacleCode &&
+                 part_of(c) == main_part;
         });
     source =
         "home base: the grid-edge cell nearest the field's centre, taken out of the task (no "

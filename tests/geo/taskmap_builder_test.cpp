@@ -432,6 +432,33 @@ TEST_F(TaskMapBuilder, ObstaclesAreBurntInAllTouchedWithBuffer) {
   EXPECT_GT(map.counts().obstacle, without_buffer + 10);
 }
 
+// The only free cell nearest the field's centre is walled in by a ring of obstacles: the home
+// base goes where the field can be reached from, not into the pocket.
+TEST_F(TaskMapBuilder, TheHomeBaseIsNotPutWhereObstaclesCutItOffFromTheField) {
+  std::vector<double> values(20 * 20, 300000);
+  values[10 * 20 + 10] = 0;  // (10, 10): below the floor, free ground
+  utmRaster(values, 20, 20);
+  const auto line = [](double x0, double y0, double x1, double y1) {
+    return "{\"type\":\"LineString\",\"coordinates\":[[" + std::to_string(x0) + "," +
+           std::to_string(y0) + "],[" + std::to_string(x1) + "," + std::to_string(y1) + "]]}";
+  };
+  // Through the centres of rows 9 and 11 and columns 9 and 11, from cell 9 to cell 11.
+  writeFile(
+      path("ring.geojson"),
+      geoJson({line(500190, 4799810, 500230, 4799810), line(500190, 4799770, 500230, 4799770),
+               line(500190, 4799810, 500190, 4799770), line(500230, 4799810, 500230, 4799770)},
+              32651));
+  TaskMapOptions o = options(path("ccc.tif"));
+  o.obstacles = {path("ring.geojson")};
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  for (const grid::Cell c : {grid::Cell{9, 9}, {9, 11}, {11, 9}, {11, 11}, {10, 9}, {9, 10}}) {
+    ASSERT_TRUE(map.isObstacle(c)) << c.row << "," << c.col;
+  }
+  EXPECT_NE(map.start(), (grid::Cell{10, 10}));
+  const grid::Cell s = map.start();
+  EXPECT_TRUE(s.row == 0 || s.col == 0 || s.row == 19 || s.col == 19) << s.row << "," << s.col;
+}
+
 // Obstacles in the wrong file or CRS land nowhere on the map: said, with how far they are.
 TEST_F(TaskMapBuilder, ObstaclesThatMissTheMapAreWarnedAbout) {
   utmRaster(std::vector<double>(20 * 20, 300000), 20, 20);  // x 500000..500400
