@@ -256,6 +256,24 @@ CommandRunner registerRunCommand(CLI::App& app) {
     }
     // The load search would refuse a load given beside it, after the task map was built.
     planner::checkLoadSearchSettings(settings.planner.uav);
+    // A folder this command did not make (no run_state.json) but holding files of the names it
+    // writes: those are replaced, said once, so that a user's own route.json does not vanish
+    // without a word.
+    {
+      std::error_code exists;
+      if (!fs::exists(path("run_state.json"), exists)) {
+        std::string replaced;
+        for (const char* name : {"route.json", "route.geojson", "route.kml", "route.plan",
+                                 "summary.md", "taskmap.tif"}) {
+          if (fs::exists(path(name), exists))
+            replaced += (replaced.empty() ? "" : ", ") + std::string(name);
+        }
+        if (!replaced.empty()) {
+          terminal.err << "hcpp run: note: " << o->output_dir << " holds " << replaced
+                       << " from elsewhere (no run_state.json); they are replaced\n";
+        }
+      }
+    }
     // What a killed earlier run left half-written (hidden temporary files) goes first.
     grid::removeAbandonedTemporaryFiles(o->output_dir);
     // The one resume rule (solve/resume_book.h), its book in OUT_DIR/run_state.json.
@@ -493,6 +511,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     written.insert(written.end(), exports.begin(), exports.end());
     written.insert(written.end(), missions.begin(), missions.end());
     written.push_back(path("route.qml"));
+    written.push_back(path("route.points.qml"));
 
     // 5. Summary. Rewritten only when what it describes changed: a rerun that skipped the
     // export does not know the missions' turns any more, and would drop them.

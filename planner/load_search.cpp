@@ -99,7 +99,8 @@ LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& probl
     const bool cut = stop.shouldStop();
     const Score score = cut && best.plans > 1 ? Score{} : scoreOf(result);
     if (!every_variant) scores[step] = score;
-    if (note && !(cut && best.plans > 1)) {
+    // A plan the stop cut short (its variants not all flown) is not reported as the load's.
+    if (note && !cut) {
       std::ostringstream line;
       line << "load search: "
            << (step == kLoadSteps ? std::string("a full tank") : litres(trial.settings.uav.load_l))

@@ -234,6 +234,11 @@ class LearnedPlanner : public Planner {
              std::to_string(count[2]) + " (" + std::to_string(outcome.fallback_windows) +
              " windows), station trips " + std::to_string(count[3]);
       if (env.trajectory().size() > hierarchical_steps) note += "; then repaired by tsp";
+      if (plan.transits && (options_.rollout_candidates > 0 || options_.beam_width > 0)) {
+        note += "; --search is not used on a map larger than the model's " +
+                std::to_string(generalModelMaxSide(model.meta)) +
+                " cells a side: each window is flown greedily";
+      }
     }
     if (outcome.stopped)
       note += note.empty() ? "stopped before finishing" : "; stopped before finishing";
