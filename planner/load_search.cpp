@@ -81,7 +81,7 @@ LoadSearchResult planWithBestLoad(Planner& planner, const PlanningProblem& probl
                           .litresToSpray(grid::Move::NE, false);
   Score best_score;
   std::map<int, Score> scores;  // grid step -> score
-  // The probes are planned with the full tank's kept variant (swath flies up to 18 variants
+  // The probes are planned with the full tank's kept variant (swath flies up to 27 variants
   // of a small map in each plan); the load found is planned once more in full at the end.
   std::optional<PlannerSettings> probe_settings;
   int best_step = kLoadSteps;

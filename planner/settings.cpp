@@ -144,12 +144,16 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
            "passes of 2-opt and Or-opt over each level's tour of fields");
   r.addInt("swath.variant_limit", &s.swath.variant_limit, 0, 100000000,
            "maps with at most this many task cells are flown in variants (with heading auto "
-           "all-rows and all-columns too, with swath.low_repeat_detour, with tour_order auto "
+           "all-rows and all-columns too, with swath.mid_detour and swath.low_repeat_detour, "
+           "with tour_order auto "
            "all three orders) and the best route kept (flight time, or moves with --preset "
            "paper)");
   r.addDouble("swath.low_repeat_detour", &s.swath.low_repeat_detour, 0, 100,
               "maps with at most swath.variant_limit task cells are also flown with this "
               "sprayed_detour (0: not), for a route that crosses less sprayed crop");
+  r.addDouble("swath.mid_detour", &s.swath.mid_detour, 0, 100,
+              "maps with at most swath.variant_limit task cells are also flown with this "
+              "sprayed_detour (0: not), a step from the default that lands the transits elsewhere");
   r.addDouble("swath.repeat_tolerance", &s.swath.repeat_tolerance, 0, 1,
               "per heading, the fastest variant gives way to the one with the fewest repeats "
               "(entries into sprayed cells) among those of at most this share more flight time "

@@ -118,6 +118,9 @@ struct SwathSettings {
   // repeat_tolerance more flight time (moves with the paper's units).
   int variant_limit = 50000;
   double low_repeat_detour = 1.0;
+  // Small maps are also flown with this sprayed_detour (0: not): a step from the default whose
+  // routes differ from it by where the transits happen to fall more than by how far they detour.
+  double mid_detour = 0.25;
   double repeat_tolerance = 0.02;
   // The order each level's fields are flown in. near_first: nearest neighbour from where the
   // UAV is (the last level's exit); reversed: nearest neighbour from the UAV's start, flown

@@ -738,7 +738,15 @@ class SwathPlanner : public Planner {
     // often cost a few seconds and spare most overflights.
     std::vector<double> detours = {s.sprayed_detour};
     const bool small = problem.map->taskCellCount() <= s.variant_limit;
-    if (small && s.low_repeat_detour > s.sprayed_detour) detours.push_back(s.low_repeat_detour);
+    // A detour a little above the default moves where the transits cross sprayed crop; which
+    // of the two crosses less is chance (the patches of "Tour orders" in docs/benchmarks.md:
+    // 0.25 fewer on four of five at 0.3-0.9 % more flight time, more on the fifth), so both fly.
+    for (const double extra : {s.mid_detour, s.low_repeat_detour}) {
+      if (small && extra > s.sprayed_detour &&
+          std::find(detours.begin(), detours.end(), extra) == detours.end()) {
+        detours.push_back(extra);
+      }
+    }
     // On the real fields of docs/benchmarks.md ("Tour orders") reversed or far_first flew the
     // kept route, on the paper's scenario maps near_first; above variant_limit reversed alone.
     std::vector<TourOrder> orders;
@@ -763,7 +771,7 @@ class SwathPlanner : public Planner {
         for (std::size_t c = 0; c < choices.size(); ++c) variants.push_back({order, detour, c});
       }
     }
-    // The variants are independent plans of the same map, flown on every core: up to 18 of
+    // The variants are independent plans of the same map, flown on every core: up to 27 of
     // them on a small map would otherwise take 18 times one plan. Each has its own
     // environment; only the progress sink is shared.
     std::mutex progress_mutex;
