@@ -125,6 +125,8 @@ CommandRunner registerPlanCommand(CLI::App& app) {
     const std::string swath_warning = planner::swathMismatchWarning(
         settings.planner.energy, settings.planner.uav, map.geo().cell_size);
     if (!swath_warning.empty()) terminal.err << "hcpp plan: warning: " << swath_warning << "\n";
+    const std::string unused = ignoredInPaperUnitsNote(options->settings, settings.planner);
+    if (!unused.empty()) terminal.err << "hcpp plan: note: " << unused << "\n";
 
     request.map = &map;
     request.map_path = options->map_path;

@@ -248,6 +248,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
       swath_note = note.str();
       terminal.err << "hcpp run: note: " << swath_note << "\n";
     }
+    const std::string unused = ignoredInPaperUnitsNote(o->settings, settings.planner);
+    if (!unused.empty()) terminal.err << "hcpp run: note: " << unused << "\n";
     // Missions of a physical route fly its planned speeds (export reads them from the route).
     if (settings.planner.energy.units == "si") {
       const std::string speeds =

@@ -42,6 +42,25 @@ void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& regist
   }
 }
 
+std::string ignoredInPaperUnitsNote(const SettingsOptions& options,
+                                    const planner::PlannerSettings& settings) {
+  if (settings.energy.units != "cells") return "";
+  std::string ignored;
+  for (const std::string& assignment : options.overrides) {
+    const std::string key = assignment.substr(0, assignment.find('='));
+    if (key.rfind("uav.", 0) != 0 || key == "uav.spray_speed_m_s" ||
+        key == "uav.transit_speed_m_s") {
+      continue;
+    }
+    ignored += (ignored.empty() ? "" : ", ") + key;
+  }
+  if (ignored.empty()) return "";
+  return ignored +
+         " do nothing in the paper's per-cell units (energy.units=cells, --preset "
+         "paper), whose battery and tank are energy.*; leave out --preset paper for "
+         "the physical UAV";
+}
+
 void applyStepsOption(long steps, grid::SettingsRegistry& registry) {
   if (steps > 0) registry.applyOverride("training.steps=" + std::to_string(steps), "--steps");
 }

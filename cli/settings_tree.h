@@ -48,6 +48,12 @@ void registerAllSettings(grid::SettingsRegistry& registry, AllSettings& settings
 // throws InputError naming the file or option.
 void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& registry);
 
+// With the paper's per-cell units (energy.units=cells, --preset paper) the UAV's battery, tank,
+// powers, rate and swath play no part (only its two speeds time the flight): a note naming the
+// --set uav.* options given that do nothing, or "" when there are none.
+std::string ignoredInPaperUnitsNote(const SettingsOptions& options,
+                                    const planner::PlannerSettings& settings);
+
 // `--steps N` of compare and sensitivity is training.steps=N in the tree (after loadSettings;
 // 0 = not given), so what a run records is what it trained with. train and run pass theirs as
 // TrainRequest::steps instead, because it must also override the budget of a resumed

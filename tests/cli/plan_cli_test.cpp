@@ -77,6 +77,23 @@ TEST_F(PlanCli, ACellSizeOffTheSwathIsWarnedAbout) {
   EXPECT_EQ(planAt("4", " --preset paper").err.find("warning"), std::string::npos);
 }
 
+// The paper's per-cell units take the battery and tank from energy.*: a --set uav.* that does
+// nothing there is said (the speeds, which time the flight, are not).
+TEST_F(PlanCli, UavSettingsThePaperUnitsIgnoreAreNamed) {
+  write("m.map", "S.11\n..11\n");
+  const CommandResult paper =
+      runHcppBinary("plan " + path("m.map") + " --preset paper -o " + path("r.json") +
+                    " --set uav.tank_l=0.1 uav.spray_speed_m_s=4 uav.battery_wh=100");
+  EXPECT_EQ(paper.exit_code, 0) << paper.err;
+  EXPECT_NE(paper.err.find("note: uav.tank_l, uav.battery_wh do nothing in the paper's per-cell "
+                           "units"),
+            std::string::npos)
+      << paper.err;
+  const CommandResult speeds = runHcppBinary("plan " + path("m.map") + " --preset paper -o " +
+                                             path("r.json") + " --set uav.spray_speed_m_s=4");
+  EXPECT_EQ(speeds.err.find("do nothing"), std::string::npos) << speeds.err;
+}
+
 // uav.auto_load: the route records the load the search chose, plan and info tell the operator
 // to load it, and the route replays with it.
 TEST_F(PlanCli, AutoLoadRecordsTheChosenLoadAndReplaysWithIt) {
