@@ -258,21 +258,21 @@ CommandRunner registerRunCommand(CLI::App& app) {
     }
     // The load search would refuse a load given beside it, after the task map was built.
     planner::checkLoadSearchSettings(settings.planner.uav);
-    // A folder this command did not make (no run_state.json) but holding files of the names it
-    // writes: those are replaced, said once, so that a user's own route.json does not vanish
-    // without a word.
+    // A folder with no run_state.json (not a run's, or a run stopped before its first stage
+    // was recorded) but with files of the names a run writes: said once, so that a user's own
+    // route.json is not written over without a word.
     {
       std::error_code exists;
       if (!fs::exists(path("run_state.json"), exists)) {
-        std::string replaced;
-        for (const char* name : {"route.json", "route.geojson", "route.kml", "route.plan",
-                                 "summary.md", "taskmap.tif"}) {
+        std::string found;
+        for (const char* name : {"taskmap.tif", "route.json", "route.geojson", "route.kml",
+                                 "route.png", "summary.md"}) {
           if (fs::exists(path(name), exists))
-            replaced += (replaced.empty() ? "" : ", ") + std::string(name);
+            found += (found.empty() ? "" : ", ") + std::string(name);
         }
-        if (!replaced.empty()) {
-          terminal.err << "hcpp run: note: " << o->output_dir << " holds " << replaced
-                       << " from elsewhere (no run_state.json); they are replaced\n";
+        if (!found.empty()) {
+          terminal.err << "hcpp run: note: " << o->output_dir << " holds " << found
+                       << " that no run recorded (no run_state.json); this run writes over them\n";
         }
       }
     }

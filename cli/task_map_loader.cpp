@@ -49,8 +49,8 @@ std::string resolveRouteMapPath(const std::string& route_path, const grid::Route
   const fs::path by_name = fs::path(route_path).parent_path() / named.filename();
   if (!named.filename().empty() && fs::exists(by_name, ec)) return by_name.string();
   throw InputError(route_path + ": its task map '" + route.map_path +
-                   "' was not found (next to the route or in the current folder); "
-                   "give it with --map");
+                   "' was not found (from the route's folder, the current folder, or by its file "
+                   "name next to the route); give it with --map");
 }
 
 void refuseToOverwrite(const std::string& output, const std::vector<std::string>& inputs,

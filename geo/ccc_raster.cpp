@@ -427,7 +427,14 @@ std::vector<std::pair<std::string, BandSource>> cccBandSources(const TaskMapOpti
   std::map<std::string, std::string> safe;
   if (!options.input.empty()) safe = safeBandFiles20m(options.input);
   // Not a SAFE product: a plain folder of one file per band, named for its band.
-  if (safe.empty()) safe = bandFilesInFolder(options.input);
+  if (safe.empty()) {
+    std::vector<std::string> not_given;  // the bands the folder is asked for
+    for (int i = 0; i < Sl2pNetwork::kBands; ++i) {
+      if (optionBand(options, i)->empty()) not_given.push_back(kBands[i].product);
+    }
+    if (options.scl.empty()) not_given.push_back("SCL");
+    safe = bandFilesInFolder(options.input, not_given);
+  }
   std::map<std::string, int> described;
   if (safe.empty() && !options.input.empty()) described = describedBands(options.input);
   std::string missing;

@@ -237,7 +237,8 @@ std::map<std::string, std::string> safeBandFiles20m(const std::string& path) {
 }
 
 std::string bandNamedInFileName(const std::string& path) {
-  const std::string stem = fs::path(path).stem().string();
+  std::string stem = fs::path(path).stem().string();
+  for (char& c : stem) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   const auto alnum = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) != 0; };
   std::string named;
   for (const char* band : {"B01", "B02", "B03", "B04", "B05", "B06", "B07", "B08", "B8A", "B09",
@@ -255,7 +256,8 @@ std::string bandNamedInFileName(const std::string& path) {
   return named;
 }
 
-std::map<std::string, std::string> bandFilesInFolder(const std::string& path) {
+std::map<std::string, std::string> bandFilesInFolder(const std::string& path,
+                                                     const std::vector<std::string>& wanted) {
   std::map<std::string, std::string> files;
   if (path.empty() || !isDirectory(path) || isFile(fs::path(path) / "MTD_MSIL2A.xml")) {
     return files;
@@ -266,6 +268,7 @@ std::map<std::string, std::string> bandFilesInFolder(const std::string& path) {
     if (entry.is_regular_file(ec)) entries.push_back(entry.path());
   }
   std::sort(entries.begin(), entries.end());
+  std::vector<std::string> ambiguous;
   for (const fs::path& file : entries) {
     std::string ext = file.extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -274,11 +277,15 @@ std::map<std::string, std::string> bandFilesInFolder(const std::string& path) {
     if (band.empty()) continue;
     const auto [it, added] = files.emplace(band, file.string());
     if (!added) {
-      throw InputError(path + ": two files for " + band + " (" +
-                       fs::path(it->second).filename().string() + " and " +
-                       file.filename().string() + "); give the one to use with its band option");
+      if (std::find(wanted.begin(), wanted.end(), band) != wanted.end()) {
+        throw InputError(path + ": two files for " + band + " (" +
+                         fs::path(it->second).filename().string() + " and " +
+                         file.filename().string() + "); give the one to use with its band option");
+      }
+      ambiguous.push_back(band);
     }
   }
+  for (const std::string& band : ambiguous) files.erase(band);
   return files;
 }
 

@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "geo/sl2p.h"
 
@@ -37,13 +38,15 @@ S2Metadata findS2Metadata(const std::string& path);
 std::map<std::string, std::string> safeBandFiles20m(const std::string& path);
 
 // The Sentinel-2 band a file's name gives ("B05" for S2B_..._36_85_B05.tif or T33UUU_..._B05_20m
-// .jp2; "B8A", "SCL"): a token of the stem between non-alphanumerics. Empty when the name gives
-// none, or more than one.
+// .jp2; "B8A", "SCL"; b05 as B05): a token of the stem between non-alphanumerics, in any case.
+// Empty when the name gives none, or more than one.
 std::string bandNamedInFileName(const std::string& path);
 
 // A plain folder of one file per band (a BigEarthNet patch): band name (bandNamedInFileName) ->
 // file, for its GeoTIFF and JPEG 2000 files. Empty when `path` is not a folder or is a SAFE
-// product; throws InputError when two files name the same band.
-std::map<std::string, std::string> bandFilesInFolder(const std::string& path);
+// product; throws InputError when two files name one of the `wanted` bands (a band not wanted
+// may have several: it is left out).
+std::map<std::string, std::string> bandFilesInFolder(const std::string& path,
+                                                     const std::vector<std::string>& wanted);
 
 }  // namespace hcpp::geo

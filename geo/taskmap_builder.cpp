@@ -125,6 +125,7 @@ void refuseMisnamedBand(const char* option, const std::string& product, const Ba
 // products name theirs) would compute another index without a word: refused. Names with no
 // band, or with several (a stack), are not judged.
 void refuseMisnamedFile(const char* option, const std::string& product, const BandSource& source) {
+  if (source.band != 1) return;  // a band of a stack: the stack's name says nothing of it
   const std::string named = bandNamedInFileName(source.path);
   if (!named.empty() && named != product) {
     throw InputError(std::string(option) + " " + source.path + ": the file is named for " + named +
@@ -171,7 +172,15 @@ NamedBands wantedBands(const TaskMapOptions& options) {
   // A folder of one file per band as INPUT: a band not given is the file named for it.
   std::map<std::string, int> described;
   std::map<std::string, std::string> in_folder = safeBandFiles20m(options.input);
-  if (in_folder.empty()) in_folder = bandFilesInFolder(options.input);
+  const bool safe_input = !in_folder.empty();
+  if (!safe_input) {
+    std::vector<std::string> not_given;  // the bands the folder is asked for
+    for (const Needed& n : needed) {
+      if (n.source->empty()) not_given.push_back(n.product);
+    }
+    in_folder = bandFilesInFolder(options.input, not_given);
+  }
+  std::error_code folder_ec;
   if (in_folder.empty() && !options.input.empty()) described = describedBands(options.input);
   for (const Needed& n : needed) {
     BandSource source = *n.source;
@@ -182,12 +191,17 @@ NamedBands wantedBands(const TaskMapOptions& options) {
     // INPUT one band's file, named for it.
     if (source.empty() && !options.input.empty() &&
         bandNamedInFileName(options.input) == n.product &&
-        !std::filesystem::is_directory(options.input)) {
+        !std::filesystem::is_directory(options.input, folder_ec)) {
       source = {options.input, 1};
     }
-    if (source.empty() && std::filesystem::is_directory(options.input)) {
-      throw InputError(options.input + ": no file in the folder is named for " + n.product +
-                       " (such as ..._" + n.product + ".tif); give " + n.option + " FILE");
+    if (source.empty() && std::filesystem::is_directory(options.input, folder_ec)) {
+      const std::string product = n.product, option = n.option;
+      throw InputError(options.input +
+                       (safe_input
+                            ? ": the SAFE product's 20 m bands (R20m) hold no " + product +
+                                  "; give " + option + " FILE (e.g. its R10m band file)"
+                            : ": no file in the folder is named for " + product + " (such as ..._" +
+                                  product + ".tif); give " + option + " FILE"));
     }
     if (source.empty()) {
       std::string list;
@@ -711,9 +725,9 @@ DataThresholds quantileThresholds(const TaskMapOptions& options, const CellValue
     return static_cast<double>(*at);
   };
   const double spread = percentile(0.98) - percentile(0.02);
-  const auto short_number = [](double v) {
+  const auto short_number = [](double v, int digits = 3) {
     std::ostringstream out;
-    out.precision(3);
+    out.precision(digits);
     out << v;
     return out.str();
   };
@@ -723,11 +737,17 @@ DataThresholds quantileThresholds(const TaskMapOptions& options, const CellValue
       // Values in [t_i, t_i+1) are bin i from the lowest, the level classify() gives them.
       const int level =
           options.invert ? static_cast<int>(i) + 1 : options.levels - static_cast<int>(i);
+      // The bounds with enough digits to tell them apart (CCC bounds are in the 100 000s).
+      const double larger =
+          std::max(std::abs(thresholds.values[i]), std::abs(thresholds.values[i + 1]));
+      const int bound_digits =
+          gap > 0 ? std::clamp(3 + static_cast<int>(std::ceil(std::log10(larger / gap))), 3, 17)
+                  : 10;
       result.warning = "level " + std::to_string(level) + " spans only " + short_number(gap) +
                        " (" + short_number(100.0 * gap / spread) +
                        " % of the range of the middle 96 % of values, from " +
-                       short_number(thresholds.values[i]) + " to " +
-                       short_number(thresholds.values[i + 1]) +
+                       short_number(thresholds.values[i], bound_digits) + " to " +
+                       short_number(thresholds.values[i + 1], bound_digits) +
                        "): the classes may be noise; use fewer --levels or fixed --thresholds";
       break;
     }
@@ -1050,6 +1070,16 @@ StartCell homeBase(const grid::TaskMap& map, std::vector<std::uint8_t>& code,
     source =
         "home base: the grid-edge cell nearest the field's centre, taken out of the task (no "
         "--start or station, and no free cell)";
+  }
+  if (!start) {
+    // The part is fenced in by obstacles off the grid's edge and all crop: its task cell
+    // nearest the centre is taken out of the task, as --start there would.
+    start = nearestCell(map, grid_cells, centre_row, centre_col, [&](std::size_t c, grid::Cell) {
+      return code[c] != grid::TaskMap::kObstacleCode && part_of(c) == main_part && main_part > 0;
+    });
+    source =
+        "home base: the task cell nearest the field's centre, taken out of the task (no --start "
+        "or station, and no free or grid-edge cell where obstacles leave the most task cells)";
   }
   if (!start) {
     throw InputError("--obstacles: every cell is an obstacle; there is nothing to plan");

@@ -262,6 +262,8 @@ void Environment::excludeCellsBeyondRange() {
       } else if (range_example_.row < 0 || outbound[i] < example_energy) {
         range_example_ = map_.cellOf(i);
         example_energy = outbound[i];
+        // (outboundEnergy gives up beyond a one-way battery: such cells all tie at infinity.)
+        range_example_nearest_ = std::isfinite(example_energy);
       }
     }
   }
@@ -618,7 +620,8 @@ std::string Environment::unreachableReason() const {
   if (beyond_range_ > beyond_hops_) {
     text += separator + " " + std::to_string(beyond_range_ - beyond_hops_) +
             " beyond battery range (a full battery cannot fly to " + cellText(range_example_) +
-            ", the nearest of them, and back to a station keeping the reserve; " + raise +
+            (range_example_nearest_ ? ", the nearest of them," : "") +
+            " and back to a station keeping the reserve; " + raise +
             " or add a station nearer the field)";
     separator = ";";
   }

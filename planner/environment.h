@@ -161,6 +161,7 @@ class Environment {
   int beyond_hops_ = 0;
   grid::Cell unreached_station_{-1, -1};
   grid::Cell range_example_{-1, -1};  // a cell beyond range of every station
+  bool range_example_nearest_ = false;  // it is the nearest such (else none is one way in range)
   void computeReturnPaths();
   // Cells a full battery cannot reach from a station and come back from: left out like
   // walled-off cells, since no route could cover them safely.

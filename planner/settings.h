@@ -112,8 +112,8 @@ struct SwathSettings {
                                     // of the turn's flight time (uav.turn_s_per_180)
   int improvement_rounds = 20;     // passes of 2-opt and Or-opt over each level's field tour
   // Maps up to this many task cells are flown in variants and the best route kept: with heading
-  // auto also all-rows and all-columns, each heading also with low_repeat_detour as
-  // sprayed_detour (0: not), and with tour_order auto in all three orders. Per heading the
+  // auto also all-rows and all-columns, each heading also with mid_detour and low_repeat_detour
+  // as sprayed_detour (0: not), and with tour_order auto in all three orders. Per heading the
   // fastest route gives way to the one with the fewest repeats among those of at most
   // repeat_tolerance more flight time (moves with the paper's units).
   int variant_limit = 50000;

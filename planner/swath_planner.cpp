@@ -772,7 +772,7 @@ class SwathPlanner : public Planner {
       }
     }
     // The variants are independent plans of the same map, flown on every core: up to 27 of
-    // them on a small map would otherwise take 18 times one plan. Each has its own
+    // them on a small map would otherwise take 27 times one plan. Each has its own
     // environment; only the progress sink is shared.
     std::mutex progress_mutex;
     std::chrono::steady_clock::time_point last_note{};

@@ -120,6 +120,9 @@ def main(taskmap, swath_m, plans):
             target[sr * W:(sr + 1) * W] = bytes(t & k for t, k in zip(row, keep))
 
     lines = spray_lines(plans)
+    if not lines:
+        sys.exit("mission-footprint.py: the missions switch the sprayer on nowhere (exported with "
+                 "--set export.spray_command=sprayer?)")
     srs = info["coordinateSystem"]["wkt"]
     with tempfile.NamedTemporaryFile("w", suffix=".wkt", delete=False) as f:
         f.write(srs)
@@ -166,6 +169,8 @@ def main(taskmap, swath_m, plans):
 
     area = (cell_m / SUB) ** 2
     n_target = sum(target)
+    if n_target == 0:
+        sys.exit(f"mission-footprint.py: {taskmap} has no task cell (inside its boundary)")
     unsprayed = sum(1 for t, d in zip(target, dose) if t and d == 0)
     twice = sum(1 for t, d in zip(target, dose) if t and d >= 2)
     outside = sum(1 for t, d in zip(target, dose) if not t and d)

@@ -24,10 +24,14 @@ void registerAllPlanners() {
 
 std::string mapPathSeenFromRoute(const std::string& map_path, const std::string& route_path) {
   namespace fs = std::filesystem;
+  // A map named by an absolute path stays so: the route then finds it wherever it is copied.
+  if (fs::path(map_path).is_absolute()) return map_path;
+  // Relative to where the route really is (symlinks followed, as the system follows them when
+  // it resolves the ".." of the result).
   std::error_code ec;
-  const fs::path map = fs::absolute(map_path, ec).lexically_normal();
+  const fs::path map = fs::weakly_canonical(fs::absolute(map_path, ec), ec);
   if (ec) return map_path;
-  const fs::path folder = fs::absolute(route_path, ec).lexically_normal().parent_path();
+  const fs::path folder = fs::weakly_canonical(fs::absolute(route_path, ec), ec).parent_path();
   if (ec) return map.string();
   const fs::path relative = map.lexically_relative(folder);
   return relative.empty() ? map.string() : relative.string();

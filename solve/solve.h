@@ -33,7 +33,8 @@ struct SolveRequest {
 };
 
 // How a route file at `route_path` names its task map `map_path` (both as they open from the
-// current folder): relative to the route's folder, or absolute where no relative path exists.
+// current folder): an absolute path as it is, a relative one relative to the route's folder
+// (symlinks resolved), so that a folder holding both can move.
 std::string mapPathSeenFromRoute(const std::string& map_path, const std::string& route_path);
 
 struct SolveResult {

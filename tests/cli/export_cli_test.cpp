@@ -162,10 +162,10 @@ TEST_F(ExportCli, MissingOrChangedMapIsRefused) {
       "is not the one the route was planned on");
 }
 
-// `hcpp plan` run from anywhere names the map from the route's folder, so the folder of both can
-// be copied to the field laptop and exported there.
+// A folder of a map and its route copied to the field laptop exports there: the route names its
+// map relative to its own folder (solve's mapPathSeenFromRoute), or, as here, by an absolute
+// path that no longer exists, and the map is then found by its file name next to the route.
 TEST_F(ExportCli, AFolderOfMapAndRouteExportsWhereverItIsCopied) {
-  EXPECT_EQ(route_.map_path, "field.map");
   fs::create_directory(path("copy"));
   fs::copy_file(map_path_, path("copy/field.map"));
   fs::copy_file(path("route.json"), path("copy/route.json"));

@@ -261,6 +261,7 @@ TEST(BandFileNames, NameTheirBandWhenThereIsOne) {
   EXPECT_EQ(geo::bandNamedInFileName("stack_B04_B05_B8A.tif"), "");  // several: a stack
   EXPECT_EQ(geo::bandNamedInFileName("rededge.tif"), "");
   EXPECT_EQ(geo::bandNamedInFileName("XB05.tif"), "");  // inside a word
+  EXPECT_EQ(geo::bandNamedInFileName("patch_b8a.TIF"), "B8A");  // any case
 }
 
 // A BigEarthNet patch is a folder of one file per band: as INPUT, each band comes from the file
@@ -286,6 +287,14 @@ TEST_F(CccTaskMap, AFolderOfBandFilesGivesTheBandsByTheirNames) {
   const grid::TaskMap from_files = geo::buildTaskMap(by_file);
   EXPECT_EQ(grid::taskMapChecksum(from_folder), grid::taskMapChecksum(from_files));
   EXPECT_GE(from_folder.taskCellCount(), 99);  // all but the home base
+  // Two files of a band the index does not use are no matter; two of one it needs are.
+  writeRaster((folder / "S2B_patch_B01.tif").string(), spec, edge);
+  writeRaster((folder / "S2B_other_B01.tif").string(), spec, edge);
+  EXPECT_NO_THROW(geo::buildTaskMap(o));
+  writeRaster((folder / "S2B_other_B05.tif").string(), spec, edge);
+  EXPECT_NE(messageOf([&] { geo::buildTaskMap(o); }).find(": two files for B05"),
+            std::string::npos);
+  fs::remove(folder / "S2B_other_B05.tif");
   fs::remove(folder / "S2B_patch_B8A.tif");
   EXPECT_EQ(messageOf([&] { geo::buildTaskMap(o); }),
             folder.string() +

@@ -140,6 +140,8 @@ TEST_F(TaskMapBuilder, QuantileClassesThatAreNoiseAreWarnedAbout) {
   four.levels = 4;
   const std::string warning = geo::buildTaskMap(four).metadata().at("warning");
   EXPECT_NE(warning.find("level 3 spans only"), std::string::npos) << warning;
+  // The two bounds are printed with the digits that tell them apart.
+  EXPECT_EQ(warning.find("from 50 to 50)"), std::string::npos) << warning;
   four.invert = true;
   const std::string inverted = geo::buildTaskMap(four).metadata().at("warning");
   EXPECT_NE(inverted.find("level 2 spans only"), std::string::npos) << inverted;
@@ -457,6 +459,30 @@ TEST_F(TaskMapBuilder, TheHomeBaseIsNotPutWhereObstaclesCutItOffFromTheField) {
   EXPECT_NE(map.start(), (grid::Cell{10, 10}));
   const grid::Cell s = map.start();
   EXPECT_TRUE(s.row == 0 || s.col == 0 || s.row == 19 || s.col == 19) << s.row << "," << s.col;
+}
+
+// All crop, fenced by obstacles inside the grid's edge: no free cell and no edge cell in the
+// fenced part, so its task cell nearest the centre becomes the home base.
+TEST_F(TaskMapBuilder, AFieldFencedInByObstaclesGetsItsHomeBaseInside) {
+  utmRaster(std::vector<double>(20 * 20, 300000), 20, 20);
+  const auto line = [](double x0, double y0, double x1, double y1) {
+    return "{\"type\":\"LineString\",\"coordinates\":[[" + std::to_string(x0) + "," +
+           std::to_string(y0) + "],[" + std::to_string(x1) + "," + std::to_string(y1) + "]]}";
+  };
+  // Through the centres of rows 2 and 17 and columns 2 and 17.
+  writeFile(
+      path("fence.geojson"),
+      geoJson({line(500050, 4799950, 500350, 4799950), line(500050, 4799650, 500350, 4799650),
+               line(500050, 4799950, 500050, 4799650), line(500350, 4799950, 500350, 4799650)},
+              32651));
+  TaskMapOptions o = options(path("ccc.tif"));
+  o.obstacles = {path("fence.geojson")};
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  ASSERT_TRUE(map.isObstacle({2, 10}));
+  ASSERT_TRUE(map.isObstacle({10, 17}));
+  const grid::Cell s = map.start();
+  EXPECT_TRUE(s.row > 2 && s.row < 17 && s.col > 2 && s.col < 17) << s.row << "," << s.col;
+  EXPECT_EQ(map.taskCellCount(), 14 * 14 - 1 + (400 - 16 * 16));  // inside but the base, outside
 }
 
 // Obstacles in the wrong file or CRS land nowhere on the map: said, with how far they are.

@@ -21,6 +21,7 @@ namespace hcpp::solve {
 namespace {
 
 using hcpp::testing::ScratchDirTest;
+namespace fs = std::filesystem;
 
 const char* const kMap = hcpp::testing::kTinyMapText;
 
@@ -47,7 +48,7 @@ TEST_F(Solve, PlansValidatesRecordsTheSettingsAndWritesTheRoute) {
   EXPECT_EQ(solved.plan.route.settings, r.settings_tree);
   const grid::Route written = grid::readRouteFile(r.route_path);
   EXPECT_EQ(grid::routeToJson(written), grid::routeToJson(solved.plan.route));
-  EXPECT_EQ(written.map_path, "tiny.map");  // next to the route
+  EXPECT_EQ(written.map_path, r.map_path);  // given absolute: kept so
   EXPECT_TRUE(routeAccepted(written, false));
 
   // Without a route path the caller keeps the route; nothing is written.
@@ -61,8 +62,24 @@ TEST_F(Solve, PlansValidatesRecordsTheSettingsAndWritesTheRoute) {
 TEST(MapPathSeenFromRoute, IsRelativeToTheRoutesFolder) {
   EXPECT_EQ(mapPathSeenFromRoute("out/taskmap.tif", "out/route.json"), "taskmap.tif");
   EXPECT_EQ(mapPathSeenFromRoute("maps/a.map", "routes/r.json"), "../maps/a.map");
-  EXPECT_EQ(mapPathSeenFromRoute("/data/a.map", "/data/x/./r.json"), "../a.map");
+  EXPECT_EQ(mapPathSeenFromRoute("/data/a.map", "/data/x/r.json"), "/data/a.map");  // as given
   EXPECT_EQ(mapPathSeenFromRoute("a.map", "r.json"), "a.map");
+}
+
+// A route written through a symlinked folder names its map from where the folder really is,
+// as the system resolves the ".." of the path it records.
+class MapPathThroughALink : public ScratchDirTest {};
+TEST_F(MapPathThroughALink, FollowsTheLinkLikeTheSystemDoes) {
+  fs::create_directories(path("a"));
+  fs::create_directories(path("b/runs"));
+  std::ofstream(path("a/field.map")) << "S.1\n";
+  fs::create_directory_symlink(path("b/runs"), path("a/runs"));
+  const fs::path before = fs::current_path();
+  fs::current_path(path("a"));
+  const std::string recorded = mapPathSeenFromRoute("field.map", "runs/r.json");
+  fs::current_path(before);
+  EXPECT_EQ(recorded, "../../a/field.map");
+  EXPECT_TRUE(fs::exists(fs::path(path("b/runs")) / recorded));
 }
 
 // The learned planners are in the same registry: without a model they are refused, not trained.
