@@ -204,6 +204,18 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     if (fs::exists(options->output_dir, ec) && !fs::is_directory(options->output_dir, ec)) {
       throw InputError("-o " + options->output_dir + ": is a file; give a folder");
     }
+    // Runs, models and figures are named after the map's file name: two maps of one name
+    // would overwrite each other's results (two `hcpp run` folders' taskmap.tif).
+    for (std::size_t a = 0; a < options->maps.size(); ++a) {
+      for (std::size_t b = a + 1; b < options->maps.size(); ++b) {
+        if (experiment::mapStem(options->maps[a]) == experiment::mapStem(options->maps[b])) {
+          throw CLI::ValidationError(
+              "MAPS", options->maps[a] + " and " + options->maps[b] + " share the name '" +
+                          experiment::mapStem(options->maps[a]) +
+                          "', which names their runs and figures; copy one under another name");
+        }
+      }
+    }
     std::vector<grid::TaskMap> maps;
     for (const std::string& path : options->maps) {
       maps.push_back(loadTaskMap(path));

@@ -301,6 +301,14 @@ CommandRunner registerTrainCommand(CLI::App& app) {
     if (!options->diagnostics.empty()) {
       grid::writeTextAtomically(options->diagnostics, diagnosticsCsv(result.diagnostics));
     }
+    // Learning starts once the replay holds training.warmup_steps steps: a training that ends
+    // before (with no demonstrations to pre-train on) writes the untrained network.
+    if (result.updates == 0 && !stop.cancelled()) {
+      err << "hcpp train: warning: " << result.steps << " steps do not pass training.warmup_steps ("
+          << settings.rl.training.warmup_steps
+          << "): the network was never updated; give more --steps or lower "
+             "training.warmup_steps\n";
+    }
     terminal.out << options->output << ": " << options->algo << " trained on " << trained_on
                  << " for " << result.steps << " steps (" << result.episodes << " episodes, "
                  << result.updates << " updates, " << std::fixed << std::setprecision(1)

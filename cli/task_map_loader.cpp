@@ -27,8 +27,12 @@ grid::TaskMap loadTaskMap(const std::string& path) {
   const std::string format = taskMapFormatName(path);
   if (format == "map") return grid::readMapFile(path);
   if (format == "geotiff") return grid::readTaskMapGeoTiff(path);
-  throw InputError(path + ": not a task map this build reads; give a .map file or a task-map "
-                          "GeoTIFF (.tif)");
+  const bool model = std::filesystem::path(path).extension() == ".pt" ||
+                     std::filesystem::path(path).extension() == ".ckpt";
+  throw InputError(path +
+                   (model ? ": a model file (hcpp train writes them), not a task map"
+                          : ": not a task map this build reads") +
+                   "; give a .map file or a task-map GeoTIFF (.tif)");
 }
 
 std::string resolveRouteMapPath(const std::string& route_path, const grid::Route& route,

@@ -66,13 +66,22 @@ class LearnedPlanner : public Planner {
     const std::string& source = options_.model_path;
     if (model.spec.algorithm != algorithm_) {
       throw InputError(source + ": the model was trained with " +
-                       algorithmName(model.spec.algorithm) + ", not " + name);
+                       algorithmName(model.spec.algorithm) + ", not " + name + "; give --algo " +
+                       algorithmName(model.spec.algorithm));
     }
     const ObservationBuilder builder(map, model.observation);
     if (!(builder.shape() == model.spec.shape)) {
-      throw InputError(source + ": the model expects observations " +
-                       model.spec.shape.describe() + " but this map gives " +
-                       builder.shape().describe() + "; train a model on a map of this size");
+      // A map-specific model has one input channel per priority level: the same size with
+      // other channels is another number of levels, not another size.
+      const ObservationShape& want = model.spec.shape;
+      const ObservationShape got = builder.shape();
+      const bool levels_differ = want.channels != got.channels && want.height == got.height &&
+                                 want.width == got.width && want.global_size == got.global_size;
+      throw InputError(source + ": the model expects observations " + want.describe() +
+                       " but this map gives " + got.describe() +
+                       (levels_differ ? " (another number of priority levels)" : "") +
+                       "; train a model on this map, or plan it with the shipped general model "
+                       "(--algo moe-d3qn without --model)");
     }
 
     // A general model flies window by window: on a map larger than it was trained for, windows

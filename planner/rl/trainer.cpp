@@ -429,7 +429,8 @@ void Trainer::resolveSpec() {
       if (init_spec.algorithm != request_.algorithm) {
         throw InputError("--init " + request_.init_path + ": the model was trained with " +
                          algorithmName(init_spec.algorithm) + ", not " +
-                         algorithmName(request_.algorithm));
+                         algorithmName(request_.algorithm) + "; add --algo " +
+                         algorithmName(init_spec.algorithm));
       }
       spec_.network = init_spec.network;
       if (init_meta.contains("trained_for")) inherited_trained_for_ = init_meta["trained_for"];

@@ -138,6 +138,15 @@ TEST_F(CompareCli, BadArguments) {
   CommandResult unknown = runHcppBinary("compare " + map + " --algos astar,nope -o " + path("c"));
   EXPECT_EQ(unknown.exit_code, 1);
   EXPECT_NE(unknown.err.find("'nope' is not an algorithm"), std::string::npos) << unknown.err;
+  // Two maps of one file name would write one set of runs: refused, both named.
+  std::filesystem::create_directory(path("other"));
+  const std::string twin = path("other/two_level.map");
+  std::filesystem::copy_file(map, twin);
+  CommandResult twins =
+      runHcppBinary("compare " + map + " " + twin + " --algos tsp -o " + path("c"));
+  EXPECT_EQ(twins.exit_code, 1);
+  EXPECT_NE(twins.err.find("share the name 'two_level'"), std::string::npos) << twins.err;
+  EXPECT_FALSE(std::filesystem::exists(path("c")));
   const std::string file = write("file.txt", "x");
   CommandResult is_file = runHcppBinary("compare " + map + " --algos tsp -o " + file);
   EXPECT_EQ(is_file.exit_code, 2);

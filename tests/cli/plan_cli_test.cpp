@@ -218,6 +218,27 @@ TEST_F(PlanCli, SameCommandTwiceGivesTheSameRouteButForTiming) {
   }
 }
 
+// A training too short to pass the replay's warm-up never updates the network: warned, not
+// passed off as a trained model; a model of another algorithm names the one to give.
+TEST_F(PlanCli, ATrainingThatNeverLearnsIsWarnedAbout) {
+  const std::string model = path("short.pt");
+  const CommandResult r =
+      runHcppBinary("train " + scenario("two_level.map") +
+                    " --preset paper --algo dqn --steps 300 --threads 1 -q -o " + model);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: 300 steps do not pass training.warmup_steps (1000): the network "
+                       "was never updated"),
+            std::string::npos)
+      << r.err;
+  const CommandResult other =
+      runHcppBinary("plan " + scenario("two_level.map") + " --preset paper --algo d3qn --model " +
+                    model + " -o " + path("r.json"));
+  EXPECT_EQ(other.exit_code, 2);
+  EXPECT_NE(other.err.find("the model was trained with dqn, not d3qn; give --algo dqn"),
+            std::string::npos)
+      << other.err;
+}
+
 // The learned path too: the same seed on one thread trains the same network, whose greedy route
 // is the same route.
 TEST_F(PlanCli, TrainThenPlanTwiceGivesTheSameRoute) {
