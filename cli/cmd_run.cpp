@@ -363,8 +363,21 @@ CommandRunner registerRunCommand(CLI::App& app) {
         if (!init_model.empty()) request.eval_every = fineTuneEvalEvery(map);
         request.checkpoint_path = model + ".ckpt";
         std::error_code exists_ec;
-        if (fs::exists(request.checkpoint_path, exists_ec))
+        if (fs::exists(request.checkpoint_path, exists_ec)) {
           request.resume_path = request.checkpoint_path;
+          // A checkpoint of an earlier run with other settings cannot go on under these: that
+          // training starts again.
+          std::string mismatch;
+          try {
+            mismatch = planner::rl::resumeMismatch(request);
+          } catch (const InputError& e) {
+            mismatch = e.what();
+          }
+          if (!mismatch.empty()) {
+            err << "hcpp run: note: " << mismatch << "; training from the start\n";
+            request.resume_path.clear();
+          }
+        }
         planner::rl::TrainCallbacks callbacks;
         std::vector<double> steps_x, rewards;
         callbacks.progress = tenthsProgress(err, true);

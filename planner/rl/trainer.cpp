@@ -11,6 +11,7 @@
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "grid/route.h"
+#include "grid/settings_registry.h"
 #include "planner/coverage_bound.h"
 #include "planner/environment.h"
 #include "planner/rl/agent.h"
@@ -19,6 +20,7 @@
 #include "planner/rl/model_file.h"
 #include "planner/rl/replay_buffer.h"
 #include "planner/rl/rollout.h"
+#include "planner/settings.h"
 
 namespace hcpp::planner::rl {
 
@@ -154,6 +156,17 @@ nlohmann::json metricsJson(const grid::Route& route, long step, double tau) {
           {"coverage_efficiency", m.coverage_efficiency},
           {"redundancy_rate", m.redundancy_rate},
           {"recharges", m.recharges}};
+}
+
+// The planner settings a training's episodes run with, flat by key: a checkpoint keeps them,
+// so that a resume with other ones is refused instead of trained on under them.
+nlohmann::json plannerSettingValues(const PlannerSettings& settings) {
+  PlannerSettings copy = settings;
+  grid::SettingsRegistry registry;
+  registerPlannerSettings(registry, copy);
+  nlohmann::json values = nlohmann::json::object();
+  for (const std::string& key : registry.keys()) values[key] = registry.value(key);
+  return values;
 }
 
 // What identifies a stream of training maps (its checkpoint must resume on the same one).
@@ -409,6 +422,8 @@ void Trainer::resolveSpec() {
     if (resume_meta_.contains("trained_for") && !stream_) {
       inherited_trained_for_ = resume_meta_["trained_for"];
     }
+    const std::string mismatch = resumeMismatch(request_);
+    if (!mismatch.empty()) throw InputError(mismatch);
     if (resume_meta_["checkpoint"].value("map_checksum", "") != training_checksum_) {
       throw InputError("--resume " + request_.resume_path +
                        (stream_ ? ": the checkpoint was trained on another map stream"
@@ -820,6 +835,7 @@ void Trainer::writeCheckpoint() {
                         {"updates", updates_},
                         {"seconds", earlier_seconds_ + elapsed()},
                         {"map_checksum", training_checksum_},
+                        {"planner_settings", plannerSettingValues(request_.planner)},
                         {"rng", rng_text.str()},
                         {"history", records},
                         {"episode_actions", episode_actions_},
@@ -898,6 +914,37 @@ void Trainer::writeModel() {
 }
 
 }  // namespace
+
+std::string resumeMismatch(const TrainRequest& request) {
+  if (request.resume_path.empty()) return "";
+  const nlohmann::json meta =
+      nlohmann::json::parse(Agent::readMeta(request.resume_path), nullptr, false);
+  if (meta.is_discarded() || !meta.contains("checkpoint")) {
+    throw InputError("--resume " + request.resume_path + ": not an hcpp training checkpoint");
+  }
+  AgentSpec spec;
+  ObservationSettings observation;
+  specFromMeta(meta, request.resume_path, spec, observation);
+  if (spec.algorithm != request.algorithm) {
+    return "--resume " + request.resume_path + ": the checkpoint trains " +
+           algorithmName(spec.algorithm) + ", not " + algorithmName(request.algorithm) +
+           "; give --algo " + algorithmName(spec.algorithm);
+  }
+  const nlohmann::json& recorded = meta["checkpoint"].value("planner_settings", nlohmann::json());
+  if (!recorded.is_object()) return "";
+  const nlohmann::json now = plannerSettingValues(request.planner);
+  std::vector<std::string> differ;
+  for (const auto& [key, value] : recorded.items()) {
+    if (!now.contains(key) || now[key] != value) {
+      differ.push_back(key + "=" + value.dump() + " (now " +
+                       (now.contains(key) ? now[key].dump() : "unset") + ")");
+    }
+  }
+  if (differ.empty()) return "";
+  return "--resume " + request.resume_path + ": the checkpoint was trained with " + differ.front() +
+         (differ.size() > 1 ? " and " + std::to_string(differ.size() - 1) + " more" : "") +
+         "; give the --preset, --config and --set of the training it continues";
+}
 
 TrainResult train(const TrainRequest& request, const StopCondition& stop,
                   const TrainCallbacks& callbacks) {

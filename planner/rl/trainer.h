@@ -134,6 +134,12 @@ struct TrainResult {
 // Trains, writes request.model_path (atomically) and returns. On `stop` it writes a checkpoint
 // (when checkpoint_path is set) and the model so far, and returns with interrupted = true.
 // Throws InputError for unusable settings or files, PlanningError when training fails.
+// Why the checkpoint at request.resume_path cannot continue `request`: it trains another
+// algorithm, or its episodes ran with other planner settings (energy units, reward, ...);
+// "" when it can, or when it predates the record of those settings. Reads only the
+// checkpoint's metadata; throws InputError when that is not a checkpoint's.
+std::string resumeMismatch(const TrainRequest& request);
+
 TrainResult train(const TrainRequest& request, const StopCondition& stop,
                   const TrainCallbacks& callbacks = {});
 

@@ -341,6 +341,21 @@ TEST(Training, ResumeContinuesCountersAndSchedules) {
   TrainRequest wrong = tinyRequest(other, Algorithm::MoeD3qn, 1200, testing::tempPath("w.pt"));
   wrong.resume_path = first.checkpoint_path;
   EXPECT_THROW(train(wrong, StopCondition()), InputError);
+  // So is one whose episodes ran with other planner settings, or of another algorithm: both
+  // would go on training something else than the checkpoint's run, without a word.
+  EXPECT_EQ(resumeMismatch(second), "");
+  TrainRequest other_reward = second;
+  other_reward.planner.reward.cover += 1;
+  const std::string reward_mismatch = resumeMismatch(other_reward);
+  EXPECT_NE(reward_mismatch.find("the checkpoint was trained with reward.cover="),
+            std::string::npos)
+      << reward_mismatch;
+  EXPECT_THROW(train(other_reward, StopCondition()), InputError);
+  TrainRequest other_algo = second;
+  other_algo.algorithm = Algorithm::Dqn;
+  EXPECT_NE(resumeMismatch(other_algo).find("the checkpoint trains moe-d3qn, not dqn"),
+            std::string::npos)
+      << resumeMismatch(other_algo);
   for (const std::string& p :
        {full.model_path, first.model_path, first.checkpoint_path, second.model_path}) {
     std::remove(p.c_str());
