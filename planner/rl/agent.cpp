@@ -648,6 +648,32 @@ std::vector<std::pair<std::string, double>> Agent::gradientNorms() const {
   return groups;
 }
 
+namespace {
+
+// FNV-1a over the bytes of a network's parameters and buffers, in their order. libtorch's zip
+// reader does not check its records' CRCs, so a model file stores this and a load compares it:
+// weights damaged on a card or in a copy are refused, not flown. (Written by hand: torch has no
+// digest of a module, and the project's other hashes are over files, not tensors.)
+std::string weightsDigest(torch::nn::Module& net) {
+  std::uint64_t hash = 1469598103934665603ULL;
+  const auto add = [&hash](const Tensor& t) {
+    const Tensor c = t.detach().to(torch::kCPU).contiguous();
+    const auto* bytes = static_cast<const unsigned char*>(c.data_ptr());
+    for (std::size_t i = 0, n = c.numel() * c.element_size(); i < n; ++i) {
+      hash = (hash ^ bytes[i]) * 1099511628211ULL;
+    }
+  };
+  for (const Tensor& p : net.parameters()) add(p);
+  for (const Tensor& b : net.buffers()) add(b);
+  std::ostringstream out;
+  out << std::hex << hash;
+  return out.str();
+}
+
+constexpr const char* kWeightsDigestKey = "online_fnv1a";
+
+}  // namespace
+
 void Agent::saveModel(const std::string& path, const std::string& meta) const {
   wrapTorch(path, [&] {
     torch::serialize::OutputArchive archive;
@@ -655,6 +681,7 @@ void Agent::saveModel(const std::string& path, const std::string& meta) const {
     impl_->online->save(online);
     archive.write("online", online);
     archive.write("meta", bytesTensor(meta));
+    archive.write(kWeightsDigestKey, bytesTensor(weightsDigest(*impl_->online)));
     archive.save_to(path);
   });
 }
@@ -719,6 +746,14 @@ void Agent::loadModelWeights(const std::string& path) {
     torch::serialize::InputArchive online;
     archive.read("online", online);
     impl_->online->load(online);
+    // Files from before the digest have none, and load as they did.
+    Tensor digest;
+    if (archive.try_read(kWeightsDigestKey, digest) &&
+        tensorBytes(digest) != weightsDigest(*impl_->online)) {
+      throw InputError(path +
+                       ": the model's weights are damaged (their checksum does not "
+                       "match); copy the file again or re-train it");
+    }
     impl_->flattenOnline();
   });
   copyToTarget();

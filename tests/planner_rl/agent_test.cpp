@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <fstream>
+#include <iterator>
 #include <map>
 #include <numeric>
 #include <random>
@@ -291,6 +293,52 @@ TEST(ModelFile, SaveThenLoadGivesIdenticalQValues) {
     EXPECT_EQ(agent.qValues(states, 0.7), loaded.agent->qValues(states, 0.7));
     std::remove(path.c_str());
   }
+}
+
+// A model file whose weights were damaged (a byte flipped in the largest record of its zip,
+// which libtorch's reader does not check) is refused by its checksum, not planned with.
+TEST(ModelFile, DamagedWeightsAreRefused) {
+  Fixture f;
+  const AgentSpec spec = f.spec(Algorithm::MoeD3qn);
+  const Agent agent(spec, 7);
+  const std::string path = testing::tempPath("damaged.pt");
+  agent.saveModel(path, modelMeta(spec, f.observation).dump());
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  // The central directory ("PK\1\2" records: the stored size at +20, the local header's offset
+  // at +42) says where each record is; its local header ("PK\3\4": the name length at +26, the
+  // extra field's at +28) is followed by the name, the extra field and the data.
+  const auto u16 = [&](std::size_t at) {
+    return static_cast<std::size_t>(static_cast<unsigned char>(bytes[at])) |
+           static_cast<std::size_t>(static_cast<unsigned char>(bytes[at + 1])) << 8;
+  };
+  const auto u32 = [&](std::size_t at) { return u16(at) | u16(at + 2) << 16; };
+  std::size_t largest_data = 0, largest_size = 0;
+  for (std::size_t at = bytes.find("PK\1\2"); at != std::string::npos && at + 46 < bytes.size();
+       at = bytes.find("PK\1\2", at + 4)) {
+    const std::size_t size = u32(at + 20), local = u32(at + 42);
+    if (local + 30 >= bytes.size()) continue;
+    const std::size_t data = local + 30 + u16(local + 26) + u16(local + 28);
+    if (size > largest_size && data + size <= bytes.size())
+      largest_size = size, largest_data = data;
+  }
+  ASSERT_GT(largest_size, 1000u);
+  EXPECT_NO_THROW(loadModel(path));
+  bytes[largest_data + largest_size / 2] ^= 0x5a;
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << bytes;
+  }
+  try {
+    loadModel(path);
+    ADD_FAILURE() << "a damaged model loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("weights are damaged"), std::string::npos) << e.what();
+  }
+  std::remove(path.c_str());
 }
 
 TEST(ModelFile, NotAModelIsAnInputError) {
