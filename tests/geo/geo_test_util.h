@@ -92,6 +92,18 @@ inline std::string pointJson(double x, double y) {
   return "{\"type\":\"Point\",\"coordinates\":[" + num(x) + "," + num(y) + "]}";
 }
 
+inline std::string lineJson(double x0, double y0, double x1, double y1) {
+  return "{\"type\":\"LineString\",\"coordinates\":[[" + num(x0) + "," + num(y0) + "],[" + num(x1) +
+         "," + num(y1) + "]]}";
+}
+
+// The four sides of the rectangle with corners (x0, y0) and (x1, y1), each a LineString: a ring
+// of obstacles when burnt.
+inline std::vector<std::string> rectangleSides(double x0, double y0, double x1, double y1) {
+  return {lineJson(x0, y0, x1, y0), lineJson(x0, y1, x1, y1), lineJson(x0, y0, x0, y1),
+          lineJson(x1, y0, x1, y1)};
+}
+
 // UTM 51N (EPSG:32651) -> WGS84 lon/lat, for placing stations given in degrees.
 inline std::pair<double, double> utm51ToLonLat(double x, double y) {
   OGRSpatialReference utm, wgs;

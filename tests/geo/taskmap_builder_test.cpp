@@ -440,16 +440,8 @@ TEST_F(TaskMapBuilder, TheHomeBaseIsNotPutWhereObstaclesCutItOffFromTheField) {
   std::vector<double> values(20 * 20, 300000);
   values[10 * 20 + 10] = 0;  // (10, 10): below the floor, free ground
   utmRaster(values, 20, 20);
-  const auto line = [](double x0, double y0, double x1, double y1) {
-    return "{\"type\":\"LineString\",\"coordinates\":[[" + std::to_string(x0) + "," +
-           std::to_string(y0) + "],[" + std::to_string(x1) + "," + std::to_string(y1) + "]]}";
-  };
   // Through the centres of rows 9 and 11 and columns 9 and 11, from cell 9 to cell 11.
-  writeFile(
-      path("ring.geojson"),
-      geoJson({line(500190, 4799810, 500230, 4799810), line(500190, 4799770, 500230, 4799770),
-               line(500190, 4799810, 500190, 4799770), line(500230, 4799810, 500230, 4799770)},
-              32651));
+  writeFile(path("ring.geojson"), geoJson(rectangleSides(500190, 4799810, 500230, 4799770), 32651));
   TaskMapOptions o = options(path("ccc.tif"));
   o.obstacles = {path("ring.geojson")};
   const grid::TaskMap map = geo::buildTaskMap(o);
@@ -465,16 +457,9 @@ TEST_F(TaskMapBuilder, TheHomeBaseIsNotPutWhereObstaclesCutItOffFromTheField) {
 // fenced part, so its task cell nearest the centre becomes the home base.
 TEST_F(TaskMapBuilder, AFieldFencedInByObstaclesGetsItsHomeBaseInside) {
   utmRaster(std::vector<double>(20 * 20, 300000), 20, 20);
-  const auto line = [](double x0, double y0, double x1, double y1) {
-    return "{\"type\":\"LineString\",\"coordinates\":[[" + std::to_string(x0) + "," +
-           std::to_string(y0) + "],[" + std::to_string(x1) + "," + std::to_string(y1) + "]]}";
-  };
   // Through the centres of rows 2 and 17 and columns 2 and 17.
-  writeFile(
-      path("fence.geojson"),
-      geoJson({line(500050, 4799950, 500350, 4799950), line(500050, 4799650, 500350, 4799650),
-               line(500050, 4799950, 500050, 4799650), line(500350, 4799950, 500350, 4799650)},
-              32651));
+  writeFile(path("fence.geojson"),
+            geoJson(rectangleSides(500050, 4799950, 500350, 4799650), 32651));
   TaskMapOptions o = options(path("ccc.tif"));
   o.obstacles = {path("fence.geojson")};
   const grid::TaskMap map = geo::buildTaskMap(o);
