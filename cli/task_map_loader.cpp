@@ -20,15 +20,16 @@ std::string taskMapFormatName(const std::string& path) {
 }
 
 grid::TaskMap loadTaskMap(const std::string& path) {
+  const std::string format = taskMapFormatName(path);
+  if (format == "map") return grid::readMapFile(path);
+  if (format == "geotiff") return grid::readTaskMapGeoTiff(path);
+  // Both readers say when their file is missing; a name of no known kind is checked here.
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) {
     throw InputError(path + ": file not found; check the path");
   }
-  const std::string format = taskMapFormatName(path);
-  if (format == "map") return grid::readMapFile(path);
-  if (format == "geotiff") return grid::readTaskMapGeoTiff(path);
-  const bool model = std::filesystem::path(path).extension() == ".pt" ||
-                     std::filesystem::path(path).extension() == ".ckpt";
+  const std::string ext = std::filesystem::path(path).extension().string();
+  const bool model = ext == ".pt" || ext == ".ckpt";
   throw InputError(path +
                    (model ? ": a model file (hcpp train writes them), not a task map"
                           : ": not a task map this build reads") +

@@ -725,12 +725,6 @@ DataThresholds quantileThresholds(const TaskMapOptions& options, const CellValue
     return static_cast<double>(*at);
   };
   const double spread = percentile(0.98) - percentile(0.02);
-  const auto short_number = [](double v, int digits = 3) {
-    std::ostringstream out;
-    out.precision(digits);
-    out << v;
-    return out.str();
-  };
   for (std::size_t i = 1; i + 2 < thresholds.values.size(); ++i) {
     const double gap = thresholds.values[i + 1] - thresholds.values[i];
     if (spread > 0 && gap < 0.02 * spread) {
@@ -743,11 +737,11 @@ DataThresholds quantileThresholds(const TaskMapOptions& options, const CellValue
       const int bound_digits =
           gap > 0 ? std::clamp(3 + static_cast<int>(std::ceil(std::log10(larger / gap))), 3, 17)
                   : 10;
-      result.warning = "level " + std::to_string(level) + " spans only " + short_number(gap) +
-                       " (" + short_number(100.0 * gap / spread) +
+      result.warning = "level " + std::to_string(level) + " spans only " + number(gap, 3) + " (" +
+                       number(100.0 * gap / spread, 3) +
                        " % of the range of the middle 96 % of values, from " +
-                       short_number(thresholds.values[i], bound_digits) + " to " +
-                       short_number(thresholds.values[i + 1], bound_digits) +
+                       number(thresholds.values[i], bound_digits) + " to " +
+                       number(thresholds.values[i + 1], bound_digits) +
                        "): the classes may be noise; use fewer --levels or fixed --thresholds";
       break;
     }

@@ -16,10 +16,10 @@ namespace taskmap_detail {
 
 // Here, not beside the classifier, so the settings fuzzer links the option checks without
 // OpenCV or GDAL.
-std::string number(double v) {
+std::string number(double v, int precision) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   std::ostringstream out;
-  out.precision(10);
+  out.precision(precision);
   out << v;
   return out.str();
 }

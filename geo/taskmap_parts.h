@@ -32,7 +32,7 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr std::uint8_t kValidPercent = 100;
 
 // Provenance text (taskmap_provenance.cpp).
-std::string number(double v);
+std::string number(double v, int precision = 10);
 std::string joinNumbers(const std::vector<double>& values);
 std::string isoTime(std::time_t t);
 void recordFile(std::map<std::string, std::string>& meta, const std::string& key,
