@@ -285,7 +285,9 @@ CommandRunner registerCompareCommand(CLI::App& app) {
       line.close("\n");
     };
     callbacks.run_interrupted = [&line](const experiment::RunKey&, bool in_training) {
-      line.close(in_training ? " interrupted\n" : "interrupted\n");
+      line.close(in_training
+                     ? " interrupted (its training goes on from its checkpoint in models/)\n"
+                     : "interrupted\n");
     };
     const experiment::ComparisonResult result = experiment::runComparison(request, stop, callbacks);
 

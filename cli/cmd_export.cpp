@@ -11,6 +11,7 @@
 #include "cli/app.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
+#include "cli/option_checks.h"
 #include "cli/route_check.h"
 #include "cli/route_summary.h"
 #include "cli/settings_tree.h"
@@ -122,9 +123,11 @@ CommandRunner registerExportCommand(CLI::App& app) {
     }
     const geo::ExportSettings& settings = tree.export_settings;
     geo::ExportOptions export_options;
-    export_options.format = options->format.empty()
-                                ? geo::exportFormatFromPath(options->output)
-                                : geo::parseExportFormat(options->format, "--format");
+    asUsageError([&] {
+      export_options.format = options->format.empty()
+                                  ? geo::exportFormatFromPath(options->output)
+                                  : geo::parseExportFormat(options->format, "--format");
+    });
     export_options.settings = settings;
     export_options.simplify = options->simplify;
     export_options.footprints = options->footprints;

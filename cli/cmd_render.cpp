@@ -8,6 +8,7 @@
 
 #include "cli/app.h"
 #include "cli/exit_codes.h"
+#include "cli/option_checks.h"
 #include "cli/task_map_loader.h"
 #include "geo/export_legs.h"
 #include "geo/render.h"
@@ -49,7 +50,7 @@ CommandRunner registerRenderCommand(CLI::App& app) {
   cmd->add_flag("--no-legend", options->no_legend, "Leave out the legend");
   return [options](Terminal& terminal) {
     refuseToOverwrite(options->output, {options->map_path, options->route_path});
-    geo::checkPictureName(options->output, "-o");
+    asUsageError([&] { geo::checkPictureName(options->output, "-o"); });
     const grid::TaskMap map = loadTaskMap(options->map_path);
     geo::RenderOptions render_options;
     render_options.max_cell_px = options->max_cell_px;

@@ -41,6 +41,7 @@
 #include "planner/rl/agent.h"
 #include "planner/rl/model_file.h"
 #include "planner/rl/trainer.h"
+#include "solve/resumable_training.h"
 #include "solve/resume_book.h"
 #include "solve/solve.h"
 
@@ -367,12 +368,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
           request.resume_path = request.checkpoint_path;
           // A checkpoint of an earlier run with other settings cannot go on under these: that
           // training starts again.
-          std::string mismatch;
-          try {
-            mismatch = planner::rl::resumeMismatch(request);
-          } catch (const InputError& e) {
-            mismatch = e.what();
-          }
+          const std::string mismatch = solve::resumeProblem(request);
           if (!mismatch.empty()) {
             err << "hcpp run: note: " << mismatch << "; training from the start\n";
             request.resume_path.clear();
@@ -391,7 +387,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
           err << "hcpp run: interrupted during training; run the same command again to resume "
                  "from "
               << request.checkpoint_path << "\n";
-          return kExitOk;
+          return interruptExitCode();
         }
         std::remove(request.checkpoint_path.c_str());
         if (!rewards.empty()) {

@@ -17,10 +17,10 @@
 #include <sstream>
 
 #include "cli/app.h"
-#include "cli/option_checks.h"
-#include "cli/output_folder.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
+#include "cli/option_checks.h"
+#include "cli/output_folder.h"
 #include "cli/settings_tree.h"
 #include "cli/task_map_loader.h"
 #include "cli/training_support.h"
@@ -31,6 +31,7 @@
 #include "planner/planner.h"
 #include "planner/rl/agent.h"
 #include "planner/rl/trainer.h"
+#include "solve/resumable_training.h"
 #include "solve/resume_book.h"
 #include "solve/solve.h"
 
@@ -186,9 +187,10 @@ CommandRunner registerSensitivityCommand(CLI::App& app) {
         if (!init_model.empty()) train_request.eval_every = fineTuneEvalEvery(map);
         planner::rl::TrainCallbacks callbacks;
         callbacks.progress = tenthsProgress(terminal.err, false);
-        const planner::rl::TrainResult trained = planner::rl::train(train_request, stop, callbacks);
+        const planner::rl::TrainResult trained = solve::resumableTraining(
+            std::move(train_request), book, tag, resume_key, stop, callbacks);
         if (trained.interrupted) {
-          terminal.err << " interrupted; run again to resume\n";
+          terminal.err << " interrupted; run again to go on from its checkpoint\n";
           return interruptExitCode();
         }
         solve::SolveResult solved = solve::solve(request, stop);

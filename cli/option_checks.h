@@ -7,7 +7,20 @@
 #include <cstdlib>
 #include <string>
 
+#include "grid/errors.h"
+
 namespace hcpp::cli {
+
+// Runs a library check of an option's value (geo's rules for output names): what it refuses is
+// a usage error (exit 1), like CLI11's own checks, not an unusable file (exit 2).
+template <class Check>
+void asUsageError(Check check) {
+  try {
+    check();
+  } catch (const InputError& e) {
+    throw CLI::ValidationError(e.what());
+  }
+}
 
 inline CLI::Validator numberCheck(bool allow_zero) {
   return CLI::Validator(

@@ -1,8 +1,6 @@
 // The task-map stage: options and work shared by `hcpp taskmap` and `hcpp run`.
 #include "cli/taskmap_stage.h"
 
-#include "cli/option_checks.h"
-
 #include <gdal.h>
 #include <unistd.h>
 #include <CLI/CLI.hpp>
@@ -20,6 +18,7 @@
 #include "cli/app.h"
 #include "cli/exit_codes.h"
 #include "cli/interrupt.h"
+#include "cli/option_checks.h"
 #include "cli/task_map_loader.h"
 #include "cli/version.h"
 #include "geo/render.h"
@@ -254,7 +253,8 @@ grid::TaskMap runTaskMapStage(const TaskMapCliOptions& o, const TaskMapOutputs& 
   const geo::TaskMapOptions options = taskMapOptions(o);
   const std::vector<std::string> inputs = taskMapInputFiles(o);
   if (!grid::isGeoTiffPath(out.tif)) {
-    throw InputError("--output " + out.tif + ": the task map is a GeoTIFF; give a .tif path");
+    throw CLI::ValidationError("--output " + out.tif +
+                               ": the task map is a GeoTIFF; give a .tif path");
   }
   const std::string qml = grid::qmlPathFor(out.tif);
   refuseToOverwrite(out.tif, inputs, "--output");
@@ -275,7 +275,7 @@ grid::TaskMap runTaskMapStage(const TaskMapCliOptions& o, const TaskMapOutputs& 
       }
     }
     checkOutputPath(out.preview, "--preview");
-    geo::checkPictureName(out.preview, "--preview");
+    asUsageError([&] { geo::checkPictureName(out.preview, "--preview"); });
   }
 
   // GDAL-style progress ("0...10...20...") only where someone watches it, so scripted runs

@@ -7,6 +7,7 @@
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "planner/coverage_bound.h"
+#include "solve/resumable_training.h"
 #include "solve/resume_book.h"
 #include "solve/solve.h"
 
@@ -68,7 +69,7 @@ struct OneRun {
     }
     RunRecord record;
     if (learned && !entry.search.any()) {
-      if (!train(m, entry, seed, model_path, record)) {
+      if (!train(m, entry, seed, model_path, tag, resume_key, record)) {
         if (callbacks.run_interrupted) callbacks.run_interrupted(key, true);
         return RunOutcome::Interrupted;
       }
@@ -98,9 +99,10 @@ struct OneRun {
     return found == request.init_models.end() ? "" : found->second;
   }
 
-  // Trains the model the row (and its search rows) plan with; false when interrupted.
+  // Trains the model the row (and its search rows) plan with; false when interrupted (its
+  // checkpoint then lets the next comparison go on: solve/resumable_training.h).
   bool train(std::size_t m, const AlgoEntry& entry, int seed, const std::string& model_path,
-             RunRecord& record) const {
+             const std::string& tag, const solve::ResumeKey& resume_key, RunRecord& record) const {
     planner::rl::TrainRequest train_request;
     train_request.map = request.maps[m];
     train_request.map_path = request.map_paths[m];
@@ -114,14 +116,16 @@ struct OneRun {
     if (!request.eval_every.empty()) train_request.eval_every = request.eval_every[m];
     planner::rl::TrainCallbacks train_callbacks;
     train_callbacks.progress = callbacks.training_progress;
-    train_callbacks.episode = [&record](const planner::rl::EpisodeRecord& e) {
+    const planner::rl::TrainResult trained = solve::resumableTraining(
+        std::move(train_request), book, tag, resume_key, stop, train_callbacks);
+    record.train_seconds = trained.total_seconds;
+    if (trained.interrupted) return false;
+    // The whole curve, the episodes before a resume among them.
+    for (const planner::rl::EpisodeRecord& e : trained.history) {
       record.curve_steps.push_back(static_cast<double>(e.end_step));
       record.curve_rewards.push_back(e.reward);
-    };
-    const planner::rl::TrainResult trained =
-        planner::rl::train(train_request, stop, train_callbacks);
-    record.train_seconds = trained.total_seconds;
-    return !trained.interrupted;
+    }
+    return true;
   }
 };
 

@@ -3,8 +3,9 @@
 // every map over seeds 0..N-1. A classical planner plans; a learned one trains, then plans
 // greedily, each run through the one solve pipeline (solve/solve.h). Each finished run is kept
 // in OUT/runs/ and reused by the one resume rule (solve/resume_book.h), so an interrupted
-// comparison resumes where it stopped. Library code: it throws and never prints; progress goes
-// through the callbacks.
+// comparison resumes where it stopped; a learned run's training checkpoints next to its model
+// (OUT/models/*.pt.ckpt) and goes on from there under the same inputs and settings. Library code:
+// it throws and never prints; progress goes through the callbacks.
 #include <functional>
 #include <map>
 #include <string>

@@ -61,6 +61,9 @@ hcpp_check_sanitizer_logs
 # - SignalCli.InterruptedTrainingResumesToTheSameRun: three CLI trainings (181 s sanitized);
 #   resuming is Training.ResumeContinuesCountersAndSchedules (in process, sanitized), the signal
 #   handling SignalCli.InterruptedTaskmapWritesNothing.
+# - SignalCli.InterruptedCompareTrainingGoesOnFromItsCheckpoint: four CLI trainings; resuming
+#   is sanitized as above, the command's interrupt handling in
+#   SignalCli.InterruptedRunTrainingExitsAsAnInterrupt.
 # - SensitivityCli.VariantsAroundTheDefaultAndResume: nine trainings (164 s sanitized); the
 #   command's code runs sanitized in BadInputConformance/*.*/sensitivity and
 #   SensitivityCli.BadArguments.
@@ -72,6 +75,7 @@ hcpp_check_sanitizer_logs
 excluded=(
   'Training\.TinyMapLearnsACompleteRouteRandomDoesNot'
   'SignalCli\.InterruptedTrainingResumesToTheSameRun'
+  'SignalCli\.InterruptedCompareTrainingGoesOnFromItsCheckpoint'
   'SensitivityCli\.VariantsAroundTheDefaultAndResume'
   'Training\.CheckpointsByTimeDoNotChangeTheTraining'
   'SignalCli\.Killed.*'

@@ -2,6 +2,7 @@
 # route.json) and the one resume rule that plan, run, compare and sensitivity share. Depends on
 # grid, planner and planner/rl (which adds the learned planners to the registry); no torch here.
 add_library(hcpp_solve STATIC
+  resumable_training.cpp
   resume_book.cpp
   solve.cpp
 )

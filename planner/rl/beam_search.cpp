@@ -7,6 +7,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "planner/progress_note.h"
 #include "planner/rl/rollout.h"
 
 namespace hcpp::planner::rl {
@@ -72,8 +73,10 @@ bool betterFlight(const Environment& a, const Environment& b) {
 
 Environment beamSearch(const Environment& start, const ObservationBuilder& builder,
                        const Agent& agent, double tau, int width, const StopCondition& stop,
-                       BeamSearchStats* stats) {
+                       BeamSearchStats* stats,
+                       const std::function<void(const std::string&)>& progress) {
   width = std::max(1, width);
+  ProgressNote note(progress);
   const int frames = agent.spec().frames();
   Observation obs;
   std::vector<Node> beam;
@@ -151,6 +154,13 @@ Environment beamSearch(const Environment& start, const ObservationBuilder& build
       for (Node& n : beam) offer(std::move(n.env));
     }
     beam = std::move(next);
+    note.note([&] {
+      return "beam search: depth " + std::to_string(local.depth) + ", " +
+             std::to_string(beam.size()) + " flights in the beam" +
+             (best && best_metrics.complete
+                  ? ", best complete flight " + std::to_string(best_metrics.path_length) + " moves"
+                  : std::string());
+    });
   }
   for (Node& n : beam) offer(std::move(n.env));  // stopped early
   if (stats) *stats = local;

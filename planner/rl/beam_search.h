@@ -4,6 +4,9 @@
 // move is highest, expand each by its valid moves in the real environment, and return the best
 // finished flight. Deterministic (ties go to the earlier beam entry and the lower move index).
 // No torch here: the agent's Q-values come through its plain interface.
+#include <functional>
+#include <string>
+
 #include "planner/environment.h"
 #include "planner/observation.h"
 #include "planner/planner.h"
@@ -24,9 +27,10 @@ bool betterFlight(const Environment& a, const Environment& b);
 // Searches from `start` (usually a freshly reset environment) and returns the best flight found.
 // A child that reaches a state an earlier child already reached (same cell, coverage, battery,
 // payload and heading) is dropped, so the search cannot circle. `width` >= 1; width 1 is the
-// greedy policy without its loop cut-off.
+// greedy policy without its loop cut-off. `progress` gets a note at most once a second.
 Environment beamSearch(const Environment& start, const ObservationBuilder& builder,
                        const Agent& agent, double tau, int width, const StopCondition& stop,
-                       BeamSearchStats* stats = nullptr);
+                       BeamSearchStats* stats = nullptr,
+                       const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace hcpp::planner::rl

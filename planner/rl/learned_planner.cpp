@@ -106,7 +106,7 @@ class LearnedPlanner : public Planner {
       const Environment start(map, problem.settings, problem.seed);
       BeamSearchStats stats;
       Environment found = beamSearch(start, builder, *model.agent, model.plan_tau,
-                                     options_.beam_width, stop, &stats);
+                                     options_.beam_width, stop, &stats, problem.progress);
       const std::size_t greedy_steps = flight->trajectory().size();
       if (betterFlight(found, *flight)) {
         flight = std::make_unique<Environment>(std::move(found));
@@ -188,7 +188,8 @@ class LearnedPlanner : public Planner {
     const Environment start(map, problem.settings, problem.seed);
     RolloutSearchStats stats;
     RolloutSearchResult found =
-        rolloutSearch(start, builder, agent, tau, options_.rollout_candidates, base, stop, &stats);
+        rolloutSearch(start, builder, agent, tau, options_.rollout_candidates, base, stop, &stats,
+                      problem.progress);
     Environment& env = *found.flight;
     std::vector<StepSource>& sources = found.sources;
     const std::size_t searched_steps = env.trajectory().size();

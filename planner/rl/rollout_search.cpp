@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "planner/progress_note.h"
 #include "planner/rl/beam_search.h"
 #include "planner/rl/rollout.h"
 
@@ -13,8 +15,10 @@ namespace hcpp::planner::rl {
 RolloutSearchResult rolloutSearch(const Environment& start, const ObservationBuilder& builder,
                                   const Agent& agent, double tau, int candidates,
                                   const BaseFlight& base, const StopCondition& stop,
-                                  RolloutSearchStats* stats) {
+                                  RolloutSearchStats* stats,
+                                  const std::function<void(const std::string&)>& progress) {
   candidates = std::max(1, candidates);
+  ProgressNote note(progress);
   RolloutSearchStats local;
   RolloutSearchResult best{std::make_unique<Environment>(start), {}};
   best.sources.assign(start.trajectory().size(), StepSource::Policy);
@@ -65,6 +69,11 @@ RolloutSearchResult rolloutSearch(const Environment& start, const ObservationBui
       }
     }
     env.step(best.flight->decisions()[t]);
+    note.note([&] {
+      return "rollout search: " + std::to_string(t + 1) + " of the best flight's " +
+             std::to_string(best.flight->decisions().size()) + " decisions searched, " +
+             std::to_string(local.rollouts) + " policy flights";
+    });
     observe(builder, env, obs, frame);
     history.push(frame);
   }

@@ -10,6 +10,7 @@
 // seconds. No torch here.
 #include <functional>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "planner/environment.h"
@@ -37,10 +38,11 @@ struct RolloutSearchStats {
 
 // Searches from `start` (a freshly reset, recording environment) and returns the best flight:
 // the base flight from `start`, or one that differs from it in moves tried along the way.
-// `candidates` >= 1 is K.
+// `candidates` >= 1 is K. `progress` gets a note at most once a second (planner/progress_note.h).
 RolloutSearchResult rolloutSearch(const Environment& start, const ObservationBuilder& builder,
                                   const Agent& agent, double tau, int candidates,
                                   const BaseFlight& base, const StopCondition& stop,
-                                  RolloutSearchStats* stats = nullptr);
+                                  RolloutSearchStats* stats = nullptr,
+                                  const std::function<void(const std::string&)>& progress = {});
 
 }  // namespace hcpp::planner::rl

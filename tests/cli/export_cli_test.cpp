@@ -399,7 +399,7 @@ TEST_F(ExportCli, RouteThatDoesNotFitItsMapIsRefused) {
 }
 
 TEST_F(ExportCli, UnknownFormatAndUnwritableOutputAreRefused) {
-  expectFailure("export " + path("route.json") + " -o " + path("r.shp"), "--format");
+  expectFailure("export " + path("route.json") + " -o " + path("r.shp"), "--format", 1);
   const CommandResult shp =
       runHcppBinary("export " + path("route.json") + " -o " + path("r.geojson") + " --format shp");
   EXPECT_EQ(shp.exit_code, 1) << shp.err;  // a usage error: no input makes shp a format

@@ -94,6 +94,20 @@ TEST_F(PlanCli, UavSettingsThePaperUnitsIgnoreAreNamed) {
   EXPECT_EQ(speeds.err.find("do nothing"), std::string::npos) << speeds.err;
 }
 
+// A plan-time search over the shipped model takes seconds on a 100-cell map: it says how far it
+// is, as every planner that runs over a second does.
+TEST_F(PlanCli, PlanTimeSearchesShowProgress) {
+  const std::string map =
+      std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/suite/map-1011.map";
+  const CommandResult rollout = runHcppBinary("plan " + map +
+                                              " --preset paper --algo moe-d3qn "
+                                              "--search rollout:4 -o " +
+                                              path("r.json"));
+  ASSERT_EQ(rollout.exit_code, 0) << rollout.err;
+  EXPECT_NE(rollout.err.find("rollout search: "), std::string::npos) << rollout.err;
+  EXPECT_NE(rollout.err.find(" decisions searched, "), std::string::npos) << rollout.err;
+}
+
 // uav.auto_load: the route records the load the search chose, plan and info tell the operator
 // to load it, and the route replays with it.
 TEST_F(PlanCli, AutoLoadRecordsTheChosenLoadAndReplaysWithIt) {

@@ -57,7 +57,7 @@ TEST_F(RenderCli, WritesTheFormatTheNameSaysAndRefusesOthers) {
   ASSERT_EQ(upper.exit_code, 0) << upper.err;
   EXPECT_TRUE(isPng(path("map.PNG")));
   CommandResult tif = runHcppBinary("render " + path("none.map") + " -o " + path("map.tif"));
-  EXPECT_EQ(tif.exit_code, 2);
+  EXPECT_EQ(tif.exit_code, 1);  // a usage error, as an unknown --format is
   EXPECT_EQ(lineCount(tif.err), 1) << tif.err;
   EXPECT_NE(tif.err.find("-o " + path("map.tif") + ": cannot write a picture as '.tif'"),
             std::string::npos)

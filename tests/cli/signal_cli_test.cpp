@@ -124,6 +124,67 @@ TEST_F(SignalCli, InterruptedTrainingResumesToTheSameRun) {
   }
 }
 
+// compare keeps each finished run; an interrupted training goes on from its checkpoint, so the
+// run it finishes is the uninterrupted one's (its reward curve and route).
+TEST_F(SignalCli, InterruptedCompareTrainingGoesOnFromItsCheckpoint) {
+  const std::string args = "compare " + std::string(HCPP_SOURCE_DIR) +
+                           "/sample_data/scenarios/two_level.map --preset paper --algos d3qn "
+                           "--seeds 1 --steps 1500 --threads 1 --set training.checkpoint_every=300 "
+                           "-o ";
+  const CommandResult whole = runHcppBinary(args + path("whole"));
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+
+  const pid_t pid = spawnHcpp(args + path("part"), dir_);
+  const fs::path checkpoint = path("part") + "/models/two_level__d3qn__s0.pt.ckpt";
+  waitForFile(pid, checkpoint, std::chrono::seconds(120));
+  kill(pid, SIGINT);
+  ASSERT_EQ(waitExit(pid), 130) << readAll(dir_ / "stderr.txt");
+  ASSERT_TRUE(fs::exists(checkpoint));
+  EXPECT_NE(readAll(dir_ / "stderr.txt").find("goes on from its checkpoint"), std::string::npos)
+      << readAll(dir_ / "stderr.txt");
+
+  const CommandResult resumed = runHcppBinary(args + path("part"));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_FALSE(fs::exists(checkpoint));  // a finished training keeps none
+  const auto run = [&](const std::string& folder) {
+    return nlohmann::json::parse(readAll(path(folder) + "/runs/two_level__d3qn__s0.json"));
+  };
+  const nlohmann::json a = run("whole"), b = run("part");
+  ASSERT_TRUE(a.contains("curve_rewards")) << a.dump().substr(0, 300);
+  EXPECT_EQ(a["curve_steps"], b["curve_steps"]);
+  EXPECT_EQ(a["curve_rewards"], b["curve_rewards"]);
+  EXPECT_EQ(a["route"]["steps"], b["route"]["steps"]);
+
+  // With other settings the checkpoint is not taken up: that training starts from nothing.
+  const pid_t again = spawnHcpp(args + path("other"), dir_);
+  const fs::path other_checkpoint = path("other") + "/models/two_level__d3qn__s0.pt.ckpt";
+  waitForFile(again, other_checkpoint, std::chrono::seconds(120));
+  kill(again, SIGINT);
+  ASSERT_EQ(waitExit(again), 130);
+  const CommandResult changed =
+      runHcppBinary(args + path("other") + " --set training.learning_rate=0.002");
+  ASSERT_EQ(changed.exit_code, 0) << changed.err;
+  EXPECT_NE(run("other")["curve_rewards"], a["curve_rewards"]);
+}
+
+// hcpp run interrupted while it trains exits as an interrupt (not 0) and goes on when run again.
+TEST_F(SignalCli, InterruptedRunTrainingExitsAsAnInterrupt) {
+  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
+  const std::string job = "run " + data + "changchun_ccc.tif --aoi " + data +
+                          "parcel_boundary.geojson --preset paper --algo d3qn --steps 1500 "
+                          "--threads 1 --set training.checkpoint_every=300 -o " +
+                          path("job");
+  const pid_t pid = spawnHcpp(job, dir_);
+  waitForFile(pid, path("job") + "/model.pt.ckpt", std::chrono::seconds(120));
+  kill(pid, SIGINT);
+  ASSERT_EQ(waitExit(pid), 130) << readAll(dir_ / "stderr.txt");
+  EXPECT_FALSE(fs::exists(path("job") + "/route.json"));
+  const CommandResult resumed = runHcppBinary(job);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_TRUE(fs::exists(path("job") + "/route.json"));
+  EXPECT_FALSE(fs::exists(path("job") + "/model.pt.ckpt"));
+}
+
 // A final path holds a whole file or nothing, whenever the process dies.
 void expectWholeOrAbsent(const fs::path& dir) {
   for (const auto& entry : fs::directory_iterator(dir)) {

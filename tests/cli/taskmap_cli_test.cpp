@@ -29,10 +29,10 @@ class TaskmapCli : public TempDirTest {
 
 
   // Runs `hcpp taskmap ARGS` and checks that it is refused properly.
-  void expectRefused(const std::string& args, const std::string& expected) {
+  void expectRefused(const std::string& args, const std::string& expected, int exit_code = 2) {
     const std::vector<std::string> before = files();
     const CommandResult r = runHcppBinary("taskmap " + args);
-    EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
+    EXPECT_EQ(r.exit_code, exit_code) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(expected), std::string::npos) << args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
     EXPECT_EQ(files(), before) << args << ": an output (or temporary file) was left behind";
@@ -202,10 +202,11 @@ TEST_F(TaskmapCli, UnwritableOutputOrOutputEqualToAnInput) {
   expectRefused(
       path("ccc.tif") + " -o " + path("out.tif") + " --preview " + path("gone/preview.png"),
       "--preview");
-  expectRefused(path("ccc.tif") + " -o " + path("out.map"), "give a .tif path");
+  // Names of a format the command does not write are usage errors, as an unknown --format is.
+  expectRefused(path("ccc.tif") + " -o " + path("out.map"), "give a .tif path", 1);
   // A picture name in a format the preview does not write is refused before the map is built.
   expectRefused(path("ccc.tif") + " -o " + path("out.tif") + " --preview " + path("map.svg"),
-                "--preview " + path("map.svg") + ": cannot write a picture as '.svg'");
+                "--preview " + path("map.svg") + ": cannot write a picture as '.svg'", 1);
   EXPECT_FALSE(fs::exists(path("out.tif")));
   // Two outputs on one path, however spelled: the picture would replace the map or its style.
   expectRefused(path("ccc.tif") + " -o " + path("z.tif") + " --preview " + path("z.tif"),

@@ -1,0 +1,25 @@
+#pragma once
+// A training that an interrupted compare or sensitivity goes on with when run again: it
+// checkpoints next to its model, and the book records what it trains (the run's signature and
+// inputs), so only a run again with the same inputs and settings resumes from the checkpoint;
+// anything else trains from the start. Library code: it throws and never prints.
+#include <string>
+
+#include "planner/rl/trainer.h"
+#include "solve/resume_book.h"
+#include "solve/solve.h"
+
+namespace hcpp::solve {
+
+// Why request.resume_path cannot continue `request` (planner::rl::resumeMismatch, with a file
+// that is no checkpoint as one more reason); "" when it can.
+std::string resumeProblem(const planner::rl::TrainRequest& request);
+
+// Trains `request` (its checkpoint_path and resume_path are set here: MODEL.ckpt) as the book's
+// entry `run_name`#training. The checkpoint is removed once the training ends.
+planner::rl::TrainResult resumableTraining(planner::rl::TrainRequest request,
+                                           const ResumeBook& book, const std::string& run_name,
+                                           const ResumeKey& key, const planner::StopCondition& stop,
+                                           const planner::rl::TrainCallbacks& callbacks);
+
+}  // namespace hcpp::solve
