@@ -7,7 +7,7 @@ packages=(
   libgdal-dev gdal-bin libproj-dev proj-bin
   libeigen3-dev libopencv-dev
   libtorch-dev libopenblas0-pthread
-  nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+  nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
 )
 # --sanitizers (scripts/test.sh --sanitize, scripts/fuzz.sh): clang and its compiler-rt, which
 # holds the ASan, UBSan and libFuzzer run-times (without recommends, clang alone lacks them).

@@ -4,6 +4,7 @@
 add_library(hcpp_planner_rl STATIC
   agent.cpp
   beam_search.cpp
+  compressed_bytes.cpp
   demonstrations.cpp
   hierarchical.cpp
   learned_planner.cpp
@@ -16,7 +17,7 @@ add_library(hcpp_planner_rl STATIC
 )
 target_include_directories(hcpp_planner_rl SYSTEM PRIVATE ${TORCH_INCLUDE_DIRS})
 target_link_libraries(hcpp_planner_rl PUBLIC hcpp_planner nlohmann_json::nlohmann_json
-                      PRIVATE ${TORCH_LIBRARIES} hcpp_warnings)
+                      PRIVATE ${TORCH_LIBRARIES} ZLIB::ZLIB hcpp_warnings)
 # Where shippedModelPath() finds the repository's shipped models (models/), unless
 # $HCPP_MODELS_DIR says otherwise.
 target_compile_definitions(hcpp_planner_rl PRIVATE HCPP_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

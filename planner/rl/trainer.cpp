@@ -15,6 +15,7 @@
 #include "planner/coverage_bound.h"
 #include "planner/environment.h"
 #include "planner/rl/agent.h"
+#include "planner/rl/compressed_bytes.h"
 #include "planner/rl/demonstrations.h"
 #include "planner/rl/hierarchical.h"
 #include "planner/rl/model_file.h"
@@ -493,7 +494,10 @@ void Trainer::resumeFromCheckpoint() {
   Blobs blobs;
   agent_->loadCheckpoint(request_.resume_path, blobs);
   for (const auto& [name, bytes] : blobs) {
-    if (name == "replay") replay_->deserialize(bytes);
+    if (name == "replay") replay_->deserialize(bytes);  // checkpoints before replay_zlib
+    if (name == "replay_zlib") {
+      replay_->deserialize(decompressBytes(bytes, "--resume " + request_.resume_path));
+    }
     if (name == "best_weights") best_weights_.assign(bytes.begin(), bytes.end());
   }
   const nlohmann::json& c = resume_meta_["checkpoint"];
@@ -854,7 +858,8 @@ void Trainer::writeCheckpoint() {
                           {"jumps", window_.jumps},
                           {"sum", diagnosticJson(window_.sum)}}}};
   Blobs blobs;
-  blobs.emplace_back("replay", replay_->serialize());
+  // Deflated: torch's archive stores blobs as they are, and the frames are mostly zeros.
+  blobs.emplace_back("replay_zlib", compressBytes(replay_->serialize()));
   blobs.emplace_back("best_weights",
                      std::vector<std::uint8_t>(best_weights_.begin(), best_weights_.end()));
   grid::writeAtomically(request_.checkpoint_path, [&](const std::string& temp) {

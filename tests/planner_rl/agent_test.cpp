@@ -11,8 +11,9 @@
 #include <numeric>
 #include <random>
 
-#include "grid/errors.h"
 #include "../planner/paper_settings.h"
+#include "grid/errors.h"
+#include "planner/rl/compressed_bytes.h"
 #include "planner/rl/model_file.h"
 #include "planner/rl/replay_buffer.h"
 #include "planner/rl/rollout.h"
@@ -381,6 +382,24 @@ TEST(ReplayBuffer, HistoryStopsAtTheEpisodeStartAndSurvivesSerialisation) {
   copy.sample(1, rng2, again);
   EXPECT_EQ(again.state.scalars, batch.state.scalars);
   EXPECT_EQ(again.returns, batch.returns);
+}
+
+// The replay goes into checkpoints deflated: mostly-zero frames shrink to a few percent, come
+// back byte for byte, and damaged data is an input error, not a replay of garbage.
+TEST(CompressedBytes, RoundTripShrinksZerosAndRefusesDamage) {
+  std::vector<std::uint8_t> bytes(1 << 20, 0);
+  for (std::size_t i = 0; i < bytes.size(); i += 97) bytes[i] = static_cast<std::uint8_t>(i % 251);
+  const std::vector<std::uint8_t> packed = compressBytes(bytes);
+  EXPECT_LT(packed.size(), bytes.size() / 10);
+  EXPECT_EQ(decompressBytes(packed, "test"), bytes);
+  EXPECT_TRUE(decompressBytes(compressBytes({}), "test").empty());
+  std::vector<std::uint8_t> damaged = packed;
+  damaged[damaged.size() / 2] ^= 0xff;
+  EXPECT_THROW(decompressBytes(damaged, "test"), InputError);
+  damaged = packed;
+  damaged.resize(packed.size() / 2);
+  EXPECT_THROW(decompressBytes(damaged, "test"), InputError);
+  EXPECT_THROW(decompressBytes({1, 2, 3}, "test"), InputError);
 }
 
 }  // namespace
