@@ -123,6 +123,8 @@ CommandRunner registerExportCommand(CLI::App& app) {
     }
     const geo::ExportSettings& settings = tree.export_settings;
     geo::ExportOptions export_options;
+    // A device or a missing folder is an unusable output (exit 2) before its name says a format.
+    checkOutputPath(options->output, "-o");
     asUsageError([&] {
       export_options.format = options->format.empty()
                                   ? geo::exportFormatFromPath(options->output)

@@ -252,13 +252,13 @@ grid::TaskMap runTaskMapStage(const TaskMapCliOptions& o, const TaskMapOutputs& 
                               Terminal& terminal) {
   const geo::TaskMapOptions options = taskMapOptions(o);
   const std::vector<std::string> inputs = taskMapInputFiles(o);
+  refuseToOverwrite(out.tif, inputs, "--output");
+  checkOutputPath(out.tif, "--output");
   if (!grid::isGeoTiffPath(out.tif)) {
     throw CLI::ValidationError("--output " + out.tif +
                                ": the task map is a GeoTIFF; give a .tif path");
   }
   const std::string qml = grid::qmlPathFor(out.tif);
-  refuseToOverwrite(out.tif, inputs, "--output");
-  checkOutputPath(out.tif, "--output");
   if (out.qml) refuseToOverwrite(qml, inputs, "--output (its .qml)");
   if (!out.preview.empty()) {
     refuseToOverwrite(out.preview, inputs, "--preview");

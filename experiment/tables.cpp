@@ -93,7 +93,8 @@ std::string compareCsv(const std::vector<MapResults>& maps) {
   std::ostringstream csv;
   csv << "map,algorithm,seeds,path_length,path_length_min,path_length_max,coverage_efficiency,"
          "coverage_efficiency_min,coverage_efficiency_max,redundancy_rate,coverage_rate,"
-         "recharges,energy,priority_violations,complete_runs,plan_seconds,train_seconds,turns,"
+         "recharges,energy,priority_violations,complete_runs,plan_seconds,train_seconds,"
+         "heading_changes,"
          "passes,transit_over_sprayed,manoeuvres,flight_time_min,sorties\n";
   for (const MapResults& map : maps) {
     for (const AlgoRuns& row : map.rows) {

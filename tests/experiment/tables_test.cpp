@@ -106,7 +106,8 @@ TEST(CompareTables, CsvOfMedians) {
   EXPECT_EQ(compareCsv(results()),
             "map,algorithm,seeds,path_length,path_length_min,path_length_max,coverage_efficiency,"
             "coverage_efficiency_min,coverage_efficiency_max,redundancy_rate,coverage_rate,"
-            "recharges,energy,priority_violations,complete_runs,plan_seconds,train_seconds,turns,"
+            "recharges,energy,priority_violations,complete_runs,plan_seconds,train_seconds,"
+            "heading_changes,"
             "passes,transit_over_sprayed,manoeuvres,flight_time_min,sorties\n"
             "maps/two_level.map,tsp,2,49,47,51,0.6337,0.6078,0.6596,0.0625,1,1,52,0,1,0.013,0,11,"
             "6,0.275,9,9.8,2\n"
