@@ -201,8 +201,12 @@ CommandRunner registerExportCommand(CLI::App& app) {
       }
       if (mission) load_note = routeLoadNote(route, planned);
       // (--speed is export.speed_m_s by now.)
-      const std::string speeds = plannedSpeedsRefusal(tree.export_settings, planned.uav);
-      if (!speeds.empty()) throw CLI::ValidationError("--speed", speeds);
+      const std::string speeds = plannedSpeedsRefusal(tree.export_settings, planned.uav, registry);
+      if (!speeds.empty()) {
+        throw CLI::ValidationError(
+            speeds.rfind("export.speed_m_s", 0) == 0 && cmd->count("--speed") ? "--speed" : "--set",
+            speeds);
+      }
       // The mission flies the speeds the route was planned with.
       export_options.settings.speed_m_s = planned.uav.spray_speed_m_s;
       export_options.settings.transit_speed_m_s = planned.uav.transit_speed_m_s;

@@ -183,7 +183,7 @@ CommandRunner registerInfoCommand(CLI::App& app) {
   cmd->add_flag("--json", options->json, "Print the summary as JSON");
   return [options](Terminal& terminal) -> int {
     if (isRouteFile(options->path)) return describeRoute(terminal, *options);
-    const grid::TaskMap map = loadTaskMap(options->path);
+    const grid::TaskMap map = loadTaskMap(options->path, "a route (route.json)");
     if (options->json) {
       terminal.out << taskMapJson(map, options->path).dump(2) << "\n";
     } else {

@@ -254,7 +254,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     // Missions of a physical route fly its planned speeds (export reads them from the route).
     if (settings.planner.energy.units == "si") {
       const std::string speeds =
-          plannedSpeedsRefusal(settings.export_settings, settings.planner.uav);
+          plannedSpeedsRefusal(settings.export_settings, settings.planner.uav, registry);
       if (!speeds.empty()) throw CLI::ValidationError("--set", speeds);
     }
     // The load search would refuse a load given beside it, after the task map was built.
@@ -315,11 +315,14 @@ CommandRunner registerRunCommand(CLI::App& app) {
       announce("task map", true);
     } else {
       announce("task map", false);
-      discardEarlierRoute();
       TaskMapOutputs outputs;
       outputs.tif = taskmap_tif;
       outputs.preview = path("taskmap.png");
+      // The stage refuses what the inputs cannot give (thresholds, floor, start) before it
+      // writes anything, so the earlier route goes only once a new task map is there: a refused
+      // run leaves the earlier run's whole folder.
       runTaskMapStage(o->taskmap, outputs, terminal);
+      discardEarlierRoute();
       book.done("taskmap", taskmap_signature, taskmap_inputs);
     }
     const grid::TaskMap map = loadTaskMap(taskmap_tif);
@@ -357,23 +360,14 @@ CommandRunner registerRunCommand(CLI::App& app) {
       } else {
         announce("training " + o->algo, false);
         discardEarlierRoute();
+        // Until it ends, model.pt is no finished training's (an interrupted one writes the
+        // model so far): the book stops vouching for the earlier one.
+        book.done("train", nlohmann::json("under way"), train_inputs);
         planner::rl::setTorchThreads(o->threads);
         planner::rl::TrainRequest request =
             makeTrainRequest(settings, &map, taskmap_tif, o->algo, o->seed, o->steps, model);
         request.init_path = init_model;
         if (!init_model.empty()) request.eval_every = fineTuneEvalEvery(map);
-        request.checkpoint_path = model + ".ckpt";
-        std::error_code exists_ec;
-        if (fs::exists(request.checkpoint_path, exists_ec)) {
-          request.resume_path = request.checkpoint_path;
-          // A checkpoint of an earlier run with other settings cannot go on under these: that
-          // training starts again.
-          const std::string mismatch = solve::resumeProblem(request);
-          if (!mismatch.empty()) {
-            err << "hcpp run: note: " << mismatch << "; training from the start\n";
-            request.resume_path.clear();
-          }
-        }
         planner::rl::TrainCallbacks callbacks;
         std::vector<double> steps_x, rewards;
         callbacks.progress = tenthsProgress(err, true);
@@ -381,15 +375,18 @@ CommandRunner registerRunCommand(CLI::App& app) {
           steps_x.push_back(static_cast<double>(e.end_step));
           rewards.push_back(e.reward);
         };
-        const planner::rl::TrainResult trained = planner::rl::train(request, stop, callbacks);
+        const planner::rl::TrainResult trained = solve::resumableTraining(
+            request, book, "train", {signature, train_inputs}, stop, callbacks,
+            [&err](const std::string& why) {
+              err << "hcpp run: note: " << why << "; training from the start\n";
+            });
         train_seconds = trained.total_seconds;
         if (trained.interrupted) {
           err << "hcpp run: interrupted during training; run the same command again to resume "
                  "from "
-              << request.checkpoint_path << "\n";
+              << model << ".ckpt\n";
           return interruptExitCode();
         }
-        std::remove(request.checkpoint_path.c_str());
         if (!rewards.empty()) {
           geo::writeLinePlot(path("train.png"), o->algo + " training: episode reward",
                              "training step", "reward", {{o->algo, steps_x, rewards, true}});
@@ -703,9 +700,10 @@ CommandRunner registerRunCommand(CLI::App& app) {
         md << " |\n";
       }
       md << std::fixed << std::setprecision(1) << "\nIn all: " << route.metrics.sorties
-         << " sorties, flight time " << route.metrics.flight_time_s / 60.0 << " min, "
-         << route.metrics.sprayed_l << (si ? " litres" : " payload units") << " sprayed on "
-         << std::setprecision(2) << map.hectares(route.metrics.covered) << " ha.";
+         << (route.metrics.sorties == 1 ? " sortie" : " sorties") << ", flight time "
+         << route.metrics.flight_time_s / 60.0 << " min, " << route.metrics.sprayed_l
+         << (si ? " litres" : " payload units") << " sprayed on " << std::setprecision(2)
+         << map.hectares(route.metrics.covered) << " ha.";
       if (mission_turns) {
         md << " The missions fly " << *mission_turns << " turns (the route "
            << route.metrics.manoeuvres

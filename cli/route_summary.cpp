@@ -149,11 +149,11 @@ std::string missionAltitudeWarning(const geo::ExportSettings& settings) {
 }
 
 std::string plannedSpeedsRefusal(const geo::ExportSettings& given,
-                                 const planner::UavSettings& planned) {
-  const geo::ExportSettings defaults;
-  const bool spray_given = given.speed_m_s != defaults.speed_m_s &&
+                                 const planner::UavSettings& planned,
+                                 const grid::SettingsRegistry& registry) {
+  const bool spray_given = registry.assigned("export.speed_m_s") &&
                            std::abs(given.speed_m_s - planned.spray_speed_m_s) > 1e-9;
-  const bool transit_given = given.transit_speed_m_s != defaults.transit_speed_m_s &&
+  const bool transit_given = registry.assigned("export.transit_speed_m_s") &&
                              std::abs(given.transit_speed_m_s - planned.transit_speed_m_s) > 1e-9;
   if (!spray_given && !transit_given) return "";
   std::ostringstream message;

@@ -4,6 +4,7 @@
 
 #include "geo/export.h"
 #include "grid/route.h"
+#include "grid/settings_registry.h"
 #include "grid/task_map.h"
 #include "planner/settings.h"
 
@@ -41,9 +42,11 @@ std::string missionAltitudeWarning(const geo::ExportSettings& settings);
 
 // Why missions of a physical route cannot fly other speeds than it was planned with: the dose a
 // fixed-flow sprayer puts down and the battery each sortie uses both depend on them. `given` is
-// what --speed, --set export.speed_m_s or export.transit_speed_m_s asked for; "" when they ask
-// for nothing (their defaults) or for the planned speeds.
+// what --speed, --set export.speed_m_s or export.transit_speed_m_s asked for, `registry` says
+// which of them were given (a value equal to the default given on purpose counts); "" when they
+// ask for nothing or for the planned speeds.
 std::string plannedSpeedsRefusal(const geo::ExportSettings& given,
-                                 const planner::UavSettings& planned);
+                                 const planner::UavSettings& planned,
+                                 const grid::SettingsRegistry& registry);
 
 }  // namespace hcpp::cli

@@ -2,7 +2,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <sstream>
+#include <utility>
+
 #include "grid/errors.h"
+#include "planner/settings.h"
 
 namespace hcpp::cli {
 
@@ -38,6 +42,24 @@ void loadSettings(const SettingsOptions& options, grid::SettingsRegistry& regist
       registry.applyOverride(assignment, "--set");
     } catch (const InputError& e) {
       throw CLI::ValidationError(e.what());
+    }
+  }
+  // Flight times set the powers (battery over time): a power given beside them would be recorded
+  // in the route as if it had been flown with.
+  const auto number = [&registry](const std::string& key) {
+    return registry.value(key).get<double>();
+  };
+  if (number("uav.hover_min_full") > 0 && number("uav.hover_min_empty") > 0) {
+    const planner::UavSettings defaults;
+    for (const auto& [key, default_w] : {std::pair{"uav.power_full_w", defaults.power_full_w},
+                                         std::pair{"uav.power_empty_w", defaults.power_empty_w}}) {
+      if (registry.assigned(key) && number(key) != default_w) {
+        std::ostringstream message;
+        message << key << " " << number(key)
+                << " W is given with uav.hover_min_full and uav.hover_min_empty, which set the "
+                   "powers from the battery instead; give the flight times or the powers, not both";
+        throw InputError(message.str());
+      }
     }
   }
 }

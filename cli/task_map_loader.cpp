@@ -19,7 +19,7 @@ std::string taskMapFormatName(const std::string& path) {
   return "";
 }
 
-grid::TaskMap loadTaskMap(const std::string& path) {
+grid::TaskMap loadTaskMap(const std::string& path, const std::string& or_else) {
   const std::string format = taskMapFormatName(path);
   if (format == "map") return grid::readMapFile(path);
   if (format == "geotiff") return grid::readTaskMapGeoTiff(path);
@@ -33,7 +33,8 @@ grid::TaskMap loadTaskMap(const std::string& path) {
   throw InputError(path +
                    (model ? ": a model file (hcpp train writes them), not a task map"
                           : ": not a task map this build reads") +
-                   "; give a .map file or a task-map GeoTIFF (.tif)");
+                   "; give a .map file" + (or_else.empty() ? " or " : ", ") +
+                   "a task-map GeoTIFF (.tif)" + (or_else.empty() ? "" : " or " + or_else));
 }
 
 std::string resolveRouteMapPath(const std::string& route_path, const grid::Route& route,

@@ -8,7 +8,9 @@
 namespace hcpp::cli {
 
 // Every planner command accepts a task map in any format grid/ reads; this picks the reader.
-grid::TaskMap loadTaskMap(const std::string& path);
+// `or_else` names what else the command takes, for the hint of a file of no known kind ("a
+// route (route.json)" for info).
+grid::TaskMap loadTaskMap(const std::string& path, const std::string& or_else = "");
 
 // "map" for the text format, "geotiff" for a task-map GeoTIFF.
 std::string taskMapFormatName(const std::string& path);

@@ -403,7 +403,7 @@ std::vector<Place> readPlaces(const TaskMapOptions& options, const OGRSpatialRef
   std::vector<Place> places;
   for (const std::string& path : options.station_files) {
     int points = 0;
-    for (const auto& g : readGeometries(path, path, grid_srs)) {
+    for (const auto& g : readGeometries(path, path, grid_srs, /*one_dataset=*/true)) {
       std::vector<const OGRPoint*> found;
       if (wkbFlatten(g->getGeometryType()) == wkbPoint) {
         found.push_back(g->toPoint());
@@ -866,6 +866,9 @@ struct Levels {
   int merged_patches = 0;
 };
 
+std::vector<std::uint8_t> obstacleCells(const TaskMapOptions& options, const TargetGrid& grid,
+                                        std::vector<std::string>* warnings);
+
 // Without an AOI, `grid` is cropped to the valid data (and the places that grew it).
 Levels classifyCells(const TaskMapOptions& options, CellValues cells, Thresholds thresholds,
                      OGRGeometry* aoi, TargetGrid& grid, const std::vector<Place>& places,
@@ -875,7 +878,15 @@ Levels classifyCells(const TaskMapOptions& options, CellValues cells, Thresholds
   // Cell centres decide, not all-touched: a cell mostly outside the boundary is not sprayed.
   if (aoi) inside = rasterize({aoi}, grid, false, options.aoi);
   if (options.quantiles) {
-    DataThresholds from_data = quantileThresholds(options, cells, inside, grid, source_what);
+    // Equal counts of the cells that will be sprayed: cells the obstacles take (a lake's water
+    // ranks lowest of all) are left out of the ranking.
+    std::vector<std::uint8_t> ranked = inside;
+    if (!options.obstacles.empty()) {
+      const std::vector<std::uint8_t> blocked = obstacleCells(options, grid, nullptr);
+      if (ranked.empty()) ranked.assign(blocked.size(), 1);
+      for (std::size_t c = 0; c < ranked.size(); ++c) ranked[c] = ranked[c] && !blocked[c];
+    }
+    DataThresholds from_data = quantileThresholds(options, cells, ranked, grid, source_what);
     thresholds = std::move(from_data.thresholds);
     levels.quantile_warning = std::move(from_data.warning);
   }
@@ -910,13 +921,16 @@ grid::TaskMap emptyTaskMap(const TargetGrid& grid, int levels) {
   return map;
 }
 
-// Burns every obstacle file into `code`. A file none of whose obstacles touches the task map is
-// most likely the wrong file or in a wrong CRS; a warning per such file is added to `warnings`,
-// since a map without its obstacles would be flown through them.
-void burnObstacles(std::vector<std::uint8_t>& code, const TaskMapOptions& options,
-                   const TargetGrid& grid, std::vector<std::string>& warnings) {
+// The cells every obstacle file covers (its geometries grown by the buffer, all-touched). A file
+// none of whose obstacles touches the grid is most likely the wrong file or in a wrong CRS; with
+// `warnings`, a warning per such file is added, since a map without its obstacles would be flown
+// through them.
+std::vector<std::uint8_t> obstacleCells(const TaskMapOptions& options, const TargetGrid& grid,
+                                        std::vector<std::string>* warnings) {
+  std::vector<std::uint8_t> blocked(cellCount(grid), 0);
   for (const std::string& path : options.obstacles) {
-    Geometries geometries = readGeometries(path, path, grid.srs);
+    // Every layer would be burnt in: a GeoPackage of fields and water would take the fields out.
+    Geometries geometries = readGeometries(path, path, grid.srs, /*one_dataset=*/true);
     std::vector<std::unique_ptr<OGRGeometry>> buffered;
     std::vector<OGRGeometry*> burn;
     for (auto& g : geometries) {
@@ -930,10 +944,10 @@ void burnObstacles(std::vector<std::uint8_t>& code, const TaskMapOptions& option
     const std::vector<std::uint8_t> mask = rasterize(burn, grid, true, path);
     std::size_t burned = 0;
     for (std::size_t c = 0; c < cellCount(grid); ++c) {
-      if (mask[c]) code[c] = grid::TaskMap::kObstacleCode;
+      if (mask[c]) blocked[c] = 1;
       burned += mask[c] != 0;
     }
-    if (burned == 0 && !burn.empty()) {
+    if (warnings && burned == 0 && !burn.empty()) {
       // The obstacles themselves (not grown by the buffer) against the grid's rectangle: an
       // envelope of them all would overlap the grid when the obstacles lie round it.
       const double max_x = grid.min_x + grid.cols * grid.cell;
@@ -948,10 +962,20 @@ void burnObstacles(std::vector<std::uint8_t>& code, const TaskMapOptions& option
       rectangle.addRing(&ring);
       double nearest = std::numeric_limits<double>::infinity();
       for (const auto& g : geometries) nearest = std::min(nearest, g->Distance(&rectangle));
-      warnings.push_back(path + ": none of its " + std::to_string(burn.size()) +
-                         " obstacles is on the task map (the nearest part is " +
-                         number(std::round(nearest)) + " m away); check the file and its CRS");
+      warnings->push_back(path + ": none of its " + std::to_string(burn.size()) +
+                          " obstacles is on the task map (the nearest part is " +
+                          number(std::round(nearest)) + " m away); check the file and its CRS");
     }
+  }
+  return blocked;
+}
+
+// Burns every obstacle file into `code` (obstacleCells' warnings go to `warnings`).
+void burnObstacles(std::vector<std::uint8_t>& code, const TaskMapOptions& options,
+                   const TargetGrid& grid, std::vector<std::string>& warnings) {
+  const std::vector<std::uint8_t> blocked = obstacleCells(options, grid, &warnings);
+  for (std::size_t c = 0; c < cellCount(grid); ++c) {
+    if (blocked[c]) code[c] = grid::TaskMap::kObstacleCode;
   }
 }
 

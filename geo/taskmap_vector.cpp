@@ -53,7 +53,7 @@ Geometries readGeometries(const std::string& path, const std::string& what,
     if (with_features > 1 && (driver == "GPKG" || driver == "SQLite" || driver == "OpenFileGDB" ||
                               driver == "FileGDB")) {
       throw InputError(what + ": holds " + std::to_string(with_features) + " layers (" + names +
-                       "); export the one you mean, e.g. ogr2ogr -f GeoJSON field.geojson " + path +
+                       "); export the one you mean, e.g. ogr2ogr -f GeoJSON layer.geojson " + path +
                        " LAYER");
     }
   }

@@ -226,7 +226,10 @@ void SettingsRegistry::applyJson(const nlohmann::json& json, const std::string& 
     if (!problem.empty()) problems.push_back(std::move(problem));
   }
   if (!problems.empty()) throwFirstOf(problems);
-  for (const auto& [key, value] : pairs) find(key)->set(value, true);
+  for (const auto& [key, value] : pairs) {
+    find(key)->set(value, true);
+    assigned_.insert(key);
+  }
 }
 
 namespace {
@@ -316,7 +319,10 @@ std::vector<std::string> SettingsRegistry::applyFileSettings(const std::string& 
   }
   if (only_if_all_valid && !problems.empty()) return problems;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
-    if (valid[i]) find(pairs[i].first)->set(pairs[i].second, true);
+    if (valid[i]) {
+      find(pairs[i].first)->set(pairs[i].second, true);
+      assigned_.insert(pairs[i].first);
+    }
   }
   return problems;
 }

@@ -5,6 +5,7 @@
 // command line, rejects unknown keys and out-of-range values by name, and dumps the tree.
 // It knows nothing about what the settings mean, so grid/ stays free of planner or export detail.
 #include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,9 @@ class SettingsRegistry {
   // one line per setting (description and default), which applyJson skips.
   nlohmann::json dump() const;
   std::vector<std::string> keys() const;
+  // Whether a config file or an override gave `key` a value (a default left alone is not; a value
+  // equal to the default given on purpose is).
+  bool assigned(const std::string& key) const { return assigned_.count(key) > 0; }
 
  private:
   struct Entry {
@@ -66,6 +70,7 @@ class SettingsRegistry {
   std::vector<std::string> applyFileSettings(const std::string& path, bool only_if_all_valid);
   void add(Entry entry);
   std::vector<Entry> entries_;
+  std::set<std::string> assigned_;
 };
 
 }  // namespace hcpp::grid

@@ -17,21 +17,29 @@ std::string resumeProblem(const planner::rl::TrainRequest& request) {
   }
 }
 
-planner::rl::TrainResult resumableTraining(planner::rl::TrainRequest request,
-                                           const ResumeBook& book, const std::string& run_name,
-                                           const ResumeKey& key, const planner::StopCondition& stop,
-                                           const planner::rl::TrainCallbacks& callbacks) {
+planner::rl::TrainResult resumableTraining(
+    planner::rl::TrainRequest request, const ResumeBook& book, const std::string& run_name,
+    const ResumeKey& key, const planner::StopCondition& stop,
+    const planner::rl::TrainCallbacks& callbacks,
+    const std::function<void(const std::string&)>& not_resumed) {
   request.checkpoint_path = request.model_path + ".ckpt";
   request.resume_path.clear();
+  std::error_code ec;
+  const bool checkpoint_there = fs::exists(request.checkpoint_path, ec);
   const std::string training = run_name + "#training";
+  std::string why;
   if (book.upToDate(training, key.signature, key.inputs, {request.checkpoint_path})) {
     request.resume_path = request.checkpoint_path;
     // The book vouches for the settings; this guards against a checkpoint another process
     // wrote over (it reads only the file's metadata).
-    const std::string mismatch = resumeProblem(request);
-    if (!mismatch.empty()) request.resume_path.clear();
+    why = resumeProblem(request);
+    if (!why.empty()) request.resume_path.clear();
+  } else if (checkpoint_there) {
+    // A checkpoint's own training settings win over the request's on a resume, so one made
+    // under other settings (or inputs) must not go on as if it were this run's.
+    why = request.checkpoint_path + " was made with other settings or inputs";
   }
-  std::error_code ec;
+  if (not_resumed && checkpoint_there && request.resume_path.empty()) not_resumed(why);
   if (request.resume_path.empty()) {
     fs::remove(request.checkpoint_path, ec);
     book.done(training, key.signature, key.inputs);

@@ -366,6 +366,27 @@ TEST_F(RunCli, ARefusedRunNamesTheEarlierRunsFilesItLeaves) {
   EXPECT_NE(refused.err.find(out + " still holds an earlier run's route and "), std::string::npos)
       << refused.err;
   EXPECT_EQ(readAll(out + "/route.json"), route);
+  // Refused inside the task-map stage (what the raster cannot give), likewise: the earlier
+  // route, its missions and summary stay whole.
+  const auto files = [&] {
+    std::vector<std::string> names;
+    for (const auto& entry : std::filesystem::directory_iterator(out)) {
+      if (entry.path().filename() != "run_state.json") {
+        names.push_back(entry.path().filename().string() + ":" + readAll(entry.path().string()));
+      }
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+  };
+  const std::vector<std::string> before = files();
+  for (const std::string bad : {"--thresholds 100000,230000", "--start 125.5,43.8"}) {
+    const CommandResult stage = runHcppBinary(parcelJob(bad) + " -o " + out);
+    EXPECT_EQ(stage.exit_code, 2) << bad << "\n" << stage.err;
+    EXPECT_NE(stage.err.find(out + " still holds an earlier run's route and "), std::string::npos)
+        << bad << "\n"
+        << stage.err;
+    EXPECT_EQ(files(), before) << bad;
+  }
   // In a fresh folder there is nothing to name.
   const CommandResult fresh =
       runHcppBinary(parcelJob("--set uav.application_rate_l_ha=3300") + " -o " + path("new"));

@@ -181,8 +181,21 @@ TEST_F(SignalCli, InterruptedRunTrainingExitsAsAnInterrupt) {
   EXPECT_FALSE(fs::exists(path("job") + "/route.json"));
   const CommandResult resumed = runHcppBinary(job);
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(resumed.err.find("training from the start"), std::string::npos) << resumed.err;
   EXPECT_TRUE(fs::exists(path("job") + "/route.json"));
   EXPECT_FALSE(fs::exists(path("job") + "/model.pt.ckpt"));
+
+  // A checkpoint left by a run with other training settings does not go on under these (on a
+  // resume the checkpoint's own settings would win): that training starts again, with a note.
+  const pid_t other = spawnHcpp(job + " --set training.learning_rate=0.002", dir_);
+  waitForFile(other, path("job") + "/model.pt.ckpt", std::chrono::seconds(120));
+  kill(other, SIGINT);
+  ASSERT_EQ(waitExit(other), 130) << readAll(dir_ / "stderr.txt");
+  const CommandResult again = runHcppBinary(job);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("was made with other settings or inputs; training from the start"),
+            std::string::npos)
+      << again.err;
 }
 
 // A final path holds a whole file or nothing, whenever the process dies.

@@ -177,6 +177,27 @@ TEST_F(TaskMapBuilder, QuantilesGiveEqualCountsAboveTheFloor) {
             std::string::npos);
 }
 
+// Equal counts of the cells that are sprayed: cells an obstacle takes (a lake, whose water ranks
+// lowest) do not count in the quantiles.
+TEST_F(TaskMapBuilder, QuantilesRankOnlyTheCellsObstaclesLeave) {
+  std::vector<double> raster;
+  for (int i = 0; i < 120; ++i) raster.push_back(1.0 + i);  // rising row by row
+  TaskMapOptions o = options(utmRaster(raster, 12, 10));
+  o.quantiles = true;
+  o.levels = 4;
+  // Rows 0 and 1 (the 24 lowest values), with the 3 m buffer still inside them.
+  writeFile(path("lake.geojson"), geoJson({polygonJson(500005, 4799995, 500235, 4799965)}, 32651));
+  o.obstacles = {path("lake.geojson")};
+  const grid::TaskMap map = geo::buildTaskMap(o);
+  EXPECT_EQ(map.counts().obstacle, 24);
+  // 24 a level (the home base takes one task cell, as no free cell is left for it); ranked over
+  // all 120 the lowest level would keep 6.
+  for (int count : map.counts().per_level) EXPECT_GE(count, 23);
+  EXPECT_EQ(map.taskCellCount(), 95);
+  EXPECT_NE(map.metadata().at("threshold_method").find("quantiles of 96 "), std::string::npos)
+      << map.metadata().at("threshold_method");
+}
+
 TEST_F(TaskMapBuilder, FixedThresholdsClassifiedPerChunkMatchTheStoredValues) {
   // Fixed thresholds classify each chunk as the warper writes it; quantiles keep the warped
   // values and classify afterwards. The quantiles' own thresholds given back as --thresholds
@@ -597,6 +618,16 @@ TEST_F(TaskMapBuilder, AnAoiPackageOfSeveralLayersIsRefusedWithTheirNames) {
     const std::string message = e.what();
     EXPECT_NE(message.find("holds 2 layers (fields, sheds)"), std::string::npos) << message;
     EXPECT_NE(message.find("ogr2ogr"), std::string::npos) << message;
+  }
+  // As obstacles the same package would burn the field itself out: refused the same way.
+  o.aoi = path("fields.geojson");
+  o.obstacles = {path("both.gpkg")};
+  try {
+    geo::buildTaskMap(o);
+    FAIL() << "a two-layer package was burnt in as obstacles";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds 2 layers (fields, sheds)"), std::string::npos)
+        << e.what();
   }
 }
 
