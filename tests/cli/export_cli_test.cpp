@@ -105,10 +105,17 @@ TEST_F(ExportCli, AltitudeSpeedAndFormatOptionsReachTheFile) {
 // depend on them, so another speed is refused (the planned one is accepted), by export and run.
 TEST_F(ExportCli, APhysicalRoutesSpeedsCannotBeChangedAtExport) {
   for (const std::string& option :
-       {std::string("--speed 15"), std::string("--set export.transit_speed_m_s=25")}) {
+       {std::string("--speed 15"), std::string("--set export.transit_speed_m_s=25"),
+        // the setting's own default, given on purpose, is a speed asked for too
+        std::string("--speed 4")}) {
     expectFailure("export " + path("route.json") + " -o " + path("m.plan") + " " + option,
                   "a physical route's missions fly the speeds it was planned with", 1);
   }
+  // The refusal names the option that was given.
+  const CommandResult transit =
+      runHcppBinary("export " + path("route.json") + " -o " + path("m.plan") +
+                    " --set export.transit_speed_m_s=25");
+  EXPECT_EQ(transit.err.find("--speed"), std::string::npos) << transit.err;
   const CommandResult same =
       runHcppBinary("export " + path("route.json") + " -o " + path("m.plan") + " --speed 7");
   EXPECT_EQ(same.exit_code, 0) << same.err;

@@ -94,6 +94,29 @@ TEST_F(PlanCli, UavSettingsThePaperUnitsIgnoreAreNamed) {
   EXPECT_EQ(speeds.err.find("do nothing"), std::string::npos) << speeds.err;
 }
 
+// Flight times set the powers; a power given beside them would be recorded in the route as flown
+// with while the plan used another: refused. A dumped config (every setting at its value) is not
+// a power given.
+TEST_F(PlanCli, HoverTimesWithAPowerBesideThemAreRefused) {
+  const std::string map =
+      std::string(HCPP_SOURCE_DIR) + "/sample_data/scenarios/suite/map-1002.map";
+  const CommandResult both =
+      runHcppBinary("plan " + map + " -o " + path("r.json") +
+                    " --set uav.hover_min_full=9 uav.hover_min_empty=18 uav.power_full_w=20000");
+  EXPECT_EQ(both.exit_code, 2) << both.err;
+  EXPECT_NE(both.err.find("uav.power_full_w 20000 W is given with uav.hover_min_full"),
+            std::string::npos)
+      << both.err;
+  EXPECT_FALSE(std::filesystem::exists(path("r.json")));
+  const CommandResult dumped = runHcppBinary("config dump");
+  ASSERT_EQ(dumped.exit_code, 0) << dumped.err;
+  write("all.json", dumped.out);
+  const CommandResult times =
+      runHcppBinary("plan " + map + " -o " + path("r.json") + " --config " + path("all.json") +
+                    " --set uav.hover_min_full=9 uav.hover_min_empty=18");
+  EXPECT_EQ(times.exit_code, 0) << times.err;
+}
+
 // A plan-time search over the shipped model takes seconds on a 100-cell map: it says how far it
 // is, as every planner that runs over a second does.
 TEST_F(PlanCli, PlanTimeSearchesShowProgress) {
