@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <regex>
 #include <vector>
 
 #include "geo/gdal_support.h"
@@ -287,6 +288,24 @@ std::map<std::string, std::string> bandFilesInFolder(const std::string& path,
   }
   for (const std::string& band : ambiguous) files.erase(band);
   return files;
+}
+
+std::string levelOneCEvidence(const std::string& path) {
+  const fs::path file(path);
+  for (fs::path q = file; !q.empty() && q != q.parent_path(); q = q.parent_path()) {
+    if (q.filename().string().find("MSIL1C") != std::string::npos) {
+      return "the path names an MSIL1C product";
+    }
+    if (q != file && isFile(q / "MTD_MSIL1C.xml")) return q.string() + " holds MTD_MSIL1C.xml";
+  }
+  // TxxYYY_yyyymmddThhmmss_Bnn.jp2: the granule naming of L1C (L2A adds _10m, _20m or _60m).
+  static const std::regex kL1cGranuleBand(
+      R"(T[0-9]{2}[A-Z]{3}_[0-9]{8}T[0-9]{6}_B(0[1-9]|1[0-2]|8A)\.jp2)",
+      std::regex::icase | std::regex::optimize);
+  if (std::regex_match(file.filename().string(), kL1cGranuleBand)) {
+    return "an L1C granule band name, with no _20m suffix";
+  }
+  return "";
 }
 
 }  // namespace hcpp::geo

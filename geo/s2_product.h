@@ -49,4 +49,10 @@ std::string bandNamedInFileName(const std::string& path);
 std::map<std::string, std::string> bandFilesInFolder(const std::string& path,
                                                      const std::vector<std::string>& wanted);
 
+// Why a band file looks like Level-1C (top-of-atmosphere) data, which SL2P is not made for: a
+// product or folder named MSIL1C, an MTD_MSIL1C.xml above it, or a granule band name with no
+// resolution suffix (L1C's T33UUU_20170216T102101_B05.jp2, where L2A's ends _B05_20m.jp2). Empty
+// when nothing says so.
+std::string levelOneCEvidence(const std::string& path);
+
 }  // namespace hcpp::geo

@@ -1282,6 +1282,19 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
   refuseDistortedGrid(grid, area_envelope);
   std::vector<std::string> warnings;
   if (auto warning = distantZoneWarning(grid, area_envelope)) warnings.push_back(*warning);
+  if (ccc_index) {
+    for (const auto& [option, source] : ccc.sources) {
+      const std::string evidence = levelOneCEvidence(source.path);
+      if (evidence.empty()) continue;
+      warnings.push_back("--index ccc: " + source.path +
+                         " looks like Level-1C (top-of-atmosphere) "
+                         "data (" +
+                         evidence +
+                         "); SL2P is made for L2A surface reflectance, so "
+                         "its CCC is biased: use the scene's L2A product (sen2cor)");
+      break;
+    }
+  }
 
   const TransformPtr wgs84_to_grid = makeTransform(wgs84, grid.srs);
   const AreaInGrid area = areaInGrid(options, rasters, aoi_wgs84.get(), wgs84_to_grid.get(), grid);

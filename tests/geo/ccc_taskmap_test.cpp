@@ -264,6 +264,17 @@ TEST(BandFileNames, NameTheirBandWhenThereIsOne) {
   EXPECT_EQ(geo::bandNamedInFileName("patch_b8a.TIF"), "B8A");  // any case
 }
 
+// SL2P is for L2A: the names that say Level-1C are recognised (and --index ccc warns of them),
+// L2A's are not.
+TEST(BandFileNames, LevelOneCNamesAreRecognised) {
+  EXPECT_NE(geo::levelOneCEvidence("/d/T33UUU_20170216T102101_B05.jp2"), "");
+  EXPECT_NE(
+      geo::levelOneCEvidence("/d/S2A_MSIL1C_20170216T102101_N0204_R065_T33UUU.SAFE/x/B05.jp2"), "");
+  EXPECT_EQ(geo::levelOneCEvidence("/d/T33UUU_20230615T101031_B05_20m.jp2"), "");
+  EXPECT_EQ(geo::levelOneCEvidence("/p/S2A_MSIL2A_20170617T113321_36_85_B05.tif"), "");
+  EXPECT_EQ(geo::levelOneCEvidence("stack20m.tif"), "");
+}
+
 // A BigEarthNet patch is a folder of one file per band: as INPUT, each band comes from the file
 // named for it; a band with no file is named in the error.
 TEST_F(CccTaskMap, AFolderOfBandFilesGivesTheBandsByTheirNames) {
