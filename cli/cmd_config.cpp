@@ -66,6 +66,13 @@ CommandRunner registerConfigCommand(CLI::App& app) {
       } catch (const InputError& e) {
         problems.push_back(e.what());
       }
+      if (settings.taskmap.crs != "auto") {
+        try {
+          geo::taskMapCrsWkt(settings.taskmap.crs, "taskmap.crs");
+        } catch (const InputError& e) {
+          problems.push_back(options->check_file + ": " + e.what());
+        }
+      }
       if (!settings.taskmap.thresholds.empty()) {
         try {
           geo::parseThresholdsForLevels(settings.taskmap.thresholds, settings.taskmap.levels,

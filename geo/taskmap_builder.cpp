@@ -286,6 +286,21 @@ OGREnvelope areaEnvelopeWgs84(const std::vector<RasterSource>& rasters,
   return area_envelope;
 }
 
+}  // namespace
+
+std::string taskMapCrsWkt(const std::string& definition, const std::string& what) {
+  const std::string wkt = grid::crsToWkt(definition, what);
+  OGRSpatialReference srs;
+  srs.importFromWkt(wkt.c_str());
+  if (!srs.IsProjected() || std::abs(srs.GetLinearUnits() - 1.0) > 1e-9) {
+    throw InputError(what + " " + definition +
+                     ": the task map needs a projected CRS in metres (a UTM zone); use auto");
+  }
+  return wkt;
+}
+
+namespace {
+
 // The grid's CRS and cell size; its extent is set once the area and the places are known.
 TargetGrid metricGridCrs(const TaskMapOptions& options, const OGREnvelope& area_envelope) {
   TargetGrid grid;
@@ -297,13 +312,9 @@ TargetGrid metricGridCrs(const TaskMapOptions& options, const OGREnvelope& area_
   } else {
     grid.definition = options.crs;
   }
-  grid.wkt = grid::crsToWkt(grid.definition, "--crs");
+  grid.wkt = taskMapCrsWkt(grid.definition, "--crs (taskmap.crs)");
   grid.srs.importFromWkt(grid.wkt.c_str());
   grid.srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
-  if (!grid.srs.IsProjected() || std::abs(grid.srs.GetLinearUnits() - 1.0) > 1e-9) {
-    throw InputError("--crs " + grid.definition +
-                     ": the task map needs a projected CRS in metres (a UTM zone); use auto");
-  }
   return grid;
 }
 

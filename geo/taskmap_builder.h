@@ -103,6 +103,10 @@ using ProgressFn = std::function<bool(double fraction, const std::string& stage)
 // Throws InputError, one line naming the file or option and what to do.
 grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& progress = {});
 
+// The WKT of a task-map CRS definition ("EPSG:32633", a WKT string; not "auto"); throws
+// InputError naming `what` when it is not understood, or not projected in metres.
+std::string taskMapCrsWkt(const std::string& definition, const std::string& what);
+
 // Parsers for the command line; throw InputError naming `option`.
 BandSource parseBandSource(const std::string& text, const std::string& option);
 LonLat parseLonLat(const std::string& text, const std::string& option);

@@ -392,6 +392,18 @@ TEST_F(PlanCli, ConfigDumpReadsBackAndCheckNamesBadKeys) {
   const std::string apart = write("apart.json", R"({"uav": {"tank_l": 30}, "export": {}})");
   EXPECT_EQ(runHcppBinary("config check " + apart).exit_code, 0);
 
+  // A task-map CRS taskmap would refuse: not understood, or not in metres.
+  for (const std::string crs : {"32633", "EPSG:4326"}) {
+    const std::string crs_file = write("crs.json", R"({"taskmap": {"crs": ")" + crs + R"("}})");
+    r = runHcppBinary("config check " + crs_file);
+    EXPECT_EQ(r.exit_code, 2) << crs;
+    EXPECT_NE(r.err.find("crs.json: taskmap.crs"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(
+      runHcppBinary("config check " + write("utm.json", R"({"taskmap": {"crs": "EPSG:32633"}})"))
+          .exit_code,
+      0);
+
   // What plan would refuse about the settings alone: a tank smaller than one cell's dose.
   const std::string small_tank = write("tank.json", R"({"uav": {"tank_l": 0.1}})");
   r = runHcppBinary("config check " + small_tank);
