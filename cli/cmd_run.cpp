@@ -384,7 +384,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
         if (trained.interrupted) {
           err << "hcpp run: interrupted during training; run the same command again to resume "
                  "from "
-              << model << ".ckpt\n";
+              << solve::checkpointPathFor(model) << "\n";
           return interruptExitCode();
         }
         if (!rewards.empty()) {

@@ -1298,11 +1298,9 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
       const std::string evidence = levelOneCEvidence(source.path);
       if (evidence.empty()) continue;
       warnings.push_back("--index ccc: " + source.path +
-                         " looks like Level-1C (top-of-atmosphere) "
-                         "data (" +
-                         evidence +
-                         "); SL2P is made for L2A surface reflectance, so "
-                         "its CCC is biased: use the scene's L2A product (sen2cor)");
+                         " looks like Level-1C (top-of-atmosphere) data (" + evidence +
+                         "); SL2P is made for L2A surface reflectance, so its CCC is biased: "
+                         "use the scene's L2A product (sen2cor)");
       break;
     }
   }

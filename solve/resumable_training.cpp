@@ -9,6 +9,10 @@ namespace fs = std::filesystem;
 
 namespace hcpp::solve {
 
+namespace {
+
+// Why request.resume_path cannot continue `request` (planner::rl::resumeMismatch, with a file
+// that is no checkpoint as one more reason); "" when it can.
 std::string resumeProblem(const planner::rl::TrainRequest& request) {
   try {
     return planner::rl::resumeMismatch(request);
@@ -17,12 +21,18 @@ std::string resumeProblem(const planner::rl::TrainRequest& request) {
   }
 }
 
+}  // namespace
+
+std::string checkpointPathFor(const std::string& model_path) {
+  return model_path + ".ckpt";
+}
+
 planner::rl::TrainResult resumableTraining(
     planner::rl::TrainRequest request, const ResumeBook& book, const std::string& run_name,
     const ResumeKey& key, const planner::StopCondition& stop,
     const planner::rl::TrainCallbacks& callbacks,
     const std::function<void(const std::string&)>& not_resumed) {
-  request.checkpoint_path = request.model_path + ".ckpt";
+  request.checkpoint_path = checkpointPathFor(request.model_path);
   request.resume_path.clear();
   std::error_code ec;
   const bool checkpoint_there = fs::exists(request.checkpoint_path, ec);

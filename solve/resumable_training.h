@@ -12,13 +12,13 @@
 
 namespace hcpp::solve {
 
-// Why request.resume_path cannot continue `request` (planner::rl::resumeMismatch, with a file
-// that is no checkpoint as one more reason); "" when it can.
-std::string resumeProblem(const planner::rl::TrainRequest& request);
+// Where resumableTraining keeps the checkpoint of the training that writes `model_path`.
+std::string checkpointPathFor(const std::string& model_path);
 
-// Trains `request` (its checkpoint_path and resume_path are set here: MODEL.ckpt) as the book's
-// entry `run_name`#training. The checkpoint is removed once the training ends. When a checkpoint
-// was there but is not taken up, `not_resumed` (if set) hears why before the training starts.
+// Trains `request` (its checkpoint_path and resume_path are set here: checkpointPathFor) as the
+// book's entry `run_name`#training. The checkpoint is removed once the training ends. When a
+// checkpoint was there but is not taken up, `not_resumed` (if set) hears why before the training
+// starts.
 planner::rl::TrainResult resumableTraining(
     planner::rl::TrainRequest request, const ResumeBook& book, const std::string& run_name,
     const ResumeKey& key, const planner::StopCondition& stop,

@@ -2,8 +2,9 @@
 
 #include <zlib.h>
 
-#include <cstring>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "grid/errors.h"
 
