@@ -118,6 +118,10 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
   r.addDouble("hierarchy.repeat_penalty", &s.hierarchy.repeat_penalty, 0, 1000,
               "general learned model on a larger map: what the policy's move is charged, on top "
               "of its Q-value, for entering a cell already sprayed (0: nothing)");
+  r.addDouble("hierarchy.pass_penalty", &s.hierarchy.pass_penalty, 0, 1000,
+              "general learned model on a larger map: what the policy's move is charged, on top "
+              "of its Q-value, for leaving the straight line when the cell ahead is an open "
+              "cell of its window (0: nothing)");
 
   r.addChoice("swath.heading", &s.swath.heading, {"auto", "rows", "columns"},
               "pass heading: auto picks, per connected region of a level, the one with fewer "

@@ -146,6 +146,7 @@ struct HierarchySettings {
   // these (both 0: the plain greedy move, as on the maps it was trained for).
   double turn_penalty = 1.0;    // per 180 degrees of heading change: fewer turns
   double repeat_penalty = 2.0;  // for a move into a sprayed cell: fewer overflights
+  double pass_penalty = 1.0;    // for leaving a pass whose next cell is open: longer passes
 };
 
 struct PlannerSettings {

@@ -116,7 +116,7 @@ void label(const Environment& env, std::size_t from, StepSource source,
 }  // namespace
 
 int penalisedMove(const std::vector<float>& q, std::uint8_t valid_mask, int heading,
-                   std::uint8_t sprayed_mask, const MovePenalties& penalties) {
+                  std::uint8_t sprayed_mask, const MovePenalties& penalties, bool open_ahead) {
   int best = -1;
   double best_score = 0;
   for (int a = 0; a < kActions; ++a) {
@@ -124,6 +124,7 @@ int penalisedMove(const std::vector<float>& q, std::uint8_t valid_mask, int head
     double score =
         q[a] - penalties.turn * turnDegrees(heading, static_cast<grid::Move>(a)) / 180.0;
     if ((sprayed_mask >> a) & 1) score -= penalties.repeat;
+    if (open_ahead && a != heading) score -= penalties.pass;
     if (best < 0 || score > best_score) {
       best = a;
       best_score = score;
@@ -146,8 +147,8 @@ class WindowFlight {
         stall_limit_(settings.stall_steps > 0 ? settings.stall_steps : 2 * settings.window),
         // On a map the model was trained for (no transits) the policy flies as its training
         // evaluated it, plain greedy; the costs are for fields larger than that.
-        penalties_{transits ? settings.turn_penalty : 0.0,
-                   transits ? settings.repeat_penalty : 0.0},
+        penalties_{transits ? settings.turn_penalty : 0.0, transits ? settings.repeat_penalty : 0.0,
+                   transits ? settings.pass_penalty : 0.0},
         policy_reach_(settings.policy_reach),
         transits_(transits),
         stop_(stop),
@@ -248,7 +249,7 @@ class WindowFlight {
 
  private:
   int chooseMove() const {
-    if (penalties_.turn <= 0 && penalties_.repeat <= 0) {
+    if (penalties_.turn <= 0 && penalties_.repeat <= 0 && penalties_.pass <= 0) {
       return agent_.greedyAction(state_, frame_.valid_mask, tau_);
     }
     std::uint8_t sprayed = 0;
@@ -257,8 +258,16 @@ class WindowFlight {
       const grid::Cell to = grid::step(env_.position(), static_cast<grid::Move>(a));
       if (map.inBounds(to) && map.isTask(to) && env_.isCovered(to)) sprayed |= 1 << a;
     }
+    // A sprayer flies a pass to its end: the cell ahead still to spray in this window makes
+    // every other move pay hierarchy.pass_penalty.
+    bool open_ahead = false;
+    if (env_.heading() >= 0) {
+      const grid::Cell ahead = grid::step(env_.position(), static_cast<grid::Move>(env_.heading()));
+      open_ahead =
+          map.inBounds(ahead) && focus_cells_[map.index(ahead)] != 0 && !env_.isCovered(ahead);
+    }
     return penalisedMove(agent_.qValues(state_, tau_), frame_.valid_mask, env_.heading(), sprayed,
-                         penalties_);
+                         penalties_, open_ahead);
   }
 
   // Updates the focus's uncovered count and nearest uncovered cell; false when none is left.

@@ -40,13 +40,16 @@ struct HierarchicalOutcome {
 struct MovePenalties {
   double turn = 0;    // per 180 degrees of heading change
   double repeat = 0;  // for entering a cell already sprayed
+  double pass = 0;    // for any move but straight on while the cell ahead is still to spray
 };
 
-// The move of highest q[a] - turn cost - repeat cost among those set in `valid_mask` (all when
-// 0). `heading` is the last move flown (-1 after a take-off: no turn to pay); bit a of
-// `sprayed_mask` says move a enters a sprayed cell.
+// The move of highest q[a] - turn cost - repeat cost - pass cost among those set in
+// `valid_mask` (all when 0). `heading` is the last move flown (-1 after a take-off: no turn to
+// pay); bit a of `sprayed_mask` says move a enters a sprayed cell; `open_ahead` says the cell
+// straight ahead is an open cell of the window.
 int penalisedMove(const std::vector<float>& q, std::uint8_t valid_mask, int heading,
-                  std::uint8_t sprayed_mask, const MovePenalties& penalties);
+                  std::uint8_t sprayed_mask, const MovePenalties& penalties,
+                  bool open_ahead = false);
 
 // How a general model trained for maps up to `max_side` cells a side flies `map`: on a larger
 // map, windows of settings.window cells with A* transits; on one it was trained for, the whole

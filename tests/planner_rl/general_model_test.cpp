@@ -282,8 +282,8 @@ TEST(GeneralModel, FineTuneKeepsThePolicyThatPlansBest) {
   std::remove(tune.model_path.c_str());
 }
 
-// The policy's move with hierarchy.turn_penalty and repeat_penalty: Q traded against the turn
-// and against entering a sprayed cell.
+// The policy's move with hierarchy.turn_penalty, repeat_penalty and pass_penalty: Q traded
+// against the turn, against entering a sprayed cell and against leaving an open pass.
 TEST(Hierarchy, PenalisedMoveTradesQAgainstTurnsAndRepeats) {
   const int north = grid::moveIndex(grid::Move::N);
   const int east = grid::moveIndex(grid::Move::E);
@@ -306,6 +306,12 @@ TEST(Hierarchy, PenalisedMoveTradesQAgainstTurnsAndRepeats) {
   EXPECT_EQ(penalisedMove(q, 0, -1, east_sprayed, MovePenalties{0.0, 0.3}), east);
   // Both: heading east, north costs a 90-degree turn (0.5) and east is sprayed (1.0).
   EXPECT_EQ(penalisedMove(q, 0, east, east_sprayed, MovePenalties{1.0, 1.0}), north);
+  // Heading north with an open cell ahead: east (1.4) pays 0.5 for leaving the pass and loses
+  // to north (1.0); with nothing open ahead, or charged 0.3, east wins.
+  const MovePenalties pass{0.0, 0.0, 0.5};
+  EXPECT_EQ(penalisedMove(q, 0, north, 0, pass, /*open_ahead=*/true), north);
+  EXPECT_EQ(penalisedMove(q, 0, north, 0, pass, /*open_ahead=*/false), east);
+  EXPECT_EQ(penalisedMove(q, 0, north, 0, MovePenalties{0.0, 0.0, 0.3}, true), east);
 }
 
 // A 30 x 30 map, larger than the shipped model's 24: three blocks of level 1, two of them in the
