@@ -31,6 +31,7 @@
 #include "geo/plot.h"
 #include "geo/render.h"
 #include "geo/sorties.h"
+#include "geo/station_pads.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "grid/taskmap_geotiff.h"
@@ -674,7 +675,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
         } else {
           text << "row " << cell.row << ", col " << cell.col;
         }
-        const geo::LonLat ll = to_wgs84.cellCentre(cell);
+        // Where the missions take off and land: the point given, not its cell's centre.
+        const std::optional<grid::PointXY> pad = geo::padIn(map, cell);
+        const geo::LonLat ll = pad ? to_wgs84.toWgs84(*pad) : to_wgs84.cellCentre(cell);
         text << std::fixed << std::setprecision(6) << " (" << ll.lat << ", " << ll.lon << ")";
         return text.str();
       };

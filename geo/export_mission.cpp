@@ -16,6 +16,7 @@
 #include "geo/export_legs.h"
 #include "geo/export_writers.h"
 #include "geo/sorties.h"
+#include "geo/station_pads.h"
 #include "geo/straight_transits.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
@@ -52,6 +53,13 @@ struct Mission {
   std::vector<MissionItem> items;
   FlownTurns turns;  // flownTurns, summed a sortie at a time
 };
+
+// Where a mission takes off from or lands on in cell `c`: the pad the user gave there, else
+// the cell's centre.
+LonLat padOrCentre(const grid::TaskMap& map, const Wgs84Transform& wgs84, grid::Cell c) {
+  const std::optional<grid::PointXY> pad = padIn(map, c);
+  return pad ? wgs84.toWgs84(*pad) : wgs84.cellCentre(c);
+}
 
 MissionItem navItem(int command, LonLat at, double altitude) {
   MissionItem item;
@@ -253,8 +261,16 @@ std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items, const grid:
   // (the dose per hectare depends on it) as the sprayer opens.
   const bool two_speeds =
       settings.transit_speed_m_s > 0 && settings.transit_speed_m_s != settings.speed_m_s;
-  items.push_back(navItem(kNavTakeoff, wgs84.cellCentre(sortie.takeoff), settings.altitude_m));
+  // Off a pad the UAV climbs over it and flies to its cell's centre, where the route's lines
+  // begin: every line the mission flies is one the route's cells were checked along.
+  const bool takeoff_pad = padIn(map, sortie.takeoff).has_value();
+  const bool landing_pad = sortie.landing && padIn(map, *sortie.landing).has_value();
+  items.push_back(
+      navItem(kNavTakeoff, padOrCentre(map, wgs84, sortie.takeoff), settings.altitude_m));
   items.push_back(speedItem(two_speeds ? settings.transit_speed_m_s : settings.speed_m_s));
+  if (takeoff_pad) {
+    items.push_back(navItem(kNavWaypoint, wgs84.cellCentre(sortie.takeoff), settings.altitude_m));
+  }
   bool spraying = false;
   for (const FlightRun& run : runs) {
     if (run.spray != spraying) {
@@ -268,8 +284,8 @@ std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items, const grid:
       const GridPoint p = run.points[v];
       // A waypoint where the UAV already is (a stretch of no length between two switches), or
       // on the station it lands on next (the landing flies there itself), would be an item
-      // that flies nothing.
-      const bool lands_here = sortie.landing && &run == &runs.back() &&
+      // that flies nothing; over a pad's cell it is where the UAV turns to the pad.
+      const bool lands_here = sortie.landing && !landing_pad && &run == &runs.back() &&
                               v + 1 == run.points.size() && p == centreOf(*sortie.landing);
       if (p == flown.back() || lands_here) continue;
       items.push_back(
@@ -279,7 +295,7 @@ std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items, const grid:
   }
   if (spraying) items.push_back(sprayItem(settings, false));
   if (sortie.landing) {
-    items.push_back(navItem(kNavLand, wgs84.cellCentre(*sortie.landing), 0));
+    items.push_back(navItem(kNavLand, padOrCentre(map, wgs84, *sortie.landing), 0));
     flown.push_back(centreOf(*sortie.landing));
   } else if (field_end == SortieEnd::ReturnToLaunch) {
     items.push_back(returnToLaunchItem());
@@ -295,7 +311,7 @@ Mission wholeRouteMission(const grid::TaskMap& map, const grid::Route& route,
                           bool clipped) {
   const Wgs84Transform wgs84(map, "export");
   Mission mission;
-  mission.home = wgs84.cellCentre(route.start);
+  mission.home = padOrCentre(map, wgs84, route.start);
   const std::vector<SortieLegs> sorties = sortieLegs(map, route, legs);
   if (sorties.empty()) {
     mission.items.push_back(navItem(kNavTakeoff, mission.home, settings.altitude_m));
@@ -318,7 +334,7 @@ std::vector<Mission> sortieMissions(const grid::TaskMap& map, const grid::Route&
   std::vector<Mission> missions;
   for (const SortieLegs& sortie : sortieLegs(map, route, legs)) {
     Mission mission;
-    mission.home = wgs84.cellCentre(sortie.takeoff);
+    mission.home = padOrCentre(map, wgs84, sortie.takeoff);
     mission.turns = flownTurns(appendSortie(mission.items, map, wgs84, route, legs, sortie,
                                             settings, clipped, SortieEnd::ReturnToLaunch));
     missions.push_back(std::move(mission));
@@ -326,7 +342,7 @@ std::vector<Mission> sortieMissions(const grid::TaskMap& map, const grid::Route&
   if (missions.empty()) {
     // A route without moves still gets a mission that takes off and comes back.
     Mission mission;
-    mission.home = wgs84.cellCentre(route.start);
+    mission.home = padOrCentre(map, wgs84, route.start);
     mission.items = {navItem(kNavTakeoff, mission.home, settings.altitude_m),
                      speedItem(settings.speed_m_s), returnToLaunchItem()};
     missions.push_back(std::move(mission));
@@ -358,7 +374,7 @@ std::string planText(const grid::TaskMap& map, const Mission& mission,
   }
   nlohmann::json rally = nlohmann::json::array();
   for (grid::Cell s : map.stations()) {
-    const LonLat at = wgs84.cellCentre(s);
+    const LonLat at = padOrCentre(map, wgs84, s);
     rally.push_back({at.lat, at.lon, settings.altitude_m});
   }
   const nlohmann::json plan = {

@@ -16,6 +16,7 @@
 #include "geo/export_crs.h"
 #include "geo/export_legs.h"
 #include "geo/export_writers.h"
+#include "geo/station_pads.h"
 #include "grid/atomic_file.h"
 #include "grid/errors.h"
 #include "grid/gdal_support.h"
@@ -347,7 +348,9 @@ ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& rout
       points.set(feature, "role", role);
       points.set(feature, "row", c.row);
       points.set(feature, "col", c.col);
-      OGRPoint p = placer.cellCentre(c);
+      // A station or start the user placed is drawn where they put it, as the missions fly.
+      const std::optional<grid::PointXY> pad = padIn(map, c);
+      OGRPoint p = pad ? placer.point(*pad) : placer.cellCentre(c);
       points.add(feature, &p, role);
     };
     for (std::size_t i = 0; i < map.stations().size(); ++i) {

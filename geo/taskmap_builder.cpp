@@ -19,6 +19,7 @@
 #include "geo/export_legs.h"  // kBoundaryMetadataKey
 #include "geo/gdal_support.h"
 #include "geo/s2_product.h"
+#include "geo/station_pads.h"
 #include "geo/taskmap_parts.h"
 #include "grid/errors.h"
 #include "grid/geo_ref.h"
@@ -1341,6 +1342,9 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
   recordChoices(map.metadata(), options, grid, levels.thresholds, warnings, levels.merged_patches,
                 area.aoi.get(), placed.start.source);
   recordCounts(map, options.levels);
+  std::vector<grid::PointXY> pads;
+  for (const Place& place : places) pads.push_back(place.xy);
+  if (!pads.empty()) map.metadata()[kPadsMetadataKey] = padsMetadataValue(pads);
   report(1.0, "done");
   return map;
 }

@@ -2,6 +2,7 @@
 // do not replay on their map) fail with exit 2, incomplete routes with exit 3, one line on stderr,
 // and nothing written.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -474,6 +475,83 @@ TEST_F(ExportCli, RouteFromTheGeographicSampleRasterLandsOnTheField) {
   GDALClose(route);
   EXPECT_GT(inside, 50);
   EXPECT_EQ(outside, 0);
+}
+
+// A station's cell centre is metres from where the user put the station (up to 28 m at 40 m
+// cells): every mission takes off from and lands on the point given, flying over the cell's
+// centre on the way, and the rally points and the route's station point are there too.
+TEST_F(ExportCli, MissionsTakeOffAndLandOnTheStationGiven) {
+  const std::string samples = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
+  const double lat = 43.80992, lon = 125.382125;  // sample_data/stations.geojson's station A
+  const CommandResult taskmap = runHcppBinary(
+      "taskmap " + samples + "changchun_ccc.tif -o " + path("field.tif") + " --aoi " + samples +
+      "field_boundary.geojson --station 125.382125,43.80992 --cell-size 40");
+  ASSERT_EQ(taskmap.exit_code, 0) << taskmap.err;
+  const CommandResult planned =
+      runHcppBinary("plan " + path("field.tif") + " --algo swath -o " + path("route.json") +
+                    " --set uav.swath_m=40 --allow-incomplete");
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;  // one station leaves the far cells out
+  const CommandResult exported = runHcppBinary("export " + path("route.json") + " -o " +
+                                               path("m.plan") + " --allow-incomplete");
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  const CommandResult drawn = runHcppBinary("export " + path("route.json") + " -o " +
+                                            path("m.geojson") + " --allow-incomplete");
+  ASSERT_EQ(drawn.exit_code, 0) << drawn.err;
+
+  // Metres between two WGS84 points this close (an equirectangular approximation).
+  const auto metres = [](double lat_a, double lon_a, double lat_b, double lon_b) {
+    const double k = 111320.0;
+    return std::hypot((lat_a - lat_b) * k, (lon_a - lon_b) * k * std::cos(lat_a * M_PI / 180));
+  };
+  std::vector<std::string> plans;
+  for (const std::string& name : files()) {
+    if (name.rfind("m.", 0) == 0 && fs::path(name).extension() == ".plan") {
+      plans.push_back(path(name));
+    }
+  }
+  ASSERT_FALSE(plans.empty()) << exported.out;
+  int landings = 0;
+  for (const std::string& file : plans) {
+    const nlohmann::json plan = nlohmann::json::parse(readAll(file));
+    const nlohmann::json& items = plan["mission"]["items"];
+    const auto at = [&](std::size_t i) {
+      return std::pair<double, double>{items[i]["params"][4], items[i]["params"][5]};
+    };
+    ASSERT_EQ(items.front()["command"], 22) << file;
+    EXPECT_LT(metres(at(0).first, at(0).second, lat, lon), 0.01) << file;
+    // Then the speed, then the cell's centre: off the pad, but inside the 40 m cell.
+    ASSERT_EQ(items[2]["command"], 16) << file;
+    const double off = metres(at(2).first, at(2).second, lat, lon);
+    EXPECT_GT(off, 0.5) << file;
+    EXPECT_LT(off, 40 / std::sqrt(2.0) + 0.5) << file;
+    for (std::size_t i = 1; i < items.size(); ++i) {
+      if (items[i]["command"] != 21) continue;
+      ++landings;
+      EXPECT_LT(metres(at(i).first, at(i).second, lat, lon), 0.01) << file << " item " << i;
+      ASSERT_EQ(items[i - 1]["command"], 16) << file << " item " << i;
+      EXPECT_NEAR(metres(at(i - 1).first, at(i - 1).second, lat, lon), off, 0.01) << file;
+    }
+    const nlohmann::json& rally = plan["rallyPoints"]["points"];
+    ASSERT_EQ(rally.size(), 1u) << file;
+    EXPECT_LT(metres(rally[0][0], rally[0][1], lat, lon), 0.01) << file;
+  }
+  EXPECT_GE(landings, 1);
+
+  GDALAllRegister();
+  GDALDataset* vector = GDALDataset::FromHandle(
+      GDALOpenEx(path("m.geojson").c_str(), GDAL_OF_VECTOR, nullptr, nullptr, nullptr));
+  ASSERT_TRUE(vector);
+  int stations = 0;
+  for (int l = 0; l < vector->GetLayerCount(); ++l) {
+    for (auto& feature : *vector->GetLayer(l)) {
+      if (std::string(feature->GetFieldAsString("role")) != "station") continue;
+      ++stations;
+      const OGRPoint* p = feature->GetGeometryRef()->toPoint();
+      EXPECT_LT(metres(p->getY(), p->getX(), lat, lon), 0.01);
+    }
+  }
+  GDALClose(vector);
+  EXPECT_EQ(stations, 1);
 }
 
 // Fuzzing finding: a route whose recorded settings have a dose larger than the tank made the

@@ -18,12 +18,13 @@
 
 #include <gtest/gtest.h>
 
+#include "../scratch_dir.h"
 #include "geo/export_crs.h"
 #include "geo/export_legs.h"
 #include "geo/sorties.h"
+#include "geo/station_pads.h"
 #include "grid/errors.h"
 #include "grid/map_format.h"
-#include "../scratch_dir.h"
 #include "route_test_util.h"
 
 namespace hcpp::geo {
@@ -366,6 +367,33 @@ TEST_F(ExportTest, LegsSplitAtKindChangesAndAddUpToTheMetrics) {
   for (const RouteLeg& leg : full) kinds.insert(leg.kind);
   EXPECT_EQ(kinds, (std::set<LegKind>{LegKind::Outbound, LegKind::ToStation, LegKind::FromStation,
                                       LegKind::AfterRecharge, LegKind::Repeat}));
+}
+
+// The pads the taskmap builder records: found by the cell they lie in, none in other cells or
+// on a map without them, and a damaged list is refused naming the key.
+TEST(StationPads, FoundByTheirCellAndADamagedListIsRefused) {
+  grid::TaskMap map = grid::parseMap(testing::kFieldMapText, "field.map");
+  const grid::Cell station = map.stations().at(0);
+  EXPECT_FALSE(padIn(map, station).has_value());  // an older or hand-written map
+  grid::PointXY inside = map.geo().cellCenter(station);
+  inside.x += 0.3 * map.geo().cell_size;
+  inside.y -= 0.2 * map.geo().cell_size;
+  const grid::PointXY elsewhere = map.geo().cellCenter({station.row + 2, station.col + 2});
+  map.metadata()[kPadsMetadataKey] = padsMetadataValue({elsewhere, inside});
+  const std::optional<grid::PointXY> pad = padIn(map, station);
+  ASSERT_TRUE(pad.has_value());
+  EXPECT_NEAR(pad->x, inside.x, 1e-3);
+  EXPECT_NEAR(pad->y, inside.y, 1e-3);
+  EXPECT_FALSE(padIn(map, {station.row + 1, station.col}).has_value());
+  for (const char* damaged : {"12 34;56", "x y", "12;34", "12 34 56"}) {
+    map.metadata()[kPadsMetadataKey] = damaged;
+    try {
+      padIn(map, station);
+      ADD_FAILURE() << damaged;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("'pads'"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST_F(ExportTest, CellCentresRoundTripThroughWgs84WithinOneCentimetre) {

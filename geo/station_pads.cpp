@@ -1,0 +1,45 @@
+#include "geo/station_pads.h"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "grid/errors.h"
+
+namespace hcpp::geo {
+
+std::string padsMetadataValue(const std::vector<grid::PointXY>& pads) {
+  std::string value;
+  for (const grid::PointXY& p : pads) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    char text[64];
+    std::snprintf(text, sizeof text, "%.3f %.3f", p.x, p.y);
+    value += (value.empty() ? "" : ";") + std::string(text);
+  }
+  return value;
+}
+
+std::optional<grid::PointXY> padIn(const grid::TaskMap& map, grid::Cell c) {
+  const auto found = map.metadata().find(kPadsMetadataKey);
+  if (found == map.metadata().end() || found->second.empty()) return std::nullopt;
+  const char* at = found->second.c_str();
+  while (*at != '\0') {
+    char* end = nullptr;
+    const double x = std::strtod(at, &end);
+    const bool x_ok = end != at && *end == ' ';
+    const char* y_start = x_ok ? end + 1 : end;
+    const double y = std::strtod(y_start, &end);
+    if (!x_ok || end == y_start || (*end != ';' && *end != '\0') || !std::isfinite(x) ||
+        !std::isfinite(y)) {
+      throw InputError(std::string("task map metadata '") + kPadsMetadataKey + "' is not a list "
+                       "of 'x y' pairs separated by ';' (\"" + found->second +
+                       "\"); rebuild the task map with hcpp taskmap");
+    }
+    const grid::PointXY pad{x, y};
+    if (map.geo().cellAt(pad) == c) return pad;
+    at = *end == ';' ? end + 1 : end;
+  }
+  return std::nullopt;
+}
+
+}  // namespace hcpp::geo
