@@ -336,8 +336,9 @@ grid::TaskMap runTaskMapStage(const TaskMapCliOptions& o, const TaskMapOutputs& 
   if (map.metadata().count("ccc_pixels")) {
     auto& m = map.metadata();
     const double share = std::stod(m["ccc_invalid_share"]);
-    const long long domain =
-        std::stoll(m["ccc_invalid_out_of_range"]) + std::stoll(m["ccc_invalid_outside_hull"]);
+    const long long domain = std::stoll(m["ccc_invalid_out_of_range"]) +
+                             std::stoll(m["ccc_invalid_outside_hull"]) +
+                             std::stoll(m["ccc_kept_out_of_domain"]);
     const long long extreme =
         std::stoll(m["ccc_invalid_output_too_low"]) + std::stoll(m["ccc_invalid_output_too_high"]);
     char percent[32];

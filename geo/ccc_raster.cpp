@@ -394,8 +394,11 @@ void recordCounts(const CccRaster& r, const TaskMapOptions& options, bool in_aoi
   md["ccc_valid_pixels"] = std::to_string(counts[Sl2pStatus::Valid]);
   md["ccc_invalid_pixels"] = std::to_string(invalid);
   md["ccc_invalid_share"] = number(total ? static_cast<double>(invalid) / total : 0.0, 6);
-  md["ccc_invalid_out_of_range"] = std::to_string(counts[Sl2pStatus::OutOfRange]);
-  md["ccc_invalid_outside_hull"] = std::to_string(counts[Sl2pStatus::OutsideHull]);
+  // Kept pixels have a value, so they are no cause of an invalid one: the causes add up to
+  // ccc_invalid_pixels in either domain mode.
+  const bool keep = options.ccc_keep_out_of_domain;
+  md["ccc_invalid_out_of_range"] = std::to_string(keep ? 0 : counts[Sl2pStatus::OutOfRange]);
+  md["ccc_invalid_outside_hull"] = std::to_string(keep ? 0 : counts[Sl2pStatus::OutsideHull]);
   md["ccc_invalid_output_too_low"] = std::to_string(counts[Sl2pStatus::OutputTooLow]);
   md["ccc_invalid_output_too_high"] = std::to_string(counts[Sl2pStatus::OutputTooHigh]);
   md["ccc_invalid_cloud_shadow"] = std::to_string(cloud);

@@ -387,6 +387,16 @@ TEST_F(CccTaskMap, KeepModeKeepsOutOfDomainValuesAndStillCountsThem) {
                 std::stoll(kept.metadata.at("ccc_invalid_pixels")),
             std::stoll(kept.metadata.at("ccc_kept_out_of_domain")));
   EXPECT_EQ(strict.metadata.at("ccc_kept_out_of_domain"), "0");
+  // The causes of an invalid pixel add up to the invalid ones: a kept pixel is none.
+  for (const auto* md : {&strict.metadata, &kept.metadata}) {
+    long long causes = 0;
+    for (const char* cause : {"out_of_range", "outside_hull", "output_too_low", "output_too_high",
+                              "cloud_shadow", "nodata"}) {
+      causes += std::stoll(md->at(std::string("ccc_invalid_") + cause));
+    }
+    EXPECT_EQ(causes, std::stoll(md->at("ccc_invalid_pixels")));
+  }
+  EXPECT_EQ(kept.metadata.at("ccc_invalid_outside_hull"), "0");
 }
 
 TEST_F(CccTaskMap, WithAnAoiOnlyTheFieldsPixelsAreCounted) {
