@@ -5,7 +5,9 @@
 // solveSignature for a stage that plans), its input files hold what they held when it was made
 // (size and content checksum, grid::fileFingerprint), every one of its output files exists, and
 // none of them is older than any of its input files (a missing input counts as newer). Anything
-// else runs again. Library code: it throws and never prints.
+// else runs again. Paths, in the signature and among the inputs, compare by the file they name,
+// not by how they were typed: `./run/x` is `run/x`, and a file in the book's folder is recorded
+// relative to it, so a moved run folder resumes. Library code: it throws and never prints.
 #include <string>
 #include <vector>
 

@@ -11,6 +11,7 @@
 #include "../planner/paper_settings.h"
 #include "../scratch_dir.h"
 #include "../tiny_map.h"
+#include "grid/checksum.h"
 #include "grid/errors.h"
 #include "grid/map_format.h"
 #include "grid/route.h"
@@ -170,6 +171,50 @@ TEST_F(Solve, OneResumeRule) {
   EXPECT_FALSE(book.upToDate("stage", signature, {}, {output}));
   book.done("stage", signature, {});
   EXPECT_TRUE(book.upToDate("stage", signature, {}, {output}));
+}
+
+// Paths compare by the file they name: typed another way, in a run folder that was moved, or
+// recorded by an older hcpp as typed, a stage is still up to date; another file is not.
+TEST_F(Solve, ThePathsOfABookNameFilesNotSpellings) {
+  namespace fs = std::filesystem;
+  fs::create_directories(path("run"));
+  fs::create_directories(path("elsewhere"));
+  const std::string field = write("field.geojson", "{}");
+  const std::string map = write("run/map.tif", "map");
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const std::string out = write("run/out.txt", "out");
+  const nlohmann::json signature = {{"aoi", field}, {"map", map}, {"seed", 0}};
+  {
+    const ResumeBook book(path("run/state.json"));
+    book.done("stage", signature, {field, map});
+    const std::string field_again = path("elsewhere/../field.geojson");
+    const std::string map_again = path("run/./map.tif");
+    EXPECT_TRUE(book.upToDate("stage", {{"aoi", field_again}, {"map", map_again}, {"seed", 0}},
+                              {field_again, map_again}, {path("./run/out.txt")}));
+    const std::string other = write("other.geojson", "{}");
+    EXPECT_FALSE(
+        book.upToDate("stage", {{"aoi", other}, {"map", map}, {"seed", 0}}, {other, map}, {out}));
+  }
+  // The run folder moved: what is in it is recorded relative to it.
+  fs::rename(path("run"), path("moved"));
+  {
+    const ResumeBook book(path("moved/state.json"));
+    const std::string moved_map = path("moved/map.tif");
+    EXPECT_TRUE(book.upToDate("stage", {{"aoi", field}, {"map", moved_map}, {"seed", 0}},
+                              {field, moved_map}, {path("moved/out.txt")}));
+  }
+  // A book of an older hcpp, which kept the paths as typed.
+  const std::string typed_map = path("moved/../moved/map.tif");
+  const nlohmann::json legacy = {
+      {"stage",
+       {{"signature", {{"aoi", field}, {"map", typed_map}, {"seed", 0}}},
+        {"inputs",
+         {{field, grid::fileFingerprint(field)}, {typed_map, grid::fileFingerprint(typed_map)}}}}}};
+  write("moved/state.json", legacy.dump());
+  const ResumeBook book(path("moved/state.json"));
+  const std::string moved_map = path("moved/map.tif");
+  EXPECT_TRUE(book.upToDate("stage", {{"aoi", field}, {"map", moved_map}, {"seed", 0}},
+                            {field, moved_map}, {path("moved/out.txt")}));
 }
 
 // A field boundary replaced by another with an older modification time (`mv`, `cp -p`, `tar x`
