@@ -118,6 +118,9 @@ void registerPlannerSettings(grid::SettingsRegistry& r, PlannerSettings& s) {
   r.addDouble("hierarchy.repeat_penalty", &s.hierarchy.repeat_penalty, 0, 1000,
               "general learned model on a larger map: what the policy's move is charged, on top "
               "of its Q-value, for entering a cell already sprayed (0: nothing)");
+  r.addInt("hierarchy.window_trials", &s.hierarchy.window_trials, 1, 4,
+           "general learned model on a larger map: flights tried per window, each with other "
+           "move penalties; the one that spends the least energy there is kept (1: one)");
   r.addDouble("hierarchy.pass_penalty", &s.hierarchy.pass_penalty, 0, 1000,
               "general learned model on a larger map: what the policy's move is charged, on top "
               "of its Q-value, for leaving the straight line when the cell ahead is an open "

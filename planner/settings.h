@@ -147,6 +147,7 @@ struct HierarchySettings {
   double turn_penalty = 1.0;    // per 180 degrees of heading change: fewer turns
   double repeat_penalty = 2.0;  // for a move into a sprayed cell: fewer overflights
   double pass_penalty = 1.0;    // for leaving a pass whose next cell is open: longer passes
+  int window_trials = 1;        // flights tried per window (penalty sets), the cheapest kept
 };
 
 struct PlannerSettings {

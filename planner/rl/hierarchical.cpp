@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <unordered_map>
 
 #include "planner/energy_model.h"
@@ -111,6 +112,30 @@ void label(const Environment& env, std::size_t from, StepSource source,
   for (std::size_t i = from; i < steps.size(); ++i) {
     sources.push_back(steps[i].to_station ? StepSource::Station : source);
   }
+}
+
+// The energy of the steps env flew since `from`, but for the flights to a station and back
+// to work after it (from a recharge to the next sprayed cell).
+double workEnergy(const Environment& env, std::size_t from) {
+  const std::vector<grid::RouteStep>& steps = env.trajectory();
+  double energy = 0;
+  bool returning = false;
+  for (std::size_t i = from; i < steps.size(); ++i) {
+    const grid::RouteStep& step = steps[i];
+    if (step.event == grid::StepEvent::Recharge) returning = true;
+    if (step.event == grid::StepEvent::Cover) returning = false;
+    if (!step.to_station && !returning) energy += step.energy;
+  }
+  return energy;
+}
+
+// What a step costs, for the way on to the next window: the mean of the flight so far.
+double nominalStepEnergy(const Environment& env) {
+  const std::vector<grid::RouteStep>& steps = env.trajectory();
+  if (steps.empty()) return 0;
+  double energy = 0;
+  for (const grid::RouteStep& step : steps) energy += step.energy;
+  return energy / steps.size();
 }
 
 }  // namespace
@@ -329,7 +354,24 @@ HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder
   ProgressNote note(progress);
   HierarchicalOutcome outcome;
   outcome.sources.assign(env.trajectory().size(), StepSource::Policy);
-  WindowFlight flight(env, builder, agent, tau, settings, transits, stop, outcome);
+  // The penalty sets a window's trial flights use: the settings', then turns and passes priced
+  // twice, then half the turn price and no pass price, then overflights priced twice.
+  std::vector<HierarchySettings> trial_settings(
+      static_cast<std::size_t>(transits ? settings.window_trials : 1), settings);
+  if (trial_settings.size() > 1) {
+    trial_settings[1].turn_penalty *= 2;
+    trial_settings[1].pass_penalty *= 2;
+  }
+  if (trial_settings.size() > 2) {
+    trial_settings[2].turn_penalty *= 0.5;
+    trial_settings[2].pass_penalty = 0;
+  }
+  if (trial_settings.size() > 3) trial_settings[3].repeat_penalty *= 2;
+  std::vector<std::unique_ptr<WindowFlight>> flights;
+  for (const HierarchySettings& s : trial_settings) {
+    flights.push_back(
+        std::make_unique<WindowFlight>(env, builder, agent, tau, s, transits, stop, outcome));
+  }
   PathFinder paths(env.map());
   StationHops hops(env);
   while (!env.done() && env.currentLevel() > 0 && !stop.shouldStop()) {
@@ -339,7 +381,30 @@ HierarchicalOutcome flyHierarchically(Environment& env, const ObservationBuilder
     const std::vector<int> order = windowOrder(env, windows, env.position(), stop);
     for (std::size_t i = 0; i < order.size(); ++i) {
       if (env.done() || stop.shouldStop() || env.currentLevel() != level) break;
-      flight.cover(windows[order[i]]);
+      std::size_t chosen = 0;
+      if (flights.size() > 1) {
+        // Each penalty set flies the window on a copy; the energy it spends there (station
+        // trips aside, which every flight needs as often) and the octile way on to the next
+        // window decide. The chosen one is then flown for real: same state, same flight.
+        const grid::Cell next =
+            i + 1 < order.size() ? windows[order[i + 1]].anchor : env.position();
+        double best = 0;
+        for (std::size_t k = 0; k < trial_settings.size(); ++k) {
+          Environment trial = env;
+          HierarchicalOutcome scratch;
+          WindowFlight trial_flight(trial, builder, agent, tau, trial_settings[k], transits, stop,
+                                    scratch);
+          const std::size_t before = trial.trajectory().size();
+          trial_flight.cover(windows[order[i]]);
+          const double spent = workEnergy(trial, before) +
+                               octileDistance(trial.position(), next) * nominalStepEnergy(trial);
+          if (k == 0 || spent < best) {
+            best = spent;
+            chosen = k;
+          }
+        }
+      }
+      flights[chosen]->cover(windows[order[i]]);
       note.note([&] {
         return "level " + std::to_string(level) + ": window " + std::to_string(i + 1) + " of " +
                std::to_string(order.size()) + ", " + std::to_string(env.trajectory().size()) +

@@ -408,9 +408,10 @@ TEST(Hierarchy, PenaltiesStraightenThePolicyAndKeepItOffSprayedCells) {
   const grid::TaskMap map = generatePaperLikeMap(patch, 3);
   PlannerSettings settings = paperSettings();
   settings.energy.battery_capacity *= 10;
-  const auto fly = [&](double turn, double repeat, int& turns, int& repeats) {
+  const auto fly = [&](double turn, double repeat, int& turns, int& repeats, double pass = 0) {
     settings.hierarchy.turn_penalty = turn;
     settings.hierarchy.repeat_penalty = repeat;
+    settings.hierarchy.pass_penalty = pass;
     Environment env(map, settings, 0);
     const HierarchicalOutcome outcome = flyShipped(map, settings, env);
     EXPECT_TRUE(env.done());
@@ -432,6 +433,46 @@ TEST(Hierarchy, PenaltiesStraightenThePolicyAndKeepItOffSprayedCells) {
   ASSERT_GT(plain_repeats, 0) << "the map no longer makes the plain policy repeat";
   fly(0.0, 50.0, turns, repeats);
   EXPECT_LT(repeats, plain_repeats);
+  fly(0.0, 0.0, turns, repeats, 50.0);  // passes flown to their ends
+  EXPECT_LT(turns, plain_turns);
+}
+
+// hierarchy.window_trials flies each window with several penalty sets and keeps the flight that
+// spends the least energy there. With one window on the map that is the whole flight, so it
+// spends no more than the one flight of the settings alone (here less); and the same map gives
+// the same route.
+TEST(Hierarchy, WindowTrialsKeepTheCheapestFlightOfAWindow) {
+  ::unsetenv("HCPP_MODELS_DIR");
+  std::vector<std::string> rows(30, std::string(30, '.'));
+  rows[15][15] = 'B';
+  for (int r = 2; r <= 10; ++r) {
+    for (int c = 1; c <= 10; ++c) rows[r][c] = '1';
+  }
+  std::string text;
+  for (const std::string& row : rows) text += row + "\n";
+  const grid::TaskMap map = grid::parseMap(text, "one_window.map");
+  PlannerSettings settings = paperSettings();
+  settings.energy.battery_capacity *= 10;  // no station trips
+  const auto fly = [&](int trials) {
+    settings.hierarchy.window_trials = trials;
+    Environment env(map, settings, 0);
+    const HierarchicalOutcome outcome = flyShipped(map, settings, env);
+    EXPECT_TRUE(env.done());
+    EXPECT_EQ(outcome.windows, 1);
+    return env.trajectory();
+  };
+  const auto energy = [](const std::vector<grid::RouteStep>& steps) {
+    double total = 0;
+    for (const grid::RouteStep& step : steps) total += step.energy;
+    return total;
+  };
+  const std::vector<grid::RouteStep> one = fly(1);
+  const std::vector<grid::RouteStep> four = fly(4);
+  // No more by construction; on this map another penalty set flies the block cheaper.
+  EXPECT_LT(energy(four), energy(one));
+  const std::vector<grid::RouteStep> again = fly(4);
+  ASSERT_EQ(again.size(), four.size());
+  for (std::size_t i = 0; i < four.size(); ++i) EXPECT_EQ(again[i].cell, four[i].cell) << i;
 }
 
 // The model shipped in models/ loads with this build and plans a scenario map it never saw,
