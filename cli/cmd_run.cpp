@@ -33,6 +33,7 @@
 #include "geo/sorties.h"
 #include "geo/station_pads.h"
 #include "grid/atomic_file.h"
+#include "grid/checksum.h"
 #include "grid/errors.h"
 #include "grid/taskmap_geotiff.h"
 #include "planner/energy_model.h"
@@ -311,7 +312,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     const std::string taskmap_tif = path("taskmap.tif");
     // Its inputs are the raster and vector files alone: every setting it uses, a config file's
     // too, is in the signature, so editing the UAV's settings does not classify the raster again.
-    const std::vector<std::string> taskmap_inputs = taskMapInputFiles(o->taskmap);
+    const std::vector<std::string> taskmap_inputs = taskMapSourceFiles(o->taskmap);
     if (book.upToDate("taskmap", taskmap_signature, taskmap_inputs, {taskmap_tif})) {
       announce("task map", true);
     } else {
@@ -319,11 +320,33 @@ CommandRunner registerRunCommand(CLI::App& app) {
       TaskMapOutputs outputs;
       outputs.tif = taskmap_tif;
       outputs.preview = path("taskmap.png");
+      // A task map rebuilt byte for byte (an option spelt another way, a touched input, a book
+      // of an older build) keeps its time and the route made from it: nothing downstream is
+      // out of date.
+      std::error_code tif_ec;
+      std::optional<std::pair<std::string, fs::file_time_type>> earlier;
+      if (fs::is_regular_file(taskmap_tif, tif_ec)) {
+        earlier.emplace(grid::fileFingerprint(taskmap_tif),
+                        fs::last_write_time(taskmap_tif, tif_ec));
+      }
       // The stage refuses what the inputs cannot give (thresholds, floor, start) before it
       // writes anything, so the earlier route goes only once a new task map is there: a refused
       // run leaves the earlier run's whole folder.
       runTaskMapStage(o->taskmap, outputs, terminal);
-      discardEarlierRoute();
+      // (Not when an input is newer than the earlier task map: the stage would then never be up
+      // to date again.)
+      bool inputs_older = true;
+      for (const std::string& input : taskmap_inputs) {
+        std::error_code input_ec;
+        const auto time = fs::last_write_time(input, input_ec);
+        inputs_older = inputs_older && !input_ec && earlier && time <= earlier->second;
+      }
+      if (earlier && !tif_ec && inputs_older &&
+          grid::fileFingerprint(taskmap_tif) == earlier->first) {
+        fs::last_write_time(taskmap_tif, earlier->second, tif_ec);
+      } else {
+        discardEarlierRoute();
+      }
       book.done("taskmap", taskmap_signature, taskmap_inputs);
     }
     const grid::TaskMap map = loadTaskMap(taskmap_tif);

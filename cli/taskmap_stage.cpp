@@ -155,7 +155,13 @@ void resolveTaskMapSettings(TaskMapCliOptions& o, TaskMapSettings& tree, double 
 
 nlohmann::json taskMapSignature(const TaskMapCliOptions& o, const nlohmann::json& settings) {
   return {{"settings", settings},
-          {"inputs", taskMapInputFiles(o)},
+          // Each file by the option it came from: the same file as --stations then --obstacles
+          // is another task map.
+          {"files",
+           {{"input", o.input},
+            {"aoi", o.aoi},
+            {"obstacles", o.obstacles},
+            {"station_files", o.station_files}}},
           // the files are among the inputs; FILE:BAND and bare band numbers are here
           {"band_options", {o.b3, o.b4, o.b5, o.b6, o.b7, o.b8, o.b8a, o.b11, o.b12, o.scl}},
           {"stations", o.stations},
@@ -246,6 +252,10 @@ std::vector<std::string> taskMapInputFiles(const TaskMapCliOptions& o) {
   inputs.insert(inputs.end(), o.station_files.begin(), o.station_files.end());
   inputs.erase(std::remove(inputs.begin(), inputs.end(), std::string()), inputs.end());
   return inputs;
+}
+
+std::vector<std::string> taskMapSourceFiles(const TaskMapCliOptions& o) {
+  return geo::taskMapSourceFiles(taskMapOptions(o));
 }
 
 grid::TaskMap runTaskMapStage(const TaskMapCliOptions& o, const TaskMapOutputs& out,

@@ -67,8 +67,12 @@ nlohmann::json taskMapSignature(const TaskMapCliOptions& o, const nlohmann::json
 // The SL2P coefficient folder: --sl2p, else the taskmap.sl2p_dir setting, else $HCPP_SL2P_DIR.
 std::string sl2pFolder(const TaskMapCliOptions& o);
 
-// Every input file the options name (for "is this output also an input" and staleness checks).
+// Every input file the options name (for "is this output also an input").
 std::vector<std::string> taskMapInputFiles(const TaskMapCliOptions& o);
+
+// Every file the build reads (geo::taskMapSourceFiles: sidecars, folder contents, the SL2P
+// folder's files): what `hcpp run` fingerprints to decide whether the task map is up to date.
+std::vector<std::string> taskMapSourceFiles(const TaskMapCliOptions& o);
 
 // Builds and writes the task map, prints a one-line summary; throws InputError.
 grid::TaskMap runTaskMapStage(const TaskMapCliOptions& o, const TaskMapOutputs& out,

@@ -103,6 +103,12 @@ using ProgressFn = std::function<bool(double fraction, const std::string& stage)
 // Throws InputError, one line naming the file or option and what to do.
 grid::TaskMap buildTaskMap(const TaskMapOptions& options, const ProgressFn& progress = {});
 
+// Every file buildTaskMap reads for `options`, for a caller that must notice when any changes:
+// each input as GDAL opens it (a shapefile's .shx, .dbf and .prj, a raster's .aux.xml or world
+// file), every file below an input folder (a SAFE product, a patch's band files) and below the
+// SL2P coefficient folder. A path GDAL cannot open stands for itself.
+std::vector<std::string> taskMapSourceFiles(const TaskMapOptions& options);
+
 // The WKT of a task-map CRS definition ("EPSG:32633", a WKT string; not "auto"); throws
 // InputError naming `what` when it is not understood, or not projected in metres.
 std::string taskMapCrsWkt(const std::string& definition, const std::string& what);

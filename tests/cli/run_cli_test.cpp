@@ -94,6 +94,48 @@ TEST_F(RunCli, WholeJobThenEveryStageSkippedOnARerun) {
   EXPECT_EQ(levels.err.find("== task map: up to date"), std::string::npos) << levels.err;
 }
 
+// The resume rule knows what a task map is made of: a file's role (the same points as stations,
+// then as obstacles), a sidecar GDAL reads with the raster (.aux.xml); and a task map rebuilt
+// byte for byte (a station spelt with more digits) keeps the route made from it.
+TEST_F(RunCli, ResumeSeesRolesAndSidecarsAndKeepsARouteOfTheSameTaskMap) {
+  const std::string data = std::string(HCPP_SOURCE_DIR) + "/sample_data/";
+  std::filesystem::copy_file(data + "changchun_ccc.tif", path("ccc.tif"));
+  write("pole.geojson",
+        R"({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {},)"
+        R"( "geometry": {"type": "Point", "coordinates": [125.3925, 43.809]}}]})");
+  const std::string job = "run " + path("ccc.tif") + " --aoi " + data +
+                          "parcel_boundary.geojson -o " + path("out") + " ";
+  const auto redone = [](const CommandResult& r, const std::string& stage) {
+    return r.err.find("== " + stage + ": up to date, skipped") == std::string::npos;
+  };
+  CommandResult first = runHcppBinary(job + "--stations " + path("pole.geojson"));
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  CommandResult role = runHcppBinary(job + "--obstacles " + path("pole.geojson"));
+  ASSERT_EQ(role.exit_code, 0) << role.err;
+  EXPECT_TRUE(redone(role, "task map")) << role.err;
+  EXPECT_TRUE(redone(role, "route")) << role.err;
+  const nlohmann::json map =
+      nlohmann::json::parse(runHcppBinary("info " + path("out/taskmap.tif") + " --json").out);
+  EXPECT_GT(map.value("obstacle_cells", 0), 0) << map.dump();
+
+  // A scale in the raster's .aux.xml is part of the raster as GDAL reads it.
+  write("ccc.tif.aux.xml",
+        "<PAMDataset><PAMRasterBand band=\"1\"><Scale>0.5</Scale></PAMRasterBand></PAMDataset>");
+  CommandResult sidecar = runHcppBinary(job + "--obstacles " + path("pole.geojson"));
+  ASSERT_NE(sidecar.exit_code, 1) << sidecar.err;
+  EXPECT_TRUE(redone(sidecar, "task map")) << sidecar.err;
+  std::filesystem::remove(path("ccc.tif.aux.xml"));
+
+  CommandResult station = runHcppBinary(job + "--station 125.38982,43.80901");
+  ASSERT_EQ(station.exit_code, 0) << station.err;
+  const std::string route = readAll(path("out/route.json"));
+  CommandResult spelt = runHcppBinary(job + "--station 125.389820,43.809010");
+  ASSERT_EQ(spelt.exit_code, 0) << spelt.err;
+  EXPECT_TRUE(redone(spelt, "task map")) << spelt.err;
+  EXPECT_FALSE(redone(spelt, "route")) << spelt.err;
+  EXPECT_EQ(readAll(path("out/route.json")), route);
+}
+
 // summary.md says which model planned: the shipped one with no training, or one fine-tuned from
 // it (--init general), and how many of the route's steps each part flew.
 TEST_F(RunCli, LearnedRunSaysWhichModelPlanned) {
