@@ -436,7 +436,9 @@ CommandRunner registerRunCommand(CLI::App& app) {
     request.seed = o->seed;
     request.route_path = route_path;
     request.progress = [&err](const std::string& note) { err << "hcpp run: " << note << "\n"; };
-    const nlohmann::json plan_signature = solve::solveSignature(request);
+    nlohmann::json plan_signature = solve::solveSignature(request);
+    // The export settings reach the missions, not the route: changing one re-exports only.
+    if (plan_signature["settings"].is_object()) plan_signature["settings"].erase("export");
     const std::vector<std::string> plan_inputs = {taskmap_tif, model};
     if (book.upToDate("plan", plan_signature, plan_inputs, {route_path})) {
       announce("route", true);
@@ -684,17 +686,23 @@ CommandRunner registerRunCommand(CLI::App& app) {
       // another station than it left is seen in the table.
       const geo::Wgs84Transform to_wgs84(map, taskmap_tif);
       const auto start_source = map.metadata().find("start_source");
+      const bool source_known = start_source != map.metadata().end();
+      // A --start with no station given is the one station too, the operator's own home base.
+      const bool start_only = source_known && start_source->second.rfind("--start", 0) == 0 &&
+                              map.metadata().count("stations") == 0;
       const bool home_base = !map.hasExplicitStations() ||
-                             (map.stations().size() == 1 && start_source != map.metadata().end() &&
-                              start_source->second.rfind("home base", 0) == 0);
+                             (map.stations().size() == 1 && source_known &&
+                              (start_source->second.rfind("home base", 0) == 0 || start_only));
       const auto place = [&](grid::Cell cell) {
         const std::vector<grid::Cell>& stations = map.stations();
         const auto at = std::find(stations.begin(), stations.end(), cell);
         std::ostringstream text;
         if (home_base) {
-          text << "home base";
+          text << (start_only ? "start" : "home base");
         } else if (at != stations.end()) {
           text << "station " << (at - stations.begin()) + 1;
+        } else if (cell == map.start()) {
+          text << "start";
         } else {
           text << "row " << cell.row << ", col " << cell.col;
         }

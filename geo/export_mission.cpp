@@ -54,10 +54,19 @@ struct Mission {
   FlownTurns turns;  // flownTurns, summed a sortie at a time
 };
 
+// The pad the user gave in cell `c`, unless it is the cell's centre (within a centimetre), where
+// a waypoint over the centre would be a leg of no length.
+std::optional<grid::PointXY> padOffCentre(const grid::TaskMap& map, grid::Cell c) {
+  const std::optional<grid::PointXY> pad = padIn(map, c);
+  const grid::PointXY centre = map.geo().cellCenter(c);
+  if (pad && std::hypot(pad->x - centre.x, pad->y - centre.y) < 0.01) return std::nullopt;
+  return pad;
+}
+
 // Where a mission takes off from or lands on in cell `c`: the pad the user gave there, else
 // the cell's centre.
 LonLat padOrCentre(const grid::TaskMap& map, const Wgs84Transform& wgs84, grid::Cell c) {
-  const std::optional<grid::PointXY> pad = padIn(map, c);
+  const std::optional<grid::PointXY> pad = padOffCentre(map, c);
   return pad ? wgs84.toWgs84(*pad) : wgs84.cellCentre(c);
 }
 
@@ -263,8 +272,8 @@ std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items, const grid:
       settings.transit_speed_m_s > 0 && settings.transit_speed_m_s != settings.speed_m_s;
   // Off a pad the UAV climbs over it and flies to its cell's centre, where the route's lines
   // begin: every line the mission flies is one the route's cells were checked along.
-  const bool takeoff_pad = padIn(map, sortie.takeoff).has_value();
-  const bool landing_pad = sortie.landing && padIn(map, *sortie.landing).has_value();
+  const bool takeoff_pad = padOffCentre(map, sortie.takeoff).has_value();
+  const bool landing_pad = sortie.landing && padOffCentre(map, *sortie.landing).has_value();
   items.push_back(
       navItem(kNavTakeoff, padOrCentre(map, wgs84, sortie.takeoff), settings.altitude_m));
   items.push_back(speedItem(two_speeds ? settings.transit_speed_m_s : settings.speed_m_s));

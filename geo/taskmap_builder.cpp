@@ -832,9 +832,10 @@ std::string unimagedShareWarning(const std::vector<std::uint8_t>& level_of,
                 unusable * grid.cell * grid.cell / 10000.0);
   return std::string(share) +
          " has no usable value (outside the raster, nodata, masked or below --min-valid" +
-         (options.index == ChlorophyllIndex::CCC ? ", or outside the CCC model's domain: see "
-                                                   "--ccc-domain keep"
-                                                 : "") +
+         (options.index != ChlorophyllIndex::CCC ? ""
+          : options.ccc_keep_out_of_domain       ? ", or beyond the CCC model's extreme cases"
+                                                 : ", or outside the CCC model's domain: see "
+                                                   "--ccc-domain keep") +
          "): it is left as non-task and will not be sprayed; check that the raster covers the "
          "--aoi";
 }
@@ -1121,6 +1122,7 @@ StartCell homeBase(const grid::TaskMap& map, std::vector<std::uint8_t>& code,
 struct PlacedCells {
   StartCell start;
   std::vector<grid::Cell> stations;  // two stations in one cell count once
+  std::vector<std::string> merged;   // a warning per station that shares an earlier one's cell
 };
 
 // The stations are checked before the start, each with its LAT,LON hint.
@@ -1139,8 +1141,20 @@ PlacedCells placeStationsAndStart(const grid::TaskMap& map, std::vector<std::uin
   for (std::size_t i = 0; i < stations.size(); ++i) {
     const auto& [cell, what] = stations[i];
     claimPlaceCell(map, code, cell, what, hints[i]);
-    if (std::find(placed.stations.begin(), placed.stations.end(), cell) == placed.stations.end()) {
+    const auto same = std::find(placed.stations.begin(), placed.stations.end(), cell);
+    if (same == placed.stations.end()) {
       placed.stations.push_back(cell);
+    } else {
+      // The stations are numbered by cell from here on (routes, missions, the summary), so the
+      // operator must hear that the numbers no longer follow the order given.
+      const std::size_t first = std::find_if(stations.begin(), stations.end(),
+                                             [&](const auto& s) { return s.first == cell; }) -
+                                stations.begin();
+      placed.merged.push_back(what + " is in the same cell as " + stations[first].second +
+                              " (row " + std::to_string(cell.row) + ", col " +
+                              std::to_string(cell.col) +
+                              "): one station there, and the stations after it are numbered one "
+                              "lower");
     }
   }
   if (options.start) {
@@ -1327,6 +1341,7 @@ grid::TaskMap buildTaskMap(const TaskMapOptions& given, const ProgressFn& progre
   burnObstacles(code, options, grid, warnings);
   const PlacedCells placed =
       placeStationsAndStart(map, code, places, options, grid, wgs84_to_grid.get());
+  warnings.insert(warnings.end(), placed.merged.begin(), placed.merged.end());
   fillTaskMap(map, code, placed, grid, options.levels);
   if (map.taskCellCount() == 0) {
     if (levels.merged_patches > 0) {

@@ -134,6 +134,21 @@ TEST_F(RunCli, ResumeSeesRolesAndSidecarsAndKeepsARouteOfTheSameTaskMap) {
   EXPECT_TRUE(redone(spelt, "task map")) << spelt.err;
   EXPECT_FALSE(redone(spelt, "route")) << spelt.err;
   EXPECT_EQ(readAll(path("out/route.json")), route);
+  // An export setting reaches the missions, not the route.
+  CommandResult higher = runHcppBinary(job +
+                                       "--station 125.389820,43.809010 --set "
+                                       "export.altitude_m=5");
+  ASSERT_EQ(higher.exit_code, 0) << higher.err;
+  EXPECT_FALSE(redone(higher, "route")) << higher.err;
+  EXPECT_TRUE(redone(higher, "exports and picture")) << higher.err;
+
+  // A --start and no station: the summary calls it the start.
+  CommandResult start =
+      runHcppBinary("run " + path("ccc.tif") + " --aoi " + data +
+                    "parcel_boundary.geojson --start 125.38982,43.80901 -o " + path("started"));
+  ASSERT_EQ(start.exit_code, 0) << start.err;
+  const std::string summary = readAll(path("started/summary.md"));
+  EXPECT_NE(summary.find("| 1 | start (43.80901"), std::string::npos) << summary;
 }
 
 // summary.md says which model planned: the shipped one with no training, or one fine-tuned from

@@ -540,6 +540,21 @@ TEST_F(TaskMapBuilder, StationsAndStartArePlacedFromLonLatAndFiles) {
   o.start = geo::LonLat{start_lon, start_lat};
   map = geo::buildTaskMap(o);
   EXPECT_EQ(map.start(), (grid::Cell{0, 9}));
+  EXPECT_EQ(map.metadata().count("warning"), 0u);
+  // The points as given, for the missions: the file's station, the --station, the start.
+  EXPECT_EQ(map.metadata().at("pads"),
+            "500170.000 4799830.000;500030.000 4799950.000;"
+            "500190.000 4799990.000");
+
+  // A second station in the first one's cell is one station, and the operator is told.
+  const auto [near_lon, near_lat] = utm51ToLonLat(500175, 4799835);  // (8, 8) too
+  o.stations.push_back({near_lon, near_lat});
+  map = geo::buildTaskMap(o);
+  EXPECT_EQ(map.stations().size(), 2u);
+  const std::string warning = map.metadata().at("warning");
+  EXPECT_NE(warning.find("is in the same cell as " + path("stations.geojson") + ": station 1"),
+            std::string::npos)
+      << warning;
 }
 
 TEST_F(TaskMapBuilder, AoiOnCellMultiplesGivesNoExtraRowOrColumn) {
