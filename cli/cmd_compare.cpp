@@ -302,9 +302,12 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     terminal.out << (out / "table.md").string() << ": "
-                 << result.visited - (result.interrupted ? 1 : 0) << " of " << result.total
-                 << " runs in " << std::fixed << std::setprecision(0) << seconds << " s"
-                 << std::defaultfloat
+                 << result.visited - (result.interrupted ? 1 : 0) - result.skipped << " of "
+                 << result.total << " runs in " << std::fixed << std::setprecision(0) << seconds
+                 << " s" << std::defaultfloat
+                 << (result.skipped > 0
+                         ? " (" + std::to_string(result.skipped) + " not run: --only-finished)"
+                         : std::string())
                  << (result.interrupted ? " (interrupted: run again to resume)" : "") << "\n";
     return result.interrupted ? interruptExitCode() : kExitOk;
   };

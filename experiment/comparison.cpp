@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <system_error>
 
 #include "grid/atomic_file.h"
@@ -58,10 +59,19 @@ struct OneRun {
     // starting model, and for a learned one with no newer model, stands in for this one.
     const solve::ResumeKey resume_key = solve::resumeKey(solve_request, init_path);
     if (book.upToDate(tag, resume_key.signature, resume_key.inputs, {run_file.string()})) {
-      finished.push_back(runRecordFromJson(
-          nlohmann::json::parse(grid::readTextFile(run_file.string())), run_file.string()));
-      if (callbacks.run_kept) callbacks.run_kept(key);
-      return RunOutcome::Kept;
+      // A record damaged since it was written (cut short, edited by hand) is run again.
+      std::optional<RunRecord> kept;
+      try {
+        kept = runRecordFromJson(nlohmann::json::parse(grid::readTextFile(run_file.string())),
+                                 run_file.string());
+      } catch (const std::exception&) {
+        kept.reset();
+      }
+      if (kept) {
+        finished.push_back(std::move(*kept));
+        if (callbacks.run_kept) callbacks.run_kept(key);
+        return RunOutcome::Kept;
+      }
     }
     if (request.only_finished) {
       if (callbacks.run_skipped) callbacks.run_skipped(key);
@@ -155,6 +165,7 @@ ComparisonResult runComparison(const ComparisonRequest& request, const planner::
         if (callbacks.run_started) callbacks.run_started(key);
         const RunOutcome outcome = run(m, entry, seed, key, finished[m][entry.label]);
         result.interrupted = outcome == RunOutcome::Interrupted;
+        if (outcome == RunOutcome::Skipped) ++result.skipped;
       }
       if (result.interrupted) break;
     }

@@ -87,6 +87,7 @@ struct ComparisonResult {
   std::vector<MapResults> maps;  // one per request map, also when interrupted before it
   int total = 0;                 // map x algorithm x seed runs asked for
   int visited = 0;               // runs started, the interrupted one included
+  int skipped = 0;               // runs with no finished record left out (only_finished)
   bool interrupted = false;
 };
 

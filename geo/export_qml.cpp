@@ -77,12 +77,13 @@ Properties line(const char* rgba, const char* width_mm, const char* pen_style) {
           {"line_style", pen_style}, {"capstyle", "round"},    {"joinstyle", "round"}};
 }
 
-Properties marker(const char* shape, const char* rgba, const char* size_mm) {
+Properties marker(const char* shape, const char* rgba, const char* size_mm,
+                  const char* outline_rgba = "35,35,35,255", const char* outline_mm = "0.3") {
   return {{"name", shape},
           {"color", rgba},
-          {"outline_color", "35,35,35,255"},
+          {"outline_color", outline_rgba},
           {"outline_style", "solid"},
-          {"outline_width", "0.3"},
+          {"outline_width", outline_mm},
           {"outline_width_unit", "MM"},
           {"size", size_mm},
           {"size_unit", "MM"}};
@@ -98,18 +99,21 @@ std::string qgisRouteStyle() {
       {"outbound_transit", "Outbound, transit", line("255,215,0,255", "0.6", "dash")},
       {"after_recharge_spray", "After recharge, spraying", line("0,170,40,255", "1.4", "solid")},
       {"after_recharge_transit", "After recharge, transit", line("0,170,40,255", "0.6", "dash")},
-      {"repeat_spray", "Repeated cells", line("230,0,0,255", "1.0", "solid")},
-      {"repeat_transit", "Repeated cells", line("230,0,0,255", "1.0", "solid")},
+      {"repeat_spray", "Repeated cells, spraying", line("230,0,0,255", "1.0", "solid")},
+      {"repeat_transit", "Over sprayed cells, transit", line("230,0,0,255", "0.6", "dash")},
   };
   return categorizedStyle("style", "line", "SimpleLine", categories, kLineGeometry);
 }
 
 std::string qgisPointStyle() {
-  // As in hcpp render and the KML: red stars for stations, green start, pink end.
+  // As in hcpp render and the KML: red stars for stations, green start, pink end. The star is
+  // outlined in white, as it stands on the task map's red station cell, and the circles get
+  // smaller in drawing order, so a route that starts and ends on a station shows all three.
   const std::vector<Category> categories = {
-      {"station", "Charging station", marker("star", "220,30,30,255", "5")},
-      {"start", "Start", marker("circle", "0,170,40,255", "4")},
-      {"end", "End", marker("circle", "255,105,180,255", "4")},
+      {"station", "Charging station",
+       marker("star", "220,30,30,255", "6.5", "255,255,255,255", "0.6")},
+      {"start", "Start", marker("circle", "0,170,40,255", "3.2")},
+      {"end", "End", marker("circle", "255,105,180,255", "2")},
   };
   return categorizedStyle("role", "marker", "SimpleMarker", categories, kPointGeometry);
 }

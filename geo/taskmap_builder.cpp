@@ -1147,8 +1147,9 @@ PlacedCells placeStationsAndStart(const grid::TaskMap& map, std::vector<std::uin
     } else {
       // The stations are numbered by cell from here on (routes, missions, the summary), so the
       // operator must hear that the numbers no longer follow the order given.
+      const grid::Cell here = cell;  // a copy: clang 14 captures no structured binding
       const std::size_t first = std::find_if(stations.begin(), stations.end(),
-                                             [&](const auto& s) { return s.first == cell; }) -
+                                             [here](const auto& s) { return s.first == here; }) -
                                 stations.begin();
       placed.merged.push_back(what + " is in the same cell as " + stations[first].second +
                               " (row " + std::to_string(cell.row) + ", col " +

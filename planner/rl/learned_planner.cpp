@@ -233,8 +233,8 @@ class LearnedPlanner : public Planner {
         return std::to_string(of > 0 ? (100 * count[0] + of / 2) / of : 0) + " %";
       };
       const int chosen = count[0] + count[1] + count[2];  // the steps not flown to a station
-      note = (plan.transits ? "hierarchical (" + std::to_string(outcome.windows) +
-                                  " windows of " + std::to_string(hierarchy.window) + " cells): "
+      note = (plan.transits ? "hierarchical (" + std::to_string(outcome.windows) + " windows of " +
+                                  std::to_string(hierarchy.window) + " cells a side): "
                             : std::string()) +
              name + " flew " + std::to_string(count[0]) + " steps (" + percent(chosen) +
              " of those not flown to a station, " + percent(chosen - outcome.station_returns) +
@@ -242,7 +242,8 @@ class LearnedPlanner : public Planner {
              std::to_string(outcome.station_returns) + " back from a station, " +
              std::to_string(outcome.nudges) + " nudges where the policy stalled), tsp " +
              std::to_string(count[2]) + " (" + std::to_string(outcome.fallback_windows) +
-             " windows), station trips " + std::to_string(count[3]);
+             (outcome.fallback_windows == 1 ? " window" : " windows") + "), station trips " +
+             std::to_string(count[3]);
       if (env.trajectory().size() > hierarchical_steps) note += "; then repaired by tsp";
       if (plan.transits && (options_.rollout_candidates > 0 || options_.beam_width > 0)) {
         note += "; --search is not used on a map larger than the model's " +

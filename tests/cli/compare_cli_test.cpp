@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <filesystem>
@@ -36,12 +37,29 @@ TEST_F(CompareCli, ClassicalPlannersTableAndPicturesAndResume) {
             std::string::npos)
       << again.err;
 
+  // A run's record damaged since (cut short, or not a record) is run again, not fatal.
+  const std::string record = out + "/runs/two_level__tsp__s1.json";
+  const std::string intact = readAll(record);
+  for (const std::string& damaged : {intact.substr(0, 100), std::string("{}\n")}) {
+    write("damaged.json", damaged);
+    std::filesystem::copy_file(path("damaged.json"), record,
+                               std::filesystem::copy_options::overwrite_existing);
+    CommandResult redone =
+        runHcppBinary("compare " + map + " --preset paper --algos astar,tsp --seeds 2 -o " + out);
+    ASSERT_EQ(redone.exit_code, 0) << redone.err;
+    EXPECT_EQ(redone.err.find("[4/4] two_level tsp seed 1: kept"), std::string::npos) << redone.err;
+    EXPECT_EQ(nlohmann::json::parse(readAll(record))["route"]["metrics"],
+              nlohmann::json::parse(intact)["route"]["metrics"]);
+  }
+
   // --only-finished writes the tables from what is there and runs nothing.
   CommandResult tables =
       runHcppBinary("compare " + map + " --preset paper --algos astar,ga,tsp --seeds 2 --only-finished -o " + out);
   ASSERT_EQ(tables.exit_code, 0) << tables.err;
   EXPECT_NE(tables.err.find("two_level ga seed 1: not run (--only-finished)"), std::string::npos)
       << tables.err;
+  EXPECT_NE(tables.out.find(": 4 of 6 runs in "), std::string::npos) << tables.out;
+  EXPECT_NE(tables.out.find("(2 not run: --only-finished)"), std::string::npos) << tables.out;
   const std::string partial = readAll(out + "/table.md");
   EXPECT_NE(partial.find("| tsp | 2/2 | 47 |"), std::string::npos) << partial;
   EXPECT_EQ(partial.find("| ga |"), std::string::npos) << partial;
