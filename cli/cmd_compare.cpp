@@ -279,9 +279,18 @@ CommandRunner registerCompareCommand(CLI::App& app) {
     callbacks.run_finished = [&line](const experiment::RunKey&,
                                      const experiment::RunRecord& record) {
       const grid::RouteMetrics& r = record.route.metrics;
-      line.err() << r.path_length << " steps, efficiency " << std::setprecision(4)
-                 << r.coverage_efficiency << ", " << grid::routeStatusName(record.route.status)
-                 << std::defaultfloat;
+      const grid::Route& route = record.route;
+      if (route.status == grid::RouteStatus::Complete) {
+        line.err() << r.path_length << " steps, efficiency " << std::setprecision(4)
+                   << r.coverage_efficiency << ", complete" << std::defaultfloat;
+      } else {
+        // An incomplete route's efficiency is no measure of it (plan prints n/a); its coverage
+        // and the reason are what the table's reader needs.
+        line.err() << r.path_length << " steps, coverage " << std::fixed << std::setprecision(1)
+                   << 100.0 * r.coverage_rate << " %, " << grid::routeStatusName(route.status)
+                   << std::defaultfloat
+                   << (route.status_message.empty() ? "" : ": " + route.status_message);
+      }
       line.close("\n");
     };
     callbacks.run_interrupted = [&line](const experiment::RunKey&, bool in_training) {
