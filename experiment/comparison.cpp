@@ -65,7 +65,7 @@ struct OneRun {
         kept = runRecordFromJson(nlohmann::json::parse(grid::readTextFile(run_file.string())),
                                  run_file.string());
       } catch (const std::exception&) {
-        kept.reset();
+        // left empty: the run below writes a fresh record
       }
       if (kept) {
         finished.push_back(std::move(*kept));
