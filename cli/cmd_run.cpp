@@ -707,8 +707,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
           text << "row " << cell.row << ", col " << cell.col;
         }
         // Where the missions take off and land: the point given, not its cell's centre.
-        const std::optional<grid::PointXY> pad = geo::padIn(map, cell);
-        const geo::LonLat ll = pad ? to_wgs84.toWgs84(*pad) : to_wgs84.cellCentre(cell);
+        const geo::LonLat ll = to_wgs84.toWgs84(geo::padOrCentre(map, cell));
         text << std::fixed << std::setprecision(6) << " (" << ll.lat << ", " << ll.lon << ")";
         return text.str();
       };

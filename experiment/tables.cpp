@@ -1,6 +1,7 @@
 #include "experiment/tables.h"
 
 #include <iomanip>
+#include <optional>
 #include <sstream>
 
 #include "experiment/statistics.h"
@@ -14,6 +15,7 @@ struct RowStats {
   SeedStats length, efficiency, redundancy, coverage, recharges, energy, violations;
   SeedStats plan_seconds, train_seconds, turns, passes, manoeuvres, transit_over_sprayed;
   SeedStats flight_minutes, sorties;
+  std::optional<SeedStats> complete_efficiency;  // none when no run is complete
   int complete = 0;
 };
 
@@ -43,7 +45,13 @@ RowStats rowStats(const std::vector<RunRecord>& runs) {
   s.flight_minutes =
       over(runs, [](const RunRecord& r) { return r.route.metrics.flight_time_s / 60.0; });
   s.sorties = over(runs, [](const RunRecord& r) { return r.route.metrics.sorties; });
-  for (const RunRecord& r : runs) s.complete += r.route.status == grid::RouteStatus::Complete;
+  std::vector<double> complete_efficiencies;
+  for (const RunRecord& r : runs) {
+    if (r.route.status != grid::RouteStatus::Complete) continue;
+    ++s.complete;
+    complete_efficiencies.push_back(r.route.metrics.coverage_efficiency);
+  }
+  if (!complete_efficiencies.empty()) s.complete_efficiency = seedStats(complete_efficiencies);
   return s;
 }
 
@@ -60,14 +68,33 @@ std::string compareMarkdown(const std::vector<MapResults>& maps, int seeds, long
        << (init_model.empty() ? "trained" : "fine-tuned from `" + init_model + "`") << " for "
        << training_steps << " steps each";
   }
-  md << ". Rows marked (paper) are the paper's figures on its own maps.\n";
+  md << "; coverage efficiency over the complete runs only (an incomplete route's is no measure "
+        "of it). Rows marked (paper) are the paper's figures on its own maps.\n";
   for (const MapResults& map : maps) {
     md << "\n## " << map.map_path << "\n\n"
        << "No complete route on this map has fewer than " << map.min_moves
        << " moves, so no complete route's coverage efficiency exceeds " << std::fixed
        << std::setprecision(4) << map.max_efficiency << std::defaultfloat
-       << " (recharge trips not counted; see `hcpp info`).\n\n"
-       << "| algorithm | complete | path length | coverage efficiency | redundancy | coverage "
+       << " (recharge trips not counted; see `hcpp info`).\n\n";
+    // A map no planner covers (a field under `--preset paper`'s battery, say): the bound above is
+    // of routes that do not exist here, so say why the first run stopped.
+    const AlgoRuns* stopped = nullptr;
+    bool any_complete = false;
+    for (const AlgoRuns& row : map.rows) {
+      if (!stopped && !row.runs.empty()) stopped = &row;
+      for (const RunRecord& r : row.runs) {
+        any_complete = any_complete || r.route.status == grid::RouteStatus::Complete;
+      }
+    }
+    if (stopped && !any_complete) {
+      const grid::Route& route = stopped->runs.front().route;
+      md << "**No run on this map is complete.** " << stopped->algo << " seed " << route.seed
+         << ": "
+         << (route.status_message.empty() ? std::string(grid::routeStatusName(route.status))
+                                          : route.status_message)
+         << ".\n\n";
+    }
+    md << "| algorithm | complete | path length | coverage efficiency | redundancy | coverage "
           "| recharges | energy | priority violations | plan time (s) | training time (s) "
           "| turns (U-turn once) | heading changes | passes | transit over sprayed "
           "| flight time (min) | sorties |\n"
@@ -75,7 +102,8 @@ std::string compareMarkdown(const std::vector<MapResults>& maps, int seeds, long
     for (const AlgoRuns& row : map.rows) {
       const RowStats s = rowStats(row.runs);
       md << "| " << row.algo << " | " << s.complete << "/" << row.runs.size() << " | "
-         << statText(s.length, 0) << " | " << statText(s.efficiency, 4) << " | "
+         << statText(s.length, 0) << " | "
+         << (s.complete_efficiency ? statText(*s.complete_efficiency, 4) : "n/a") << " | "
          << statText(s.redundancy, 2, 100.0, " %") << " | " << statText(s.coverage, 1, 100.0, " %")
          << " | " << statText(s.recharges, 0) << " | " << statText(s.energy, 1) << " | "
          << statText(s.violations, 0) << " | " << statText(s.plan_seconds, 3) << " | "

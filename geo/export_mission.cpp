@@ -54,20 +54,8 @@ struct Mission {
   FlownTurns turns;  // flownTurns, summed a sortie at a time
 };
 
-// The pad the user gave in cell `c`, unless it is the cell's centre (within a centimetre), where
-// a waypoint over the centre would be a leg of no length.
-std::optional<grid::PointXY> padOffCentre(const grid::TaskMap& map, grid::Cell c) {
-  const std::optional<grid::PointXY> pad = padIn(map, c);
-  const grid::PointXY centre = map.geo().cellCenter(c);
-  if (pad && std::hypot(pad->x - centre.x, pad->y - centre.y) < 0.01) return std::nullopt;
-  return pad;
-}
-
-// Where a mission takes off from or lands on in cell `c`: the pad the user gave there, else
-// the cell's centre.
 LonLat padOrCentre(const grid::TaskMap& map, const Wgs84Transform& wgs84, grid::Cell c) {
-  const std::optional<grid::PointXY> pad = padOffCentre(map, c);
-  return pad ? wgs84.toWgs84(*pad) : wgs84.cellCentre(c);
+  return wgs84.toWgs84(geo::padOrCentre(map, c));
 }
 
 MissionItem navItem(int command, LonLat at, double altitude) {

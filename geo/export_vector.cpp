@@ -7,6 +7,7 @@
 #include <ogr_geometry.h>
 #include <ogrsf_frmts.h>
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <mutex>
@@ -71,7 +72,6 @@ class Placer {
     const LonLat ll = wgs84_->toWgs84(p);
     return {ll.lon, ll.lat};
   }
-  OGRPoint cellCentre(grid::Cell c) const { return point(geo_.cellCenter(c)); }
   OGRPoint gridPoint(GridPoint p) const { return point(mapPoint(geo_, p)); }
   OGRPoint corner(int row, int col) const {
     return point({geo_.origin_x + col * geo_.cell_size, geo_.origin_y - row * geo_.cell_size});
@@ -334,11 +334,25 @@ ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& rout
       route_layer->set(feature, "energy", leg.energy);
       route_layer->set(feature, "start_s", leg.start_s);
       route_layer->set(feature, "end_s", leg.end_s);
+      // A sortie's lines run from and to the station or start point the user gave, as the
+      // missions fly (the legs themselves end at the cell's centre, where the route does).
       OGRLineString line;
+      const auto add_pad = [&](GridPoint v) {
+        if (v.row != std::floor(v.row) || v.col != std::floor(v.col)) return;  // not a centre
+        const grid::Cell c{static_cast<int>(v.row), static_cast<int>(v.col)};
+        if (const std::optional<grid::PointXY> pad = padOffCentre(map, c)) {
+          const OGRPoint p = placer.point(*pad);
+          line.addPoint(p.getX(), p.getY());
+        }
+      };
+      const bool takes_off = i == 0 || legs[i - 1].recharges > 0;
+      const bool lands = leg.recharges > 0 || i + 1 == legs.size();
+      if (takes_off && !leg.vertices.empty()) add_pad(leg.vertices.front());
       for (GridPoint v : leg.vertices) {
         const OGRPoint p = placer.gridPoint(v);
         line.addPoint(p.getX(), p.getY());
       }
+      if (lands && !leg.vertices.empty()) add_pad(leg.vertices.back());
       route_layer->add(feature, &line, legStyle(leg));
     }
 
@@ -349,8 +363,7 @@ ExportResult writeVectorExport(const grid::TaskMap& map, const grid::Route& rout
       points.set(feature, "row", c.row);
       points.set(feature, "col", c.col);
       // A station or start the user placed is drawn where they put it, as the missions fly.
-      const std::optional<grid::PointXY> pad = padIn(map, c);
-      OGRPoint p = pad ? placer.point(*pad) : placer.cellCentre(c);
+      OGRPoint p = placer.point(padOrCentre(map, c));
       points.add(feature, &p, role);
     };
     for (std::size_t i = 0; i < map.stations().size(); ++i) {

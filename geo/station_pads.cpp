@@ -42,4 +42,15 @@ std::optional<grid::PointXY> padIn(const grid::TaskMap& map, grid::Cell c) {
   return std::nullopt;
 }
 
+std::optional<grid::PointXY> padOffCentre(const grid::TaskMap& map, grid::Cell c) {
+  const std::optional<grid::PointXY> pad = padIn(map, c);
+  const grid::PointXY centre = map.geo().cellCenter(c);
+  if (pad && std::hypot(pad->x - centre.x, pad->y - centre.y) < 0.01) return std::nullopt;
+  return pad;
+}
+
+grid::PointXY padOrCentre(const grid::TaskMap& map, grid::Cell c) {
+  return padOffCentre(map, c).value_or(map.geo().cellCenter(c));
+}
+
 }  // namespace hcpp::geo

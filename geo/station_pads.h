@@ -22,4 +22,12 @@ std::string padsMetadataValue(const std::vector<grid::PointXY>& pads);
 // Throws InputError naming the key for a value that is not a list of coordinate pairs.
 std::optional<grid::PointXY> padIn(const grid::TaskMap& map, grid::Cell c);
 
+// padIn, unless the pad is the cell's centre (within a centimetre), where a waypoint or a line
+// to the centre would be a leg of no length.
+std::optional<grid::PointXY> padOffCentre(const grid::TaskMap& map, grid::Cell c);
+
+// Where the UAV takes off from or lands on in cell `c` (grid CRS): the pad given there, else
+// the cell's centre.
+grid::PointXY padOrCentre(const grid::TaskMap& map, grid::Cell c);
+
 }  // namespace hcpp::geo

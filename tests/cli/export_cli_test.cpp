@@ -541,10 +541,31 @@ TEST_F(ExportCli, MissionsTakeOffAndLandOnTheStationGiven) {
   GDALDataset* vector = GDALDataset::FromHandle(
       GDALOpenEx(path("m.geojson").c_str(), GDAL_OF_VECTOR, nullptr, nullptr, nullptr));
   ASSERT_TRUE(vector);
-  int stations = 0;
+  int stations = 0, take_offs = 0, line_landings = 0;
+  bool after_landing = true;  // the first leg takes off
+  std::pair<double, double> route_end{0, 0};
   for (int l = 0; l < vector->GetLayerCount(); ++l) {
     for (auto& feature : *vector->GetLayer(l)) {
-      if (std::string(feature->GetFieldAsString("role")) != "station") continue;
+      const std::string role = feature->GetFieldAsString("role");
+      if (role == "path") {
+        // The lines run from and to the station too, not from its cell's centre.
+        const OGRLineString* line = feature->GetGeometryRef()->toLineString();
+        ASSERT_GE(line->getNumPoints(), 2);
+        if (after_landing) {
+          ++take_offs;
+          EXPECT_LT(metres(line->getY(0), line->getX(0), lat, lon), 0.01)
+              << feature->GetFieldAsString("name");
+        }
+        route_end = {line->getY(line->getNumPoints() - 1), line->getX(line->getNumPoints() - 1)};
+        after_landing = feature->GetFieldAsInteger("recharges") > 0;
+        if (after_landing) {
+          ++line_landings;
+          const int last = line->getNumPoints() - 1;
+          EXPECT_LT(metres(line->getY(last), line->getX(last), lat, lon), 0.01)
+              << feature->GetFieldAsString("name");
+        }
+      }
+      if (role != "station") continue;
       ++stations;
       const OGRPoint* p = feature->GetGeometryRef()->toPoint();
       EXPECT_LT(metres(p->getY(), p->getX(), lat, lon), 0.01);
@@ -552,6 +573,10 @@ TEST_F(ExportCli, MissionsTakeOffAndLandOnTheStationGiven) {
   }
   GDALClose(vector);
   EXPECT_EQ(stations, 1);
+  EXPECT_EQ(take_offs, static_cast<int>(plans.size()));
+  // Every mission lands on the station, the last one where the route ends.
+  EXPECT_EQ(line_landings + 1, landings);
+  EXPECT_LT(metres(route_end.first, route_end.second, lat, lon), 0.01);
 }
 
 // Fuzzing finding: a route whose recorded settings have a dose larger than the tank made the

@@ -65,8 +65,9 @@ TEST(CompareTables, MarkdownOfMediansRangesBoundsAndThePapersRows) {
   const std::string expected =
       "# hcpp compare\n\n"
       "Median [range] over the seeds run of 0..1 (the complete column counts them) per "
-      "algorithm; learned algorithms trained for 60000 steps each. Rows marked (paper) are the "
-      "paper's figures on its own maps.\n"
+      "algorithm; learned algorithms trained for 60000 steps each; coverage efficiency over the "
+      "complete runs only (an incomplete route's is no measure of it). Rows marked (paper) are "
+      "the paper's figures on its own maps.\n"
       "\n## maps/two_level.map\n\n"
       "No complete route on this map has fewer than 42 moves, so no complete route's coverage "
       "efficiency exceeds 0.7381 (recharge trips not counted; see `hcpp info`).\n\n"
@@ -75,7 +76,7 @@ TEST(CompareTables, MarkdownOfMediansRangesBoundsAndThePapersRows) {
       "(U-turn once) | heading changes | passes | transit over sprayed | flight time (min) | "
       "sorties |\n"
       "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
-      "| tsp | 1/2 | 49 [47-51] | 0.6337 [0.6078-0.6596] | 6.25 % [0.00-12.50] | 100.0 % | 1 | "
+      "| tsp | 1/2 | 49 [47-51] | 0.6596 | 6.25 % [0.00-12.50] | 100.0 % | 1 | "
       "52.0 [50.0-54.0] | 0 | 0.013 [0.012-0.014] | 0.0 | 9 [8-10] | 11 [10-12] | 6 | "
       "27.50 % [25.00-30.00] | 9.8 [9.4-10.2] | 2 |\n"
       "| astar | 1/1 | 60 | 0.5167 | 41.94 % | 100.0 % | 0 | 60.5 | 2 | 0.500 | 0.0 | 15 | 20 | "
@@ -94,10 +95,32 @@ TEST(CompareTables, MarkdownOfMediansRangesBoundsAndThePapersRows) {
   EXPECT_EQ(compareMarkdown(results(), 2, 60000), expected);
 }
 
+// A field no planner covers (the paper's battery on a real field): its bound line is of routes
+// that do not exist there, so the table says why the runs stopped, and shows no efficiency.
+TEST(CompareTables, AMapWithNoCompleteRunSaysWhyAndShowsNoEfficiency) {
+  MapResults field;
+  field.map_path = "field.tif";
+  field.min_moves = 23309;
+  field.max_efficiency = 0.9786;
+  RunRecord stranded =
+      run(0, {776, 0.3209, 0.0964, 1739.4, 0.2, 21, 0, 95, 56, 78, 0.05,
+              grid::RouteStatus::Incomplete});
+  stranded.route.status_message = "22562 task cells cannot be covered: beyond battery range";
+  field.rows.push_back({"swath", {stranded}});
+  const std::string md = compareMarkdown({field}, 1, 0);
+  EXPECT_NE(md.find("**No run on this map is complete.** swath seed 0: 22562 task cells cannot "
+                    "be covered: beyond battery range.\n"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| swath | 0/1 | 776 | n/a | 9.64 % |"), std::string::npos) << md;
+  // A map with a complete run has no such line.
+  EXPECT_EQ(compareMarkdown(results(), 2, 0).find("No run on this map"), std::string::npos);
+}
+
 TEST(CompareTables, NoTrainingBudgetIsNamedWithoutALearnedRow) {
   const std::string md = compareMarkdown(results(), 2, 0);
   EXPECT_EQ(md.find("learned algorithms"), std::string::npos) << md;
-  EXPECT_NE(md.find("(the complete column counts them) per algorithm. Rows marked (paper)"),
+  EXPECT_NE(md.find("(the complete column counts them) per algorithm; coverage efficiency over"),
             std::string::npos)
       << md;
 }
