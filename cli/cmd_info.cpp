@@ -14,6 +14,7 @@
 #include "cli/route_summary.h"
 #include "cli/task_map_loader.h"
 #include "geo/export_legs.h"
+#include "grid/checksum.h"
 #include "grid/errors.h"
 #include "grid/route.h"
 #include "grid/task_map.h"
@@ -55,6 +56,18 @@ int describeRoute(Terminal& terminal, const InfoOptions& options) {
   } else {
     terminal.out << options.path << ": route by " << route.planner << " (seed " << route.seed
                  << ") on " << map_path << "\n";
+    if (!route.model_path.empty()) {
+      // Whether the file there is still the one that planned it.
+      const std::filesystem::path named(route.model_path);
+      const std::string now = grid::fileFingerprint(
+          named.is_absolute() ? named.string()
+                              : (std::filesystem::path(options.path).parent_path() / named).string());
+      terminal.out << "  model                " << route.model_path
+                   << (now.empty()                            ? " (no longer there)"
+                       : now == route.model_fingerprint ? ""
+                                                        : " (CHANGED since planning)")
+                   << "\n";
+    }
     printRouteMetrics(terminal.out, route);
     if (!same_map) {
       terminal.out << "  map                  CHANGED since planning (checksum "

@@ -135,7 +135,7 @@ nlohmann::json routeHeadJson(const Route& route) {
                             {"transit_over_sprayed", m.transit_over_sprayed}};
   nlohmann::json unreachable = nlohmann::json::array();
   for (Cell c : route.unreachable) unreachable.push_back(cellJson(c));
-  return {{"schema", "hcpp-route"},
+  nlohmann::json head = {{"schema", "hcpp-route"},
           {"schema_version", kRouteSchemaVersion},
           {"planner", route.planner},
           {"planners",
@@ -154,6 +154,10 @@ nlohmann::json routeHeadJson(const Route& route) {
           {"metrics", metrics},
           {"settings", route.settings},
           {"steps", nlohmann::json::array()}};
+  if (!route.model_path.empty()) {
+    head["model"] = {{"path", route.model_path}, {"fingerprint", route.model_fingerprint}};
+  }
+  return head;
 }
 
 namespace {
@@ -229,6 +233,10 @@ Route routeFromJson(const nlohmann::json& j, const std::string& source, Streamed
     route.seed = field<std::uint64_t>(j, "seed", "");
     route.map_path = field<std::string>(j.at("map"), "path", "map");
     route.map_checksum = field<std::string>(j.at("map"), "checksum", "map");
+    if (j.contains("model")) {
+      route.model_path = field<std::string>(j.at("model"), "path", "model");
+      route.model_fingerprint = field<std::string>(j.at("model"), "fingerprint", "model");
+    }
     where = "start";
     route.start = cellFromJson(j.at("start"));
     where = "";

@@ -93,6 +93,10 @@ struct Route {
   nlohmann::json settings = nlohmann::json::object();  // the settings tree used
   std::string map_path;                // the task map, as given to the planner
   std::string map_checksum;            // taskMapChecksum() of that map
+  // A learned planner's model file and its fileFingerprint(), so a route says which model
+  // planned it; empty for the classical planners (and not written then).
+  std::string model_path;
+  std::string model_fingerprint;
   Cell start;
   double initial_battery = 0;
   double initial_payload = 0;

@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "grid/checksum.h"
 #include "grid/errors.h"
 #include "planner/load_search.h"
 #include "planner/rl/learned_planner.h"
@@ -65,6 +66,13 @@ SolveResult solve(const SolveRequest& request, const planner::StopCondition& sto
   }
   grid::Route& route = solved.plan.route;
   route.settings = request.settings_tree;
+  if (!request.options.model_path.empty()) {
+    // Seen from the route, like the map, so a folder holding both can be moved.
+    route.model_path = request.route_path.empty()
+                           ? request.options.model_path
+                           : mapPathSeenFromRoute(request.options.model_path, request.route_path);
+    route.model_fingerprint = grid::fileFingerprint(request.options.model_path);
+  }
   if (!request.route_path.empty() && !request.map_path.empty()) {
     route.map_path = mapPathSeenFromRoute(request.map_path, request.route_path);
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "cli/training_support.h"
@@ -293,8 +294,21 @@ TEST_F(PlanCli, TrainThenPlanTwiceGivesTheSameRoute) {
     ASSERT_EQ(planned.exit_code, 0) << planned.err;
     routes[run] = nlohmann::json::parse(readAll(route));
     routes[run].erase("timing");
+    // The route names the model that planned it (given by an absolute path, it stays one).
+    EXPECT_EQ(routes[run]["model"]["path"], model);
+    EXPECT_NE(routes[run]["model"]["fingerprint"], "");
+    routes[run].erase("model");
   }
   EXPECT_EQ(routes[0], routes[1]);
+  // info says which model it was, and when the file there is no longer that model.
+  const CommandResult same = runHcppBinary("info " + path("r0.json"));
+  EXPECT_NE(same.out.find("  model                " + path("m0.pt") + "\n"), std::string::npos)
+      << same.out;
+  std::ofstream(path("m0.pt"), std::ios::app) << "more";
+  const CommandResult changed = runHcppBinary("info " + path("r0.json"));
+  EXPECT_NE(changed.out.find("  model                " + path("m0.pt") + " (CHANGED since planning)\n"),
+            std::string::npos)
+      << changed.out;
 }
 
 // --init brings the fine-tune's own defaults (cli/training_support.h), and --set still beats
