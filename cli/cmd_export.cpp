@@ -246,6 +246,7 @@ CommandRunner registerExportCommand(CLI::App& app) {
                    << std::lround(result.mission_turn_deg)
                    << " degrees in all (the route: " << route.metrics.manoeuvres << ", "
                    << std::lround(route.metrics.turn_angle_deg) << "; a U-turn counts once)\n";
+      if (result.footprint) terminal.out << footprintLine(*result.footprint) << "\n";
     } else {
       terminal.out << options->output << ": " << format << ", " << result.features << " features\n";
       const char* kStyleNames[] = {"QGIS style, route lines", "QGIS style, points",

@@ -6,6 +6,7 @@
 // the one solve pipeline (solve/solve.h), as in plan, compare and sensitivity.
 #include <CLI/CLI.hpp>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -490,6 +491,7 @@ CommandRunner registerRunCommand(CLI::App& app) {
     std::vector<std::string> warnings;
     std::vector<int> sortie_items;
     std::optional<int> mission_turns;  // known when this run wrote the missions
+    std::optional<geo::SprayFootprint> footprint;  // likewise
     // Missions fly the speeds the route was planned with.
     if (route.energy_units == "si") {
       settings.export_settings.speed_m_s = settings.planner.uav.spray_speed_m_s;
@@ -535,6 +537,8 @@ CommandRunner registerRunCommand(CLI::App& app) {
         warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
         sortie_items = result.sortie_items;
         mission_turns = result.mission_manoeuvres;
+        footprint = result.footprint;
+        if (footprint) err << "hcpp run: " << footprintLine(*footprint) << "\n";
       }
       geo::RenderOptions render;
       render.title = "hcpp run: " + route.planner;
@@ -742,6 +746,11 @@ CommandRunner registerRunCommand(CLI::App& app) {
            << route.metrics.manoeuvres
            << "; a U-turn counts once): their sprayer-off stretches fly straight where that "
               "turns less.";
+      }
+      if (footprint) {
+        std::string line = footprintLine(*footprint);
+        line[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(line[0])));
+        md << " " << line << ".";
       }
       md << "\n\n";
     }

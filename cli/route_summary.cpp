@@ -169,4 +169,14 @@ std::string plannedSpeedsRefusal(const geo::ExportSettings& given,
   return message.str();
 }
 
+std::string footprintLine(const geo::SprayFootprint& f) {
+  std::ostringstream line;
+  line << std::fixed << std::setprecision(2) << "spray footprint of the missions: " << f.target_ha
+       << " ha to spray (the task cells" << (f.cut_to_boundary ? " inside the field boundary" : "")
+       << "), " << 100.0 * f.unsprayed_share << " % left dry, " << 100.0 * f.twice_share
+       << " % sprayed twice or more (headland turns, bends), " << std::setprecision(3)
+       << f.outside_ha << " ha sprayed outside";
+  return line.str();
+}
+
 }  // namespace hcpp::cli

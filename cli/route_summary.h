@@ -17,6 +17,11 @@ void printRouteMetrics(std::ostream& out, const grid::Route& route);
 // the one-line reason plan, run and export give before exiting with kExitPlanning.
 std::string incompleteRouteMessage(const grid::Route& route);
 
+// One line on what the missions' sprayer puts down against the field: "spray footprint of the
+// missions: 145.05 ha to spray (the task cells), 0.76 % left dry, 4.37 % sprayed twice or more
+// (headland turns, bends), 0.007 ha sprayed outside".
+std::string footprintLine(const geo::SprayFootprint& footprint);
+
 // A hint for a route flown with full tanks whose sorties the battery ends with much of the tank
 // left (median landing load above a quarter of the tank): uav.auto_load would search a lighter
 // load. "" when it does not apply (paper units, a load given or searched, few sorties).

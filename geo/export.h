@@ -3,11 +3,13 @@
 // GeoPackage, written with GDAL/OGR drivers) and mission files for MAVLink autopilots
 // (QGroundControl .plan and the QGC WPL 110 .waypoints text format). See docs/qgis.md.
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "geo/spray_footprint.h"
 #include "grid/route.h"
 #include "grid/settings_registry.h"
 #include "grid/task_map.h"
@@ -89,6 +91,9 @@ struct ExportResult {
   // headland U-turn once). Below the route's own count where transits fly straight.
   int mission_manoeuvres = 0;
   double mission_turn_deg = 0;  // and their heading changes, summed (RouteMetrics::turn_angle_deg)
+  // Mission files: what their sprayer puts down against the field (geo/spray_footprint.h);
+  // none on a map too large to sample.
+  std::optional<SprayFootprint> footprint;
 };
 
 // Writes `route` (planned on `map`) to `output` (or, per sortie, to the files named in

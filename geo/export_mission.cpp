@@ -16,6 +16,7 @@
 #include "geo/export_legs.h"
 #include "geo/export_writers.h"
 #include "geo/sorties.h"
+#include "geo/spray_footprint.h"
 #include "geo/station_pads.h"
 #include "geo/straight_transits.h"
 #include "grid/atomic_file.h"
@@ -52,6 +53,7 @@ struct Mission {
   LonLat home;
   std::vector<MissionItem> items;
   FlownTurns turns;  // flownTurns, summed a sortie at a time
+  std::vector<std::vector<GridPoint>> spray_lines;  // flown with the sprayer on, grid coordinates
 };
 
 LonLat padOrCentre(const grid::TaskMap& map, const Wgs84Transform& wgs84, grid::Cell c) {
@@ -204,12 +206,14 @@ std::vector<FlightRun> flightRuns(const grid::Route& route, const std::vector<Ro
 // edges of the cells they sit on where that turns less (flyableJoin). A sortie ending on a
 // station lands there; one ending in the field returns to launch (per-sortie missions) or stays
 // over its last cell (the whole-route mission, as it always did). Returns the flown polyline in
-// grid coordinates, take-off first (for flownTurns).
-std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items, const grid::TaskMap& map,
-                                    const Wgs84Transform& wgs84, const grid::Route& route,
-                                    const std::vector<RouteLeg>& legs, const SortieLegs& sortie,
-                                    const ExportSettings& settings, bool clipped,
-                                    SortieEnd field_end) {
+// grid coordinates, take-off first (for flownTurns), and adds the lines flown with the sprayer on
+// to `spray_lines` (for sprayFootprint).
+std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items,
+                                    std::vector<std::vector<GridPoint>>& spray_lines,
+                                    const grid::TaskMap& map, const Wgs84Transform& wgs84,
+                                    const grid::Route& route, const std::vector<RouteLeg>& legs,
+                                    const SortieLegs& sortie, const ExportSettings& settings,
+                                    bool clipped, SortieEnd field_end) {
   std::vector<FlightRun> runs = flightRuns(route, legs, sortie);
   if (settings.straight_transits) {
     // Where the spray is clipped to the field boundary, a switch moves only to a point every
@@ -270,6 +274,13 @@ std::vector<GridPoint> appendSortie(std::vector<MissionItem>& items, const grid:
   }
   bool spraying = false;
   for (const FlightRun& run : runs) {
+    if (run.spray) {
+      if (!spraying || spray_lines.empty()) spray_lines.emplace_back();
+      std::vector<GridPoint>& line = spray_lines.back();
+      for (const GridPoint& p : run.points) {
+        if (line.empty() || line.back() != p) line.push_back(p);
+      }
+    }
     if (run.spray != spraying) {
       items.push_back(sprayItem(settings, run.spray));
       if (two_speeds) {
@@ -315,8 +326,9 @@ Mission wholeRouteMission(const grid::TaskMap& map, const grid::Route& route,
     mission.items.push_back(speedItem(settings.speed_m_s));
   }
   for (const SortieLegs& sortie : sorties) {
-    const FlownTurns turns = flownTurns(appendSortie(mission.items, map, wgs84, route, legs, sortie,
-                                                     settings, clipped, SortieEnd::OverLastCell));
+    const FlownTurns turns =
+        flownTurns(appendSortie(mission.items, mission.spray_lines, map, wgs84, route, legs, sortie,
+                                settings, clipped, SortieEnd::OverLastCell));
     mission.turns.manoeuvres += turns.manoeuvres;
     mission.turns.degrees += turns.degrees;
   }
@@ -332,8 +344,9 @@ std::vector<Mission> sortieMissions(const grid::TaskMap& map, const grid::Route&
   for (const SortieLegs& sortie : sortieLegs(map, route, legs)) {
     Mission mission;
     mission.home = padOrCentre(map, wgs84, sortie.takeoff);
-    mission.turns = flownTurns(appendSortie(mission.items, map, wgs84, route, legs, sortie,
-                                            settings, clipped, SortieEnd::ReturnToLaunch));
+    mission.turns =
+        flownTurns(appendSortie(mission.items, mission.spray_lines, map, wgs84, route, legs, sortie,
+                                settings, clipped, SortieEnd::ReturnToLaunch));
     missions.push_back(std::move(mission));
   }
   if (missions.empty()) {
@@ -445,6 +458,13 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
   }
 
   ExportResult result;
+  std::vector<std::vector<GridPoint>> spray_lines;
+  for (const Mission& mission : missions) {
+    spray_lines.insert(spray_lines.end(), mission.spray_lines.begin(), mission.spray_lines.end());
+  }
+  // Missions are flown only at the cell's swath (cmd_export refuses others), so the boom is a
+  // cell wide. A route in the paper's per-cell units draws the paper's route, not a spray job.
+  if (route.energy_units == "si") result.footprint = sprayFootprint(map, spray_lines, 1.0);
   for (std::size_t i = 0; i < missions.size(); ++i) {
     const int items = static_cast<int>(missions[i].items.size());
     result.mission_items += items;

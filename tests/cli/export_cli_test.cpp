@@ -248,6 +248,8 @@ TEST_F(ExportCli, RouteWithRechargesBecomesOneMissionPerSortie) {
     }
     ASSERT_TRUE(std::getline(out, line));
     EXPECT_EQ(line.rfind("turns flown: ", 0), 0u) << line;
+    ASSERT_TRUE(std::getline(out, line));
+    EXPECT_EQ(line.rfind("spray footprint of the missions: ", 0), 0u) << line;
     EXPECT_FALSE(std::getline(out, line)) << line;
   }
 }
@@ -264,7 +266,8 @@ TEST_F(ExportCli, MissionsCountTheTurnsTheyFly) {
     EXPECT_EQ(result.exit_code, 0) << result.err;
     const std::size_t at = result.out.find("turns flown: ");
     EXPECT_NE(at, std::string::npos) << result.out;
-    return at == std::string::npos ? std::string() : result.out.substr(at);
+    return at == std::string::npos ? std::string()
+                                   : result.out.substr(at, result.out.find('\n', at) + 1 - at);
   };
   const std::string route_part = std::to_string(route.metrics.manoeuvres) + ", " +
                                  std::to_string(std::lround(route.metrics.turn_angle_deg));
@@ -494,6 +497,8 @@ TEST_F(ExportCli, MissionsTakeOffAndLandOnTheStationGiven) {
   const CommandResult exported = runHcppBinary("export " + path("route.json") + " -o " +
                                                path("m.plan") + " --allow-incomplete");
   ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  EXPECT_NE(exported.out.find("\nspray footprint of the missions: "), std::string::npos)
+      << exported.out;
   const CommandResult drawn = runHcppBinary("export " + path("route.json") + " -o " +
                                             path("m.geojson") + " --allow-incomplete");
   ASSERT_EQ(drawn.exit_code, 0) << drawn.err;

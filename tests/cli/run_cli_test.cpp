@@ -61,6 +61,12 @@ TEST_F(RunCli, WholeJobThenEveryStageSkippedOnARerun) {
   // Sorties take off and land at the stations of stations.geojson, named and placed.
   EXPECT_NE(summary.find("| 1 | station 1 (43.8"), std::string::npos) << summary;
   EXPECT_NE(summary.find("| take-off (lat, lon) | lands (lat, lon) |"), std::string::npos);
+  // What the missions' boom puts down, against the field inside its boundary.
+  EXPECT_NE(summary.find("Spray footprint of the missions: "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("ha to spray (the task cells inside the field boundary), "),
+            std::string::npos)
+      << summary;
+  EXPECT_NE(r.err.find("hcpp run: spray footprint of the missions: "), std::string::npos) << r.err;
 
   CommandResult again = runHcppBinary("run " + sampleArgs() + " --algo tsp -o " + out);
   ASSERT_EQ(again.exit_code, 0) << again.err;
