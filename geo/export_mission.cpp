@@ -464,7 +464,9 @@ ExportResult writeMissionExport(const grid::TaskMap& map, const grid::Route& rou
   }
   // Missions are flown only at the cell's swath (cmd_export refuses others), so the boom is a
   // cell wide. A route in the paper's per-cell units draws the paper's route, not a spray job.
-  if (route.energy_units == "si") result.footprint = sprayFootprint(map, spray_lines, 1.0);
+  if (route.energy_units == "si") {
+    result.footprint = sprayFootprint(map, spray_lines, 1.0, route.unreachable);
+  }
   for (std::size_t i = 0; i < missions.size(); ++i) {
     const int items = static_cast<int>(missions[i].items.size());
     result.mission_items += items;

@@ -71,9 +71,10 @@ std::unique_ptr<OGRPolygon> polygonOf(const std::vector<Vec>& corners) {
 
 }  // namespace
 
-std::optional<SprayFootprint> sprayFootprint(
-    const grid::TaskMap& map, const std::vector<std::vector<GridPoint>>& spray_lines,
-    double swath_cells) {
+std::optional<SprayFootprint> sprayFootprint(const grid::TaskMap& map,
+                                             const std::vector<std::vector<GridPoint>>& spray_lines,
+                                             double swath_cells,
+                                             const std::vector<grid::Cell>& left_out) {
   const double cells = static_cast<double>(map.rows()) * map.cols();
   // Even, so that no sample centre lies on a cell's centre line or edge, where a pass's flat
   // end or two passes' shared side would count it twice or not at all.
@@ -90,6 +91,12 @@ std::optional<SprayFootprint> sprayFootprint(
       for (int sr = r * sub; sr < (r + 1) * sub; ++sr) {
         std::fill_n(target.begin() + static_cast<std::size_t>(sr) * width + c * sub, sub, 1);
       }
+    }
+  }
+  for (const grid::Cell& c : left_out) {
+    if (!map.inBounds(c)) continue;
+    for (int sr = c.row * sub; sr < (c.row + 1) * sub; ++sr) {
+      std::fill_n(target.begin() + static_cast<std::size_t>(sr) * width + c.col * sub, sub, 0);
     }
   }
   const grid::GeoRef& geo = map.geo();

@@ -28,8 +28,11 @@ struct SprayFootprint {
 // times per cell (fewer on maps of millions of cells, to stay under about 160 MB). Returns none
 // for a map too large to sample at least 2 x 2 times per cell within that, or with no task cell.
 // Throws InputError when GDAL cannot rasterise (a damaged boundary in the map's metadata).
-std::optional<SprayFootprint> sprayFootprint(
-    const grid::TaskMap& map, const std::vector<std::vector<GridPoint>>& spray_lines,
-    double swath_cells);
+// `left_out`: task cells the route leaves out of its task (no flight reaches them), not counted
+// in the target.
+std::optional<SprayFootprint> sprayFootprint(const grid::TaskMap& map,
+                                             const std::vector<std::vector<GridPoint>>& spray_lines,
+                                             double swath_cells,
+                                             const std::vector<grid::Cell>& left_out = {});
 
 }  // namespace hcpp::geo

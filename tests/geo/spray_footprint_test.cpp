@@ -30,8 +30,12 @@ TEST(SprayFootprint, APassFromEdgeToEdgeSpraysItsCellsOnce) {
   const std::optional<SprayFootprint> twice =
       sprayFootprint(map, {{{0, 0.5}, {0, 4.5}}, {{0, 4.5}, {0, 0.5}}}, 1.0);
   EXPECT_EQ(twice->twice_share, 1);
-  // Half the pass: half the strip dry.
+  // Half the pass: half the strip dry; none when the route leaves the other half out.
   EXPECT_DOUBLE_EQ(sprayFootprint(map, {{{0, 0.5}, {0, 2.5}}}, 1.0)->unsprayed_share, 0.5);
+  const std::optional<SprayFootprint> half =
+      sprayFootprint(map, {{{0, 0.5}, {0, 2.5}}}, 1.0, {{0, 3}, {0, 4}});
+  EXPECT_EQ(half->unsprayed_share, 0);
+  EXPECT_NEAR(half->target_ha, 0.02, 1e-12);
   // A boom twice as wide sprays half of the (non-task) row beside it, inside the map.
   const grid::TaskMap beside = grid::parseMap("cell_size 10\nS1111\n.....\n", "beside.map");
   EXPECT_NEAR(sprayFootprint(beside, {{{0, 0.5}, {0, 4.5}}}, 2.0)->outside_ha, 0.02, 1e-12);
