@@ -13,7 +13,9 @@
 #include "cli/route_check.h"
 #include "cli/route_summary.h"
 #include "cli/task_map_loader.h"
+#include "geo/export_crs.h"
 #include "geo/export_legs.h"
+#include "geo/station_pads.h"
 #include "grid/checksum.h"
 #include "grid/errors.h"
 #include "grid/route.h"
@@ -181,8 +183,24 @@ void printTaskMap(std::ostream& out, const grid::TaskMap& map, const std::string
   out << "\n";
   out << "  start       " << cellText(map.start())
       << (map.isStation(map.start()) ? " on a charging station" : "") << "\n";
+  // Where the stations and start were given, which the missions take off from and land on: in
+  // latitude and longitude, for the operator to check against the ground.
+  const std::vector<grid::PointXY> pads = geo::padsOf(map);
+  if (!pads.empty() && geo.hasCrs()) {
+    const geo::Wgs84Transform wgs84(map, path);
+    out << "  given at   ";
+    for (std::size_t i = 0; i < pads.size(); ++i) {
+      const geo::LonLat ll = wgs84.toWgs84(pads[i]);
+      out << (i ? "; " : " ") << std::fixed << std::setprecision(6) << ll.lat << ", " << ll.lon
+          << std::defaultfloat << " " << cellText(geo.cellAt(pads[i]));
+    }
+    out << " (lat, lon; take-offs and landings)\n";
+  }
   printCoverageBound(out, planner::coverageBound(map));
-  for (const auto& [key, value] : map.metadata()) out << "  " << key << ": " << value << "\n";
+  for (const auto& [key, value] : map.metadata()) {
+    if (key == geo::kPadsMetadataKey && !pads.empty() && geo.hasCrs()) continue;  // given at
+    out << "  " << key << ": " << value << "\n";
+  }
 }
 
 }  // namespace

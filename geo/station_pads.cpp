@@ -19,9 +19,10 @@ std::string padsMetadataValue(const std::vector<grid::PointXY>& pads) {
   return value;
 }
 
-std::optional<grid::PointXY> padIn(const grid::TaskMap& map, grid::Cell c) {
+std::vector<grid::PointXY> padsOf(const grid::TaskMap& map) {
+  std::vector<grid::PointXY> pads;
   const auto found = map.metadata().find(kPadsMetadataKey);
-  if (found == map.metadata().end() || found->second.empty()) return std::nullopt;
+  if (found == map.metadata().end() || found->second.empty()) return pads;
   const char* at = found->second.c_str();
   while (*at != '\0') {
     char* end = nullptr;
@@ -35,9 +36,15 @@ std::optional<grid::PointXY> padIn(const grid::TaskMap& map, grid::Cell c) {
                        "of 'x y' pairs separated by ';' (\"" + found->second +
                        "\"); rebuild the task map with hcpp taskmap");
     }
-    const grid::PointXY pad{x, y};
-    if (map.geo().cellAt(pad) == c) return pad;
+    pads.push_back({x, y});
     at = *end == ';' ? end + 1 : end;
+  }
+  return pads;
+}
+
+std::optional<grid::PointXY> padIn(const grid::TaskMap& map, grid::Cell c) {
+  for (const grid::PointXY& pad : padsOf(map)) {
+    if (map.geo().cellAt(pad) == c) return pad;
   }
   return std::nullopt;
 }

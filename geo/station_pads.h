@@ -17,6 +17,10 @@ inline constexpr const char* kPadsMetadataKey = "pads";
 // "x y;x y;..." in the grid's CRS, millimetres kept.
 std::string padsMetadataValue(const std::vector<grid::PointXY>& pads);
 
+// Every recorded pad, in the order given (the stations, then the start). Throws InputError naming
+// the key for a value that is not a list of coordinate pairs.
+std::vector<grid::PointXY> padsOf(const grid::TaskMap& map);
+
 // The first recorded pad in cell `c`, or none (a home base chosen by the builder, a map from
 // an older hcpp, or a hand-written one): the cell's centre is then where the UAV lands.
 // Throws InputError naming the key for a value that is not a list of coordinate pairs.

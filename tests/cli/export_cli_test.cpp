@@ -490,6 +490,11 @@ TEST_F(ExportCli, MissionsTakeOffAndLandOnTheStationGiven) {
       "taskmap " + samples + "changchun_ccc.tif -o " + path("field.tif") + " --aoi " + samples +
       "field_boundary.geojson --station 125.382125,43.80992 --cell-size 40");
   ASSERT_EQ(taskmap.exit_code, 0) << taskmap.err;
+  // info says where it was given, for the operator to check, not the raw CRS pair.
+  const CommandResult info = runHcppBinary("info " + path("field.tif"));
+  EXPECT_NE(info.out.find("\n  given at    43.809920, 125.382125 (row "), std::string::npos)
+      << info.out;
+  EXPECT_EQ(info.out.find("  pads: "), std::string::npos) << info.out;
   const CommandResult planned =
       runHcppBinary("plan " + path("field.tif") + " --algo swath -o " + path("route.json") +
                     " --set uav.swath_m=40 --allow-incomplete");
