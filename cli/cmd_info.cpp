@@ -60,10 +60,8 @@ int describeRoute(Terminal& terminal, const InfoOptions& options) {
                  << ") on " << map_path << "\n";
     if (!route.model_path.empty()) {
       // Whether the file there is still the one that planned it.
-      const std::filesystem::path named(route.model_path);
-      const std::string now = grid::fileFingerprint(
-          named.is_absolute() ? named.string()
-                              : (std::filesystem::path(options.path).parent_path() / named).string());
+      const std::string found = findFileOfRoute(options.path, route.model_path);
+      const std::string now = found.empty() ? "" : grid::fileFingerprint(found);
       terminal.out << "  model                " << route.model_path
                    << (now.empty()                            ? " (no longer there)"
                        : now == route.model_fingerprint ? ""
@@ -186,7 +184,8 @@ void printTaskMap(std::ostream& out, const grid::TaskMap& map, const std::string
   // Where the stations and start were given, which the missions take off from and land on: in
   // latitude and longitude, for the operator to check against the ground.
   const std::vector<grid::PointXY> pads = geo::padsOf(map);
-  if (!pads.empty() && geo.hasCrs()) {
+  const bool pads_shown = !pads.empty() && geo.hasCrs();  // then not among the metadata below
+  if (pads_shown) {
     const geo::Wgs84Transform wgs84(map, path);
     out << "  given at   ";
     for (std::size_t i = 0; i < pads.size(); ++i) {
@@ -198,7 +197,7 @@ void printTaskMap(std::ostream& out, const grid::TaskMap& map, const std::string
   }
   printCoverageBound(out, planner::coverageBound(map));
   for (const auto& [key, value] : map.metadata()) {
-    if (key == geo::kPadsMetadataKey && !pads.empty() && geo.hasCrs()) continue;  // given at
+    if (key == geo::kPadsMetadataKey && pads_shown) continue;
     out << "  " << key << ": " << value << "\n";
   }
 }

@@ -37,11 +37,9 @@ grid::TaskMap loadTaskMap(const std::string& path, const std::string& or_else) {
                    "a task-map GeoTIFF (.tif)" + (or_else.empty() ? "" : " or " + or_else));
 }
 
-std::string resolveRouteMapPath(const std::string& route_path, const grid::Route& route,
-                                const std::string& override_path) {
+std::string findFileOfRoute(const std::string& route_path, const std::string& named_path) {
   namespace fs = std::filesystem;
-  if (!override_path.empty()) return override_path;
-  const fs::path named(route.map_path);
+  const fs::path named(named_path);
   std::error_code ec;
   if (named.is_absolute()) {
     if (fs::exists(named, ec)) return named.string();
@@ -54,6 +52,14 @@ std::string resolveRouteMapPath(const std::string& route_path, const grid::Route
   // seen from where hcpp ran; a folder copied elsewhere still holds the map by its file name.
   const fs::path by_name = fs::path(route_path).parent_path() / named.filename();
   if (!named.filename().empty() && fs::exists(by_name, ec)) return by_name.string();
+  return "";
+}
+
+std::string resolveRouteMapPath(const std::string& route_path, const grid::Route& route,
+                                const std::string& override_path) {
+  if (!override_path.empty()) return override_path;
+  const std::string found = findFileOfRoute(route_path, route.map_path);
+  if (!found.empty()) return found;
   throw InputError(route_path + ": its task map '" + route.map_path +
                    "' was not found (from the route's folder, the current folder, or by its file "
                    "name next to the route); give it with --map");

@@ -15,9 +15,13 @@ grid::TaskMap loadTaskMap(const std::string& path, const std::string& or_else = 
 // "map" for the text format, "geotiff" for a task-map GeoTIFF.
 std::string taskMapFormatName(const std::string& path);
 
-// The task map a route was planned on. A relative path is looked up next to the route file
-// first (routes travel with their maps), then in the current folder, then by its file name next
-// to the route. `override_path` (a --map option) wins when given. Throws InputError.
+// A file a route names (its map, its model), as found: a relative path is looked up next to the
+// route file first (routes travel with their maps), then in the current folder, then by its file
+// name next to the route. Empty when it is found nowhere.
+std::string findFileOfRoute(const std::string& route_path, const std::string& named);
+
+// The task map a route was planned on (findFileOfRoute). `override_path` (a --map option) wins
+// when given. Throws InputError when it is not found.
 std::string resolveRouteMapPath(const std::string& route_path, const grid::Route& route,
                                 const std::string& override_path);
 

@@ -85,19 +85,18 @@ std::optional<SprayFootprint> sprayFootprint(const grid::TaskMap& map,
   const std::size_t samples = static_cast<std::size_t>(width) * height;
 
   std::vector<std::uint8_t> target(samples, 0);
+  const auto set_cell = [&](grid::Cell c, std::uint8_t value) {
+    for (int sr = c.row * sub; sr < (c.row + 1) * sub; ++sr) {
+      std::fill_n(target.begin() + static_cast<std::size_t>(sr) * width + c.col * sub, sub, value);
+    }
+  };
   for (int r = 0; r < map.rows(); ++r) {
     for (int c = 0; c < map.cols(); ++c) {
-      if (!map.isTask({r, c})) continue;
-      for (int sr = r * sub; sr < (r + 1) * sub; ++sr) {
-        std::fill_n(target.begin() + static_cast<std::size_t>(sr) * width + c * sub, sub, 1);
-      }
+      if (map.isTask({r, c})) set_cell({r, c}, 1);
     }
   }
   for (const grid::Cell& c : left_out) {
-    if (!map.inBounds(c)) continue;
-    for (int sr = c.row * sub; sr < (c.row + 1) * sub; ++sr) {
-      std::fill_n(target.begin() + static_cast<std::size_t>(sr) * width + c.col * sub, sub, 0);
-    }
+    if (map.inBounds(c)) set_cell(c, 0);
   }
   const grid::GeoRef& geo = map.geo();
   const auto boundary = map.metadata().find(kBoundaryMetadataKey);
